@@ -1,0 +1,131 @@
+//! The deterministic worst-case error bound of a configuration (in the style of FloPoCo's
+//! error analyses): a recurrence over the iterations that adds up every source of error.
+//!
+//! For a vector that runs `iters` iterations, against the f64 unit vector at the binary input
+//! angles, every output component is within
+//!
+//! ```text
+//! d = |M - 1|                 scale: the prescale of N (rounded to F bits) times the
+//!                             gain prod (1 + 2^-2i) of the iters iterations run
+//!   + sqrt(e_theta^2 + e_phi^2)  angle: e is the worst final residual of the angle path (interval
+//!                             recurrence B' = max(alpha_i, B - alpha_i) from B = pi/2) plus the
+//!                             quantization of the elementary angles, sum |alpha_q - alpha|; the
+//!                             gradients of x and y have norm <= 1, so by the mean value theorem
+//!                             |dx| <= |(d theta, d phi)|; for z only e_phi
+//!   + E 2^-F                  datapath rounding: E' = g_i E + e_i, the Euclidean norm of the
+//!                             state error, g_i = 1 + 2^-2i (x, y, u, v) or sqrt of it (z, w), e_i
+//!                             the new shift rounding of iteration i: 3 (x..v) or 1 (z, w) shifted
+//!                             terms per component, each below 1 internal ulp per word truncated
+//!                             (1/2 rounded), two words each in carry-save form
+//! ```
+//!
+//! plus the output rounding (1 - 2^-G ulp truncated, 1/2 ulp rounded); and never less than 1
+//! ulp, because a result of exactly 1.0 saturates to 1 - 2^-(W-1). With angles given in
+//! radians, the input quantization (half an angle step on each angle) adds to e_theta and
+//! e_phi. A relative margin of 1e-9 covers the f64 evaluation of the reference itself.
+
+use serde::Serialize;
+
+use super::{AdderStyle, Cordic, Rounding, ShiftRounding};
+
+/// Relative safety margin for the f64 evaluation of reference and bound.
+pub const F64_MARGIN: f64 = 1e-9;
+
+/// The error bound of one iteration mode, with its parts (radians or real units).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ErrorBound {
+    /// Iterations run.
+    pub iters: u32,
+    /// Worst final angle residual (each angle), radians.
+    pub residual: f64,
+    /// Sum of the quantization errors of the elementary angles used, radians.
+    pub alpha_quantization: f64,
+    /// Scale error |M - 1| of the (x, y) group and of z.
+    pub scale_xy: f64,
+    pub scale_z: f64,
+    /// Datapath rounding error of the (x, y) components and of z (real units).
+    pub rounding_xy: f64,
+    pub rounding_z: f64,
+    /// Output rounding, ulps.
+    pub output_rounding_ulps: f64,
+    /// The bound for binary-angle inputs, ulps of the output.
+    pub ulps: f64,
+    /// The bound for radian inputs (adds the input quantization), ulps.
+    pub radians_ulps: f64,
+    /// Every component within 1 ulp of the reference at the radian input (before the margin).
+    pub faithful: bool,
+}
+
+impl Cordic {
+    /// The worst-case error bound when a vector runs `iters` iterations (clamped to R..=N).
+    pub fn bound(&self, iters: u32) -> ErrorBound {
+        let cfg = self.config();
+        let iters = self.effective_iters(iters);
+        let unit = std::f64::consts::PI / (1u64 << (self.residual_bits() - 1)) as f64;
+        let ulp_int = 0.5f64.powi(self.frac_bits() as i32);
+        let ulp_out = self.ulp();
+        // Angle path: worst final residual and elementary-angle quantization.
+        let mut b = (1i64 << (self.residual_bits() - 2)) as f64; // pi/2 in residual units
+        let mut quant = 0.0;
+        for i in 0..iters as usize {
+            let a = self.alpha()[i] as f64;
+            b = a.max(b - a);
+            quant += (self.alpha()[i] as f64 * unit - 0.5f64.powi(i as i32).atan()).abs();
+        }
+        let residual = b * unit;
+        // Scale.
+        let (mut gxy, mut gz) = (1.0f64, 1.0f64);
+        for i in 0..iters {
+            let g = 1.0 + 0.25f64.powi(i as i32);
+            gxy *= g;
+            gz *= g.sqrt();
+        }
+        let scale_xy = (self.c2() as f64 * ulp_int * gxy - 1.0).abs();
+        let scale_z = (self.c1() as f64 * ulp_int * gz - 1.0).abs();
+        // Datapath rounding.
+        let words = if cfg.adder == AdderStyle::Redundant { 2.0 } else { 1.0 };
+        let tau = match cfg.shift_rounding {
+            ShiftRounding::Truncate => 1.0,
+            ShiftRounding::HalfUp => 0.5,
+        } * words;
+        let (mut exy, mut ez) = (0.0f64, 0.0f64);
+        for i in 0..iters {
+            let g = 1.0 + 0.25f64.powi(i as i32);
+            let new = if i == 0 { (0.0, 0.0) } else { (2.0 * 3.0 * tau, std::f64::consts::SQRT_2 * tau) };
+            exy = g * exy + new.0;
+            ez = g.sqrt() * ez + new.1;
+        }
+        let rounding_xy = exy * ulp_int;
+        let rounding_z = ez * ulp_int;
+        let g = cfg.guard_bits;
+        let out_round = if g == 0 {
+            0.0
+        } else {
+            match cfg.rounding {
+                Rounding::Truncate => 1.0 - 0.5f64.powi(g as i32),
+                Rounding::HalfUp | Rounding::HalfEven => 0.5,
+            }
+        };
+        let d = |angle: f64| -> f64 {
+            let dxy = scale_xy + std::f64::consts::SQRT_2 * angle + rounding_xy;
+            let dz = scale_z + angle + rounding_z;
+            let total = dxy.max(dz) / ulp_out + out_round;
+            total.max(1.0)
+        };
+        let angle = residual + quant;
+        let input_quant = 0.5 * self.angle_step();
+        ErrorBound {
+            iters,
+            residual,
+            alpha_quantization: quant,
+            scale_xy,
+            scale_z,
+            rounding_xy,
+            rounding_z,
+            output_rounding_ulps: out_round,
+            ulps: d(angle) * (1.0 + F64_MARGIN),
+            radians_ulps: d(angle + input_quant) * (1.0 + F64_MARGIN),
+            faithful: d(angle + input_quant) <= 1.0,
+        }
+    }
+}

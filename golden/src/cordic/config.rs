@@ -1,0 +1,365 @@
+//! The CORDIC core's one configuration type, its presets, the partial parameters a user
+//! gives (command line, files), and the derivation of a faithful configuration from a width.
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::error::ConfigError;
+
+/// How the 4-input sums of one iteration are built. `Tree` and `Compressor` resolve every
+/// sum in each iteration and are numerically identical; `Redundant` keeps the state in
+/// carry-save form across iterations and resolves it once at the end.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AdderStyle {
+    Tree,
+    Compressor,
+    Redundant,
+}
+
+/// Rounding of the final result from F internal fraction bits to W - 1 output bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rounding {
+    Truncate,
+    HalfUp,
+    HalfEven,
+}
+
+/// Rounding of the internal right shifts of the datapath.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShiftRounding {
+    Truncate,
+    HalfUp,
+}
+
+macro_rules! str_enum {
+    ($t:ty { $($v:ident = $s:literal),* $(,)? }) => {
+        impl $t {
+            /// Every value, in declaration order.
+            pub const ALL: &'static [$t] = &[$(<$t>::$v),*];
+            /// The name used on the command line and in files.
+            pub fn name(self) -> &'static str {
+                match self { $(<$t>::$v => $s),* }
+            }
+        }
+        impl std::fmt::Display for $t {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+        impl std::str::FromStr for $t {
+            type Err = String;
+            fn from_str(s: &str) -> Result<Self, String> {
+                match s {
+                    $($s => Ok(<$t>::$v),)*
+                    _ => Err(format!("`{}` is not one of: {}", s, [$($s),*].join(", "))),
+                }
+            }
+        }
+    };
+}
+str_enum!(AdderStyle { Tree = "tree", Compressor = "compressor", Redundant = "redundant" });
+str_enum!(Rounding { Truncate = "truncate", HalfUp = "half-up", HalfEven = "half-even" });
+str_enum!(ShiftRounding { Truncate = "truncate", HalfUp = "half-up" });
+str_enum!(Preset { Paper = "paper", Accurate = "accurate" });
+
+/// The named configurations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Preset {
+    /// The paper's core: 10-bit words, 10 iterations, the first 5 from the ROM, runtime
+    /// modes of 6, 8 and 10 iterations, redundant (carry-save) arithmetic.
+    Paper,
+    /// 16-bit output, faithful (every component within 1 ulp, radians in), derived.
+    Accurate,
+}
+
+/// Every parameter of a 3D CORDIC core. Build a [`super::Cordic`] from it to validate it and
+/// derive its constants; nothing downstream reads a parameter from anywhere else.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CordicConfig {
+    /// W: output bits; x, y, z are Q1.(W-1), saturated to [-1, 1 - 2^-(W-1)].
+    pub width: u32,
+    /// N: iterations of the full-precision mode; also fixes the prescale constants.
+    pub iterations: u32,
+    /// G: internal guard bits; the datapath keeps F = W - 1 + G fraction bits.
+    pub guard_bits: u32,
+    /// A: input angle bits, two's complement, full scale = pi.
+    pub angle_bits: u32,
+    /// Extra fraction bits of the angle residual path (A + this bits in all).
+    pub angle_guard_bits: u32,
+    /// R: iterations read from the first-iterations ROM (0 = no ROM).
+    pub rom_iterations: u32,
+    pub adder: AdderStyle,
+    /// Rounding of the result to W bits.
+    pub rounding: Rounding,
+    /// Rounding of the internal shifts.
+    pub shift_rounding: ShiftRounding,
+    /// The runtime iteration modes the core is meant to be used at (each in [R, N]); the
+    /// hardware accepts any iters in [R, N], these are the ones reports and vectors single out.
+    pub modes: Vec<u32>,
+    /// Allow a ROM of more than 2^20 entries.
+    #[serde(default)]
+    pub force_large_rom: bool,
+}
+
+impl CordicConfig {
+    /// The configuration of a preset.
+    pub fn preset(p: Preset) -> CordicConfig {
+        match p {
+            Preset::Paper => CordicConfig {
+                width: 10,
+                iterations: 10,
+                guard_bits: 4,
+                angle_bits: 12,
+                angle_guard_bits: 4,
+                rom_iterations: 5,
+                adder: AdderStyle::Redundant,
+                rounding: Rounding::HalfUp,
+                shift_rounding: ShiftRounding::Truncate,
+                modes: vec![6, 8, 10],
+                force_large_rom: false,
+            },
+            Preset::Accurate => {
+                // Derived under the redundant adder (the larger rounding error), so the
+                // preset stays faithful whichever adder style a package asks for.
+                let mut c = derive_faithful(&CordicParams {
+                    width: Some(16),
+                    rom_iterations: Some(4),
+                    adder: Some(AdderStyle::Redundant),
+                    ..CordicParams::default()
+                })
+                .expect("the accurate preset is derivable")
+                .0;
+                c.adder = AdderStyle::Compressor;
+                c
+            }
+        }
+    }
+
+    /// Short stable identifier of the configuration: SHA-256 of its canonical JSON, 16 hex.
+    pub fn hash(&self) -> String {
+        let json = serde_json::to_string(self).expect("config serializes");
+        let digest = Sha256::digest(json.as_bytes());
+        digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// Every parameter as (name, value) pairs, names as on the command line.
+    pub fn parameters(&self) -> Vec<(&'static str, String)> {
+        vec![
+            ("width", self.width.to_string()),
+            ("iterations", self.iterations.to_string()),
+            ("guard-bits", self.guard_bits.to_string()),
+            ("angle-bits", self.angle_bits.to_string()),
+            ("angle-guard-bits", self.angle_guard_bits.to_string()),
+            ("rom-iterations", self.rom_iterations.to_string()),
+            ("adder", self.adder.to_string()),
+            ("rounding", self.rounding.to_string()),
+            ("shift-rounding", self.shift_rounding.to_string()),
+            ("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")),
+            ("force-large-rom", self.force_large_rom.to_string()),
+        ]
+    }
+}
+
+/// Parameters as a user gives them: any may be missing. [`CordicParams::resolve`] fills the
+/// gaps from the preset, or derives them for a faithful result, and validates the outcome.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct CordicParams {
+    pub preset: Option<Preset>,
+    pub width: Option<u32>,
+    pub iterations: Option<u32>,
+    pub guard_bits: Option<u32>,
+    pub angle_bits: Option<u32>,
+    pub angle_guard_bits: Option<u32>,
+    pub rom_iterations: Option<u32>,
+    pub adder: Option<AdderStyle>,
+    pub rounding: Option<Rounding>,
+    pub shift_rounding: Option<ShiftRounding>,
+    pub modes: Option<Vec<u32>>,
+    pub force_large_rom: bool,
+}
+
+/// A parameter that was not given and was derived, with the reason.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Derived {
+    pub param: &'static str,
+    pub value: String,
+    pub why: String,
+}
+
+impl CordicParams {
+    /// Resolve into a validated configuration; returns what was derived.
+    pub fn resolve(&self) -> Result<(CordicConfig, Vec<Derived>), ConfigError> {
+        let (cfg, derived) = match self.preset {
+            Some(p) => {
+                let mut c = CordicConfig::preset(p);
+                let o = self;
+                if let Some(v) = o.width {
+                    c.width = v;
+                }
+                if let Some(v) = o.iterations {
+                    c.iterations = v;
+                }
+                if let Some(v) = o.guard_bits {
+                    c.guard_bits = v;
+                }
+                if let Some(v) = o.angle_bits {
+                    c.angle_bits = v;
+                }
+                if let Some(v) = o.angle_guard_bits {
+                    c.angle_guard_bits = v;
+                }
+                if let Some(v) = o.rom_iterations {
+                    c.rom_iterations = v;
+                }
+                if let Some(v) = o.adder {
+                    c.adder = v;
+                }
+                if let Some(v) = o.rounding {
+                    c.rounding = v;
+                }
+                if let Some(v) = o.shift_rounding {
+                    c.shift_rounding = v;
+                }
+                if let Some(v) = &o.modes {
+                    c.modes = v.clone();
+                } else if o.iterations.is_some() || o.rom_iterations.is_some() {
+                    // Keep the preset's modes that remain legal, always including N.
+                    let (r, n) = (c.rom_iterations, c.iterations);
+                    c.modes.retain(|&m| m >= r && m <= n);
+                    if !c.modes.contains(&n) {
+                        c.modes.push(n);
+                    }
+                }
+                c.force_large_rom |= o.force_large_rom;
+                (c, Vec::new())
+            }
+            None => {
+                if self.width.is_none() {
+                    return Err(ConfigError::new("width", "give --width W or --preset NAME"));
+                }
+                let all_given = self.iterations.is_some()
+                    && self.guard_bits.is_some()
+                    && self.angle_bits.is_some();
+                if all_given {
+                    let c = fill_defaults(self, self.iterations.unwrap(), self.guard_bits.unwrap(),
+                        self.angle_bits.unwrap(), None);
+                    let derived = if self.angle_guard_bits.is_none() {
+                        vec![Derived {
+                            param: "angle-guard-bits",
+                            value: c.angle_guard_bits.to_string(),
+                            why: "default ceil(log2(N)) + 1: the elementary angles' quantization stays within a quarter of an input step".into(),
+                        }]
+                    } else {
+                        Vec::new()
+                    };
+                    (c, derived)
+                } else {
+                    derive_faithful(self)?
+                }
+            }
+        };
+        super::Cordic::new(cfg.clone())?;
+        Ok((cfg, derived))
+    }
+}
+
+fn default_angle_guard(iterations: u32) -> u32 {
+    32 - iterations.max(1).next_power_of_two().leading_zeros() // ceil(log2(N)) + 1
+}
+
+fn fill_defaults(p: &CordicParams, n: u32, g: u32, a: u32, ga: Option<u32>) -> CordicConfig {
+    let r = p.rom_iterations.unwrap_or(0);
+    CordicConfig {
+        width: p.width.unwrap_or(16),
+        iterations: n,
+        guard_bits: g,
+        angle_bits: a,
+        angle_guard_bits: p.angle_guard_bits.or(ga).unwrap_or_else(|| default_angle_guard(n)),
+        rom_iterations: r,
+        adder: p.adder.unwrap_or(AdderStyle::Compressor),
+        rounding: p.rounding.unwrap_or(Rounding::HalfUp),
+        shift_rounding: p.shift_rounding.unwrap_or(ShiftRounding::Truncate),
+        modes: p.modes.clone().unwrap_or_else(|| vec![n]),
+        force_large_rom: p.force_large_rom,
+    }
+}
+
+/// Largest values the faithful search tries.
+const SEARCH_MAX_ITERATIONS: u32 = 40;
+const SEARCH_MAX_GUARD: u32 = 20;
+const SEARCH_MAX_ANGLE_GUARD: u32 = 10;
+
+/// Derive the parameters the user did not give (iterations N, guard bits G, angle bits A,
+/// angle guard bits) so that every component is within 1 ulp of the output of the f64
+/// reference at the radian input (faithful), by the deterministic bound of
+/// [`super::Cordic::bound`]. Minimizes N first (time), then G (area), then A, then the angle
+/// guard bits.
+pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>), ConfigError> {
+    let w = p.width.ok_or_else(|| ConfigError::new("width", "a width is needed to derive a faithful core"))?;
+    if !(super::MIN_WIDTH..=super::MAX_WIDTH).contains(&w) {
+        return Err(ConfigError::new("width", format!("must be in {}..={} (got {w})", super::MIN_WIDTH, super::MAX_WIDTH)));
+    }
+    let a_max = super::MAX_ANGLE_BITS;
+    let g_max = SEARCH_MAX_GUARD.min(super::MAX_STATE_BITS.saturating_sub(w + 3));
+    let faithful = |n: u32, g: u32, a: u32, ga: u32| -> Option<CordicConfig> {
+        let mut c = fill_defaults(p, n, g, a, Some(ga));
+        c.width = w;
+        // The ROM depth is a hardware choice: keep it legal while searching N.
+        c.rom_iterations = c.rom_iterations.min(n);
+        c.modes.retain(|&m| m >= c.rom_iterations && m <= n);
+        if c.modes.is_empty() {
+            c.modes = vec![n];
+        }
+        let core = super::Cordic::new(c.clone()).ok()?;
+        core.bound(n).faithful.then_some(c)
+    };
+    let n_range: Vec<u32> = match p.iterations {
+        Some(n) => vec![n],
+        None => (p.rom_iterations.unwrap_or(1).max(1)..=SEARCH_MAX_ITERATIONS).collect(),
+    };
+    let g_range = |fixed: Option<u32>| -> Vec<u32> { fixed.map(|v| vec![v]).unwrap_or_else(|| (0..=g_max).collect()) };
+    let a_range: Vec<u32> = p.angle_bits.map(|v| vec![v]).unwrap_or_else(|| (super::MIN_ANGLE_BITS..=a_max).collect());
+    let ga_range: Vec<u32> = p.angle_guard_bits.map(|v| vec![v]).unwrap_or_else(|| (0..=SEARCH_MAX_ANGLE_GUARD).collect());
+    let (gm, am, gam) = (*g_range(p.guard_bits).last().unwrap(), *a_range.last().unwrap(), *ga_range.last().unwrap());
+    for &n in &n_range {
+        if faithful(n, gm, am, gam).is_none() {
+            continue;
+        }
+        let g = *g_range(p.guard_bits).iter().find(|&&g| faithful(n, g, am, gam).is_some()).unwrap();
+        let a = *a_range.iter().find(|&&a| faithful(n, g, a, gam).is_some()).unwrap();
+        let ga = *ga_range.iter().find(|&&ga| faithful(n, g, a, ga).is_some()).unwrap();
+        let cfg = faithful(n, g, a, ga).unwrap();
+        let mut derived = Vec::new();
+        let why = "smallest value for which the error bound (radians in) is at most 1 ulp";
+        if p.iterations.is_none() {
+            derived.push(Derived { param: "iterations", value: n.to_string(), why: why.into() });
+        }
+        if p.guard_bits.is_none() {
+            derived.push(Derived { param: "guard-bits", value: g.to_string(), why: why.into() });
+        }
+        if p.angle_bits.is_none() {
+            derived.push(Derived { param: "angle-bits", value: a.to_string(), why: why.into() });
+        }
+        if p.angle_guard_bits.is_none() {
+            derived.push(Derived { param: "angle-guard-bits", value: ga.to_string(), why: why.into() });
+        }
+        return Ok((cfg, derived));
+    }
+    let param = if p.iterations.is_some() {
+        "iterations"
+    } else if p.guard_bits.is_some() {
+        "guard-bits"
+    } else {
+        "angle-bits"
+    };
+    Err(ConfigError::new(
+        param,
+        format!("no faithful (<= 1 ulp) core exists at width {w} with the parameters given; give them all to build a non-faithful core"),
+    ))
+}

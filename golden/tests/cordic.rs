@@ -1,0 +1,330 @@
+//! Properties of the golden 3D CORDIC: measured error never above the computed bound (all
+//! angle pairs at small widths, proptest aimed at the hard cases over widths 4..24), no wrap
+//! at +-1, ROM and iteration paths bit-identical for every R, the packed ROM equal to the
+//! full one, the batch API equal to the per-vector one, the paper's printed Eq. 5 shown wrong,
+//! configuration errors that name their parameter.
+
+use golden::cordic::reference::{error_ulps, float_cordic, unit_vector, Eq5, ErrorStats};
+use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, Preset, Rounding, ShiftRounding};
+use proptest::prelude::*;
+
+fn cfg(width: u32, iterations: u32, guard: u32, angle: u32, rom: u32, adder: AdderStyle) -> CordicConfig {
+    CordicConfig {
+        width,
+        iterations,
+        guard_bits: guard,
+        angle_bits: angle,
+        angle_guard_bits: 4,
+        rom_iterations: rom,
+        adder,
+        rounding: Rounding::HalfUp,
+        shift_rounding: ShiftRounding::Truncate,
+        modes: vec![iterations],
+        force_large_rom: false,
+    }
+}
+
+/// Check one raw input against the bound; returns the error in ulps.
+fn check(core: &Cordic, theta: i64, phi: i64, iters: u32) -> f64 {
+    let out = core.emulate(theta, phi, iters);
+    let (th, ph) = (core.raw_to_radians(theta), core.raw_to_radians(phi));
+    let e = error_ulps(core, out, th, ph);
+    let b = core.bound(iters).ulps;
+    assert!(e <= b, "{:?}: theta={theta} phi={phi} iters={iters}: error {e} ulps > bound {b}; out={out:?}", core.config());
+    // No wrap: a component whose true value is clearly positive (negative) never comes out negative (positive).
+    let r = unit_vector(th, ph);
+    for k in 0..3 {
+        let margin = b * core.ulp();
+        if r[k] > margin {
+            assert!(out[k] > 0, "wrapped: component {k} = {} for reference {}", out[k], r[k]);
+        }
+        if r[k] < -margin {
+            assert!(out[k] < 0, "wrapped: component {k} = {} for reference {}", out[k], r[k]);
+        }
+    }
+    // |v| within the bound of 1 (each component within b ulps: the norm within sqrt(3) b).
+    let norm = out.iter().map(|&v| core.output_value(v).powi(2)).sum::<f64>().sqrt();
+    assert!((norm - 1.0).abs() <= 3f64.sqrt() * b * core.ulp(), "norm {norm} off by more than the bound");
+    e
+}
+
+#[test]
+fn exhaustive_small_width_every_rom_depth_adder_and_iters() {
+    for adder in AdderStyle::ALL.iter().copied() {
+        for rom in [0, 1, 3, 6] {
+            let core = Cordic::new(cfg(6, 6, 3, 8, rom, adder)).unwrap();
+            let half = 1i64 << 7;
+            let pm = core.phi_max_raw();
+            for iters in rom..=6 {
+                let mut stats = ErrorStats::default();
+                for theta in -half..half {
+                    for phi in -pm..=pm {
+                        let e = check(&core, theta, phi, iters);
+                        stats.count += 1;
+                        stats.max = stats.max.max(e);
+                    }
+                }
+                assert_eq!(stats.count, 256 * (2 * pm as u64 + 1));
+            }
+        }
+    }
+}
+
+#[test]
+fn accurate_preset_is_faithful_on_hard_cases_and_random_radians() {
+    let core = Cordic::preset(Preset::Accurate);
+    assert!(core.bound(core.config().iterations).faithful);
+    for c in cases::hard_cases(&core) {
+        let e = check(&core, c.input.theta, c.input.phi, c.input.iters);
+        if c.input.iters == core.config().iterations {
+            assert!(e <= 1.0, "{}: {e} ulps", c.name);
+        }
+    }
+    // Radians in, compared at the radian input: within 1 ulp.
+    let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+    let mut next = || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for _ in 0..200_000 {
+        let theta = (next() * 2.0 - 1.0) * std::f64::consts::PI;
+        let phi = (next() * 2.0 - 1.0) * std::f64::consts::FRAC_PI_2;
+        let (t, p) = (core.theta_to_raw(theta).unwrap(), core.phi_to_raw(phi).unwrap());
+        let out = core.eval(t, p, core.config().iterations).unwrap();
+        let e = error_ulps(&core, out, theta, phi);
+        assert!(e <= 1.0, "theta={theta} phi={phi}: {e} ulps");
+    }
+}
+
+#[test]
+fn paper_preset_error_decreases_with_iterations() {
+    let core = Cordic::preset(Preset::Paper);
+    let a = core.config().angle_bits;
+    let pm = core.phi_max_raw();
+    let mut last = f64::INFINITY;
+    for &m in &core.config().modes {
+        let mut stats = ErrorStats::default();
+        for theta in (-(1i64 << (a - 1))..(1i64 << (a - 1))).step_by(3) {
+            for phi in (-pm..=pm).step_by(3) {
+                stats.add(&core, theta, phi, m);
+            }
+        }
+        assert!(stats.max <= core.bound(m).ulps);
+        assert!(stats.max < last, "iters {m}: max error {} not below {last}", stats.max);
+        last = stats.max;
+    }
+}
+
+#[test]
+fn rom_path_equals_iteration_path_for_every_rom_depth() {
+    for adder in AdderStyle::ALL.iter().copied() {
+        for rom in 0..=8 {
+            let core = Cordic::new(cfg(8, 8, 2, 9, rom, adder)).unwrap();
+            let half = 1i64 << 8;
+            let pm = core.phi_max_raw();
+            for theta in (-half..half).step_by(5) {
+                for phi in (-pm..=pm).step_by(3) {
+                    for iters in rom..=8 {
+                        assert_eq!(core.emulate(theta, phi, iters), core.emulate_without_rom(theta, phi, iters),
+                            "R={rom} {adder}: theta={theta} phi={phi} iters={iters}");
+                    }
+                }
+            }
+            let packed = core.rom().packed();
+            for (i, e) in core.rom().entries().iter().enumerate() {
+                assert_eq!(packed.lookup(i), *e, "packed entry {i}");
+            }
+            assert!(rom == 0 || packed.bits() < core.rom().bits());
+        }
+    }
+}
+
+#[test]
+fn rom_sizes_reproduce_the_papers_table_2() {
+    // Table 2 of the paper: "n * 6 * 10 bit" for R = 2..5 is 1.9, 7.7, 30.7, 122.9 Kb.
+    let paper_kbits = [1.9, 7.7, 30.7, 122.9];
+    for (k, r) in (2..=5).enumerate() {
+        let core = Cordic::new(cfg(10, 10, 0, 12, r, AdderStyle::Tree)).unwrap();
+        let entries = core.rom().entries().len() as f64;
+        let kbits = entries * 6.0 * 10.0 / 1000.0;
+        assert!((kbits - paper_kbits[k]).abs() < 0.05, "R={r}: {kbits} Kb vs the paper's {}", paper_kbits[k]);
+        assert_eq!(core.rom().address_bits(), 2 * r + 1);
+    }
+}
+
+#[test]
+fn batch_equals_per_vector() {
+    for preset in [Preset::Accurate, Preset::Paper] {
+        for adder in AdderStyle::ALL.iter().copied() {
+            for sr in ShiftRounding::ALL.iter().copied() {
+                let mut c = CordicConfig::preset(preset);
+                c.adder = adder;
+                c.shift_rounding = sr;
+                let core = Cordic::new(c).unwrap();
+                let mut inputs: Vec<CordicInput> = cases::hard_cases(&core).into_iter().map(|c| c.input).collect();
+                let a = core.config().angle_bits;
+                let mut s = 12345u64;
+                for _ in 0..5000 {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    let theta = golden::fixed::wrap((s >> 20) as i64, a);
+                    let phi = ((s >> 8) as i64 % (2 * core.phi_max_raw() + 1)) - core.phi_max_raw();
+                    let iters = (s >> 60) as u32 + core.config().rom_iterations;
+                    inputs.push(CordicInput { theta, phi, iters });
+                }
+                let mut out = Vec::new();
+                core.emulate_batch(&inputs, &mut out);
+                for (v, o) in inputs.iter().zip(&out) {
+                    assert_eq!(*o, core.emulate(v.theta, v.phi, v.iters), "{v:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn exact_unit_results_saturate_and_never_wrap() {
+    for preset in [Preset::Paper, Preset::Accurate] {
+        let core = Cordic::preset(preset);
+        let w = core.config().width;
+        let max = (1i64 << (w - 1)) - 1;
+        let n = core.config().iterations;
+        let b = core.bound(n).ulps;
+        let a = core.config().angle_bits;
+        let pm = core.phi_max_raw();
+        // x = 1 at (0, 0); y = 1 at (pi/2, 0); z = 1 at the north pole: all saturate to max.
+        for (theta, phi, k) in [(0, 0, 0), (1i64 << (a - 2), 0, 1), (0, pm, 2), (-(1i64 << (a - 1)), pm, 2)] {
+            let out = core.emulate(theta, phi, n);
+            assert!(out[k] > 0 && out[k] <= max && (max - out[k]) as f64 <= b, "{preset}: {out:?}");
+        }
+        // -1 is representable: x = -1 at theta = -pi, z = -1 at the south pole.
+        for (theta, phi, k) in [(-(1i64 << (a - 1)), 0, 0), (0, -pm, 2)] {
+            let out = core.emulate(theta, phi, n);
+            assert!(out[k] < 0 && (out[k] + max + 1) as f64 <= b, "{preset}: {out:?}");
+        }
+    }
+}
+
+#[test]
+fn printed_eq5_fails_and_corrected_eq5_preserves_the_norm() {
+    let mut worst = [0.0f64; 2];
+    let mut s = 99u64;
+    for _ in 0..2000 {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let theta = ((s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * std::f64::consts::PI;
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let phi = ((s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0) * std::f64::consts::FRAC_PI_2;
+        let r = unit_vector(theta, phi);
+        for (k, eq) in [Eq5::Printed, Eq5::Corrected].into_iter().enumerate() {
+            let v = float_cordic(theta, phi, 16, eq);
+            for j in 0..3 {
+                worst[k] = worst[k].max((v[j] - r[j]).abs());
+            }
+        }
+    }
+    assert!(worst[0] > 0.1, "printed Eq. 5 error only {}", worst[0]);
+    assert!(worst[1] < 1e-4, "corrected Eq. 5 error {}", worst[1]);
+}
+
+#[test]
+fn configuration_errors_name_the_parameter() {
+    let bad = |c: CordicConfig| Cordic::new(c).unwrap_err().param;
+    assert_eq!(bad(cfg(8, 5, 2, 10, 6, AdderStyle::Tree)), "rom-iterations");
+    assert_eq!(bad(cfg(3, 5, 2, 10, 0, AdderStyle::Tree)), "width");
+    assert_eq!(bad(cfg(8, 0, 2, 10, 0, AdderStyle::Tree)), "iterations");
+    assert_eq!(bad(cfg(8, 12, 2, 10, 10, AdderStyle::Tree)), "rom-iterations"); // 2^21 entries
+    let mut c = cfg(8, 12, 2, 10, 10, AdderStyle::Tree);
+    c.force_large_rom = true;
+    assert!(Cordic::new(c).is_ok());
+    let mut c = cfg(8, 6, 2, 10, 2, AdderStyle::Tree);
+    c.modes = vec![1, 6];
+    assert_eq!(bad(c), "modes");
+    assert_eq!(bad(cfg(30, 20, 40, 10, 0, AdderStyle::Tree)), "guard-bits");
+    let p = CordicParams { iterations: Some(5), ..Default::default() };
+    assert_eq!(p.resolve().unwrap_err().param, "width");
+    let core = Cordic::preset(Preset::Paper);
+    assert_eq!(core.eval(0, 0, 4).unwrap_err().field, "iters");
+    assert_eq!(core.eval(0, core.phi_max_raw() + 1, 10).unwrap_err().field, "phi");
+    assert_eq!(core.phi_to_raw(2.0).unwrap_err().field, "phi");
+    assert_eq!(core.theta_to_raw(f64::NAN).unwrap_err().field, "theta");
+}
+
+#[test]
+fn width_only_derives_a_faithful_core() {
+    for w in [4, 8, 12, 16, 20, 24] {
+        let (c, derived) = CordicParams { width: Some(w), ..Default::default() }.resolve().unwrap();
+        let core = Cordic::new(c).unwrap();
+        assert!(core.bound(core.config().iterations).faithful, "W={w}");
+        assert!(derived.iter().any(|d| d.param == "iterations"));
+        // One fewer iteration is no longer faithful: N is minimal.
+        let mut fewer = core.config().clone();
+        fewer.iterations -= 1;
+        fewer.modes = vec![fewer.iterations];
+        if let Ok(f) = Cordic::new(fewer) {
+            assert!(!f.bound(f.config().iterations).faithful, "W={w}: N-1 is faithful too");
+        }
+    }
+}
+
+/// Raw angles aimed at the hard cases: exact -pi, +-pi/2 and their neighbours, 0, the poles.
+fn theta_strategy(a: u32) -> impl Strategy<Value = i64> {
+    let pi = 1i64 << (a - 1);
+    let h = pi / 2;
+    prop_oneof![
+        Just(-pi),
+        Just(pi - 1),
+        (-3i64..=3).prop_map(move |d| h + d),
+        (-3i64..=3).prop_map(move |d| -h + d),
+        (-3i64..=3),
+        (-pi..pi),
+    ]
+}
+
+fn phi_strategy(a: u32) -> impl Strategy<Value = i64> {
+    let pm = 1i64 << (a - 2);
+    prop_oneof![Just(pm), Just(-pm), (0i64..4).prop_map(move |d| pm - d), (0i64..4).prop_map(move |d| d - pm), (-2i64..=2), (-pm..=pm)]
+}
+
+fn config_strategy() -> impl Strategy<Value = CordicConfig> {
+    (4u32..=24, 0u32..=6, 0u32..=4, 0u32..=4, 0usize..3, 0usize..3, 0usize..2).prop_flat_map(
+        |(w, extra_n, g, extra_a, adder, rounding, sr)| {
+            let n = (w + extra_n).min(28);
+            (0u32..=n.min(5)).prop_map(move |rom| CordicConfig {
+                width: w,
+                iterations: n,
+                guard_bits: g + 2,
+                angle_bits: (w + extra_a).min(30),
+                angle_guard_bits: 4,
+                rom_iterations: rom,
+                adder: AdderStyle::ALL[adder],
+                rounding: Rounding::ALL[rounding],
+                shift_rounding: ShiftRounding::ALL[sr],
+                modes: vec![n],
+                force_large_rom: false,
+            })
+        },
+    )
+}
+
+fn case_strategy() -> impl Strategy<Value = (CordicConfig, Vec<(i64, i64)>)> {
+    config_strategy().prop_flat_map(|c| {
+        let a = c.angle_bits;
+        (Just(c), proptest::collection::vec((theta_strategy(a), phi_strategy(a)), 100))
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    #[test]
+    fn error_within_bound_at_hard_cases((c, angles) in case_strategy()) {
+        let core = Cordic::new(c).unwrap();
+        let (r, n) = (core.config().rom_iterations, core.config().iterations);
+        for (theta, phi) in angles {
+            for iters in r..=n {
+                check(&core, theta, phi, iters);
+            }
+            prop_assert_eq!(core.emulate(theta, phi, n), core.emulate_without_rom(theta, phi, n));
+        }
+    }
+}
