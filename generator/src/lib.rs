@@ -1,1 +1,8 @@
+//! The `agr` generator: Verilog emitters for the golden cores (from `tera` templates), package
+//! writing, and the command line. `main.rs` only calls [`cli::run`].
 
+pub mod cli;
+pub mod cordic_rtl;
+pub mod emit;
+pub mod package;
+pub mod presets;

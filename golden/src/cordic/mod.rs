@@ -47,6 +47,7 @@
 
 mod batch;
 mod bound;
+mod ops;
 pub mod cases;
 mod config;
 pub mod reference;
@@ -54,6 +55,7 @@ mod rom;
 
 pub use batch::LANES;
 pub use bound::ErrorBound;
+pub use ops::OpCounts;
 pub use config::{derive_faithful, AdderStyle, CordicConfig, CordicParams, Derived, Preset, Rounding, ShiftRounding};
 pub use rom::{PackedRom, Rom};
 

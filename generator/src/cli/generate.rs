@@ -1,0 +1,70 @@
+//! `agr generate cordic` (one package) and `agr generate all` (the presets, hdl_out/).
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+
+use super::CordicArgs;
+use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::package::write_package;
+use crate::presets::{cordic_package_files, preset_packages};
+
+#[derive(Args, Debug)]
+pub struct GenerateCordic {
+    #[command(flatten)]
+    pub cfg: CordicArgs,
+    /// pipelined | iterative.
+    #[arg(long, default_value = "pipelined")]
+    pub arch: Arch,
+    /// Package and top-module name (default: derived from the configuration).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Output folder (the package is written into it, replacing it).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Is this a legal Verilog identifier (so the package and module names work)?
+fn check_name(name: &str) -> Result<()> {
+    let ok = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    anyhow::ensure!(ok, "invalid parameter `name`: `{name}` is not a Verilog identifier");
+    Ok(())
+}
+
+pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
+    let core = g.cfg.core()?;
+    let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
+    check_name(&name)?;
+    let rtl = CordicRtl { core, arch: g.arch, name };
+    let files = cordic_package_files(&rtl)?;
+    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
+    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Only --preset given: the package gets the preset's short name.
+fn is_plain_preset(a: &CordicArgs) -> bool {
+    let p = CordicArgs { preset: a.preset, ..Default::default() };
+    a.params() == p.params()
+}
+
+/// Write every preset package under `out` (one folder each, named after the package).
+pub fn write_all(out: &Path) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    for rtl in preset_packages() {
+        let files = cordic_package_files(&rtl)?;
+        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
+        names.push(rtl.name);
+    }
+    Ok(names)
+}
+
+pub fn all(out: &Path) -> Result<ExitCode> {
+    for n in write_all(out)? {
+        println!("wrote {}", out.join(n).display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

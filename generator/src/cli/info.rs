@@ -1,0 +1,83 @@
+//! `agr cordic info`: derived parameters, ROM size in both layouts, error bound and operation
+//! counts per runtime mode.
+
+use std::process::ExitCode;
+
+use anyhow::Result;
+use serde_json::json;
+
+use super::CordicArgs;
+
+pub fn cordic(args: &CordicArgs, as_json: bool) -> Result<ExitCode> {
+    let core = args.core()?;
+    let c = core.config();
+    let rom = core.rom();
+    let packed = rom.packed();
+    let modes: Vec<u32> = (c.rom_iterations..=c.iterations).collect();
+    if as_json {
+        let v = json!({
+            "config": c,
+            "config_hash": c.hash(),
+            "derived": {
+                "frac_bits": core.frac_bits(),
+                "state_bits": core.state_bits(),
+                "residual_bits": core.residual_bits(),
+                "rom_word_bits": core.rom_word_bits(),
+                "iters_bits": core.iters_bits(),
+                "c1": core.c1(),
+                "c2": core.c2(),
+                "alpha": core.alpha(),
+            },
+            "rom": {
+                "entries": rom.entries().len(),
+                "address_bits": rom.address_bits(),
+                "words": 6,
+                "word_bits": rom.word_bits(),
+                "bits": rom.bits(),
+                "packed_bits": packed.bits(),
+            },
+            "modes": modes.iter().map(|&m| json!({"iters": m, "bound": core.bound(m), "ops": core.op_counts(m)})).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("3D CORDIC, config {}", c.hash());
+    for (k, v) in c.parameters() {
+        println!("  {k:18} {v}");
+    }
+    println!("derived");
+    println!("  {:18} {}", "frac-bits F", core.frac_bits());
+    println!("  {:18} {}", "state-bits", core.state_bits());
+    println!("  {:18} {}", "residual-bits", core.residual_bits());
+    println!("  {:18} {} (x 2^-{0})", "c2 = prod K_i^2", core.c2());
+    println!("  {:18} {} (x 2^-{})", "c1 = prod K_i", core.c1(), core.frac_bits());
+    println!("rom");
+    println!(
+        "  full layout        {} entries x 6 words x {} bits = {} bits ({:.1} Kb)",
+        rom.entries().len(),
+        rom.word_bits(),
+        rom.bits(),
+        rom.bits() as f64 / 1000.0
+    );
+    println!(
+        "  packed layout      {} x 4 + {} x 2 words x {} bits = {} bits ({:.1} Kb)",
+        packed.xyuv.len(),
+        packed.zw.len(),
+        rom.word_bits(),
+        packed.bits(),
+        packed.bits() as f64 / 1000.0
+    );
+    println!("per vector, by runtime iters");
+    println!("  {:>5} {:>12} {:>14} {:>9} {:>5} {:>5} {:>6} {:>6}", "iters", "bound (ulp)", "radians (ulp)", "computed", "adds", "CPAs", "CSAs", "shifts");
+    for m in modes {
+        let b = core.bound(m);
+        let o = core.op_counts(m);
+        let mark = if c.modes.contains(&m) { "*" } else { " " };
+        println!(
+            "{mark} {:>5} {:>12.3} {:>14.3} {:>9} {:>5} {:>5} {:>6} {:>6}",
+            m, b.ulps, b.radians_ulps, o.iterations_computed, o.additions, o.carry_propagate_adders, o.carry_save_rows, o.shifts
+        );
+    }
+    println!("  (* = a configured mode; the bound is against the f64 reference at the binary input angles, radians adds the input quantization)");
+    Ok(ExitCode::SUCCESS)
+}

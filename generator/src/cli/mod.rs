@@ -1,0 +1,172 @@
+//! The command line: argument definitions and dispatch to one small module per subcommand.
+
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+use golden::cordic::{AdderStyle, CordicParams, Preset, Rounding, ShiftRounding};
+
+mod eval;
+mod generate;
+mod info;
+mod vectors;
+pub mod verify;
+
+/// agr: power-aware graphics hardware (Euh, Chittamuru, Burleson 2004), generated and proven.
+#[derive(Parser, Debug)]
+#[command(name = "agr", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Evaluate a golden model on JSON lines from stdin.
+    Eval {
+        #[command(subcommand)]
+        what: EvalWhat,
+    },
+    /// Facts about a CORDIC configuration.
+    Cordic {
+        #[command(subcommand)]
+        what: CordicCmd,
+    },
+    /// Write Verilog packages.
+    Generate {
+        #[command(subcommand)]
+        what: GenerateWhat,
+    },
+    /// Write golden-vector files.
+    Vectors {
+        #[command(subcommand)]
+        what: VectorsWhat,
+    },
+    /// Generate, simulate on Verilator and Icarus against golden vectors, lint and synthesize.
+    Verify(verify::VerifyArgs),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum EvalWhat {
+    /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in, {"x", "y", "z", "raw"} out.
+    Cordic(CordicArgs),
+}
+
+#[derive(Subcommand, Debug)]
+pub enum CordicCmd {
+    /// Derived parameters, ROM size in both layouts, error bound, operation counts.
+    Info {
+        #[command(flatten)]
+        cfg: CordicArgs,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+pub enum GenerateWhat {
+    /// One CORDIC package.
+    Cordic(generate::GenerateCordic),
+    /// The preset packages (what hdl_out/ holds).
+    All {
+        /// Output folder.
+        #[arg(long, default_value = "hdl_out")]
+        out: std::path::PathBuf,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+pub enum VectorsWhat {
+    /// CORDIC golden vectors: the hard cases plus seeded random ones, or every input.
+    Cordic(vectors::VectorsCordic),
+}
+
+/// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
+/// a faithful (<= 1 ulp) result.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CordicArgs {
+    /// Start from a preset (paper, accurate); other flags override its values.
+    #[arg(long)]
+    pub preset: Option<Preset>,
+    /// W: output bits (Q1.(W-1)).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// N: iterations of the full-precision mode.
+    #[arg(long)]
+    pub iterations: Option<u32>,
+    /// G: internal guard bits.
+    #[arg(long)]
+    pub guard_bits: Option<u32>,
+    /// A: input angle bits (full scale pi).
+    #[arg(long)]
+    pub angle_bits: Option<u32>,
+    /// Extra fraction bits of the angle residual path.
+    #[arg(long)]
+    pub angle_guard_bits: Option<u32>,
+    /// R: iterations read from the first-iterations ROM.
+    #[arg(long)]
+    pub rom_iterations: Option<u32>,
+    /// tree | compressor | redundant.
+    #[arg(long)]
+    pub adder: Option<AdderStyle>,
+    /// Result rounding: truncate | half-up | half-even.
+    #[arg(long)]
+    pub rounding: Option<Rounding>,
+    /// Internal shift rounding: truncate | half-up.
+    #[arg(long)]
+    pub shift_rounding: Option<ShiftRounding>,
+    /// Runtime iteration modes, comma-separated (each in R..=N).
+    #[arg(long, value_delimiter = ',')]
+    pub modes: Option<Vec<u32>>,
+    /// Allow a ROM of more than 2^20 entries.
+    #[arg(long)]
+    pub force_large_rom: bool,
+}
+
+impl CordicArgs {
+    pub fn params(&self) -> CordicParams {
+        CordicParams {
+            preset: self.preset,
+            width: self.width,
+            iterations: self.iterations,
+            guard_bits: self.guard_bits,
+            angle_bits: self.angle_bits,
+            angle_guard_bits: self.angle_guard_bits,
+            rom_iterations: self.rom_iterations,
+            adder: self.adder,
+            rounding: self.rounding,
+            shift_rounding: self.shift_rounding,
+            modes: self.modes.clone(),
+            force_large_rom: self.force_large_rom,
+        }
+    }
+
+    /// Resolve and validate; prints what was derived on stderr.
+    pub fn core(&self) -> anyhow::Result<golden::cordic::Cordic> {
+        let (cfg, derived) = self.params().resolve()?;
+        for d in &derived {
+            eprintln!("agr: derived {} = {} ({})", d.param, d.value, d.why);
+        }
+        Ok(golden::cordic::Cordic::new(cfg)?)
+    }
+}
+
+/// Parse and run; errors go to stderr with a non-zero exit.
+pub fn run() -> ExitCode {
+    let cli = Cli::parse();
+    let r = match cli.command {
+        Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
+        Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
+        Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
+        Command::Generate { what: GenerateWhat::All { out } } => generate::all(&out),
+        Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
+        Command::Verify(v) => verify::run(&v),
+    };
+    match r {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("agr: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}

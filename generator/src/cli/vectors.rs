@@ -1,0 +1,51 @@
+//! `agr vectors cordic`: a golden-vector file.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::Args;
+use testbench::vectors::cordic as vec_cordic;
+
+use super::CordicArgs;
+
+#[derive(Args, Debug)]
+pub struct VectorsCordic {
+    #[command(flatten)]
+    pub cfg: CordicArgs,
+    /// Random vectors after the hard cases.
+    #[arg(long, default_value_t = 10_000)]
+    pub count: u64,
+    /// Seed of the random vectors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Every input (all angle pairs, every iters in R..=N) instead of random ones.
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Keep shard K of M (K/M, 1-based).
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<(u64, u64)>,
+    /// Output file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Parse `K/M` with 1 <= K <= M.
+pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
+    let (k, m) = s.split_once('/').ok_or_else(|| format!("`{s}` is not K/M"))?;
+    let k: u64 = k.parse().map_err(|_| format!("`{s}`: K is not a number"))?;
+    let m: u64 = m.parse().map_err(|_| format!("`{s}`: M is not a number"))?;
+    if k == 0 || m == 0 || k > m {
+        return Err(format!("`{s}`: need 1 <= K <= M"));
+    }
+    Ok((k, m))
+}
+
+pub fn cordic(v: &VectorsCordic) -> Result<ExitCode> {
+    let core = v.cfg.core()?;
+    let inputs = vec_cordic::shard(vec_cordic::inputs(&core, v.count, v.seed, v.exhaustive)?, v.shard);
+    let file = vec_cordic::file(&core, &inputs, v.seed);
+    file.write(&v.out)?;
+    println!("wrote {} vectors to {}", file.vectors.len(), v.out.display());
+    Ok(ExitCode::SUCCESS)
+}

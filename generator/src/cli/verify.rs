@@ -1,0 +1,293 @@
+//! `agr verify`: generate a package, write golden vectors, lint it with Verilator, synthesize
+//! it with Yosys, build and run its self-checking testbench on Verilator and Icarus, and report
+//! vectors checked, mismatches and vectors per second. `--all` runs the full matrix.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, Subcommand, ValueEnum};
+use golden::cordic::{AdderStyle, Cordic, CordicParams};
+use serde::Serialize;
+use testbench::package::Package;
+use testbench::sim::{self, RunResult, Simulator, SynthReport};
+use testbench::vectors::cordic as vec_cordic;
+
+use super::CordicArgs;
+use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::package::write_package;
+use crate::presets::{cordic_package_files, preset_packages};
+
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = false)]
+pub struct VerifyArgs {
+    #[command(subcommand)]
+    pub what: Option<VerifyWhat>,
+    /// Run the full matrix (presets and a grid of widths, ROM depths, adder styles, both
+    /// architectures; exhaustive where the input space is small).
+    #[arg(long)]
+    pub all: bool,
+    /// Simulators to run.
+    #[arg(long, value_enum, default_value = "both", global = true)]
+    pub sim: SimChoice,
+    /// Build folder (packages, vectors, simulator builds; reused between runs).
+    #[arg(long, default_value = "build", global = true)]
+    pub build: PathBuf,
+    /// Skip the Yosys synthesis.
+    #[arg(long, global = true)]
+    pub no_synth: bool,
+    /// Skip the Verilator lint.
+    #[arg(long, global = true)]
+    pub no_lint: bool,
+    /// No clock-enable stalls or input bubbles in the testbench (for speed figures).
+    #[arg(long, global = true)]
+    pub nostall: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum VerifyWhat {
+    /// Verify one CORDIC configuration.
+    Cordic(VerifyCordic),
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyCordic {
+    #[command(flatten)]
+    pub cfg: CordicArgs,
+    /// Architecture(s).
+    #[arg(long, value_enum, default_value = "both")]
+    pub arch: ArchChoice,
+    /// Random vectors after the hard cases.
+    #[arg(long, default_value_t = 100_000)]
+    pub count: u64,
+    /// Every input instead of random ones.
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Seed of the random vectors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run shard K of M of the vectors (K/M).
+    #[arg(long, value_parser = super::vectors::parse_shard)]
+    pub shard: Option<(u64, u64)>,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum SimChoice {
+    Verilator,
+    Icarus,
+    Both,
+}
+
+impl SimChoice {
+    pub fn sims(self) -> Vec<Simulator> {
+        match self {
+            SimChoice::Verilator => vec![Simulator::Verilator],
+            SimChoice::Icarus => vec![Simulator::Icarus],
+            SimChoice::Both => Simulator::ALL.to_vec(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ArchChoice {
+    Pipelined,
+    Iterative,
+    Both,
+}
+
+impl ArchChoice {
+    fn archs(self) -> Vec<Arch> {
+        match self {
+            ArchChoice::Pipelined => vec![Arch::Pipelined],
+            ArchChoice::Iterative => vec![Arch::Iterative],
+            ArchChoice::Both => Arch::ALL.to_vec(),
+        }
+    }
+}
+
+/// Which vectors a verification runs.
+#[derive(Clone, Copy, Debug)]
+pub struct VectorPlan {
+    pub count: u64,
+    pub exhaustive: bool,
+    pub seed: u64,
+    pub shard: Option<(u64, u64)>,
+}
+
+/// Options of one verification.
+#[derive(Clone, Debug)]
+pub struct VerifyOptions {
+    pub sims: Vec<Simulator>,
+    pub build: PathBuf,
+    pub lint: bool,
+    pub synth: bool,
+    pub nostall: bool,
+}
+
+/// The outcome for one package.
+#[derive(Clone, Debug, Serialize)]
+pub struct PackageReport {
+    pub name: String,
+    pub vectors: u64,
+    pub lint_warnings: Vec<String>,
+    pub synth: Option<SynthReport>,
+    pub runs: Vec<RunResult>,
+    /// Simulator build seconds (0 when reused), per run.
+    pub build_seconds: Vec<f64>,
+}
+
+impl PackageReport {
+    pub fn passed(&self) -> bool {
+        self.lint_warnings.is_empty() && self.runs.iter().all(|r| r.passed && r.vectors == self.vectors)
+    }
+}
+
+/// Verify one package: write it, lint, synthesize, simulate every chunk of vectors on every
+/// simulator.
+pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -> Result<PackageReport> {
+    let root = opts.build.join(&rtl.name);
+    let pkg_dir = root.join("pkg");
+    write_package(&pkg_dir, &cordic_package_files(rtl)?)?;
+    let pkg = Package::open(&pkg_dir)?;
+    let lint_warnings = if opts.lint { sim::lint(&pkg)? } else { Vec::new() };
+    let synth = if opts.synth {
+        let r = sim::synth(&pkg, &root.join("yosys"))?;
+        testbench::files::write_atomic(&root.join("synth.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+        Some(r)
+    } else {
+        None
+    };
+    let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
+    let total = inputs.len() as u64;
+    let mut chunks = Vec::new();
+    for (k, chunk) in inputs.chunks(sim::DEPTH).enumerate() {
+        let p = root.join(format!("vectors-{k}.hex"));
+        vec_cordic::file(&rtl.core, chunk, plan.seed).write(&p)?;
+        chunks.push(p);
+    }
+    let mut runs = Vec::new();
+    let mut build_seconds = Vec::new();
+    let extra: Vec<&str> = if opts.nostall { vec!["+nostall"] } else { vec![] };
+    for &s in &opts.sims {
+        let built = sim::build(&pkg, s, &root).with_context(|| format!("{}: building for {}", rtl.name, s.name()))?;
+        build_seconds.push(built.build_seconds);
+        let mut agg: Option<RunResult> = None;
+        for c in &chunks {
+            let r = sim::run(&built, c, &extra)?;
+            agg = Some(match agg {
+                None => r,
+                Some(mut a) => {
+                    a.passed &= r.passed;
+                    a.vectors += r.vectors;
+                    a.mismatches += r.mismatches;
+                    a.seconds += r.seconds;
+                    a.messages.extend(r.messages);
+                    a
+                }
+            });
+        }
+        runs.extend(agg);
+    }
+    Ok(PackageReport { name: rtl.name.clone(), vectors: total, lint_warnings, synth, runs, build_seconds })
+}
+
+/// One line per simulator run, plus lint and synthesis.
+pub fn print_report(r: &PackageReport) {
+    let lint = if r.lint_warnings.is_empty() { "lint clean".to_string() } else { format!("lint: {} warnings", r.lint_warnings.len()) };
+    let synth = match &r.synth {
+        Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
+        None => "yosys skipped".into(),
+    };
+    println!("{}: {} vectors; {lint}; {synth}", r.name, r.vectors);
+    for w in r.lint_warnings.iter().take(10) {
+        println!("    {w}");
+    }
+    for (run, b) in r.runs.iter().zip(&r.build_seconds) {
+        let build = if *b > 0.0 { format!("built in {b:.1} s") } else { "build reused".into() };
+        println!(
+            "  {:9} {} {} vectors checked, {} mismatches, {:.0} vectors/s ({build})",
+            run.sim.name(),
+            if run.passed { "PASS" } else { "FAIL" },
+            run.vectors,
+            run.mismatches,
+            run.vectors_per_second()
+        );
+        for m in run.messages.iter().take(10) {
+            println!("    {m}");
+        }
+    }
+}
+
+/// The full matrix of `agr verify --all`: the presets, then a grid.
+pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan)>> {
+    let mut out = Vec::new();
+    let random = |count| VectorPlan { count, exhaustive: false, seed: 1, shard: None };
+    for rtl in preset_packages() {
+        let exhaustive = vec_cordic::exhaustive_count(&rtl.core) <= 1 << 26;
+        out.push((rtl, VectorPlan { exhaustive, ..random(1_000_000) }));
+    }
+    for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
+        for r in [0u32, 2, 5] {
+            for adder in AdderStyle::ALL.iter().copied() {
+                let (cfg, _) = CordicParams { width: Some(w), rom_iterations: Some(r), adder: Some(adder), ..Default::default() }.resolve()?;
+                let core = Cordic::new(cfg)?;
+                for arch in Arch::ALL {
+                    let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
+                    let name = CordicRtl::default_name(&core, arch, None);
+                    out.push((CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn options(a: &VerifyArgs) -> VerifyOptions {
+    VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall }
+}
+
+fn run_all(jobs: Vec<(CordicRtl, VectorPlan)>, opts: &VerifyOptions, report: &Path) -> Result<ExitCode> {
+    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed_precise}]").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    let mut reports = Vec::new();
+    let mut failed = 0;
+    for (rtl, plan) in jobs {
+        bar.set_message(rtl.name.clone());
+        let r = verify_package(&rtl, plan, opts)?;
+        bar.suspend(|| print_report(&r));
+        if !r.passed() {
+            failed += 1;
+        }
+        reports.push(r);
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    testbench::files::write_atomic(report, serde_json::to_string_pretty(&reports)?.as_bytes())?;
+    let total: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.vectors).sum();
+    let mism: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
+    println!("{} packages, {total} vectors checked over all simulators, {mism} mismatches, {failed} failed; report in {}", reports.len(), report.display());
+    Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
+    let opts = options(a);
+    match (&a.what, a.all) {
+        (None, true) => run_all(full_matrix()?, &opts, &a.build.join("verify-all.json")),
+        (Some(VerifyWhat::Cordic(v)), false) => {
+            let core = v.cfg.core()?;
+            let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
+            let jobs = v
+                .arch
+                .archs()
+                .into_iter()
+                .map(|arch| {
+                    let name = CordicRtl::default_name(&core, arch, None);
+                    (CordicRtl { core: core.clone(), arch, name }, plan)
+                })
+                .collect();
+            run_all(jobs, &opts, &a.build.join("verify-report.json"))
+        }
+        (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
+        (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),
+    }
+}

@@ -1,0 +1,355 @@
+//! The Verilog emitter of the 3D CORDIC: every module of a package, from the validated golden
+//! core (widths, elementary angles, ROM contents all come from [`golden::cordic::Cordic`]).
+
+use anyhow::Result;
+use golden::cordic::{AdderStyle, Cordic, Preset, WORD_NAMES};
+use serde::Serialize;
+use serde_json::json;
+
+use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+
+/// The two architectures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Arch {
+    /// One stage per iteration after the ROM, one vector per clock.
+    Pipelined,
+    /// One stage reused, start/busy/done.
+    Iterative,
+}
+
+impl Arch {
+    pub const ALL: [Arch; 2] = [Arch::Pipelined, Arch::Iterative];
+    pub fn name(self) -> &'static str {
+        match self {
+            Arch::Pipelined => "pipelined",
+            Arch::Iterative => "iterative",
+        }
+    }
+}
+
+impl std::str::FromStr for Arch {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "pipelined" => Ok(Arch::Pipelined),
+            "iterative" => Ok(Arch::Iterative),
+            _ => Err(format!("`{s}` is not one of: pipelined, iterative")),
+        }
+    }
+}
+
+const TEMPLATES: &[(&str, &str)] = &[
+    ("csa", include_str!("../templates/cordic/csa.v.tera")),
+    ("compress4", include_str!("../templates/cordic/compress4.v.tera")),
+    ("csnorm", include_str!("../templates/cordic/csnorm.v.tera")),
+    ("add4", include_str!("../templates/cordic/add4.v.tera")),
+    ("add2", include_str!("../templates/cordic/add2.v.tera")),
+    ("shr", include_str!("../templates/cordic/shr.v.tera")),
+    ("angle", include_str!("../templates/cordic/angle.v.tera")),
+    ("front", include_str!("../templates/cordic/front.v.tera")),
+    ("rom", include_str!("../templates/cordic/rom.v.tera")),
+    ("rotate", include_str!("../templates/cordic/rotate.v.tera")),
+    ("atan", include_str!("../templates/cordic/atan.v.tera")),
+    ("finish", include_str!("../templates/cordic/finish.v.tera")),
+    ("pipelined", include_str!("../templates/cordic/pipelined.v.tera")),
+    ("iterative", include_str!("../templates/cordic/iterative.v.tera")),
+];
+
+/// A CORDIC package to emit: the core, the architecture, the name of the package and top module.
+#[derive(Clone, Debug)]
+pub struct CordicRtl {
+    pub core: Cordic,
+    pub arch: Arch,
+    pub name: String,
+}
+
+#[derive(Serialize)]
+struct Term {
+    op: String,
+    neg: &'static str,
+}
+
+#[derive(Serialize)]
+struct Sum {
+    word: &'static str,
+    terms: Vec<Term>,
+}
+
+#[derive(Serialize)]
+struct Shift {
+    word: &'static str,
+    suffix: &'static str,
+    amount: &'static str,
+}
+
+#[derive(Serialize)]
+struct Stage {
+    k: u32,
+    i: u32,
+    prev: u32,
+    alpha: String,
+    last: bool,
+    next_last: bool,
+    words: Vec<&'static str>,
+}
+
+impl CordicRtl {
+    /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
+    pub fn default_name(core: &Cordic, arch: Arch, preset: Option<Preset>) -> String {
+        let c = core.config();
+        match preset {
+            Some(p) => format!("cordic_{}_{}", p.name(), arch.name()),
+            None => format!(
+                "cordic_w{}_n{}_r{}_{}_{}_{}",
+                c.width,
+                c.iterations,
+                c.rom_iterations,
+                c.adder.name(),
+                arch.name(),
+                &c.hash()[..6]
+            ),
+        }
+    }
+
+    /// Pipelined latency in cycles: the ROM stage, N - R iteration stages, the output stage.
+    pub fn latency(&self) -> u32 {
+        let c = self.core.config();
+        c.iterations - c.rom_iterations + 2
+    }
+
+    /// Bits of the shift-amount ports (hold 2(N-1)).
+    fn shift_bits(&self) -> u32 {
+        bits_for(2 * (self.core.config().iterations as u64 - 1))
+    }
+
+    fn derived(&self) -> Vec<(&'static str, String)> {
+        let core = &self.core;
+        let rom = core.rom();
+        let mut d = vec![
+            ("arch", self.arch.name().to_string()),
+            ("config-hash", core.config().hash()),
+            ("frac-bits", core.frac_bits().to_string()),
+            ("state-bits", core.state_bits().to_string()),
+            ("residual-bits", core.residual_bits().to_string()),
+            ("iters-bits", core.iters_bits().to_string()),
+            ("rom", format!("{} entries x 6 words x {} bits = {} bits", rom.entries().len(), rom.word_bits(), rom.bits())),
+            ("prescale c2, c1", format!("{}, {} (x 2^-{})", core.c2(), core.c1(), core.frac_bits())),
+        ];
+        match self.arch {
+            Arch::Pipelined => d.push(("latency", format!("{} cycles", self.latency()))),
+            Arch::Iterative => d.push(("cycles per vector", format!("iters - {} + 2", core.config().rom_iterations))),
+        }
+        let bounds: Vec<String> =
+            core.config().modes.iter().map(|&m| format!("{m}: {:.3}", core.bound(m).ulps)).collect();
+        d.push(("error bound (ulps)", bounds.join(", ")));
+        d
+    }
+
+    fn module_names(&self) -> Vec<&'static str> {
+        let mut v = vec![];
+        if self.core.config().adder != AdderStyle::Tree {
+            v.extend(["csa", "compress4"]);
+        }
+        if self.core.config().adder == AdderStyle::Redundant {
+            v.push("csnorm");
+        }
+        v.extend(["add4", "add2", "shr", "angle", "front", "rom", "rotate"]);
+        if self.arch == Arch::Iterative {
+            v.push("atan");
+        }
+        v.push("finish");
+        v
+    }
+
+    fn context(&self) -> tera::Context {
+        let core = &self.core;
+        let c = core.config();
+        let n = core.state_bits();
+        let rb = core.residual_bits();
+        let rw = core.rom_word_bits();
+        let r = c.rom_iterations;
+        let redundant = c.adder == AdderStyle::Redundant;
+        let kb = self.shift_bits();
+        let ib = core.iters_bits();
+        let g = c.guard_bits;
+        let qb = n + 1 - g;
+        let mut ctx = tera::Context::new();
+        ctx.insert("m", &self.name);
+        ctx.insert("n", &n);
+        ctx.insert("n1", &(n - 1));
+        ctx.insert("rb", &rb);
+        ctx.insert("rb1", &(rb - 1));
+        ctx.insert("a", &c.angle_bits);
+        ctx.insert("a1", &(c.angle_bits - 1));
+        ctx.insert("ab", &(2 * r + 1));
+        ctx.insert("ab1", &(2 * r));
+        ctx.insert("rw", &rw);
+        ctx.insert("rw1", &(rw - 1));
+        ctx.insert("ib", &ib);
+        ctx.insert("ib1", &(ib - 1));
+        ctx.insert("kb", &kb);
+        ctx.insert("kb1", &(kb - 1));
+        ctx.insert("w", &c.width);
+        ctx.insert("g", &g);
+        ctx.insert("ga", &c.angle_guard_bits);
+        ctx.insert("frac", &core.frac_bits());
+        ctx.insert("r", &r);
+        ctx.insert("n_iter", &c.iterations);
+        ctx.insert("adder", c.adder.name());
+        ctx.insert("rounding", c.rounding.name());
+        ctx.insert("shift_rounding", c.shift_rounding.name());
+        ctx.insert("redundant", &redundant);
+        ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
+        ctx.insert("words", &WORD_NAMES);
+        let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
+        let out_ports: Vec<String> = WORD_NAMES.iter().flat_map(|w| parts.iter().map(move |p| format!("{w}{p}_next"))).collect();
+        ctx.insert("out_ports", &out_ports);
+        ctx.insert("all_words", &WORD_NAMES);
+        ctx.insert("state_words", &WORD_NAMES);
+        ctx.insert("out_words", &["x", "y", "z"]);
+        ctx.insert("qb1", &(qb - 1));
+        ctx.insert("sat_max", &hex_literal((1i64 << (c.width - 1)) - 1, qb));
+        ctx.insert("sat_min", &hex_literal(-(1i64 << (c.width - 1)), qb));
+        ctx.insert("max_hex", &format!("{:x}", (1u64 << (c.width - 1)) - 1));
+        ctx.insert("min_hex", &format!("{:x}", 1u64 << (c.width - 1)));
+        ctx.insert("latency", &self.latency());
+        // Rotation datapath: the shifted operands and the sums, in the golden model's order.
+        let shifts: Vec<Shift> = ["x", "y", "u", "v", "z", "w"]
+            .into_iter()
+            .map(|w| Shift { word: w, suffix: "1", amount: "k" })
+            .chain(["x", "y", "u", "v"].into_iter().map(|w| Shift { word: w, suffix: "2", amount: "k2" }))
+            .collect();
+        ctx.insert("shifts", &shifts);
+        let t = |op: &str, neg: &'static str| Term { op: op.to_string(), neg };
+        let sums = vec![
+            Sum { word: "x", terms: vec![t("u1", "p_neg"), t("y1", "~t_neg"), t("v2", "~tp_neg")] },
+            Sum { word: "y", terms: vec![t("v1", "p_neg"), t("x1", "t_neg"), t("u2", "tp_neg")] },
+            Sum { word: "z", terms: vec![t("w1", "~p_neg")] },
+            Sum { word: "u", terms: vec![t("x1", "~p_neg"), t("v1", "~t_neg"), t("y2", "tp_neg")] },
+            Sum { word: "v", terms: vec![t("y1", "~p_neg"), t("u1", "t_neg"), t("x2", "~tp_neg")] },
+            Sum { word: "w", terms: vec![t("z1", "p_neg")] },
+        ];
+        ctx.insert("sums", &sums);
+        #[derive(Serialize)]
+        struct Step {
+            i: u32,
+            alpha: String,
+        }
+        let alpha = |i: u32| hex_literal(core.alpha()[i as usize], rb);
+        ctx.insert("steps", &(0..r).map(|i| Step { i, alpha: alpha(i) }).collect::<Vec<_>>());
+        #[derive(Serialize)]
+        struct Alpha {
+            i: u32,
+            value: String,
+        }
+        ctx.insert("alphas", &(r..c.iterations).map(|i| Alpha { i, value: alpha(i) }).collect::<Vec<_>>());
+        let rom: Vec<Vec<String>> =
+            core.rom().entries().iter().map(|e| e.iter().map(|&v| hex_literal(v, rw)).collect()).collect();
+        ctx.insert("rom", &rom);
+        ctx.insert("entries", &core.rom().entries().len());
+        ctx.insert("bits", &core.rom().bits());
+        let rom_ext: std::collections::BTreeMap<&str, String> = WORD_NAMES
+            .iter()
+            .map(|&w| (w, if n == rw { format!("rom_{w}") } else { format!("{{ {{{}{{rom_{w}[{}]}}}}, rom_{w} }}", n - rw, rw - 1) }))
+            .collect();
+        ctx.insert("rom_ext", &rom_ext);
+        ctx.insert("k_of_i", &if kb == ib { "i".to_string() } else { format!("{{ {}'d0, i }}", kb - ib) });
+        let count = c.iterations - r;
+        let stages: Vec<Stage> = (0..count)
+            .map(|j| Stage {
+                k: j + 1,
+                i: r + j,
+                prev: j,
+                alpha: alpha(r + j),
+                last: j + 1 == count,
+                next_last: j + 2 == count,
+                words: if j + 1 == count { vec!["x", "y", "z"] } else { WORD_NAMES.to_vec() },
+            })
+            .collect();
+        ctx.insert("stages", &stages);
+        ctx.insert("last", &count);
+        ctx
+    }
+}
+
+impl Emitter for CordicRtl {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        let t = templates(TEMPLATES)?;
+        let mut ctx = self.context();
+        let params = self.core.config().parameters();
+        let derived = self.derived();
+        let mut files = Vec::new();
+        let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
+            ctx.insert("header", &verilog_header(&module, "3D CORDIC", &params, &derived));
+            ctx.insert("footer", VERILOG_FOOTER);
+            let mut text = render(&t, tpl, ctx)?;
+            if !text.ends_with('\n') {
+                text.push('\n');
+            }
+            files.push(GeneratedFile { path: format!("{module}.v"), contents: text });
+            Ok(())
+        };
+        for m in self.module_names() {
+            emit(m, format!("{}_{m}", self.name), &mut ctx)?;
+        }
+        emit(self.arch.name(), self.name.clone(), &mut ctx)?;
+        Ok(files)
+    }
+
+    fn params_json(&self) -> Result<serde_json::Value> {
+        let core = &self.core;
+        let c = core.config();
+        let rom = core.rom();
+        let bounds: Vec<_> = (c.rom_iterations..=c.iterations).map(|m| core.bound(m)).collect();
+        let ports = match self.arch {
+            Arch::Pipelined => json!({
+                "inputs": {"clk": 1, "rst": 1, "ce": 1, "in_valid": 1, "theta": c.angle_bits, "phi": c.angle_bits, "iters": core.iters_bits()},
+                "outputs": {"out_valid": 1, "x": c.width, "y": c.width, "z": c.width},
+            }),
+            Arch::Iterative => json!({
+                "inputs": {"clk": 1, "rst": 1, "ce": 1, "start": 1, "theta": c.angle_bits, "phi": c.angle_bits, "iters": core.iters_bits()},
+                "outputs": {"busy": 1, "done": 1, "x": c.width, "y": c.width, "z": c.width},
+            }),
+        };
+        Ok(json!({
+            "generator": GENERATOR,
+            "core": "cordic",
+            "name": self.name,
+            "top": self.name,
+            "arch": self.arch.name(),
+            "config": c,
+            "config_hash": c.hash(),
+            "derived": {
+                "frac_bits": core.frac_bits(),
+                "state_bits": core.state_bits(),
+                "residual_bits": core.residual_bits(),
+                "rom_word_bits": core.rom_word_bits(),
+                "iters_bits": core.iters_bits(),
+                "shift_bits": self.shift_bits(),
+                "c1": core.c1(),
+                "c2": core.c2(),
+                "alpha": core.alpha(),
+            },
+            "ports": ports,
+            "latency": if self.arch == Arch::Pipelined { Some(self.latency()) } else { None },
+            "cycles_per_vector": match self.arch {
+                Arch::Pipelined => "1".to_string(),
+                Arch::Iterative => format!("iters - {} + 2", c.rom_iterations),
+            },
+            "rom": {
+                "entries": rom.entries().len(),
+                "words": 6,
+                "word_bits": rom.word_bits(),
+                "bits": rom.bits(),
+                "packed_bits": rom.packed().bits(),
+            },
+            "error_bound": bounds,
+            "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
+        }))
+    }
+}

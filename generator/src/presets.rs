@@ -1,0 +1,34 @@
+//! The packages `agr generate all` writes into `hdl_out/`.
+
+use anyhow::Result;
+use golden::cordic::{AdderStyle, Cordic, CordicConfig, Preset};
+
+use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::emit::GeneratedFile;
+
+/// The preset packages: paper pipelined and iterative, accurate pipelined, accurate iterative
+/// with the redundant adder.
+pub fn preset_packages() -> Vec<CordicRtl> {
+    let mk = |p: Preset, arch: Arch, adder: Option<AdderStyle>| {
+        let mut c = CordicConfig::preset(p);
+        let mut name = CordicRtl::default_name(&Cordic::preset(p), arch, Some(p));
+        if let Some(a) = adder {
+            c.adder = a;
+            name = format!("{name}_{}", a.name());
+        }
+        CordicRtl { core: Cordic::new(c).expect("presets are valid"), arch, name }
+    };
+    vec![
+        mk(Preset::Paper, Arch::Pipelined, None),
+        mk(Preset::Paper, Arch::Iterative, None),
+        mk(Preset::Accurate, Arch::Pipelined, None),
+        mk(Preset::Accurate, Arch::Iterative, Some(AdderStyle::Redundant)),
+    ]
+}
+
+/// Every file of a CORDIC package.
+pub fn cordic_package_files(rtl: &CordicRtl) -> Result<Vec<GeneratedFile>> {
+    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
+    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
+}

@@ -1,0 +1,11 @@
+cordic_accurate_pipelined_csa.v
+cordic_accurate_pipelined_compress4.v
+cordic_accurate_pipelined_add4.v
+cordic_accurate_pipelined_add2.v
+cordic_accurate_pipelined_shr.v
+cordic_accurate_pipelined_angle.v
+cordic_accurate_pipelined_front.v
+cordic_accurate_pipelined_rom.v
+cordic_accurate_pipelined_rotate.v
+cordic_accurate_pipelined_finish.v
+cordic_accurate_pipelined.v

@@ -1,0 +1,13 @@
+cordic_paper_iterative_csa.v
+cordic_paper_iterative_compress4.v
+cordic_paper_iterative_csnorm.v
+cordic_paper_iterative_add4.v
+cordic_paper_iterative_add2.v
+cordic_paper_iterative_shr.v
+cordic_paper_iterative_angle.v
+cordic_paper_iterative_front.v
+cordic_paper_iterative_rom.v
+cordic_paper_iterative_rotate.v
+cordic_paper_iterative_atan.v
+cordic_paper_iterative_finish.v
+cordic_paper_iterative.v

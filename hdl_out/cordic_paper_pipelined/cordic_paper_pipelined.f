@@ -1,0 +1,12 @@
+cordic_paper_pipelined_csa.v
+cordic_paper_pipelined_compress4.v
+cordic_paper_pipelined_csnorm.v
+cordic_paper_pipelined_add4.v
+cordic_paper_pipelined_add2.v
+cordic_paper_pipelined_shr.v
+cordic_paper_pipelined_angle.v
+cordic_paper_pipelined_front.v
+cordic_paper_pipelined_rom.v
+cordic_paper_pipelined_rotate.v
+cordic_paper_pipelined_finish.v
+cordic_paper_pipelined.v

@@ -1,0 +1,134 @@
+// Self-checking testbench of the pipelined 3D CORDIC (agr). Reads golden vectors with
+// $readmemh from the file named by +VECTORS=<path>: word 0 holds the vector count, then one
+// vector per word, {theta, phi, iters, x, y, z}. Feeds one vector per enabled clock, with
+// pseudo-random clock-enable stalls and input bubbles unless +nostall, checks every output in
+// order and its latency, prints the first mismatches decoded and `PASS <n> vectors`, or
+// `FAIL ...` and stops with a non-zero exit. +trace dumps a VCD (+TRACE_FILE=<path>).
+// Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_LAT, AGR_DEPTH.
+`timescale 1ns / 1ps
+`default_nettype none
+module tb;
+    localparam A = `AGR_A;
+    localparam IB = `AGR_IB;
+    localparam W = `AGR_W;
+    localparam LAT = `AGR_LAT;
+    localparam DEPTH = `AGR_DEPTH;
+    localparam VW = 2 * A + IB + 3 * W;
+    localparam real PI = 3.14159265358979323846;
+
+    reg [VW-1:0] mem [0:DEPTH];
+    integer tin [0:DEPTH-1];
+    reg clk;
+    reg rst;
+    reg ce;
+    reg in_valid;
+    reg [A-1:0] theta;
+    reg [A-1:0] phi;
+    reg [IB-1:0] iters;
+    wire out_valid;
+    wire [W-1:0] x;
+    wire [W-1:0] y;
+    wire [W-1:0] z;
+
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .theta(theta), .phi(phi),
+                  .iters(iters), .out_valid(out_valid), .x(x), .y(y), .z(z));
+
+    reg [2047:0] path;
+    reg [2047:0] trace_file;
+    integer count, sent, got, errors, tick, cycles, lat;
+    reg stall, last_ce, last_in_valid;
+    reg [31:0] lfsr;
+    reg [VW-1:0] e;
+
+    function real angle(input [A-1:0] raw);
+        angle = $itor($signed(raw)) * PI / (2.0 ** (A - 1));
+    endfunction
+
+    initial begin
+        clk = 1'b0;
+        rst = 1'b1;
+        ce = 1'b0;
+        in_valid = 1'b0;
+        theta = {A{1'b0}};
+        phi = {A{1'b0}};
+        iters = {IB{1'b0}};
+        sent = 0;
+        got = 0;
+        errors = 0;
+        tick = 0;
+        cycles = 0;
+        last_ce = 1'b0;
+        last_in_valid = 1'b0;
+        lfsr = 32'h1;
+        if (!$value$plusargs("VECTORS=%s", path)) begin
+            $display("FAIL no +VECTORS=<file> given");
+            $fatal(1);
+        end
+        stall = !$test$plusargs("nostall");
+        $readmemh(path, mem);
+        count = mem[0];
+        if (count > DEPTH) begin
+            $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
+            $fatal(1);
+        end
+        if ($test$plusargs("trace")) begin
+            if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
+            $dumpfile(trace_file);
+            $dumpvars(0, tb);
+        end
+        #12 rst = 1'b0;
+    end
+
+    always #5 clk = ~clk;
+
+    always @(negedge clk) begin
+        if (!rst) begin
+            cycles = cycles + 1;
+            if (last_ce) begin
+                tick = tick + 1;
+                if (last_in_valid) begin
+                    tin[sent] = tick;
+                    sent = sent + 1;
+                end
+                if (out_valid) begin
+                    e = mem[got + 1];
+                    lat = tick - tin[got];
+                    if (x !== e[3*W-1:2*W] || y !== e[2*W-1:W] || z !== e[W-1:0] || lat != LAT - 1) begin
+                        errors = errors + 1;
+                        if (errors <= 10)
+                            $display("MISMATCH vector %0d: theta=%0d (%f rad) phi=%0d (%f rad) iters=%0d expected (%0d, %0d, %0d) got (%0d, %0d, %0d) latency %0d (expected %0d)",
+                                got, $signed(e[VW-1:VW-A]), angle(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), angle(e[VW-A-1:VW-2*A]),
+                                e[3*W+IB-1:3*W], $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]),
+                                $signed(x), $signed(y), $signed(z), lat + 1, LAT);
+                    end
+                    got = got + 1;
+                end
+            end
+            if (got == count) begin
+                if (errors == 0) begin
+                    $display("PASS %0d vectors", count);
+                    $finish;
+                end else begin
+                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
+                    $fatal(1);
+                end
+            end
+            if (cycles > 8 * (count + LAT) + 100) begin
+                $display("FAIL timeout: %0d of %0d outputs after %0d cycles", got, count, cycles);
+                $fatal(1);
+            end
+            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+            in_valid = (sent < count) && (stall ? (lfsr[9:7] != 3'd0) : 1'b1);
+            if (sent < count) begin
+                e = mem[sent + 1];
+                theta = e[VW-1:VW-A];
+                phi = e[VW-A-1:VW-2*A];
+                iters = e[3*W+IB-1:3*W];
+            end
+            last_ce = ce;
+            last_in_valid = in_valid;
+        end
+    end
+endmodule
+`default_nettype wire

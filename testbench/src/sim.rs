@@ -1,0 +1,328 @@
+//! The runners: build and run a package's testbench on Verilator 5 (`--binary`) or Icarus
+//! Verilog (`-g2005`), lint with `verilator --lint-only -Wall`, synthesize with Yosys.
+//!
+//! Builds are cached per package, simulator and source hash: a second run of the same sources
+//! does not rebuild.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+
+use crate::package::Package;
+
+/// Vectors one testbench run holds at most (its `$readmemh` memory depth).
+pub const DEPTH: usize = 1 << 20;
+
+/// A simulator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Simulator {
+    Verilator,
+    Icarus,
+}
+
+impl Simulator {
+    pub const ALL: [Simulator; 2] = [Simulator::Verilator, Simulator::Icarus];
+    pub fn name(self) -> &'static str {
+        match self {
+            Simulator::Verilator => "verilator",
+            Simulator::Icarus => "icarus",
+        }
+    }
+    fn tool(self) -> &'static str {
+        match self {
+            Simulator::Verilator => "verilator",
+            Simulator::Icarus => "iverilog",
+        }
+    }
+}
+
+/// Fail with a clear message when a tool is missing.
+pub fn require_tool(tool: &str) -> Result<()> {
+    let ok = Command::new(tool).arg("-V").output().map(|o| o.status.success() || !o.stdout.is_empty()).unwrap_or(false)
+        || Command::new(tool).arg("--version").output().map(|o| o.status.success()).unwrap_or(false);
+    if !ok {
+        bail!("`{tool}` was not found on PATH: install it (Debian: apt-get install -y verilator iverilog yosys, or run scripts/test)");
+    }
+    Ok(())
+}
+
+fn tool_version(tool: &str) -> String {
+    for flag in ["--version", "-V"] {
+        if let Ok(o) = Command::new(tool).arg(flag).output() {
+            let s = String::from_utf8_lossy(&o.stdout).lines().next().unwrap_or("").to_string();
+            if !s.is_empty() {
+                return s;
+            }
+        }
+    }
+    "unknown".into()
+}
+
+/// The testbench of a core: file name, source, and the defines it takes, from the package's
+/// `params.json` (one place decides them, for the runner and for the package's `.core` file).
+pub struct Testbench {
+    pub file_name: &'static str,
+    pub source: &'static str,
+    pub defines: Vec<(String, String)>,
+}
+
+/// The testbench for a package described by its `params.json` value.
+pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
+    let num = |path: &[&str]| -> Result<u64> {
+        let mut v = params;
+        for k in path {
+            v = v.get(k).with_context(|| format!("params.json: no `{}`", path.join(".")))?;
+        }
+        v.as_u64().with_context(|| format!("params.json: `{}` is not a number", path.join(".")))
+    };
+    let s = |k: &str| params.get(k).and_then(|v| v.as_str()).with_context(|| format!("params.json: no `{k}`"));
+    if s("core")? != "cordic" {
+        bail!("no testbench for core `{}`", s("core")?);
+    }
+    let mut defines = vec![
+        ("AGR_DUT".to_string(), s("top")?.to_string()),
+        ("AGR_A".into(), num(&["config", "angle_bits"])?.to_string()),
+        ("AGR_IB".into(), num(&["derived", "iters_bits"])?.to_string()),
+        ("AGR_W".into(), num(&["config", "width"])?.to_string()),
+        ("AGR_DEPTH".into(), DEPTH.to_string()),
+    ];
+    let (file_name, source) = match s("arch")? {
+        "pipelined" => {
+            defines.push(("AGR_LAT".into(), num(&["latency"])?.to_string()));
+            ("tb_cordic_pipelined.v", crate::TB_CORDIC_PIPELINED)
+        }
+        "iterative" => {
+            defines.push(("AGR_R".into(), num(&["config", "rom_iterations"])?.to_string()));
+            defines.push(("AGR_N".into(), num(&["config", "iterations"])?.to_string()));
+            ("tb_cordic_iterative.v", crate::TB_CORDIC_ITERATIVE)
+        }
+        a => bail!("unknown arch `{a}`"),
+    };
+    Ok(Testbench { file_name, source, defines })
+}
+
+fn testbench(pkg: &Package) -> Result<(&'static str, Vec<(String, String)>)> {
+    let t = testbench_for(&pkg.params).with_context(|| format!("package {}", pkg.dir.display()))?;
+    Ok((t.source, t.defines))
+}
+
+/// A built simulation.
+#[derive(Clone, Debug)]
+pub struct Built {
+    pub sim: Simulator,
+    pub dir: PathBuf,
+    /// Whether this call compiled it (false: reused).
+    pub rebuilt: bool,
+    pub build_seconds: f64,
+}
+
+fn run_tool(cmd: &mut Command, what: &str, log: &Path) -> Result<String> {
+    let out = cmd.output().with_context(|| format!("starting {what}"))?;
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::write(log, &text);
+    if !out.status.success() {
+        let tail: Vec<&str> = text.lines().rev().take(30).collect();
+        bail!("{what} failed ({}); log {}:\n{}", out.status, log.display(), tail.into_iter().rev().collect::<Vec<_>>().join("\n"));
+    }
+    Ok(text)
+}
+
+/// Build (or reuse) the testbench of `pkg` for `sim` under `build_root`.
+pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> {
+    require_tool(sim.tool())?;
+    let (tb, defs) = testbench(pkg)?;
+    let mut h = Sha256::new();
+    h.update(tool_version(sim.tool()));
+    for p in pkg.module_paths() {
+        h.update(std::fs::read(&p).with_context(|| format!("reading {}", p.display()))?);
+    }
+    h.update(tb);
+    for (k, v) in &defs {
+        h.update(format!("{k}={v};"));
+    }
+    let stamp: String = h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
+    std::fs::create_dir_all(build_root).with_context(|| format!("creating {}", build_root.display()))?;
+    let build_root = std::fs::canonicalize(build_root)?;
+    let dir = build_root.join(format!("{}-{}", pkg.name, sim.name()));
+    let stamp_file = dir.join("stamp");
+    if std::fs::read_to_string(&stamp_file).map(|s| s == stamp).unwrap_or(false) {
+        return Ok(Built { sim, dir, rebuilt: false, build_seconds: 0.0 });
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let tb_path = dir.join("tb.v");
+    std::fs::write(&tb_path, tb)?;
+    let t0 = Instant::now();
+    match sim {
+        Simulator::Verilator => {
+            let mut c = Command::new("verilator");
+            c.args(["--binary", "-O3", "--x-assign", "fast", "--x-initial", "fast", "-Wno-fatal", "-j", "2", "--top-module", "tb", "-o", "sim"]);
+            c.args(["-MAKEFLAGS", "OPT_FAST=-O2 OPT_SLOW=-O1"]);
+            c.arg("--Mdir").arg(dir.join("obj"));
+            for (k, v) in &defs {
+                c.arg(format!("-D{k}={v}"));
+            }
+            c.args(pkg.module_paths()).arg(&tb_path);
+            run_tool(&mut c, "verilator build", &dir.join("build.log"))?;
+        }
+        Simulator::Icarus => {
+            let mut c = Command::new("iverilog");
+            c.args(["-g2005", "-s", "tb", "-o"]).arg(dir.join("sim.vvp"));
+            for (k, v) in &defs {
+                c.arg(format!("-D{k}={v}"));
+            }
+            c.args(pkg.module_paths()).arg(&tb_path);
+            run_tool(&mut c, "iverilog build", &dir.join("build.log"))?;
+        }
+    }
+    let build_seconds = t0.elapsed().as_secs_f64();
+    std::fs::write(&stamp_file, &stamp)?;
+    Ok(Built { sim, dir, rebuilt: true, build_seconds })
+}
+
+/// The outcome of one simulation run.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunResult {
+    pub sim: Simulator,
+    pub passed: bool,
+    /// Vectors the PASS line reports.
+    pub vectors: u64,
+    /// Mismatches the FAIL line reports (0 on a pass).
+    pub mismatches: u64,
+    pub seconds: f64,
+    pub exit_code: Option<i32>,
+    /// The MISMATCH / FAIL lines, if any.
+    pub messages: Vec<String>,
+}
+
+impl RunResult {
+    pub fn vectors_per_second(&self) -> f64 {
+        if self.seconds > 0.0 { self.vectors as f64 / self.seconds } else { 0.0 }
+    }
+}
+
+/// Run a built testbench on a vector file. A pass needs exit code 0 and the PASS line.
+pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
+    let vectors = std::fs::canonicalize(vectors).with_context(|| format!("vector file {}", vectors.display()))?;
+    let mut c = match built.sim {
+        Simulator::Verilator => Command::new(built.dir.join("obj").join("sim")),
+        Simulator::Icarus => {
+            let mut c = Command::new("vvp");
+            c.arg("-n").arg(built.dir.join("sim.vvp"));
+            c
+        }
+    };
+    c.arg(format!("+VECTORS={}", vectors.display())).args(extra).current_dir(&built.dir);
+    let t0 = Instant::now();
+    let out = c.output().with_context(|| format!("running the {} simulation", built.sim.name()))?;
+    let seconds = t0.elapsed().as_secs_f64();
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let _ = std::fs::write(built.dir.join("run.log"), &text);
+    let mut vectors_n = 0;
+    let mut mismatches = 0;
+    let mut pass_line = false;
+    let mut messages = Vec::new();
+    for l in text.lines() {
+        if let Some(rest) = l.strip_prefix("PASS ") {
+            pass_line = true;
+            vectors_n = rest.split_whitespace().next().and_then(|v| v.parse().ok()).unwrap_or(0);
+        } else if l.starts_with("MISMATCH") || l.starts_with("FAIL") {
+            if let Some(rest) = l.strip_prefix("FAIL ") {
+                mismatches = rest.split_whitespace().next().and_then(|v| v.parse().ok()).unwrap_or(0);
+                if let Some(n) = rest.split(" in ").nth(1).and_then(|s| s.split_whitespace().next()).and_then(|v| v.parse().ok()) {
+                    vectors_n = n;
+                }
+            }
+            messages.push(l.to_string());
+        }
+    }
+    let passed = out.status.success() && pass_line;
+    if !passed && messages.is_empty() {
+        messages.push(format!("no PASS line (exit {:?}); last output: {}", out.status.code(), text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+    }
+    Ok(RunResult { sim: built.sim, passed, vectors: vectors_n, mismatches, seconds, exit_code: out.status.code(), messages })
+}
+
+/// `verilator --lint-only -Wall` over every module of the package; returns the warnings (empty
+/// when clean).
+pub fn lint(pkg: &Package) -> Result<Vec<String>> {
+    require_tool("verilator")?;
+    let out = Command::new("verilator")
+        .args(["--lint-only", "-Wall", "--top-module", &pkg.top])
+        .args(pkg.module_paths())
+        .output()
+        .context("starting verilator --lint-only")?;
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let mut warnings: Vec<String> = text.lines().filter(|l| l.starts_with("%Warning") || l.starts_with("%Error")).map(str::to_string).collect();
+    if !out.status.success() && warnings.is_empty() {
+        warnings.push(text.trim().to_string());
+    }
+    Ok(warnings)
+}
+
+/// Yosys results of one package.
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
+pub struct SynthReport {
+    pub top: String,
+    /// `synth -top`: total generic cells.
+    pub generic_cells: u64,
+    /// `synth_ice40`: cell counts by type (SB_LUT4, SB_CARRY, SB_DFF*, ...).
+    pub ice40_cells: std::collections::BTreeMap<String, u64>,
+    pub ice40_lut4: u64,
+    pub ice40_carry: u64,
+    pub ice40_dff: u64,
+    pub ice40_bram: u64,
+    pub yosys: String,
+}
+
+/// Synthesize with Yosys: `synth -top` then `check -assert` (no latches, no undriven or
+/// multiply driven nets), generic cell count; then `synth_ice40` cell counts.
+pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
+    require_tool("yosys")?;
+    std::fs::create_dir_all(work)?;
+    let files: Vec<String> = pkg.module_paths().iter().map(|p| p.display().to_string()).collect();
+    let generic_json = work.join(format!("{}-generic.json", pkg.name));
+    let ice_json = work.join(format!("{}-ice40.json", pkg.name));
+    let script = format!(
+        "read_verilog {files}\nsynth -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top}\ntee -q -o {i} stat -json\n",
+        files = files.join(" "),
+        top = pkg.top,
+        g = generic_json.display(),
+        i = ice_json.display()
+    );
+    let script_path = work.join(format!("{}.ys", pkg.name));
+    std::fs::write(&script_path, script)?;
+    let mut c = Command::new("yosys");
+    c.arg("-q").arg("-s").arg(&script_path);
+    run_tool(&mut c, "yosys", &work.join(format!("{}-yosys.log", pkg.name)))?;
+    let cells = |p: &Path| -> Result<(u64, std::collections::BTreeMap<String, u64>)> {
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p)?).with_context(|| format!("{}", p.display()))?;
+        let d = v.get("design").with_context(|| format!("{}: no design", p.display()))?;
+        let total = d.get("num_cells").and_then(|x| x.as_u64()).unwrap_or(0);
+        let mut by = std::collections::BTreeMap::new();
+        if let Some(m) = d.get("num_cells_by_type").and_then(|x| x.as_object()) {
+            for (k, n) in m {
+                by.insert(k.clone(), n.as_u64().unwrap_or(0));
+            }
+        }
+        Ok((total, by))
+    };
+    let (generic, _) = cells(&generic_json)?;
+    let (_, ice) = cells(&ice_json)?;
+    let sum = |pred: &dyn Fn(&str) -> bool| ice.iter().filter(|(k, _)| pred(k)).map(|(_, v)| *v).sum::<u64>();
+    Ok(SynthReport {
+        top: pkg.top.clone(),
+        generic_cells: generic,
+        ice40_lut4: sum(&|k| k == "SB_LUT4"),
+        ice40_carry: sum(&|k| k == "SB_CARRY"),
+        ice40_dff: sum(&|k| k.starts_with("SB_DFF")),
+        ice40_bram: sum(&|k| k.starts_with("SB_RAM")),
+        ice40_cells: ice,
+        yosys: tool_version("yosys"),
+    })
+}

@@ -1,0 +1,237 @@
+//! The golden-vector file: hex, one vector per line, readable by `$readmemh`.
+//!
+//! ```text
+//! // agr golden vectors: core=cordic config=<hash> count=<n> seed=<s>
+//! // fields (msb first): theta[A] phi[A] iters[I] x[W] y[W] z[W]
+//! <count, as a word of the same width>
+//! <vector 0>
+//! ...
+//! ```
+//!
+//! Each vector line is the concatenation of its fields as one hex number, so a testbench
+//! slices it with constant part-selects.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+
+/// The layout of a vector word: field names and widths, most significant first.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Layout {
+    pub fields: Vec<(String, u32)>,
+}
+
+impl Layout {
+    /// Total bits of one vector.
+    pub fn bits(&self) -> u32 {
+        self.fields.iter().map(|f| f.1).sum()
+    }
+    fn digits(&self) -> usize {
+        self.bits().div_ceil(4) as usize
+    }
+    /// Pack one vector (values are two's complement, wrapped to their field widths).
+    pub fn pack(&self, values: &[i64]) -> u128 {
+        assert_eq!(values.len(), self.fields.len());
+        let mut word = 0u128;
+        for ((_, bits), &v) in self.fields.iter().zip(values) {
+            word = (word << bits) | ((v as u128) & ((1u128 << bits) - 1));
+        }
+        word
+    }
+    /// Unpack one vector; fields are sign-extended when `signed[i]`.
+    pub fn unpack(&self, mut word: u128, signed: &[bool]) -> Vec<i64> {
+        let mut out = vec![0i64; self.fields.len()];
+        for (k, (_, bits)) in self.fields.iter().enumerate().rev() {
+            let raw = (word & ((1u128 << bits) - 1)) as i64;
+            out[k] = if signed[k] { (raw << (64 - bits)) >> (64 - bits) } else { raw };
+            word >>= bits;
+        }
+        out
+    }
+}
+
+/// A vector file in memory.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct VectorFile {
+    pub core: String,
+    pub config_hash: String,
+    pub seed: u64,
+    pub layout: Layout,
+    pub vectors: Vec<Vec<i64>>,
+}
+
+impl VectorFile {
+    /// The text of the file.
+    pub fn render(&self) -> String {
+        assert!(self.layout.bits() <= 128, "vector wider than 128 bits");
+        let d = self.layout.digits();
+        let mut s = String::with_capacity((self.vectors.len() + 4) * (d + 1));
+        let _ = writeln!(
+            s,
+            "// agr golden vectors: core={} config={} count={} seed={}",
+            self.core,
+            self.config_hash,
+            self.vectors.len(),
+            self.seed
+        );
+        let fields: Vec<String> = self.layout.fields.iter().map(|(n, b)| format!("{n}[{b}]")).collect();
+        let _ = writeln!(s, "// fields (msb first): {}", fields.join(" "));
+        let _ = writeln!(s, "{:0d$x}", self.vectors.len(), d = d);
+        for v in &self.vectors {
+            let _ = writeln!(s, "{:0d$x}", self.layout.pack(v), d = d);
+        }
+        s
+    }
+
+    /// Write the file atomically.
+    pub fn write(&self, path: &Path) -> Result<()> {
+        crate::files::write_atomic(path, self.render().as_bytes())
+    }
+
+    /// Read a vector file; errors name the file and line.
+    pub fn read(path: &Path, signed: &[bool]) -> Result<VectorFile> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let mut lines = text.lines().enumerate();
+        let (_, head) = lines.next().with_context(|| format!("{}: empty file", path.display()))?;
+        let get = |key: &str| -> Result<String> {
+            head.split_whitespace()
+                .find_map(|t| t.strip_prefix(&format!("{key}=")).map(str::to_string))
+                .with_context(|| format!("{}:1: header has no `{key}=`", path.display()))
+        };
+        let core = get("core")?;
+        let config_hash = get("config")?;
+        let seed = get("seed")?.parse().with_context(|| format!("{}:1: bad seed", path.display()))?;
+        let (_, fl) = lines.next().with_context(|| format!("{}:2: no fields line", path.display()))?;
+        let spec = fl.strip_prefix("// fields (msb first):").with_context(|| format!("{}:2: no fields line", path.display()))?;
+        let mut fields = Vec::new();
+        for f in spec.split_whitespace() {
+            let (name, rest) = f.split_once('[').with_context(|| format!("{}:2: bad field `{f}`", path.display()))?;
+            let bits: u32 = rest.trim_end_matches(']').parse().with_context(|| format!("{}:2: bad field `{f}`", path.display()))?;
+            fields.push((name.to_string(), bits));
+        }
+        let layout = Layout { fields };
+        if signed.len() != layout.fields.len() {
+            bail!("{}:2: {} fields, expected {}", path.display(), layout.fields.len(), signed.len());
+        }
+        let (ln, cl) = lines.next().with_context(|| format!("{}:3: no count line", path.display()))?;
+        let count = usize::from_str_radix(cl.trim(), 16).with_context(|| format!("{}:{}: bad count", path.display(), ln + 1))?;
+        let mut vectors = Vec::with_capacity(count);
+        for (ln, l) in lines {
+            let l = l.trim();
+            if l.is_empty() || l.starts_with("//") {
+                continue;
+            }
+            let w = u128::from_str_radix(l, 16).with_context(|| format!("{}:{}: not a hex vector: `{l}`", path.display(), ln + 1))?;
+            vectors.push(layout.unpack(w, signed));
+        }
+        if vectors.len() != count {
+            bail!("{}: header says {count} vectors, file has {}", path.display(), vectors.len());
+        }
+        Ok(VectorFile { core, config_hash, seed, layout, vectors })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip() {
+        let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 4), ("c".into(), 10)] };
+        let v = VectorFile { core: "cordic".into(), config_hash: "abc".into(), seed: 7, layout, vectors: vec![vec![-5, 9, 511], vec![2047, 0, -512]] };
+        let dir = std::env::temp_dir().join(format!("agr-vec-{}", std::process::id()));
+        let p = dir.join("v.hex");
+        v.write(&p).unwrap();
+        let back = VectorFile::read(&p, &[true, false, true]).unwrap();
+        assert_eq!(back, v);
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.lines().nth(2).unwrap() == "0000002", "{text}");
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+/// Golden vectors of a CORDIC core: the hard cases, then seeded random vectors (or every
+/// input with `exhaustive`), each with the golden model's expected output. `shard = (k, m)`
+/// keeps every m-th vector starting at the k-th (1-based), for spreading a sweep over machines.
+pub mod cordic {
+    use super::{Layout, VectorFile};
+    use anyhow::{bail, Result};
+    use golden::cordic::{cases, Cordic, CordicInput};
+    use rand::{Rng, SeedableRng};
+
+    /// Largest exhaustive sweep written in one go.
+    pub const MAX_EXHAUSTIVE: u64 = 1 << 28;
+
+    /// The field layout of a core's vectors.
+    pub fn layout(core: &Cordic) -> Layout {
+        let c = core.config();
+        let (a, i, w) = (c.angle_bits, core.iters_bits(), c.width);
+        Layout {
+            fields: vec![("theta".into(), a), ("phi".into(), a), ("iters".into(), i), ("x".into(), w), ("y".into(), w), ("z".into(), w)],
+        }
+    }
+
+    /// Which fields are signed.
+    pub const SIGNED: [bool; 6] = [true, true, false, true, true, true];
+
+    /// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation, every iters in R..=N.
+    pub fn exhaustive_count(core: &Cordic) -> u64 {
+        let c = core.config();
+        (1u64 << c.angle_bits) * (2 * core.phi_max_raw() as u64 + 1) * (c.iterations - c.rom_iterations + 1) as u64
+    }
+
+    /// The inputs: hard cases then `count` random ones, or the exhaustive sweep.
+    pub fn inputs(core: &Cordic, count: u64, seed: u64, exhaustive: bool) -> Result<Vec<CordicInput>> {
+        let c = core.config();
+        let mut v: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
+        if exhaustive {
+            let total = exhaustive_count(core);
+            if total > MAX_EXHAUSTIVE {
+                bail!("an exhaustive sweep of this config has {total} vectors, over {MAX_EXHAUSTIVE}: use --count (and --shard)");
+            }
+            let half = 1i64 << (c.angle_bits - 1);
+            let pm = core.phi_max_raw();
+            v.reserve(total as usize);
+            for iters in c.rom_iterations..=c.iterations {
+                for theta in -half..half {
+                    for phi in -pm..=pm {
+                        v.push(CordicInput { theta, phi, iters });
+                    }
+                }
+            }
+        } else {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            let half = 1i64 << (c.angle_bits - 1);
+            let pm = core.phi_max_raw();
+            v.reserve(count as usize);
+            for _ in 0..count {
+                let theta = rng.random_range(-half..half);
+                let phi = rng.random_range(-pm..=pm);
+                let iters = rng.random_range(c.rom_iterations..=c.iterations);
+                v.push(CordicInput { theta, phi, iters });
+            }
+        }
+        Ok(v)
+    }
+
+    /// Keep shard k of m (1-based).
+    pub fn shard<T>(v: Vec<T>, shard: Option<(u64, u64)>) -> Vec<T> {
+        match shard {
+            None => v,
+            Some((k, m)) => v.into_iter().enumerate().filter(|(i, _)| *i as u64 % m == k - 1).map(|(_, x)| x).collect(),
+        }
+    }
+
+    /// The vector file of given inputs, expected outputs from the golden model.
+    pub fn file(core: &Cordic, inputs: &[CordicInput], seed: u64) -> VectorFile {
+        let mut out = Vec::new();
+        core.emulate_batch(inputs, &mut out);
+        let vectors = inputs
+            .iter()
+            .zip(&out)
+            .map(|(i, o)| vec![i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]])
+            .collect();
+        VectorFile { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
+    }
+}
