@@ -289,7 +289,7 @@ pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
     let generic_json = work.join(format!("{}-generic.json", pkg.name));
     let ice_json = work.join(format!("{}-ice40.json", pkg.name));
     let script = format!(
-        "read_verilog {files}\nsynth -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top}\ntee -q -o {i} stat -json\n",
+        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top}\ntee -q -o {i} stat -json\n",
         files = files.join(" "),
         top = pkg.top,
         g = generic_json.display(),

@@ -42,6 +42,11 @@ pub struct VerifyArgs {
     /// No clock-enable stalls or input bubbles in the testbench (for speed figures).
     #[arg(long, global = true)]
     pub nostall: bool,
+    /// Icarus (an event-driven simulator, about a thousand times slower than Verilator here)
+    /// checks at most this many vectors: the hard cases come first, then the random ones in
+    /// order. 0 = all.
+    #[arg(long, default_value_t = 20_000, global = true)]
+    pub icarus_max: u64,
 }
 
 #[derive(Subcommand, Debug)]
@@ -122,6 +127,8 @@ pub struct VerifyOptions {
     pub lint: bool,
     pub synth: bool,
     pub nostall: bool,
+    /// Vectors Icarus checks at most (None: all).
+    pub icarus_max: Option<u64>,
 }
 
 /// The outcome for one package.
@@ -134,11 +141,20 @@ pub struct PackageReport {
     pub runs: Vec<RunResult>,
     /// Simulator build seconds (0 when reused), per run.
     pub build_seconds: Vec<f64>,
+    pub icarus_max: Option<u64>,
 }
 
 impl PackageReport {
+    /// Vectors a simulator should have checked.
+    pub fn expected(&self, sim: Simulator) -> u64 {
+        match (sim, self.icarus_max) {
+            (Simulator::Icarus, Some(m)) => self.vectors.min(m),
+            _ => self.vectors,
+        }
+    }
+
     pub fn passed(&self) -> bool {
-        self.lint_warnings.is_empty() && self.runs.iter().all(|r| r.passed && r.vectors == self.vectors)
+        self.lint_warnings.is_empty() && !self.runs.is_empty() && self.runs.iter().all(|r| r.passed && r.vectors == self.expected(r.sim))
     }
 }
 
@@ -165,6 +181,14 @@ pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -
         vec_cordic::file(&rtl.core, chunk, plan.seed).write(&p)?;
         chunks.push(p);
     }
+    let icarus_chunks = match opts.icarus_max {
+        Some(m) if m < total => {
+            let p = root.join("vectors-icarus.hex");
+            vec_cordic::file(&rtl.core, &inputs[..m as usize], plan.seed).write(&p)?;
+            vec![p]
+        }
+        _ => chunks.clone(),
+    };
     let mut runs = Vec::new();
     let mut build_seconds = Vec::new();
     let extra: Vec<&str> = if opts.nostall { vec!["+nostall"] } else { vec![] };
@@ -172,7 +196,8 @@ pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -
         let built = sim::build(&pkg, s, &root).with_context(|| format!("{}: building for {}", rtl.name, s.name()))?;
         build_seconds.push(built.build_seconds);
         let mut agg: Option<RunResult> = None;
-        for c in &chunks {
+        let files = if s == Simulator::Icarus { &icarus_chunks } else { &chunks };
+        for c in files {
             let r = sim::run(&built, c, &extra)?;
             agg = Some(match agg {
                 None => r,
@@ -188,7 +213,7 @@ pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -
         }
         runs.extend(agg);
     }
-    Ok(PackageReport { name: rtl.name.clone(), vectors: total, lint_warnings, synth, runs, build_seconds })
+    Ok(PackageReport { name: rtl.name.clone(), vectors: total, lint_warnings, synth, runs, build_seconds, icarus_max: opts.icarus_max })
 }
 
 /// One line per simulator run, plus lint and synthesis.
@@ -243,7 +268,7 @@ pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan)>> {
 }
 
 fn options(a: &VerifyArgs) -> VerifyOptions {
-    VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall }
+    VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall, icarus_max: (a.icarus_max > 0).then_some(a.icarus_max) }
 }
 
 fn run_all(jobs: Vec<(CordicRtl, VectorPlan)>, opts: &VerifyOptions, report: &Path) -> Result<ExitCode> {

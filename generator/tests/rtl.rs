@@ -1,0 +1,65 @@
+//! The representative RTL matrix, run through the real `agr verify` command: widths 6..16,
+//! R = 0, 2, 5, all three adder styles, both architectures, every iters R..=N (the vectors
+//! include every runtime iteration count), output and shift rounding variants, on Verilator
+//! and Icarus, lint-clean; Yosys on a subset (its `check -assert` passes). A missing
+//! simulator fails these tests.
+
+mod common;
+
+use common::{root, run};
+
+fn verify(args: &[&str], build: &str) -> String {
+    let b = root().join("target").join("agr-tests").join(build);
+    let mut all = vec!["verify"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--build", b.to_str().unwrap(), "--icarus-max", "1500"]);
+    let o = run(&all, None);
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "agr {}\n{out}\n{err}", all.join(" "));
+    assert!(out.contains(" 0 mismatches, 0 failed"), "{out}");
+    for l in out.lines().filter(|l| l.contains(" vectors checked")) {
+        assert!(l.contains(" PASS ") && l.contains(" 0 mismatches"), "{l}");
+    }
+    assert_eq!(out.matches("verilator PASS").count(), out.matches("icarus    PASS").count());
+    out
+}
+
+#[test]
+fn paper_preset_both_architectures() {
+    let out = verify(&["cordic", "--preset", "paper", "--count", "20000", "--no-synth"], "rtl-paper");
+    assert_eq!(out.matches("verilator PASS").count(), 2);
+}
+
+#[test]
+fn accurate_preset_compressor_pipelined_and_redundant_iterative() {
+    verify(&["cordic", "--preset", "accurate", "--arch", "pipelined", "--count", "20000", "--no-synth"], "rtl-acc-p");
+    verify(&["cordic", "--preset", "accurate", "--adder", "redundant", "--arch", "iterative", "--count", "20000", "--no-synth"], "rtl-acc-i");
+}
+
+#[test]
+fn small_width_tree_exhaustive_with_yosys() {
+    let out = verify(&["cordic", "--width", "6", "--rom-iterations", "0", "--adder", "tree", "--exhaustive"], "rtl-w6");
+    assert!(out.contains("yosys:"), "{out}");
+}
+
+#[test]
+fn width_8_rom_2_compressor_with_yosys() {
+    verify(&["cordic", "--width", "8", "--rom-iterations", "2", "--adder", "compressor", "--rounding", "truncate", "--count", "50000"], "rtl-w8");
+}
+
+#[test]
+fn width_12_rom_5_redundant_half_even_rounded_shifts() {
+    verify(
+        &["cordic", "--width", "12", "--rom-iterations", "5", "--adder", "redundant", "--rounding", "half-even", "--shift-rounding", "half-up", "--count", "50000", "--no-synth"],
+        "rtl-w12",
+    );
+}
+
+#[test]
+fn width_16_rom_2_tree_iters_below_n() {
+    verify(
+        &["cordic", "--width", "16", "--iterations", "16", "--guard-bits", "6", "--angle-bits", "18", "--rom-iterations", "2", "--adder", "tree", "--modes", "8,12,16", "--count", "50000", "--no-synth"],
+        "rtl-w16",
+    );
+}
