@@ -18,7 +18,7 @@ fn verify(args: &[&str], build: &str) -> String {
     let err = String::from_utf8_lossy(&o.stderr).to_string();
     assert!(o.status.success(), "agr {}\n{out}\n{err}", all.join(" "));
     assert!(out.contains(" 0 mismatches, 0 failed"), "{out}");
-    for l in out.lines().filter(|l| l.contains(" vectors checked")) {
+    for l in out.lines().filter(|l| l.starts_with("  ") && l.contains(" vectors checked,")) {
         assert!(l.contains(" PASS ") && l.contains(" 0 mismatches"), "{l}");
     }
     assert_eq!(out.matches("verilator PASS").count(), out.matches("icarus    PASS").count());
@@ -39,7 +39,10 @@ fn accurate_preset_compressor_pipelined_and_redundant_iterative() {
 
 #[test]
 fn small_width_tree_exhaustive_with_yosys() {
-    let out = verify(&["cordic", "--width", "6", "--rom-iterations", "0", "--adder", "tree", "--exhaustive"], "rtl-w6");
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--exhaustive"],
+        "rtl-w6",
+    );
     assert!(out.contains("yosys:"), "{out}");
 }
 

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Args, Parser, Subcommand};
 use golden::cordic::{AdderStyle, CordicParams, Preset, Rounding, ShiftRounding};
 
+mod error;
 mod eval;
 mod generate;
 mod info;
@@ -58,6 +59,23 @@ pub enum CordicCmd {
         #[command(flatten)]
         cfg: CordicArgs,
         /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Measured error against the f64 reference per runtime mode, beside the bound (every
+    /// input when there are at most 2^24 angle pairs, else hard cases + seeded samples).
+    Error {
+        #[command(flatten)]
+        cfg: CordicArgs,
+        /// Random samples when the input space is too large for an exhaustive sweep.
+        #[arg(long, default_value_t = 1_000_000)]
+        samples: u64,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Every iters in R..=N, not only the configured modes.
+        #[arg(long)]
+        all_iters: bool,
+        /// Print JSON instead of a Markdown table.
         #[arg(long)]
         json: bool,
     },
@@ -157,6 +175,7 @@ pub fn run() -> ExitCode {
     let r = match cli.command {
         Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
+        Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
         Command::Generate { what: GenerateWhat::All { out } } => generate::all(&out),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
