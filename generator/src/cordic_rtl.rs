@@ -316,6 +316,8 @@ impl Emitter for CordicRtl {
                 "outputs": {"busy": 1, "done": 1, "x": c.width, "y": c.width, "z": c.width},
             }),
         };
+        let mut derived = serde_json::to_value(core.derived_values())?;
+        derived["shift_bits"] = json!(self.shift_bits());
         Ok(json!({
             "generator": GENERATOR,
             "core": "cordic",
@@ -324,17 +326,7 @@ impl Emitter for CordicRtl {
             "arch": self.arch.name(),
             "config": c,
             "config_hash": c.hash(),
-            "derived": {
-                "frac_bits": core.frac_bits(),
-                "state_bits": core.state_bits(),
-                "residual_bits": core.residual_bits(),
-                "rom_word_bits": core.rom_word_bits(),
-                "iters_bits": core.iters_bits(),
-                "shift_bits": self.shift_bits(),
-                "c1": core.c1(),
-                "c2": core.c2(),
-                "alpha": core.alpha(),
-            },
+            "derived": derived,
             "ports": ports,
             "latency": if self.arch == Arch::Pipelined { Some(self.latency()) } else { None },
             "cycles_per_vector": match self.arch {

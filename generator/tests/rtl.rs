@@ -48,7 +48,10 @@ fn small_width_tree_exhaustive_with_yosys() {
 
 #[test]
 fn width_8_rom_2_compressor_with_yosys() {
-    verify(&["cordic", "--width", "8", "--rom-iterations", "2", "--adder", "compressor", "--rounding", "truncate", "--count", "50000"], "rtl-w8");
+    verify(
+        &["cordic", "--width", "8", "--iterations", "9", "--guard-bits", "3", "--angle-bits", "10", "--rom-iterations", "2", "--adder", "compressor", "--rounding", "truncate", "--count", "50000"],
+        "rtl-w8",
+    );
 }
 
 #[test]

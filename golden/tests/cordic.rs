@@ -241,6 +241,8 @@ fn configuration_errors_name_the_parameter() {
     c.modes = vec![1, 6];
     assert_eq!(bad(c), "modes");
     assert_eq!(bad(cfg(30, 20, 40, 10, 0, AdderStyle::Tree)), "guard-bits");
+    let p = CordicParams { width: Some(8), rounding: Some(Rounding::Truncate), ..Default::default() };
+    assert_eq!(p.resolve().unwrap_err().param, "rounding");
     let p = CordicParams { iterations: Some(5), ..Default::default() };
     assert_eq!(p.resolve().unwrap_err().param, "width");
     let core = Cordic::preset(Preset::Paper);

@@ -18,16 +18,7 @@ pub fn cordic(args: &CordicArgs, as_json: bool) -> Result<ExitCode> {
         let v = json!({
             "config": c,
             "config_hash": c.hash(),
-            "derived": {
-                "frac_bits": core.frac_bits(),
-                "state_bits": core.state_bits(),
-                "residual_bits": core.residual_bits(),
-                "rom_word_bits": core.rom_word_bits(),
-                "iters_bits": core.iters_bits(),
-                "c1": core.c1(),
-                "c2": core.c2(),
-                "alpha": core.alpha(),
-            },
+            "derived": core.derived_values(),
             "rom": {
                 "entries": rom.entries().len(),
                 "address_bits": rom.address_bits(),

@@ -351,6 +351,12 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
         }
         return Ok((cfg, derived));
     }
+    if p.rounding == Some(Rounding::Truncate) {
+        return Err(ConfigError::new(
+            "rounding",
+            format!("a truncated result is up to 1 ulp off by itself, so no faithful core exists at width {w}: use half-up or half-even, or give every parameter"),
+        ));
+    }
     let param = if p.iterations.is_some() {
         "iterations"
     } else if p.guard_bits.is_some() {

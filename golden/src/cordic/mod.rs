@@ -521,6 +521,35 @@ impl Cordic {
     }
 }
 
+/// The constants derived from a configuration, as reports and package metadata list them.
+#[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct DerivedValues {
+    pub frac_bits: u32,
+    pub state_bits: u32,
+    pub residual_bits: u32,
+    pub rom_word_bits: u32,
+    pub iters_bits: u32,
+    pub c1: i64,
+    pub c2: i64,
+    pub alpha: Vec<i64>,
+}
+
+impl Cordic {
+    /// Every derived constant, for reports and `params.json`.
+    pub fn derived_values(&self) -> DerivedValues {
+        DerivedValues {
+            frac_bits: self.frac_bits(),
+            state_bits: self.state_bits(),
+            residual_bits: self.residual_bits(),
+            rom_word_bits: self.rom_word_bits(),
+            iters_bits: self.iters_bits(),
+            c1: self.c1(),
+            c2: self.c2(),
+            alpha: self.alpha().to_vec(),
+        }
+    }
+}
+
 /// One input vector of the core: raw binary angles and the runtime iteration count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct CordicInput {
