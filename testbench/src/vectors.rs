@@ -30,24 +30,51 @@ impl Layout {
     fn digits(&self) -> usize {
         self.bits().div_ceil(4) as usize
     }
-    /// Pack one vector (values are two's complement, wrapped to their field widths).
-    pub fn pack(&self, values: &[i64]) -> u128 {
+    /// Pack one vector as hex digits (values are two's complement, wrapped to their field
+    /// widths; fields of up to 64 bits, any number of them).
+    pub fn pack_hex(&self, values: &[i64]) -> String {
         assert_eq!(values.len(), self.fields.len());
-        let mut word = 0u128;
-        for ((_, bits), &v) in self.fields.iter().zip(values) {
-            word = (word << bits) | ((v as u128) & ((1u128 << bits) - 1));
+        let total = self.bits() as usize;
+        let digits = self.digits();
+        let mut bits = vec![false; digits * 4 - total];
+        for ((_, w), &v) in self.fields.iter().zip(values) {
+            for k in (0..*w).rev() {
+                bits.push(k < 64 && (v >> k.min(63)) & 1 == 1 || (k >= 64 && v < 0));
+            }
         }
-        word
+        bits.chunks(4)
+            .map(|n| {
+                let d = n.iter().fold(0u32, |a, &b| (a << 1) | b as u32);
+                char::from_digit(d, 16).unwrap()
+            })
+            .collect()
     }
-    /// Unpack one vector; fields are sign-extended when `signed[i]`.
-    pub fn unpack(&self, mut word: u128, signed: &[bool]) -> Vec<i64> {
-        let mut out = vec![0i64; self.fields.len()];
-        for (k, (_, bits)) in self.fields.iter().enumerate().rev() {
-            let raw = (word & ((1u128 << bits) - 1)) as i64;
-            out[k] = if signed[k] { (raw << (64 - bits)) >> (64 - bits) } else { raw };
-            word >>= bits;
+
+    /// Unpack one vector from hex digits; fields are sign-extended when `signed[i]`.
+    pub fn unpack_hex(&self, hex: &str, signed: &[bool]) -> Option<Vec<i64>> {
+        let total = self.bits() as usize;
+        let mut bits = Vec::with_capacity(hex.len() * 4);
+        for c in hex.chars() {
+            let d = c.to_digit(16)?;
+            for k in (0..4).rev() {
+                bits.push((d >> k) & 1 == 1);
+            }
         }
-        out
+        if bits.len() < total || bits[..bits.len() - total].iter().any(|&b| b) {
+            return None;
+        }
+        let mut pos = bits.len() - total;
+        let mut out = Vec::with_capacity(self.fields.len());
+        for (k, (_, w)) in self.fields.iter().enumerate() {
+            let field = &bits[pos..pos + *w as usize];
+            pos += *w as usize;
+            let mut v: i64 = if signed[k] && field[0] { -1 } else { 0 };
+            for &b in field {
+                v = (v << 1) | b as i64;
+            }
+            out.push(v);
+        }
+        Some(out)
     }
 }
 
@@ -64,7 +91,6 @@ pub struct VectorFile {
 impl VectorFile {
     /// The text of the file.
     pub fn render(&self) -> String {
-        assert!(self.layout.bits() <= 128, "vector wider than 128 bits");
         let d = self.layout.digits();
         let mut s = String::with_capacity((self.vectors.len() + 4) * (d + 1));
         let _ = writeln!(
@@ -79,7 +105,8 @@ impl VectorFile {
         let _ = writeln!(s, "// fields (msb first): {}", fields.join(" "));
         let _ = writeln!(s, "{:0d$x}", self.vectors.len(), d = d);
         for v in &self.vectors {
-            let _ = writeln!(s, "{:0d$x}", self.layout.pack(v), d = d);
+            s.push_str(&self.layout.pack_hex(v));
+            s.push('\n');
         }
         s
     }
@@ -122,8 +149,8 @@ impl VectorFile {
             if l.is_empty() || l.starts_with("//") {
                 continue;
             }
-            let w = u128::from_str_radix(l, 16).with_context(|| format!("{}:{}: not a hex vector: `{l}`", path.display(), ln + 1))?;
-            vectors.push(layout.unpack(w, signed));
+            let v = layout.unpack_hex(l, signed).with_context(|| format!("{}:{}: not a {}-bit hex vector: `{l}`", path.display(), ln + 1, layout.bits()))?;
+            vectors.push(v);
         }
         if vectors.len() != count {
             bail!("{}: header says {count} vectors, file has {}", path.display(), vectors.len());
@@ -138,15 +165,23 @@ mod tests {
 
     #[test]
     fn round_trip() {
-        let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 4), ("c".into(), 10)] };
-        let v = VectorFile { core: "cordic".into(), config_hash: "abc".into(), seed: 7, layout, vectors: vec![vec![-5, 9, 511], vec![2047, 0, -512]] };
+        let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 4), ("c".into(), 10), ("d".into(), 64), ("e".into(), 60)] };
+        let v = VectorFile {
+            core: "cordic".into(),
+            config_hash: "abc".into(),
+            seed: 7,
+            layout,
+            vectors: vec![vec![-5, 9, 511, i64::MIN, -1], vec![2047, 0, -512, i64::MAX, (1 << 59) - 1]],
+        };
         let dir = std::env::temp_dir().join(format!("agr-vec-{}", std::process::id()));
         let p = dir.join("v.hex");
         v.write(&p).unwrap();
-        let back = VectorFile::read(&p, &[true, false, true]).unwrap();
+        let back = VectorFile::read(&p, &[true, false, true, true, true]).unwrap();
         assert_eq!(back, v);
         let text = std::fs::read_to_string(&p).unwrap();
-        assert!(text.lines().nth(2).unwrap() == "0000002", "{text}");
+        // 150 bits: 38 hex digits; the first vector by hand: pad 00, a = fffb (12 bits), b = 1001, c = 01_1111_1111.
+        assert_eq!(text.lines().nth(2).unwrap(), format!("{:038x}", 2), "{text}");
+        assert_eq!(&text.lines().nth(3).unwrap()[..7], "3fee5ff", "{text}");
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

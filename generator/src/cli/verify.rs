@@ -47,6 +47,13 @@ pub struct VerifyArgs {
     /// order. 0 = all.
     #[arg(long, default_value_t = 20_000, global = true)]
     pub icarus_max: u64,
+    /// With --all: also synthesize every grid package (Yosys takes from seconds to about ten
+    /// minutes per package here, so by default --all synthesizes the presets only).
+    #[arg(long)]
+    pub synth_all: bool,
+    /// Packages verified at the same time.
+    #[arg(long, default_value_t = 2, global = true)]
+    pub jobs: usize,
 }
 
 #[derive(Subcommand, Debug)]
@@ -244,12 +251,12 @@ pub fn print_report(r: &PackageReport) {
 }
 
 /// The full matrix of `agr verify --all`: the presets, then a grid.
-pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan)>> {
+pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan, bool)>> {
     let mut out = Vec::new();
     let random = |count| VectorPlan { count, exhaustive: false, seed: 1, shard: None };
     for rtl in preset_packages() {
         let exhaustive = vec_cordic::exhaustive_count(&rtl.core) <= 1 << 26;
-        out.push((rtl, VectorPlan { exhaustive, ..random(1_000_000) }));
+        out.push((rtl, VectorPlan { exhaustive, ..random(1_000_000) }, true));
     }
     for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
         for r in [0u32, 2, 5] {
@@ -259,7 +266,7 @@ pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan)>> {
                 for arch in Arch::ALL {
                     let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
                     let name = CordicRtl::default_name(&core, arch, None);
-                    out.push((CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }));
+                    out.push((CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }, false));
                 }
             }
         }
@@ -271,33 +278,74 @@ fn options(a: &VerifyArgs) -> VerifyOptions {
     VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall, icarus_max: (a.icarus_max > 0).then_some(a.icarus_max) }
 }
 
-fn run_all(jobs: Vec<(CordicRtl, VectorPlan)>, opts: &VerifyOptions, report: &Path) -> Result<ExitCode> {
+fn run_all(jobs: Vec<(CordicRtl, VectorPlan, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path) -> Result<ExitCode> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {msg} [{elapsed_precise}]").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
-    let mut reports = Vec::new();
-    let mut failed = 0;
-    for (rtl, plan) in jobs {
-        bar.set_message(rtl.name.clone());
-        let r = verify_package(&rtl, plan, opts)?;
-        bar.suspend(|| print_report(&r));
-        if !r.passed() {
-            failed += 1;
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}] {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<PackageReport>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|sc| {
+        for _ in 0..parallel.max(1) {
+            sc.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some((rtl, plan, synth)) = jobs.get(k) else { break };
+                bar.set_message(rtl.name.clone());
+                let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
+                let r = verify_package(rtl, *plan, &o).with_context(|| rtl.name.clone());
+                match &r {
+                    Ok(rep) => bar.suspend(|| print_report(rep)),
+                    Err(e) => bar.suspend(|| println!("{}: ERROR {e:#}", rtl.name)),
+                }
+                results.lock().unwrap()[k] = Some(r);
+                bar.inc(1);
+            });
         }
-        reports.push(r);
-        bar.inc(1);
-    }
+    });
     bar.finish_and_clear();
+    let mut reports = Vec::new();
+    let mut failed = 0usize;
+    let mut errors = 0usize;
+    for r in results.into_inner().unwrap().into_iter().flatten() {
+        match r {
+            Ok(rep) => {
+                if !rep.passed() {
+                    failed += 1;
+                }
+                reports.push(rep);
+            }
+            Err(_) => {
+                failed += 1;
+                errors += 1;
+            }
+        }
+    }
     testbench::files::write_atomic(report, serde_json::to_string_pretty(&reports)?.as_bytes())?;
     let total: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.vectors).sum();
     let mism: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
-    println!("{} packages, {total} vectors checked over all simulators, {mism} mismatches, {failed} failed; report in {}", reports.len(), report.display());
+    println!(
+        "{} packages, {total} vectors checked over all simulators, {mism} mismatches, {failed} failed; report in {}",
+        reports.len() + errors,
+        report.display()
+    );
     Ok(if failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
     let opts = options(a);
     match (&a.what, a.all) {
-        (None, true) => run_all(full_matrix()?, &opts, &a.build.join("verify-all.json")),
+        (None, true) => {
+            let mut jobs = full_matrix()?;
+            if a.synth_all {
+                for j in &mut jobs {
+                    j.2 = true;
+                }
+            }
+            run_all(jobs, &opts, a.jobs, &a.build.join("verify-all.json"))
+        }
         (Some(VerifyWhat::Cordic(v)), false) => {
             let core = v.cfg.core()?;
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
@@ -307,10 +355,10 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .into_iter()
                 .map(|arch| {
                     let name = CordicRtl::default_name(&core, arch, None);
-                    (CordicRtl { core: core.clone(), arch, name }, plan)
+                    (CordicRtl { core: core.clone(), arch, name }, plan, true)
                 })
                 .collect();
-            run_all(jobs, &opts, &a.build.join("verify-report.json"))
+            run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
         }
         (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
         (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),
