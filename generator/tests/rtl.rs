@@ -69,3 +69,35 @@ fn width_16_rom_2_tree_iters_below_n() {
         "rtl-w16",
     );
 }
+
+/// The testbenches catch a wrong result: one expected bit flipped in the vector file gives a
+/// decoded MISMATCH line, a FAIL line and a non-zero exit on both simulators and both
+/// architectures.
+#[test]
+fn testbench_reports_a_corrupted_vector() {
+    use testbench::package::Package;
+    use testbench::sim::{self, Simulator};
+    use testbench::vectors::cordic as vc;
+    let base = root().join("target").join("agr-tests").join("rtl-corrupt");
+    for arch in ["pipelined", "iterative"] {
+        let pkg_dir = base.join(arch).join("pkg");
+        let o = run(&["generate", "cordic", "--preset", "paper", "--arch", arch, "--out", pkg_dir.to_str().unwrap()], None);
+        assert!(o.status.success());
+        let pkg = Package::open(&pkg_dir).unwrap();
+        let core = golden::cordic::Cordic::preset(golden::cordic::Preset::Paper);
+        let inputs = vc::inputs(&core, 50, 3, false).unwrap();
+        let mut file = vc::file(&core, &inputs, 3);
+        let k = file.vectors.len() - 7;
+        file.vectors[k][4] ^= 1; // y of one vector
+        let vpath = base.join(arch).join("bad.hex");
+        file.write(&vpath).unwrap();
+        for s in Simulator::ALL {
+            let built = sim::build(&pkg, s, &base.join(arch)).unwrap();
+            let r = sim::run(&built, &vpath, &[]).unwrap();
+            assert!(!r.passed, "{arch} {}: passed a corrupted vector", s.name());
+            assert_ne!(r.exit_code, Some(0));
+            assert_eq!(r.mismatches, 1, "{:?}", r.messages);
+            assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH vector {k}:")) && m.contains("rad")), "{:?}", r.messages);
+        }
+    }
+}

@@ -10,7 +10,5 @@ pub mod package;
 pub mod sim;
 pub mod vectors;
 
-/// The testbench of the pipelined CORDIC.
-pub const TB_CORDIC_PIPELINED: &str = include_str!("../tb/tb_cordic_pipelined.v");
-/// The testbench of the iterative CORDIC.
-pub const TB_CORDIC_ITERATIVE: &str = include_str!("../tb/tb_cordic_iterative.v");
+/// The self-checking testbench of the CORDIC cores (both architectures).
+pub const TB_CORDIC: &str = include_str!("../tb/tb_cordic.v");

@@ -91,19 +91,16 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         ("AGR_W".into(), num(&["config", "width"])?.to_string()),
         ("AGR_DEPTH".into(), DEPTH.to_string()),
     ];
-    let (file_name, source) = match s("arch")? {
-        "pipelined" => {
-            defines.push(("AGR_LAT".into(), num(&["latency"])?.to_string()));
-            ("tb_cordic_pipelined.v", crate::TB_CORDIC_PIPELINED)
-        }
+    match s("arch")? {
+        "pipelined" => defines.push(("AGR_LAT".into(), num(&["latency"])?.to_string())),
         "iterative" => {
+            defines.push(("AGR_ITERATIVE".into(), "1".into()));
             defines.push(("AGR_R".into(), num(&["config", "rom_iterations"])?.to_string()));
             defines.push(("AGR_N".into(), num(&["config", "iterations"])?.to_string()));
-            ("tb_cordic_iterative.v", crate::TB_CORDIC_ITERATIVE)
         }
         a => bail!("unknown arch `{a}`"),
-    };
-    Ok(Testbench { file_name, source, defines })
+    }
+    Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC, defines })
 }
 
 fn testbench(pkg: &Package) -> Result<(&'static str, Vec<(String, String)>)> {
