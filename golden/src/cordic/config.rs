@@ -125,17 +125,23 @@ impl CordicConfig {
             },
             Preset::Accurate => {
                 // Derived under the redundant adder (the larger rounding error), so the
-                // preset stays faithful whichever adder style a package asks for.
-                let mut c = derive_faithful(&CordicParams {
-                    width: Some(16),
-                    rom_iterations: Some(4),
-                    adder: Some(AdderStyle::Redundant),
-                    ..CordicParams::default()
-                })
-                .expect("the accurate preset is derivable")
-                .0;
-                c.adder = AdderStyle::Compressor;
-                c
+                // preset stays faithful whichever adder style a package asks for. The search
+                // runs once per process.
+                static ACCURATE: std::sync::OnceLock<CordicConfig> = std::sync::OnceLock::new();
+                ACCURATE
+                    .get_or_init(|| {
+                        let mut c = derive_faithful(&CordicParams {
+                            width: Some(16),
+                            rom_iterations: Some(4),
+                            adder: Some(AdderStyle::Redundant),
+                            ..CordicParams::default()
+                        })
+                        .expect("the accurate preset is derivable")
+                        .0;
+                        c.adder = AdderStyle::Compressor;
+                        c
+                    })
+                    .clone()
             }
         }
     }
@@ -366,6 +372,9 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
     };
     Err(ConfigError::new(
         param,
-        format!("no faithful (<= 1 ulp) core exists at width {w} with the parameters given; give them all to build a non-faithful core"),
+        format!(
+            "no faithful (<= 1 ulp) core exists at width {w} with the parameters given within the search limits \
+             (N <= {SEARCH_MAX_ITERATIONS}, G <= {g_max}, A <= {a_max}, angle guard <= {SEARCH_MAX_ANGLE_GUARD}); give every parameter to build a non-faithful core"
+        ),
     ))
 }
