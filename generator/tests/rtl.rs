@@ -68,6 +68,12 @@ fn width_16_rom_2_tree_iters_below_n() {
         &["cordic", "--width", "16", "--iterations", "16", "--guard-bits", "6", "--angle-bits", "18", "--rom-iterations", "2", "--adder", "tree", "--modes", "8,12,16", "--count", "50000", "--no-synth"],
         "rtl-w16",
     );
+    // The same sources again (other vectors): the simulator builds are reused.
+    let out = verify(
+        &["cordic", "--width", "16", "--iterations", "16", "--guard-bits", "6", "--angle-bits", "18", "--rom-iterations", "2", "--adder", "tree", "--modes", "8,12,16", "--count", "100", "--seed", "2", "--no-synth"],
+        "rtl-w16",
+    );
+    assert_eq!(out.matches("build reused").count(), 4, "{out}");
 }
 
 /// The testbenches catch a wrong result: one expected bit flipped in the vector file gives a

@@ -12,5 +12,6 @@
 pub mod cordic;
 pub mod error;
 pub mod fixed;
+pub mod interp;
 
 pub use error::{ConfigError, InputError};
