@@ -93,3 +93,31 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
     let o = run(&["vectors", "cordic", "--preset", "paper", "--count", "500", "--shard", "3/2", "--out", p1.to_str().unwrap()], None);
     assert!(!o.status.success());
 }
+
+#[test]
+fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
+    let o = run(
+        &["eval", "interp", "--preset", "paper", "--iters", "8"],
+        Some("{\"a\": [1, 0, 0], \"b\": [0, 1, 0], \"steps\": 5}\n{\"a\": [0, 0, 0], \"b\": [0, 1, 0], \"steps\": 5}\n"),
+    );
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    let vecs = v["vectors"].as_array().unwrap();
+    assert_eq!(vecs.len(), 5);
+    let core = Cordic::preset(Preset::Paper);
+    let raw0: Vec<i64> = vecs[0]["raw"].as_array().unwrap().iter().map(|x| x.as_i64().unwrap()).collect();
+    assert_eq!(raw0, core.emulate(0, 0, 8).to_vec());
+    // A quarter turn on the equator: the polar path is the great circle, so slerp agrees
+    // within the CORDIC's error.
+    for x in vecs {
+        assert!(x["slerp_deviation_rad"].as_f64().unwrap() < 0.02);
+    }
+    assert!(String::from_utf8_lossy(&o.stderr).contains("line 2"));
+    let o = run(&["report", "interp", "--preset", "accurate", "--mesh", common::root().join("../shared/data/teapot.obj").to_str().unwrap(), "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(r["below_30_deg"].as_f64().unwrap() > 0.9);
+    let o = run(&["report", "interp", "--preset", "paper", "--mesh", "no/such.obj"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("no/such.obj"));
+}

@@ -13,5 +13,6 @@ pub mod cordic;
 pub mod error;
 pub mod fixed;
 pub mod interp;
+pub mod mesh;
 
 pub use error::{ConfigError, InputError};

@@ -235,3 +235,25 @@ proptest! {
         check_span(&it, pa, pb, steps);
     }
 }
+
+#[test]
+fn teapot_gamma_statistics_match_the_papers_fig_14() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/teapot.obj");
+    let mesh = golden::mesh::Mesh::load_obj(&path).unwrap();
+    let it = interp(Preset::Accurate);
+    let n = it.cordic().config().iterations;
+    let rep = golden::interp::gamma::gamma_report(&it, &mesh, 16, n, 5.0).unwrap();
+    assert_eq!(rep.edges + rep.skipped, mesh.edges().len() as u64);
+    let total: u64 = rep.bins.iter().map(|b| b.edges).sum();
+    assert_eq!(total, rep.edges);
+    assert!((rep.bins.last().unwrap().cumulative - 1.0).abs() < 1e-9);
+    // The paper: over 90% of gamma below 30 degrees on its teapot.
+    assert!(rep.below_30_deg > 0.9, "{}", rep.below_30_deg);
+    // The CORDIC interpolator follows the exact polar path: per bin, its largest deviation
+    // from slerp is the f64 polar path's within the CORDIC's error (converted to degrees).
+    let c = it.cordic();
+    let tol = ((3f64.sqrt() * c.bound(n).ulps * c.ulp()) + 2.0 * c.angle_step()).to_degrees();
+    for b in &rep.bins {
+        assert!((b.cordic_max_deg - b.polar_max_deg).abs() <= tol, "{b:?}");
+    }
+}

@@ -9,6 +9,7 @@ mod error;
 mod eval;
 mod generate;
 mod info;
+mod interp;
 mod vectors;
 pub mod verify;
 
@@ -44,12 +45,27 @@ pub enum Command {
     },
     /// Generate, simulate on Verilator and Icarus against golden vectors, lint and synthesize.
     Verify(verify::VerifyArgs),
+    /// Reports computed from the golden models.
+    Report {
+        #[command(subcommand)]
+        what: ReportWhat,
+    },
+}
+
+#[derive(Subcommand, Debug)]
+pub enum ReportWhat {
+    /// The angle between the vertex normals of a mesh's edges, and how far interpolated
+    /// normals stray from spherical interpolation (the paper's Fig. 14).
+    Interp(interp::ReportInterp),
 }
 
 #[derive(Subcommand, Debug)]
 pub enum EvalWhat {
     /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in, {"x", "y", "z", "raw"} out.
     Cordic(CordicArgs),
+    /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in; the
+    /// span and its n vectors (float, raw, deviation from slerp) out.
+    Interp(interp::InterpArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -174,6 +190,8 @@ pub fn run() -> ExitCode {
     let cli = Cli::parse();
     let r = match cli.command {
         Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
+        Command::Eval { what: EvalWhat::Interp(a) } => interp::eval(&a),
+        Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),

@@ -1,0 +1,148 @@
+//! `agr eval interp` (spans of interpolated normals from JSON lines) and `agr report interp`
+//! (the gamma statistics and path deviations of a mesh, the paper's Fig. 14).
+
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use glam::DVec3;
+use golden::interp::gamma::gamma_report;
+use golden::interp::reference::{angle_between, slerp};
+use golden::interp::{Interp, InterpConfig};
+use golden::mesh::Mesh;
+use serde::Deserialize;
+use serde_json::json;
+
+use super::CordicArgs;
+
+/// An interpolator's parameters: the CORDIC's plus the DDA's.
+#[derive(Args, Debug, Clone)]
+pub struct InterpArgs {
+    #[command(flatten)]
+    pub cordic: CordicArgs,
+    /// S: bits of the step counter (spans of up to 2^S - 1 steps).
+    #[arg(long, default_value_t = 12)]
+    pub step_bits: u32,
+    /// D: extra fraction bits of the DDA increments (default S + 2).
+    #[arg(long)]
+    pub dda_frac_bits: Option<u32>,
+    /// CORDIC iterations per step (default N).
+    #[arg(long)]
+    pub iters: Option<u32>,
+}
+
+impl InterpArgs {
+    pub fn interp(&self) -> Result<(Interp, u32)> {
+        let core = self.cordic.core()?;
+        let mut cfg = InterpConfig::for_cordic(core.config().clone(), self.step_bits);
+        if let Some(d) = self.dda_frac_bits {
+            cfg.dda_frac_bits = d;
+        }
+        let it = Interp::new(cfg)?;
+        let iters = self.iters.unwrap_or(core.config().iterations);
+        core.check_input(0, 0, iters)?;
+        Ok((it, iters))
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct In {
+    a: [f64; 3],
+    b: [f64; 3],
+    steps: u32,
+}
+
+pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
+    let (it, iters) = args.interp()?;
+    let c = it.cordic();
+    let stdin = std::io::stdin();
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut bad = 0;
+    for (k, line) in stdin.lock().lines().enumerate() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let r = (|| -> Result<serde_json::Value> {
+            let v: In = serde_json::from_str(&line)?;
+            let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
+            let span = it.setup(pa, pb, v.steps)?;
+            let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
+            let vectors: Vec<serde_json::Value> = it
+                .emulate_span(&span, iters)
+                .iter()
+                .enumerate()
+                .map(|(k, raw)| {
+                    let d = DVec3::new(c.output_value(raw[0]), c.output_value(raw[1]), c.output_value(raw[2]));
+                    let t = if v.steps == 1 { 0.0 } else { k as f64 / (v.steps - 1) as f64 };
+                    json!({"x": d.x, "y": d.y, "z": d.z, "raw": raw, "slerp_deviation_rad": angle_between(d, slerp(na, nb, t))})
+                })
+                .collect();
+            Ok(json!({"span": span, "vectors": vectors}))
+        })();
+        match r {
+            Ok(v) => writeln!(out, "{v}")?,
+            Err(e) => {
+                bad += 1;
+                out.flush()?;
+                eprintln!("agr: stdin line {}: {e:#}", k + 1);
+            }
+        }
+    }
+    out.flush()?;
+    Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
+#[derive(Args, Debug)]
+pub struct ReportInterp {
+    #[command(flatten)]
+    pub interp: InterpArgs,
+    /// The mesh (OBJ); vertex normals by area-weighted averaging.
+    #[arg(long, default_value = "../shared/data/teapot.obj")]
+    pub mesh: PathBuf,
+    /// Steps per edge span.
+    #[arg(long, default_value_t = 16)]
+    pub steps: u32,
+    /// Width of a gamma bin, degrees.
+    #[arg(long, default_value_t = 5.0)]
+    pub bin: f64,
+    /// md | csv | json.
+    #[arg(long, default_value = "md")]
+    pub format: String,
+}
+
+pub fn report(r: &ReportInterp) -> Result<ExitCode> {
+    let (it, iters) = r.interp.interp()?;
+    anyhow::ensure!(r.bin > 0.0 && r.bin <= 180.0, "invalid parameter `bin`: {} is not in (0, 180]", r.bin);
+    let mesh = Mesh::load_obj(&r.mesh)?;
+    let rep = gamma_report(&it, &mesh, r.steps, iters, r.bin)?;
+    match r.format.as_str() {
+        "json" => println!("{}", serde_json::to_string_pretty(&rep)?),
+        "csv" => {
+            println!("lo_deg,hi_deg,edges,fraction,cumulative,cordic_max_deg,cordic_mean_deg,polar_max_deg,nlerp_max_deg");
+            for b in &rep.bins {
+                println!("{},{},{},{},{},{},{},{},{}", b.lo_deg, b.hi_deg, b.edges, b.fraction, b.cumulative, b.cordic_max_deg, b.cordic_mean_deg, b.polar_max_deg, b.nlerp_max_deg);
+            }
+        }
+        "md" => {
+            println!(
+                "{}: {} edges ({} skipped), spans of {} steps, CORDIC at {} iterations; {:.1}% of gamma below 30 degrees",
+                r.mesh.display(), rep.edges, rep.skipped, rep.steps, rep.iters, 100.0 * rep.below_30_deg
+            );
+            println!();
+            println!("| gamma (deg) | edges | fraction | cumulative | CORDIC max dev (deg) | CORDIC mean dev | f64 polar max dev | nlerp max dev |");
+            println!("|---|---|---|---|---|---|---|---|");
+            for b in &rep.bins {
+                println!(
+                    "| {:.0}-{:.0} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |",
+                    b.lo_deg, b.hi_deg, b.edges, b.fraction, b.cumulative, b.cordic_max_deg, b.cordic_mean_deg, b.polar_max_deg, b.nlerp_max_deg
+                );
+            }
+        }
+        f => anyhow::bail!("invalid parameter `format`: `{f}` is not one of md, csv, json"),
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,118 @@
+//! Triangle meshes from OBJ files (through `tobj`), with area-weighted vertex normals.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::DVec3;
+use thiserror::Error;
+
+/// A mesh that could not be read; the message names the file.
+#[derive(Debug, Error)]
+#[error("{path}: {message}")]
+pub struct MeshError {
+    pub path: String,
+    pub message: String,
+}
+
+/// Positions and triangles (indices into positions).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mesh {
+    pub positions: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    /// Load every model of an OBJ file into one mesh (faces triangulated).
+    pub fn load_obj(path: &Path) -> Result<Mesh, MeshError> {
+        let err = |m: String| MeshError { path: path.display().to_string(), message: m };
+        let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
+        let (models, _) = tobj::load_obj(path, &opts).map_err(|e| err(e.to_string()))?;
+        let mut mesh = Mesh { positions: Vec::new(), triangles: Vec::new() };
+        for m in models {
+            let base = mesh.positions.len() as u32;
+            let p = &m.mesh.positions;
+            mesh.positions.extend(p.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)));
+            for t in m.mesh.indices.chunks_exact(3) {
+                mesh.triangles.push([base + t[0], base + t[1], base + t[2]]);
+            }
+        }
+        if mesh.triangles.is_empty() {
+            return Err(err("no triangles".into()));
+        }
+        Ok(mesh)
+    }
+
+    /// Area-weighted vertex normals: each face's unnormalized normal (twice its area times
+    /// its unit normal) added to its vertices, vertices at the same position welded (an OBJ
+    /// duplicates seam vertices), then normalized. `None` where the sum vanishes.
+    pub fn vertex_normals(&self) -> Vec<Option<DVec3>> {
+        let key = |p: DVec3| (p.x.to_bits(), p.y.to_bits(), p.z.to_bits());
+        let mut weld: HashMap<(u64, u64, u64), usize> = HashMap::new();
+        let ids: Vec<usize> = self
+            .positions
+            .iter()
+            .map(|&p| {
+                let n = weld.len();
+                *weld.entry(key(p)).or_insert(n)
+            })
+            .collect();
+        let mut acc = vec![DVec3::ZERO; weld.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let n = (b - a).cross(c - a);
+            for &i in t {
+                acc[ids[i as usize]] += n;
+            }
+        }
+        ids.iter().map(|&w| {
+            let n = acc[w];
+            (n.length() > 1e-300).then(|| n.normalize())
+        }).collect()
+    }
+
+    /// Every edge once, as (smaller index, larger index), in a fixed order.
+    pub fn edges(&self) -> Vec<(u32, u32)> {
+        let mut e: Vec<(u32, u32)> = self
+            .triangles
+            .iter()
+            .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
+            .map(|(a, b)| (a.min(b), a.max(b)))
+            .collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cube_normals_point_along_the_diagonals() {
+        let dir = std::env::temp_dir().join(format!("agr-mesh-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("cube.obj");
+        let mut s = String::new();
+        for v in 0..8 {
+            s.push_str(&format!("v {} {} {}\n", v & 1, (v >> 1) & 1, (v >> 2) & 1));
+        }
+        // 12 outward triangles of the unit cube (1-based indices).
+        for f in ["1 3 4", "1 4 2", "5 6 8", "5 8 7", "1 2 6", "1 6 5", "3 7 8", "3 8 4", "1 5 7", "1 7 3", "2 4 8", "2 8 6"] {
+            s.push_str(&format!("f {f}\n"));
+        }
+        std::fs::write(&p, s).unwrap();
+        let m = Mesh::load_obj(&p).unwrap();
+        assert_eq!(m.triangles.len(), 12);
+        assert_eq!(m.edges().len(), 18);
+        for (i, n) in m.vertex_normals().into_iter().enumerate() {
+            let n = n.unwrap();
+            let corner = m.positions[i] * 2.0 - DVec3::ONE;
+            // Each corner touches 3 faces of equal area (some with two triangles): the normal
+            // is the corner's direction from the centre, up to the triangle split.
+            assert!(n.dot(corner.normalize()) > 0.9, "{i}: {n:?}");
+        }
+        assert!(Mesh::load_obj(&dir.join("missing.obj")).unwrap_err().to_string().contains("missing.obj"));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
