@@ -6,3 +6,4 @@ pub mod cordic_rtl;
 pub mod emit;
 pub mod package;
 pub mod presets;
+pub mod vinterp_rtl;

@@ -4,6 +4,8 @@ use anyhow::Result;
 use golden::cordic::{AdderStyle, Cordic, CordicConfig, Preset};
 
 use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::vinterp_rtl::VinterpRtl;
+use golden::interp::{Interp, InterpConfig};
 use crate::emit::GeneratedFile;
 
 /// The preset packages: paper pipelined and iterative, accurate pipelined, accurate iterative
@@ -28,6 +30,28 @@ pub fn preset_packages() -> Vec<CordicRtl> {
 
 /// Every file of a CORDIC package.
 pub fn cordic_package_files(rtl: &CordicRtl) -> Result<Vec<GeneratedFile>> {
+    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
+    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
+}
+
+/// The vector-interpolator presets: the paper's and the accurate CORDIC, 12-bit step counters.
+pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
+    [Preset::Paper, Preset::Accurate]
+        .into_iter()
+        .map(|p| {
+            let interp = Interp::new(InterpConfig::for_cordic(CordicConfig::preset(p), VINTERP_PRESET_STEP_BITS)).expect("presets are valid");
+            let name = VinterpRtl::default_name(&interp, Some(p));
+            VinterpRtl { interp, name }
+        })
+        .collect()
+}
+
+/// Step-counter bits of the vector-interpolator presets (spans of up to 4095 steps).
+pub const VINTERP_PRESET_STEP_BITS: u32 = 12;
+
+/// Every file of a vector-interpolator package.
+pub fn vinterp_package_files(rtl: &VinterpRtl) -> Result<Vec<GeneratedFile>> {
     let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
     let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
     crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)

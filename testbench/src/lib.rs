@@ -12,3 +12,5 @@ pub mod vectors;
 
 /// The self-checking testbench of the CORDIC cores (both architectures).
 pub const TB_CORDIC: &str = include_str!("../tb/tb_cordic.v");
+/// The self-checking testbench of the vector interpolator.
+pub const TB_VINTERP: &str = include_str!("../tb/tb_vinterp.v");

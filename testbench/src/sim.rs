@@ -81,8 +81,22 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         v.as_u64().with_context(|| format!("params.json: `{}` is not a number", path.join(".")))
     };
     let s = |k: &str| params.get(k).and_then(|v| v.as_str()).with_context(|| format!("params.json: no `{k}`"));
-    if s("core")? != "cordic" {
-        bail!("no testbench for core `{}`", s("core")?);
+    match s("core")? {
+        "cordic" => {}
+        "vinterp" => {
+            let defines = vec![
+                ("AGR_DUT".to_string(), s("top")?.to_string()),
+                ("AGR_A".into(), num(&["config", "cordic", "angle_bits"])?.to_string()),
+                ("AGR_IB".into(), num(&["derived", "iters_bits"])?.to_string()),
+                ("AGR_W".into(), num(&["config", "cordic", "width"])?.to_string()),
+                ("AGR_D".into(), num(&["config", "dda_frac_bits"])?.to_string()),
+                ("AGR_S".into(), num(&["config", "step_bits"])?.to_string()),
+                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+                ("AGR_DEPTH".into(), DEPTH.to_string()),
+            ];
+            return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP, defines });
+        }
+        c => bail!("no testbench for core `{c}`"),
     }
     let mut defines = vec![
         ("AGR_DUT".to_string(), s("top")?.to_string()),

@@ -46,7 +46,7 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
 }
 
 /// Only --preset given: the package gets the preset's short name.
-fn is_plain_preset(a: &CordicArgs) -> bool {
+pub fn is_plain_preset(a: &CordicArgs) -> bool {
     let p = CordicArgs { preset: a.preset, ..Default::default() };
     a.params() == p.params()
 }
@@ -59,6 +59,11 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
         names.push(rtl.name);
     }
+    for rtl in crate::presets::preset_vinterp_packages() {
+        let files = crate::presets::vinterp_package_files(&rtl)?;
+        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
+        names.push(rtl.name);
+    }
     Ok(names)
 }
 
@@ -66,5 +71,29 @@ pub fn all(out: &Path) -> Result<ExitCode> {
     for n in write_all(out)? {
         println!("wrote {}", out.join(n).display());
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(Args, Debug)]
+pub struct GenerateVinterp {
+    #[command(flatten)]
+    pub interp: super::interp::InterpArgs,
+    /// Package and top-module name (default: derived from the configuration).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
+    let (interp, _) = g.interp.interp()?;
+    let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
+    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, preset));
+    check_name(&name)?;
+    let rtl = crate::vinterp_rtl::VinterpRtl { interp, name };
+    let files = crate::presets::vinterp_package_files(&rtl)?;
+    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
+    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
     Ok(ExitCode::SUCCESS)
 }

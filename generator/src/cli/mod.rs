@@ -9,7 +9,7 @@ mod error;
 mod eval;
 mod generate;
 mod info;
-mod interp;
+pub mod interp;
 mod vectors;
 pub mod verify;
 
@@ -101,6 +101,8 @@ pub enum CordicCmd {
 pub enum GenerateWhat {
     /// One CORDIC package.
     Cordic(generate::GenerateCordic),
+    /// One vector-interpolator package (DDA + pipelined CORDIC).
+    Vinterp(generate::GenerateVinterp),
     /// The preset packages (what hdl_out/ holds).
     All {
         /// Output folder.
@@ -196,6 +198,7 @@ pub fn run() -> ExitCode {
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
         Command::Generate { what: GenerateWhat::All { out } } => generate::all(&out),
+        Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
     };

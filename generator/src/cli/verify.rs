@@ -16,7 +16,9 @@ use testbench::vectors::cordic as vec_cordic;
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl};
 use crate::package::write_package;
-use crate::presets::{cordic_package_files, preset_packages};
+use crate::presets::{cordic_package_files, preset_packages, preset_vinterp_packages, vinterp_package_files};
+use crate::vinterp_rtl::VinterpRtl;
+use testbench::vectors::vinterp as vec_vinterp;
 
 #[derive(Args, Debug)]
 #[command(args_conflicts_with_subcommands = false)]
@@ -60,6 +62,22 @@ pub struct VerifyArgs {
 pub enum VerifyWhat {
     /// Verify one CORDIC configuration.
     Cordic(VerifyCordic),
+    /// Verify one vector interpolator (hard spans + random spans).
+    Vinterp(VerifyVinterp),
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyVinterp {
+    #[command(flatten)]
+    pub interp: super::interp::InterpArgs,
+    /// Random spans after the hard ones.
+    #[arg(long, default_value_t = 2000)]
+    pub spans: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run shard K of M of the spans (K/M).
+    #[arg(long, value_parser = super::vectors::parse_shard)]
+    pub shard: Option<(u64, u64)>,
 }
 
 #[derive(Args, Debug)]
@@ -148,15 +166,16 @@ pub struct PackageReport {
     pub runs: Vec<RunResult>,
     /// Simulator build seconds (0 when reused), per run.
     pub build_seconds: Vec<f64>,
-    pub icarus_max: Option<u64>,
+    /// Vectors Icarus runs (all, or the capped subset).
+    pub icarus_vectors: u64,
 }
 
 impl PackageReport {
     /// Vectors a simulator should have checked.
     pub fn expected(&self, sim: Simulator) -> u64 {
-        match (sim, self.icarus_max) {
-            (Simulator::Icarus, Some(m)) => self.vectors.min(m),
-            _ => self.vectors,
+        match sim {
+            Simulator::Icarus => self.icarus_vectors,
+            Simulator::Verilator => self.vectors,
         }
     }
 
@@ -165,12 +184,101 @@ impl PackageReport {
     }
 }
 
+/// One package to verify, with the vectors it runs.
+#[derive(Clone, Debug)]
+pub enum Job {
+    Cordic(CordicRtl, VectorPlan),
+    /// A vector interpolator and the number of random spans after the hard ones.
+    Vinterp(VinterpRtl, VectorPlan),
+}
+
+impl Job {
+    pub fn name(&self) -> &str {
+        match self {
+            Job::Cordic(r, _) => &r.name,
+            Job::Vinterp(r, _) => &r.name,
+        }
+    }
+
+    fn files(&self) -> Result<Vec<crate::emit::GeneratedFile>> {
+        match self {
+            Job::Cordic(r, _) => cordic_package_files(r),
+            Job::Vinterp(r, _) => vinterp_package_files(r),
+        }
+    }
+
+    /// Write the vector files under `root`: every chunk (at most DEPTH vectors each), and the
+    /// chunk Icarus runs when it is capped. Returns the vector count.
+    fn write_vectors(&self, root: &Path, icarus_max: Option<u64>) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+        let mut chunks = Vec::new();
+        let mut icarus = Vec::new();
+        match self {
+            Job::Cordic(rtl, plan) => {
+                let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
+                for (k, chunk) in inputs.chunks(sim::DEPTH).enumerate() {
+                    let p = root.join(format!("vectors-{k}.hex"));
+                    vec_cordic::file(&rtl.core, chunk, plan.seed).write(&p)?;
+                    chunks.push(p);
+                }
+                let total = inputs.len() as u64;
+                match icarus_max {
+                    Some(m) if m < total => {
+                        let p = root.join("vectors-icarus.hex");
+                        vec_cordic::file(&rtl.core, &inputs[..m as usize], plan.seed).write(&p)?;
+                        icarus.push(p);
+                        Ok((total, chunks, icarus, m))
+                    }
+                    _ => Ok((total, chunks.clone(), chunks, total)),
+                }
+            }
+            Job::Vinterp(rtl, plan) => {
+                let spans = vec_vinterp::shard_spans(vec_vinterp::spans(&rtl.interp, plan.count, plan.seed)?, plan.shard);
+                // Chunks of whole spans.
+                let (mut start, mut lines, mut total) = (0usize, 0u64, 0u64);
+                let mut groups = Vec::new();
+                for (k, (s, _)) in spans.iter().enumerate() {
+                    if lines + s.steps as u64 > sim::DEPTH as u64 {
+                        groups.push(start..k);
+                        start = k;
+                        lines = 0;
+                    }
+                    lines += s.steps as u64;
+                    total += s.steps as u64;
+                }
+                groups.push(start..spans.len());
+                for (k, g) in groups.into_iter().enumerate() {
+                    let p = root.join(format!("vectors-{k}.hex"));
+                    vec_vinterp::file(&rtl.interp, &spans[g], plan.seed).write(&p)?;
+                    chunks.push(p);
+                }
+                match icarus_max {
+                    Some(m) if m < total => {
+                        let mut n = 0u64;
+                        let take = spans.iter().take_while(|(s, _)| {
+                            n += s.steps as u64;
+                            n <= m
+                        });
+                        let sub: Vec<_> = take.copied().collect();
+                        let p = root.join("vectors-icarus.hex");
+                        let f = vec_vinterp::file(&rtl.interp, &sub, plan.seed);
+                        f.write(&p)?;
+                        icarus.push(p);
+                        Ok((total, chunks, icarus, f.vectors.len() as u64))
+                    }
+                    _ => Ok((total, chunks.clone(), chunks, total)),
+                }
+            }
+        }
+    }
+}
+
 /// Verify one package: write it, lint, synthesize, simulate every chunk of vectors on every
 /// simulator.
-pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -> Result<PackageReport> {
-    let root = opts.build.join(&rtl.name);
+pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> {
+    let name = job.name().to_string();
+    let root = opts.build.join(&name);
     let pkg_dir = root.join("pkg");
-    write_package(&pkg_dir, &cordic_package_files(rtl)?)?;
+    write_package(&pkg_dir, &job.files()?)?;
     let pkg = Package::open(&pkg_dir)?;
     let lint_warnings = if opts.lint { sim::lint(&pkg)? } else { Vec::new() };
     let synth = if opts.synth {
@@ -180,27 +288,12 @@ pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -
     } else {
         None
     };
-    let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
-    let total = inputs.len() as u64;
-    let mut chunks = Vec::new();
-    for (k, chunk) in inputs.chunks(sim::DEPTH).enumerate() {
-        let p = root.join(format!("vectors-{k}.hex"));
-        vec_cordic::file(&rtl.core, chunk, plan.seed).write(&p)?;
-        chunks.push(p);
-    }
-    let icarus_chunks = match opts.icarus_max {
-        Some(m) if m < total => {
-            let p = root.join("vectors-icarus.hex");
-            vec_cordic::file(&rtl.core, &inputs[..m as usize], plan.seed).write(&p)?;
-            vec![p]
-        }
-        _ => chunks.clone(),
-    };
+    let (total, chunks, icarus_chunks, icarus_vectors) = job.write_vectors(&root, opts.icarus_max)?;
     let mut runs = Vec::new();
     let mut build_seconds = Vec::new();
     let extra: Vec<&str> = if opts.nostall { vec!["+nostall"] } else { vec![] };
     for &s in &opts.sims {
-        let built = sim::build(&pkg, s, &root).with_context(|| format!("{}: building for {}", rtl.name, s.name()))?;
+        let built = sim::build(&pkg, s, &root).with_context(|| format!("{name}: building for {}", s.name()))?;
         build_seconds.push(built.build_seconds);
         let mut agg: Option<RunResult> = None;
         let files = if s == Simulator::Icarus { &icarus_chunks } else { &chunks };
@@ -220,7 +313,7 @@ pub fn verify_package(rtl: &CordicRtl, plan: VectorPlan, opts: &VerifyOptions) -
         }
         runs.extend(agg);
     }
-    Ok(PackageReport { name: rtl.name.clone(), vectors: total, lint_warnings, synth, runs, build_seconds, icarus_max: opts.icarus_max })
+    Ok(PackageReport { name, vectors: total, lint_warnings, synth, runs, build_seconds, icarus_vectors })
 }
 
 /// One line per simulator run, plus lint and synthesis.
@@ -251,12 +344,15 @@ pub fn print_report(r: &PackageReport) {
 }
 
 /// The full matrix of `agr verify --all`: the presets, then a grid.
-pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan, bool)>> {
+pub fn full_matrix() -> Result<Vec<(Job, bool)>> {
     let mut out = Vec::new();
     let random = |count| VectorPlan { count, exhaustive: false, seed: 1, shard: None };
     for rtl in preset_packages() {
         let exhaustive = vec_cordic::exhaustive_count(&rtl.core) <= 1 << 26;
-        out.push((rtl, VectorPlan { exhaustive, ..random(1_000_000) }, true));
+        out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
+    }
+    for rtl in preset_vinterp_packages() {
+        out.push((Job::Vinterp(rtl, random(2000)), true));
     }
     for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
         for r in [0u32, 2, 5] {
@@ -266,7 +362,7 @@ pub fn full_matrix() -> Result<Vec<(CordicRtl, VectorPlan, bool)>> {
                 for arch in Arch::ALL {
                     let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
                     let name = CordicRtl::default_name(&core, arch, None);
-                    out.push((CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }, false));
+                    out.push((Job::Cordic(CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }), false));
                 }
             }
         }
@@ -278,7 +374,7 @@ fn options(a: &VerifyArgs) -> VerifyOptions {
     VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall, icarus_max: (a.icarus_max > 0).then_some(a.icarus_max) }
 }
 
-fn run_all(jobs: Vec<(CordicRtl, VectorPlan, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path) -> Result<ExitCode> {
+fn run_all(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path) -> Result<ExitCode> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
@@ -292,13 +388,13 @@ fn run_all(jobs: Vec<(CordicRtl, VectorPlan, bool)>, opts: &VerifyOptions, paral
         for _ in 0..parallel.max(1) {
             sc.spawn(|| loop {
                 let k = next.fetch_add(1, Ordering::SeqCst);
-                let Some((rtl, plan, synth)) = jobs.get(k) else { break };
-                bar.set_message(rtl.name.clone());
+                let Some((job, synth)) = jobs.get(k) else { break };
+                bar.set_message(job.name().to_string());
                 let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
-                let r = verify_package(rtl, *plan, &o).with_context(|| rtl.name.clone());
+                let r = verify_package(job, &o).with_context(|| job.name().to_string());
                 match &r {
                     Ok(rep) => bar.suspend(|| print_report(rep)),
-                    Err(e) => bar.suspend(|| println!("{}: ERROR {e:#}", rtl.name)),
+                    Err(e) => bar.suspend(|| println!("{}: ERROR {e:#}", job.name())),
                 }
                 results.lock().unwrap()[k] = Some(r);
                 bar.inc(1);
@@ -341,7 +437,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let mut jobs = full_matrix()?;
             if a.synth_all {
                 for j in &mut jobs {
-                    j.2 = true;
+                    j.1 = true;
                 }
             }
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-all.json"))
@@ -355,10 +451,16 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .into_iter()
                 .map(|arch| {
                     let name = CordicRtl::default_name(&core, arch, None);
-                    (CordicRtl { core: core.clone(), arch, name }, plan, true)
+                    (Job::Cordic(CordicRtl { core: core.clone(), arch, name }, plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
+        }
+        (Some(VerifyWhat::Vinterp(v)), false) => {
+            let (interp, _) = v.interp.interp()?;
+            let name = VinterpRtl::default_name(&interp, v.interp.cordic.preset.filter(|_| super::generate::is_plain_preset(&v.interp.cordic)));
+            let plan = VectorPlan { count: v.spans, exhaustive: false, seed: v.seed, shard: v.shard };
+            run_all(vec![(Job::Vinterp(VinterpRtl { interp, name }, plan), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
         }
         (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
         (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),

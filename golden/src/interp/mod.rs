@@ -49,6 +49,13 @@ pub struct InterpConfig {
 }
 
 impl InterpConfig {
+    /// Short stable identifier: SHA-256 of the canonical JSON, 16 hex digits.
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let json = serde_json::to_string(self).expect("config serializes");
+        Sha256::digest(json.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect()
+    }
+
     /// An interpolator in front of a CORDIC configuration, with D = S + 2 fraction bits so
     /// that the drift over the longest span stays within a quarter of an angle step.
     pub fn for_cordic(cordic: CordicConfig, step_bits: u32) -> InterpConfig {

@@ -1,0 +1,127 @@
+//! The Verilog emitter of the vector interpolator: the DDA top in front of the pipelined
+//! CORDIC, whose modules (named `<name>_cordic*`) come from the CORDIC emitter.
+
+use anyhow::Result;
+use golden::interp::Interp;
+use serde_json::json;
+
+use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::emit::{hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+
+const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../templates/vinterp/vinterp.v.tera"))];
+
+/// A vector-interpolator package.
+#[derive(Clone, Debug)]
+pub struct VinterpRtl {
+    pub interp: Interp,
+    pub name: String,
+}
+
+impl VinterpRtl {
+    /// The CORDIC inside.
+    pub fn cordic(&self) -> CordicRtl {
+        CordicRtl { core: self.interp.cordic().clone(), arch: Arch::Pipelined, name: format!("{}_cordic", self.name) }
+    }
+
+    /// The name of a preset's package, or a descriptive one.
+    pub fn default_name(interp: &Interp, preset: Option<golden::cordic::Preset>) -> String {
+        match preset {
+            Some(p) => format!("vinterp_{}", p.name()),
+            None => {
+                let c = interp.config();
+                format!("vinterp_w{}_s{}_d{}_{}", c.cordic.width, c.step_bits, c.dda_frac_bits, &interp.config().hash()[..6])
+            }
+        }
+    }
+
+    /// Cycles from a step's issue to its vector: the CORDIC's latency.
+    pub fn latency(&self) -> u32 {
+        self.cordic().latency()
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, String)> {
+        let c = self.interp.config();
+        let mut p = c.cordic.parameters();
+        p.push(("step-bits", c.step_bits.to_string()));
+        p.push(("dda-frac-bits", c.dda_frac_bits.to_string()));
+        p
+    }
+}
+
+impl Emitter for VinterpRtl {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        let mut files = self.cordic().modules()?;
+        let it = &self.interp;
+        let core = it.cordic();
+        let c = it.config();
+        let (a, d) = (c.cordic.angle_bits, c.dda_frac_bits);
+        let pm = core.phi_max_raw();
+        let t = templates(TEMPLATES)?;
+        let mut ctx = tera::Context::new();
+        ctx.insert("m", &self.name);
+        ctx.insert("a", &a);
+        ctx.insert("a1", &(a - 1));
+        ctx.insert("d", &d);
+        ctx.insert("s", &c.step_bits);
+        ctx.insert("s1", &(c.step_bits - 1));
+        ctx.insert("ib1", &(core.iters_bits() - 1));
+        ctx.insert("w", &c.cordic.width);
+        ctx.insert("r", &c.cordic.rom_iterations);
+        ctx.insert("n_iter", &c.cordic.iterations);
+        ctx.insert("max_steps", &it.max_steps());
+        ctx.insert("latency", &self.latency());
+        let half = (1i64 << d) >> 1;
+        ctx.insert("half_t", &hex_literal(half, a + d));
+        ctx.insert("half_p", &hex_literal(half, a + d + 1));
+        ctx.insert("pm_lit", &hex_literal(pm, a + 1));
+        ctx.insert("npm_lit", &hex_literal(-pm, a + 1));
+        ctx.insert("pm_a", &hex_literal(pm, a));
+        ctx.insert("npm_a", &hex_literal(-pm, a));
+        let zeros = if d > 0 { format!(", {d}'d0") } else { String::new() };
+        ctx.insert("load_t", &format!("{{ theta0{zeros} }}"));
+        ctx.insert("load_p", &format!("{{ phi0[{}], phi0{zeros} }}", a - 1));
+        let derived = vec![
+            ("increment bits", format!("dtheta {}, dphi {}", a + d, a + d + 1)),
+            ("latency", format!("{} cycles", self.latency())),
+            ("polar bound", format!("{:.3e} rad", it.polar_bound())),
+        ];
+        ctx.insert("header", &verilog_header(&self.name, "vector interpolator", &self.parameters(), &derived));
+        ctx.insert("footer", VERILOG_FOOTER);
+        let mut text = render(&t, "vinterp", &ctx)?;
+        text.push('\n');
+        files.push(GeneratedFile { path: format!("{}.v", self.name), contents: text });
+        Ok(files)
+    }
+
+    fn params_json(&self) -> Result<serde_json::Value> {
+        let it = &self.interp;
+        let c = it.config();
+        let mut cordic = self.cordic().params_json()?;
+        let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
+        if let Some(o) = cordic.as_object_mut() {
+            o.remove("modules");
+        }
+        Ok(json!({
+            "generator": GENERATOR,
+            "core": "vinterp",
+            "name": self.name,
+            "top": self.name,
+            "arch": "pipelined",
+            "config": c,
+            "derived": {
+                "iters_bits": it.cordic().iters_bits(),
+                "dtheta_bits": c.cordic.angle_bits + c.dda_frac_bits,
+                "dphi_bits": c.cordic.angle_bits + c.dda_frac_bits + 1,
+                "max_steps": it.max_steps(),
+                "polar_bound_rad": it.polar_bound(),
+            },
+            "latency": self.latency(),
+            "cordic": cordic,
+            "modules": modules,
+        }))
+    }
+}

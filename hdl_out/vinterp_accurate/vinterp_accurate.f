@@ -1,0 +1,12 @@
+vinterp_accurate_cordic_csa.v
+vinterp_accurate_cordic_compress4.v
+vinterp_accurate_cordic_add4.v
+vinterp_accurate_cordic_add2.v
+vinterp_accurate_cordic_shr.v
+vinterp_accurate_cordic_angle.v
+vinterp_accurate_cordic_front.v
+vinterp_accurate_cordic_rom.v
+vinterp_accurate_cordic_rotate.v
+vinterp_accurate_cordic_finish.v
+vinterp_accurate_cordic.v
+vinterp_accurate.v

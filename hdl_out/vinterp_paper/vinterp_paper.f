@@ -1,0 +1,13 @@
+vinterp_paper_cordic_csa.v
+vinterp_paper_cordic_compress4.v
+vinterp_paper_cordic_csnorm.v
+vinterp_paper_cordic_add4.v
+vinterp_paper_cordic_add2.v
+vinterp_paper_cordic_shr.v
+vinterp_paper_cordic_angle.v
+vinterp_paper_cordic_front.v
+vinterp_paper_cordic_rom.v
+vinterp_paper_cordic_rotate.v
+vinterp_paper_cordic_finish.v
+vinterp_paper_cordic.v
+vinterp_paper.v
