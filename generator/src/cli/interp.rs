@@ -1,7 +1,6 @@
 //! `agr eval interp` (spans of interpolated normals from JSON lines) and `agr report interp`
 //! (the gamma statistics and path deviations of a mesh, the paper's Fig. 14).
 
-use std::io::{BufRead, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -58,42 +57,23 @@ struct In {
 pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
     let (it, iters) = args.interp()?;
     let c = it.cordic();
-    let stdin = std::io::stdin();
-    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
-    let mut bad = 0;
-    for (k, line) in stdin.lock().lines().enumerate() {
-        let line = line?;
-        if line.trim().is_empty() {
-            continue;
-        }
-        let r = (|| -> Result<serde_json::Value> {
-            let v: In = serde_json::from_str(&line)?;
-            let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
-            let span = it.setup(pa, pb, v.steps)?;
-            let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
-            let vectors: Vec<serde_json::Value> = it
-                .emulate_span(&span, iters)
-                .iter()
-                .enumerate()
-                .map(|(k, raw)| {
-                    let d = DVec3::new(c.output_value(raw[0]), c.output_value(raw[1]), c.output_value(raw[2]));
-                    let t = if v.steps == 1 { 0.0 } else { k as f64 / (v.steps - 1) as f64 };
-                    json!({"x": d.x, "y": d.y, "z": d.z, "raw": raw, "slerp_deviation_rad": angle_between(d, slerp(na, nb, t))})
-                })
-                .collect();
-            Ok(json!({"span": span, "vectors": vectors}))
-        })();
-        match r {
-            Ok(v) => writeln!(out, "{v}")?,
-            Err(e) => {
-                bad += 1;
-                out.flush()?;
-                eprintln!("agr: stdin line {}: {e:#}", k + 1);
-            }
-        }
-    }
-    out.flush()?;
-    Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    super::json_lines(|line| {
+        let v: In = serde_json::from_str(line)?;
+        let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
+        let span = it.setup(pa, pb, v.steps)?;
+        let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
+        let vectors: Vec<serde_json::Value> = it
+            .emulate_span(&span, iters)
+            .iter()
+            .enumerate()
+            .map(|(k, raw)| {
+                let d = DVec3::new(c.output_value(raw[0]), c.output_value(raw[1]), c.output_value(raw[2]));
+                let t = if v.steps == 1 { 0.0 } else { k as f64 / (v.steps - 1) as f64 };
+                json!({"x": d.x, "y": d.y, "z": d.z, "raw": raw, "slerp_deviation_rad": angle_between(d, slerp(na, nb, t))})
+            })
+            .collect();
+        Ok(json!({"span": span, "vectors": vectors}))
+    })
 }
 
 #[derive(Args, Debug)]

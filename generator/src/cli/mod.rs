@@ -187,6 +187,32 @@ impl CordicArgs {
     }
 }
 
+/// Answer JSON lines from stdin, one output line per input line, in order: `f` turns a line
+/// into its answer; a bad line gets an error on stderr naming its number, and the exit code
+/// is 1 when any line was bad.
+pub fn json_lines(mut f: impl FnMut(&str) -> anyhow::Result<serde_json::Value>) -> anyhow::Result<ExitCode> {
+    use std::io::{BufRead, Write};
+    let stdin = std::io::stdin();
+    let mut out = std::io::BufWriter::new(std::io::stdout().lock());
+    let mut bad = 0usize;
+    for (k, line) in stdin.lock().lines().enumerate() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        match f(&line) {
+            Ok(v) => writeln!(out, "{v}")?,
+            Err(e) => {
+                bad += 1;
+                out.flush()?;
+                eprintln!("agr: stdin line {}: {e:#}", k + 1);
+            }
+        }
+    }
+    out.flush()?;
+    Ok(if bad == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
+}
+
 /// Parse and run; errors go to stderr with a non-zero exit.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
