@@ -35,14 +35,15 @@ pub fn cordic_package_files(rtl: &CordicRtl) -> Result<Vec<GeneratedFile>> {
     crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
 }
 
-/// The vector-interpolator presets: the paper's and the accurate CORDIC, 12-bit step counters.
+/// The vector-interpolator presets: the paper's CORDIC pipelined and iterative, the accurate
+/// one pipelined; 12-bit step counters.
 pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
-    [Preset::Paper, Preset::Accurate]
+    [(Preset::Paper, Arch::Pipelined), (Preset::Paper, Arch::Iterative), (Preset::Accurate, Arch::Pipelined)]
         .into_iter()
-        .map(|p| {
+        .map(|(p, arch)| {
             let interp = Interp::new(InterpConfig::for_cordic(CordicConfig::preset(p), VINTERP_PRESET_STEP_BITS)).expect("presets are valid");
-            let name = VinterpRtl::default_name(&interp, Some(p));
-            VinterpRtl { interp, name }
+            let name = VinterpRtl::default_name(&interp, arch, Some(p));
+            VinterpRtl { interp, arch, name }
         })
         .collect()
 }

@@ -14,29 +14,41 @@ const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../templates/vint
 #[derive(Clone, Debug)]
 pub struct VinterpRtl {
     pub interp: Interp,
+    /// The CORDIC behind the DDA.
+    pub arch: Arch,
     pub name: String,
 }
 
 impl VinterpRtl {
     /// The CORDIC inside.
     pub fn cordic(&self) -> CordicRtl {
-        CordicRtl { core: self.interp.cordic().clone(), arch: Arch::Pipelined, name: format!("{}_cordic", self.name) }
+        CordicRtl { core: self.interp.cordic().clone(), arch: self.arch, name: format!("{}_cordic", self.name) }
     }
 
     /// The name of a preset's package, or a descriptive one.
-    pub fn default_name(interp: &Interp, preset: Option<golden::cordic::Preset>) -> String {
+    pub fn default_name(interp: &Interp, arch: Arch, preset: Option<golden::cordic::Preset>) -> String {
+        let suffix = if arch == Arch::Iterative { "_iterative" } else { "" };
         match preset {
-            Some(p) => format!("vinterp_{}", p.name()),
+            Some(p) => format!("vinterp_{}{suffix}", p.name()),
             None => {
                 let c = interp.config();
-                format!("vinterp_w{}_s{}_d{}_{}", c.cordic.width, c.step_bits, c.dda_frac_bits, &interp.config().hash()[..6])
+                format!("vinterp_w{}_s{}_d{}{suffix}_{}", c.cordic.width, c.step_bits, c.dda_frac_bits, &interp.config().hash()[..6])
             }
         }
     }
 
-    /// Cycles from a step's issue to its vector: the CORDIC's latency.
+    /// Cycles from a step's issue to its vector: the pipelined CORDIC's latency, or the
+    /// iterative one's longest vector (N - R + 2).
     pub fn latency(&self) -> u32 {
         self.cordic().latency()
+    }
+
+    /// Cycles per vector at most: 1 (pipelined) or N - R + 2 (iterative).
+    pub fn cycles_per_vector(&self) -> u32 {
+        match self.arch {
+            Arch::Pipelined => 1,
+            Arch::Iterative => self.cordic().latency(),
+        }
     }
 
     fn parameters(&self) -> Vec<(&'static str, String)> {
@@ -74,6 +86,7 @@ impl Emitter for VinterpRtl {
         ctx.insert("n_iter", &c.cordic.iterations);
         ctx.insert("max_steps", &it.max_steps());
         ctx.insert("latency", &self.latency());
+        ctx.insert("arch", self.arch.name());
         let half = (1i64 << d) >> 1;
         ctx.insert("half_t", &hex_literal(half, a + d));
         ctx.insert("half_p", &hex_literal(half, a + d + 1));
@@ -110,7 +123,8 @@ impl Emitter for VinterpRtl {
             "core": "vinterp",
             "name": self.name,
             "top": self.name,
-            "arch": "pipelined",
+            "arch": self.arch.name(),
+            "cycles_per_vector": self.cycles_per_vector(),
             "config": c,
             "derived": {
                 "iters_bits": it.cordic().iters_bits(),

@@ -111,10 +111,10 @@ fn testbench_reports_a_corrupted_vector() {
 #[test]
 fn vinterp_paper_preset_hard_and_random_spans() {
     let out = verify(&["vinterp", "--preset", "paper", "--spans", "300", "--no-synth"], "rtl-vinterp");
-    assert_eq!(out.matches("verilator PASS").count(), 1);
+    assert_eq!(out.matches("verilator PASS").count(), 2, "pipelined and iterative");
 }
 
 #[test]
 fn vinterp_small_accurate_core_with_yosys() {
-    verify(&["vinterp", "--width", "8", "--rom-iterations", "2", "--adder", "tree", "--step-bits", "6", "--spans", "300"], "rtl-vinterp-w8");
+    verify(&["vinterp", "--width", "8", "--rom-iterations", "2", "--adder", "tree", "--step-bits", "6", "--arch", "pipelined", "--spans", "300"], "rtl-vinterp-w8");
 }

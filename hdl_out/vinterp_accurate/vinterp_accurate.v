@@ -66,7 +66,9 @@ module vinterp_accurate (
     wire [21:0] theta = t_r[35:14];
     wire [21:0] phi = ($signed(p_full) > $signed(23'h100000)) ? 22'h100000 :
                          ($signed(p_full) < $signed(23'h700000)) ? 22'h300000 : p_full[21:0];
-    vinterp_accurate_cordic u_cordic (.clk(clk), .rst(rst), .ce(ce), .in_valid(issuing), .theta(theta), .phi(phi), .iters(it),
+    // One step per enabled clock while issuing.
+    wire issue = issuing;
+    vinterp_accurate_cordic u_cordic (.clk(clk), .rst(rst), .ce(ce), .in_valid(issue), .theta(theta), .phi(phi), .iters(it),
         .out_valid(out_valid), .x(x), .y(y), .z(z));
     assign busy = issuing;
     always @(posedge clk) begin
@@ -75,7 +77,7 @@ module vinterp_accurate (
         end else if (ce) begin
             if (!issuing) begin
                 issuing <= start && (steps != 12'd0);
-            end else if (left == 12'd1) begin
+            end else if (issue && left == 12'd1) begin
                 issuing <= 1'b0;
             end
         end
@@ -91,7 +93,7 @@ module vinterp_accurate (
                     inc_p <= dphi;
                     it <= iters;
                 end
-            end else begin
+            end else if (issue) begin
                 left <= left - 12'd1;
                 acc_t <= acc_t + inc_t;
                 acc_p <= acc_p + inc_p;

@@ -66,7 +66,9 @@ module vinterp_paper (
     wire [11:0] theta = t_r[25:14];
     wire [11:0] phi = ($signed(p_full) > $signed(13'h400)) ? 12'h400 :
                          ($signed(p_full) < $signed(13'h1c00)) ? 12'hc00 : p_full[11:0];
-    vinterp_paper_cordic u_cordic (.clk(clk), .rst(rst), .ce(ce), .in_valid(issuing), .theta(theta), .phi(phi), .iters(it),
+    // One step per enabled clock while issuing.
+    wire issue = issuing;
+    vinterp_paper_cordic u_cordic (.clk(clk), .rst(rst), .ce(ce), .in_valid(issue), .theta(theta), .phi(phi), .iters(it),
         .out_valid(out_valid), .x(x), .y(y), .z(z));
     assign busy = issuing;
     always @(posedge clk) begin
@@ -75,7 +77,7 @@ module vinterp_paper (
         end else if (ce) begin
             if (!issuing) begin
                 issuing <= start && (steps != 12'd0);
-            end else if (left == 12'd1) begin
+            end else if (issue && left == 12'd1) begin
                 issuing <= 1'b0;
             end
         end
@@ -91,7 +93,7 @@ module vinterp_paper (
                     inc_p <= dphi;
                     it <= iters;
                 end
-            end else begin
+            end else if (issue) begin
                 left <= left - 12'd1;
                 acc_t <= acc_t + inc_t;
                 acc_p <= acc_p + inc_p;

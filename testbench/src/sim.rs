@@ -92,6 +92,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
                 ("AGR_D".into(), num(&["config", "dda_frac_bits"])?.to_string()),
                 ("AGR_S".into(), num(&["config", "step_bits"])?.to_string()),
                 ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+                ("AGR_PER".into(), num(&["cycles_per_vector"])?.to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
             ];
             return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP, defines });

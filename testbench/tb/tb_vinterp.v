@@ -6,7 +6,8 @@
 // when busy is low, from its k = 0 line; every output is checked in order against the next
 // line. Pseudo-random clock-enable stalls unless +nostall. Ends with `PASS <n> vectors`, or
 // `FAIL ...` and a non-zero exit. +trace dumps a VCD.
-// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_D, AGR_S, AGR_LAT, AGR_DEPTH.
+// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_D, AGR_S, AGR_LAT, AGR_PER (most cycles per
+// vector: 1 for the pipelined CORDIC), AGR_DEPTH.
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
@@ -16,6 +17,7 @@ module tb;
     localparam D = `AGR_D;
     localparam S = `AGR_S;
     localparam LAT = `AGR_LAT;
+    localparam PER = `AGR_PER;
     localparam DEPTH = `AGR_DEPTH;
     localparam K0 = 3 * W;
     localparam IT0 = K0 + S;
@@ -82,7 +84,7 @@ module tb;
             $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
             $fatal(1);
         end
-        limit = 4 * (2 * count + LAT) + 100;
+        limit = 4 * ((PER + 1) * count + LAT) + 100;
         if ($test$plusargs("trace")) begin
             if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
             $dumpfile(trace_file);

@@ -78,6 +78,9 @@ pub fn all(out: &Path) -> Result<ExitCode> {
 pub struct GenerateVinterp {
     #[command(flatten)]
     pub interp: super::interp::InterpArgs,
+    /// The CORDIC behind the DDA: pipelined | iterative.
+    #[arg(long, default_value = "pipelined")]
+    pub arch: Arch,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -89,9 +92,9 @@ pub struct GenerateVinterp {
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
     let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
-    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, preset));
+    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset));
     check_name(&name)?;
-    let rtl = crate::vinterp_rtl::VinterpRtl { interp, name };
+    let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
     let files = crate::presets::vinterp_package_files(&rtl)?;
     write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
     println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());

@@ -70,6 +70,9 @@ pub enum VerifyWhat {
 pub struct VerifyVinterp {
     #[command(flatten)]
     pub interp: super::interp::InterpArgs,
+    /// The CORDIC behind the DDA.
+    #[arg(long, value_enum, default_value = "both")]
+    pub arch: ArchChoice,
     /// Random spans after the hard ones.
     #[arg(long, default_value_t = 2000)]
     pub spans: u64,
@@ -253,12 +256,15 @@ impl Job {
                 }
                 match icarus_max {
                     Some(m) if m < total => {
+                        // Whole spans, in order, skipping any that would overflow the cap.
                         let mut n = 0u64;
-                        let take = spans.iter().take_while(|(s, _)| {
-                            n += s.steps as u64;
-                            n <= m
-                        });
-                        let sub: Vec<_> = take.copied().collect();
+                        let mut sub = Vec::new();
+                        for sp in &spans {
+                            if n + sp.0.steps as u64 <= m {
+                                n += sp.0.steps as u64;
+                                sub.push(*sp);
+                            }
+                        }
                         let p = root.join("vectors-icarus.hex");
                         let f = vec_vinterp::file(&rtl.interp, &sub, plan.seed);
                         f.write(&p)?;
@@ -458,9 +464,18 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;
-            let name = VinterpRtl::default_name(&interp, v.interp.cordic.preset.filter(|_| super::generate::is_plain_preset(&v.interp.cordic)));
+            let preset = v.interp.cordic.preset.filter(|_| super::generate::is_plain_preset(&v.interp.cordic));
             let plan = VectorPlan { count: v.spans, exhaustive: false, seed: v.seed, shard: v.shard };
-            run_all(vec![(Job::Vinterp(VinterpRtl { interp, name }, plan), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
+            let jobs = v
+                .arch
+                .archs()
+                .into_iter()
+                .map(|arch| {
+                    let name = VinterpRtl::default_name(&interp, arch, preset);
+                    (Job::Vinterp(VinterpRtl { interp: interp.clone(), arch, name }, plan), true)
+                })
+                .collect();
+            run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
         }
         (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
         (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),
