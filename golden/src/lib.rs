@@ -16,3 +16,10 @@ pub mod interp;
 pub mod mesh;
 
 pub use error::{ConfigError, InputError};
+
+/// Short stable identifier of a configuration: SHA-256 of its canonical JSON, 16 hex digits.
+pub fn config_hash<T: serde::Serialize>(config: &T) -> String {
+    use sha2::{Digest, Sha256};
+    let json = serde_json::to_string(config).expect("configurations serialize");
+    Sha256::digest(json.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect()
+}

@@ -61,25 +61,18 @@ impl Cordic {
     pub fn bound(&self, iters: u32) -> ErrorBound {
         let cfg = self.config();
         let iters = self.effective_iters(iters);
-        let unit = std::f64::consts::PI / (1u64 << (self.residual_bits() - 1)) as f64;
+        let unit = self.residual_unit();
         let ulp_int = 0.5f64.powi(self.frac_bits() as i32);
         let ulp_out = self.ulp();
         // Angle path: worst final residual and elementary-angle quantization.
         let mut b = (1i64 << (self.residual_bits() - 2)) as f64; // pi/2 in residual units
-        let mut quant = 0.0;
-        for i in 0..iters as usize {
-            let a = self.alpha()[i] as f64;
-            b = a.max(b - a);
-            quant += (self.alpha()[i] as f64 * unit - 0.5f64.powi(i as i32).atan()).abs();
+        for &a in &self.alpha()[..iters as usize] {
+            b = (a as f64).max(b - a as f64);
         }
+        let quant = self.alpha_quantization(iters);
         let residual = b * unit;
         // Scale.
-        let (mut gxy, mut gz) = (1.0f64, 1.0f64);
-        for i in 0..iters {
-            let g = 1.0 + 0.25f64.powi(i as i32);
-            gxy *= g;
-            gz *= g.sqrt();
-        }
+        let (gxy, gz) = super::gains(iters);
         let scale_xy = (self.c2() as f64 * ulp_int * gxy - 1.0).abs();
         let scale_z = (self.c1() as f64 * ulp_int * gz - 1.0).abs();
         // Datapath rounding.

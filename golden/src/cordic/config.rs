@@ -2,7 +2,6 @@
 //! gives (command line, files), and the derivation of a faithful configuration from a width.
 
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
 use crate::error::ConfigError;
 
@@ -148,9 +147,7 @@ impl CordicConfig {
 
     /// Short stable identifier of the configuration: SHA-256 of its canonical JSON, 16 hex.
     pub fn hash(&self) -> String {
-        let json = serde_json::to_string(self).expect("config serializes");
-        let digest = Sha256::digest(json.as_bytes());
-        digest.iter().take(8).map(|b| format!("{b:02x}")).collect()
+        crate::config_hash(self)
     }
 
     /// Every parameter as (name, value) pairs, names as on the command line.

@@ -521,6 +521,31 @@ impl Cordic {
     }
 }
 
+/// The gains of `iters` iterations: prod (1 + 2^-2i) of the (x, y, u, v) group and its square
+/// root, the gain of (z, w).
+pub fn gains(iters: u32) -> (f64, f64) {
+    let (mut gxy, mut gz) = (1.0f64, 1.0f64);
+    for i in 0..iters {
+        let g = 1.0 + 0.25f64.powi(i as i32);
+        gxy *= g;
+        gz *= g.sqrt();
+    }
+    (gxy, gz)
+}
+
+impl Cordic {
+    /// One residual unit in radians (pi = 2^(residual bits - 1) units).
+    pub fn residual_unit(&self) -> f64 {
+        std::f64::consts::PI / (1u64 << (self.residual_bits - 1)) as f64
+    }
+
+    /// Sum over the first `iters` elementary angles of |quantized - exact|, radians.
+    pub fn alpha_quantization(&self, iters: u32) -> f64 {
+        let unit = self.residual_unit();
+        self.alpha[..iters as usize].iter().enumerate().map(|(i, &a)| (a as f64 * unit - 0.5f64.powi(i as i32).atan()).abs()).sum()
+    }
+}
+
 /// The constants derived from a configuration, as reports and package metadata list them.
 #[derive(Clone, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct DerivedValues {

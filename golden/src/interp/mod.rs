@@ -51,9 +51,7 @@ pub struct InterpConfig {
 impl InterpConfig {
     /// Short stable identifier: SHA-256 of the canonical JSON, 16 hex digits.
     pub fn hash(&self) -> String {
-        use sha2::{Digest, Sha256};
-        let json = serde_json::to_string(self).expect("config serializes");
-        Sha256::digest(json.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect()
+        crate::config_hash(self)
     }
 
     /// An interpolator in front of a CORDIC configuration, with D = S + 2 fraction bits so
@@ -101,10 +99,7 @@ impl Interp {
         if !(1..=MAX_STEP_BITS).contains(&cfg.step_bits) {
             return Err(ConfigError::new("step-bits", format!("must be in 1..={MAX_STEP_BITS} (got {})", cfg.step_bits)));
         }
-        let mut g = 1.0f64;
-        for i in 0..cfg.cordic.iterations {
-            g *= (1.0 + 0.25f64.powi(i as i32)).sqrt();
-        }
+        let (_, g) = crate::cordic::gains(cfg.cordic.iterations);
         let gain = (g * (1u64 << cordic.frac_bits()) as f64).round() as i64;
         Ok(Interp { cfg, cordic, gain })
     }
@@ -229,9 +224,8 @@ impl Interp {
     pub fn polar_bound(&self) -> f64 {
         let c = &self.cordic;
         let n = self.cfg.cordic.iterations;
-        let unit = std::f64::consts::PI / (1u64 << (c.residual_bits() - 1)) as f64;
-        let last = c.alpha()[n as usize - 1] as f64 * unit;
-        let quant: f64 = c.alpha().iter().enumerate().map(|(i, &a)| (a as f64 * unit - 0.5f64.powi(i as i32).atan()).abs()).sum();
+        let last = c.alpha()[n as usize - 1] as f64 * c.residual_unit();
+        let quant = c.alpha_quantization(n);
         let g = self.gain as f64 * 0.5f64.powi(c.frac_bits() as i32);
         std::f64::consts::SQRT_2 * (last + quant + 0.5 * c.angle_step()) + 4.0 * (n + 1) as f64 * g * g * 0.5f64.powi(c.frac_bits() as i32)
     }
