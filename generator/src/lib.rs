@@ -6,4 +6,5 @@ pub mod cordic_rtl;
 pub mod emit;
 pub mod package;
 pub mod presets;
+pub mod texture_rtl;
 pub mod vinterp_rtl;

@@ -57,3 +57,23 @@ pub fn vinterp_package_files(rtl: &VinterpRtl) -> Result<Vec<GeneratedFile>> {
     let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
     crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
 }
+
+/// The texture-filter presets: the paper's unit without and with the MAC reductions, and
+/// lerp8.
+pub fn preset_texture_packages() -> Vec<crate::texture_rtl::TextureRtl> {
+    golden::texture::TexturePreset::ALL
+        .iter()
+        .map(|&p| {
+            let cfg = golden::texture::FilterConfig::preset(p);
+            let name = crate::texture_rtl::TextureRtl::default_name(&cfg, Some(p));
+            crate::texture_rtl::TextureRtl::new(golden::texture::FilterUnit::new(cfg).expect("presets are valid"), name)
+        })
+        .collect()
+}
+
+/// Every file of a texture-filter package.
+pub fn texture_package_files(rtl: &crate::texture_rtl::TextureRtl) -> Result<Vec<GeneratedFile>> {
+    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
+    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
+}

@@ -14,3 +14,5 @@ pub mod vectors;
 pub const TB_CORDIC: &str = include_str!("../tb/tb_cordic.v");
 /// The self-checking testbench of the vector interpolator.
 pub const TB_VINTERP: &str = include_str!("../tb/tb_vinterp.v");
+/// The self-checking testbench of the dual bilinear texture filter.
+pub const TB_TEXTURE: &str = include_str!("../tb/tb_texture.v");

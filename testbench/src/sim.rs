@@ -16,6 +16,8 @@ use crate::package::Package;
 
 /// Vectors one testbench run holds at most (its `$readmemh` memory depth).
 pub const DEPTH: usize = 1 << 20;
+/// The same for the texture testbench, whose vectors are about 360 bits wide.
+pub const TEXTURE_DEPTH: usize = 1 << 16;
 
 /// A simulator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -69,6 +71,8 @@ pub struct Testbench {
     pub file_name: &'static str,
     pub source: &'static str,
     pub defines: Vec<(String, String)>,
+    /// Vectors one run holds at most.
+    pub depth: usize,
 }
 
 /// The testbench for a package described by its `params.json` value.
@@ -95,7 +99,19 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
                 ("AGR_PER".into(), num(&["cycles_per_vector"])?.to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
             ];
-            return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP, defines });
+            return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP, defines, depth: DEPTH });
+        }
+        "texture" => {
+            let defines = vec![
+                ("AGR_DUT".to_string(), s("top")?.to_string()),
+                ("AGR_B".into(), num(&["config", "texel_bits"])?.to_string()),
+                ("AGR_C".into(), num(&["config", "channels"])?.to_string()),
+                ("AGR_F".into(), num(&["config", "frac_bits"])?.to_string()),
+                ("AGR_TW".into(), num(&["tag_bits"])?.to_string()),
+                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+                ("AGR_DEPTH".into(), TEXTURE_DEPTH.to_string()),
+            ];
+            return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE, defines, depth: TEXTURE_DEPTH });
         }
         c => bail!("no testbench for core `{c}`"),
     }
@@ -115,7 +131,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         }
         a => bail!("unknown arch `{a}`"),
     }
-    Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC, defines })
+    Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC, defines, depth: DEPTH })
 }
 
 fn testbench(pkg: &Package) -> Result<(&'static str, Vec<(String, String)>)> {

@@ -363,3 +363,132 @@ pub mod vinterp {
         VectorFile { core: "vinterp".into(), config_hash: it.config().hash(), seed, layout: layout(it), vectors }
     }
 }
+
+/// Golden vectors of the dual bilinear texture filter: the hard beats (every hard quad in
+/// bilinear pairs, trilinear with LOD fraction 0, 1 and all-ones), then beats from a real
+/// texture sampled over a minified perspective plane, in runs of alternating mode (long runs
+/// and single-beat runs, so the testbench switches modes in mid-stream), with now and then a
+/// single-pixel bilinear beat and a beat of random texels.
+pub mod texture {
+    use super::{Layout, VectorFile};
+    use anyhow::{Context, Result};
+    use golden::texture::cases::hard_beats;
+    use golden::texture::stats::{plane_footprints, PlaneView};
+    use golden::texture::{Beat, FilterCounters, FilterUnit, Footprint, Quad, Texture};
+    use rand::{Rng, SeedableRng};
+
+    /// The field layout: {mode, pair, lod_frac, xf_a, yf_a, T3..T0 of a, xf_b, yf_b, T3..T0 of
+    /// b, expected a, expected b}; channel c of a texel at bits [c B, (c + 1) B).
+    pub fn layout(unit: &FilterUnit) -> Layout {
+        let c = unit.config();
+        let (f, cb) = (c.frac_bits, c.channels * c.texel_bits);
+        let g = |n: &str, b: u32| (n.to_string(), b);
+        let mut fields = vec![g("mode", 1), g("pair", 1), g("lod_frac", f), g("xf_a", f), g("yf_a", f)];
+        for i in (0..4).rev() {
+            fields.push(g(&format!("a_t{i}"), cb));
+        }
+        fields.push(g("xf_b", f));
+        fields.push(g("yf_b", f));
+        for i in (0..4).rev() {
+            fields.push(g(&format!("b_t{i}"), cb));
+        }
+        fields.push(g("expected_a", cb));
+        fields.push(g("expected_b", cb));
+        Layout { fields }
+    }
+
+    /// No field is signed.
+    pub const SIGNED: [bool; 17] = [false; 17];
+
+    fn pack(t: &[u16; 4], unit: &FilterUnit) -> i64 {
+        let c = unit.config();
+        (0..c.channels as usize).fold(0u64, |a, ch| a | ((t[ch] as u64) << (ch as u32 * c.texel_bits))) as i64
+    }
+
+    /// The beats: hard ones, then `count` from the texture (converted to the unit's channels
+    /// and width) and random quads.
+    pub fn beats(unit: &FilterUnit, tex: &Texture, count: u64, seed: u64) -> Result<Vec<Beat>> {
+        let c = unit.config();
+        let mut out: Vec<Beat> = hard_beats(unit).into_iter().map(|(_, b)| b).collect();
+        let tex = tex.convert(c.channels, c.texel_bits).context("converting the texture to the unit's format")?;
+        let view = PlaneView { width: 320, height: 240, ..Default::default() };
+        let fps = plane_footprints(&tex, c, &view).context("sampling the texture")?;
+        anyhow::ensure!(!fps.is_empty(), "the texture plane has no samples");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let random_quad = |rng: &mut rand_chacha::ChaCha8Rng| {
+            let mut q = Quad { xf: rng.random_range(0..unit.one()), yf: rng.random_range(0..unit.one()), ..Default::default() };
+            for i in 0..4 {
+                for ch in 0..c.channels as usize {
+                    q.texels[i][ch] = rng.random_range(0..=unit.texel_max());
+                }
+            }
+            q
+        };
+        let mut pos = rng.random_range(0..fps.len());
+        let mut next_fp = |rng: &mut rand_chacha::ChaCha8Rng| {
+            pos = (pos + 1 + rng.random_range(0..16usize)) % fps.len();
+            fps[pos]
+        };
+        let level_quad = |fp: &Footprint| match fp {
+            Footprint::Bilinear { quad, .. } => *quad,
+            Footprint::Trilinear { a, .. } => *a,
+        };
+        let target = out.len() + count as usize;
+        let mut bilinear = true;
+        while out.len() < target {
+            let run = if rng.random_range(0..4) == 0 { rng.random_range(1..=3) } else { rng.random_range(1..=300) };
+            for _ in 0..run {
+                if out.len() >= target {
+                    break;
+                }
+                let random = rng.random_range(0..10) == 0;
+                let beat = if bilinear {
+                    let a = if random { random_quad(&mut rng) } else { level_quad(&next_fp(&mut rng)) };
+                    let b = if rng.random_range(0..20) == 0 { None } else { Some(level_quad(&next_fp(&mut rng))) };
+                    Beat::Bilinear { a, b }
+                } else if random {
+                    Beat::Trilinear { a: random_quad(&mut rng), b: random_quad(&mut rng), frac: rng.random_range(0..unit.one()) }
+                } else {
+                    // A footprint inside the mip range; one outside it is filtered as level l
+                    // twice with fraction 0 (what a trilinear-only datapath does).
+                    match next_fp(&mut rng) {
+                        Footprint::Trilinear { a, b, frac, .. } => Beat::Trilinear { a, b, frac },
+                        Footprint::Bilinear { quad, .. } => Beat::Trilinear { a: quad, b: quad, frac: 0 },
+                    }
+                };
+                out.push(beat);
+            }
+            bilinear = !bilinear;
+        }
+        Ok(out)
+    }
+
+    /// Keep shard k of m (1-based).
+    pub fn shard(v: Vec<Beat>, shard: Option<(u64, u64)>) -> Vec<Beat> {
+        super::cordic::shard(v, shard)
+    }
+
+    /// The vector file of some beats, expected outputs from the golden model.
+    pub fn file(unit: &FilterUnit, beats: &[Beat], seed: u64) -> VectorFile {
+        let mut ctr = FilterCounters::default();
+        let vectors = beats
+            .iter()
+            .map(|beat| {
+                let (pa, pb) = beat.emulate(unit, &mut ctr);
+                let (mode, pair, frac, qa, qb) = match beat {
+                    Beat::Trilinear { a, b, frac } => (0, 0, *frac, *a, *b),
+                    Beat::Bilinear { a, b } => (1, b.is_some() as i64, 0, *a, b.unwrap_or_default()),
+                };
+                let mut v = vec![mode, pair, frac as i64, qa.xf as i64, qa.yf as i64];
+                v.extend((0..4).rev().map(|i| pack(&qa.texels[i], unit)));
+                v.push(qb.xf as i64);
+                v.push(qb.yf as i64);
+                v.extend((0..4).rev().map(|i| pack(&qb.texels[i], unit)));
+                v.push(pack(&pa, unit));
+                v.push(pack(&pb.unwrap_or_default(), unit));
+                v
+            })
+            .collect();
+        VectorFile { core: "texture".into(), config_hash: unit.config().hash(), seed, layout: layout(unit), vectors }
+    }
+}

@@ -64,6 +64,11 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
         write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
         names.push(rtl.name);
     }
+    for rtl in crate::presets::preset_texture_packages() {
+        let files = crate::presets::texture_package_files(&rtl)?;
+        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
+        names.push(rtl.name);
+    }
     Ok(names)
 }
 
@@ -96,6 +101,36 @@ pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     check_name(&name)?;
     let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
     let files = crate::presets::vinterp_package_files(&rtl)?;
+    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
+    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+#[derive(Args, Debug)]
+pub struct GenerateTexture {
+    #[command(flatten)]
+    pub unit: super::texture::TextureArgs,
+    /// Bits of the pixel tags that travel with the pixels.
+    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
+    pub tag_bits: u32,
+    /// clk_core cycles the DVS controller waits after raising the supply.
+    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
+    pub settle_cycles: u32,
+    /// Package and top-module name (default: derived from the configuration).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
+    let unit = g.unit.unit()?;
+    let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
+    check_name(&name)?;
+    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles };
+    rtl.validate()?;
+    let files = crate::presets::texture_package_files(&rtl)?;
     write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
     println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
     Ok(ExitCode::SUCCESS)

@@ -10,6 +10,7 @@ mod eval;
 mod generate;
 mod info;
 pub mod interp;
+pub mod texture;
 mod vectors;
 pub mod verify;
 
@@ -57,6 +58,9 @@ pub enum ReportWhat {
     /// The angle between the vertex normals of a mesh's edges, and how far interpolated
     /// normals stray from spherical interpolation (the paper's Fig. 14).
     Interp(interp::ReportInterp),
+    /// MAC reduction statistics of the texture filter (the paper's Figs. 19-22): MACs removed
+    /// against the weight threshold k and the merged MSBs N, and the error they cost.
+    Texture(texture::ReportTexture),
 }
 
 #[derive(Subcommand, Debug)]
@@ -66,6 +70,9 @@ pub enum EvalWhat {
     /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in; the
     /// span and its n vectors (float, raw, deviation from slerp) out.
     Interp(interp::InterpArgs),
+    /// The texture sampler: {"s", "t", "lod"} (or "ds_dx", "dt_dx", "ds_dy", "dt_dy") per line
+    /// in, {"rgba": [r, g, b, a], "exact": ..., "levels": ...} out.
+    Sampler(texture::EvalSampler),
 }
 
 #[derive(Subcommand, Debug)]
@@ -103,6 +110,8 @@ pub enum GenerateWhat {
     Cordic(generate::GenerateCordic),
     /// One vector-interpolator package (DDA + pipelined CORDIC).
     Vinterp(generate::GenerateVinterp),
+    /// One dual-bilinear texture filter package.
+    Texture(generate::GenerateTexture),
     /// The preset packages (what hdl_out/ holds).
     All {
         /// Output folder.
@@ -220,6 +229,9 @@ pub fn run() -> ExitCode {
         Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
         Command::Eval { what: EvalWhat::Interp(a) } => interp::eval(&a),
         Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
+        Command::Report { what: ReportWhat::Texture(r) } => texture::report(&r),
+        Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
+        Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),

@@ -18,7 +18,10 @@ use crate::cordic_rtl::{Arch, CordicRtl};
 use crate::package::write_package;
 use crate::presets::{cordic_package_files, preset_packages, preset_vinterp_packages, vinterp_package_files};
 use crate::vinterp_rtl::VinterpRtl;
+use testbench::vectors::texture as vec_texture;
 use testbench::vectors::vinterp as vec_vinterp;
+use crate::presets::{preset_texture_packages, texture_package_files};
+use crate::texture_rtl::TextureRtl;
 
 #[derive(Args, Debug)]
 #[command(args_conflicts_with_subcommands = false)]
@@ -64,7 +67,36 @@ pub enum VerifyWhat {
     Cordic(VerifyCordic),
     /// Verify one vector interpolator (hard spans + random spans).
     Vinterp(VerifyVinterp),
+    /// Verify one dual-bilinear texture filter (hard beats + beats from a real texture, in
+    /// both modes with switches in mid-stream).
+    Texture(VerifyTexture),
 }
+
+#[derive(Args, Debug)]
+pub struct VerifyTexture {
+    #[command(flatten)]
+    pub unit: super::texture::TextureArgs,
+    /// Beats after the hard ones.
+    #[arg(long, default_value_t = 20_000)]
+    pub beats: u64,
+    /// The texture the beats sample (default ../shared/data/astronaut.png).
+    #[arg(long)]
+    pub texture: Option<PathBuf>,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run shard K of M of the beats (K/M).
+    #[arg(long, value_parser = super::vectors::parse_shard)]
+    pub shard: Option<(u64, u64)>,
+    /// Bits of the pixel tags.
+    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
+    pub tag_bits: u32,
+    /// clk_core cycles the DVS controller waits after raising the supply.
+    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
+    pub settle_cycles: u32,
+}
+
+/// The texture the texture-filter vectors sample when none is given.
+pub const DEFAULT_VECTOR_TEXTURE: &str = "astronaut.png";
 
 #[derive(Args, Debug)]
 pub struct VerifyVinterp {
@@ -193,6 +225,8 @@ pub enum Job {
     Cordic(CordicRtl, VectorPlan),
     /// A vector interpolator and the number of random spans after the hard ones.
     Vinterp(VinterpRtl, VectorPlan),
+    /// A texture filter, its beats, and the texture they sample.
+    Texture(TextureRtl, VectorPlan, PathBuf),
 }
 
 impl Job {
@@ -200,6 +234,7 @@ impl Job {
         match self {
             Job::Cordic(r, _) => &r.name,
             Job::Vinterp(r, _) => &r.name,
+            Job::Texture(r, _, _) => &r.name,
         }
     }
 
@@ -207,6 +242,7 @@ impl Job {
         match self {
             Job::Cordic(r, _) => cordic_package_files(r),
             Job::Vinterp(r, _) => vinterp_package_files(r),
+            Job::Texture(r, _, _) => texture_package_files(r),
         }
     }
 
@@ -228,6 +264,25 @@ impl Job {
                     Some(m) if m < total => {
                         let p = root.join("vectors-icarus.hex");
                         vec_cordic::file(&rtl.core, &inputs[..m as usize], plan.seed).write(&p)?;
+                        icarus.push(p);
+                        Ok((total, chunks, icarus, m))
+                    }
+                    _ => Ok((total, chunks.clone(), chunks, total)),
+                }
+            }
+            Job::Texture(rtl, plan, tex) => {
+                let texture = golden::texture::Texture::load(tex)?;
+                let beats = vec_texture::shard(vec_texture::beats(&rtl.unit, &texture, plan.count, plan.seed)?, plan.shard);
+                for (k, chunk) in beats.chunks(sim::TEXTURE_DEPTH).enumerate() {
+                    let p = root.join(format!("vectors-{k}.hex"));
+                    vec_texture::file(&rtl.unit, chunk, plan.seed).write(&p)?;
+                    chunks.push(p);
+                }
+                let total = beats.len() as u64;
+                match icarus_max {
+                    Some(m) if m < total => {
+                        let p = root.join("vectors-icarus.hex");
+                        vec_texture::file(&rtl.unit, &beats[..m as usize], plan.seed).write(&p)?;
                         icarus.push(p);
                         Ok((total, chunks, icarus, m))
                     }
@@ -360,6 +415,13 @@ pub fn full_matrix() -> Result<Vec<(Job, bool)>> {
     for rtl in preset_vinterp_packages() {
         out.push((Job::Vinterp(rtl, random(2000)), true));
     }
+    let tex = super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?;
+    for rtl in preset_texture_packages() {
+        out.push((Job::Texture(rtl, random(50_000), tex.clone()), true));
+    }
+    for rtl in texture_grid()? {
+        out.push((Job::Texture(rtl, random(20_000), tex.clone()), false));
+    }
     for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
         for r in [0u32, 2, 5] {
             for adder in AdderStyle::ALL.iter().copied() {
@@ -371,6 +433,23 @@ pub fn full_matrix() -> Result<Vec<(Job, bool)>> {
                     out.push((Job::Cordic(CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }), false));
                 }
             }
+        }
+    }
+    Ok(out)
+}
+
+/// The texture-filter grid of `verify --all`: the smallest and largest widths and some in
+/// between, each in the paper arithmetic without and with both reductions, and in lerp8.
+pub fn texture_grid() -> Result<Vec<TextureRtl>> {
+    use golden::texture::{Arith, FilterConfig, FilterUnit};
+    let mut out = Vec::new();
+    for (b, c, f) in [(1u32, 1u32, 1u32), (4, 2, 3), (8, 4, 8), (12, 3, 10), (16, 1, 12)] {
+        let plain = FilterConfig { arith: Arith::Paper, texel_bits: b, channels: c, frac_bits: f, weight_threshold: 0, merge_msbs: 0 };
+        let reduced = FilterConfig { weight_threshold: FilterConfig::threshold_raw(0.1, f).max(1), merge_msbs: b.div_ceil(2), ..plain.clone() };
+        let lerp = FilterConfig { arith: Arith::Lerp8, ..plain.clone() };
+        for cfg in [plain, reduced, lerp] {
+            let name = TextureRtl::default_name(&cfg, None);
+            out.push(TextureRtl::new(FilterUnit::new(cfg)?, name));
         }
     }
     Ok(out)
@@ -476,6 +555,18 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
+        }
+        (Some(VerifyWhat::Texture(v)), false) => {
+            let unit = v.unit.unit()?;
+            let name = TextureRtl::default_name(unit.config(), v.unit.plain_preset());
+            let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles };
+            rtl.validate()?;
+            let tex = match &v.texture {
+                Some(p) => p.clone(),
+                None => super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?,
+            };
+            let plan = VectorPlan { count: v.beats, exhaustive: false, seed: v.seed, shard: v.shard };
+            run_all(vec![(Job::Texture(rtl, plan, tex), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
         }
         (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
         (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),

@@ -1,0 +1,372 @@
+//! `agr eval sampler` (the bit-accurate sampler on JSON lines), `agr report texture` (the MAC
+//! reduction statistics of Figs. 19-22), and the texture-filter configuration flags shared by
+//! `agr generate texture` and `agr verify texture`.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use golden::texture::stats::{plane_footprints, random_footprints, reduction_row, uniform_weight_cdf, PlaneView, ReductionRow, ERROR_LEVELS};
+use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, Lod, Sampler, Texture, TexturePreset, Wrap};
+use serde::Deserialize;
+use serde_json::json;
+
+/// A texture filter unit's parameters, as flags; unset ones come from the preset (default
+/// `paper`).
+#[derive(Args, Debug, Clone, Default, PartialEq)]
+pub struct TextureArgs {
+    /// Start from a preset (paper, paper-reduced, lerp8).
+    #[arg(long)]
+    pub preset: Option<TexturePreset>,
+    /// paper | lerp8.
+    #[arg(long)]
+    pub arith: Option<Arith>,
+    /// B: bits per texel channel (1..=16).
+    #[arg(long)]
+    pub texel_bits: Option<u32>,
+    /// C: channels per texel (1..=4).
+    #[arg(long)]
+    pub channels: Option<u32>,
+    /// F: fraction bits of texel coordinates and of the LOD (1..=12).
+    #[arg(long)]
+    pub frac_bits: Option<u32>,
+    /// Weight threshold k in [0, 1]: MACs whose weight is below it are skipped (paper
+    /// arithmetic). Stored as round(k 2^2F).
+    #[arg(long)]
+    pub k: Option<f64>,
+    /// N: merge texels equal in their N most significant bits (0 = off; paper arithmetic).
+    #[arg(long)]
+    pub msbs: Option<u32>,
+}
+
+impl TextureArgs {
+    /// The validated configuration.
+    pub fn config(&self) -> Result<FilterConfig> {
+        let mut c = FilterConfig::preset(self.preset.unwrap_or(TexturePreset::Paper));
+        if let Some(a) = self.arith {
+            c.arith = a;
+            if a == Arith::Lerp8 && self.preset.is_none() {
+                c.weight_threshold = 0;
+                c.merge_msbs = 0;
+            }
+        }
+        if let Some(b) = self.texel_bits {
+            c.texel_bits = b;
+            c.merge_msbs = c.merge_msbs.min(b);
+        }
+        if let Some(ch) = self.channels {
+            c.channels = ch;
+        }
+        if let Some(f) = self.frac_bits {
+            let k = c.threshold();
+            c.frac_bits = f;
+            if f <= golden::texture::config::MAX_FRAC_BITS {
+                c.weight_threshold = FilterConfig::threshold_raw(k, f);
+            }
+        }
+        if let Some(k) = self.k {
+            anyhow::ensure!((0.0..=1.0).contains(&k), "invalid parameter `k`: {k} is outside [0, 1]");
+            anyhow::ensure!(c.frac_bits <= golden::texture::config::MAX_FRAC_BITS, "invalid parameter `frac-bits`: {} is outside 1..=12", c.frac_bits);
+            c.weight_threshold = FilterConfig::threshold_raw(k, c.frac_bits);
+        }
+        if let Some(n) = self.msbs {
+            c.merge_msbs = n;
+        }
+        c.validate()?;
+        Ok(c)
+    }
+
+    pub fn unit(&self) -> Result<FilterUnit> {
+        Ok(FilterUnit::new(self.config()?)?)
+    }
+
+    /// Only --preset (or nothing) given: the package gets the preset's short name.
+    pub fn plain_preset(&self) -> Option<TexturePreset> {
+        let p = TextureArgs { preset: self.preset, ..Default::default() };
+        (*self == p).then(|| self.preset.unwrap_or(TexturePreset::Paper))
+    }
+}
+
+/// The folder of the real test data, `../shared/data` from the project root (or from the
+/// current folder's parents), or `$AGR_DATA`.
+pub fn data_dir() -> Option<PathBuf> {
+    if let Ok(d) = std::env::var("AGR_DATA") {
+        return Some(PathBuf::from(d));
+    }
+    let cwd = std::env::current_dir().ok()?;
+    cwd.ancestors().map(|a| a.join("../shared/data")).find(|p| p.is_dir())
+}
+
+/// A file of the test data, with a clear error when it is not there.
+pub fn data_file(name: &str) -> Result<PathBuf> {
+    let dir = data_dir().with_context(|| format!("no texture given and the data folder ../shared/data (with {name}) was not found; pass --texture PNG or set AGR_DATA"))?;
+    let p = dir.join(name);
+    anyhow::ensure!(p.is_file(), "{} not found; pass --texture PNG", p.display());
+    Ok(p)
+}
+
+/// `agr eval sampler`.
+#[derive(Args, Debug)]
+pub struct EvalSampler {
+    /// The texture (PNG; gray images are L8, others RGBA8).
+    #[arg(long)]
+    pub texture: PathBuf,
+    #[arg(long, default_value = "trilinear")]
+    pub filter: Filter,
+    #[arg(long, default_value = "repeat")]
+    pub wrap: Wrap,
+    /// The unit; its channels and texel width follow the texture.
+    #[command(flatten)]
+    pub unit: TextureArgs,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SampleIn {
+    s: f64,
+    t: f64,
+    lod: Option<f64>,
+    ds_dx: Option<f64>,
+    dt_dx: Option<f64>,
+    ds_dy: Option<f64>,
+    dt_dy: Option<f64>,
+}
+
+pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
+    let tex = Texture::load(&a.texture)?;
+    anyhow::ensure!(a.unit.channels.is_none() && a.unit.texel_bits.is_none(), "the sampler takes `channels` and `texel-bits` from the texture; do not give them");
+    let mut cfg = a.unit.config()?;
+    cfg.channels = tex.channels;
+    cfg.texel_bits = tex.bits;
+    let sampler = Sampler { unit: FilterUnit::new(cfg)?, filter: a.filter, wrap: a.wrap };
+    super::json_lines(|line| {
+        let v: SampleIn = serde_json::from_str(line)?;
+        let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
+            (Some(l), None, None, None, None) => Lod::Explicit(l),
+            (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },
+            _ => anyhow::bail!("give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`"),
+        };
+        let mut ctr = FilterCounters::default();
+        let texel = sampler.sample(&tex, v.s, v.t, lod, &mut ctr)?;
+        let exact = sampler.sample_f64(&tex, v.s, v.t, lod)?;
+        let lodv = Sampler::lod_value(&tex, lod)?;
+        let (rgba, exact) = if tex.channels == 1 {
+            let m = (1u32 << tex.bits) - 1;
+            ([texel[0] as u32, texel[0] as u32, texel[0] as u32, m], vec![exact[0]])
+        } else {
+            ([texel[0] as u32, texel[1] as u32, texel[2] as u32, texel[3] as u32], exact.to_vec())
+        };
+        let choice = match sampler.choose(&tex, lodv) {
+            golden::texture::sampler::LevelChoice::Bilinear { level } => json!({"filter": "bilinear", "level": level}),
+            golden::texture::sampler::LevelChoice::Trilinear { level, frac } => json!({"filter": "trilinear", "level": level, "lod_frac": frac}),
+        };
+        Ok(json!({ "rgba": rgba, "exact": exact, "lod": lodv, "levels": choice, "counters": ctr }))
+    })
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Format {
+    Md,
+    Csv,
+    Json,
+}
+
+/// `agr report texture`.
+#[derive(Args, Debug)]
+pub struct ReportTexture {
+    /// Textures to sample over the perspective plane (repeatable; default: every PNG in
+    /// ../shared/data).
+    #[arg(long, conflicts_with = "random_fractions")]
+    pub texture: Vec<PathBuf>,
+    /// Instead of textures: this many uniformly random fractions (and texels).
+    #[arg(long)]
+    pub random_fractions: Option<u64>,
+    /// Thresholds k of the weight sweep (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![0.0, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.3])]
+    pub k: Vec<f64>,
+    /// Merged MSBs N of the intensity sweep (comma-separated).
+    #[arg(long, value_delimiter = ',', default_values_t = vec![8, 7, 6, 5, 4])]
+    pub msbs: Vec<u32>,
+    /// Fraction bits of the unit.
+    #[arg(long, default_value_t = 8)]
+    pub frac_bits: u32,
+    /// Viewport of the plane.
+    #[arg(long, default_value_t = 640)]
+    pub width: u32,
+    #[arg(long, default_value_t = 480)]
+    pub height: u32,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    #[arg(long, value_enum, default_value = "md")]
+    pub format: Format,
+}
+
+struct Source {
+    name: String,
+    samples: usize,
+    trilinear: usize,
+    k_rows: Vec<ReductionRow>,
+    n_rows: Vec<ReductionRow>,
+}
+
+fn sweep(base: &FilterConfig, fps: &[golden::texture::Footprint], ks: &[f64], ns: &[u32], bar: &indicatif::ProgressBar) -> Result<(Vec<ReductionRow>, Vec<ReductionRow>)> {
+    let mut k_rows = Vec::new();
+    for &k in ks {
+        anyhow::ensure!((0.0..=1.0).contains(&k), "invalid parameter `k`: {k} is outside [0, 1]");
+        k_rows.push(reduction_row(&FilterConfig { weight_threshold: FilterConfig::threshold_raw(k, base.frac_bits), merge_msbs: 0, ..base.clone() }, fps)?);
+        bar.inc(1);
+    }
+    let mut n_rows = Vec::new();
+    for &n in ns {
+        n_rows.push(reduction_row(&FilterConfig { merge_msbs: n, weight_threshold: 0, ..base.clone() }, fps)?);
+        bar.inc(1);
+    }
+    Ok((k_rows, n_rows))
+}
+
+/// An opaque RGBA texture is measured on its three colour channels.
+fn measured(tex: Texture) -> Result<Texture> {
+    if tex.channels == 4 && tex.levels[0].data.chunks(4).all(|p| p[3] == (1 << tex.bits) - 1) {
+        return Ok(tex.convert(3, tex.bits)?);
+    }
+    Ok(tex)
+}
+
+pub fn report(a: &ReportTexture) -> Result<ExitCode> {
+    let view = PlaneView { width: a.width, height: a.height, ..Default::default() };
+    let mut sources = Vec::new();
+    let steps = (a.k.len() + a.msbs.len()) as u64;
+    if let Some(n) = a.random_fractions {
+        let base = FilterConfig { channels: 1, frac_bits: a.frac_bits, ..FilterConfig::preset(TexturePreset::Paper) };
+        FilterUnit::new(base.clone())?;
+        let fps = random_footprints(&base, n, a.seed);
+        let bar = progress(steps, "random fractions");
+        let (k_rows, n_rows) = sweep(&base, &fps, &a.k, &a.msbs, &bar)?;
+        bar.finish_and_clear();
+        sources.push(Source { name: format!("{n} random fractions"), samples: fps.len(), trilinear: 0, k_rows, n_rows });
+    } else {
+        let paths: Vec<PathBuf> = if a.texture.is_empty() {
+            let dir = data_dir().context("no --texture given and ../shared/data was not found")?;
+            let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
+                .with_context(|| format!("reading {}", dir.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "png"))
+                .collect();
+            v.sort();
+            anyhow::ensure!(!v.is_empty(), "no PNG textures in {}", dir.display());
+            v
+        } else {
+            a.texture.clone()
+        };
+        for p in &paths {
+            let tex = measured(Texture::load(p)?)?;
+            let base = FilterConfig { channels: tex.channels, texel_bits: tex.bits, frac_bits: a.frac_bits, ..FilterConfig::preset(TexturePreset::Paper) };
+            FilterUnit::new(base.clone())?;
+            let fps = plane_footprints(&tex, &base, &view)?;
+            let trilinear = fps.iter().filter(|f| matches!(f, golden::texture::Footprint::Trilinear { .. })).count();
+            let bar = progress(steps, &file_name(p));
+            let (k_rows, n_rows) = sweep(&base, &fps, &a.k, &a.msbs, &bar)?;
+            bar.finish_and_clear();
+            sources.push(Source { name: file_name(p), samples: fps.len(), trilinear, k_rows, n_rows });
+        }
+    }
+    print!("{}", render(&sources, a.format, a.random_fractions.is_some(), &view));
+    Ok(ExitCode::SUCCESS)
+}
+
+fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(len);
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    bar.set_message(what.to_string());
+    bar
+}
+
+fn file_name(p: &Path) -> String {
+    p.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_else(|| p.display().to_string())
+}
+
+fn row_json(r: &ReductionRow) -> serde_json::Value {
+    json!({
+        "k": r.k, "k_raw": r.k_raw, "msbs": r.msbs,
+        "macs_total": r.counters.macs_total, "macs_performed": r.counters.macs_performed,
+        "macs_skipped": r.counters.macs_skipped, "macs_to_add": r.counters.macs_to_add,
+        "skipped_pct": r.skipped_pct, "to_add_pct": r.to_add_pct, "removed_pct": r.removed_pct,
+        "uniform_expectation_pct": 100.0 * uniform_weight_cdf(r.k),
+        "error": r.error,
+    })
+}
+
+fn render(sources: &[Source], format: Format, random: bool, view: &PlaneView) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::new();
+    match format {
+        Format::Json => {
+            let v: Vec<serde_json::Value> = sources
+                .iter()
+                .map(|src| {
+                    json!({
+                        "source": src.name, "samples": src.samples, "trilinear_samples": src.trilinear,
+                        "plane": if random { serde_json::Value::Null } else { json!(view) },
+                        "weight_threshold": src.k_rows.iter().map(row_json).collect::<Vec<_>>(),
+                        "merge_msbs": src.n_rows.iter().map(row_json).collect::<Vec<_>>(),
+                    })
+                })
+                .collect();
+            s = serde_json::to_string_pretty(&v).unwrap_or_default();
+            s.push('\n');
+        }
+        Format::Csv => {
+            let levels: Vec<String> = ERROR_LEVELS.iter().map(|e| format!("err_le_{e}_pct")).collect();
+            let _ = writeln!(s, "source,sweep,k,k_raw,msbs,macs_total,macs_performed,macs_skipped,macs_to_add,removed_pct,uniform_expectation_pct,max_error,mean_error,{}", levels.join(","));
+            for src in sources {
+                for (sweep, rows) in [("k", &src.k_rows), ("msbs", &src.n_rows)] {
+                    for r in rows.iter() {
+                        let within: Vec<String> = r.error.within.iter().map(|(_, p)| format!("{p:.3}")).collect();
+                        let _ = writeln!(
+                            s,
+                            "{},{sweep},{},{},{},{},{},{},{},{:.3},{:.3},{},{:.4},{}",
+                            src.name, r.k, r.k_raw, r.msbs, r.counters.macs_total, r.counters.macs_performed, r.counters.macs_skipped, r.counters.macs_to_add,
+                            r.removed_pct, 100.0 * uniform_weight_cdf(r.k), r.error.max, r.error.mean, within.join(",")
+                        );
+                    }
+                }
+            }
+        }
+        Format::Md => {
+            let shown = [0u32, 1, 2, 4, 8];
+            let head: Vec<String> = shown.iter().map(|e| format!("err <= {e}")).collect();
+            for src in sources {
+                if random {
+                    let _ = writeln!(s, "## {} (bilinear, one channel)\n", src.name);
+                } else {
+                    let _ = writeln!(
+                        s,
+                        "## {}: {} pixels of a {}x{} perspective plane, {:.1}% trilinear\n",
+                        src.name, src.samples, view.width, view.height, 100.0 * src.trilinear as f64 / src.samples.max(1) as f64
+                    );
+                }
+                let _ = writeln!(s, "Weight threshold (Figs. 19, 20): MACs skipped, and pixels within an absolute error of the unreduced filter\n");
+                let _ = writeln!(s, "| k | MACs skipped | k(1 - ln k) | {} | max | mean |", head.join(" | "));
+                let _ = writeln!(s, "|---|---|---|{}---|---|", "---|".repeat(shown.len()));
+                for r in &src.k_rows {
+                    let w: Vec<String> = shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect();
+                    let _ = writeln!(s, "| {} | {:.1}% | {:.1}% | {} | {} | {:.3} |", r.k, r.skipped_pct, 100.0 * uniform_weight_cdf(r.k), w.join(" | "), r.error.max, r.error.mean);
+                }
+                let _ = writeln!(s, "\nEqual-texel merging (Figs. 21, 22): MACs turned into additions\n");
+                let _ = writeln!(s, "| N | MACs to additions | {} | max | mean |", head.join(" | "));
+                let _ = writeln!(s, "|---|---|{}---|---|", "---|".repeat(shown.len()));
+                for r in &src.n_rows {
+                    let w: Vec<String> = shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect();
+                    let _ = writeln!(s, "| {} | {:.1}% | {} | {} | {:.3} |", r.msbs, r.to_add_pct, w.join(" | "), r.error.max, r.error.mean);
+                }
+                s.push('\n');
+            }
+        }
+    }
+    s
+}
+
+fn pct_within(r: &ReductionRow, e: u32) -> f64 {
+    r.error.within.iter().find(|(l, _)| *l == e).map(|(_, p)| *p).unwrap_or(f64::NAN)
+}

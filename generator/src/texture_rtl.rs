@@ -1,0 +1,171 @@
+//! The Verilog emitter of the texture filter: the `bilinear` unit (paper arithmetic with its
+//! MAC reductions, or lerp8), the level blend, the glitch-free clock multiplexer, and the
+//! `dual_bilinear` top with the DVS mode controller.
+
+use anyhow::Result;
+use golden::texture::{FilterConfig, FilterUnit, TexturePreset};
+use serde_json::json;
+
+use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+
+const TEMPLATES: &[(&str, &str)] = &[
+    ("bilinear_paper", include_str!("../templates/texture/bilinear_paper.v.tera")),
+    ("bilinear_lerp8", include_str!("../templates/texture/bilinear_lerp8.v.tera")),
+    ("blend", include_str!("../templates/texture/blend.v.tera")),
+    ("clkmux", include_str!("../templates/texture/clkmux.v.tera")),
+    ("dual", include_str!("../templates/texture/dual.v.tera")),
+];
+
+/// Pipeline stages of a bilinear unit.
+pub const BILINEAR_LATENCY: u32 = 4;
+
+/// Default tag width of the presets (pixel identifiers that travel with the pixels).
+pub const DEFAULT_TAG_BITS: u32 = 16;
+/// Default clk_core cycles the controller waits after raising the supply.
+pub const DEFAULT_SETTLE_CYCLES: u32 = 4;
+
+/// A dual-bilinear texture filter package.
+#[derive(Clone, Debug)]
+pub struct TextureRtl {
+    pub unit: FilterUnit,
+    pub name: String,
+    /// Bits of the pixel tags.
+    pub tag_bits: u32,
+    /// clk_core cycles between raising the supply and returning to clk_full.
+    pub settle_cycles: u32,
+}
+
+impl TextureRtl {
+    /// A package with the default tag width and settle time.
+    pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES }
+    }
+
+    /// Check the emitter's own parameters.
+    pub fn validate(&self) -> Result<()> {
+        anyhow::ensure!((1..=32).contains(&self.tag_bits), "invalid parameter `tag-bits`: {} is outside 1..=32", self.tag_bits);
+        anyhow::ensure!((1..=255).contains(&self.settle_cycles), "invalid parameter `settle-cycles`: {} is outside 1..=255", self.settle_cycles);
+        Ok(())
+    }
+
+    /// The preset's package name, or a descriptive one.
+    pub fn default_name(cfg: &FilterConfig, preset: Option<TexturePreset>) -> String {
+        match preset {
+            Some(p) => format!("texture_{}", p.name().replace('-', "_")),
+            None => format!(
+                "texture_{}_b{}_c{}_f{}_k{}_n{}",
+                cfg.arith.name(),
+                cfg.texel_bits,
+                cfg.channels,
+                cfg.frac_bits,
+                cfg.weight_threshold,
+                cfg.merge_msbs
+            ),
+        }
+    }
+
+    /// Cycles from an accepted beat to its pixels: the unit's stages and the output stage.
+    pub fn latency(&self) -> u32 {
+        BILINEAR_LATENCY + 1
+    }
+
+    fn parameters(&self) -> Vec<(&'static str, String)> {
+        let mut p = self.unit.config().parameters();
+        p.push(("tag-bits", self.tag_bits.to_string()));
+        p.push(("settle-cycles", self.settle_cycles.to_string()));
+        p
+    }
+
+    fn context(&self, module: &str, what: &str) -> tera::Context {
+        let c = self.unit.config();
+        let (b, f, ch) = (c.texel_bits, c.frac_bits, c.channels);
+        let mut ctx = tera::Context::new();
+        ctx.insert("m", &self.name);
+        ctx.insert("b", &b);
+        ctx.insert("c", &ch);
+        ctx.insert("f", &f);
+        ctx.insert("f2", &(2 * f));
+        ctx.insert("n", &c.merge_msbs);
+        ctx.insert("k", &c.weight_threshold);
+        ctx.insert("arith", c.arith.name());
+        ctx.insert("k_lit", &hex_literal(c.weight_threshold as i64, 2 * f + 1));
+        ctx.insert("cb", &(ch * b));
+        ctx.insert("qw", &(4 * ch * b));
+        ctx.insert("tw", &self.tag_bits);
+        ctx.insert("one_f1", &format!("{}'d1", f + 1));
+        ctx.insert("one_b1", &format!("{}'d1", b + 1));
+        let pb = match module {
+            "bilinear_paper" => b + 2 * f + 1,
+            _ => b + f + 1,
+        };
+        let half = if module == "bilinear_paper" { 1i64 << (2 * f - 1) } else { 1i64 << (f - 1) };
+        ctx.insert("half_pb", &hex_literal(half, pb));
+        ctx.insert("half_lp", &hex_literal(1i64 << (f - 1), b + f + 2));
+        let sb = bits_for(self.settle_cycles as u64);
+        ctx.insert("sb", &sb);
+        ctx.insert("settle", &self.settle_cycles);
+        ctx.insert("settle_lit", &hex_literal(self.settle_cycles as i64 - 1, sb));
+        ctx.insert("minus_one", &hex_literal(-1, sb));
+        ctx.insert("latency", &self.latency());
+        let derived = vec![
+            ("weight bits", format!("{}", 2 * f + 1)),
+            ("bilinear latency", format!("{BILINEAR_LATENCY} cycles")),
+            ("latency", format!("{} cycles", self.latency())),
+            ("bilinear bound", format!("{:.4} texel units (no reductions)", self.unit.bilinear_bound())),
+            ("trilinear bound", format!("{:.4} texel units (no reductions)", self.unit.trilinear_bound())),
+        ];
+        let mname = if what.is_empty() { self.name.clone() } else { format!("{}_{what}", self.name) };
+        ctx.insert("header", &verilog_header(&mname, "texture filter", &self.parameters(), &derived));
+        ctx.insert("footer", VERILOG_FOOTER);
+        ctx
+    }
+}
+
+impl Emitter for TextureRtl {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        self.validate()?;
+        let t = templates(TEMPLATES)?;
+        let bil = match self.unit.config().arith {
+            golden::texture::Arith::Paper => "bilinear_paper",
+            golden::texture::Arith::Lerp8 => "bilinear_lerp8",
+        };
+        let mut files = Vec::new();
+        for (tpl, suffix) in [(bil, "bilinear"), ("blend", "blend"), ("clkmux", "clkmux"), ("dual", "")] {
+            let mut text = render(&t, tpl, &self.context(tpl, suffix))?;
+            text.push('\n');
+            let path = if suffix.is_empty() { format!("{}.v", self.name) } else { format!("{}_{suffix}.v", self.name) };
+            files.push(GeneratedFile { path, contents: text });
+        }
+        Ok(files)
+    }
+
+    fn params_json(&self) -> Result<serde_json::Value> {
+        let c = self.unit.config();
+        let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
+        Ok(json!({
+            "generator": GENERATOR,
+            "core": "texture",
+            "name": self.name,
+            "top": self.name,
+            "arch": "dual-bilinear",
+            "config": c,
+            "config_hash": c.hash(),
+            "tag_bits": self.tag_bits,
+            "settle_cycles": self.settle_cycles,
+            "latency": self.latency(),
+            "derived": {
+                "weight_bits": 2 * c.frac_bits + 1,
+                "quad_bits": 4 * c.channels * c.texel_bits,
+                "texel_out_bits": c.channels * c.texel_bits,
+                "bilinear_latency": BILINEAR_LATENCY,
+                "bilinear_bound": self.unit.bilinear_bound(),
+                "trilinear_bound": self.unit.trilinear_bound(),
+            },
+            "modules": modules,
+        }))
+    }
+}

@@ -1,0 +1,4 @@
+texture_lerp8_bilinear.v
+texture_lerp8_blend.v
+texture_lerp8_clkmux.v
+texture_lerp8.v

@@ -1,0 +1,4 @@
+texture_paper_bilinear.v
+texture_paper_blend.v
+texture_paper_clkmux.v
+texture_paper.v

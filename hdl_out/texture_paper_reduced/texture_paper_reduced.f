@@ -1,0 +1,4 @@
+texture_paper_reduced_bilinear.v
+texture_paper_reduced_blend.v
+texture_paper_reduced_clkmux.v
+texture_paper_reduced.v
