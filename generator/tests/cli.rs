@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{run, scratch};
+use common::{root, run, scratch};
 use golden::cordic::{reference::unit_vector, Cordic, Preset};
 
 #[test]
@@ -120,4 +120,87 @@ fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
     assert!(r["below_30_deg"].as_f64().unwrap() > 0.9);
     let o = run(&["report", "interp", "--preset", "paper", "--mesh", "no/such.obj"], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("no/such.obj"));
+}
+
+fn shared(name: &str) -> String {
+    root().join("../shared/data").join(name).display().to_string()
+}
+
+#[test]
+fn eval_sampler_answers_rgba_and_names_bad_input() {
+    let brick = shared("brick.png");
+    let input = "{\"s\": 0.3, \"t\": 0.7, \"lod\": 2.5}\n{\"s\": 0.25, \"t\": 0.5, \"ds_dx\": 0.004, \"dt_dx\": 0.0, \"ds_dy\": 0.0, \"dt_dy\": 0.004}\n{\"s\": 0.1}\n";
+    let o = run(&["eval", "sampler", "--texture", &brick], Some(input));
+    assert_eq!(o.status.code(), Some(1), "one bad line");
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    for l in &lines {
+        let rgba: Vec<u64> = l["rgba"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
+        assert_eq!((rgba[0], rgba[1], rgba[3]), (rgba[2], rgba[2], 255), "L8 gives r = g = b, opaque");
+        let exact = l["exact"][0].as_f64().unwrap();
+        assert!((rgba[0] as f64 - exact).abs() <= 3.0, "{l}");
+    }
+    assert_eq!(lines[0]["levels"]["filter"], "trilinear");
+    assert_eq!(lines[0]["levels"]["level"], 2);
+    // 0.004 of 512 texels per pixel: lod = log2(2.048).
+    assert!((lines[1]["lod"].as_f64().unwrap() - 2.048f64.log2()).abs() < 1e-9);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("stdin line 3"), "{err}");
+    let o = run(&["eval", "sampler", "--texture", &brick, "--arith", "lerp8", "--k", "0.1"], Some(""));
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`arith`"));
+    let o = run(&["eval", "sampler", "--texture", "/nonexistent/x.png"], Some(""));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/x.png"));
+}
+
+#[test]
+fn report_texture_json_counts_add_up_on_every_texture() {
+    let o = run(&["report", "texture", "--width", "160", "--height", "120", "--k", "0,0.05,0.2", "--msbs", "8,4", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let sources = v.as_array().unwrap();
+    let pngs = std::fs::read_dir(root().join("../shared/data")).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "png")).count();
+    assert_eq!(sources.len(), pngs, "every texture in ../shared/data");
+    for s in sources {
+        let k = s["weight_threshold"].as_array().unwrap();
+        let mut last = -1.0;
+        for r in k {
+            let (t, p, sk, a) = (r["macs_total"].as_u64().unwrap(), r["macs_performed"].as_u64().unwrap(), r["macs_skipped"].as_u64().unwrap(), r["macs_to_add"].as_u64().unwrap());
+            assert_eq!(t, p + sk + a);
+            assert_eq!(a, 0, "the k sweep does not merge");
+            assert!(r["skipped_pct"].as_f64().unwrap() >= last);
+            last = r["skipped_pct"].as_f64().unwrap();
+        }
+        let n = s["merge_msbs"].as_array().unwrap();
+        assert_eq!(n[0]["error"]["max"], 0, "N = 8 is exact");
+        assert!(n[1]["to_add_pct"].as_f64().unwrap() >= n[0]["to_add_pct"].as_f64().unwrap());
+    }
+    let o = run(&["report", "texture", "--random-fractions", "100000", "--k", "0.1", "--msbs", "8"], None);
+    let md = String::from_utf8_lossy(&o.stdout);
+    let row = md.lines().find(|l| l.starts_with("| 0.100 (6554) |")).unwrap_or_else(|| panic!("{md}"));
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    let measured: f64 = cells[2].trim_end_matches('%').parse().unwrap();
+    assert!((measured - 33.0).abs() < 0.6, "P(W < 0.1) = 0.1 (1 - ln 0.1) = 33.0%: {row}");
+    assert_eq!(cells[3], "33.0%");
+}
+
+#[test]
+fn generate_texture_names_bad_parameters() {
+    let d = scratch("gen-tex-bad");
+    for (args, param) in [
+        (vec!["--texel-bits", "17"], "`texel-bits`"),
+        (vec!["--frac-bits", "0"], "`frac-bits`"),
+        (vec!["--k", "1.5"], "`k`"),
+        (vec!["--msbs", "9"], "`msbs`"),
+        (vec!["--tag-bits", "0"], "`tag-bits`"),
+        (vec!["--name", "9bad"], "`name`"),
+    ] {
+        let out = d.join("pkg");
+        let mut all = vec!["generate", "texture", "--out", out.to_str().unwrap()];
+        all.extend(args.iter());
+        let o = run(&all, None);
+        assert!(!o.status.success(), "{args:?}");
+        assert!(String::from_utf8_lossy(&o.stderr).contains(param), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(!out.exists(), "no half-written package");
+    }
 }

@@ -118,3 +118,64 @@ fn vinterp_paper_preset_hard_and_random_spans() {
 fn vinterp_small_accurate_core_with_yosys() {
     verify(&["vinterp", "--width", "8", "--rom-iterations", "2", "--adder", "tree", "--step-bits", "6", "--arch", "pipelined", "--spans", "300"], "rtl-vinterp-w8");
 }
+
+fn texture_data() -> String {
+    root().join("../shared/data/astronaut.png").display().to_string()
+}
+
+#[test]
+fn texture_presets_both_modes_with_switches() {
+    let tex = texture_data();
+    for preset in ["paper", "paper-reduced", "lerp8"] {
+        let out = verify(&["texture", "--preset", preset, "--beats", "4000", "--texture", &tex, "--no-synth"], &format!("rtl-tex-{preset}"));
+        assert_eq!(out.matches("verilator PASS").count(), 1, "{out}");
+    }
+}
+
+#[test]
+fn texture_smallest_widths_with_reductions_and_yosys() {
+    let tex = texture_data();
+    let out = verify(&["texture", "--texel-bits", "1", "--channels", "1", "--frac-bits", "1", "--k", "0.25", "--msbs", "1", "--beats", "3000", "--texture", &tex], "rtl-tex-min");
+    assert!(out.contains("yosys:"), "{out}");
+    verify(&["texture", "--arith", "lerp8", "--texel-bits", "1", "--channels", "2", "--frac-bits", "1", "--beats", "3000", "--texture", &tex, "--no-synth"], "rtl-tex-min-lerp");
+}
+
+#[test]
+fn texture_largest_widths() {
+    let tex = texture_data();
+    verify(&["texture", "--texel-bits", "16", "--channels", "1", "--frac-bits", "12", "--k", "0.02", "--msbs", "9", "--beats", "3000", "--texture", &tex, "--no-synth"], "rtl-tex-max");
+    verify(&["texture", "--arith", "lerp8", "--texel-bits", "16", "--channels", "4", "--frac-bits", "12", "--beats", "3000", "--texture", &tex, "--no-synth"], "rtl-tex-max-lerp");
+}
+
+/// The texture testbench catches a wrong pixel and names its beat, on both simulators.
+#[test]
+fn texture_testbench_reports_a_corrupted_pixel() {
+    use golden::texture::{FilterConfig, FilterUnit, Texture, TexturePreset};
+    use testbench::package::Package;
+    use testbench::sim::{self, Simulator};
+    use testbench::vectors::texture as vt;
+    let base = root().join("target").join("agr-tests").join("rtl-tex-corrupt");
+    let pkg_dir = base.join("pkg");
+    let o = run(&["generate", "texture", "--preset", "paper", "--out", pkg_dir.to_str().unwrap()], None);
+    assert!(o.status.success());
+    let pkg = Package::open(&pkg_dir).unwrap();
+    let unit = FilterUnit::new(FilterConfig::preset(TexturePreset::Paper)).unwrap();
+    let tex = Texture::load(std::path::Path::new(&texture_data())).unwrap();
+    let beats = vt::beats(&unit, &tex, 300, 5).unwrap();
+    let mut file = vt::file(&unit, &beats, 5);
+    let k = file.vectors.len() - 11;
+    let fields = file.vectors[k].len();
+    // Lane b's expected pixel of a two-pixel bilinear beat, else lane a's.
+    let lane = if file.vectors[k][0] == 1 && file.vectors[k][1] == 1 { fields - 1 } else { fields - 2 };
+    file.vectors[k][lane] ^= 1 << 9;
+    let vpath = base.join("bad.hex");
+    file.write(&vpath).unwrap();
+    for s in Simulator::ALL {
+        let built = sim::build(&pkg, s, &base).unwrap();
+        let r = sim::run(&built, &vpath, &[]).unwrap();
+        assert!(!r.passed, "{}: passed a corrupted pixel", s.name());
+        assert_ne!(r.exit_code, Some(0));
+        assert_eq!(r.mismatches, 1, "{:?}", r.messages);
+        assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH beat {k} "))), "{:?}", r.messages);
+    }
+}

@@ -113,7 +113,7 @@ module tb;
         end
         stall = !$test$plusargs("nostall");
         $readmemh(path, mem);
-        count = mem[0][31:0];
+        count = mem[0];
         if (count > DEPTH) begin
             $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
             $fatal(1);
@@ -125,6 +125,22 @@ module tb;
             $dumpvars(0, tb);
         end
         #37 rst = 1'b0;
+    end
+
+    // A watchdog on simulated time, independent of clk_core (which a broken clock multiplexer
+    // could stop): twice the time the cycle limit takes at the half rate.
+    initial begin
+        #1;
+        #(4.0 * T_FULL * limit + 1000.0);
+        $display("FAIL watchdog: clk_core stopped or too slow; %0d of %0d beats out after %0d cycles", oline, count, cycles);
+        $fatal(1);
+    end
+
+    initial begin
+        if ($test$plusargs("progress")) forever begin
+            #100000;
+            $display("at %0t: %0d beats in, %0d out, %0d cycles, mode %0d, in_ready %0d", $realtime, next, oline, cycles, mode, in_ready);
+        end
     end
 
     // clk_full: 100 MHz; clk_half: 50 MHz, offset so that no edges coincide.

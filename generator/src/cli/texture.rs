@@ -347,11 +347,11 @@ fn render(sources: &[Source], format: Format, random: bool, view: &PlaneView) ->
                     );
                 }
                 let _ = writeln!(s, "Weight threshold (Figs. 19, 20): MACs skipped, and pixels within an absolute error of the unreduced filter\n");
-                let _ = writeln!(s, "| k | MACs skipped | k(1 - ln k) | {} | max | mean |", head.join(" | "));
+                let _ = writeln!(s, "| k (raw) | MACs skipped | k(1 - ln k) | {} | max | mean |", head.join(" | "));
                 let _ = writeln!(s, "|---|---|---|{}---|---|", "---|".repeat(shown.len()));
                 for r in &src.k_rows {
                     let w: Vec<String> = shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect();
-                    let _ = writeln!(s, "| {} | {:.1}% | {:.1}% | {} | {} | {:.3} |", r.k, r.skipped_pct, 100.0 * uniform_weight_cdf(r.k), w.join(" | "), r.error.max, r.error.mean);
+                    let _ = writeln!(s, "| {:.3} ({}) | {:.1}% | {:.1}% | {} | {} | {:.3} |", r.k, r.k_raw, r.skipped_pct, 100.0 * uniform_weight_cdf(r.k), w.join(" | "), r.error.max, r.error.mean);
                 }
                 let _ = writeln!(s, "\nEqual-texel merging (Figs. 21, 22): MACs turned into additions\n");
                 let _ = writeln!(s, "| N | MACs to additions | {} | max | mean |", head.join(" | "));

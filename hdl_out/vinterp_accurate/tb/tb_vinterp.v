@@ -79,7 +79,7 @@ module tb;
         end
         stall = !$test$plusargs("nostall");
         $readmemh(path, mem);
-        count = mem[0][31:0];
+        count = mem[0];
         if (count > DEPTH) begin
             $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
             $fatal(1);
