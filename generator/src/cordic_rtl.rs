@@ -1,7 +1,7 @@
 //! The Verilog emitter of the 3D CORDIC: every module of a package, from the validated golden
 //! core (widths, elementary angles, ROM contents all come from [`golden::cordic::Cordic`]).
 
-use anyhow::Result;
+use anyhow::{Context as _, Result};
 use golden::cordic::{AdderStyle, Cordic, Preset, WORD_NAMES};
 use serde::Serialize;
 use serde_json::json;
@@ -49,6 +49,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("angle", include_str!("../templates/cordic/angle.v.tera")),
     ("front", include_str!("../templates/cordic/front.v.tera")),
     ("rom", include_str!("../templates/cordic/rom.v.tera")),
+    ("rom_reg", include_str!("../templates/cordic/rom_reg.v.tera")),
     ("rotate", include_str!("../templates/cordic/rotate.v.tera")),
     ("atan", include_str!("../templates/cordic/atan.v.tera")),
     ("finish", include_str!("../templates/cordic/finish.v.tera")),
@@ -110,6 +111,21 @@ impl CordicRtl {
                 &c.hash()[..6]
             ),
         }
+    }
+
+    /// The ROM module and `<name>_rom_reg`, a wrapper that registers its address and outputs
+    /// as the pipelined core does: what to synthesize to measure the ROM alone.
+    pub fn rom_probe(&self) -> Result<Vec<GeneratedFile>> {
+        let rom_path = format!("{}_rom.v", self.name);
+        let rom = self.modules()?.into_iter().find(|f| f.path == rom_path).context("the package has no ROM module")?;
+        let t = templates(TEMPLATES)?;
+        let mut ctx = self.context();
+        let module = format!("{}_rom_reg", self.name);
+        ctx.insert("header", &verilog_header(&module, "3D CORDIC", &self.core.config().parameters(), &self.derived()));
+        ctx.insert("footer", VERILOG_FOOTER);
+        let mut text = render(&t, "rom_reg", &ctx)?;
+        text.push('\n');
+        Ok(vec![rom, GeneratedFile { path: format!("{module}.v"), contents: text }])
     }
 
     /// Pipelined latency in cycles: the ROM stage, N - R iteration stages, the output stage.

@@ -14,6 +14,7 @@ pub mod error;
 pub mod fixed;
 pub mod interp;
 pub mod mesh;
+pub mod power;
 pub mod texture;
 
 pub use error::{ConfigError, InputError};

@@ -43,6 +43,11 @@ impl Simulator {
     }
 }
 
+/// Whether a tool is on PATH.
+pub fn has_tool(tool: &str) -> bool {
+    require_tool(tool).is_ok()
+}
+
 /// Fail with a clear message when a tool is missing.
 pub fn require_tool(tool: &str) -> Result<()> {
     let ok = Command::new(tool).arg("-V").output().map(|o| o.status.success() || !o.stdout.is_empty()).unwrap_or(false)
@@ -311,23 +316,28 @@ pub struct SynthReport {
 /// Synthesize with Yosys: `synth -top` then `check -assert` (no latches, no undriven or
 /// multiply driven nets), generic cell count; then `synth_ice40` cell counts.
 pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
+    synth_files(&pkg.name, &pkg.top, &pkg.module_paths(), work)
+}
+
+/// [`synth`] on a list of Verilog files with a given top module (e.g. one module of a package
+/// inside a wrapper); `name` names the work files.
+pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Result<SynthReport> {
     require_tool("yosys")?;
     std::fs::create_dir_all(work)?;
-    let files: Vec<String> = pkg.module_paths().iter().map(|p| p.display().to_string()).collect();
-    let generic_json = work.join(format!("{}-generic.json", pkg.name));
-    let ice_json = work.join(format!("{}-ice40.json", pkg.name));
+    let files: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    let generic_json = work.join(format!("{name}-generic.json"));
+    let ice_json = work.join(format!("{name}-ice40.json"));
     let script = format!(
         "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top}\ntee -q -o {i} stat -json\n",
         files = files.join(" "),
-        top = pkg.top,
         g = generic_json.display(),
         i = ice_json.display()
     );
-    let script_path = work.join(format!("{}.ys", pkg.name));
+    let script_path = work.join(format!("{name}.ys"));
     std::fs::write(&script_path, script)?;
     let mut c = Command::new("yosys");
     c.arg("-q").arg("-s").arg(&script_path);
-    run_tool(&mut c, "yosys", &work.join(format!("{}-yosys.log", pkg.name)))?;
+    run_tool(&mut c, "yosys", &work.join(format!("{name}-yosys.log")))?;
     let cells = |p: &Path| -> Result<(u64, std::collections::BTreeMap<String, u64>)> {
         let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(p)?).with_context(|| format!("{}", p.display()))?;
         let d = v.get("design").with_context(|| format!("{}: no design", p.display()))?;
@@ -344,7 +354,7 @@ pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
     let (_, ice) = cells(&ice_json)?;
     let sum = |pred: &dyn Fn(&str) -> bool| ice.iter().filter(|(k, _)| pred(k)).map(|(_, v)| *v).sum::<u64>();
     Ok(SynthReport {
-        top: pkg.top.clone(),
+        top: top.to_string(),
         generic_cells: generic,
         ice40_lut4: sum(&|k| k == "SB_LUT4"),
         ice40_carry: sum(&|k| k == "SB_CARRY"),

@@ -10,6 +10,10 @@ mod eval;
 mod generate;
 mod info;
 pub mod interp;
+mod plot;
+mod report_power;
+mod report_rom;
+mod table;
 pub mod texture;
 mod vectors;
 pub mod verify;
@@ -61,6 +65,11 @@ pub enum ReportWhat {
     /// MAC reduction statistics of the texture filter (the paper's Figs. 19-22): MACs removed
     /// against the weight threshold k and the merged MSBs N, and the error they cost.
     Texture(texture::ReportTexture),
+    /// ROM sizing against the ROM depth R: entries, bits in the paper's and our layouts, the
+    /// additions and shifts left, beside the paper's Table 2, and the ROM's synthesized cost.
+    Rom(report_rom::ReportRom),
+    /// The analytic Phong / Gouraud shading power ratio against triangle size (Eq. 6-9, Fig. 5).
+    ShadingPower(report_power::ReportShadingPower),
 }
 
 #[derive(Subcommand, Debug)]
@@ -230,6 +239,8 @@ pub fn run() -> ExitCode {
         Command::Eval { what: EvalWhat::Interp(a) } => interp::eval(&a),
         Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
         Command::Report { what: ReportWhat::Texture(r) } => texture::report(&r),
+        Command::Report { what: ReportWhat::Rom(r) } => report_rom::report(&r),
+        Command::Report { what: ReportWhat::ShadingPower(r) } => report_power::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),

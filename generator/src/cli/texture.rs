@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use golden::texture::stats::{plane_footprints, random_footprints, reduction_row, uniform_weight_cdf, PlaneView, ReductionRow, ERROR_LEVELS};
 use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, Lod, Sampler, Texture, TexturePreset, Wrap};
 use serde::Deserialize;
@@ -165,12 +165,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
     })
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Format {
-    Md,
-    Csv,
-    Json,
-}
+pub use super::table::Format;
 
 /// `agr report texture`.
 #[derive(Args, Debug)]
@@ -275,12 +270,7 @@ pub fn report(a: &ReportTexture) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(len);
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
-    bar.set_message(what.to_string());
-    bar
-}
+use super::table::progress;
 
 fn file_name(p: &Path) -> String {
     p.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_else(|| p.display().to_string())

@@ -1,0 +1,133 @@
+//! Plots of the reports with plotters: PNG (text drawn with a TrueType font found on the
+//! machine, or `$AGR_FONT`) or SVG (by the file extension; text left to the viewer).
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One curve: its label, its points, and whether to draw it as markers only.
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub markers_only: bool,
+}
+
+/// One panel: axes and curves.
+pub struct Panel {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub log_y: bool,
+}
+
+const FONT_PATHS: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/lato/Lato-Regular.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/Library/Fonts/Arial.ttf",
+];
+
+fn register_font() -> Result<()> {
+    use std::sync::OnceLock;
+    static DONE: OnceLock<Result<(), String>> = OnceLock::new();
+    DONE.get_or_init(|| {
+        let candidates: Vec<String> = std::env::var("AGR_FONT").into_iter().chain(FONT_PATHS.iter().map(|s| s.to_string())).collect();
+        for p in &candidates {
+            if let Ok(bytes) = std::fs::read(p) {
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| format!("{p}: not a usable TrueType font"));
+            }
+        }
+        Err(format!("a PNG plot needs a TrueType font: none of {} exists; set AGR_FONT=FILE.ttf or plot to .svg", candidates.join(", ")))
+    })
+    .clone()
+    .map_err(|e| anyhow::anyhow!(e))
+}
+
+/// Draw panels side by side into `path` (.png or .svg), written atomically.
+pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let (w, h) = (720 * panels.len() as u32, 540);
+    // The temporary file keeps the extension (the PNG encoder goes by it).
+    let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{stem}.agr-tmp.{ext}"));
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    match ext.as_str() {
+        "png" => {
+            register_font()?;
+            let root = BitMapBackend::new(&tmp, (w, h)).into_drawing_area();
+            render(&root, panels)?;
+            root.present().map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+        }
+        "svg" => {
+            let root = SVGBackend::new(&tmp, (w, h)).into_drawing_area();
+            render(&root, panels)?;
+            root.present().map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
+        }
+        _ => bail!("invalid parameter `plot`: {} must end in .png or .svg", path.display()),
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
+}
+
+fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("plotting: {e:?}");
+    root.fill(&WHITE).map_err(err)?;
+    let areas = root.split_evenly((1, panels.len()));
+    for (area, p) in areas.iter().zip(panels) {
+        let pts = p.series.iter().flat_map(|s| s.points.iter().copied());
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (x, y) in pts {
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y);
+            y1 = y1.max(y);
+        }
+        if !x0.is_finite() {
+            (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
+        }
+        let padx = ((x1 - x0) * 0.05).max(0.5);
+        let mut chart = ChartBuilder::on(area);
+        chart.caption(&p.title, ("sans-serif", 20)).margin(12).x_label_area_size(40).y_label_area_size(60);
+        let colors = [BLUE, RED, RGBColor(0, 140, 0), MAGENTA, RGBColor(0, 140, 160), BLACK];
+        macro_rules! body {
+            ($c:expr) => {{
+                let mut c = $c;
+                c.configure_mesh().x_desc(p.x_label.as_str()).y_desc(p.y_label.as_str()).draw().map_err(err)?;
+                for (k, s) in p.series.iter().enumerate() {
+                    let col = colors[k % colors.len()];
+                    if s.markers_only {
+                        c.draw_series(s.points.iter().map(|&(x, y)| Circle::new((x, y), 6, col.stroke_width(2))))
+                            .map_err(err)?
+                            .label(s.label.as_str())
+                            .legend(move |(x, y)| Circle::new((x + 10, y), 5, col.stroke_width(2)));
+                    } else {
+                        c.draw_series(LineSeries::new(s.points.iter().copied(), col.stroke_width(2)))
+                            .map_err(err)?
+                            .label(s.label.as_str())
+                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+                        c.draw_series(s.points.iter().map(|&(x, y)| Circle::new((x, y), 3, col.filled()))).map_err(err)?;
+                    }
+                }
+                c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+            }};
+        }
+        if p.log_y {
+            let (lo, hi) = (y0.max(1e-6) / 1.5, y1.max(1e-6) * 1.5);
+            body!(chart.build_cartesian_2d(x0 - padx..x1 + padx, (lo..hi).log_scale()).map_err(err)?);
+        } else {
+            let pady = ((y1 - y0) * 0.08).max(1e-9);
+            body!(chart.build_cartesian_2d(x0 - padx..x1 + padx, y0 - pady..y1 + pady).map_err(err)?);
+        }
+    }
+    Ok(())
+}
