@@ -15,6 +15,7 @@ pub mod fixed;
 pub mod interp;
 pub mod mesh;
 pub mod power;
+pub mod render;
 pub mod texture;
 
 pub use error::{ConfigError, InputError};
