@@ -311,6 +311,64 @@ pub struct SynthReport {
     pub ice40_dff: u64,
     pub ice40_bram: u64,
     pub yosys: String,
+    /// SHA-256 (16 hex digits) of the synthesized Verilog files, in order.
+    #[serde(default)]
+    pub sources: String,
+    /// nextpnr-ice40 place and route, when it was run.
+    #[serde(default)]
+    pub pnr: Option<PnrReport>,
+}
+
+/// The outcome of `nextpnr-ice40` on a synthesized package.
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
+pub struct PnrReport {
+    pub device: String,
+    /// Estimated maximum frequency (the slowest clock), when it placed and routed.
+    pub fmax_mhz: Option<f64>,
+    /// What happened: "routed", or nextpnr's error.
+    pub outcome: String,
+}
+
+/// SHA-256 (16 hex digits) of files, in order.
+pub fn sources_hash(paths: &[PathBuf]) -> Result<String> {
+    let mut h = Sha256::new();
+    for p in paths {
+        h.update(std::fs::read(p).with_context(|| format!("reading {}", p.display()))?);
+    }
+    Ok(h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect())
+}
+
+/// Place and route the iCE40 netlist of [`synth_files`] (`<work>/<name>-ice40-netlist.json`)
+/// on an HX8K (CT256) with nextpnr-ice40, I/O unconstrained, and read the estimated maximum
+/// frequency. A design that does not fit reports nextpnr's error as its outcome.
+pub fn place_route(name: &str, work: &Path) -> Result<PnrReport> {
+    require_tool("nextpnr-ice40")?;
+    let netlist = work.join(format!("{name}-ice40-netlist.json"));
+    anyhow::ensure!(netlist.is_file(), "{}: no iCE40 netlist (synthesize first)", netlist.display());
+    let log = work.join(format!("{name}-nextpnr.log"));
+    let out = Command::new("nextpnr-ice40")
+        .args(["--hx8k", "--package", "ct256", "--pcf-allow-unconstrained", "--timing-allow-fail", "--freq", "1", "--json"])
+        .arg(&netlist)
+        .arg("--log")
+        .arg(&log)
+        .output()
+        .context("starting nextpnr-ice40")?;
+    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let mut fmax: Option<f64> = None;
+    for l in text.lines() {
+        // "Info: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 123.45 MHz (PASS at 1.00 MHz)"
+        if let Some(rest) = l.split("Max frequency for clock").nth(1) {
+            if let Some(v) = rest.split("': ").nth(1).and_then(|r| r.split_whitespace().next()).and_then(|v| v.parse::<f64>().ok()) {
+                fmax = Some(fmax.map_or(v, |f: f64| f.min(v)));
+            }
+        }
+    }
+    let outcome = if out.status.success() {
+        "routed".to_string()
+    } else {
+        text.lines().filter(|l| l.contains("ERROR")).last().unwrap_or("nextpnr failed").trim().to_string()
+    };
+    Ok(PnrReport { device: "iCE40 HX8K CT256".into(), fmax_mhz: if out.status.success() { fmax } else { None }, outcome })
 }
 
 /// Synthesize with Yosys: `synth -top` then `check -assert` (no latches, no undriven or
@@ -327,11 +385,13 @@ pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Res
     let files: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
     let generic_json = work.join(format!("{name}-generic.json"));
     let ice_json = work.join(format!("{name}-ice40.json"));
+    let netlist = work.join(format!("{name}-ice40-netlist.json"));
     let script = format!(
-        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top}\ntee -q -o {i} stat -json\n",
+        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top} -json {n}\ntee -q -o {i} stat -json\n",
         files = files.join(" "),
         g = generic_json.display(),
-        i = ice_json.display()
+        i = ice_json.display(),
+        n = netlist.display()
     );
     let script_path = work.join(format!("{name}.ys"));
     std::fs::write(&script_path, script)?;
@@ -362,5 +422,7 @@ pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Res
         ice40_bram: sum(&|k| k.starts_with("SB_RAM")),
         ice40_cells: ice,
         yosys: tool_version("yosys"),
+        sources: sources_hash(paths)?,
+        pnr: None,
     })
 }

@@ -14,7 +14,7 @@ use super::CordicArgs;
 /// Largest input space (per mode) measured exhaustively.
 const EXHAUSTIVE_MAX: u64 = 1 << 24;
 
-fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStats, bool) {
+pub(crate) fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStats, bool) {
     let c = core.config();
     let pm = core.phi_max_raw();
     let half = 1i64 << (c.angle_bits - 1);

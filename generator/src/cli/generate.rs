@@ -72,9 +72,15 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
     Ok(names)
 }
 
-pub fn all(out: &Path) -> Result<ExitCode> {
+pub fn all(out: &Path, synth: bool) -> Result<ExitCode> {
     for n in write_all(out)? {
-        println!("wrote {}", out.join(n).display());
+        println!("wrote {}", out.join(&n).display());
+        if synth {
+            let pkg = testbench::package::Package::open(&out.join(&n))?;
+            let r = super::report_synth::synth_package(&pkg, &Path::new("build").join("generate-synth").join(&n), true, false)?;
+            testbench::files::write_atomic(&out.join(&n).join("synth.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+            println!("  yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", r.generic_cells, r.ice40_lut4, r.ice40_carry, r.ice40_dff, r.ice40_bram);
+        }
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -11,8 +11,10 @@ mod generate;
 mod info;
 pub mod interp;
 mod plot;
+mod report_accuracy;
 mod report_power;
 mod report_rom;
+pub mod report_synth;
 mod table;
 pub mod texture;
 mod vectors;
@@ -70,6 +72,11 @@ pub enum ReportWhat {
     Rom(report_rom::ReportRom),
     /// The analytic Phong / Gouraud shading power ratio against triangle size (Eq. 6-9, Fig. 5).
     ShadingPower(report_power::ReportShadingPower),
+    /// What accuracy costs: error, cycles, golden-model time, area and teapot PSNR against
+    /// iterations (or guard bits, adder, ROM depth, runtime iterations).
+    Accuracy(report_accuracy::ReportAccuracy),
+    /// Yosys (and nextpnr-ice40 when installed) results of every package in hdl_out/.
+    Synth(report_synth::ReportSynth),
 }
 
 #[derive(Subcommand, Debug)]
@@ -126,6 +133,10 @@ pub enum GenerateWhat {
         /// Output folder.
         #[arg(long, default_value = "hdl_out")]
         out: std::path::PathBuf,
+        /// Also synthesize each package with Yosys and record the result as `synth.json` in
+        /// it (work files under build/generate-synth/).
+        #[arg(long)]
+        synth: bool,
     },
 }
 
@@ -241,12 +252,14 @@ pub fn run() -> ExitCode {
         Command::Report { what: ReportWhat::Texture(r) } => texture::report(&r),
         Command::Report { what: ReportWhat::Rom(r) } => report_rom::report(&r),
         Command::Report { what: ReportWhat::ShadingPower(r) } => report_power::report(&r),
+        Command::Report { what: ReportWhat::Accuracy(r) } => report_accuracy::report(&r),
+        Command::Report { what: ReportWhat::Synth(r) } => report_synth::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
-        Command::Generate { what: GenerateWhat::All { out } } => generate::all(&out),
+        Command::Generate { what: GenerateWhat::All { out, synth } } => generate::all(&out, synth),
         Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
