@@ -1,5 +1,5 @@
-//! Plots of the reports with plotters: PNG (text drawn with a TrueType font found on the
-//! machine, or `$AGR_FONT`) or SVG (by the file extension; text left to the viewer).
+//! Plots of the reports with plotters, PNG or SVG by the file extension. Text is laid out with
+//! a TrueType font found on the machine (DejaVu, Liberation, Lato) or `$AGR_FONT`.
 
 use std::path::Path;
 
@@ -42,7 +42,7 @@ fn register_font() -> Result<()> {
                 return plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| format!("{p}: not a usable TrueType font"));
             }
         }
-        Err(format!("a PNG plot needs a TrueType font: none of {} exists; set AGR_FONT=FILE.ttf or plot to .svg", candidates.join(", ")))
+        Err(format!("a plot needs a TrueType font: none of {} exists; set AGR_FONT=FILE.ttf (Debian: apt-get install fonts-dejavu-core)", candidates.join(", ")))
     })
     .clone()
     .map_err(|e| anyhow::anyhow!(e))
@@ -66,6 +66,7 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
             root.present().map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
         }
         "svg" => {
+            register_font()?;
             let root = SVGBackend::new(&tmp, (w, h)).into_drawing_area();
             render(&root, panels)?;
             root.present().map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;

@@ -1,0 +1,126 @@
+//! The report commands, run for real: ROM sizing reproduces the paper's Table 2 from the
+//! golden model, the accuracy sweep never exceeds its bound, errors fall and cycles rise with
+//! the iterations, the shading-power model is the paper's Eq. 9, and the synthesis report
+//! reads Yosys and nextpnr-ice40.
+
+mod common;
+
+use common::{root, run, scratch};
+use serde_json::Value;
+
+fn json(args: &[&str]) -> Value {
+    let o = run(args, None);
+    assert!(o.status.success(), "agr {}: {}", args.join(" "), String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("agr {}: {e}: {}", args.join(" "), String::from_utf8_lossy(&o.stdout)))
+}
+
+#[test]
+fn report_rom_reproduces_table_2_and_counts_the_savings() {
+    let v = json(&["report", "rom", "--preset", "paper", "--no-synth", "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6, "R = 0..=5");
+    for r in rows {
+        let rr = r["r"].as_u64().unwrap();
+        // 2^(2R+1) entries of 6 words of 10 bits.
+        let bits = (1u64 << (2 * rr + 1)) * 6 * 10;
+        assert_eq!(r["paper_layout_bits"].as_u64().unwrap(), bits);
+        assert_eq!(r["full_bits"].as_u64().unwrap(), r["entries"].as_u64().unwrap() * 6 * r["word_bits"].as_u64().unwrap());
+        assert!(r["packed_bits"].as_u64().unwrap() < r["full_bits"].as_u64().unwrap());
+        // 14 additions per iteration the ROM replaces.
+        assert_eq!(r["additions"].as_u64().unwrap(), 14 * (10 - rr));
+        assert!(r["synth"].is_null());
+    }
+    let kb: Vec<String> = rows[2..].iter().map(|r| format!("{:.1}", r["paper_layout_bits"].as_f64().unwrap() / 1000.0)).collect();
+    let printed: Vec<String> = v["paper_table_2_printed"].as_array().unwrap().iter().map(|p| format!("{:.1}", p["kbits"].as_f64().unwrap())).collect();
+    assert_eq!(kb, printed, "Table 2: 1.9, 7.7, 30.7, 122.9 Kb");
+}
+
+#[test]
+fn report_rom_synthesizes_the_rom_alone() {
+    let b = scratch("report-rom");
+    let v = json(&["report", "rom", "--width", "6", "--max-r", "2", "--build", b.to_str().unwrap(), "--format", "json"]);
+    let cells: Vec<u64> = v["rows"].as_array().unwrap().iter().map(|r| r["synth"]["generic_cells"].as_u64().unwrap()).collect();
+    assert_eq!(cells.len(), 3);
+    assert!(cells.windows(2).all(|w| w[0] < w[1]), "a deeper ROM costs more: {cells:?}");
+}
+
+#[test]
+fn report_accuracy_stays_within_the_bound_and_shows_the_cost() {
+    let v = json(&["report", "accuracy", "--preset", "paper", "--sweep", "runtime-iters", "--no-synth", "--render-width", "160", "--render-height", "120", "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6, "iters 5..=10");
+    let f = |r: &Value, k: &str| r[k].as_f64().unwrap();
+    for r in rows {
+        assert!(f(r, "max_ulps") <= f(r, "bound_ulps"));
+        assert!(r["exhaustive"].as_bool().unwrap());
+        assert_eq!(r["vectors"].as_u64().unwrap(), 4096 * 2049);
+        assert_eq!(r["pipelined_latency"].as_u64().unwrap(), 7);
+        assert!(f(r, "golden_ns_per_vector") > 0.0);
+    }
+    for w in rows.windows(2) {
+        assert!(f(&w[1], "max_ulps") <= f(&w[0], "max_ulps"), "error non-increasing in iterations");
+        assert!(f(&w[1], "rms_ulps") <= f(&w[0], "rms_ulps"));
+        assert_eq!(w[1]["iterative_cycles"].as_u64().unwrap(), w[0]["iterative_cycles"].as_u64().unwrap() + 1, "one cycle per iteration");
+    }
+    assert!(f(&rows[5], "psnr_db") > f(&rows[0], "psnr_db") + 5.0, "more iterations, a better teapot");
+    // An N sweep of a small core, synthesized: more iterations, more cycles and more area.
+    let b = scratch("report-accuracy");
+    let v = json(&["report", "accuracy", "--width", "6", "--rom-iterations", "0", "--adder", "tree", "--sweep", "iters", "--values", "4,6,8", "--no-render", "--build", b.to_str().unwrap(), "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    for w in rows.windows(2) {
+        assert!(w[1]["pipelined_latency"].as_u64().unwrap() > w[0]["pipelined_latency"].as_u64().unwrap());
+        assert!(w[1]["synth_pipelined"]["ice40_dff"].as_u64().unwrap() > w[0]["synth_pipelined"]["ice40_dff"].as_u64().unwrap());
+    }
+    for r in rows {
+        assert!(f(r, "max_ulps") <= f(r, "bound_ulps"));
+    }
+    let o = run(&["report", "accuracy", "--preset", "paper", "--sweep", "runtime-iters", "--values", "3", "--no-synth", "--no-render"], None);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`values`"));
+}
+
+#[test]
+fn report_shading_power_is_eq_9_and_plots() {
+    let v = json(&["report", "shading-power", "--max-side", "20", "--format", "json"]);
+    for r in v["rows"].as_array().unwrap() {
+        let (x, p) = (r["side"].as_f64().unwrap(), r["pixels"].as_f64().unwrap());
+        assert!((p - (0.43 * x * x + 0.13 * x - 0.56)).abs() < 1e-9);
+        assert!(p >= 3.0 - 1e-9);
+        let eq9 = (20.0 * p + 6.0 * x + 24.0) / (p + 2.0 * x + 35.0);
+        assert!((r["ratio"].as_f64().unwrap() - eq9).abs() < 1e-9, "x = {x}");
+    }
+    let d = scratch("report-power");
+    for ext in ["png", "svg"] {
+        let p = d.join(format!("fig5.{ext}"));
+        let o = run(&["report", "shading-power", "--plot", p.to_str().unwrap()], None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(std::fs::metadata(&p).unwrap().len() > 1000);
+    }
+    let png = image::open(d.join("fig5.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (720, 540));
+    let o = run(&["report", "shading-power", "--multiplier-cost=-1"], None);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`multiplier-cost`"));
+    let o = run(&["report", "shading-power", "--plot", d.join("x.gif").to_str().unwrap()], None);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`plot`"));
+}
+
+#[test]
+fn report_synth_reads_yosys_and_nextpnr() {
+    let d = scratch("report-synth");
+    let pkg = d.join("pkg");
+    let o = run(&["generate", "cordic", "--width", "6", "--rom-iterations", "0", "--adder", "tree", "--arch", "iterative", "--out", pkg.to_str().unwrap()], None);
+    assert!(o.status.success());
+    let work = d.join("work");
+    let args = ["report", "synth", "--package", pkg.to_str().unwrap(), "--build", work.to_str().unwrap(), "--format", "json"];
+    let v = json(&args);
+    let s = &v[0]["synth"];
+    assert!(s["ice40_lut4"].as_u64().unwrap() > 0 && s["ice40_dff"].as_u64().unwrap() > 0);
+    assert_eq!(s["pnr"]["outcome"], "routed");
+    let fmax = s["pnr"]["fmax_mhz"].as_f64().unwrap();
+    assert!(fmax > 10.0 && fmax < 1000.0, "{fmax}");
+    // The second run reuses the cached result for the same sources.
+    let again = json(&args);
+    assert_eq!(again[0]["synth"], *s);
+    let o = run(&["report", "synth", "--dir", root().join("golden").to_str().unwrap()], None);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no packages"));
+}
