@@ -411,9 +411,24 @@ pub mod texture {
         let c = unit.config();
         let mut out: Vec<Beat> = hard_beats(unit).into_iter().map(|(_, b)| b).collect();
         let tex = tex.convert(c.channels, c.texel_bits).context("converting the texture to the unit's format")?;
+        let hard = out.len();
         let view = PlaneView { width: 320, height: 240, ..Default::default() };
         let fps = plane_footprints(&tex, c, &view).context("sampling the texture")?;
         anyhow::ensure!(!fps.is_empty(), "the texture plane has no samples");
+        // Named samples of the texture: across the wrap seam (repeat) and at the clamped edge,
+        // the last mip level (bilinear, 1 x 1), trilinear into the last level, and the LOD
+        // fraction just below the top of a level (all-ones).
+        let last = tex.level_count() as f64 - 1.0;
+        for wrap in [golden::texture::Wrap::Repeat, golden::texture::Wrap::Clamp] {
+            let sampler = golden::texture::Sampler { unit: unit.clone(), filter: golden::texture::Filter::Trilinear, wrap };
+            for (s, t, lod) in [(0.0, 0.0, 0.0), (1.0 - 1e-9, 0.5, 0.3), (-0.001, 1.0, 1.7), (0.5, 0.5, last), (0.3, 0.9, last - 0.5), (0.7, 0.2, 2.0 - 1e-9), (0.25, 0.75, 1.0)] {
+                let fp = sampler.footprint(&tex, s, t, golden::texture::Lod::Explicit(lod)).context("a named texture sample")?;
+                out.push(match fp {
+                    Footprint::Bilinear { quad, .. } => Beat::Bilinear { a: quad, b: Some(quad) },
+                    Footprint::Trilinear { a, b, frac, .. } => Beat::Trilinear { a, b, frac },
+                });
+            }
+        }
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let random_quad = |rng: &mut rand_chacha::ChaCha8Rng| {
             let mut q = Quad { xf: rng.random_range(0..unit.one()), yf: rng.random_range(0..unit.one()), ..Default::default() };
@@ -433,7 +448,7 @@ pub mod texture {
             Footprint::Bilinear { quad, .. } => *quad,
             Footprint::Trilinear { a, .. } => *a,
         };
-        let target = out.len() + count as usize;
+        let target = hard + 14 + count as usize;
         let mut bilinear = true;
         while out.len() < target {
             let run = if rng.random_range(0..4) == 0 { rng.random_range(1..=3) } else { rng.random_range(1..=300) };
@@ -490,5 +505,27 @@ pub mod texture {
             })
             .collect();
         VectorFile { core: "texture".into(), config_hash: unit.config().hash(), seed, layout: layout(unit), vectors }
+    }
+}
+
+#[cfg(test)]
+mod texture_tests {
+    use golden::texture::{Beat, FilterConfig, FilterUnit, Texture, TexturePreset};
+
+    #[test]
+    fn texture_beats_hold_the_named_samples_and_switch_modes() {
+        let unit = FilterUnit::new(FilterConfig::preset(TexturePreset::Paper)).unwrap();
+        let data: Vec<u16> = (0..16 * 16).map(|i| ((i * 37) % 256) as u16).collect();
+        let tex = Texture::new(16, 16, 1, 8, data).unwrap();
+        let beats = super::texture::beats(&unit, &tex, 2000, 3).unwrap();
+        let fmax = unit.one() - 1;
+        assert!(beats.iter().any(|b| matches!(b, Beat::Trilinear { frac, .. } if *frac == fmax)), "LOD fraction all-ones");
+        assert!(beats.iter().any(|b| matches!(b, Beat::Trilinear { frac: 0, .. })), "LOD fraction 0");
+        // The 1 x 1 level: four equal texels (the grey value replicated to all channels).
+        let top = tex.levels.last().unwrap().data[0];
+        assert!(beats.iter().any(|b| matches!(b, Beat::Bilinear { a, .. } if a.texels.iter().all(|t| t[0] == top && t[3] == top))));
+        let switches = beats.windows(2).filter(|w| w[0].is_bilinear() != w[1].is_bilinear()).count();
+        assert!(switches > 10, "{switches} mode switches");
+        assert!(beats.iter().any(|b| matches!(b, Beat::Bilinear { b: None, .. })), "a single-pixel bilinear beat");
     }
 }
