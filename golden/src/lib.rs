@@ -15,6 +15,7 @@ pub mod fixed;
 pub mod interp;
 pub mod mesh;
 pub mod power;
+pub mod raster;
 pub mod render;
 pub mod texture;
 

@@ -5,9 +5,9 @@
 //! reference and the approximation always come from this same rasterizer.
 //!
 //! Conventions: a pinhole camera (look-at, vertical field of view); pixel centres at
-//! (x + 0.5, y + 0.5), row 0 at the top; coverage by edge functions with the top-left fill
-//! rule (a pixel on a shared edge belongs to exactly one triangle); depth test on the
-//! interpolated camera-space z; both windings drawn. Normals are interpolated in screen space
+//! (x + 0.5, y + 0.5), row 0 at the top; scan conversion by the DDA of [`crate::raster`]
+//! (edge walking, top-left fill rule: a pixel on a shared edge belongs to exactly one
+//! triangle); depth test on the interpolated camera-space z; both windings drawn. Normals are interpolated in screen space
 //! (as the paper's DDA does): per scanline, the span's end normals are the barycentric
 //! interpolation of the vertex normals at its first and last covered pixel centre, and the
 //! pixels between come from the normal source over that span. Shading is Blinn-Phong with
@@ -137,6 +137,7 @@ pub fn render_phong(mesh: &Mesh, normals: &[DVec3], model: DMat4, cam: &Camera, 
         }
         o
     };
+    let mut dda = crate::raster::DdaCounters::default();
     for t in &mesh.triangles {
         let [ia, ib, ic] = t.map(|i| i as usize);
         let (Some(a), Some(b), Some(c)) = (screen[ia], screen[ib], screen[ic]) else { continue };
@@ -145,51 +146,18 @@ pub fn render_phong(mesh: &Mesh, normals: &[DVec3], model: DMat4, cam: &Camera, 
             continue;
         }
         ctr.triangles += 1;
-        // Orient so that the area is positive (clockwise on the screen, y down).
-        let (p, ids) = if area > 0.0 { ([a, b, c], [ia, ib, ic]) } else { ([a, c, b], [ia, ic, ib]) };
-        let area = area.abs();
-        let edges = [(p[1], p[2]), (p[2], p[0]), (p[0], p[1])];
-        // Top-left rule: in this orientation a top edge is horizontal and runs right, a left
-        // edge runs up.
-        let top_left = edges.map(|(s, e)| {
-            let (dx, dy) = (e.0 - s.0, e.1 - s.1);
-            (dy == 0.0 && dx > 0.0) || dy < 0.0
-        });
-        let ef = |k: usize, x: f64, y: f64| {
-            let (s, e) = edges[k];
-            (e.0 - s.0) * (y - s.1) - (e.1 - s.1) * (x - s.0)
-        };
-        let inside = |x: f64, y: f64| -> Option<[f64; 3]> {
-            let mut l = [0.0; 3];
-            for k in 0..3 {
-                let v = ef(k, x, y);
-                if v < 0.0 || (v == 0.0 && !top_left[k]) {
-                    return None;
-                }
-                l[k] = v / area;
-            }
-            Some(l)
-        };
-        let x0 = p.iter().map(|q| q.0).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
-        let x1 = (p.iter().map(|q| q.0).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(w);
-        let y0 = p.iter().map(|q| q.1).fold(f64::INFINITY, f64::min).floor().max(0.0) as usize;
-        let y1 = (p.iter().map(|q| q.1).fold(f64::NEG_INFINITY, f64::max).ceil() as usize).min(h);
-        let zs = ids.map(|i| cs[i].z);
-        let nv = ids.map(|i| ns[i]);
-        let lerp_n = |l: [f64; 3]| nv[0] * l[0] + nv[1] * l[1] + nv[2] * l[2];
-        for y in y0..y1 {
-            let yc = y as f64 + 0.5;
-            let covered: Vec<(usize, [f64; 3])> = (x0..x1).filter_map(|x| inside(x as f64 + 0.5, yc).map(|l| (x, l))).collect();
-            let (Some(first), Some(last)) = (covered.first(), covered.last()) else { continue };
-            ctr.spans += 1;
-            let steps = (last.0 - first.0 + 1) as u32;
-            let (na, nb) = (lerp_n(first.1).normalize_or_zero(), lerp_n(last.1).normalize_or_zero());
+        let sv = |i: usize, p: (f64, f64)| crate::raster::ScreenVertex { x: p.0, y: p.1, attrs: vec![cs[i].z, ns[i].x, ns[i].y, ns[i].z] };
+        let (va, vb, vc) = (sv(ia, a), sv(ib, b), sv(ic, c));
+        crate::raster::scan_triangle([&va, &vb, &vc], cam.width, cam.height, &mut dda, |span| {
+            let n_at = |v: &[f64]| DVec3::new(v[1], v[2], v[3]);
+            let steps = span.count;
+            let (na, nb) = (n_at(&span.at(0)).normalize_or_zero(), n_at(&span.at(steps - 1)).normalize_or_zero());
             let span_normals: Option<Vec<DVec3>> = match src {
                 NormalSource::Linear => None,
                 NormalSource::Slerp => Some((0..steps).map(|k| slerp(na, nb, if steps == 1 { 0.0 } else { k as f64 / (steps - 1) as f64 })).collect()),
                 NormalSource::Cordic { interp, iters } => {
-                    let span = interp.to_polar(na.to_array()).and_then(|pa| interp.to_polar(nb.to_array()).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, steps.min(interp.max_steps())));
-                    match span {
+                    let setup = interp.to_polar(na.to_array()).and_then(|pa| interp.to_polar(nb.to_array()).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, steps.min(interp.max_steps())));
+                    match setup {
                         Ok(s) if steps <= interp.max_steps() => {
                             ctr.cordic_vectors += steps as u64;
                             let core = interp.cordic();
@@ -199,22 +167,23 @@ pub fn render_phong(mesh: &Mesh, normals: &[DVec3], model: DMat4, cam: &Camera, 
                     }
                 }
             };
-            ctr.fragments += covered.len() as u64;
-            for (x, l) in &covered {
-                let z = zs[0] * l[0] + zs[1] * l[1] + zs[2] * l[2];
-                let i = y * w + x;
-                if z <= depth[i] {
-                    continue;
+            ctr.spans += 1;
+            ctr.fragments += steps as u64;
+            let y = span.y as usize;
+            span.walk(|x, at| {
+                let i = y * w + x as usize;
+                if at[0] <= depth[i] {
+                    return;
                 }
-                depth[i] = z;
+                depth[i] = at[0];
                 let n = match &span_normals {
-                    Some(v) => v[x - first.0],
-                    None => lerp_n(*l).normalize_or_zero(),
+                    Some(v) => v[(x - span.x0) as usize],
+                    None => n_at(at).normalize_or_zero(),
                 };
                 rgb[i] = shade(n);
                 ctr.pixels_shaded += 1;
-            }
-        }
+            });
+        });
     }
     (Frame { width: cam.width, height: cam.height, rgb }, ctr)
 }
