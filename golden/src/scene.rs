@@ -1,0 +1,784 @@
+//! Scene files (TOML): camera, viewing geometry, animation, lights and objects, parsed with
+//! serde and validated into a [`Scene`]. Every error names the file, the line and the key.
+//!
+//! ```toml
+//! [camera]
+//! position = [0, 2, 8]       # world units
+//! look_at = [0, 1, 0]
+//! up = [0, 1, 0]             # optional
+//! fov = 45                   # vertical, degrees
+//! viewport = [640, 480]
+//!
+//! [viewing]                  # optional: turns pixels into degrees of visual angle
+//! distance_m = 0.6           # viewer to display
+//! display_width_m = 0.4
+//!
+//! [animation]                # optional
+//! frames = 10
+//! fps = 30
+//! subframes = 8              # motion-blur sub-frames (for frames with moving objects)
+//! shutter = 1.0              # fraction of the frame time the shutter is open
+//!
+//! [[light]]
+//! kind = "directional"       # or "point" with position = [...]
+//! direction = [0.4, 0.7, 0.6]   # towards the light
+//! color = [1, 1, 1]
+//! intensity = 1.0
+//!
+//! [[object]]
+//! name = "teapot"
+//! mesh = "../../shared/data/teapot.obj"   # relative to the scene file; or shape = "sphere" | "cube" | "plane"
+//! position = [0, 0, 0]
+//! rotation = [0, 30, 0]      # degrees about x, y, z (applied z, y, x... see `Object::model`)
+//! scale = [1, 1, 1]
+//! velocity = [2, 0, 0]       # world units per second
+//! angular_velocity = [0, 90, 0]   # degrees per second
+//! shading = "phong"          # flat | gouraud | phong | fast-phong
+//! normals = "cordic"         # linear | slerp | cordic (Phong)
+//! cordic = { preset = "paper", iters = 8 }
+//! cull_back = true
+//! [object.material]
+//! color = [0.8, 0.5, 0.2]
+//! ka = 0.1
+//! kd = 0.7
+//! ks = 0.4
+//! shininess = 30
+//! texture = "../../shared/data/brick.png"
+//! wrap = "repeat"            # or clamp
+//! filter = "trilinear"       # or bilinear
+//! arith = "paper"            # or lerp8
+//! k = 0.0                    # MAC weight threshold
+//! msbs = 0                   # equal-texel merging
+//! uv = "auto"                # auto (the mesh's own, else spherical) | planar | spherical | cylindrical
+//! uv_scale = [1, 1]
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use glam::{DMat4, DVec3};
+use serde::Deserialize;
+
+use crate::cordic::{CordicParams, Preset};
+use crate::interp::{Interp, InterpConfig};
+use crate::texture::{Arith, Filter, FilterConfig, FilterUnit, Sampler, Texture, Wrap};
+
+/// A scene that cannot be used: file, line (when known), key, what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}{}: `{key}`: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct SceneError {
+    pub file: String,
+    pub line: Option<usize>,
+    pub key: String,
+    pub message: String,
+}
+
+fn d3(v: [f64; 3]) -> DVec3 {
+    DVec3::from_array(v)
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct SceneSpec {
+    camera: CameraSpec,
+    #[serde(default)]
+    viewing: Viewing,
+    #[serde(default)]
+    animation: Animation,
+    #[serde(default = "default_background")]
+    background: [f64; 3],
+    /// Ambient light intensity I_a.
+    #[serde(default = "one")]
+    ambient: f64,
+    #[serde(default, rename = "light")]
+    lights: Vec<LightSpec>,
+    #[serde(default, rename = "object")]
+    objects: Vec<ObjectSpec>,
+}
+
+fn default_background() -> [f64; 3] {
+    [0.0, 0.0, 0.0]
+}
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+struct CameraSpec {
+    position: [f64; 3],
+    look_at: [f64; 3],
+    #[serde(default = "up")]
+    up: [f64; 3],
+    fov: f64,
+    viewport: [u32; 2],
+}
+
+fn up() -> [f64; 3] {
+    [0.0, 1.0, 0.0]
+}
+
+/// The viewing geometry that turns pixels into degrees of visual angle.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Viewing {
+    /// Viewer to display, metres.
+    pub distance_m: f64,
+    /// Width of the displayed viewport, metres.
+    pub display_width_m: f64,
+}
+
+impl Default for Viewing {
+    fn default() -> Self {
+        Viewing { distance_m: 0.6, display_width_m: 0.4 }
+    }
+}
+
+impl Viewing {
+    /// Pixels per degree of visual angle at the centre of a viewport `width` pixels wide.
+    pub fn pixels_per_degree(&self, width: u32) -> f64 {
+        let px_m = self.display_width_m / width as f64;
+        1.0f64.to_radians().tan() * self.distance_m / px_m
+    }
+}
+
+/// Frames, rate, motion blur.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Animation {
+    #[serde(default = "one_u32")]
+    pub frames: u32,
+    #[serde(default = "fps")]
+    pub fps: f64,
+    #[serde(default = "subframes")]
+    pub subframes: u32,
+    #[serde(default = "one")]
+    pub shutter: f64,
+}
+
+fn one_u32() -> u32 {
+    1
+}
+fn fps() -> f64 {
+    30.0
+}
+fn subframes() -> u32 {
+    8
+}
+
+impl Default for Animation {
+    fn default() -> Self {
+        Animation { frames: 1, fps: 30.0, subframes: 8, shutter: 1.0 }
+    }
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+enum LightSpec {
+    Directional {
+        direction: [f64; 3],
+        #[serde(default = "white")]
+        color: [f64; 3],
+        #[serde(default = "one")]
+        intensity: f64,
+    },
+    Point {
+        position: [f64; 3],
+        #[serde(default = "white")]
+        color: [f64; 3],
+        #[serde(default = "one")]
+        intensity: f64,
+    },
+}
+
+fn white() -> [f64; 3] {
+    [1.0, 1.0, 1.0]
+}
+
+/// A light: colour times intensity, and where it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// Towards the light, unit length.
+    Directional { direction: DVec3, color: DVec3 },
+    Point { position: DVec3, color: DVec3 },
+}
+
+/// Shading algorithm of an object.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShadingMode {
+    /// One lighting evaluation per triangle (at its centroid, face normal).
+    Flat,
+    /// Eq. 1 per vertex without the specular term, intensities interpolated.
+    Gouraud,
+    /// Eq. 1 per pixel, the normal interpolated.
+    Phong,
+    /// Phong with the specular power replaced by Eq. 11.
+    FastPhong,
+}
+
+/// Where a Phong pixel's normal comes from.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NormalMode {
+    /// f64 linear interpolation, then normalization.
+    Linear,
+    /// f64 spherical interpolation over each span.
+    Slerp,
+    /// The bit-accurate CORDIC vector interpolator.
+    Cordic,
+}
+
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+enum ShapeSpec {
+    Sphere,
+    Cube,
+    Plane,
+}
+
+/// How texture coordinates are made for a mesh without its own.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UvMap {
+    Auto,
+    Planar,
+    Spherical,
+    Cylindrical,
+}
+
+#[derive(Deserialize, Debug, Clone, Default)]
+#[serde(deny_unknown_fields)]
+struct CordicSpec {
+    preset: Option<Preset>,
+    width: Option<u32>,
+    rom_iterations: Option<u32>,
+    iters: Option<u32>,
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+struct MaterialSpec {
+    #[serde(default = "grey")]
+    color: [f64; 3],
+    #[serde(default = "ka")]
+    ka: f64,
+    #[serde(default = "kd")]
+    kd: f64,
+    #[serde(default = "ks")]
+    ks: f64,
+    #[serde(default = "shininess")]
+    shininess: f64,
+    texture: Option<PathBuf>,
+    #[serde(default = "repeat")]
+    wrap: Wrap,
+    #[serde(default = "trilinear")]
+    filter: Filter,
+    #[serde(default = "paper")]
+    arith: Arith,
+    #[serde(default)]
+    k: f64,
+    #[serde(default)]
+    msbs: u32,
+    #[serde(default = "auto")]
+    uv: UvMap,
+    #[serde(default = "uv_scale")]
+    uv_scale: [f64; 2],
+}
+
+fn grey() -> [f64; 3] {
+    [0.8, 0.8, 0.8]
+}
+fn ka() -> f64 {
+    0.1
+}
+fn kd() -> f64 {
+    0.7
+}
+fn ks() -> f64 {
+    0.3
+}
+fn shininess() -> f64 {
+    20.0
+}
+fn repeat() -> Wrap {
+    Wrap::Repeat
+}
+fn trilinear() -> Filter {
+    Filter::Trilinear
+}
+fn paper() -> Arith {
+    Arith::Paper
+}
+fn auto() -> UvMap {
+    UvMap::Auto
+}
+fn uv_scale() -> [f64; 2] {
+    [1.0, 1.0]
+}
+
+impl Default for MaterialSpec {
+    fn default() -> Self {
+        toml::from_str("").expect("every material field has a default")
+    }
+}
+
+#[derive(Deserialize, Debug, Clone)]
+#[serde(deny_unknown_fields)]
+struct ObjectSpec {
+    name: String,
+    mesh: Option<PathBuf>,
+    shape: Option<ShapeSpec>,
+    /// Subdivisions of a built-in shape.
+    segments: Option<u32>,
+    #[serde(default)]
+    position: [f64; 3],
+    #[serde(default)]
+    rotation: [f64; 3],
+    #[serde(default = "white")]
+    scale: [f64; 3],
+    #[serde(default)]
+    velocity: [f64; 3],
+    #[serde(default)]
+    angular_velocity: [f64; 3],
+    #[serde(default = "phong")]
+    shading: ShadingMode,
+    #[serde(default = "linear")]
+    normals: NormalMode,
+    cordic: Option<CordicSpec>,
+    #[serde(default)]
+    cull_back: bool,
+    #[serde(default)]
+    material: MaterialSpec,
+}
+
+fn phong() -> ShadingMode {
+    ShadingMode::Phong
+}
+fn linear() -> NormalMode {
+    NormalMode::Linear
+}
+
+/// Triangles with per-vertex normals and (optionally) texture coordinates, object space.
+#[derive(Clone, Debug)]
+pub struct MeshData {
+    pub positions: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub uvs: Option<Vec<[f64; 2]>>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl MeshData {
+    /// A UV sphere of radius 1, `n` segments around and n / 2 from pole to pole.
+    pub fn sphere(n: u32) -> MeshData {
+        let (nu, nv) = (n.max(3), (n / 2).max(2));
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        for j in 0..=nv {
+            let phi = std::f64::consts::PI * (j as f64 / nv as f64 - 0.5);
+            for i in 0..=nu {
+                let th = std::f64::consts::TAU * i as f64 / nu as f64;
+                let p = DVec3::new(phi.cos() * th.cos(), phi.sin(), -phi.cos() * th.sin());
+                m.positions.push(p);
+                m.normals.push(p);
+                m.uvs.as_mut().unwrap().push([i as f64 / nu as f64, 1.0 - j as f64 / nv as f64]);
+            }
+        }
+        let row = nu + 1;
+        for j in 0..nv {
+            for i in 0..nu {
+                let (a, b, c, d) = (j * row + i, j * row + i + 1, (j + 1) * row + i + 1, (j + 1) * row + i);
+                m.triangles.push([a, b, c]);
+                m.triangles.push([a, c, d]);
+            }
+        }
+        m
+    }
+
+    /// A cube from -1 to 1, `n` x `n` quads per face, flat normals, each face's UVs 0..1.
+    pub fn cube(n: u32) -> MeshData {
+        let n = n.max(1);
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        let faces = [(DVec3::X, DVec3::NEG_Z, DVec3::Y), (DVec3::NEG_X, DVec3::Z, DVec3::Y), (DVec3::Y, DVec3::X, DVec3::NEG_Z), (DVec3::NEG_Y, DVec3::X, DVec3::Z), (DVec3::Z, DVec3::X, DVec3::Y), (DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y)];
+        for (nrm, u, v) in faces {
+            let base = m.positions.len() as u32;
+            for j in 0..=n {
+                for i in 0..=n {
+                    let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                    m.positions.push(nrm + u * (2.0 * s - 1.0) + v * (2.0 * t - 1.0));
+                    m.normals.push(nrm);
+                    m.uvs.as_mut().unwrap().push([s, 1.0 - t]);
+                }
+            }
+            for j in 0..n {
+                for i in 0..n {
+                    let (a, b, c, d) = (base + j * (n + 1) + i, base + j * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i);
+                    m.triangles.push([a, b, c]);
+                    m.triangles.push([a, c, d]);
+                }
+            }
+        }
+        m
+    }
+
+    /// The square -1..1 in the xz plane facing +y, `n` x `n` quads, UVs 0..1.
+    pub fn plane(n: u32) -> MeshData {
+        let n = n.max(1);
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        for j in 0..=n {
+            for i in 0..=n {
+                let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                m.positions.push(DVec3::new(2.0 * s - 1.0, 0.0, 2.0 * t - 1.0));
+                m.normals.push(DVec3::Y);
+                m.uvs.as_mut().unwrap().push([s, t]);
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
+                m.triangles.push([a, c, b]);
+                m.triangles.push([a, d, c]);
+            }
+        }
+        m
+    }
+
+    /// Generated texture coordinates, from the bounding box.
+    fn generate_uvs(&mut self, map: UvMap) {
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for &p in &self.positions {
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        let c = (lo + hi) * 0.5;
+        let size = (hi - lo).max(DVec3::splat(1e-12));
+        let uv = |p: DVec3| -> [f64; 2] {
+            let d = p - c;
+            match map {
+                UvMap::Planar => [(p.x - lo.x) / size.x, (p.z - lo.z) / size.z],
+                UvMap::Cylindrical => [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, (p.y - lo.y) / size.y],
+                UvMap::Spherical | UvMap::Auto => {
+                    let r = d.length().max(1e-12);
+                    [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, 0.5 - (d.y / r).asin() / std::f64::consts::PI]
+                }
+            }
+        };
+        self.uvs = Some(self.positions.iter().map(|&p| uv(p)).collect());
+    }
+}
+
+/// An object's material; the texture comes with its sampler.
+#[derive(Clone, Debug)]
+pub struct Material {
+    pub color: DVec3,
+    pub ka: f64,
+    pub kd: f64,
+    pub ks: f64,
+    pub shininess: f64,
+    pub texture: Option<(Arc<Texture>, Sampler)>,
+    pub uv_scale: [f64; 2],
+}
+
+/// A validated object.
+#[derive(Clone, Debug)]
+pub struct Object {
+    pub name: String,
+    pub mesh: Arc<MeshData>,
+    pub position: DVec3,
+    /// Degrees about x, y, z.
+    pub rotation: DVec3,
+    pub scale: DVec3,
+    pub velocity: DVec3,
+    pub angular_velocity: DVec3,
+    pub shading: ShadingMode,
+    pub normals: NormalMode,
+    /// The CORDIC interpolator and its runtime iterations (Phong with `normals = "cordic"`).
+    pub cordic: Option<(Arc<Interp>, u32)>,
+    pub cull_back: bool,
+    pub material: Material,
+}
+
+impl Object {
+    /// Whether the object moves.
+    pub fn moving(&self) -> bool {
+        self.velocity != DVec3::ZERO || self.angular_velocity != DVec3::ZERO
+    }
+
+    /// Object to world at time t (seconds): scale, then rotation about x, y, z (in that order),
+    /// then translation; motion adds velocity t and angular velocity t.
+    pub fn model(&self, t: f64) -> DMat4 {
+        let r = (self.rotation + self.angular_velocity * t) * (std::f64::consts::PI / 180.0);
+        DMat4::from_translation(self.position + self.velocity * t)
+            * DMat4::from_rotation_z(r.z)
+            * DMat4::from_rotation_y(r.y)
+            * DMat4::from_rotation_x(r.x)
+            * DMat4::from_scale(self.scale)
+    }
+}
+
+/// The camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub position: DVec3,
+    pub look_at: DVec3,
+    pub up: DVec3,
+    pub fov_deg: f64,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A validated scene.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub file: PathBuf,
+    pub camera: Camera,
+    pub viewing: Viewing,
+    pub animation: Animation,
+    pub background: DVec3,
+    pub ambient: f64,
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+}
+
+/// The line of `key` (a serde path like `object[1].material.ks`) in the TOML text, found by
+/// walking the table headers.
+fn locate(text: &str, key: &str) -> Option<usize> {
+    let mut parts: Vec<(String, Option<usize>)> = Vec::new();
+    for seg in key.split('.') {
+        match seg.split_once('[') {
+            Some((name, rest)) => parts.push((name.to_string(), rest.trim_end_matches(']').parse().ok())),
+            None => parts.push((seg.to_string(), None)),
+        }
+    }
+    let leaf = parts.pop()?.0;
+    // The table the key lives in, e.g. "object" #1, then "object.material".
+    let mut table = String::new();
+    let mut index = None;
+    for (name, idx) in &parts {
+        if !table.is_empty() {
+            table.push('.');
+        }
+        table.push_str(name);
+        if idx.is_some() {
+            index = *idx;
+        }
+    }
+    let array_name = parts.iter().find(|p| p.1.is_some()).map(|p| p.0.clone());
+    let mut seen = -1i64;
+    let mut current = String::new();
+    let mut in_target = table.is_empty();
+    let mut fallback = None;
+    for (n, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if let Some(h) = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
+            current = h.trim().to_string();
+            if Some(&current) == array_name.as_ref() {
+                seen += 1;
+            }
+        } else if let Some(h) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            current = h.trim().to_string();
+        } else {
+            let (k, _) = l.split_once('=').unwrap_or(("", ""));
+            if k.trim() == leaf || k.trim().trim_matches('"') == leaf {
+                if in_target {
+                    return Some(n + 1);
+                }
+            }
+            // A key inside an inline table of the target (e.g. cordic = { iters = 9 }).
+            if in_target && l.contains(&format!("{leaf} =")) {
+                fallback = fallback.or(Some(n + 1));
+            }
+            continue;
+        }
+        in_target = current == table && (index.is_none() || seen == index.unwrap_or(0) as i64);
+        if in_target && table.is_empty() {
+            in_target = false;
+        }
+        if !in_target && current.split('.').next() == table.split('.').next() && parts.len() > 1 {
+            // Sub-table of the indexed array element: [object.material] after the right [[object]].
+            in_target = current == table && seen == index.unwrap_or(0) as i64;
+        }
+        if in_target {
+            fallback = fallback.or(Some(n + 1));
+        }
+    }
+    if table.is_empty() {
+        return text.lines().position(|l| l.trim_start().starts_with(&format!("{leaf} ")) || l.trim_start().starts_with(&format!("{leaf}="))).map(|n| n + 1);
+    }
+    fallback
+}
+
+impl Scene {
+    /// Read and validate a scene file.
+    pub fn load(path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError { file: file.clone(), line: None, key: String::new(), message: e.to_string() })?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parse scene text; relative paths are relative to `path`'s folder.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene, SceneError> {
+        let file = path.display().to_string();
+        let de = toml::Deserializer::new(text);
+        let spec: SceneSpec = serde_path_to_error::deserialize(de).map_err(|e| {
+            let key = e.path().to_string();
+            let inner = e.into_inner();
+            let line = inner.span().map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1).or_else(|| locate(text, &key));
+            SceneError { file: file.clone(), line, key, message: inner.message().trim().to_string() }
+        })?;
+        let err = |key: String, message: String| SceneError { file: file.clone(), line: locate(text, &key), key, message };
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let c = &spec.camera;
+        if !(c.fov > 0.0 && c.fov < 180.0) {
+            return Err(err("camera.fov".into(), format!("{} is not in (0, 180) degrees", c.fov)));
+        }
+        if c.viewport.iter().any(|&v| v == 0 || v > 8192) {
+            return Err(err("camera.viewport".into(), format!("{:?} must be 1..=8192 pixels each way", c.viewport)));
+        }
+        if d3(c.position) == d3(c.look_at) {
+            return Err(err("camera.look_at".into(), "equals the camera position".into()));
+        }
+        let a = &spec.animation;
+        if a.frames == 0 || !(a.fps > 0.0) || a.subframes == 0 || a.subframes > 256 || !(a.shutter > 0.0 && a.shutter <= 1.0) {
+            return Err(err("animation".into(), "frames and subframes (at most 256) must be positive, fps positive, shutter in (0, 1]".into()));
+        }
+        if !(spec.viewing.distance_m > 0.0 && spec.viewing.display_width_m > 0.0) {
+            return Err(err("viewing".into(), "distance_m and display_width_m must be positive".into()));
+        }
+        let mut lights = Vec::new();
+        for (i, l) in spec.lights.iter().enumerate() {
+            lights.push(match l {
+                LightSpec::Directional { direction, color, intensity } => {
+                    let d = d3(*direction);
+                    if !(d.length() > 0.0) {
+                        return Err(err(format!("light[{i}].direction"), "has no direction".into()));
+                    }
+                    Light::Directional { direction: d.normalize(), color: d3(*color) * *intensity }
+                }
+                LightSpec::Point { position, color, intensity } => Light::Point { position: d3(*position), color: d3(*color) * *intensity },
+            });
+        }
+        let mut objects = Vec::new();
+        for (i, o) in spec.objects.iter().enumerate() {
+            let key = |k: &str| format!("object[{i}].{k}");
+            let n = o.segments.unwrap_or(16);
+            let mut mesh = match (&o.mesh, o.shape) {
+                (Some(m), None) => {
+                    let p = dir.join(m);
+                    let mesh = crate::mesh::Mesh::load_obj(&p).map_err(|e| err(key("mesh"), e.to_string()))?;
+                    let normals = mesh.vertex_normals().into_iter().map(|n| n.unwrap_or(DVec3::Y)).collect();
+                    MeshData { positions: mesh.positions, normals, uvs: None, triangles: mesh.triangles }
+                }
+                (None, Some(ShapeSpec::Sphere)) => MeshData::sphere(n.max(8)),
+                (None, Some(ShapeSpec::Cube)) => MeshData::cube(o.segments.unwrap_or(1)),
+                (None, Some(ShapeSpec::Plane)) => MeshData::plane(o.segments.unwrap_or(1)),
+                _ => return Err(err(key("mesh"), "give exactly one of `mesh` (an OBJ file) and `shape` (sphere, cube, plane)".into())),
+            };
+            let m = &o.material;
+            for (k, v) in [("ka", m.ka), ("kd", m.kd), ("ks", m.ks)] {
+                if !(v >= 0.0 && v.is_finite()) {
+                    return Err(err(key(&format!("material.{k}")), format!("{v} must be a non-negative number")));
+                }
+            }
+            if !(m.shininess >= 1.0) {
+                return Err(err(key("material.shininess"), format!("{} must be at least 1", m.shininess)));
+            }
+            let texture = match &m.texture {
+                None => None,
+                Some(t) => {
+                    let p = dir.join(t);
+                    let tex = Texture::load(&p).map_err(|e| err(key("material.texture"), e.to_string()))?;
+                    if !(0.0..=1.0).contains(&m.k) {
+                        return Err(err(key("material.k"), format!("{} is outside [0, 1]", m.k)));
+                    }
+                    let mut cfg = FilterConfig::preset(crate::texture::TexturePreset::Paper);
+                    cfg.arith = m.arith;
+                    cfg.channels = tex.channels;
+                    cfg.weight_threshold = FilterConfig::threshold_raw(m.k, cfg.frac_bits);
+                    cfg.merge_msbs = m.msbs;
+                    let unit = FilterUnit::new(cfg).map_err(|e| err(key(&format!("material.{}", e.param)), e.message))?;
+                    if mesh.uvs.is_none() || m.uv != UvMap::Auto {
+                        mesh.generate_uvs(m.uv);
+                    }
+                    Some((Arc::new(tex), Sampler { unit, filter: m.filter, wrap: m.wrap }))
+                }
+            };
+            let cordic = match (o.normals, &o.cordic) {
+                (NormalMode::Cordic, spec) => {
+                    let s = spec.clone().unwrap_or_default();
+                    let params = CordicParams { preset: s.preset.or(if s.width.is_none() { Some(Preset::Paper) } else { None }), width: s.width, rom_iterations: s.rom_iterations, ..Default::default() };
+                    let (cfg, _) = params.resolve().map_err(|e| err(key(&format!("cordic.{}", e.param)), e.message))?;
+                    let interp = Interp::new(InterpConfig::for_cordic(cfg.clone(), 12)).map_err(|e| err(key(&format!("cordic.{}", e.param)), e.message))?;
+                    let iters = s.iters.unwrap_or(cfg.iterations);
+                    if iters < cfg.rom_iterations || iters > cfg.iterations {
+                        return Err(err(key("cordic.iters"), format!("{iters} is outside {}..={}", cfg.rom_iterations, cfg.iterations)));
+                    }
+                    Some((Arc::new(interp), iters))
+                }
+                (_, Some(_)) => return Err(err(key("cordic"), "applies only with normals = \"cordic\"".into())),
+                _ => None,
+            };
+            objects.push(Object {
+                name: o.name.clone(),
+                mesh: Arc::new(mesh),
+                position: d3(o.position),
+                rotation: d3(o.rotation),
+                scale: d3(o.scale),
+                velocity: d3(o.velocity),
+                angular_velocity: d3(o.angular_velocity),
+                shading: o.shading,
+                normals: o.normals,
+                cordic,
+                cull_back: o.cull_back,
+                material: Material { color: d3(m.color), ka: m.ka, kd: m.kd, ks: m.ks, shininess: m.shininess, texture, uv_scale: m.uv_scale },
+            });
+        }
+        Ok(Scene {
+            file: path.to_path_buf(),
+            camera: Camera { position: d3(c.position), look_at: d3(c.look_at), up: d3(c.up), fov_deg: c.fov, width: c.viewport[0], height: c.viewport[1] },
+            viewing: spec.viewing,
+            animation: spec.animation,
+            background: d3(spec.background),
+            ambient: spec.ambient,
+            lights,
+            objects,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BASE: &str = "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = 45\nviewport = [64, 48]\n\n[[light]]\nkind = \"directional\"\ndirection = [0, 0, 1]\n\n[[object]]\nname = \"a\"\nshape = \"sphere\"\n\n[[object]]\nname = \"b\"\nshape = \"cube\"\n[object.material]\nks = 0.5\n";
+
+    #[test]
+    fn parses_and_names_file_line_and_key_on_errors() {
+        let s = Scene::parse(BASE, Path::new("s.toml")).unwrap();
+        assert_eq!(s.objects.len(), 2);
+        assert_eq!(s.objects[1].material.ks, 0.5);
+        let bad = BASE.replace("ks = 0.5", "ks = \"x\"");
+        let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
+        assert_eq!((e.key.as_str(), e.line), ("object[1].material.ks", Some(19)), "{e}");
+        let bad = BASE.replace("ks = 0.5", "ks = -1");
+        let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
+        assert_eq!((e.key.as_str(), e.line), ("object[1].material.ks", Some(19)), "{e}");
+        let bad = BASE.replace("fov = 45", "fov = 200");
+        let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
+        assert_eq!((e.key.as_str(), e.line), ("camera.fov", Some(4)), "{e}");
+        assert!(e.to_string().starts_with("s.toml:4: `camera.fov`"), "{e}");
+        let bad = BASE.replace("shape = \"cube\"", "shape = \"cube\"\ncolour = 1");
+        let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
+        assert!(e.message.contains("colour") && e.line == Some(18), "{e}");
+        let bad = BASE.replace("shape = \"sphere\"", "mesh = \"nope.obj\"");
+        let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
+        assert_eq!(e.key, "object[0].mesh");
+        assert!(e.message.contains("nope.obj"), "{e}");
+    }
+
+    #[test]
+    fn pixels_per_degree_from_the_viewing_geometry() {
+        // 0.4 m over 640 px at 0.6 m: tan(1 deg) 0.6 / (0.4 / 640) = 16.76 px per degree.
+        let v = Viewing::default();
+        assert!((v.pixels_per_degree(640) - 16.757).abs() < 0.01);
+    }
+}
