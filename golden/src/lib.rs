@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod power;
 pub mod raster;
 pub mod render;
+pub mod renderer;
 pub mod scene;
 pub mod texture;
 

@@ -59,7 +59,14 @@ impl Span<'_> {
 }
 
 /// Walk a triangle's edges; `span` is called for every scanline with pixels, top to bottom.
-pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut DdaCounters, mut span: impl FnMut(&Span)) {
+pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut DdaCounters, span: impl FnMut(&Span)) {
+    scan_triangle_rows(v, width, 0, height, ctr, span)
+}
+
+/// [`scan_triangle`] restricted to the scanlines `y_lo..y_hi` (a band of the frame); the DDA
+/// starts at the first of them, so every band produces exactly the pixels and attributes the
+/// whole-frame walk does there.
+pub fn scan_triangle_rows(v: [&ScreenVertex; 3], width: u32, y_lo: u32, y_hi: u32, ctr: &mut DdaCounters, mut span: impl FnMut(&Span)) {
     let mut p = v;
     p.sort_by(|a, b| a.y.total_cmp(&b.y));
     let [top, mid, bot] = p;
@@ -71,8 +78,11 @@ pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut D
     let t = (mid.y - top.y) / (bot.y - top.y);
     let long_x = top.x + (bot.x - top.x) * t;
     let mid_left = mid.x < long_x;
-    let row_start = ((top.y - 0.5).ceil().max(0.0)) as i64;
-    let row_end = ((bot.y - 0.5).ceil().min(height as f64)) as i64;
+    let row_start = ((top.y - 0.5).ceil().max(y_lo as f64)) as i64;
+    let row_end = ((bot.y - 0.5).ceil().min(y_hi as f64)) as i64;
+    if row_end <= row_start {
+        return;
+    }
     let mut attrs = vec![0.0; n];
     let mut step = vec![0.0; n];
     // An edge as a DDA: x and attributes at the first scanline centre, per-line increments.
@@ -91,9 +101,9 @@ pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut D
     };
     let y0 = row_start as f64 + 0.5;
     let mut long = edge(top, bot, y0);
-    let split = ((mid.y - 0.5).ceil().max(0.0)) as i64;
-    let mut short = if mid.y > top.y { edge(top, mid, y0) } else { edge(mid, bot, y0) };
-    let mut on_upper = mid.y > top.y;
+    let split = (mid.y - 0.5).ceil() as i64;
+    let mut on_upper = mid.y > top.y && row_start < split;
+    let mut short = if on_upper { edge(top, mid, y0) } else { edge(mid, bot, y0) };
     for y in row_start..row_end {
         if on_upper && y >= split {
             short = edge(mid, bot, y as f64 + 0.5);

@@ -564,7 +564,7 @@ fn locate(text: &str, key: &str) -> Option<usize> {
     }
     let array_name = parts.iter().find(|p| p.1.is_some()).map(|p| p.0.clone());
     let mut seen = -1i64;
-    let mut current = String::new();
+    let mut current: String;
     let mut in_target = table.is_empty();
     let mut fallback = None;
     for (n, line) in text.lines().enumerate() {

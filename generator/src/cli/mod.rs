@@ -11,6 +11,7 @@ mod generate;
 mod info;
 pub mod interp;
 mod plot;
+mod render;
 mod report_accuracy;
 mod report_power;
 mod report_rom;
@@ -52,6 +53,8 @@ pub enum Command {
     },
     /// Generate, simulate on Verilator and Icarus against golden vectors, lint and synthesize.
     Verify(verify::VerifyArgs),
+    /// Render a scene (TOML) through the golden renderer: PNG frames and report.json.
+    Render(render::Render),
     /// Reports computed from the golden models.
     Report {
         #[command(subcommand)]
@@ -263,6 +266,7 @@ pub fn run() -> ExitCode {
         Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
+        Command::Render(r) => render::run(&r),
     };
     match r {
         Ok(code) => code,

@@ -1,0 +1,103 @@
+//! `agr render SCENE.toml --out DIR`: render a scene's frames through the golden renderer,
+//! write a PNG per frame and `report.json` (per frame and object: the modes used, the
+//! counters, and with `--reference` the PSNR against the full-quality reference render).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use golden::render::save_png;
+use golden::renderer::{render_frame, sheet, RenderOptions};
+use golden::scene::Scene;
+use serde_json::json;
+
+use super::table::progress;
+
+#[derive(Args, Debug)]
+pub struct Render {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Frames a..b (b exclusive; default all).
+    #[arg(long, value_parser = parse_range)]
+    pub frames: Option<(u32, u32)>,
+    /// Also render the full-quality reference and report each frame's PSNR against it.
+    #[arg(long)]
+    pub reference: bool,
+    /// With --reference: write reference | approximation | amplified difference sheets.
+    #[arg(long)]
+    pub sheet: bool,
+    /// Amplification of the difference panel.
+    #[arg(long, default_value_t = 8.0)]
+    pub gain: f64,
+}
+
+fn parse_range(s: &str) -> Result<(u32, u32), String> {
+    let (a, b) = s.split_once("..").ok_or_else(|| format!("`{s}` is not a range a..b"))?;
+    let a: u32 = a.parse().map_err(|_| format!("`{a}` is not a frame number"))?;
+    let b: u32 = b.parse().map_err(|_| format!("`{b}` is not a frame number"))?;
+    if b <= a {
+        return Err(format!("`{s}` is empty"));
+    }
+    Ok((a, b))
+}
+
+pub fn run(a: &Render) -> Result<ExitCode> {
+    let scene = Scene::load(&a.scene)?;
+    let total = scene.animation.frames;
+    let (f0, f1) = a.frames.unwrap_or((0, total));
+    anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
+    anyhow::ensure!(!a.sheet || a.reference, "invalid parameter `sheet`: needs --reference");
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    let bar = progress((f1 - f0) as u64, "frames");
+    let mut frames = Vec::new();
+    for i in f0..f1 {
+        let t = std::time::Instant::now();
+        let r = render_frame(&scene, i, &RenderOptions::default());
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        save_png(&r.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
+        let mut psnr = None;
+        if a.reference {
+            let rr = render_frame(&scene, i, &RenderOptions { reference: true });
+            save_png(&rr.frame, &a.out.join(format!("reference_{i:04}.png")))?;
+            psnr = Some(r.frame.psnr(&rr.frame));
+            if a.sheet {
+                save_png(&sheet(&rr.frame, &r.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
+            }
+        }
+        frames.push(json!({
+            "frame": i,
+            "subframes": r.subframes,
+            "render_ms": ms,
+            "psnr_db": psnr.map(|p| if p.is_finite() { json!(p) } else { json!("identical") }),
+            "objects": r.objects,
+        }));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let report = json!({
+        "scene": a.scene.display().to_string(),
+        "viewport": [scene.camera.width, scene.camera.height],
+        "pixels_per_degree": scene.viewing.pixels_per_degree(scene.camera.width),
+        "fps": scene.animation.fps,
+        "frames": frames,
+    });
+    testbench::files::write_atomic(&a.out.join("report.json"), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    for f in &frames {
+        println!(
+            "frame {}: {} sub-frame(s), {:.0} ms{}",
+            f["frame"],
+            f["subframes"],
+            f["render_ms"].as_f64().unwrap_or(0.0),
+            match &f["psnr_db"] {
+                serde_json::Value::Null => String::new(),
+                v => format!(", PSNR {} dB", v.as_f64().map(|p| format!("{p:.2}")).unwrap_or_else(|| v.to_string())),
+            }
+        );
+    }
+    println!("wrote {} frame(s) and report.json to {}", f1 - f0, a.out.display());
+    Ok(ExitCode::SUCCESS)
+}

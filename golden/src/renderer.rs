@@ -1,0 +1,493 @@
+//! The golden renderer: a [`Scene`] through the bit-accurate units, frame by frame.
+//!
+//! Per frame: the still objects are drawn once into a base layer (colour and depth); when
+//! objects move, each of `subframes` sub-frames copies the base, draws the moving objects at
+//! their sub-frame time (spread over the shutter interval) and adds the result into an
+//! accumulation buffer whose mean is the frame (motion blur). A still scene draws one
+//! sub-frame. Per object and triangle: camera-space transform, optional back-face culling,
+//! clipping against the near plane, projection, and the DDA of [`crate::raster`], in
+//! horizontal bands of the frame drawn in parallel (rayon; every pixel belongs to one band, so
+//! the result does not depend on the thread count).
+//!
+//! Shading (Eq. 1 with Blinn's N.H; the viewer direction V is constant per object, from the
+//! object's centre to the eye, so H is constant per directional light, as the paper assumes):
+//!
+//! - flat: one evaluation per triangle, face normal at the centroid;
+//! - Gouraud: Eq. 1 without the specular term at each vertex, the light intensity
+//!   interpolated (the material colour and texture applied per pixel);
+//! - Phong: per pixel with the normal from f64 linear interpolation + normalization, f64
+//!   slerp across each span, or the bit-accurate CORDIC vector interpolator over each span;
+//! - Fast Phong: Phong with (N.H)^s replaced by Eq. 11. The paper prints Eq. 11 as
+//!   ns / ((N.H) - (N.H) ns + ns), which is ns (not 1) at N.H = 1; the operation count it gives
+//!   (one multiplication, subtraction, addition and division) is that of Schlick's
+//!   t / (n - n t + t) with t = N.H, which is what this uses.
+//!
+//! Textures are sampled through the bit-accurate [`Sampler`], with perspective-correct
+//! coordinates and the LOD from their screen-space derivatives; the texel modulates the
+//! material colour. Normals and Gouraud intensities are interpolated linearly in screen space,
+//! as the paper's DDA does.
+
+use glam::{DMat4, DVec3, DVec4};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::raster::{scan_triangle_rows, DdaCounters, ScreenVertex};
+use crate::render::{look_at, slerp, Frame};
+use crate::scene::{Light, NormalMode, Object, Scene, ShadingMode};
+use crate::texture::{Filter, FilterCounters, FilterUnit, Lod, Sampler};
+
+/// Camera-space near plane.
+pub const NEAR: f64 = 0.01;
+/// Rows per parallel band.
+pub const BAND_ROWS: u32 = 16;
+
+/// Options of a render.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct RenderOptions {
+    /// Render the full-quality reference: every object Phong with f64 normals, its texture
+    /// trilinear without MAC reductions, the exact specular power; the same motion blur.
+    pub reference: bool,
+}
+
+/// What one object cost in a frame.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ObjectCounters {
+    pub triangles: u64,
+    pub culled: u64,
+    /// Triangles the near plane cut (each drawn as one or two).
+    pub clipped: u64,
+    pub fragments: u64,
+    pub pixels_shaded: u64,
+    /// Evaluations of Eq. 1 (per pixel, per vertex or per triangle, times the lights).
+    pub lighting_evaluations: u64,
+    pub specular_evaluations: u64,
+    pub cordic_vectors: u64,
+    pub cordic_iterations: u64,
+    pub texture_samples: u64,
+    pub filter: FilterCounters,
+    /// Sub-frames the object was drawn in.
+    pub subframes: u64,
+    pub dda: DdaCounters,
+}
+
+impl ObjectCounters {
+    fn add(&mut self, o: &ObjectCounters) {
+        self.triangles += o.triangles;
+        self.culled += o.culled;
+        self.clipped += o.clipped;
+        self.fragments += o.fragments;
+        self.pixels_shaded += o.pixels_shaded;
+        self.lighting_evaluations += o.lighting_evaluations;
+        self.specular_evaluations += o.specular_evaluations;
+        self.cordic_vectors += o.cordic_vectors;
+        self.cordic_iterations += o.cordic_iterations;
+        self.texture_samples += o.texture_samples;
+        self.filter.add(&o.filter);
+        self.dda.spans += o.dda.spans;
+        self.dda.pixels += o.dda.pixels;
+        self.dda.additions += o.dda.additions;
+    }
+}
+
+/// One object's modes and counters in a frame.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectReport {
+    pub name: String,
+    pub shading: ShadingMode,
+    pub normals: NormalMode,
+    pub cordic_iters: Option<u32>,
+    pub filter: Option<Filter>,
+    pub moving: bool,
+    pub counters: ObjectCounters,
+}
+
+/// A rendered frame and what it cost.
+#[derive(Clone, Debug)]
+pub struct RenderedFrame {
+    pub frame: Frame,
+    pub subframes: u32,
+    pub objects: Vec<ObjectReport>,
+}
+
+/// The modes an object is drawn with (its own, or the reference's).
+#[derive(Clone, Debug)]
+struct Modes<'a> {
+    shading: ShadingMode,
+    normals: NormalMode,
+    sampler: Option<Sampler>,
+    obj: &'a Object,
+}
+
+fn modes<'a>(o: &'a Object, opts: &RenderOptions) -> Modes<'a> {
+    if opts.reference {
+        let sampler = o.material.texture.as_ref().map(|(_, s)| {
+            let mut cfg = s.unit.config().clone();
+            cfg.weight_threshold = 0;
+            cfg.merge_msbs = 0;
+            Sampler { unit: FilterUnit::new(cfg).expect("a valid unit without reductions stays valid"), filter: Filter::Trilinear, wrap: s.wrap }
+        });
+        Modes { shading: ShadingMode::Phong, normals: NormalMode::Linear, sampler, obj: o }
+    } else {
+        Modes { shading: o.shading, normals: o.normals, sampler: o.material.texture.as_ref().map(|(_, s)| s.clone()), obj: o }
+    }
+}
+
+/// A vertex after the camera transform: position, and the attributes clipping carries.
+#[derive(Clone, Debug)]
+struct CamVertex {
+    p: DVec3,
+    n: DVec3,
+    uv: [f64; 2],
+    /// Gouraud light intensity (rgb).
+    light: DVec3,
+}
+
+fn lerp_v(a: &CamVertex, b: &CamVertex, t: f64) -> CamVertex {
+    CamVertex { p: a.p.lerp(b.p, t), n: a.n.lerp(b.n, t), uv: [a.uv[0] + (b.uv[0] - a.uv[0]) * t, a.uv[1] + (b.uv[1] - a.uv[1]) * t], light: a.light.lerp(b.light, t) }
+}
+
+/// Clip a triangle against z = -NEAR (Sutherland-Hodgman): 0, 3 or 4 vertices.
+fn clip_near(tri: [CamVertex; 3]) -> Vec<CamVertex> {
+    let inside = |v: &CamVertex| v.p.z <= -NEAR;
+    if tri.iter().all(inside) {
+        return tri.to_vec();
+    }
+    let mut out = Vec::with_capacity(4);
+    for k in 0..3 {
+        let (a, b) = (&tri[k], &tri[(k + 1) % 3]);
+        if inside(a) {
+            out.push(a.clone());
+        }
+        if inside(a) != inside(b) {
+            let t = (-NEAR - a.p.z) / (b.p.z - a.p.z);
+            out.push(lerp_v(a, b, t));
+        }
+    }
+    out
+}
+
+/// The lights in camera space.
+#[derive(Clone, Copy, Debug)]
+enum CamLight {
+    Dir { l: DVec3, h: DVec3, color: DVec3 },
+    Point { pos: DVec3, color: DVec3 },
+}
+
+struct Shader<'a> {
+    lights: Vec<CamLight>,
+    view_dir: DVec3,
+    ambient: f64,
+    m: &'a crate::scene::Material,
+    fast: bool,
+}
+
+impl Shader<'_> {
+    /// Eq. 1 with N.H; `spec` false for Gouraud's vertex intensities (which leave out the
+    /// colour too: it is applied per pixel).
+    fn eval(&self, n: DVec3, p: DVec3, color: DVec3, spec: bool, ctr: &mut ObjectCounters) -> DVec3 {
+        let mut i = color * (self.m.ka * self.ambient);
+        for l in &self.lights {
+            let (lv, hv, lc) = match *l {
+                CamLight::Dir { l, h, color } => (l, h, color),
+                CamLight::Point { pos, color } => {
+                    let lv = (pos - p).normalize_or_zero();
+                    (lv, (lv + self.view_dir).normalize_or_zero(), color)
+                }
+            };
+            ctr.lighting_evaluations += 1;
+            let nl = n.dot(lv);
+            if nl <= 0.0 {
+                continue;
+            }
+            let mut c = color * (self.m.kd * nl);
+            if spec && self.m.ks > 0.0 {
+                ctr.specular_evaluations += 1;
+                let t = n.dot(hv).max(0.0);
+                let s = self.m.shininess;
+                let power = if self.fast { t / (s - s * t + t) } else { t.powf(s) };
+                c += DVec3::splat(self.m.ks * power);
+            }
+            i += c * lc;
+        }
+        i
+    }
+}
+
+/// Draw one object at time t into colour and depth (bands in parallel).
+fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &mut [f64], ctr: &mut ObjectCounters) {
+    let o = md.obj;
+    let cam = &scene.camera;
+    let (w, h) = (cam.width, cam.height);
+    let view = look_at(cam.position, cam.look_at, cam.up);
+    let model = o.model(t);
+    let mv = view * model;
+    let nm = mv.inverse().transpose();
+    let centre = mv.transform_point3(DVec3::ZERO);
+    let view_dir = (-centre).normalize_or_zero();
+    let lights: Vec<CamLight> = scene
+        .lights
+        .iter()
+        .map(|l| match *l {
+            Light::Directional { direction, color } => {
+                let lv = (view * DVec4::from((direction, 0.0))).truncate().normalize();
+                CamLight::Dir { l: lv, h: (lv + view_dir).normalize_or_zero(), color }
+            }
+            Light::Point { position, color } => CamLight::Point { pos: view.transform_point3(position), color },
+        })
+        .collect();
+    let shader = Shader { lights, view_dir, ambient: scene.ambient, m: &o.material, fast: md.shading == ShadingMode::FastPhong };
+    let mesh = &o.mesh;
+    let tan = (cam.fov_deg.to_radians() / 2.0).tan();
+    let aspect = w as f64 / h as f64;
+    let gouraud = md.shading == ShadingMode::Gouraud;
+    // Vertices in camera space; Gouraud intensities per vertex.
+    let mut vctr = ObjectCounters::default();
+    let verts: Vec<CamVertex> = (0..mesh.positions.len())
+        .map(|i| {
+            let p = mv.transform_point3(mesh.positions[i]);
+            let n = nm.transform_vector3(mesh.normals[i]).normalize_or_zero();
+            let uv = mesh.uvs.as_ref().map(|u| [u[i][0] * o.material.uv_scale[0], u[i][1] * o.material.uv_scale[1]]).unwrap_or([0.0, 0.0]);
+            let light = if gouraud { shader.eval(n, p, DVec3::ONE, false, &mut vctr) } else { DVec3::ZERO };
+            CamVertex { p, n, uv, light }
+        })
+        .collect();
+    ctr.add(&vctr);
+    // Triangle setup: cull, clip, project.
+    struct Setup {
+        v: [ScreenVertex; 3],
+        flat: Option<DVec3>,
+        /// Screen-space gradients of (u iw, v iw, iw): d/dx, d/dy.
+        grad: [[f64; 2]; 3],
+    }
+    let project = |v: &CamVertex| -> ScreenVertex {
+        let iw = 1.0 / -v.p.z;
+        let x = (v.p.x * iw / (tan * aspect) + 1.0) * 0.5 * w as f64;
+        let y = (1.0 - v.p.y * iw / tan) * 0.5 * h as f64;
+        ScreenVertex { x, y, attrs: vec![iw, v.n.x, v.n.y, v.n.z, v.uv[0] * iw, v.uv[1] * iw, v.light.x, v.light.y, v.light.z, v.p.x * iw, v.p.y * iw, v.p.z * iw] }
+    };
+    let mut setups = Vec::new();
+    for tri in &mesh.triangles {
+        ctr.triangles += 1;
+        let [a, b, c] = tri.map(|i| verts[i as usize].clone());
+        let face = (b.p - a.p).cross(c.p - a.p);
+        if o.cull_back && face.dot(a.p) >= 0.0 {
+            ctr.culled += 1;
+            continue;
+        }
+        let flat = if md.shading == ShadingMode::Flat {
+            let n = face.normalize_or_zero();
+            let n = if n.dot(-a.p) < 0.0 { -n } else { n };
+            Some(n)
+        } else {
+            None
+        };
+        let poly = clip_near([a, b, c]);
+        if poly.len() < 3 {
+            continue;
+        }
+        if poly.len() == 4 || poly.iter().any(|v| v.p.z > -NEAR * 1.0000001) {
+            ctr.clipped += 1;
+        }
+        for k in 1..poly.len() - 1 {
+            let sv = [project(&poly[0]), project(&poly[k]), project(&poly[k + 1])];
+            let (x0, y0) = (sv[0].x, sv[0].y);
+            let (dx1, dy1, dx2, dy2) = (sv[1].x - x0, sv[1].y - y0, sv[2].x - x0, sv[2].y - y0);
+            let det = dx1 * dy2 - dx2 * dy1;
+            if det.abs() < 1e-12 {
+                continue;
+            }
+            let grad = [4usize, 5, 0].map(|a| {
+                let (d1, d2) = (sv[1].attrs[a] - sv[0].attrs[a], sv[2].attrs[a] - sv[0].attrs[a]);
+                [(d1 * dy2 - d2 * dy1) / det, (dx1 * d2 - dx2 * d1) / det]
+            });
+            let flat_color = flat.map(|n| {
+                let centroid = (poly[0].p + poly[k].p + poly[k + 1].p) / 3.0;
+                let mut c2 = ObjectCounters::default();
+                let col = shader.eval(n, centroid, o.material.color, true, &mut c2);
+                ctr.lighting_evaluations += c2.lighting_evaluations;
+                ctr.specular_evaluations += c2.specular_evaluations;
+                col
+            });
+            setups.push(Setup { v: sv, flat: flat_color, grad });
+        }
+    }
+    // Bands in parallel.
+    let rows = BAND_ROWS as usize * w as usize;
+    let band_ctrs: Vec<ObjectCounters> = color
+        .par_chunks_mut(rows)
+        .zip(depth.par_chunks_mut(rows))
+        .enumerate()
+        .map(|(b, (col, dep))| {
+            let mut bc = ObjectCounters::default();
+            let mut dda = DdaCounters::default();
+            let y_lo = b as u32 * BAND_ROWS;
+            let y_hi = (y_lo + BAND_ROWS).min(h);
+            for s in &setups {
+                scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| {
+                    shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc);
+                });
+            }
+            bc.dda = dda;
+            bc
+        })
+        .collect();
+    for b in &band_ctrs {
+        ctr.add(b);
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]; 3], span: &crate::raster::Span, y_lo: u32, w: u32, col: &mut [DVec3], dep: &mut [f64], ctr: &mut ObjectCounters) {
+    let o = md.obj;
+    let n_at = |a: &[f64]| DVec3::new(a[1], a[2], a[3]);
+    let phong = matches!(md.shading, ShadingMode::Phong | ShadingMode::FastPhong);
+    let steps = span.count;
+    let span_normals: Option<Vec<DVec3>> = if phong && md.normals != NormalMode::Linear {
+        let (na, nb) = (n_at(&span.at(0)).normalize_or_zero(), n_at(&span.at(steps - 1)).normalize_or_zero());
+        match (md.normals, &o.cordic) {
+            (NormalMode::Slerp, _) => Some((0..steps).map(|k| slerp(na, nb, if steps == 1 { 0.0 } else { k as f64 / (steps - 1) as f64 })).collect()),
+            (NormalMode::Cordic, Some((interp, iters))) => {
+                // Spans longer than the step counter are cut into pieces.
+                let max = interp.max_steps();
+                let mut out = Vec::with_capacity(steps as usize);
+                let mut k0 = 0;
+                while k0 < steps {
+                    let k1 = (k0 + max).min(steps);
+                    let (a, b) = (n_at(&span.at(k0)).normalize_or_zero(), n_at(&span.at(k1 - 1)).normalize_or_zero());
+                    let core = interp.cordic();
+                    let vecs = interp.to_polar(a.to_array()).and_then(|pa| interp.to_polar(b.to_array()).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
+                    match vecs {
+                        Ok(s) => out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::new(core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])))),
+                        Err(_) => out.extend((k0..k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
+                    }
+                    k0 = k1;
+                }
+                ctr.cordic_vectors += steps as u64;
+                ctr.cordic_iterations += steps as u64 * *iters as u64;
+                Some(out)
+            }
+            _ => None,
+        }
+    } else {
+        None
+    };
+    let yl = (span.y - y_lo) as usize;
+    let tex = o.material.texture.as_ref().zip(md.sampler.as_ref());
+    ctr.fragments += steps as u64;
+    span.walk(|x, a| {
+        let i = yl * w as usize + x as usize;
+        let iw = a[0];
+        if iw <= dep[i] {
+            return;
+        }
+        dep[i] = iw;
+        ctr.pixels_shaded += 1;
+        let mut base = o.material.color;
+        if let Some(((texture, _), sampler)) = tex {
+            let (u, v) = (a[4] / iw, a[5] / iw);
+            let d = |g: [f64; 2], num: f64| -> [f64; 2] { [(g[0] * iw - num * grad[2][0]) / (iw * iw), (g[1] * iw - num * grad[2][1]) / (iw * iw)] };
+            let (du, dv) = (d(grad[0], a[4]), d(grad[1], a[5]));
+            let lod = Lod::Derivatives { ds_dx: du[0], dt_dx: dv[0], ds_dy: du[1], dt_dy: dv[1] };
+            if let Ok(t) = sampler.sample(texture, u, v, lod, &mut ctr.filter) {
+                ctr.texture_samples += 1;
+                let max = ((1u32 << texture.bits) - 1) as f64;
+                let tc = if texture.channels == 1 { DVec3::splat(t[0] as f64 / max) } else { DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64) / max };
+                base *= tc;
+            }
+        }
+        let c = match md.shading {
+            ShadingMode::Flat => {
+                let f = flat.unwrap_or(DVec3::ZERO);
+                // The flat colour was evaluated with the material colour; a texture modulates it.
+                if tex.is_some() { f * base / o.material.color.max(DVec3::splat(1e-12)) } else { f }
+            }
+            ShadingMode::Gouraud => DVec3::new(a[6], a[7], a[8]) * base,
+            _ => {
+                let n = match &span_normals {
+                    Some(v) => v[(x - span.x0) as usize],
+                    None => n_at(a).normalize_or_zero(),
+                };
+                let p = DVec3::new(a[9], a[10], a[11]) / iw;
+                shader.eval(n, p, base, true, ctr)
+            }
+        };
+        col[i] = c;
+    });
+}
+
+/// Render frame `index` of a scene.
+pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> RenderedFrame {
+    let cam = &scene.camera;
+    let n = (cam.width * cam.height) as usize;
+    let t0 = index as f64 / scene.animation.fps;
+    let all: Vec<Modes> = scene.objects.iter().map(|o| modes(o, opts)).collect();
+    let mut reports: Vec<ObjectCounters> = vec![ObjectCounters::default(); all.len()];
+    let mut base_col = vec![scene.background; n];
+    let mut base_dep = vec![0.0f64; n];
+    for (k, md) in all.iter().enumerate() {
+        if !md.obj.moving() {
+            draw_object(scene, md, t0, &mut base_col, &mut base_dep, &mut reports[k]);
+            reports[k].subframes = 1;
+        }
+    }
+    let moving = all.iter().any(|m| m.obj.moving());
+    let subframes = if moving { scene.animation.subframes } else { 1 };
+    let final_col = if moving {
+        let mut acc = vec![DVec3::ZERO; n];
+        let dt = scene.animation.shutter / scene.animation.fps;
+        for s in 0..subframes {
+            let ts = t0 + dt * ((s as f64 + 0.5) / subframes as f64 - 0.5);
+            let mut col = base_col.clone();
+            let mut dep = base_dep.clone();
+            for (k, md) in all.iter().enumerate() {
+                if md.obj.moving() {
+                    draw_object(scene, md, ts, &mut col, &mut dep, &mut reports[k]);
+                    reports[k].subframes += 1;
+                }
+            }
+            for (a, c) in acc.iter_mut().zip(&col) {
+                *a += c.clamp(DVec3::ZERO, DVec3::ONE);
+            }
+        }
+        acc.into_iter().map(|c| c / subframes as f64).collect()
+    } else {
+        base_col
+    };
+    let rgb = final_col.iter().map(|c| [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)).collect();
+    let objects = all
+        .iter()
+        .zip(reports)
+        .map(|(m, counters)| ObjectReport {
+            name: m.obj.name.clone(),
+            shading: m.shading,
+            normals: m.normals,
+            cordic_iters: (m.normals == NormalMode::Cordic && matches!(m.shading, ShadingMode::Phong | ShadingMode::FastPhong)).then(|| m.obj.cordic.as_ref().map(|c| c.1)).flatten(),
+            filter: m.sampler.as_ref().map(|s| s.filter),
+            moving: m.obj.moving(),
+            counters,
+        })
+        .collect();
+    RenderedFrame { frame: Frame { width: cam.width, height: cam.height, rgb }, subframes, objects }
+}
+
+/// A sheet of three frames side by side: reference, approximation, and their absolute
+/// difference amplified by `gain`.
+pub fn sheet(reference: &Frame, approx: &Frame, gain: f64) -> Frame {
+    let (w, h) = (reference.width, reference.height);
+    let mut rgb = vec![[0u8; 3]; (3 * w * h) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            let o = (y * 3 * w) as usize;
+            rgb[o + x as usize] = reference.rgb[i];
+            rgb[o + (w + x) as usize] = approx.rgb[i];
+            rgb[o + (2 * w + x) as usize] = [0, 1, 2].map(|k| ((reference.rgb[i][k] as f64 - approx.rgb[i][k] as f64).abs() * gain).min(255.0) as u8);
+        }
+    }
+    Frame { width: 3 * w, height: h, rgb }
+}
+
+/// The model matrix of nothing: kept for callers that draw meshes without a scene.
+pub fn identity() -> DMat4 {
+    DMat4::IDENTITY
+}
