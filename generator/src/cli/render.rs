@@ -94,7 +94,10 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             f["render_ms"].as_f64().unwrap_or(0.0),
             match &f["psnr_db"] {
                 serde_json::Value::Null => String::new(),
-                v => format!(", PSNR {} dB", v.as_f64().map(|p| format!("{p:.2}")).unwrap_or_else(|| v.to_string())),
+                v => match v.as_f64() {
+                    Some(p) => format!(", PSNR {p:.2} dB"),
+                    None => ", identical to the reference".to_string(),
+                },
             }
         );
     }
