@@ -204,3 +204,32 @@ fn generate_texture_names_bad_parameters() {
         assert!(!out.exists(), "no half-written package");
     }
 }
+
+#[test]
+fn render_writes_every_example_scene_and_its_report() {
+    let scenes: Vec<std::path::PathBuf> = std::fs::read_dir(root().join("scenes")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|x| x == "toml")).collect();
+    assert!(scenes.len() >= 6);
+    for s in &scenes {
+        let out = scratch(&format!("render-{}", s.file_stem().unwrap().to_string_lossy()));
+        let o = run(&["render", s.to_str().unwrap(), "--out", out.to_str().unwrap(), "--frames", "0..1", "--reference", "--sheet"], None);
+        assert!(o.status.success(), "{}: {}", s.display(), String::from_utf8_lossy(&o.stderr));
+        let report: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+        let f = &report["frames"][0];
+        assert!(f["psnr_db"].as_f64().is_some() || f["psnr_db"] == "identical");
+        for obj in f["objects"].as_array().unwrap() {
+            assert!(obj["counters"]["pixels_shaded"].as_u64().unwrap() > 0, "{}: {} drew nothing", s.display(), obj["name"]);
+        }
+        for name in ["frame_0000.png", "reference_0000.png", "sheet_0000.png"] {
+            let img = image::open(out.join(name)).unwrap();
+            assert_eq!(img.height(), 480);
+        }
+    }
+    // Bad input: the error names the file, line and key.
+    let d = scratch("render-bad");
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, "[camera]\nposition = [0, 0, 5]\nlook_at = [0, 0, 0]\nfov = \"wide\"\nviewport = [64, 48]\n").unwrap();
+    let o = run(&["render", bad.to_str().unwrap(), "--out", d.join("out").to_str().unwrap()], None);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("bad.toml:4: `camera.fov`"), "{err}");
+}

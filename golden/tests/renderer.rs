@@ -1,0 +1,104 @@
+//! The golden renderer on cases with known answers: a flat quad's exact colour, a sphere's
+//! Lambert shading against the analytic value, no double hits on a tessellated plane,
+//! determinism across thread counts, and the CORDIC normals' PSNR at the accurate preset.
+
+use std::path::{Path, PathBuf};
+
+use golden::renderer::{render_frame, RenderOptions};
+use golden::scene::Scene;
+
+fn data() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data")
+}
+
+fn scene(text: &str) -> Scene {
+    Scene::parse(text, &data().join("test.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const CAM: &str = "[camera]\nposition = [0, 0, 6]\nlook_at = [0, 0, 0]\nfov = 30\nviewport = [160, 120]\n\n[[light]]\nkind = \"directional\"\ndirection = [0, 0, 1]\n";
+
+#[test]
+fn a_flat_quad_has_its_exact_colour_and_no_pixel_twice() {
+    let s = scene(&format!(
+        "{CAM}\n[[object]]\nname = \"quad\"\nshape = \"plane\"\nsegments = 7\nrotation = [90, 0, 0]\nshading = \"flat\"\n[object.material]\ncolor = [0.6, 0.3, 0.9]\nka = 0.2\nkd = 0.5\nks = 0.25\nshininess = 8\n"
+    ));
+    let r = render_frame(&s, 0, &RenderOptions::default());
+    // N = L = V = H = z: I = ka c + kd c + ks.
+    let want: Vec<u8> = [0.6f64, 0.3, 0.9].iter().map(|c| ((0.2 * c + 0.5 * c + 0.25f64).min(1.0) * 255.0).round() as u8).collect();
+    let lit: Vec<&[u8; 3]> = r.frame.rgb.iter().filter(|p| **p != [0, 0, 0]).collect();
+    assert!(lit.len() > 3000);
+    assert!(lit.iter().all(|p| p.to_vec() == want), "{:?}", lit.iter().find(|p| p.to_vec() != want));
+    let c = &r.objects[0].counters;
+    assert_eq!(c.fragments, c.pixels_shaded, "98 triangles, no pixel covered twice");
+    assert_eq!(c.pixels_shaded, lit.len() as u64);
+    assert_eq!(c.triangles, 98);
+}
+
+#[test]
+fn a_sphere_is_lambertian_where_the_analytic_normal_says() {
+    let s = scene(&format!(
+        "{CAM}\n[[object]]\nname = \"ball\"\nshape = \"sphere\"\nsegments = 96\n[object.material]\ncolor = [1, 1, 1]\nka = 0\nkd = 1\nks = 0\n"
+    ));
+    let r = render_frame(&s, 0, &RenderOptions::default());
+    let (w, h) = (160.0, 120.0);
+    let tan = (15f64).to_radians().tan();
+    let (mut n, mut sum, mut worst) = (0, 0.0, 0.0f64);
+    for y in 0..120 {
+        for x in 0..160 {
+            // The ray through the pixel centre from (0, 0, 6), against the unit sphere.
+            let d = glam::DVec3::new((2.0 * (x as f64 + 0.5) / w - 1.0) * tan * w / h, (1.0 - 2.0 * (y as f64 + 0.5) / h) * tan, -1.0).normalize();
+            let o = glam::DVec3::new(0.0, 0.0, 6.0);
+            let b = o.dot(d);
+            let disc = b * b - (o.length_squared() - 1.0);
+            if disc < 0.05 {
+                continue; // off the ball or at its silhouette
+            }
+            let p = o + d * (-b - disc.sqrt());
+            let want = p.normalize().z.max(0.0) * 255.0;
+            let got = r.frame.rgb[y * 160 + x][0] as f64;
+            worst = worst.max((got - want).abs());
+            sum += (got - want).abs();
+            n += 1;
+        }
+    }
+    assert!(n > 2000);
+    assert!(sum / n as f64 <= 1.0, "mean {}", sum / n as f64);
+    assert!(worst <= 6.0, "worst {worst}");
+}
+
+#[test]
+fn renders_are_deterministic_across_thread_counts() {
+    let s = Scene::load(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/cube_textured_moving.toml"))).unwrap();
+    let a = render_frame(&s, 1, &RenderOptions::default());
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let b = pool.install(|| render_frame(&s, 1, &RenderOptions::default()));
+    assert_eq!(a.frame, b.frame);
+    assert_eq!(a.objects.iter().map(|o| &o.counters).collect::<Vec<_>>(), b.objects.iter().map(|o| &o.counters).collect::<Vec<_>>());
+    assert_eq!(a.subframes, 8);
+    assert!(a.objects.iter().all(|o| o.counters.texture_samples > 0 && o.counters.subframes == 8));
+    let bil = &a.objects[0].counters.filter;
+    let tri = &a.objects[1].counters.filter;
+    assert!(bil.bilinear_samples > 0 && bil.trilinear_samples == 0);
+    assert!(tri.trilinear_samples > 0);
+}
+
+/// The stated figure: the accurate CORDIC (16-bit, 18 iterations) renders the teapot at no
+/// less than 55 dB PSNR against the f64-normal render of the same scene; the paper preset at
+/// 6, 8 and 10 iterations comes closer with every step and never passes the accurate one.
+#[test]
+fn cordic_normals_approach_the_f64_render() {
+    let mk = |preset: &str, iters: u32| {
+        scene(&format!(
+            "[camera]\nposition = [0, 4, 9]\nlook_at = [0, 1.2, 0]\nfov = 40\nviewport = [320, 240]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.4, 0.7, 0.6]\n\n[[object]]\nname = \"teapot\"\nmesh = \"teapot.obj\"\nnormals = \"cordic\"\ncordic = {{ preset = \"{preset}\", iters = {iters} }}\n[object.material]\ncolor = [0.85, 0.55, 0.25]\nks = 0.5\nshininess = 30\n"
+        ))
+    };
+    let s = mk("accurate", 18);
+    let reference = render_frame(&s, 0, &RenderOptions { reference: true }).frame;
+    let acc = render_frame(&s, 0, &RenderOptions::default());
+    assert!(acc.objects[0].counters.cordic_vectors > 10_000);
+    let p_acc = acc.frame.psnr(&reference);
+    assert!(p_acc >= 55.0, "accurate: {p_acc} dB");
+    let psnr = |iters| render_frame(&mk("paper", iters), 0, &RenderOptions::default()).frame.psnr(&reference);
+    let (p6, p8, p10) = (psnr(6), psnr(8), psnr(10));
+    assert!(p6 < p8 && p8 < p10 && p10 <= p_acc, "{p6} {p8} {p10} {p_acc}");
+}
