@@ -14,11 +14,14 @@ pub struct MeshError {
     pub message: String,
 }
 
-/// Positions and triangles (indices into positions).
-#[derive(Clone, Debug, PartialEq)]
+/// Positions and triangles (indices into positions), and the file's own vertex normals and
+/// texture coordinates when every model of it has them.
+#[derive(Clone, Debug, PartialEq, Default)]
 pub struct Mesh {
     pub positions: Vec<DVec3>,
     pub triangles: Vec<[u32; 3]>,
+    pub normals: Option<Vec<DVec3>>,
+    pub uvs: Option<Vec<[f64; 2]>>,
 }
 
 impl Mesh {
@@ -27,17 +30,33 @@ impl Mesh {
         let err = |m: String| MeshError { path: path.display().to_string(), message: m };
         let opts = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
         let (models, _) = tobj::load_obj(path, &opts).map_err(|e| err(e.to_string()))?;
-        let mut mesh = Mesh { positions: Vec::new(), triangles: Vec::new() };
+        let mut mesh = Mesh::default();
+        let has_n = !models.is_empty() && models.iter().all(|m| !m.mesh.normals.is_empty());
+        let has_uv = !models.is_empty() && models.iter().all(|m| !m.mesh.texcoords.is_empty());
+        let (mut normals, mut uvs) = (Vec::new(), Vec::new());
         for m in models {
             let base = mesh.positions.len() as u32;
             let p = &m.mesh.positions;
             mesh.positions.extend(p.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64)));
+            if has_n {
+                normals.extend(m.mesh.normals.chunks_exact(3).map(|c| DVec3::new(c[0] as f64, c[1] as f64, c[2] as f64).normalize_or_zero()));
+            }
+            if has_uv {
+                uvs.extend(m.mesh.texcoords.chunks_exact(2).map(|c| [c[0] as f64, 1.0 - c[1] as f64]));
+            }
             for t in m.mesh.indices.chunks_exact(3) {
                 mesh.triangles.push([base + t[0], base + t[1], base + t[2]]);
             }
         }
         if mesh.triangles.is_empty() {
             return Err(err("no triangles".into()));
+        }
+        if has_n && normals.len() == mesh.positions.len() {
+            mesh.normals = Some(normals);
+        }
+        if has_uv && uvs.len() == mesh.positions.len() {
+            // OBJ's v runs up the image; texel row 0 (t = 0) is the image's top row.
+            mesh.uvs = Some(uvs);
         }
         Ok(mesh)
     }
@@ -113,6 +132,25 @@ mod tests {
             assert!(n.dot(corner.normalize()) > 0.9, "{i}: {n:?}");
         }
         assert!(Mesh::load_obj(&dir.join("missing.obj")).unwrap_err().to_string().contains("missing.obj"));
+        std::fs::remove_dir_all(dir).unwrap();
+    }
+}
+
+#[cfg(test)]
+mod obj_tests {
+    use super::*;
+
+    #[test]
+    fn the_files_own_normals_and_uvs_are_kept() {
+        let dir = std::env::temp_dir().join(format!("agr-obj-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("t.obj");
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 2\nf 1/1/1 2/2/1 3/3/1\n").unwrap();
+        let m = Mesh::load_obj(&p).unwrap();
+        assert_eq!(m.normals.as_ref().unwrap(), &vec![DVec3::Z; 3]);
+        assert_eq!(m.uvs.as_ref().unwrap()[2], [0.0, 0.0], "v = 1 is the top row, t = 0");
+        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/teapot.obj"))).unwrap();
+        assert!(t.normals.is_none() && t.uvs.is_none(), "the teapot has positions only");
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

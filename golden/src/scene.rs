@@ -665,8 +665,12 @@ impl Scene {
                 (Some(m), None) => {
                     let p = dir.join(m);
                     let mesh = crate::mesh::Mesh::load_obj(&p).map_err(|e| err(key("mesh"), e.to_string()))?;
-                    let normals = mesh.vertex_normals().into_iter().map(|n| n.unwrap_or(DVec3::Y)).collect();
-                    MeshData { positions: mesh.positions, normals, uvs: None, triangles: mesh.triangles }
+                    // The file's normals when it has them, else area-weighted ones.
+                    let normals = match &mesh.normals {
+                        Some(n) => n.clone(),
+                        None => mesh.vertex_normals().into_iter().map(|n| n.unwrap_or(DVec3::Y)).collect(),
+                    };
+                    MeshData { positions: mesh.positions, normals, uvs: mesh.uvs, triangles: mesh.triangles }
                 }
                 (None, Some(ShapeSpec::Sphere)) => MeshData::sphere(n.max(8)),
                 (None, Some(ShapeSpec::Cube)) => MeshData::cube(o.segments.unwrap_or(1)),

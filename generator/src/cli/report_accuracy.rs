@@ -14,8 +14,8 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use golden::cordic::{AdderStyle, Cordic, CordicConfig, CordicInput};
 use golden::interp::{Interp, InterpConfig};
-use golden::mesh::Mesh;
-use golden::render::{render_phong, teapot_view, Frame, NormalSource, Shading};
+use golden::renderer::{render_frame, RenderOptions};
+use golden::scene::{NormalMode, Scene};
 use serde::Serialize;
 use serde_json::json;
 
@@ -200,6 +200,16 @@ fn ns_per_vector(core: &Cordic, iters: u32, seed: u64) -> Result<f64> {
     Ok(t.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64)
 }
 
+/// The report's teapot: Phong, one directional light, seen from the front-left and above,
+/// filling most of the frame.
+fn teapot_scene(mesh: &std::path::Path, width: u32, height: u32) -> Result<Scene> {
+    let text = format!(
+        "[camera]\nposition = [0, 4, 9]\nlook_at = [0, 1.2, 0]\nfov = 40\nviewport = [{width}, {height}]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.4, 0.7, 0.6]\n\n[[object]]\nname = \"teapot\"\nmesh = {:?}\nrotation = [0, -30, 0]\n[object.material]\ncolor = [0.85, 0.55, 0.25]\nks = 0.5\nshininess = 30\n",
+        mesh.display().to_string()
+    );
+    Ok(Scene::parse(&text, std::path::Path::new("teapot.toml"))?)
+}
+
 /// Mark the rows on the Pareto front of (cost, max error): no other row is at most as costly
 /// and at most as wrong, and better in one.
 fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
@@ -219,7 +229,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
         SynthArch::Iterative => vec![Arch::Iterative],
         SynthArch::Both => vec![Arch::Pipelined, Arch::Iterative],
     };
-    // The reference render, once.
+    // The teapot scene and its reference render (f64 normals), once.
     let render = if a.no_render {
         None
     } else {
@@ -227,12 +237,9 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             Some(p) => p.clone(),
             None => super::texture::data_file("teapot.obj")?,
         };
-        let mesh = Mesh::load_obj(&path)?;
-        let normals: Vec<glam::DVec3> = mesh.vertex_normals().into_iter().map(|n| n.unwrap_or(glam::DVec3::Z)).collect();
-        let (model, cam) = teapot_view(&mesh, a.render_width, a.render_height);
-        let sh = Shading::default();
-        let (reference, _) = render_phong(&mesh, &normals, model, &cam, &sh, &NormalSource::Linear);
-        Some((mesh, normals, model, cam, sh, reference))
+        let scene = teapot_scene(&path, a.render_width, a.render_height)?;
+        let reference = render_frame(&scene, 0, &RenderOptions { reference: true }).frame;
+        Some((scene, reference))
     };
     let bar = progress(rows_in.len() as u64, "accuracy sweep");
     let mut rows = Vec::new();
@@ -256,11 +263,13 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             }
         }
         let psnr = match &render {
-            Some((mesh, normals, model, cam, sh, reference)) => {
+            Some((scene, reference)) => {
                 bar.set_message(format!("{label}: render"));
+                let mut scene = scene.clone();
                 let interp = Interp::new(InterpConfig::for_cordic(c.clone(), 12))?;
-                let (f, _): (Frame, _) = render_phong(mesh, normals, *model, cam, sh, &NormalSource::Cordic { interp: Box::new(interp), iters: *iters });
-                Some(f.psnr(reference))
+                scene.objects[0].normals = NormalMode::Cordic;
+                scene.objects[0].cordic = Some((std::sync::Arc::new(interp), *iters));
+                Some(render_frame(&scene, 0, &RenderOptions::default()).frame.psnr(reference))
             }
             None => None,
         };
