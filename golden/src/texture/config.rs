@@ -36,32 +36,6 @@ pub enum TexturePreset {
     Lerp8,
 }
 
-macro_rules! str_enum {
-    ($t:ty { $($v:ident = $s:literal),* $(,)? }) => {
-        impl $t {
-            /// Every value, in declaration order.
-            pub const ALL: &'static [$t] = &[$(<$t>::$v),*];
-            /// The name used on the command line and in files.
-            pub fn name(self) -> &'static str {
-                match self { $(<$t>::$v => $s),* }
-            }
-        }
-        impl std::fmt::Display for $t {
-            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                f.write_str(self.name())
-            }
-        }
-        impl std::str::FromStr for $t {
-            type Err = String;
-            fn from_str(s: &str) -> Result<Self, String> {
-                match s {
-                    $($s => Ok(<$t>::$v),)*
-                    _ => Err(format!("`{}` is not one of: {}", s, [$($s),*].join(", "))),
-                }
-            }
-        }
-    };
-}
 str_enum!(Arith { Paper = "paper", Lerp8 = "lerp8" });
 str_enum!(TexturePreset { Paper = "paper", PaperReduced = "paper-reduced", Lerp8 = "lerp8" });
 

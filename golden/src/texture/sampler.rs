@@ -48,48 +48,14 @@ pub enum Filter {
     Trilinear,
 }
 
-impl std::str::FromStr for Wrap {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "repeat" => Ok(Wrap::Repeat),
-            "clamp" => Ok(Wrap::Clamp),
-            _ => Err(format!("`{s}` is not one of: repeat, clamp")),
-        }
-    }
-}
-
-impl std::str::FromStr for Filter {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "bilinear" => Ok(Filter::Bilinear),
-            "trilinear" => Ok(Filter::Trilinear),
-            _ => Err(format!("`{s}` is not one of: bilinear, trilinear")),
-        }
-    }
-}
+str_enum!(Wrap { Repeat = "repeat", Clamp = "clamp" });
+str_enum!(Filter { Bilinear = "bilinear", Trilinear = "trilinear" });
 
 impl Wrap {
-    pub fn name(self) -> &'static str {
-        match self {
-            Wrap::Repeat => "repeat",
-            Wrap::Clamp => "clamp",
-        }
-    }
     fn apply(self, i: i64, size: u32) -> u32 {
         match self {
             Wrap::Repeat => i.rem_euclid(size as i64) as u32,
             Wrap::Clamp => i.clamp(0, size as i64 - 1) as u32,
-        }
-    }
-}
-
-impl Filter {
-    pub fn name(self) -> &'static str {
-        match self {
-            Filter::Bilinear => "bilinear",
-            Filter::Trilinear => "trilinear",
         }
     }
 }
