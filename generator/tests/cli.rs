@@ -233,3 +233,31 @@ fn render_writes_every_example_scene_and_its_report() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("bad.toml:4: `camera.fov`"), "{err}");
 }
+
+#[test]
+fn hvp_commands_and_the_savings_report() {
+    let o = run(&["hvp", "csf", "--rho", "1", "--velocity", "10", "--json"], None);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["csf"].as_f64().unwrap() - 97.1).abs() < 0.05, "NOTES.md: CSF(1, 10) = 97.1: {v}");
+    let o = run(&["hvp", "decide", "--speed", "0", "--distance", "5", "--rho", "8", "--json"], None);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["decision"], serde_json::json!({"gouraud": false, "fast_phong": false, "cordic_iters": 10, "bilinear": false}));
+    let o = run(&["hvp", "decide", "--speed", "35", "--distance", "60", "--rho", "8", "--force", "gouraud=off", "--json"], None);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["decision"], serde_json::json!({"gouraud": false, "fast_phong": true, "cordic_iters": 6, "bilinear": true}));
+    let o = run(&["hvp", "decide", "--speed", "1", "--distance", "5", "--force", "phong=off"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("phong"));
+    let o = run(&["report", "savings", root().join("scenes/teapot_adaptive.toml").to_str().unwrap(), "--frames", "0..1", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let objs = v["objects"].as_array().unwrap();
+    assert!(objs[0]["saved_pct"].as_f64().unwrap().abs() < 0.1 && objs[1]["saved_pct"].as_f64().unwrap() > 50.0, "{v}");
+    assert!(v["texture"]["conversion_pct"].as_f64().unwrap() > 0.0);
+    let d = scratch("render-adaptive");
+    let o = run(&["render", root().join("scenes/teapot_adaptive.toml").to_str().unwrap(), "--adaptive", "--frames", "0..1", "--out", d.to_str().unwrap()], None);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("energy saved, PSNR") && out.contains("far-fast gouraud"), "{out}");
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("report.json")).unwrap()).unwrap();
+    assert!(report["frames"][0]["saved_pct"].as_f64().unwrap() > 5.0);
+}

@@ -38,9 +38,11 @@ macro_rules! str_enum {
     };
 }
 
+pub mod adaptive;
 pub mod cordic;
 pub mod error;
 pub mod fixed;
+pub mod hvp;
 pub mod interp;
 pub mod mesh;
 pub mod power;

@@ -98,7 +98,25 @@ pub struct ObjectReport {
     pub cordic_iters: Option<u32>,
     pub filter: Option<Filter>,
     pub moving: bool,
+    /// The stages that ran: transform and raster always; one of triangle-, vertex- and
+    /// pixel-lighting; specular, cordic, texture and motion-blur only when they did work.
+    pub stages: Vec<&'static str>,
     pub counters: ObjectCounters,
+}
+
+fn stages(shading: ShadingMode, c: &ObjectCounters) -> Vec<&'static str> {
+    let mut v = vec!["transform", "raster"];
+    v.push(match shading {
+        ShadingMode::Flat => "triangle-lighting",
+        ShadingMode::Gouraud => "vertex-lighting",
+        _ => "pixel-lighting",
+    });
+    for (name, ran) in [("specular", c.specular_evaluations > 0), ("cordic", c.cordic_vectors > 0), ("texture", c.texture_samples > 0), ("motion-blur", c.subframes > 1)] {
+        if ran {
+            v.push(name);
+        }
+    }
+    v
 }
 
 /// A rendered frame and what it cost.
@@ -464,6 +482,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
             cordic_iters: (m.normals == NormalMode::Cordic && matches!(m.shading, ShadingMode::Phong | ShadingMode::FastPhong)).then(|| m.obj.cordic.as_ref().map(|c| c.1)).flatten(),
             filter: m.sampler.as_ref().map(|s| s.filter),
             moving: m.obj.moving(),
+            stages: stages(m.shading, &counters),
             counters,
         })
         .collect();

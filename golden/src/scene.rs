@@ -51,6 +51,16 @@
 //! msbs = 0                   # equal-texel merging
 //! uv = "auto"                # auto (the mesh's own, else spherical) | planar | spherical | cylindrical
 //! uv_scale = [1, 1]
+//! [object.adaptive]          # optional: force a rule of the controller on or off
+//! gouraud = "auto"           # auto | on | off; likewise fast_phong, cordic, bilinear
+//!
+//! [hvp]                      # optional: the controller's rules (golden::hvp::Rules)
+//! bilinear_below_csf = 50
+//! cordic_iters = [[0, 10], [10, 8], [30, 6]]
+//! gouraud_line = { points = [[5, 40], [10, 20], [20, 10], [40, 5], [80, 2.5]] }
+//!
+//! [energy]                   # optional: the cost model (golden::hvp::EnergyModel)
+//! units = { add = 1, mul = 1.5, div = 4 }
 //! ```
 
 use std::path::{Path, PathBuf};
@@ -94,6 +104,12 @@ struct SceneSpec {
     lights: Vec<LightSpec>,
     #[serde(default, rename = "object")]
     objects: Vec<ObjectSpec>,
+    /// The adaptive controller's decision rules (the paper's by default).
+    #[serde(default)]
+    hvp: crate::hvp::Rules,
+    /// The energy model's unit costs (the paper's by default).
+    #[serde(default)]
+    energy: crate::hvp::EnergyModel,
 }
 
 fn default_background() -> [f64; 3] {
@@ -350,6 +366,9 @@ struct ObjectSpec {
     cull_back: bool,
     #[serde(default)]
     material: MaterialSpec,
+    /// Force each adaptive rule on or off for this object (default: the controller decides).
+    #[serde(default)]
+    adaptive: crate::hvp::Overrides,
 }
 
 fn phong() -> ShadingMode {
@@ -495,6 +514,7 @@ pub struct Object {
     pub cordic: Option<(Arc<Interp>, u32)>,
     pub cull_back: bool,
     pub material: Material,
+    pub overrides: crate::hvp::Overrides,
 }
 
 impl Object {
@@ -537,6 +557,8 @@ pub struct Scene {
     pub ambient: f64,
     pub lights: Vec<Light>,
     pub objects: Vec<Object>,
+    pub rules: crate::hvp::Rules,
+    pub energy: crate::hvp::EnergyModel,
 }
 
 /// The line of `key` (a serde path like `object[1].material.ks`) in the TOML text, found by
@@ -734,8 +756,11 @@ impl Scene {
                 cordic,
                 cull_back: o.cull_back,
                 material: Material { color: d3(m.color), ka: m.ka, kd: m.kd, ks: m.ks, shininess: m.shininess, texture, uv_scale: m.uv_scale },
+                overrides: o.adaptive,
             });
         }
+        spec.hvp.validate().map_err(|e| err(format!("hvp.{}", e.param), e.message))?;
+        spec.energy.units.validate().map_err(|e| err(format!("energy.units.{}", e.param), e.message))?;
         Ok(Scene {
             file: path.to_path_buf(),
             camera: Camera { position: d3(c.position), look_at: d3(c.look_at), up: d3(c.up), fov_deg: c.fov, width: c.viewport[0], height: c.viewport[1] },
@@ -745,6 +770,8 @@ impl Scene {
             ambient: spec.ambient,
             lights,
             objects,
+            rules: spec.hvp,
+            energy: spec.energy,
         })
     }
 }

@@ -11,6 +11,7 @@ mod generate;
 mod info;
 pub mod interp;
 mod plot;
+mod hvp;
 mod render;
 mod report_accuracy;
 mod report_power;
@@ -53,6 +54,11 @@ pub enum Command {
     },
     /// Generate, simulate on Verilator and Icarus against golden vectors, lint and synthesize.
     Verify(verify::VerifyArgs),
+    /// The perception model: contrast sensitivity and the controller's decisions.
+    Hvp {
+        #[command(subcommand)]
+        what: hvp::HvpCmd,
+    },
     /// Render a scene (TOML) through the golden renderer: PNG frames and report.json.
     Render(render::Render),
     /// Reports computed from the golden models.
@@ -75,6 +81,8 @@ pub enum ReportWhat {
     Rom(report_rom::ReportRom),
     /// The analytic Phong / Gouraud shading power ratio against triangle size (Eq. 6-9, Fig. 5).
     ShadingPower(report_power::ReportShadingPower),
+    /// An adaptive run of a scene summarized like the paper's Tables 1 and 4.
+    Savings(hvp::ReportSavings),
     /// What accuracy costs: error, cycles, golden-model time, area and teapot PSNR against
     /// iterations (or guard bits, adder, ROM depth, runtime iterations).
     Accuracy(report_accuracy::ReportAccuracy),
@@ -267,6 +275,8 @@ pub fn run() -> ExitCode {
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
         Command::Render(r) => render::run(&r),
+        Command::Hvp { what } => hvp::run(&what),
+        Command::Report { what: ReportWhat::Savings(r) } => hvp::savings(&r),
     };
     match r {
         Ok(code) => code,

@@ -30,12 +30,17 @@ pub struct Render {
     /// With --reference: write reference | approximation | amplified difference sheets.
     #[arg(long)]
     pub sheet: bool,
+    /// Render adaptively: the perception controller picks each object's modes per frame;
+    /// the full-quality reference is rendered too, and report.json gives per frame the modes,
+    /// the energy against the reference (per unit and total) and the PSNR.
+    #[arg(long, conflicts_with = "reference")]
+    pub adaptive: bool,
     /// Amplification of the difference panel.
     #[arg(long, default_value_t = 8.0)]
     pub gain: f64,
 }
 
-fn parse_range(s: &str) -> Result<(u32, u32), String> {
+pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
     let (a, b) = s.split_once("..").ok_or_else(|| format!("`{s}` is not a range a..b"))?;
     let a: u32 = a.parse().map_err(|_| format!("`{a}` is not a frame number"))?;
     let b: u32 = b.parse().map_err(|_| format!("`{b}` is not a frame number"))?;
@@ -50,11 +55,37 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let total = scene.animation.frames;
     let (f0, f1) = a.frames.unwrap_or((0, total));
     anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
-    anyhow::ensure!(!a.sheet || a.reference, "invalid parameter `sheet`: needs --reference");
+    anyhow::ensure!(!a.sheet || a.reference || a.adaptive, "invalid parameter `sheet`: needs --reference or --adaptive");
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
     for i in f0..f1 {
+        if a.adaptive {
+            let t = std::time::Instant::now();
+            let r = golden::adaptive::render_adaptive(&scene, i);
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            save_png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
+            save_png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
+            if a.sheet {
+                save_png(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
+            }
+            let (ea, er, saved) = r.totals();
+            let objects: Vec<serde_json::Value> = r
+                .decisions
+                .iter()
+                .zip(&r.adaptive.objects)
+                .zip(&r.energy)
+                .map(|((d, o), (e, re))| json!({"decision": d, "rendered": o, "energy": e, "energy_reference": re,
+                    "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 }}))
+                .collect();
+            frames.push(json!({
+                "frame": i, "subframes": r.adaptive.subframes, "render_ms": ms,
+                "psnr_db": if r.psnr_db.is_finite() { json!(r.psnr_db) } else { json!("identical") },
+                "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
+            }));
+            bar.inc(1);
+            continue;
+        }
         let t = std::time::Instant::now();
         let r = render_frame(&scene, i, &RenderOptions::default());
         let ms = t.elapsed().as_secs_f64() * 1e3;
@@ -87,6 +118,34 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     });
     testbench::files::write_atomic(&a.out.join("report.json"), serde_json::to_string_pretty(&report)?.as_bytes())?;
     for f in &frames {
+        if a.adaptive {
+            let modes: Vec<String> = f["objects"]
+                .as_array()
+                .map(|v| {
+                    v.iter()
+                        .map(|o| {
+                            let d = &o["decision"];
+                            let mut m = format!("{} {}", d["name"].as_str().unwrap_or(""), d["shading"].as_str().unwrap_or(""));
+                            if let Some(it) = d["cordic_iters"].as_u64() {
+                                m.push_str(&format!(" cordic {it}"));
+                            }
+                            if let Some(fl) = d["filter"].as_str() {
+                                m.push_str(&format!(" {fl}"));
+                            }
+                            m
+                        })
+                        .collect()
+                })
+                .unwrap_or_default();
+            println!(
+                "frame {}: {:.1}% energy saved, PSNR {} dB; {}",
+                f["frame"],
+                f["saved_pct"].as_f64().unwrap_or(0.0),
+                f["psnr_db"].as_f64().map(|p| format!("{p:.2}")).unwrap_or_else(|| "inf".into()),
+                modes.join("; ")
+            );
+            continue;
+        }
         println!(
             "frame {}: {} sub-frame(s), {:.0} ms{}",
             f["frame"],

@@ -1,0 +1,200 @@
+//! `agr hvp csf` (the spatio-velocity contrast sensitivity) and `agr hvp decide` (the modes the
+//! controller's rules pick for a speed, a distance and a texture detail), and `agr report
+//! savings SCENE` (an adaptive run summarized like the paper's Tables 1 and 4).
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Result;
+use clap::{Args, Subcommand};
+use golden::hvp::{csf, degrees_per_second, CsfParams, Force, Observation, Overrides, Rules};
+use golden::scene::{Scene, Viewing};
+use serde_json::json;
+
+use super::table::{progress, Format, Table};
+
+#[derive(Subcommand, Debug)]
+pub enum HvpCmd {
+    /// Contrast sensitivity at a spatial frequency and a retinal velocity.
+    Csf {
+        /// Spatial frequency, cycles per degree.
+        #[arg(long)]
+        rho: f64,
+        /// Retinal velocity, degrees per second.
+        #[arg(long)]
+        velocity: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// The modes the rules pick for an object.
+    Decide(Decide),
+}
+
+#[derive(Args, Debug)]
+pub struct Decide {
+    /// Screen speed, pixels per frame.
+    #[arg(long)]
+    pub speed: f64,
+    /// Distance from the camera, world units.
+    #[arg(long)]
+    pub distance: f64,
+    /// Texture detail on screen, cycles per degree (omit for an untextured object).
+    #[arg(long)]
+    pub rho: Option<f64>,
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// Pixels per degree of visual angle (default: 640 pixels on 0.4 m seen from 0.6 m).
+    #[arg(long)]
+    pub ppd: Option<f64>,
+    /// Force a rule: gouraud, fast-phong, cordic, bilinear = auto | on | off (repeatable,
+    /// e.g. --force gouraud=off).
+    #[arg(long, value_parser = parse_force)]
+    pub force: Vec<(String, Force)>,
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn parse_force(s: &str) -> Result<(String, Force), String> {
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}` is not RULE=auto|on|off"))?;
+    if !["gouraud", "fast-phong", "cordic", "bilinear"].contains(&k) {
+        return Err(format!("`{k}` is not one of gouraud, fast-phong, cordic, bilinear"));
+    }
+    Ok((k.to_string(), v.parse()?))
+}
+
+pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
+    match cmd {
+        HvpCmd::Csf { rho, velocity, json } => {
+            anyhow::ensure!(rho.is_finite() && *rho >= 0.0, "invalid parameter `rho`: {rho} must be a non-negative frequency");
+            anyhow::ensure!(velocity.is_finite(), "invalid parameter `velocity`: {velocity} is not a number");
+            let p = CsfParams::default();
+            let s = csf(*rho, *velocity, &p);
+            if *json {
+                println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": velocity.abs().max(p.drift), "csf": s}));
+            } else {
+                println!("CSF({rho} cpd, {velocity} deg/s) = {s:.4}");
+            }
+        }
+        HvpCmd::Decide(d) => {
+            anyhow::ensure!(d.speed >= 0.0 && d.distance > 0.0 && d.fps > 0.0, "invalid parameter: speed >= 0, distance > 0 and fps > 0");
+            let ppd = d.ppd.unwrap_or_else(|| Viewing::default().pixels_per_degree(640));
+            let rules = Rules::default();
+            let obs = Observation { speed_px: d.speed, distance: d.distance, velocity_deg_s: degrees_per_second(d.speed, d.fps, ppd), rho_cpd: d.rho };
+            let mut f = Overrides::default();
+            for (k, v) in &d.force {
+                match k.as_str() {
+                    "gouraud" => f.gouraud = *v,
+                    "fast-phong" => f.fast_phong = *v,
+                    "cordic" => f.cordic = *v,
+                    _ => f.bilinear = *v,
+                }
+            }
+            let dec = rules.decide(&obs, &f);
+            let sens = d.rho.map(|r| csf(r, obs.velocity_deg_s, &rules.csf));
+            if d.json {
+                println!("{}", json!({"observation": obs, "csf": sens, "decision": dec}));
+            } else {
+                println!("{:.2} px/frame at {} fps = {:.2} deg/s (at {:.2} px/deg), distance {}", d.speed, d.fps, obs.velocity_deg_s, ppd, d.distance);
+                if let Some(s) = sens {
+                    println!("texture: CSF = {s:.2} ({} the bilinear threshold {})", if s < rules.bilinear_below_csf { "below" } else { "at or above" }, rules.bilinear_below_csf);
+                }
+                println!(
+                    "shading: {}{}; CORDIC iterations: {}; texture filter: {}",
+                    if dec.gouraud { "gouraud" } else { "phong" },
+                    if !dec.gouraud && dec.fast_phong { " (fast phong)" } else { "" },
+                    dec.cordic_iters,
+                    if d.rho.is_none() { "-" } else if dec.bilinear { "bilinear (DVS)" } else { "trilinear" }
+                );
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `agr report savings`.
+#[derive(Args, Debug)]
+pub struct ReportSavings {
+    pub scene: PathBuf,
+    /// Frames a..b (default all).
+    #[arg(long, value_parser = super::render::parse_range)]
+    pub frames: Option<(u32, u32)>,
+    #[arg(long, value_enum, default_value = "md")]
+    pub format: Format,
+}
+
+pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
+    let scene = Scene::load(&a.scene)?;
+    let (f0, f1) = a.frames.unwrap_or((0, scene.animation.frames));
+    anyhow::ensure!(f1 <= scene.animation.frames, "invalid parameter `frames`: past the scene's {} frames", scene.animation.frames);
+    let bar = progress((f1 - f0) as u64, "adaptive frames");
+    let n = scene.objects.len();
+    // Per object: distance, pixels, triangles drawn, energy (adaptive, reference), bilinear /
+    // trilinear samples (adaptive, reference).
+    let mut acc = vec![(0.0f64, 0u64, 0u64, 0.0f64, 0.0f64, 0u64, 0u64, 0u64, 0u64, 0u64); n];
+    let mut psnr = Vec::new();
+    for i in f0..f1 {
+        let r = golden::adaptive::render_adaptive(&scene, i);
+        psnr.push(r.psnr_db);
+        for k in 0..n {
+            let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);
+            let e = &mut acc[k];
+            e.0 += d.observation.distance;
+            e.1 += ao.counters.pixels_shaded;
+            e.2 += ao.counters.triangles - ao.counters.culled;
+            e.3 += ea.total;
+            e.4 += er.total;
+            e.5 += ao.counters.filter.bilinear_samples;
+            e.6 += ao.counters.filter.trilinear_samples;
+            e.7 += ro.counters.filter.bilinear_samples;
+            e.8 += ro.counters.filter.trilinear_samples;
+            e.9 += ao.counters.subframes;
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let frames = (f1 - f0) as f64;
+    let pct = |a: f64, r: f64| if r > 0.0 { let p = 100.0 * (1.0 - a / r); if p.abs() < 0.05 { 0.0 } else { p } } else { 0.0 };
+    let (ta, tr): (f64, f64) = acc.iter().fold((0.0, 0.0), |s, e| (s.0 + e.3, s.1 + e.4));
+    let mean_psnr = psnr.iter().filter(|p| p.is_finite()).sum::<f64>() / psnr.iter().filter(|p| p.is_finite()).count().max(1) as f64;
+    // Table 4: texture samples converted from trilinear to bilinear, and the DVS power model.
+    let (bi, tri, ref_tri): (u64, u64, u64) = acc.iter().fold((0, 0, 0), |s, e| (s.0 + e.5, s.1 + e.6, s.2 + e.8 + e.7));
+    let conv = if ref_tri > 0 { 100.0 * (ref_tri - tri.min(ref_tri)) as f64 / ref_tri as f64 } else { 0.0 };
+    let table4 = |nb: f64, nt: f64, s: f64| nb * 3.91e-5 * s + nt * 8.22e-5;
+    let dvs = scene.energy.dvs_factor;
+    let p_ref = table4(0.0, ref_tri as f64, 1.0);
+    let p_ad = table4(bi as f64, tri as f64, dvs);
+    match a.format {
+        Format::Json => {
+            let objs: Vec<_> = scene.objects.iter().zip(&acc).map(|(o, e)| json!({
+                "name": o.name, "mean_distance": e.0 / frames, "pixels_per_triangle": if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 },
+                "energy": e.3, "energy_reference": e.4, "saved_pct": pct(e.3, e.4),
+                "bilinear_samples": e.5, "trilinear_samples": e.6, "reference_trilinear_samples": e.7 + e.8,
+            })).collect();
+            println!("{}", serde_json::to_string_pretty(&json!({
+                "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
+                "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr,
+                "texture": {"conversion_pct": conv, "bilinear": bi, "trilinear": tri, "reference_trilinear": ref_tri,
+                            "table_4_model_mw": {"reference": p_ref, "adaptive": p_ad, "saved_pct": pct(p_ad, p_ref)}},
+            }))?);
+        }
+        f => {
+            let mut t1 = Table::new(&["object", "mean distance", "pixels / triangle", "energy saved"]);
+            for (o, e) in scene.objects.iter().zip(&acc) {
+                t1.push(vec![o.name.clone(), format!("{:.1}", e.0 / frames), format!("{:.1}", if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 }), format!("{:.1}%", pct(e.3, e.4))]);
+            }
+            let mut t4 = Table::new(&["converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
+            t4.push(vec!["reference".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
+            t4.push(vec![format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))]);
+            if f == Format::Csv {
+                print!("{}{}", t1.csv(), t4.csv());
+            } else {
+                println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, mean PSNR {:.2} dB\n", a.scene.display(), f1 - f0, pct(ta, tr), mean_psnr);
+                println!("Per object (like Table 1):\n");
+                print!("{}", t1.md());
+                println!("\nTexture filtering (like Table 4; P = N_bi a s + N_tri b with a = 3.91e-5 mW, b = 8.22e-5 mW, s = {dvs:.2} in DVS mode, the paper's fit):\n");
+                print!("{}", t4.md());
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,196 @@
+//! Perception-driven adaptive rendering: per object and frame, observe what the viewer can
+//! see (screen speed, distance, retinal velocity, texture detail), let the rules of
+//! [`crate::hvp`] pick the cheapest modes, render those, and weigh the energy saved against a
+//! full-quality reference of the same frame.
+//!
+//! Observation: the object's centre (its mesh's bounding-box centre) projected at the frame
+//! time and one frame later gives the screen speed in pixels per frame, which the viewing
+//! geometry turns into degrees per second; the texture detail is the texel density of the
+//! object's front-facing triangles (texture-space area over screen area, in texels of level 0
+//! per pixel), brought to the mip level that density selects, as cycles per degree.
+//! Applying the decision: Gouraud replaces Phong (and Fast Phong); Fast Phong replaces the
+//! specular power of a Phong object with k_s > 0; a CORDIC-normal object runs the rule's
+//! iterations (within its core's R..=N); a textured object is filtered bilinearly in the DVS
+//! mode. Objects with `adaptive` overrides follow them.
+
+use glam::DVec3;
+use serde::Serialize;
+
+use crate::hvp::{degrees_per_second, texture_cycles_per_degree, Decision, Energy, Observation, Work};
+use crate::render::look_at;
+use crate::renderer::{render_frame, ObjectReport, RenderOptions, RenderedFrame};
+use crate::scene::{NormalMode, Object, Scene, ShadingMode};
+use crate::texture::Filter;
+
+/// What the controller saw and chose for one object.
+#[derive(Clone, Debug, Serialize)]
+pub struct ObjectDecision {
+    pub name: String,
+    pub observation: Observation,
+    pub decision: Decision,
+    pub shading: ShadingMode,
+    pub cordic_iters: Option<u32>,
+    pub filter: Option<Filter>,
+}
+
+fn centre(o: &Object) -> DVec3 {
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for &p in &o.mesh.positions {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    (lo + hi) * 0.5
+}
+
+/// What the viewer can see of an object in frame `index`.
+pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
+    let cam = &scene.camera;
+    let view = look_at(cam.position, cam.look_at, cam.up);
+    let (w, h) = (cam.width as f64, cam.height as f64);
+    let tan = (cam.fov_deg.to_radians() / 2.0).tan();
+    let project = |p: DVec3| -> Option<(f64, f64)> {
+        (p.z < -1e-6).then(|| ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h))
+    };
+    let fps = scene.animation.fps;
+    let t = index as f64 / fps;
+    let c = centre(o);
+    let now = (view * o.model(t)).transform_point3(c);
+    let next = (view * o.model(t + 1.0 / fps)).transform_point3(c);
+    let speed_px = match (project(now), project(next)) {
+        (Some(a), Some(b)) => ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt(),
+        _ => 0.0,
+    };
+    let ppd = scene.viewing.pixels_per_degree(cam.width);
+    let rho_cpd = o.material.texture.as_ref().and_then(|(tex, _)| {
+        let uvs = o.mesh.uvs.as_ref()?;
+        let mv = view * o.model(t);
+        let (mut uv_area, mut px_area) = (0.0, 0.0);
+        for tri in &o.mesh.triangles {
+            let p: Vec<DVec3> = tri.iter().map(|&i| mv.transform_point3(o.mesh.positions[i as usize])).collect();
+            if (p[1] - p[0]).cross(p[2] - p[0]).dot(p[0]) >= 0.0 {
+                continue; // back-facing
+            }
+            let s: Option<Vec<(f64, f64)>> = p.iter().map(|&q| project(q)).collect();
+            let Some(s) = s else { continue };
+            let a = ((s[1].0 - s[0].0) * (s[2].1 - s[0].1) - (s[2].0 - s[0].0) * (s[1].1 - s[0].1)).abs() / 2.0;
+            let u: Vec<[f64; 2]> = tri.iter().map(|&i| uvs[i as usize]).collect();
+            let b = ((u[1][0] - u[0][0]) * (u[2][1] - u[0][1]) - (u[2][0] - u[0][0]) * (u[1][1] - u[0][1])).abs() / 2.0;
+            px_area += a;
+            uv_area += b * o.material.uv_scale[0] * o.material.uv_scale[1];
+        }
+        if px_area <= 0.0 {
+            return None;
+        }
+        let l0 = &tex.levels[0];
+        let tpp = (uv_area * l0.width as f64 * l0.height as f64 / px_area).sqrt();
+        let at_level = if tpp > 1.0 { tpp / 2f64.powf(tpp.log2().floor()) } else { tpp };
+        Some(texture_cycles_per_degree(at_level, ppd))
+    });
+    Observation { speed_px, distance: now.length(), velocity_deg_s: degrees_per_second(speed_px, fps, ppd), rho_cpd }
+}
+
+/// The scene with every object in the modes the rules pick for frame `index`.
+pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
+    let mut out = scene.clone();
+    let mut decisions = Vec::new();
+    for o in out.objects.iter_mut() {
+        let obs = observe(scene, o, index);
+        let d = scene.rules.decide(&obs, &o.overrides);
+        let phong = matches!(o.shading, ShadingMode::Phong | ShadingMode::FastPhong);
+        if phong && d.gouraud {
+            o.shading = ShadingMode::Gouraud;
+        } else if o.shading == ShadingMode::Phong && d.fast_phong && o.material.ks > 0.0 {
+            o.shading = ShadingMode::FastPhong;
+        }
+        if let Some((interp, iters)) = &mut o.cordic {
+            let c = interp.cordic().config();
+            *iters = d.cordic_iters.clamp(c.rom_iterations, c.iterations);
+        }
+        if let Some((_, sampler)) = &mut o.material.texture {
+            if d.bilinear {
+                sampler.filter = Filter::Bilinear;
+            }
+        }
+        decisions.push(ObjectDecision {
+            name: o.name.clone(),
+            observation: obs,
+            decision: d,
+            shading: o.shading,
+            cordic_iters: (o.normals == NormalMode::Cordic && o.shading != ShadingMode::Gouraud).then(|| o.cordic.as_ref().map(|c| c.1)).flatten(),
+            filter: o.material.texture.as_ref().map(|t| t.1.filter),
+        });
+    }
+    (out, decisions)
+}
+
+/// The energy model's inputs from one object's counters.
+pub fn work(r: &ObjectReport, o: &Object) -> Work {
+    let c = &r.counters;
+    let phong = matches!(r.shading, ShadingMode::Phong | ShadingMode::FastPhong);
+    Work {
+        dda_additions: c.dda.additions,
+        lighting_evaluations: c.lighting_evaluations,
+        specular_evaluations: c.specular_evaluations,
+        shininess: o.material.shininess,
+        fast_phong: r.shading == ShadingMode::FastPhong,
+        // Every fragment of a span goes through the normal interpolator, as through the CORDIC.
+        normalizations: if phong && r.normals != NormalMode::Cordic { c.fragments } else { 0 },
+        cordic_vectors: c.cordic_vectors,
+        cordic_iterations: c.cordic_iterations,
+        macs_performed: c.filter.macs_performed,
+        macs_to_add: c.filter.macs_to_add,
+        blends: c.filter.blends,
+        lerps: c.filter.lerps,
+        dvs: r.filter == Some(Filter::Bilinear),
+    }
+}
+
+/// One adaptive frame beside its reference.
+#[derive(Clone, Debug)]
+pub struct AdaptiveFrame {
+    pub adaptive: RenderedFrame,
+    pub reference: RenderedFrame,
+    pub decisions: Vec<ObjectDecision>,
+    /// Per object: (adaptive, reference) energy.
+    pub energy: Vec<(Energy, Energy)>,
+    pub psnr_db: f64,
+}
+
+impl AdaptiveFrame {
+    /// Total energy (adaptive, reference) and the percent saved.
+    pub fn totals(&self) -> (Energy, Energy, f64) {
+        let (mut a, mut r) = (Energy::default(), Energy::default());
+        for (x, y) in &self.energy {
+            a.add(x);
+            r.add(y);
+        }
+        let saved = if r.total > 0.0 { 100.0 * (1.0 - a.total / r.total) } else { 0.0 };
+        (a, r, saved)
+    }
+}
+
+/// Render frame `index` adaptively and as the full-quality reference.
+pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
+    let (adapted, decisions) = adapt(scene, index);
+    let adaptive = render_frame(&adapted, index, &RenderOptions::default());
+    let reference = render_frame(scene, index, &RenderOptions { reference: true });
+    let energy = adapted
+        .objects
+        .iter()
+        .zip(&adaptive.objects)
+        .zip(scene.objects.iter().zip(&reference.objects))
+        .map(|((ao, ar), (ro, rr))| {
+            let mut reference = work(rr, ro);
+            // The full-quality hardware normalizes a CORDIC-normal object's pixels at the core's
+            // full iterations (the image itself uses f64 normals).
+            if let (NormalMode::Cordic, Some((interp, _))) = (ro.normals, &ro.cordic) {
+                reference.normalizations = 0;
+                reference.cordic_vectors = rr.counters.fragments;
+                reference.cordic_iterations = rr.counters.fragments * interp.cordic().config().iterations as u64;
+            }
+            (scene.energy.energy(&work(ar, ao)), scene.energy.energy(&reference))
+        })
+        .collect();
+    let psnr_db = adaptive.frame.psnr(&reference.frame);
+    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db }
+}

@@ -1,0 +1,346 @@
+//! The perception side of the paper's system (section 4): the spatio-velocity contrast
+//! sensitivity function, the conversions from screen motion and texture detail to the units it
+//! takes, the decision rules of the adaptive controller as data, and the energy model that
+//! turns the renderer's operation counters into the power the choices save.
+//!
+//! CSF (Kelly 1979 in the form Daly 1998 uses; NOTES.md):
+//! `CSF(rho, v) = c0 k c2 v (2 pi c1 rho)^2 exp(-4 pi c1 rho / rho_max)`,
+//! `k = 6.1 + 7.3 |log10(c2 v / 3)|^3`, `rho_max = 45.9 / (c2 v + 2)`, c0 = 1.14, c1 = 0.67,
+//! c2 = 1.7; rho in cycles per degree, v the retinal velocity in degrees per second. The eye
+//! never holds perfectly still: the velocity is floored at Daly's drift of 0.15 deg/s (without
+//! it a still object would have zero sensitivity). No smooth-pursuit tracking is modelled: the
+//! paper's premise is that the viewer does not follow every moving object.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// Constants of the CSF.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CsfParams {
+    pub c0: f64,
+    pub c1: f64,
+    pub c2: f64,
+    /// Smallest retinal velocity (eye drift), deg/s.
+    pub drift: f64,
+}
+
+impl Default for CsfParams {
+    fn default() -> Self {
+        CsfParams { c0: 1.14, c1: 0.67, c2: 1.7, drift: 0.15 }
+    }
+}
+
+/// Contrast sensitivity at spatial frequency `rho` (cycles/degree) and retinal velocity `v`
+/// (degrees/second).
+pub fn csf(rho: f64, v: f64, p: &CsfParams) -> f64 {
+    let v = v.abs().max(p.drift);
+    let k = 6.1 + 7.3 * (p.c2 * v / 3.0).log10().abs().powi(3);
+    let rho_max = 45.9 / (p.c2 * v + 2.0);
+    let a = 2.0 * std::f64::consts::PI * p.c1 * rho;
+    p.c0 * k * p.c2 * v * a * a * (-4.0 * std::f64::consts::PI * p.c1 * rho / rho_max).exp()
+}
+
+/// Screen speed (pixels per frame) to degrees per second.
+pub fn degrees_per_second(pixels_per_frame: f64, fps: f64, pixels_per_degree: f64) -> f64 {
+    pixels_per_frame * fps / pixels_per_degree
+}
+
+/// The finest detail a texture shows on screen, in cycles per degree, when the level it is
+/// sampled at has `texels_per_pixel` texels per pixel: half a cycle per texel (Nyquist), so
+/// 0.5 x texels per pixel (at most 1 texel per pixel after mip-mapping, so at most 0.5 cycles
+/// per pixel) times the pixels per degree.
+pub fn texture_cycles_per_degree(texels_per_pixel: f64, pixels_per_degree: f64) -> f64 {
+    0.5 * texels_per_pixel.min(1.0) * pixels_per_degree
+}
+
+/// A piecewise-linear curve through (x, y) points, constant beyond its ends.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Curve {
+    pub points: Vec<[f64; 2]>,
+}
+
+impl Curve {
+    pub fn eval(&self, x: f64) -> f64 {
+        let p = &self.points;
+        match p.len() {
+            0 => f64::INFINITY,
+            1 => p[0][1],
+            _ => {
+                if x <= p[0][0] {
+                    return p[0][1];
+                }
+                for w in p.windows(2) {
+                    if x <= w[1][0] {
+                        let t = (x - w[0][0]) / (w[1][0] - w[0][0]);
+                        return w[0][1] + t * (w[1][1] - w[0][1]);
+                    }
+                }
+                p[p.len() - 1][1]
+            }
+        }
+    }
+
+    fn validate(&self, name: &'static str) -> Result<(), ConfigError> {
+        if self.points.windows(2).any(|w| !(w[1][0] > w[0][0])) || self.points.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(ConfigError::new(name, "points must be finite with increasing x"));
+        }
+        Ok(())
+    }
+}
+
+/// The decision rules (control maps) of the adaptive controller.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Rules {
+    /// Gouraud replaces Phong when the screen speed (pixels per frame) is at or above this
+    /// curve of the object's distance (world units): the decision line of Table 1 / Fig. 9.
+    pub gouraud_line: Curve,
+    /// Fast Phong replaces the specular power for objects moving at least this fast (pixels
+    /// per frame): every moving object (Fig. 12).
+    pub fast_phong_speed: f64,
+    /// CORDIC iterations by motion blur (pixels per frame): (from, iters) steps; Fig. 16:
+    /// 10 still, 8 from about 10 pixels of blur, 6 from about 30.
+    pub cordic_iters: Vec<(f64, u32)>,
+    /// Bilinear replaces trilinear where the CSF at the texture's detail and the object's
+    /// retinal velocity is below this (Fig. 17b).
+    pub bilinear_below_csf: f64,
+    pub csf: CsfParams,
+}
+
+impl Default for Rules {
+    /// The paper's rules. The Gouraud line's points are ours: the paper draws the line in
+    /// Fig. 9 without printing its values; these put it where Table 1's far and fast teapots
+    /// switch (faster objects switch sooner when farther away).
+    fn default() -> Self {
+        Rules {
+            gouraud_line: Curve { points: vec![[5.0, 40.0], [10.0, 20.0], [20.0, 10.0], [40.0, 5.0], [80.0, 2.5]] },
+            fast_phong_speed: 0.5,
+            cordic_iters: vec![(0.0, 10), (10.0, 8), (30.0, 6)],
+            bilinear_below_csf: 50.0,
+            csf: CsfParams::default(),
+        }
+    }
+}
+
+/// How one rule applies to an object: decided by the controller, never, or always.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Force {
+    #[default]
+    Auto,
+    Off,
+    On,
+}
+
+str_enum!(Force { Auto = "auto", Off = "off", On = "on" });
+
+/// Per-object forcing of each rule.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Overrides {
+    pub gouraud: Force,
+    pub fast_phong: Force,
+    pub cordic: Force,
+    pub bilinear: Force,
+}
+
+/// What the controller knows of an object in a frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Observation {
+    /// Screen speed, pixels per frame.
+    pub speed_px: f64,
+    /// Distance from the camera, world units.
+    pub distance: f64,
+    /// Retinal velocity, degrees per second.
+    pub velocity_deg_s: f64,
+    /// Texture detail on screen, cycles per degree (None without a texture).
+    pub rho_cpd: Option<f64>,
+}
+
+/// What the rules pick.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct Decision {
+    pub gouraud: bool,
+    pub fast_phong: bool,
+    /// CORDIC iterations (the most when the rule is off).
+    pub cordic_iters: u32,
+    pub bilinear: bool,
+}
+
+impl Rules {
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.gouraud_line.validate("gouraud_line")?;
+        if self.cordic_iters.is_empty() || self.cordic_iters.windows(2).any(|w| !(w[1].0 > w[0].0)) {
+            return Err(ConfigError::new("cordic_iters", "give (blur, iters) steps with increasing blur"));
+        }
+        if !(self.bilinear_below_csf >= 0.0) || !(self.fast_phong_speed >= 0.0) {
+            return Err(ConfigError::new("bilinear_below_csf", "thresholds must be non-negative"));
+        }
+        Ok(())
+    }
+
+    /// The CORDIC iterations for a blur of `px` pixels.
+    pub fn iters_for_blur(&self, px: f64) -> u32 {
+        self.cordic_iters.iter().rev().find(|(from, _)| px >= *from).map(|s| s.1).unwrap_or(self.cordic_iters[0].1)
+    }
+
+    /// Apply the rules to an observation, with per-object forcing.
+    pub fn decide(&self, o: &Observation, f: &Overrides) -> Decision {
+        let pick = |force: Force, auto: bool| match force {
+            Force::Auto => auto,
+            Force::On => true,
+            Force::Off => false,
+        };
+        let full_iters = self.cordic_iters[0].1;
+        let iters = match f.cordic {
+            Force::Auto => self.iters_for_blur(o.speed_px),
+            Force::On => self.cordic_iters.iter().map(|s| s.1).min().unwrap_or(full_iters),
+            Force::Off => full_iters,
+        };
+        let sensitivity = o.rho_cpd.map(|rho| csf(rho, o.velocity_deg_s, &self.csf));
+        Decision {
+            gouraud: pick(f.gouraud, o.speed_px >= self.gouraud_line.eval(o.distance)),
+            fast_phong: pick(f.fast_phong, o.speed_px >= self.fast_phong_speed && o.speed_px > 0.0),
+            cordic_iters: iters,
+            bilinear: pick(f.bilinear, sensitivity.is_some_and(|s| s < self.bilinear_below_csf)),
+        }
+    }
+}
+
+/// Normalized unit costs and the per-operation energy of each stage; the paper's by default.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnergyModel {
+    pub units: crate::power::UnitCosts,
+    /// Power factor of the bilinear (DVS, half clock) mode: (1.6 / 2.5)^2.
+    pub dvs_factor: f64,
+    /// Energy of one CORDIC vector as a function of its iterations: per iteration (14
+    /// additions, the paper's count) unless `table_3` is set.
+    pub cordic_additions_per_iteration: f64,
+    /// Use the paper's Table 3 ratios instead (2.24 : 1.21 : 0.5 uJ at 10 : 8 : 6 iterations),
+    /// scaled so that 10 iterations cost what the addition count says.
+    pub table_3: bool,
+}
+
+impl Default for EnergyModel {
+    fn default() -> Self {
+        EnergyModel { units: crate::power::UnitCosts::default(), dvs_factor: (1.6f64 / 2.5).powi(2), cordic_additions_per_iteration: 14.0, table_3: false }
+    }
+}
+
+/// Energy of one object's frame, per unit, in adder units.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Energy {
+    pub dda: f64,
+    pub lighting: f64,
+    pub specular: f64,
+    pub normals: f64,
+    pub texture: f64,
+    pub total: f64,
+}
+
+impl Energy {
+    pub fn add(&mut self, o: &Energy) {
+        self.dda += o.dda;
+        self.lighting += o.lighting;
+        self.specular += o.specular;
+        self.normals += o.normals;
+        self.texture += o.texture;
+        self.total += o.total;
+    }
+}
+
+/// The inputs of the energy model for one object (the renderer's counters).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Work {
+    pub dda_additions: u64,
+    pub lighting_evaluations: u64,
+    pub specular_evaluations: u64,
+    pub shininess: f64,
+    pub fast_phong: bool,
+    /// Pixels whose normal was normalized in f64 (3 mul, 3 div, 1 sqrt, 2 add).
+    pub normalizations: u64,
+    pub cordic_vectors: u64,
+    pub cordic_iterations: u64,
+    pub macs_performed: u64,
+    pub macs_to_add: u64,
+    pub blends: u64,
+    /// Lerps of the lerp8 arithmetic (1 multiplication, 2 additions each).
+    pub lerps: u64,
+    pub dvs: bool,
+}
+
+impl EnergyModel {
+    /// Energy of some work.
+    pub fn energy(&self, w: &Work) -> Energy {
+        let u = &self.units;
+        let dda = w.dda_additions as f64 * u.add;
+        let lighting = w.lighting_evaluations as f64 * (4.0 * u.mul + 3.0 * u.add);
+        let per_spec = if w.fast_phong { u.mul + 2.0 * u.add + u.div } else { w.shininess.log2().ceil().max(1.0) * u.mul };
+        let specular = w.specular_evaluations as f64 * per_spec;
+        let cordic = if self.table_3 && w.cordic_vectors > 0 {
+            let iters = w.cordic_iterations as f64 / w.cordic_vectors as f64;
+            let ratio = Curve { points: vec![[6.0, 0.5 / 2.24], [8.0, 1.21 / 2.24], [10.0, 1.0]] }.eval(iters);
+            w.cordic_vectors as f64 * ratio * 10.0 * self.cordic_additions_per_iteration * u.add
+        } else {
+            w.cordic_iterations as f64 * self.cordic_additions_per_iteration * u.add
+        };
+        let normals = cordic + w.normalizations as f64 * (3.0 * u.mul + 4.0 * u.div + 2.0 * u.add);
+        let tex = w.macs_performed as f64 * (u.mul + u.add) + w.macs_to_add as f64 * u.add + w.blends as f64 * (2.0 * u.mul + u.add) + w.lerps as f64 * (u.mul + 2.0 * u.add);
+        let texture = tex * if w.dvs { self.dvs_factor } else { 1.0 };
+        Energy { dda, lighting, specular, normals, texture, total: dda + lighting + specular + normals + texture }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csf_reproduces_the_hand_computed_values() {
+        // NOTES.md: v = 1: CSF(1) = 108.2, CSF(4) = 226.0, CSF(10) = 24.1; v = 10: CSF(1) = 97.1, CSF(4) = 0.04.
+        let p = CsfParams::default();
+        for (rho, v, want, tol) in [(1.0, 1.0, 108.2, 0.05), (4.0, 1.0, 226.0, 0.05), (10.0, 1.0, 24.1, 0.05), (1.0, 10.0, 97.1, 0.05), (4.0, 10.0, 0.04, 0.005)] {
+            let got = csf(rho, v, &p);
+            assert!((got - want).abs() <= tol, "CSF({rho}, {v}) = {got}, NOTES.md says {want}");
+        }
+        assert!(csf(4.0, 0.0, &p) > 0.0, "the drift floor keeps a still object visible");
+    }
+
+    #[test]
+    fn rules_pick_the_papers_modes() {
+        let r = Rules::default();
+        let still = Observation { speed_px: 0.0, distance: 5.0, velocity_deg_s: 0.0, rho_cpd: Some(8.0) };
+        let d = r.decide(&still, &Overrides::default());
+        assert_eq!(d, Decision { gouraud: false, fast_phong: false, cordic_iters: 10, bilinear: false });
+        let fast_far = Observation { speed_px: 35.0, distance: 60.0, velocity_deg_s: 60.0, rho_cpd: Some(8.0) };
+        let d = r.decide(&fast_far, &Overrides::default());
+        assert_eq!(d, Decision { gouraud: true, fast_phong: true, cordic_iters: 6, bilinear: true });
+        assert_eq!(r.iters_for_blur(9.9), 10);
+        assert_eq!(r.iters_for_blur(10.0), 8);
+        assert_eq!(r.iters_for_blur(29.0), 8);
+        let forced = Overrides { gouraud: Force::Off, bilinear: Force::Off, cordic: Force::Off, fast_phong: Force::On };
+        assert_eq!(r.decide(&fast_far, &forced), Decision { gouraud: false, fast_phong: true, cordic_iters: 10, bilinear: false });
+        assert_eq!(r.decide(&still, &Overrides { gouraud: Force::On, ..Default::default() }).gouraud, true);
+    }
+
+    #[test]
+    fn energy_follows_the_work() {
+        let m = EnergyModel::default();
+        let w = Work { lighting_evaluations: 10, specular_evaluations: 10, shininess: 256.0, ..Default::default() };
+        let e = m.energy(&w);
+        assert_eq!(e.lighting, 90.0);
+        assert_eq!(e.specular, 120.0, "8 multiplications for s = 256");
+        let f = m.energy(&Work { fast_phong: true, ..w });
+        assert_eq!(f.specular, 75.0, "Eq. 11: 1 + 1 + 1.5 + 4 = 7.5");
+        let c10 = m.energy(&Work { cordic_vectors: 1, cordic_iterations: 10, ..Default::default() }).normals;
+        let c6 = m.energy(&Work { cordic_vectors: 1, cordic_iterations: 6, ..Default::default() }).normals;
+        assert_eq!((c10, c6), (140.0, 84.0));
+        let t3 = EnergyModel { table_3: true, ..m.clone() };
+        let r = t3.energy(&Work { cordic_vectors: 1, cordic_iterations: 6, ..Default::default() }).normals / c10;
+        assert!((r - 0.5 / 2.24).abs() < 1e-12, "Table 3: 6 iterations cost 22% of 10");
+        let tex = Work { macs_performed: 8, blends: 1, ..Default::default() };
+        assert!((m.energy(&Work { dvs: true, ..tex }).texture - 0.4096 * m.energy(&tex).texture).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,104 @@
+//! The perception controller end to end: a still, near, textured teapot keeps full quality
+//! while a fast, far one is rendered cheaply; a stage the scene does not need does no work;
+//! the energy of a frame follows the stages it ran.
+
+use std::path::{Path, PathBuf};
+
+use golden::adaptive::render_adaptive;
+use golden::renderer::{render_frame, RenderOptions};
+use golden::scene::{Scene, ShadingMode};
+use golden::texture::Filter;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+#[test]
+fn a_still_near_teapot_keeps_full_quality_and_a_fast_far_one_is_cheap() {
+    let s = Scene::load(&root().join("scenes/teapot_adaptive.toml")).unwrap();
+    let r = render_adaptive(&s, 0);
+    let (near, far) = (&r.decisions[0], &r.decisions[1]);
+    assert_eq!(near.observation.speed_px, 0.0);
+    assert_eq!((near.shading, near.cordic_iters, near.filter), (ShadingMode::Phong, Some(10), Some(Filter::Trilinear)), "{near:?}");
+    assert!(far.observation.speed_px > 10.0 && far.observation.distance > 30.0);
+    assert_eq!((far.shading, far.filter), (ShadingMode::Gouraud, Some(Filter::Bilinear)), "{far:?}");
+    let saved = |k: usize| 100.0 * (1.0 - r.energy[k].0.total / r.energy[k].1.total);
+    assert!(saved(0).abs() < 0.01, "the near teapot costs what the reference does: {}", saved(0));
+    assert!(saved(1) > 50.0, "the far teapot: {}", saved(1));
+    let (_, _, total) = r.totals();
+    assert!(total > 5.0 && total < saved(1));
+    assert!(r.psnr_db.is_finite() && r.psnr_db > 35.0, "PSNR {}", r.psnr_db);
+    // The near teapot's pixels are exactly the reference's where the far one does not reach.
+    assert_eq!(r.adaptive.objects[0].stages, vec!["transform", "raster", "pixel-lighting", "specular", "cordic", "texture"]);
+}
+
+const CAM: &str = "[camera]\nposition = [0, 1, 8]\nlook_at = [0, 0, 0]\nfov = 45\nviewport = [160, 120]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.3, 0.8, 0.5]\n";
+
+fn scene(objects: &str) -> Scene {
+    Scene::parse(&format!("{CAM}{objects}"), &root().join("scenes/test.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+#[test]
+fn stages_a_scene_does_not_call_for_do_no_work() {
+    let s = scene(concat!(
+        "[[object]]\nname = \"plain\"\nshape = \"sphere\"\nposition = [-2, 0, 0]\nshading = \"gouraud\"\nnormals = \"linear\"\n[object.material]\nks = 0.6\n",
+        "[[object]]\nname = \"matte\"\nshape = \"sphere\"\nposition = [0, 0, 0]\nnormals = \"cordic\"\n[object.material]\nks = 0\n",
+        "[[object]]\nname = \"mover\"\nshape = \"cube\"\nposition = [2, 0, 0]\nvelocity = [0, 3, 0]\n[object.material]\ntexture = \"../../shared/data/grass.png\"\n",
+    ));
+    let r = render_frame(&s, 0, &RenderOptions::default());
+    let [plain, matte, mover] = [&r.objects[0], &r.objects[1], &r.objects[2]];
+    // No texture: no sampler.
+    for o in [plain, matte] {
+        assert_eq!(o.counters.texture_samples, 0);
+        assert_eq!(o.counters.filter, Default::default());
+        assert!(!o.stages.contains(&"texture"));
+    }
+    // Still objects: one pass, no motion-blur sub-frames; the mover gets them.
+    assert_eq!((plain.counters.subframes, matte.counters.subframes, mover.counters.subframes), (1, 1, 8));
+    assert!(mover.stages.contains(&"motion-blur") && !plain.stages.contains(&"motion-blur"));
+    // k_s = 0: no specular term.
+    assert_eq!(matte.counters.specular_evaluations, 0);
+    assert!(!matte.stages.contains(&"specular"));
+    assert!(matte.counters.cordic_vectors > 0, "Phong with CORDIC normals runs the CORDIC");
+    // Gouraud: no per-pixel normals, no CORDIC, no specular.
+    assert_eq!((plain.counters.cordic_vectors, plain.counters.specular_evaluations), (0, 0));
+    assert!(plain.stages.contains(&"vertex-lighting"));
+    assert!(mover.counters.texture_samples > 0 && mover.counters.filter.trilinear_samples + mover.counters.filter.bilinear_samples == mover.counters.texture_samples);
+    // The cost follows the stages: nothing charged to a stage that did not run.
+    let m = &s.energy;
+    for (o, rep) in s.objects.iter().zip(&r.objects) {
+        let e = m.energy(&golden::adaptive::work(rep, o));
+        assert!((e.total - (e.dda + e.lighting + e.specular + e.normals + e.texture)).abs() < 1e-6);
+        if rep.counters.texture_samples == 0 {
+            assert_eq!(e.texture, 0.0);
+        }
+        if rep.counters.specular_evaluations == 0 {
+            assert_eq!(e.specular, 0.0);
+        }
+        if rep.shading == ShadingMode::Gouraud {
+            assert_eq!(e.normals, 0.0);
+        }
+    }
+}
+
+#[test]
+fn forcing_a_rule_changes_only_that_rule() {
+    let obj = |force: &str| {
+        scene(&format!(
+            "[[object]]\nname = \"t\"\nmesh = \"../../shared/data/teapot.obj\"\nvelocity = [150, 0, 0]\n[object.material]\nks = 0.5\nshininess = 64\n[object.adaptive]\n{force}\n"
+        ))
+    };
+    let auto = render_adaptive(&obj(""), 0);
+    assert_eq!(auto.decisions[0].shading, ShadingMode::Gouraud, "fast: Gouraud");
+    let keep = render_adaptive(&obj("gouraud = \"off\""), 0);
+    assert_eq!(keep.decisions[0].shading, ShadingMode::FastPhong, "Gouraud forced off: Fast Phong still applies");
+    let full = render_adaptive(&obj("gouraud = \"off\"\nfast_phong = \"off\""), 0);
+    assert_eq!(full.decisions[0].shading, ShadingMode::Phong);
+    // Everything forced off: the reference itself (Phong, f64 normals, no texture here).
+    assert_eq!(full.psnr_db, f64::INFINITY);
+    assert!(keep.psnr_db.is_finite() && auto.psnr_db.is_finite());
+    let e = |r: &golden::adaptive::AdaptiveFrame| r.totals().0.total;
+    assert!(e(&auto) < e(&keep) && e(&keep) < e(&full));
+    let bad = Scene::parse(&format!("{CAM}[[object]]\nname = \"t\"\nshape = \"cube\"\n[object.adaptive]\ngouraud = \"maybe\"\n"), Path::new("x.toml")).unwrap_err();
+    assert_eq!(bad.key, "object[0].adaptive.gouraud");
+}
