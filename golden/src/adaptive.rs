@@ -169,6 +169,57 @@ impl AdaptiveFrame {
     }
 }
 
+/// The accumulation buffer of section 4A: the latest contribution of each light.
+#[derive(Clone, Debug, Default)]
+pub struct LightCache {
+    contributions: Vec<Option<Vec<DVec3>>>,
+}
+
+/// Render frames `range` adaptively, each beside its reference. With `spread_lights`, frame
+/// k after the last scene change draws only light (k - change) mod L (the ambient term with
+/// light 0) and shows the sum of the latest contribution of every light: complete from the
+/// L-th frame after a change on (for a still view), at 1/L of the lighting work per frame.
+pub fn render_adaptive_frames(scene: &Scene, range: std::ops::Range<u32>) -> Vec<AdaptiveFrame> {
+    let mut cache = LightCache::default();
+    range.map(|i| render_adaptive_cached(scene, i, &mut cache)).collect()
+}
+
+/// [`render_adaptive_frames`] for one frame with its accumulation buffer.
+pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache) -> AdaptiveFrame {
+    let n = scene.lights.len();
+    if !scene.rules.spread_lights || n < 2 {
+        return render_adaptive(scene, index);
+    }
+    let change = scene.rules.scene_changes.iter().copied().filter(|&c| c <= index).max().unwrap_or(0);
+    if index == change || cache.contributions.len() != n {
+        cache.contributions = vec![None; n];
+    }
+    let j = ((index - change) as usize) % n;
+    let mut one = scene.clone();
+    one.lights = vec![scene.lights[j]];
+    if j != 0 {
+        one.ambient = 0.0;
+        one.background = DVec3::ZERO;
+    }
+    let mut r = render_adaptive(&one, index);
+    cache.contributions[j] = Some(r.adaptive.linear.clone());
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let mut sum = vec![DVec3::ZERO; (w * h) as usize];
+    for c in cache.contributions.iter().flatten() {
+        for (s, v) in sum.iter_mut().zip(c) {
+            *s += *v;
+        }
+    }
+    r.adaptive.frame = crate::renderer::to_frame(&sum, w, h);
+    r.adaptive.linear = sum;
+    // The reference: every light, this frame.
+    let full = render_adaptive(scene, index);
+    r.reference = full.reference;
+    r.energy = r.energy.iter().zip(&full.energy).map(|(a, f)| (a.0, f.1)).collect();
+    r.psnr_db = r.adaptive.frame.psnr(&r.reference.frame);
+    r
+}
+
 /// Render frame `index` adaptively and as the full-quality reference.
 pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
     let (adapted, decisions) = adapt(scene, index);

@@ -106,6 +106,11 @@ pub struct Rules {
     /// retinal velocity is below this (Fig. 17b).
     pub bilinear_below_csf: f64,
     pub csf: CsfParams,
+    /// Section 4A: after a scene change, spread the lights over frames, one light per frame
+    /// into an accumulation buffer (the clock needed drops by the number of lights).
+    pub spread_lights: bool,
+    /// Frames at which the scene changes (the accumulation starts over); frame 0 always does.
+    pub scene_changes: Vec<u32>,
 }
 
 impl Default for Rules {
@@ -119,6 +124,8 @@ impl Default for Rules {
             cordic_iters: vec![(0.0, 10), (10.0, 8), (30.0, 6)],
             bilinear_below_csf: 50.0,
             csf: CsfParams::default(),
+            spread_lights: false,
+            scene_changes: vec![0],
         }
     }
 }

@@ -123,8 +123,15 @@ fn stages(shading: ShadingMode, c: &ObjectCounters) -> Vec<&'static str> {
 #[derive(Clone, Debug)]
 pub struct RenderedFrame {
     pub frame: Frame,
+    /// The frame before clamping and rounding (light adds up here).
+    pub linear: Vec<DVec3>,
     pub subframes: u32,
     pub objects: Vec<ObjectReport>,
+}
+
+/// Clamp and round linear colours to an RGB8 frame.
+pub fn to_frame(linear: &[DVec3], width: u32, height: u32) -> Frame {
+    Frame { width, height, rgb: linear.iter().map(|c| [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)).collect() }
 }
 
 /// The modes an object is drawn with (its own, or the reference's).
@@ -471,7 +478,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
     } else {
         base_col
     };
-    let rgb = final_col.iter().map(|c| [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)).collect();
+    let frame = to_frame(&final_col, cam.width, cam.height);
     let objects = all
         .iter()
         .zip(reports)
@@ -486,7 +493,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
             counters,
         })
         .collect();
-    RenderedFrame { frame: Frame { width: cam.width, height: cam.height, rgb }, subframes, objects }
+    RenderedFrame { frame, linear: final_col, subframes, objects }
 }
 
 /// A sheet of three frames side by side: reference, approximation, and their absolute

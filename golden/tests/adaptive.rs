@@ -102,3 +102,17 @@ fn forcing_a_rule_changes_only_that_rule() {
     let bad = Scene::parse(&format!("{CAM}[[object]]\nname = \"t\"\nshape = \"cube\"\n[object.adaptive]\ngouraud = \"maybe\"\n"), Path::new("x.toml")).unwrap_err();
     assert_eq!(bad.key, "object[0].adaptive.gouraud");
 }
+
+#[test]
+fn lights_spread_over_frames_add_up_to_the_full_image() {
+    let s = Scene::load(&root().join("scenes/teapot_lights_spread.toml")).unwrap();
+    let frames = golden::adaptive::render_adaptive_frames(&s, 0..5);
+    let p: Vec<f64> = frames.iter().map(|f| f.psnr_db).collect();
+    assert!(p[0] < p[1] && p[1] < p[2], "{p:?}");
+    assert_eq!((p[3], p[4]), (f64::INFINITY, f64::INFINITY), "complete after four frames: {p:?}");
+    for f in &frames {
+        let (a, r) = (&f.adaptive.objects[0].counters, &f.reference.objects[0].counters);
+        assert_eq!(4 * a.lighting_evaluations, r.lighting_evaluations, "one light of four per frame");
+        assert!(f.totals().2 > 10.0);
+    }
+}

@@ -59,10 +59,11 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
+    let mut cache = golden::adaptive::LightCache::default();
     for i in f0..f1 {
         if a.adaptive {
             let t = std::time::Instant::now();
-            let r = golden::adaptive::render_adaptive(&scene, i);
+            let r = golden::adaptive::render_adaptive_cached(&scene, i, &mut cache);
             let ms = t.elapsed().as_secs_f64() * 1e3;
             save_png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
             save_png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
