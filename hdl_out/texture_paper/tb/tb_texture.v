@@ -6,7 +6,8 @@
 // the mode its line asks for: the testbench raises mode_req and waits for in_ready, so every
 // change of mode in the file is a DVS switch in mid-stream. Pixels carry their sequence
 // number as a tag; every output pixel is checked, in order, for its value and its tag, so a
-// pixel lost, duplicated or reordered fails. clk_core is checked for glitches (no high or low
+// pixel lost, duplicated or reordered fails, and so does a mode switch while beats are in
+// flight. clk_core is checked for glitches (no high or low
 // phase shorter than half a clk_full period), for its period in each mode, and vdd_sel for
 // following the mode while the unit runs. Pseudo-random input bubbles unless +nostall. Ends
 // with `PASS <n> vectors ...`, or `FAIL ...` and a non-zero exit. +trace dumps a VCD.
@@ -175,7 +176,14 @@ module tb;
         t_neg = $realtime;
         if (!rst) begin
             cycles = cycles + 1;
-            if (mode != last_mode) switches = switches + 1;
+            if (mode != last_mode) begin
+                switches = switches + 1;
+                // A switch only with the pipeline empty: every accepted beat already out.
+                if (oline != next) begin
+                    errors = errors + 1;
+                    if (errors <= 10) $display("MISMATCH mode switched to %0d with %0d beats in flight", mode, next - oline);
+                end
+            end
             running = in_ready && mode == last_mode;
             last_mode = mode;
             if (in_ready && vdd_sel !== mode) begin
