@@ -55,6 +55,13 @@ pub fn package_files(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String
     Ok(files)
 }
 
+/// Every file of a package with the testbench its `params.json` calls for.
+pub fn package_with_testbench(e: &dyn Emitter) -> Result<Vec<GeneratedFile>> {
+    let tb = testbench::sim::testbench_for(&e.params_json()?)?;
+    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+    package_files(e, (tb.file_name, tb.source), &defines)
+}
+
 /// Write files into `dir`, replacing it whole.
 pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<()> {
     testbench::files::replace_dir(dir, |tmp| {

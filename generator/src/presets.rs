@@ -1,12 +1,11 @@
 //! The packages `agr generate all` writes into `hdl_out/`.
 
-use anyhow::Result;
 use golden::cordic::{AdderStyle, Cordic, CordicConfig, Preset};
 
 use crate::cordic_rtl::{Arch, CordicRtl};
 use crate::vinterp_rtl::VinterpRtl;
 use golden::interp::{Interp, InterpConfig};
-use crate::emit::GeneratedFile;
+use crate::emit::Emitter;
 
 /// The preset packages: paper pipelined and iterative, accurate pipelined, accurate iterative
 /// with the redundant adder.
@@ -28,12 +27,6 @@ pub fn preset_packages() -> Vec<CordicRtl> {
     ]
 }
 
-/// Every file of a CORDIC package.
-pub fn cordic_package_files(rtl: &CordicRtl) -> Result<Vec<GeneratedFile>> {
-    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
-    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
-}
 
 /// The vector-interpolator presets: the paper's CORDIC pipelined and iterative, the accurate
 /// one pipelined; 12-bit step counters.
@@ -51,12 +44,6 @@ pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
 /// Step-counter bits of the vector-interpolator presets (spans of up to 4095 steps).
 pub const VINTERP_PRESET_STEP_BITS: u32 = 12;
 
-/// Every file of a vector-interpolator package.
-pub fn vinterp_package_files(rtl: &VinterpRtl) -> Result<Vec<GeneratedFile>> {
-    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
-    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
-}
 
 /// The texture-filter presets: the paper's unit without and with the MAC reductions, and
 /// lerp8.
@@ -71,9 +58,12 @@ pub fn preset_texture_packages() -> Vec<crate::texture_rtl::TextureRtl> {
         .collect()
 }
 
-/// Every file of a texture-filter package.
-pub fn texture_package_files(rtl: &crate::texture_rtl::TextureRtl) -> Result<Vec<GeneratedFile>> {
-    let tb = testbench::sim::testbench_for(&crate::emit::Emitter::params_json(rtl)?)?;
-    let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    crate::package::package_files(rtl, (tb.file_name, tb.source), &defines)
+/// Every preset package `agr generate all` writes into `hdl_out/`: the CORDIC, interpolator
+/// and texture presets, in that order.
+pub fn all_presets() -> Vec<Box<dyn Emitter>> {
+    let mut v: Vec<Box<dyn Emitter>> = Vec::new();
+    v.extend(preset_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
+    v.extend(preset_vinterp_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
+    v.extend(preset_texture_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
+    v
 }

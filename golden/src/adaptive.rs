@@ -34,11 +34,7 @@ pub struct ObjectDecision {
 }
 
 fn centre(o: &Object) -> DVec3 {
-    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-    for &p in &o.mesh.positions {
-        lo = lo.min(p);
-        hi = hi.max(p);
-    }
+    let (lo, hi) = o.mesh.bounds();
     (lo + hi) * 0.5
 }
 
@@ -201,8 +197,9 @@ pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache)
         one.ambient = 0.0;
         one.background = DVec3::ZERO;
     }
-    let mut r = render_adaptive(&one, index);
-    cache.contributions[j] = Some(r.adaptive.linear.clone());
+    let (adapted, decisions) = adapt(&one, index);
+    let mut adaptive = render_frame(&adapted, index, &RenderOptions::default());
+    cache.contributions[j] = Some(std::mem::take(&mut adaptive.linear));
     let (w, h) = (scene.camera.width, scene.camera.height);
     let mut sum = vec![DVec3::ZERO; (w * h) as usize];
     for c in cache.contributions.iter().flatten() {
@@ -210,14 +207,11 @@ pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache)
             *s += *v;
         }
     }
-    r.adaptive.frame = crate::renderer::to_frame(&sum, w, h);
-    r.adaptive.linear = sum;
+    adaptive.frame = crate::renderer::to_frame(&sum, w, h);
+    adaptive.linear = sum;
     // The reference: every light, this frame.
-    let full = render_adaptive(scene, index);
-    r.reference = full.reference;
-    r.energy = r.energy.iter().zip(&full.energy).map(|(a, f)| (a.0, f.1)).collect();
-    r.psnr_db = r.adaptive.frame.psnr(&r.reference.frame);
-    r
+    let reference = render_frame(scene, index, &RenderOptions { reference: true });
+    compare(scene, &adapted, decisions, adaptive, reference)
 }
 
 /// Render frame `index` adaptively and as the full-quality reference.
@@ -225,6 +219,11 @@ pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
     let (adapted, decisions) = adapt(scene, index);
     let adaptive = render_frame(&adapted, index, &RenderOptions::default());
     let reference = render_frame(scene, index, &RenderOptions { reference: true });
+    compare(scene, &adapted, decisions, adaptive, reference)
+}
+
+/// Weigh an adaptive frame (of the `adapted` scene) against the reference frame of `scene`.
+fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, reference: RenderedFrame) -> AdaptiveFrame {
     let energy = adapted
         .objects
         .iter()

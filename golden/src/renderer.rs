@@ -27,7 +27,7 @@
 //! material colour. Normals and Gouraud intensities are interpolated linearly in screen space,
 //! as the paper's DDA does.
 
-use glam::{DMat4, DVec3, DVec4};
+use glam::{DVec3, DVec4};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -511,9 +511,4 @@ pub fn sheet(reference: &Frame, approx: &Frame, gain: f64) -> Frame {
         }
     }
     Frame { width: 3 * w, height: h, rgb }
-}
-
-/// The model matrix of nothing: kept for callers that draw meshes without a scene.
-pub fn identity() -> DMat4 {
-    DMat4::IDENTITY
 }

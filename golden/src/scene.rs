@@ -461,13 +461,14 @@ impl MeshData {
         m
     }
 
+    /// The bounding box (lowest, highest corner) of the positions.
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        self.positions.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+    }
+
     /// Generated texture coordinates, from the bounding box.
     fn generate_uvs(&mut self, map: UvMap) {
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for &p in &self.positions {
-            lo = lo.min(p);
-            hi = hi.max(p);
-        }
+        let (lo, hi) = self.bounds();
         let c = (lo + hi) * 0.5;
         let size = (hi - lo).max(DVec3::splat(1e-12));
         let uv = |p: DVec3| -> [f64; 2] {

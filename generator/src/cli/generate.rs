@@ -8,8 +8,9 @@ use clap::Args;
 
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl};
-use crate::package::write_package;
-use crate::presets::{cordic_package_files, preset_packages};
+use crate::emit::Emitter;
+use crate::package::{package_with_testbench, write_package};
+use crate::presets::all_presets;
 
 #[derive(Args, Debug)]
 pub struct GenerateCordic {
@@ -39,9 +40,14 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let rtl = CordicRtl { core, arch: g.arch, name };
-    let files = cordic_package_files(&rtl)?;
-    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
-    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
+    write_one(&rtl, &g.out)
+}
+
+/// Write one package into `out` (replacing it) and say so.
+fn write_one(e: &dyn Emitter, out: &Path) -> Result<ExitCode> {
+    let files = package_with_testbench(e)?;
+    write_package(out, &files).with_context(|| format!("writing {}", out.display()))?;
+    println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -54,20 +60,10 @@ pub fn is_plain_preset(a: &CordicArgs) -> bool {
 /// Write every preset package under `out` (one folder each, named after the package).
 pub fn write_all(out: &Path) -> Result<Vec<String>> {
     let mut names = Vec::new();
-    for rtl in preset_packages() {
-        let files = cordic_package_files(&rtl)?;
-        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
-        names.push(rtl.name);
-    }
-    for rtl in crate::presets::preset_vinterp_packages() {
-        let files = crate::presets::vinterp_package_files(&rtl)?;
-        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
-        names.push(rtl.name);
-    }
-    for rtl in crate::presets::preset_texture_packages() {
-        let files = crate::presets::texture_package_files(&rtl)?;
-        write_package(&out.join(&rtl.name), &files).with_context(|| format!("writing {}", out.join(&rtl.name).display()))?;
-        names.push(rtl.name);
+    for e in all_presets() {
+        let dir = out.join(e.name());
+        write_package(&dir, &package_with_testbench(e.as_ref())?).with_context(|| format!("writing {}", dir.display()))?;
+        names.push(e.name().to_string());
     }
     Ok(names)
 }
@@ -106,10 +102,7 @@ pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset));
     check_name(&name)?;
     let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
-    let files = crate::presets::vinterp_package_files(&rtl)?;
-    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
-    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
-    Ok(ExitCode::SUCCESS)
+    write_one(&rtl, &g.out)
 }
 
 #[derive(Args, Debug)]
@@ -136,8 +129,5 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     check_name(&name)?;
     let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles };
     rtl.validate()?;
-    let files = crate::presets::texture_package_files(&rtl)?;
-    write_package(&g.out, &files).with_context(|| format!("writing {}", g.out.display()))?;
-    println!("wrote {} ({} files) to {}", rtl.name, files.len(), g.out.display());
-    Ok(ExitCode::SUCCESS)
+    write_one(&rtl, &g.out)
 }

@@ -166,6 +166,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
 }
 
 pub use super::table::Format;
+use super::table::Table;
 
 /// `agr report texture`.
 #[derive(Args, Debug)]
@@ -326,6 +327,8 @@ fn render(sources: &[Source], format: Format, random: bool, view: &PlaneView) ->
         Format::Md => {
             let shown = [0u32, 1, 2, 4, 8];
             let head: Vec<String> = shown.iter().map(|e| format!("err <= {e}")).collect();
+            let head_ref: Vec<&str> = head.iter().map(String::as_str).collect();
+            let within = |r: &ReductionRow| -> Vec<String> { shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect() };
             for src in sources {
                 if random {
                     let _ = writeln!(s, "## {} (bilinear, one channel)\n", src.name);
@@ -337,19 +340,23 @@ fn render(sources: &[Source], format: Format, random: bool, view: &PlaneView) ->
                     );
                 }
                 let _ = writeln!(s, "Weight threshold (Figs. 19, 20): MACs skipped, and pixels within an absolute error of the unreduced filter\n");
-                let _ = writeln!(s, "| k (raw) | MACs skipped | k(1 - ln k) | {} | max | mean |", head.join(" | "));
-                let _ = writeln!(s, "|---|---|---|{}---|---|", "---|".repeat(shown.len()));
+                let mut k = Table::new(&[&["k (raw)", "MACs skipped", "k(1 - ln k)"][..], &head_ref, &["max", "mean"]].concat());
                 for r in &src.k_rows {
-                    let w: Vec<String> = shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect();
-                    let _ = writeln!(s, "| {:.3} ({}) | {:.1}% | {:.1}% | {} | {} | {:.3} |", r.k, r.k_raw, r.skipped_pct, 100.0 * uniform_weight_cdf(r.k), w.join(" | "), r.error.max, r.error.mean);
+                    let mut row = vec![format!("{:.3} ({})", r.k, r.k_raw), format!("{:.1}%", r.skipped_pct), format!("{:.1}%", 100.0 * uniform_weight_cdf(r.k))];
+                    row.extend(within(r));
+                    row.extend([r.error.max.to_string(), format!("{:.3}", r.error.mean)]);
+                    k.push(row);
                 }
+                s.push_str(&k.md());
                 let _ = writeln!(s, "\nEqual-texel merging (Figs. 21, 22): MACs turned into additions\n");
-                let _ = writeln!(s, "| N | MACs to additions | {} | max | mean |", head.join(" | "));
-                let _ = writeln!(s, "|---|---|{}---|---|", "---|".repeat(shown.len()));
+                let mut n = Table::new(&[&["N", "MACs to additions"][..], &head_ref, &["max", "mean"]].concat());
                 for r in &src.n_rows {
-                    let w: Vec<String> = shown.iter().map(|e| format!("{:.1}%", pct_within(r, *e))).collect();
-                    let _ = writeln!(s, "| {} | {:.1}% | {} | {} | {:.3} |", r.msbs, r.to_add_pct, w.join(" | "), r.error.max, r.error.mean);
+                    let mut row = vec![r.msbs.to_string(), format!("{:.1}%", r.to_add_pct)];
+                    row.extend(within(r));
+                    row.extend([r.error.max.to_string(), format!("{:.3}", r.error.mean)]);
+                    n.push(row);
                 }
+                s.push_str(&n.md());
                 s.push('\n');
             }
         }

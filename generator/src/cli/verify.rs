@@ -15,12 +15,12 @@ use testbench::vectors::cordic as vec_cordic;
 
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl};
-use crate::package::write_package;
-use crate::presets::{cordic_package_files, preset_packages, preset_vinterp_packages, vinterp_package_files};
+use crate::package::{package_with_testbench, write_package};
+use crate::presets::{preset_packages, preset_vinterp_packages};
 use crate::vinterp_rtl::VinterpRtl;
 use testbench::vectors::texture as vec_texture;
 use testbench::vectors::vinterp as vec_vinterp;
-use crate::presets::{preset_texture_packages, texture_package_files};
+use crate::presets::preset_texture_packages;
 use crate::texture_rtl::TextureRtl;
 
 #[derive(Args, Debug)]
@@ -240,56 +240,27 @@ impl Job {
 
     fn files(&self) -> Result<Vec<crate::emit::GeneratedFile>> {
         match self {
-            Job::Cordic(r, _) => cordic_package_files(r),
-            Job::Vinterp(r, _) => vinterp_package_files(r),
-            Job::Texture(r, _, _) => texture_package_files(r),
+            Job::Cordic(r, _) => package_with_testbench(r),
+            Job::Vinterp(r, _) => package_with_testbench(r),
+            Job::Texture(r, _, _) => package_with_testbench(r),
         }
     }
 
     /// Write the vector files under `root`: every chunk (at most DEPTH vectors each), and the
     /// chunk Icarus runs when it is capped. Returns the vector count.
     fn write_vectors(&self, root: &Path, icarus_max: Option<u64>) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
-        let mut chunks = Vec::new();
-        let mut icarus = Vec::new();
         match self {
             Job::Cordic(rtl, plan) => {
                 let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
-                for (k, chunk) in inputs.chunks(sim::DEPTH).enumerate() {
-                    let p = root.join(format!("vectors-{k}.hex"));
-                    vec_cordic::file(&rtl.core, chunk, plan.seed).write(&p)?;
-                    chunks.push(p);
-                }
-                let total = inputs.len() as u64;
-                match icarus_max {
-                    Some(m) if m < total => {
-                        let p = root.join("vectors-icarus.hex");
-                        vec_cordic::file(&rtl.core, &inputs[..m as usize], plan.seed).write(&p)?;
-                        icarus.push(p);
-                        Ok((total, chunks, icarus, m))
-                    }
-                    _ => Ok((total, chunks.clone(), chunks, total)),
-                }
+                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::file(&rtl.core, v, plan.seed))
             }
             Job::Texture(rtl, plan, tex) => {
                 let texture = golden::texture::Texture::load(tex)?;
                 let beats = vec_texture::shard(vec_texture::beats(&rtl.unit, &texture, plan.count, plan.seed)?, plan.shard);
-                for (k, chunk) in beats.chunks(sim::TEXTURE_DEPTH).enumerate() {
-                    let p = root.join(format!("vectors-{k}.hex"));
-                    vec_texture::file(&rtl.unit, chunk, plan.seed).write(&p)?;
-                    chunks.push(p);
-                }
-                let total = beats.len() as u64;
-                match icarus_max {
-                    Some(m) if m < total => {
-                        let p = root.join("vectors-icarus.hex");
-                        vec_texture::file(&rtl.unit, &beats[..m as usize], plan.seed).write(&p)?;
-                        icarus.push(p);
-                        Ok((total, chunks, icarus, m))
-                    }
-                    _ => Ok((total, chunks.clone(), chunks, total)),
-                }
+                write_chunks(root, &beats, sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed))
             }
             Job::Vinterp(rtl, plan) => {
+                let mut chunks = Vec::new();
                 let spans = vec_vinterp::shard_spans(vec_vinterp::spans(&rtl.interp, plan.count, plan.seed)?, plan.shard);
                 // Chunks of whole spans.
                 let (mut start, mut lines, mut total) = (0usize, 0u64, 0u64);
@@ -323,13 +294,33 @@ impl Job {
                         let p = root.join("vectors-icarus.hex");
                         let f = vec_vinterp::file(&rtl.interp, &sub, plan.seed);
                         f.write(&p)?;
-                        icarus.push(p);
-                        Ok((total, chunks, icarus, f.vectors.len() as u64))
+                        Ok((total, chunks, vec![p], f.vectors.len() as u64))
                     }
                     _ => Ok((total, chunks.clone(), chunks, total)),
                 }
             }
         }
+    }
+}
+
+/// Write one vector per item, in files of at most `depth` vectors (`vectors-K.hex`), and,
+/// when Icarus is capped below their number, the first `icarus_max` in `vectors-icarus.hex`.
+/// Returns (vectors, the chunks, the files Icarus runs, the vectors Icarus checks).
+fn write_chunks<T>(root: &Path, items: &[T], depth: usize, icarus_max: Option<u64>, file: impl Fn(&[T]) -> testbench::vectors::VectorFile) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+    let mut chunks = Vec::new();
+    for (k, chunk) in items.chunks(depth).enumerate() {
+        let p = root.join(format!("vectors-{k}.hex"));
+        file(chunk).write(&p)?;
+        chunks.push(p);
+    }
+    let total = items.len() as u64;
+    match icarus_max {
+        Some(m) if m < total => {
+            let p = root.join("vectors-icarus.hex");
+            file(&items[..m as usize]).write(&p)?;
+            Ok((total, chunks, vec![p], m))
+        }
+        _ => Ok((total, chunks.clone(), chunks, total)),
     }
 }
 
