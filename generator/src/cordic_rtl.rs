@@ -6,6 +6,8 @@ use golden::cordic::{AdderStyle, Cordic, Preset, WORD_NAMES};
 use serde::Serialize;
 use serde_json::json;
 
+use testbench::power::{GroupRule, PowerSpec};
+
 use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
 /// The two architectures.
@@ -39,7 +41,40 @@ impl std::str::FromStr for Arch {
     }
 }
 
+/// How registers with an enable are clocked.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Gating {
+    /// A multiplexer in front of each flip-flop (FPGA-friendly; the clock still reaches it).
+    #[default]
+    None,
+    /// A latch-based clock gate per register group (`<name>_icg`), for ASIC targets whose
+    /// library has no enable flip-flop: held registers get no clock at all.
+    Latch,
+}
+
+impl Gating {
+    pub fn name(self) -> &'static str {
+        match self {
+            Gating::None => "none",
+            Gating::Latch => "latch",
+        }
+    }
+}
+
+impl std::str::FromStr for Gating {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "none" => Ok(Gating::None),
+            "latch" => Ok(Gating::Latch),
+            _ => Err(format!("`{s}` is not one of: none, latch")),
+        }
+    }
+}
+
 const TEMPLATES: &[(&str, &str)] = &[
+    ("icg", include_str!("../templates/cordic/icg.v.tera")),
     ("csa", include_str!("../templates/cordic/csa.v.tera")),
     ("compress4", include_str!("../templates/cordic/compress4.v.tera")),
     ("csnorm", include_str!("../templates/cordic/csnorm.v.tera")),
@@ -63,6 +98,7 @@ pub struct CordicRtl {
     pub core: Cordic,
     pub arch: Arch,
     pub name: String,
+    pub gating: Gating,
 }
 
 #[derive(Serialize)]
@@ -96,6 +132,15 @@ struct Stage {
 }
 
 impl CordicRtl {
+    /// A package without clock gating.
+    pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
+        CordicRtl { core, arch, name, gating: Gating::None }
+    }
+
+    pub fn with_gating(self, gating: Gating) -> CordicRtl {
+        CordicRtl { gating, ..self }
+    }
+
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
     pub fn default_name(core: &Cordic, arch: Arch, preset: Option<Preset>) -> String {
         let c = core.config();
@@ -144,6 +189,7 @@ impl CordicRtl {
         let rom = core.rom();
         let mut d = vec![
             ("arch", self.arch.name().to_string()),
+            ("clock-gating", self.gating.name().to_string()),
             ("config-hash", core.config().hash()),
             ("frac-bits", core.frac_bits().to_string()),
             ("state-bits", core.state_bits().to_string()),
@@ -164,6 +210,9 @@ impl CordicRtl {
 
     fn module_names(&self) -> Vec<&'static str> {
         let mut v = vec![];
+        if self.gating == Gating::Latch {
+            v.push("icg");
+        }
         if self.core.config().adder != AdderStyle::Tree {
             v.extend(["csa", "compress4"]);
         }
@@ -216,6 +265,7 @@ impl CordicRtl {
         ctx.insert("rounding", c.rounding.name());
         ctx.insert("shift_rounding", c.shift_rounding.name());
         ctx.insert("redundant", &redundant);
+        ctx.insert("gated", &(self.gating == Gating::Latch));
         ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
         ctx.insert("words", &WORD_NAMES);
         let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
@@ -289,6 +339,43 @@ impl CordicRtl {
     }
 }
 
+impl CordicRtl {
+    /// How the power flow splits this core into parts: the modules kept apart through mapping
+    /// and the name rules of each group (the names the templates give).
+    pub fn power_spec(&self) -> PowerSpec {
+        let m = &self.name;
+        let g = |name: String, prefixes: &[&str], frontend: bool| GroupRule { name, prefixes: prefixes.iter().map(|p| p.to_string()).collect(), frontend };
+        let mut keep = vec![format!("{m}_front"), format!("{m}_rom"), format!("{m}_finish")];
+        if self.gating == Gating::Latch {
+            keep.push(format!("{m}_icg"));
+        }
+        let mut groups = vec![g("front end".into(), &["u_front."], true)];
+        let c = self.core.config();
+        match self.arch {
+            Arch::Pipelined => {
+                groups.push(g("ROM and stage 0".into(), &["u_rom.", "rom_", "s0_", "e0", "e0a", "u_cg0.", "u_cg0a.", "gclk0", "gclk0a"], true));
+                for k in 1..=(c.iterations - c.rom_iterations) {
+                    let ps: Vec<String> = ["u_rot_", "u_at_", "u_ap_", "u_cg_v", "u_cg_a"]
+                        .iter()
+                        .map(|p| format!("{p}{k}."))
+                        .chain(["s", "o", "n"].iter().map(|p| format!("{p}{k}_")))
+                        .chain(["run_", "cont_", "ev_", "ea_", "t_neg_", "p_neg_", "rt_next_", "rp_next_", "gclk_v", "gclk_a"].iter().map(|p| format!("{p}{k}")))
+                        .collect();
+                    let ps: Vec<&str> = ps.iter().map(String::as_str).collect();
+                    groups.push(g(format!("stage {k} (iteration {})", c.rom_iterations + k - 1), &ps, false));
+                }
+                groups.push(g("finish and output".into(), &["u_fin_", "f_", "x", "y", "z", "out_valid", "eo", "u_cg_o.", "gclk_o"], false));
+            }
+            Arch::Iterative => {
+                groups.push(g("ROM".into(), &["u_rom.", "rom_", "u_cg_r.", "gclk_r", "er"], true));
+                groups.push(g("iteration stage".into(), &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "o_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "more", "u_cg_s.", "gclk_s", "es"], false));
+                groups.push(g("finish and output".into(), &["u_fin_", "f_", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
+            }
+        }
+        PowerSpec { keep, groups, unit: "vector".into() }
+    }
+}
+
 impl Emitter for CordicRtl {
     fn name(&self) -> &str {
         &self.name
@@ -340,6 +427,7 @@ impl Emitter for CordicRtl {
             "name": self.name,
             "top": self.name,
             "arch": self.arch.name(),
+            "clock_gating": self.gating.name(),
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,
@@ -358,6 +446,7 @@ impl Emitter for CordicRtl {
             },
             "error_bound": bounds,
             "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
+            "power": self.power_spec(),
         }))
     }
 }

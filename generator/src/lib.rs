@@ -5,6 +5,7 @@ pub mod cli;
 pub mod cordic_rtl;
 pub mod emit;
 pub mod package;
+pub mod power;
 pub mod presets;
 pub mod texture_rtl;
 pub mod vinterp_rtl;

@@ -2,30 +2,46 @@
 
 use golden::cordic::{AdderStyle, Cordic, CordicConfig, Preset};
 
-use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating};
 use crate::vinterp_rtl::VinterpRtl;
 use golden::interp::{Interp, InterpConfig};
 use crate::emit::Emitter;
 
-/// The preset packages: paper pipelined and iterative, accurate pipelined, accurate iterative
-/// with the redundant adder.
+/// The preset packages: paper pipelined and iterative (also with latch clock gating, the
+/// ASIC variants the power report measures), accurate pipelined, accurate iterative with the
+/// redundant adder.
 pub fn preset_packages() -> Vec<CordicRtl> {
-    let mk = |p: Preset, arch: Arch, adder: Option<AdderStyle>| {
+    let mk = |p: Preset, arch: Arch, adder: Option<AdderStyle>, gating: Gating| {
         let mut c = CordicConfig::preset(p);
         let mut name = CordicRtl::default_name(&Cordic::preset(p), arch, Some(p));
         if let Some(a) = adder {
             c.adder = a;
             name = format!("{name}_{}", a.name());
         }
-        CordicRtl { core: Cordic::new(c).expect("presets are valid"), arch, name }
+        if gating == Gating::Latch {
+            name.push_str("_cg");
+        }
+        CordicRtl::new(Cordic::new(c).expect("presets are valid"), arch, name).with_gating(gating)
     };
     vec![
-        mk(Preset::Paper, Arch::Pipelined, None),
-        mk(Preset::Paper, Arch::Iterative, None),
-        mk(Preset::Accurate, Arch::Pipelined, None),
-        mk(Preset::Accurate, Arch::Iterative, Some(AdderStyle::Redundant)),
+        mk(Preset::Paper, Arch::Pipelined, None, Gating::None),
+        mk(Preset::Paper, Arch::Iterative, None, Gating::None),
+        mk(Preset::Paper, Arch::Pipelined, None, Gating::Latch),
+        mk(Preset::Paper, Arch::Iterative, None, Gating::Latch),
+        mk(Preset::Accurate, Arch::Pipelined, None, Gating::None),
+        mk(Preset::Accurate, Arch::Iterative, Some(AdderStyle::Redundant), Gating::None),
     ]
 }
+
+/// The packages of hdl_out/ that `agr report power` measures by default.
+pub const POWER_PRESETS: &[&str] = &[
+    "cordic_paper_pipelined",
+    "cordic_paper_iterative",
+    "cordic_paper_pipelined_cg",
+    "cordic_paper_iterative_cg",
+    "texture_paper",
+    "texture_paper_reduced",
+];
 
 
 /// The vector-interpolator presets: the paper's CORDIC pipelined and iterative, the accurate

@@ -6,6 +6,8 @@ use anyhow::Result;
 use golden::texture::{FilterConfig, FilterUnit, TexturePreset};
 use serde_json::json;
 
+use testbench::power::{GroupRule, PowerSpec};
+
 use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
 const TEMPLATES: &[(&str, &str)] = &[
@@ -36,6 +38,22 @@ pub struct TextureRtl {
 }
 
 impl TextureRtl {
+    /// How the power flow splits the unit into parts (the instance names of `dual.v.tera`).
+    pub fn power_spec(&self) -> PowerSpec {
+        let m = &self.name;
+        let g = |name: &str, prefixes: &[&str]| GroupRule { name: name.into(), prefixes: prefixes.iter().map(|p| p.to_string()).collect(), frontend: false };
+        PowerSpec {
+            keep: vec![format!("{m}_bilinear"), format!("{m}_blend"), format!("{m}_clkmux")],
+            groups: vec![
+                g("bilinear unit a", &["u_a.", "bil_a"]),
+                g("bilinear unit b", &["u_b.", "bil_b"]),
+                g("level blend", &["u_blend.", "blend_y"]),
+                g("clock multiplexer", &["u_mux.", "clk_core"]),
+            ],
+            unit: "pixel".into(),
+        }
+    }
+
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
         TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES }
@@ -166,6 +184,7 @@ impl Emitter for TextureRtl {
                 "trilinear_bound": self.unit.trilinear_bound(),
             },
             "modules": modules,
+            "power": self.power_spec(),
         }))
     }
 }

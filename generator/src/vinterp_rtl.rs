@@ -22,7 +22,7 @@ pub struct VinterpRtl {
 impl VinterpRtl {
     /// The CORDIC inside.
     pub fn cordic(&self) -> CordicRtl {
-        CordicRtl { core: self.interp.cordic().clone(), arch: self.arch, name: format!("{}_cordic", self.name) }
+        CordicRtl::new(self.interp.cordic().clone(), self.arch, format!("{}_cordic", self.name))
     }
 
     /// The name of a preset's package, or a descriptive one.

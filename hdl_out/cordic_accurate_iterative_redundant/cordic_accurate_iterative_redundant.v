@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = iterative
+//   clock-gating       = none
 //   config-hash        = ae5280e63a6472d1
 //   frac-bits          = 26
 //   state-bits         = 29
@@ -135,48 +136,51 @@ module cordic_accurate_iterative_redundant (
             end
         end
     end
+    // Power: the state loads only on a start (the ROM entry) and in the iteration cycles; the
+    // outputs only in the resolve cycle; iters only on a start.
+    wire es = ce & (running ? more : start);
+    wire eo = ce & running & ~more;
     always @(posedge clk) begin
-        if (ce) begin
-            if (!running) begin
-                if (start) begin
-                    i <= 5'd4;
-                    it <= iters;
-                    rt <= front_rt;
-                    rp <= front_rp;
-                    s_x_s <= { {1{rom_x[27]}}, rom_x };
-                    s_x_c <= 29'd0;
-                    s_y_s <= { {1{rom_y[27]}}, rom_y };
-                    s_y_c <= 29'd0;
-                    s_z_s <= { {1{rom_z[27]}}, rom_z };
-                    s_z_c <= 29'd0;
-                    s_u_s <= { {1{rom_u[27]}}, rom_u };
-                    s_u_c <= 29'd0;
-                    s_v_s <= { {1{rom_v[27]}}, rom_v };
-                    s_v_c <= 29'd0;
-                    s_w_s <= { {1{rom_w[27]}}, rom_w };
-                    s_w_c <= 29'd0;
-                end
-            end else if (more) begin
-                i <= i + 5'd1;
-                rt <= rt_next;
-                rp <= rp_next;
-                s_x_s <= n_x_s;
-                s_x_c <= n_x_c;
-                s_y_s <= n_y_s;
-                s_y_c <= n_y_c;
-                s_z_s <= n_z_s;
-                s_z_c <= n_z_c;
-                s_u_s <= n_u_s;
-                s_u_c <= n_u_c;
-                s_v_s <= n_v_s;
-                s_v_c <= n_v_c;
-                s_w_s <= n_w_s;
-                s_w_c <= n_w_c;
-            end else begin
-                x <= f_x;
-                y <= f_y;
-                z <= f_z;
-            end
+        if (es && !running) begin
+            i <= 5'd4;
+            it <= iters;
+            rt <= front_rt;
+            rp <= front_rp;
+            s_x_s <= { {1{rom_x[27]}}, rom_x };
+            s_x_c <= 29'd0;
+            s_y_s <= { {1{rom_y[27]}}, rom_y };
+            s_y_c <= 29'd0;
+            s_z_s <= { {1{rom_z[27]}}, rom_z };
+            s_z_c <= 29'd0;
+            s_u_s <= { {1{rom_u[27]}}, rom_u };
+            s_u_c <= 29'd0;
+            s_v_s <= { {1{rom_v[27]}}, rom_v };
+            s_v_c <= 29'd0;
+            s_w_s <= { {1{rom_w[27]}}, rom_w };
+            s_w_c <= 29'd0;
+        end else if (es) begin
+            i <= i + 5'd1;
+            rt <= rt_next;
+            rp <= rp_next;
+            s_x_s <= n_x_s;
+            s_x_c <= n_x_c;
+            s_y_s <= n_y_s;
+            s_y_c <= n_y_c;
+            s_z_s <= n_z_s;
+            s_z_c <= n_z_c;
+            s_u_s <= n_u_s;
+            s_u_c <= n_u_c;
+            s_v_s <= n_v_s;
+            s_v_c <= n_v_c;
+            s_w_s <= n_w_s;
+            s_w_c <= n_w_c;
+        end
+    end
+    always @(posedge clk) begin
+        if (eo) begin
+            x <= f_x;
+            y <= f_y;
+            z <= f_z;
         end
     end
 endmodule

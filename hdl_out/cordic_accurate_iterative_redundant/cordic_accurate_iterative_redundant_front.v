@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = iterative
+//   clock-gating       = none
 //   config-hash        = ae5280e63a6472d1
 //   frac-bits          = 26
 //   state-bits         = 29

@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
+//   clock-gating       = none
 //   config-hash        = a85a6a255324c371
 //   frac-bits          = 13
 //   state-bits         = 16
@@ -36,8 +37,12 @@
 //   out_valid, x, y, z: the result, 10-bit Q1.9, (cos phi cos theta, cos phi sin theta, sin phi),
 //     out_valid high 7 ce-cycles after the input was sampled.
 // Stages: the input edge loads the ROM entry (the first 5 iterations); one stage per iteration
-// 5..9 (an iteration at or above iters passes its input through); the output stage
-// resolves, rounds and saturates.
+// 5..9; the output stage resolves, rounds and saturates.
+// Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
+// residual and iters registers load only when the vector also runs the next stage (they hold
+// otherwise); a stage at or above the vector's iters does not run: its x, y, z registers carry
+// the finished result on to the output stage, with its rotate operands isolated (forced to 0)
+// so that nothing switches on them.
 module cordic_paper_pipelined (
     input  wire        clk,
     input  wire        rst,
@@ -64,8 +69,10 @@ module cordic_paper_pipelined (
     wire [14:0] rom_w;
     cordic_paper_pipelined_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
 
-    // Stage 0: the state after 5 iterations.
+    // Stage 0: the state after 5 iterations, loaded for a valid input only.
     reg        s0_valid;
+    // s0_live: the vector runs iteration 5 (stage 1).
+    reg        s0_live;
     reg [3:0] s0_iters;
     reg [15:0] s0_rt;
     reg [15:0] s0_rp;
@@ -84,21 +91,31 @@ module cordic_paper_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s0_valid <= 1'b0;
+            s0_live <= 1'b0;
         end else if (ce) begin
             s0_valid <= in_valid;
+            s0_live <= in_valid & (iters > 4'd5);
         end
     end
+    // x, y, z for every valid vector; u, v, w, the residuals and iters only for one that runs
+    // stage 1.
+    wire e0 = ce & in_valid;
     always @(posedge clk) begin
-        if (ce) begin
-            s0_iters <= iters;
-            s0_rt <= front_rt;
-            s0_rp <= front_rp;
+        if (e0) begin
             s0_x_s <= { {1{rom_x[14]}}, rom_x };
             s0_x_c <= 16'd0;
             s0_y_s <= { {1{rom_y[14]}}, rom_y };
             s0_y_c <= 16'd0;
             s0_z_s <= { {1{rom_z[14]}}, rom_z };
             s0_z_c <= 16'd0;
+        end
+    end
+    wire e0a = e0 & (iters > 4'd5);
+    always @(posedge clk) begin
+        if (e0a) begin
+            s0_iters <= iters;
+            s0_rt <= front_rt;
+            s0_rp <= front_rp;
             s0_u_s <= { {1{rom_u[14]}}, rom_u };
             s0_u_c <= 16'd0;
             s0_v_s <= { {1{rom_v[14]}}, rom_v };
@@ -109,9 +126,28 @@ module cordic_paper_pipelined (
     end
 
     // Stage 1: iteration 5 (shift 5, elementary angle 16'h146).
+    // run: the vector in stage 0 runs this iteration; otherwise it only carries x, y, z.
+    wire run_1 = s0_live;
+    wire ev_1 = ce & s0_valid;
+    // The vector runs stage 2 too: only then are u, v, w and the residuals needed.
+    wire cont_1 = run_1 & (s0_iters > 4'd6);
+    wire ea_1 = ev_1 & cont_1;
     wire t_neg_1 = s0_rt[15];
     wire p_neg_1 = ~s0_rp[15];
-    wire act_1 = s0_iters > 4'd5;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [15:0] o1_x_s = s0_x_s & { 16{run_1} };
+    wire [15:0] o1_x_c = s0_x_c & { 16{run_1} };
+    wire [15:0] o1_y_s = s0_y_s & { 16{run_1} };
+    wire [15:0] o1_y_c = s0_y_c & { 16{run_1} };
+    wire [15:0] o1_z_s = s0_z_s & { 16{run_1} };
+    wire [15:0] o1_z_c = s0_z_c & { 16{run_1} };
+    wire [15:0] o1_u_s = s0_u_s;
+    wire [15:0] o1_u_c = s0_u_c;
+    wire [15:0] o1_v_s = s0_v_s;
+    wire [15:0] o1_v_c = s0_v_c;
+    wire [15:0] o1_w_s = s0_w_s;
+    wire [15:0] o1_w_c = s0_w_c;
     wire [15:0] n1_x_s;
     wire [15:0] n1_x_c;
     wire [15:0] n1_y_s;
@@ -125,19 +161,21 @@ module cordic_paper_pipelined (
     wire [15:0] n1_w_s;
     wire [15:0] n1_w_c;
     cordic_paper_pipelined_rotate u_rot_1 (.k(5'd5), .t_neg(t_neg_1), .p_neg(p_neg_1),
-        .x_s(s0_x_s), .x_s_next(n1_x_s),
-        .x_c(s0_x_c), .x_c_next(n1_x_c),
-        .y_s(s0_y_s), .y_s_next(n1_y_s),
-        .y_c(s0_y_c), .y_c_next(n1_y_c),
-        .z_s(s0_z_s), .z_s_next(n1_z_s),
-        .z_c(s0_z_c), .z_c_next(n1_z_c),
-        .u_s(s0_u_s), .u_s_next(n1_u_s),
-        .u_c(s0_u_c), .u_c_next(n1_u_c),
-        .v_s(s0_v_s), .v_s_next(n1_v_s),
-        .v_c(s0_v_c), .v_c_next(n1_v_c),
-        .w_s(s0_w_s), .w_s_next(n1_w_s),
-        .w_c(s0_w_c), .w_c_next(n1_w_c));
+        .x_s(o1_x_s), .x_s_next(n1_x_s),
+        .x_c(o1_x_c), .x_c_next(n1_x_c),
+        .y_s(o1_y_s), .y_s_next(n1_y_s),
+        .y_c(o1_y_c), .y_c_next(n1_y_c),
+        .z_s(o1_z_s), .z_s_next(n1_z_s),
+        .z_c(o1_z_c), .z_c_next(n1_z_c),
+        .u_s(o1_u_s), .u_s_next(n1_u_s),
+        .u_c(o1_u_c), .u_c_next(n1_u_c),
+        .v_s(o1_v_s), .v_s_next(n1_v_s),
+        .v_c(o1_v_c), .v_c_next(n1_v_c),
+        .w_s(o1_w_s), .w_s_next(n1_w_s),
+        .w_c(o1_w_c), .w_c_next(n1_w_c));
     reg        s1_valid;
+    // s1_live: the vector runs iteration 6 (stage 2).
+    reg        s1_live;
     reg [3:0] s1_iters;
     reg [15:0] s1_rt;
     reg [15:0] s1_rp;
@@ -160,34 +198,61 @@ module cordic_paper_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s1_valid <= 1'b0;
+            s1_live <= 1'b0;
         end else if (ce) begin
             s1_valid <= s0_valid;
+            s1_live <= s0_valid & cont_1;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_1) begin
+            s1_x_s <= run_1 ? n1_x_s : s0_x_s;
+            s1_x_c <= run_1 ? n1_x_c : s0_x_c;
+            s1_y_s <= run_1 ? n1_y_s : s0_y_s;
+            s1_y_c <= run_1 ? n1_y_c : s0_y_c;
+            s1_z_s <= run_1 ? n1_z_s : s0_z_s;
+            s1_z_c <= run_1 ? n1_z_c : s0_z_c;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_1) begin
             s1_iters <= s0_iters;
             s1_rt <= rt_next_1;
             s1_rp <= rp_next_1;
-            s1_x_s <= act_1 ? n1_x_s : s0_x_s;
-            s1_x_c <= act_1 ? n1_x_c : s0_x_c;
-            s1_y_s <= act_1 ? n1_y_s : s0_y_s;
-            s1_y_c <= act_1 ? n1_y_c : s0_y_c;
-            s1_z_s <= act_1 ? n1_z_s : s0_z_s;
-            s1_z_c <= act_1 ? n1_z_c : s0_z_c;
-            s1_u_s <= act_1 ? n1_u_s : s0_u_s;
-            s1_u_c <= act_1 ? n1_u_c : s0_u_c;
-            s1_v_s <= act_1 ? n1_v_s : s0_v_s;
-            s1_v_c <= act_1 ? n1_v_c : s0_v_c;
-            s1_w_s <= act_1 ? n1_w_s : s0_w_s;
-            s1_w_c <= act_1 ? n1_w_c : s0_w_c;
+            s1_u_s <= n1_u_s;
+            s1_u_c <= n1_u_c;
+            s1_v_s <= n1_v_s;
+            s1_v_c <= n1_v_c;
+            s1_w_s <= n1_w_s;
+            s1_w_c <= n1_w_c;
         end
     end
 
     // Stage 2: iteration 6 (shift 6, elementary angle 16'ha3).
+    // run: the vector in stage 1 runs this iteration; otherwise it only carries x, y, z.
+    wire run_2 = s1_live;
+    wire ev_2 = ce & s1_valid;
+    // The vector runs stage 3 too: only then are u, v, w and the residuals needed.
+    wire cont_2 = run_2 & (s1_iters > 4'd7);
+    wire ea_2 = ev_2 & cont_2;
     wire t_neg_2 = s1_rt[15];
     wire p_neg_2 = ~s1_rp[15];
-    wire act_2 = s1_iters > 4'd6;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [15:0] o2_x_s = s1_x_s & { 16{run_2} };
+    wire [15:0] o2_x_c = s1_x_c & { 16{run_2} };
+    wire [15:0] o2_y_s = s1_y_s & { 16{run_2} };
+    wire [15:0] o2_y_c = s1_y_c & { 16{run_2} };
+    wire [15:0] o2_z_s = s1_z_s & { 16{run_2} };
+    wire [15:0] o2_z_c = s1_z_c & { 16{run_2} };
+    wire [15:0] o2_u_s = s1_u_s;
+    wire [15:0] o2_u_c = s1_u_c;
+    wire [15:0] o2_v_s = s1_v_s;
+    wire [15:0] o2_v_c = s1_v_c;
+    wire [15:0] o2_w_s = s1_w_s;
+    wire [15:0] o2_w_c = s1_w_c;
     wire [15:0] n2_x_s;
     wire [15:0] n2_x_c;
     wire [15:0] n2_y_s;
@@ -201,19 +266,21 @@ module cordic_paper_pipelined (
     wire [15:0] n2_w_s;
     wire [15:0] n2_w_c;
     cordic_paper_pipelined_rotate u_rot_2 (.k(5'd6), .t_neg(t_neg_2), .p_neg(p_neg_2),
-        .x_s(s1_x_s), .x_s_next(n2_x_s),
-        .x_c(s1_x_c), .x_c_next(n2_x_c),
-        .y_s(s1_y_s), .y_s_next(n2_y_s),
-        .y_c(s1_y_c), .y_c_next(n2_y_c),
-        .z_s(s1_z_s), .z_s_next(n2_z_s),
-        .z_c(s1_z_c), .z_c_next(n2_z_c),
-        .u_s(s1_u_s), .u_s_next(n2_u_s),
-        .u_c(s1_u_c), .u_c_next(n2_u_c),
-        .v_s(s1_v_s), .v_s_next(n2_v_s),
-        .v_c(s1_v_c), .v_c_next(n2_v_c),
-        .w_s(s1_w_s), .w_s_next(n2_w_s),
-        .w_c(s1_w_c), .w_c_next(n2_w_c));
+        .x_s(o2_x_s), .x_s_next(n2_x_s),
+        .x_c(o2_x_c), .x_c_next(n2_x_c),
+        .y_s(o2_y_s), .y_s_next(n2_y_s),
+        .y_c(o2_y_c), .y_c_next(n2_y_c),
+        .z_s(o2_z_s), .z_s_next(n2_z_s),
+        .z_c(o2_z_c), .z_c_next(n2_z_c),
+        .u_s(o2_u_s), .u_s_next(n2_u_s),
+        .u_c(o2_u_c), .u_c_next(n2_u_c),
+        .v_s(o2_v_s), .v_s_next(n2_v_s),
+        .v_c(o2_v_c), .v_c_next(n2_v_c),
+        .w_s(o2_w_s), .w_s_next(n2_w_s),
+        .w_c(o2_w_c), .w_c_next(n2_w_c));
     reg        s2_valid;
+    // s2_live: the vector runs iteration 7 (stage 3).
+    reg        s2_live;
     reg [3:0] s2_iters;
     reg [15:0] s2_rt;
     reg [15:0] s2_rp;
@@ -236,34 +303,61 @@ module cordic_paper_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s2_valid <= 1'b0;
+            s2_live <= 1'b0;
         end else if (ce) begin
             s2_valid <= s1_valid;
+            s2_live <= s1_valid & cont_2;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_2) begin
+            s2_x_s <= run_2 ? n2_x_s : s1_x_s;
+            s2_x_c <= run_2 ? n2_x_c : s1_x_c;
+            s2_y_s <= run_2 ? n2_y_s : s1_y_s;
+            s2_y_c <= run_2 ? n2_y_c : s1_y_c;
+            s2_z_s <= run_2 ? n2_z_s : s1_z_s;
+            s2_z_c <= run_2 ? n2_z_c : s1_z_c;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_2) begin
             s2_iters <= s1_iters;
             s2_rt <= rt_next_2;
             s2_rp <= rp_next_2;
-            s2_x_s <= act_2 ? n2_x_s : s1_x_s;
-            s2_x_c <= act_2 ? n2_x_c : s1_x_c;
-            s2_y_s <= act_2 ? n2_y_s : s1_y_s;
-            s2_y_c <= act_2 ? n2_y_c : s1_y_c;
-            s2_z_s <= act_2 ? n2_z_s : s1_z_s;
-            s2_z_c <= act_2 ? n2_z_c : s1_z_c;
-            s2_u_s <= act_2 ? n2_u_s : s1_u_s;
-            s2_u_c <= act_2 ? n2_u_c : s1_u_c;
-            s2_v_s <= act_2 ? n2_v_s : s1_v_s;
-            s2_v_c <= act_2 ? n2_v_c : s1_v_c;
-            s2_w_s <= act_2 ? n2_w_s : s1_w_s;
-            s2_w_c <= act_2 ? n2_w_c : s1_w_c;
+            s2_u_s <= n2_u_s;
+            s2_u_c <= n2_u_c;
+            s2_v_s <= n2_v_s;
+            s2_v_c <= n2_v_c;
+            s2_w_s <= n2_w_s;
+            s2_w_c <= n2_w_c;
         end
     end
 
     // Stage 3: iteration 7 (shift 7, elementary angle 16'h51).
+    // run: the vector in stage 2 runs this iteration; otherwise it only carries x, y, z.
+    wire run_3 = s2_live;
+    wire ev_3 = ce & s2_valid;
+    // The vector runs stage 4 too: only then are u, v, w and the residuals needed.
+    wire cont_3 = run_3 & (s2_iters > 4'd8);
+    wire ea_3 = ev_3 & cont_3;
     wire t_neg_3 = s2_rt[15];
     wire p_neg_3 = ~s2_rp[15];
-    wire act_3 = s2_iters > 4'd7;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [15:0] o3_x_s = s2_x_s & { 16{run_3} };
+    wire [15:0] o3_x_c = s2_x_c & { 16{run_3} };
+    wire [15:0] o3_y_s = s2_y_s & { 16{run_3} };
+    wire [15:0] o3_y_c = s2_y_c & { 16{run_3} };
+    wire [15:0] o3_z_s = s2_z_s & { 16{run_3} };
+    wire [15:0] o3_z_c = s2_z_c & { 16{run_3} };
+    wire [15:0] o3_u_s = s2_u_s;
+    wire [15:0] o3_u_c = s2_u_c;
+    wire [15:0] o3_v_s = s2_v_s;
+    wire [15:0] o3_v_c = s2_v_c;
+    wire [15:0] o3_w_s = s2_w_s;
+    wire [15:0] o3_w_c = s2_w_c;
     wire [15:0] n3_x_s;
     wire [15:0] n3_x_c;
     wire [15:0] n3_y_s;
@@ -277,19 +371,21 @@ module cordic_paper_pipelined (
     wire [15:0] n3_w_s;
     wire [15:0] n3_w_c;
     cordic_paper_pipelined_rotate u_rot_3 (.k(5'd7), .t_neg(t_neg_3), .p_neg(p_neg_3),
-        .x_s(s2_x_s), .x_s_next(n3_x_s),
-        .x_c(s2_x_c), .x_c_next(n3_x_c),
-        .y_s(s2_y_s), .y_s_next(n3_y_s),
-        .y_c(s2_y_c), .y_c_next(n3_y_c),
-        .z_s(s2_z_s), .z_s_next(n3_z_s),
-        .z_c(s2_z_c), .z_c_next(n3_z_c),
-        .u_s(s2_u_s), .u_s_next(n3_u_s),
-        .u_c(s2_u_c), .u_c_next(n3_u_c),
-        .v_s(s2_v_s), .v_s_next(n3_v_s),
-        .v_c(s2_v_c), .v_c_next(n3_v_c),
-        .w_s(s2_w_s), .w_s_next(n3_w_s),
-        .w_c(s2_w_c), .w_c_next(n3_w_c));
+        .x_s(o3_x_s), .x_s_next(n3_x_s),
+        .x_c(o3_x_c), .x_c_next(n3_x_c),
+        .y_s(o3_y_s), .y_s_next(n3_y_s),
+        .y_c(o3_y_c), .y_c_next(n3_y_c),
+        .z_s(o3_z_s), .z_s_next(n3_z_s),
+        .z_c(o3_z_c), .z_c_next(n3_z_c),
+        .u_s(o3_u_s), .u_s_next(n3_u_s),
+        .u_c(o3_u_c), .u_c_next(n3_u_c),
+        .v_s(o3_v_s), .v_s_next(n3_v_s),
+        .v_c(o3_v_c), .v_c_next(n3_v_c),
+        .w_s(o3_w_s), .w_s_next(n3_w_s),
+        .w_c(o3_w_c), .w_c_next(n3_w_c));
     reg        s3_valid;
+    // s3_live: the vector runs iteration 8 (stage 4).
+    reg        s3_live;
     reg [3:0] s3_iters;
     reg [15:0] s3_rt;
     reg [15:0] s3_rp;
@@ -312,34 +408,61 @@ module cordic_paper_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s3_valid <= 1'b0;
+            s3_live <= 1'b0;
         end else if (ce) begin
             s3_valid <= s2_valid;
+            s3_live <= s2_valid & cont_3;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_3) begin
+            s3_x_s <= run_3 ? n3_x_s : s2_x_s;
+            s3_x_c <= run_3 ? n3_x_c : s2_x_c;
+            s3_y_s <= run_3 ? n3_y_s : s2_y_s;
+            s3_y_c <= run_3 ? n3_y_c : s2_y_c;
+            s3_z_s <= run_3 ? n3_z_s : s2_z_s;
+            s3_z_c <= run_3 ? n3_z_c : s2_z_c;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_3) begin
             s3_iters <= s2_iters;
             s3_rt <= rt_next_3;
             s3_rp <= rp_next_3;
-            s3_x_s <= act_3 ? n3_x_s : s2_x_s;
-            s3_x_c <= act_3 ? n3_x_c : s2_x_c;
-            s3_y_s <= act_3 ? n3_y_s : s2_y_s;
-            s3_y_c <= act_3 ? n3_y_c : s2_y_c;
-            s3_z_s <= act_3 ? n3_z_s : s2_z_s;
-            s3_z_c <= act_3 ? n3_z_c : s2_z_c;
-            s3_u_s <= act_3 ? n3_u_s : s2_u_s;
-            s3_u_c <= act_3 ? n3_u_c : s2_u_c;
-            s3_v_s <= act_3 ? n3_v_s : s2_v_s;
-            s3_v_c <= act_3 ? n3_v_c : s2_v_c;
-            s3_w_s <= act_3 ? n3_w_s : s2_w_s;
-            s3_w_c <= act_3 ? n3_w_c : s2_w_c;
+            s3_u_s <= n3_u_s;
+            s3_u_c <= n3_u_c;
+            s3_v_s <= n3_v_s;
+            s3_v_c <= n3_v_c;
+            s3_w_s <= n3_w_s;
+            s3_w_c <= n3_w_c;
         end
     end
 
     // Stage 4: iteration 8 (shift 8, elementary angle 16'h29).
+    // run: the vector in stage 3 runs this iteration; otherwise it only carries x, y, z.
+    wire run_4 = s3_live;
+    wire ev_4 = ce & s3_valid;
+    // The vector runs stage 5 too: only then are u, v, w and the residuals needed.
+    wire cont_4 = run_4 & (s3_iters > 4'd9);
+    wire ea_4 = ev_4 & cont_4;
     wire t_neg_4 = s3_rt[15];
     wire p_neg_4 = ~s3_rp[15];
-    wire act_4 = s3_iters > 4'd8;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [15:0] o4_x_s = s3_x_s & { 16{run_4} };
+    wire [15:0] o4_x_c = s3_x_c & { 16{run_4} };
+    wire [15:0] o4_y_s = s3_y_s & { 16{run_4} };
+    wire [15:0] o4_y_c = s3_y_c & { 16{run_4} };
+    wire [15:0] o4_z_s = s3_z_s & { 16{run_4} };
+    wire [15:0] o4_z_c = s3_z_c & { 16{run_4} };
+    wire [15:0] o4_u_s = s3_u_s;
+    wire [15:0] o4_u_c = s3_u_c;
+    wire [15:0] o4_v_s = s3_v_s;
+    wire [15:0] o4_v_c = s3_v_c;
+    wire [15:0] o4_w_s = s3_w_s;
+    wire [15:0] o4_w_c = s3_w_c;
     wire [15:0] n4_x_s;
     wire [15:0] n4_x_c;
     wire [15:0] n4_y_s;
@@ -353,20 +476,21 @@ module cordic_paper_pipelined (
     wire [15:0] n4_w_s;
     wire [15:0] n4_w_c;
     cordic_paper_pipelined_rotate u_rot_4 (.k(5'd8), .t_neg(t_neg_4), .p_neg(p_neg_4),
-        .x_s(s3_x_s), .x_s_next(n4_x_s),
-        .x_c(s3_x_c), .x_c_next(n4_x_c),
-        .y_s(s3_y_s), .y_s_next(n4_y_s),
-        .y_c(s3_y_c), .y_c_next(n4_y_c),
-        .z_s(s3_z_s), .z_s_next(n4_z_s),
-        .z_c(s3_z_c), .z_c_next(n4_z_c),
-        .u_s(s3_u_s), .u_s_next(n4_u_s),
-        .u_c(s3_u_c), .u_c_next(n4_u_c),
-        .v_s(s3_v_s), .v_s_next(n4_v_s),
-        .v_c(s3_v_c), .v_c_next(n4_v_c),
-        .w_s(s3_w_s), .w_s_next(n4_w_s),
-        .w_c(s3_w_c), .w_c_next(n4_w_c));
+        .x_s(o4_x_s), .x_s_next(n4_x_s),
+        .x_c(o4_x_c), .x_c_next(n4_x_c),
+        .y_s(o4_y_s), .y_s_next(n4_y_s),
+        .y_c(o4_y_c), .y_c_next(n4_y_c),
+        .z_s(o4_z_s), .z_s_next(n4_z_s),
+        .z_c(o4_z_c), .z_c_next(n4_z_c),
+        .u_s(o4_u_s), .u_s_next(n4_u_s),
+        .u_c(o4_u_c), .u_c_next(n4_u_c),
+        .v_s(o4_v_s), .v_s_next(n4_v_s),
+        .v_c(o4_v_c), .v_c_next(n4_v_c),
+        .w_s(o4_w_s), .w_s_next(n4_w_s),
+        .w_c(o4_w_c), .w_c_next(n4_w_c));
     reg        s4_valid;
-    reg [3:0] s4_iters;
+    // s4_live: the vector runs iteration 9 (stage 5).
+    reg        s4_live;
     // Only the signs of the residuals decide the last iteration.
     /* verilator lint_off UNUSEDSIGNAL */
     reg [15:0] s4_rt;
@@ -391,34 +515,57 @@ module cordic_paper_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s4_valid <= 1'b0;
+            s4_live <= 1'b0;
         end else if (ce) begin
             s4_valid <= s3_valid;
+            s4_live <= s3_valid & cont_4;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
-            s4_iters <= s3_iters;
+        if (ev_4) begin
+            s4_x_s <= run_4 ? n4_x_s : s3_x_s;
+            s4_x_c <= run_4 ? n4_x_c : s3_x_c;
+            s4_y_s <= run_4 ? n4_y_s : s3_y_s;
+            s4_y_c <= run_4 ? n4_y_c : s3_y_c;
+            s4_z_s <= run_4 ? n4_z_s : s3_z_s;
+            s4_z_c <= run_4 ? n4_z_c : s3_z_c;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_4) begin
             s4_rt <= rt_next_4;
             s4_rp <= rp_next_4;
-            s4_x_s <= act_4 ? n4_x_s : s3_x_s;
-            s4_x_c <= act_4 ? n4_x_c : s3_x_c;
-            s4_y_s <= act_4 ? n4_y_s : s3_y_s;
-            s4_y_c <= act_4 ? n4_y_c : s3_y_c;
-            s4_z_s <= act_4 ? n4_z_s : s3_z_s;
-            s4_z_c <= act_4 ? n4_z_c : s3_z_c;
-            s4_u_s <= act_4 ? n4_u_s : s3_u_s;
-            s4_u_c <= act_4 ? n4_u_c : s3_u_c;
-            s4_v_s <= act_4 ? n4_v_s : s3_v_s;
-            s4_v_c <= act_4 ? n4_v_c : s3_v_c;
-            s4_w_s <= act_4 ? n4_w_s : s3_w_s;
-            s4_w_c <= act_4 ? n4_w_c : s3_w_c;
+            s4_u_s <= n4_u_s;
+            s4_u_c <= n4_u_c;
+            s4_v_s <= n4_v_s;
+            s4_v_c <= n4_v_c;
+            s4_w_s <= n4_w_s;
+            s4_w_c <= n4_w_c;
         end
     end
 
     // Stage 5: iteration 9 (shift 9, elementary angle 16'h14).
+    // run: the vector in stage 4 runs this iteration; otherwise it only carries x, y, z.
+    wire run_5 = s4_live;
+    wire ev_5 = ce & s4_valid;
     wire t_neg_5 = s4_rt[15];
     wire p_neg_5 = ~s4_rp[15];
-    wire act_5 = s4_iters > 4'd9;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [15:0] o5_x_s = s4_x_s & { 16{run_5} };
+    wire [15:0] o5_x_c = s4_x_c & { 16{run_5} };
+    wire [15:0] o5_y_s = s4_y_s & { 16{run_5} };
+    wire [15:0] o5_y_c = s4_y_c & { 16{run_5} };
+    wire [15:0] o5_z_s = s4_z_s & { 16{run_5} };
+    wire [15:0] o5_z_c = s4_z_c & { 16{run_5} };
+    wire [15:0] o5_u_s = s4_u_s;
+    wire [15:0] o5_u_c = s4_u_c;
+    wire [15:0] o5_v_s = s4_v_s;
+    wire [15:0] o5_v_c = s4_v_c;
+    wire [15:0] o5_w_s = s4_w_s;
+    wire [15:0] o5_w_c = s4_w_c;
     wire [15:0] n5_x_s;
     wire [15:0] n5_x_c;
     wire [15:0] n5_y_s;
@@ -450,18 +597,18 @@ module cordic_paper_pipelined (
     wire [15:0] n5_w_c;
     /* verilator lint_on UNUSEDSIGNAL */
     cordic_paper_pipelined_rotate u_rot_5 (.k(5'd9), .t_neg(t_neg_5), .p_neg(p_neg_5),
-        .x_s(s4_x_s), .x_s_next(n5_x_s),
-        .x_c(s4_x_c), .x_c_next(n5_x_c),
-        .y_s(s4_y_s), .y_s_next(n5_y_s),
-        .y_c(s4_y_c), .y_c_next(n5_y_c),
-        .z_s(s4_z_s), .z_s_next(n5_z_s),
-        .z_c(s4_z_c), .z_c_next(n5_z_c),
-        .u_s(s4_u_s), .u_s_next(n5_u_s),
-        .u_c(s4_u_c), .u_c_next(n5_u_c),
-        .v_s(s4_v_s), .v_s_next(n5_v_s),
-        .v_c(s4_v_c), .v_c_next(n5_v_c),
-        .w_s(s4_w_s), .w_s_next(n5_w_s),
-        .w_c(s4_w_c), .w_c_next(n5_w_c));
+        .x_s(o5_x_s), .x_s_next(n5_x_s),
+        .x_c(o5_x_c), .x_c_next(n5_x_c),
+        .y_s(o5_y_s), .y_s_next(n5_y_s),
+        .y_c(o5_y_c), .y_c_next(n5_y_c),
+        .z_s(o5_z_s), .z_s_next(n5_z_s),
+        .z_c(o5_z_c), .z_c_next(n5_z_c),
+        .u_s(o5_u_s), .u_s_next(n5_u_s),
+        .u_c(o5_u_c), .u_c_next(n5_u_c),
+        .v_s(o5_v_s), .v_s_next(n5_v_s),
+        .v_c(o5_v_c), .v_c_next(n5_v_c),
+        .w_s(o5_w_s), .w_s_next(n5_w_s),
+        .w_c(o5_w_c), .w_c_next(n5_w_c));
     reg        s5_valid;
     reg [15:0] s5_x_s;
     reg [15:0] s5_x_c;
@@ -476,18 +623,19 @@ module cordic_paper_pipelined (
             s5_valid <= s4_valid;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
-            s5_x_s <= act_5 ? n5_x_s : s4_x_s;
-            s5_x_c <= act_5 ? n5_x_c : s4_x_c;
-            s5_y_s <= act_5 ? n5_y_s : s4_y_s;
-            s5_y_c <= act_5 ? n5_y_c : s4_y_c;
-            s5_z_s <= act_5 ? n5_z_s : s4_z_s;
-            s5_z_c <= act_5 ? n5_z_c : s4_z_c;
+        if (ev_5) begin
+            s5_x_s <= run_5 ? n5_x_s : s4_x_s;
+            s5_x_c <= run_5 ? n5_x_c : s4_x_c;
+            s5_y_s <= run_5 ? n5_y_s : s4_y_s;
+            s5_y_c <= run_5 ? n5_y_c : s4_y_c;
+            s5_z_s <= run_5 ? n5_z_s : s4_z_s;
+            s5_z_c <= run_5 ? n5_z_c : s4_z_c;
         end
     end
 
-    // Output stage: resolve, round, saturate.
+    // Output stage: resolve, round, saturate; loads for a valid vector only.
     wire [9:0] f_x;
     cordic_paper_pipelined_finish u_fin_x (.s(s5_x_s), .c(s5_x_c), .y(f_x));
     wire [9:0] f_y;
@@ -501,8 +649,9 @@ module cordic_paper_pipelined (
             out_valid <= s5_valid;
         end
     end
+    wire eo = ce & s5_valid;
     always @(posedge clk) begin
-        if (ce) begin
+        if (eo) begin
             x <= f_x;
             y <= f_y;
             z <= f_z;

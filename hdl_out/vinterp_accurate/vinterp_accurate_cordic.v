@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
+//   clock-gating       = none
 //   config-hash        = 666150314b6b6d09
 //   frac-bits          = 26
 //   state-bits         = 28
@@ -36,8 +37,12 @@
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi),
 //     out_valid high 16 ce-cycles after the input was sampled.
 // Stages: the input edge loads the ROM entry (the first 4 iterations); one stage per iteration
-// 4..17 (an iteration at or above iters passes its input through); the output stage
-// resolves, rounds and saturates.
+// 4..17; the output stage resolves, rounds and saturates.
+// Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
+// residual and iters registers load only when the vector also runs the next stage (they hold
+// otherwise); a stage at or above the vector's iters does not run: its x, y, z registers carry
+// the finished result on to the output stage, with its rotate operands isolated (forced to 0)
+// so that nothing switches on them.
 module vinterp_accurate_cordic (
     input  wire        clk,
     input  wire        rst,
@@ -64,8 +69,10 @@ module vinterp_accurate_cordic (
     wire [27:0] rom_w;
     vinterp_accurate_cordic_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
 
-    // Stage 0: the state after 4 iterations.
+    // Stage 0: the state after 4 iterations, loaded for a valid input only.
     reg        s0_valid;
+    // s0_live: the vector runs iteration 4 (stage 1).
+    reg        s0_live;
     reg [4:0] s0_iters;
     reg [26:0] s0_rt;
     reg [26:0] s0_rp;
@@ -78,18 +85,28 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s0_valid <= 1'b0;
+            s0_live <= 1'b0;
         end else if (ce) begin
             s0_valid <= in_valid;
+            s0_live <= in_valid & (iters > 5'd4);
         end
     end
+    // x, y, z for every valid vector; u, v, w, the residuals and iters only for one that runs
+    // stage 1.
+    wire e0 = ce & in_valid;
     always @(posedge clk) begin
-        if (ce) begin
-            s0_iters <= iters;
-            s0_rt <= front_rt;
-            s0_rp <= front_rp;
+        if (e0) begin
             s0_x <= rom_x;
             s0_y <= rom_y;
             s0_z <= rom_z;
+        end
+    end
+    wire e0a = e0 & (iters > 5'd4);
+    always @(posedge clk) begin
+        if (e0a) begin
+            s0_iters <= iters;
+            s0_rt <= front_rt;
+            s0_rp <= front_rp;
             s0_u <= rom_u;
             s0_v <= rom_v;
             s0_w <= rom_w;
@@ -97,9 +114,22 @@ module vinterp_accurate_cordic (
     end
 
     // Stage 1: iteration 4 (shift 4, elementary angle 27'h14586a).
+    // run: the vector in stage 0 runs this iteration; otherwise it only carries x, y, z.
+    wire run_1 = s0_live;
+    wire ev_1 = ce & s0_valid;
+    // The vector runs stage 2 too: only then are u, v, w and the residuals needed.
+    wire cont_1 = run_1 & (s0_iters > 5'd5);
+    wire ea_1 = ev_1 & cont_1;
     wire t_neg_1 = s0_rt[26];
     wire p_neg_1 = ~s0_rp[26];
-    wire act_1 = s0_iters > 5'd4;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o1_x = s0_x & { 28{run_1} };
+    wire [27:0] o1_y = s0_y & { 28{run_1} };
+    wire [27:0] o1_z = s0_z & { 28{run_1} };
+    wire [27:0] o1_u = s0_u;
+    wire [27:0] o1_v = s0_v;
+    wire [27:0] o1_w = s0_w;
     wire [27:0] n1_x;
     wire [27:0] n1_y;
     wire [27:0] n1_z;
@@ -107,13 +137,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n1_v;
     wire [27:0] n1_w;
     vinterp_accurate_cordic_rotate u_rot_1 (.k(6'd4), .t_neg(t_neg_1), .p_neg(p_neg_1),
-        .x(s0_x), .x_next(n1_x),
-        .y(s0_y), .y_next(n1_y),
-        .z(s0_z), .z_next(n1_z),
-        .u(s0_u), .u_next(n1_u),
-        .v(s0_v), .v_next(n1_v),
-        .w(s0_w), .w_next(n1_w));
+        .x(o1_x), .x_next(n1_x),
+        .y(o1_y), .y_next(n1_y),
+        .z(o1_z), .z_next(n1_z),
+        .u(o1_u), .u_next(n1_u),
+        .v(o1_v), .v_next(n1_v),
+        .w(o1_w), .w_next(n1_w));
     reg        s1_valid;
+    // s1_live: the vector runs iteration 5 (stage 2).
+    reg        s1_live;
     reg [4:0] s1_iters;
     reg [26:0] s1_rt;
     reg [26:0] s1_rp;
@@ -130,28 +162,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s1_valid <= 1'b0;
+            s1_live <= 1'b0;
         end else if (ce) begin
             s1_valid <= s0_valid;
+            s1_live <= s0_valid & cont_1;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_1) begin
+            s1_x <= run_1 ? n1_x : s0_x;
+            s1_y <= run_1 ? n1_y : s0_y;
+            s1_z <= run_1 ? n1_z : s0_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_1) begin
             s1_iters <= s0_iters;
             s1_rt <= rt_next_1;
             s1_rp <= rp_next_1;
-            s1_x <= act_1 ? n1_x : s0_x;
-            s1_y <= act_1 ? n1_y : s0_y;
-            s1_z <= act_1 ? n1_z : s0_z;
-            s1_u <= act_1 ? n1_u : s0_u;
-            s1_v <= act_1 ? n1_v : s0_v;
-            s1_w <= act_1 ? n1_w : s0_w;
+            s1_u <= n1_u;
+            s1_v <= n1_v;
+            s1_w <= n1_w;
         end
     end
 
     // Stage 2: iteration 5 (shift 5, elementary angle 27'ha2ebf).
+    // run: the vector in stage 1 runs this iteration; otherwise it only carries x, y, z.
+    wire run_2 = s1_live;
+    wire ev_2 = ce & s1_valid;
+    // The vector runs stage 3 too: only then are u, v, w and the residuals needed.
+    wire cont_2 = run_2 & (s1_iters > 5'd6);
+    wire ea_2 = ev_2 & cont_2;
     wire t_neg_2 = s1_rt[26];
     wire p_neg_2 = ~s1_rp[26];
-    wire act_2 = s1_iters > 5'd5;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o2_x = s1_x & { 28{run_2} };
+    wire [27:0] o2_y = s1_y & { 28{run_2} };
+    wire [27:0] o2_z = s1_z & { 28{run_2} };
+    wire [27:0] o2_u = s1_u;
+    wire [27:0] o2_v = s1_v;
+    wire [27:0] o2_w = s1_w;
     wire [27:0] n2_x;
     wire [27:0] n2_y;
     wire [27:0] n2_z;
@@ -159,13 +212,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n2_v;
     wire [27:0] n2_w;
     vinterp_accurate_cordic_rotate u_rot_2 (.k(6'd5), .t_neg(t_neg_2), .p_neg(p_neg_2),
-        .x(s1_x), .x_next(n2_x),
-        .y(s1_y), .y_next(n2_y),
-        .z(s1_z), .z_next(n2_z),
-        .u(s1_u), .u_next(n2_u),
-        .v(s1_v), .v_next(n2_v),
-        .w(s1_w), .w_next(n2_w));
+        .x(o2_x), .x_next(n2_x),
+        .y(o2_y), .y_next(n2_y),
+        .z(o2_z), .z_next(n2_z),
+        .u(o2_u), .u_next(n2_u),
+        .v(o2_v), .v_next(n2_v),
+        .w(o2_w), .w_next(n2_w));
     reg        s2_valid;
+    // s2_live: the vector runs iteration 6 (stage 3).
+    reg        s2_live;
     reg [4:0] s2_iters;
     reg [26:0] s2_rt;
     reg [26:0] s2_rp;
@@ -182,28 +237,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s2_valid <= 1'b0;
+            s2_live <= 1'b0;
         end else if (ce) begin
             s2_valid <= s1_valid;
+            s2_live <= s1_valid & cont_2;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_2) begin
+            s2_x <= run_2 ? n2_x : s1_x;
+            s2_y <= run_2 ? n2_y : s1_y;
+            s2_z <= run_2 ? n2_z : s1_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_2) begin
             s2_iters <= s1_iters;
             s2_rt <= rt_next_2;
             s2_rp <= rp_next_2;
-            s2_x <= act_2 ? n2_x : s1_x;
-            s2_y <= act_2 ? n2_y : s1_y;
-            s2_z <= act_2 ? n2_z : s1_z;
-            s2_u <= act_2 ? n2_u : s1_u;
-            s2_v <= act_2 ? n2_v : s1_v;
-            s2_w <= act_2 ? n2_w : s1_w;
+            s2_u <= n2_u;
+            s2_v <= n2_v;
+            s2_w <= n2_w;
         end
     end
 
     // Stage 3: iteration 6 (shift 6, elementary angle 27'h517b1).
+    // run: the vector in stage 2 runs this iteration; otherwise it only carries x, y, z.
+    wire run_3 = s2_live;
+    wire ev_3 = ce & s2_valid;
+    // The vector runs stage 4 too: only then are u, v, w and the residuals needed.
+    wire cont_3 = run_3 & (s2_iters > 5'd7);
+    wire ea_3 = ev_3 & cont_3;
     wire t_neg_3 = s2_rt[26];
     wire p_neg_3 = ~s2_rp[26];
-    wire act_3 = s2_iters > 5'd6;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o3_x = s2_x & { 28{run_3} };
+    wire [27:0] o3_y = s2_y & { 28{run_3} };
+    wire [27:0] o3_z = s2_z & { 28{run_3} };
+    wire [27:0] o3_u = s2_u;
+    wire [27:0] o3_v = s2_v;
+    wire [27:0] o3_w = s2_w;
     wire [27:0] n3_x;
     wire [27:0] n3_y;
     wire [27:0] n3_z;
@@ -211,13 +287,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n3_v;
     wire [27:0] n3_w;
     vinterp_accurate_cordic_rotate u_rot_3 (.k(6'd6), .t_neg(t_neg_3), .p_neg(p_neg_3),
-        .x(s2_x), .x_next(n3_x),
-        .y(s2_y), .y_next(n3_y),
-        .z(s2_z), .z_next(n3_z),
-        .u(s2_u), .u_next(n3_u),
-        .v(s2_v), .v_next(n3_v),
-        .w(s2_w), .w_next(n3_w));
+        .x(o3_x), .x_next(n3_x),
+        .y(o3_y), .y_next(n3_y),
+        .z(o3_z), .z_next(n3_z),
+        .u(o3_u), .u_next(n3_u),
+        .v(o3_v), .v_next(n3_v),
+        .w(o3_w), .w_next(n3_w));
     reg        s3_valid;
+    // s3_live: the vector runs iteration 7 (stage 4).
+    reg        s3_live;
     reg [4:0] s3_iters;
     reg [26:0] s3_rt;
     reg [26:0] s3_rp;
@@ -234,28 +312,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s3_valid <= 1'b0;
+            s3_live <= 1'b0;
         end else if (ce) begin
             s3_valid <= s2_valid;
+            s3_live <= s2_valid & cont_3;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_3) begin
+            s3_x <= run_3 ? n3_x : s2_x;
+            s3_y <= run_3 ? n3_y : s2_y;
+            s3_z <= run_3 ? n3_z : s2_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_3) begin
             s3_iters <= s2_iters;
             s3_rt <= rt_next_3;
             s3_rp <= rp_next_3;
-            s3_x <= act_3 ? n3_x : s2_x;
-            s3_y <= act_3 ? n3_y : s2_y;
-            s3_z <= act_3 ? n3_z : s2_z;
-            s3_u <= act_3 ? n3_u : s2_u;
-            s3_v <= act_3 ? n3_v : s2_v;
-            s3_w <= act_3 ? n3_w : s2_w;
+            s3_u <= n3_u;
+            s3_v <= n3_v;
+            s3_w <= n3_w;
         end
     end
 
     // Stage 4: iteration 7 (shift 7, elementary angle 27'h28be3).
+    // run: the vector in stage 3 runs this iteration; otherwise it only carries x, y, z.
+    wire run_4 = s3_live;
+    wire ev_4 = ce & s3_valid;
+    // The vector runs stage 5 too: only then are u, v, w and the residuals needed.
+    wire cont_4 = run_4 & (s3_iters > 5'd8);
+    wire ea_4 = ev_4 & cont_4;
     wire t_neg_4 = s3_rt[26];
     wire p_neg_4 = ~s3_rp[26];
-    wire act_4 = s3_iters > 5'd7;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o4_x = s3_x & { 28{run_4} };
+    wire [27:0] o4_y = s3_y & { 28{run_4} };
+    wire [27:0] o4_z = s3_z & { 28{run_4} };
+    wire [27:0] o4_u = s3_u;
+    wire [27:0] o4_v = s3_v;
+    wire [27:0] o4_w = s3_w;
     wire [27:0] n4_x;
     wire [27:0] n4_y;
     wire [27:0] n4_z;
@@ -263,13 +362,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n4_v;
     wire [27:0] n4_w;
     vinterp_accurate_cordic_rotate u_rot_4 (.k(6'd7), .t_neg(t_neg_4), .p_neg(p_neg_4),
-        .x(s3_x), .x_next(n4_x),
-        .y(s3_y), .y_next(n4_y),
-        .z(s3_z), .z_next(n4_z),
-        .u(s3_u), .u_next(n4_u),
-        .v(s3_v), .v_next(n4_v),
-        .w(s3_w), .w_next(n4_w));
+        .x(o4_x), .x_next(n4_x),
+        .y(o4_y), .y_next(n4_y),
+        .z(o4_z), .z_next(n4_z),
+        .u(o4_u), .u_next(n4_u),
+        .v(o4_v), .v_next(n4_v),
+        .w(o4_w), .w_next(n4_w));
     reg        s4_valid;
+    // s4_live: the vector runs iteration 8 (stage 5).
+    reg        s4_live;
     reg [4:0] s4_iters;
     reg [26:0] s4_rt;
     reg [26:0] s4_rp;
@@ -286,28 +387,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s4_valid <= 1'b0;
+            s4_live <= 1'b0;
         end else if (ce) begin
             s4_valid <= s3_valid;
+            s4_live <= s3_valid & cont_4;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_4) begin
+            s4_x <= run_4 ? n4_x : s3_x;
+            s4_y <= run_4 ? n4_y : s3_y;
+            s4_z <= run_4 ? n4_z : s3_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_4) begin
             s4_iters <= s3_iters;
             s4_rt <= rt_next_4;
             s4_rp <= rp_next_4;
-            s4_x <= act_4 ? n4_x : s3_x;
-            s4_y <= act_4 ? n4_y : s3_y;
-            s4_z <= act_4 ? n4_z : s3_z;
-            s4_u <= act_4 ? n4_u : s3_u;
-            s4_v <= act_4 ? n4_v : s3_v;
-            s4_w <= act_4 ? n4_w : s3_w;
+            s4_u <= n4_u;
+            s4_v <= n4_v;
+            s4_w <= n4_w;
         end
     end
 
     // Stage 5: iteration 8 (shift 8, elementary angle 27'h145f3).
+    // run: the vector in stage 4 runs this iteration; otherwise it only carries x, y, z.
+    wire run_5 = s4_live;
+    wire ev_5 = ce & s4_valid;
+    // The vector runs stage 6 too: only then are u, v, w and the residuals needed.
+    wire cont_5 = run_5 & (s4_iters > 5'd9);
+    wire ea_5 = ev_5 & cont_5;
     wire t_neg_5 = s4_rt[26];
     wire p_neg_5 = ~s4_rp[26];
-    wire act_5 = s4_iters > 5'd8;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o5_x = s4_x & { 28{run_5} };
+    wire [27:0] o5_y = s4_y & { 28{run_5} };
+    wire [27:0] o5_z = s4_z & { 28{run_5} };
+    wire [27:0] o5_u = s4_u;
+    wire [27:0] o5_v = s4_v;
+    wire [27:0] o5_w = s4_w;
     wire [27:0] n5_x;
     wire [27:0] n5_y;
     wire [27:0] n5_z;
@@ -315,13 +437,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n5_v;
     wire [27:0] n5_w;
     vinterp_accurate_cordic_rotate u_rot_5 (.k(6'd8), .t_neg(t_neg_5), .p_neg(p_neg_5),
-        .x(s4_x), .x_next(n5_x),
-        .y(s4_y), .y_next(n5_y),
-        .z(s4_z), .z_next(n5_z),
-        .u(s4_u), .u_next(n5_u),
-        .v(s4_v), .v_next(n5_v),
-        .w(s4_w), .w_next(n5_w));
+        .x(o5_x), .x_next(n5_x),
+        .y(o5_y), .y_next(n5_y),
+        .z(o5_z), .z_next(n5_z),
+        .u(o5_u), .u_next(n5_u),
+        .v(o5_v), .v_next(n5_v),
+        .w(o5_w), .w_next(n5_w));
     reg        s5_valid;
+    // s5_live: the vector runs iteration 9 (stage 6).
+    reg        s5_live;
     reg [4:0] s5_iters;
     reg [26:0] s5_rt;
     reg [26:0] s5_rp;
@@ -338,28 +462,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s5_valid <= 1'b0;
+            s5_live <= 1'b0;
         end else if (ce) begin
             s5_valid <= s4_valid;
+            s5_live <= s4_valid & cont_5;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_5) begin
+            s5_x <= run_5 ? n5_x : s4_x;
+            s5_y <= run_5 ? n5_y : s4_y;
+            s5_z <= run_5 ? n5_z : s4_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_5) begin
             s5_iters <= s4_iters;
             s5_rt <= rt_next_5;
             s5_rp <= rp_next_5;
-            s5_x <= act_5 ? n5_x : s4_x;
-            s5_y <= act_5 ? n5_y : s4_y;
-            s5_z <= act_5 ? n5_z : s4_z;
-            s5_u <= act_5 ? n5_u : s4_u;
-            s5_v <= act_5 ? n5_v : s4_v;
-            s5_w <= act_5 ? n5_w : s4_w;
+            s5_u <= n5_u;
+            s5_v <= n5_v;
+            s5_w <= n5_w;
         end
     end
 
     // Stage 6: iteration 9 (shift 9, elementary angle 27'ha2f9).
+    // run: the vector in stage 5 runs this iteration; otherwise it only carries x, y, z.
+    wire run_6 = s5_live;
+    wire ev_6 = ce & s5_valid;
+    // The vector runs stage 7 too: only then are u, v, w and the residuals needed.
+    wire cont_6 = run_6 & (s5_iters > 5'd10);
+    wire ea_6 = ev_6 & cont_6;
     wire t_neg_6 = s5_rt[26];
     wire p_neg_6 = ~s5_rp[26];
-    wire act_6 = s5_iters > 5'd9;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o6_x = s5_x & { 28{run_6} };
+    wire [27:0] o6_y = s5_y & { 28{run_6} };
+    wire [27:0] o6_z = s5_z & { 28{run_6} };
+    wire [27:0] o6_u = s5_u;
+    wire [27:0] o6_v = s5_v;
+    wire [27:0] o6_w = s5_w;
     wire [27:0] n6_x;
     wire [27:0] n6_y;
     wire [27:0] n6_z;
@@ -367,13 +512,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n6_v;
     wire [27:0] n6_w;
     vinterp_accurate_cordic_rotate u_rot_6 (.k(6'd9), .t_neg(t_neg_6), .p_neg(p_neg_6),
-        .x(s5_x), .x_next(n6_x),
-        .y(s5_y), .y_next(n6_y),
-        .z(s5_z), .z_next(n6_z),
-        .u(s5_u), .u_next(n6_u),
-        .v(s5_v), .v_next(n6_v),
-        .w(s5_w), .w_next(n6_w));
+        .x(o6_x), .x_next(n6_x),
+        .y(o6_y), .y_next(n6_y),
+        .z(o6_z), .z_next(n6_z),
+        .u(o6_u), .u_next(n6_u),
+        .v(o6_v), .v_next(n6_v),
+        .w(o6_w), .w_next(n6_w));
     reg        s6_valid;
+    // s6_live: the vector runs iteration 10 (stage 7).
+    reg        s6_live;
     reg [4:0] s6_iters;
     reg [26:0] s6_rt;
     reg [26:0] s6_rp;
@@ -390,28 +537,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s6_valid <= 1'b0;
+            s6_live <= 1'b0;
         end else if (ce) begin
             s6_valid <= s5_valid;
+            s6_live <= s5_valid & cont_6;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_6) begin
+            s6_x <= run_6 ? n6_x : s5_x;
+            s6_y <= run_6 ? n6_y : s5_y;
+            s6_z <= run_6 ? n6_z : s5_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_6) begin
             s6_iters <= s5_iters;
             s6_rt <= rt_next_6;
             s6_rp <= rp_next_6;
-            s6_x <= act_6 ? n6_x : s5_x;
-            s6_y <= act_6 ? n6_y : s5_y;
-            s6_z <= act_6 ? n6_z : s5_z;
-            s6_u <= act_6 ? n6_u : s5_u;
-            s6_v <= act_6 ? n6_v : s5_v;
-            s6_w <= act_6 ? n6_w : s5_w;
+            s6_u <= n6_u;
+            s6_v <= n6_v;
+            s6_w <= n6_w;
         end
     end
 
     // Stage 7: iteration 10 (shift 10, elementary angle 27'h517d).
+    // run: the vector in stage 6 runs this iteration; otherwise it only carries x, y, z.
+    wire run_7 = s6_live;
+    wire ev_7 = ce & s6_valid;
+    // The vector runs stage 8 too: only then are u, v, w and the residuals needed.
+    wire cont_7 = run_7 & (s6_iters > 5'd11);
+    wire ea_7 = ev_7 & cont_7;
     wire t_neg_7 = s6_rt[26];
     wire p_neg_7 = ~s6_rp[26];
-    wire act_7 = s6_iters > 5'd10;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o7_x = s6_x & { 28{run_7} };
+    wire [27:0] o7_y = s6_y & { 28{run_7} };
+    wire [27:0] o7_z = s6_z & { 28{run_7} };
+    wire [27:0] o7_u = s6_u;
+    wire [27:0] o7_v = s6_v;
+    wire [27:0] o7_w = s6_w;
     wire [27:0] n7_x;
     wire [27:0] n7_y;
     wire [27:0] n7_z;
@@ -419,13 +587,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n7_v;
     wire [27:0] n7_w;
     vinterp_accurate_cordic_rotate u_rot_7 (.k(6'd10), .t_neg(t_neg_7), .p_neg(p_neg_7),
-        .x(s6_x), .x_next(n7_x),
-        .y(s6_y), .y_next(n7_y),
-        .z(s6_z), .z_next(n7_z),
-        .u(s6_u), .u_next(n7_u),
-        .v(s6_v), .v_next(n7_v),
-        .w(s6_w), .w_next(n7_w));
+        .x(o7_x), .x_next(n7_x),
+        .y(o7_y), .y_next(n7_y),
+        .z(o7_z), .z_next(n7_z),
+        .u(o7_u), .u_next(n7_u),
+        .v(o7_v), .v_next(n7_v),
+        .w(o7_w), .w_next(n7_w));
     reg        s7_valid;
+    // s7_live: the vector runs iteration 11 (stage 8).
+    reg        s7_live;
     reg [4:0] s7_iters;
     reg [26:0] s7_rt;
     reg [26:0] s7_rp;
@@ -442,28 +612,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s7_valid <= 1'b0;
+            s7_live <= 1'b0;
         end else if (ce) begin
             s7_valid <= s6_valid;
+            s7_live <= s6_valid & cont_7;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_7) begin
+            s7_x <= run_7 ? n7_x : s6_x;
+            s7_y <= run_7 ? n7_y : s6_y;
+            s7_z <= run_7 ? n7_z : s6_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_7) begin
             s7_iters <= s6_iters;
             s7_rt <= rt_next_7;
             s7_rp <= rp_next_7;
-            s7_x <= act_7 ? n7_x : s6_x;
-            s7_y <= act_7 ? n7_y : s6_y;
-            s7_z <= act_7 ? n7_z : s6_z;
-            s7_u <= act_7 ? n7_u : s6_u;
-            s7_v <= act_7 ? n7_v : s6_v;
-            s7_w <= act_7 ? n7_w : s6_w;
+            s7_u <= n7_u;
+            s7_v <= n7_v;
+            s7_w <= n7_w;
         end
     end
 
     // Stage 8: iteration 11 (shift 11, elementary angle 27'h28be).
+    // run: the vector in stage 7 runs this iteration; otherwise it only carries x, y, z.
+    wire run_8 = s7_live;
+    wire ev_8 = ce & s7_valid;
+    // The vector runs stage 9 too: only then are u, v, w and the residuals needed.
+    wire cont_8 = run_8 & (s7_iters > 5'd12);
+    wire ea_8 = ev_8 & cont_8;
     wire t_neg_8 = s7_rt[26];
     wire p_neg_8 = ~s7_rp[26];
-    wire act_8 = s7_iters > 5'd11;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o8_x = s7_x & { 28{run_8} };
+    wire [27:0] o8_y = s7_y & { 28{run_8} };
+    wire [27:0] o8_z = s7_z & { 28{run_8} };
+    wire [27:0] o8_u = s7_u;
+    wire [27:0] o8_v = s7_v;
+    wire [27:0] o8_w = s7_w;
     wire [27:0] n8_x;
     wire [27:0] n8_y;
     wire [27:0] n8_z;
@@ -471,13 +662,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n8_v;
     wire [27:0] n8_w;
     vinterp_accurate_cordic_rotate u_rot_8 (.k(6'd11), .t_neg(t_neg_8), .p_neg(p_neg_8),
-        .x(s7_x), .x_next(n8_x),
-        .y(s7_y), .y_next(n8_y),
-        .z(s7_z), .z_next(n8_z),
-        .u(s7_u), .u_next(n8_u),
-        .v(s7_v), .v_next(n8_v),
-        .w(s7_w), .w_next(n8_w));
+        .x(o8_x), .x_next(n8_x),
+        .y(o8_y), .y_next(n8_y),
+        .z(o8_z), .z_next(n8_z),
+        .u(o8_u), .u_next(n8_u),
+        .v(o8_v), .v_next(n8_v),
+        .w(o8_w), .w_next(n8_w));
     reg        s8_valid;
+    // s8_live: the vector runs iteration 12 (stage 9).
+    reg        s8_live;
     reg [4:0] s8_iters;
     reg [26:0] s8_rt;
     reg [26:0] s8_rp;
@@ -494,28 +687,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s8_valid <= 1'b0;
+            s8_live <= 1'b0;
         end else if (ce) begin
             s8_valid <= s7_valid;
+            s8_live <= s7_valid & cont_8;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_8) begin
+            s8_x <= run_8 ? n8_x : s7_x;
+            s8_y <= run_8 ? n8_y : s7_y;
+            s8_z <= run_8 ? n8_z : s7_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_8) begin
             s8_iters <= s7_iters;
             s8_rt <= rt_next_8;
             s8_rp <= rp_next_8;
-            s8_x <= act_8 ? n8_x : s7_x;
-            s8_y <= act_8 ? n8_y : s7_y;
-            s8_z <= act_8 ? n8_z : s7_z;
-            s8_u <= act_8 ? n8_u : s7_u;
-            s8_v <= act_8 ? n8_v : s7_v;
-            s8_w <= act_8 ? n8_w : s7_w;
+            s8_u <= n8_u;
+            s8_v <= n8_v;
+            s8_w <= n8_w;
         end
     end
 
     // Stage 9: iteration 12 (shift 12, elementary angle 27'h145f).
+    // run: the vector in stage 8 runs this iteration; otherwise it only carries x, y, z.
+    wire run_9 = s8_live;
+    wire ev_9 = ce & s8_valid;
+    // The vector runs stage 10 too: only then are u, v, w and the residuals needed.
+    wire cont_9 = run_9 & (s8_iters > 5'd13);
+    wire ea_9 = ev_9 & cont_9;
     wire t_neg_9 = s8_rt[26];
     wire p_neg_9 = ~s8_rp[26];
-    wire act_9 = s8_iters > 5'd12;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o9_x = s8_x & { 28{run_9} };
+    wire [27:0] o9_y = s8_y & { 28{run_9} };
+    wire [27:0] o9_z = s8_z & { 28{run_9} };
+    wire [27:0] o9_u = s8_u;
+    wire [27:0] o9_v = s8_v;
+    wire [27:0] o9_w = s8_w;
     wire [27:0] n9_x;
     wire [27:0] n9_y;
     wire [27:0] n9_z;
@@ -523,13 +737,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n9_v;
     wire [27:0] n9_w;
     vinterp_accurate_cordic_rotate u_rot_9 (.k(6'd12), .t_neg(t_neg_9), .p_neg(p_neg_9),
-        .x(s8_x), .x_next(n9_x),
-        .y(s8_y), .y_next(n9_y),
-        .z(s8_z), .z_next(n9_z),
-        .u(s8_u), .u_next(n9_u),
-        .v(s8_v), .v_next(n9_v),
-        .w(s8_w), .w_next(n9_w));
+        .x(o9_x), .x_next(n9_x),
+        .y(o9_y), .y_next(n9_y),
+        .z(o9_z), .z_next(n9_z),
+        .u(o9_u), .u_next(n9_u),
+        .v(o9_v), .v_next(n9_v),
+        .w(o9_w), .w_next(n9_w));
     reg        s9_valid;
+    // s9_live: the vector runs iteration 13 (stage 10).
+    reg        s9_live;
     reg [4:0] s9_iters;
     reg [26:0] s9_rt;
     reg [26:0] s9_rp;
@@ -546,28 +762,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s9_valid <= 1'b0;
+            s9_live <= 1'b0;
         end else if (ce) begin
             s9_valid <= s8_valid;
+            s9_live <= s8_valid & cont_9;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_9) begin
+            s9_x <= run_9 ? n9_x : s8_x;
+            s9_y <= run_9 ? n9_y : s8_y;
+            s9_z <= run_9 ? n9_z : s8_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_9) begin
             s9_iters <= s8_iters;
             s9_rt <= rt_next_9;
             s9_rp <= rp_next_9;
-            s9_x <= act_9 ? n9_x : s8_x;
-            s9_y <= act_9 ? n9_y : s8_y;
-            s9_z <= act_9 ? n9_z : s8_z;
-            s9_u <= act_9 ? n9_u : s8_u;
-            s9_v <= act_9 ? n9_v : s8_v;
-            s9_w <= act_9 ? n9_w : s8_w;
+            s9_u <= n9_u;
+            s9_v <= n9_v;
+            s9_w <= n9_w;
         end
     end
 
     // Stage 10: iteration 13 (shift 13, elementary angle 27'ha30).
+    // run: the vector in stage 9 runs this iteration; otherwise it only carries x, y, z.
+    wire run_10 = s9_live;
+    wire ev_10 = ce & s9_valid;
+    // The vector runs stage 11 too: only then are u, v, w and the residuals needed.
+    wire cont_10 = run_10 & (s9_iters > 5'd14);
+    wire ea_10 = ev_10 & cont_10;
     wire t_neg_10 = s9_rt[26];
     wire p_neg_10 = ~s9_rp[26];
-    wire act_10 = s9_iters > 5'd13;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o10_x = s9_x & { 28{run_10} };
+    wire [27:0] o10_y = s9_y & { 28{run_10} };
+    wire [27:0] o10_z = s9_z & { 28{run_10} };
+    wire [27:0] o10_u = s9_u;
+    wire [27:0] o10_v = s9_v;
+    wire [27:0] o10_w = s9_w;
     wire [27:0] n10_x;
     wire [27:0] n10_y;
     wire [27:0] n10_z;
@@ -575,13 +812,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n10_v;
     wire [27:0] n10_w;
     vinterp_accurate_cordic_rotate u_rot_10 (.k(6'd13), .t_neg(t_neg_10), .p_neg(p_neg_10),
-        .x(s9_x), .x_next(n10_x),
-        .y(s9_y), .y_next(n10_y),
-        .z(s9_z), .z_next(n10_z),
-        .u(s9_u), .u_next(n10_u),
-        .v(s9_v), .v_next(n10_v),
-        .w(s9_w), .w_next(n10_w));
+        .x(o10_x), .x_next(n10_x),
+        .y(o10_y), .y_next(n10_y),
+        .z(o10_z), .z_next(n10_z),
+        .u(o10_u), .u_next(n10_u),
+        .v(o10_v), .v_next(n10_v),
+        .w(o10_w), .w_next(n10_w));
     reg        s10_valid;
+    // s10_live: the vector runs iteration 14 (stage 11).
+    reg        s10_live;
     reg [4:0] s10_iters;
     reg [26:0] s10_rt;
     reg [26:0] s10_rp;
@@ -598,28 +837,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s10_valid <= 1'b0;
+            s10_live <= 1'b0;
         end else if (ce) begin
             s10_valid <= s9_valid;
+            s10_live <= s9_valid & cont_10;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_10) begin
+            s10_x <= run_10 ? n10_x : s9_x;
+            s10_y <= run_10 ? n10_y : s9_y;
+            s10_z <= run_10 ? n10_z : s9_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_10) begin
             s10_iters <= s9_iters;
             s10_rt <= rt_next_10;
             s10_rp <= rp_next_10;
-            s10_x <= act_10 ? n10_x : s9_x;
-            s10_y <= act_10 ? n10_y : s9_y;
-            s10_z <= act_10 ? n10_z : s9_z;
-            s10_u <= act_10 ? n10_u : s9_u;
-            s10_v <= act_10 ? n10_v : s9_v;
-            s10_w <= act_10 ? n10_w : s9_w;
+            s10_u <= n10_u;
+            s10_v <= n10_v;
+            s10_w <= n10_w;
         end
     end
 
     // Stage 11: iteration 14 (shift 14, elementary angle 27'h518).
+    // run: the vector in stage 10 runs this iteration; otherwise it only carries x, y, z.
+    wire run_11 = s10_live;
+    wire ev_11 = ce & s10_valid;
+    // The vector runs stage 12 too: only then are u, v, w and the residuals needed.
+    wire cont_11 = run_11 & (s10_iters > 5'd15);
+    wire ea_11 = ev_11 & cont_11;
     wire t_neg_11 = s10_rt[26];
     wire p_neg_11 = ~s10_rp[26];
-    wire act_11 = s10_iters > 5'd14;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o11_x = s10_x & { 28{run_11} };
+    wire [27:0] o11_y = s10_y & { 28{run_11} };
+    wire [27:0] o11_z = s10_z & { 28{run_11} };
+    wire [27:0] o11_u = s10_u;
+    wire [27:0] o11_v = s10_v;
+    wire [27:0] o11_w = s10_w;
     wire [27:0] n11_x;
     wire [27:0] n11_y;
     wire [27:0] n11_z;
@@ -627,13 +887,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n11_v;
     wire [27:0] n11_w;
     vinterp_accurate_cordic_rotate u_rot_11 (.k(6'd14), .t_neg(t_neg_11), .p_neg(p_neg_11),
-        .x(s10_x), .x_next(n11_x),
-        .y(s10_y), .y_next(n11_y),
-        .z(s10_z), .z_next(n11_z),
-        .u(s10_u), .u_next(n11_u),
-        .v(s10_v), .v_next(n11_v),
-        .w(s10_w), .w_next(n11_w));
+        .x(o11_x), .x_next(n11_x),
+        .y(o11_y), .y_next(n11_y),
+        .z(o11_z), .z_next(n11_z),
+        .u(o11_u), .u_next(n11_u),
+        .v(o11_v), .v_next(n11_v),
+        .w(o11_w), .w_next(n11_w));
     reg        s11_valid;
+    // s11_live: the vector runs iteration 15 (stage 12).
+    reg        s11_live;
     reg [4:0] s11_iters;
     reg [26:0] s11_rt;
     reg [26:0] s11_rp;
@@ -650,28 +912,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s11_valid <= 1'b0;
+            s11_live <= 1'b0;
         end else if (ce) begin
             s11_valid <= s10_valid;
+            s11_live <= s10_valid & cont_11;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_11) begin
+            s11_x <= run_11 ? n11_x : s10_x;
+            s11_y <= run_11 ? n11_y : s10_y;
+            s11_z <= run_11 ? n11_z : s10_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_11) begin
             s11_iters <= s10_iters;
             s11_rt <= rt_next_11;
             s11_rp <= rp_next_11;
-            s11_x <= act_11 ? n11_x : s10_x;
-            s11_y <= act_11 ? n11_y : s10_y;
-            s11_z <= act_11 ? n11_z : s10_z;
-            s11_u <= act_11 ? n11_u : s10_u;
-            s11_v <= act_11 ? n11_v : s10_v;
-            s11_w <= act_11 ? n11_w : s10_w;
+            s11_u <= n11_u;
+            s11_v <= n11_v;
+            s11_w <= n11_w;
         end
     end
 
     // Stage 12: iteration 15 (shift 15, elementary angle 27'h28c).
+    // run: the vector in stage 11 runs this iteration; otherwise it only carries x, y, z.
+    wire run_12 = s11_live;
+    wire ev_12 = ce & s11_valid;
+    // The vector runs stage 13 too: only then are u, v, w and the residuals needed.
+    wire cont_12 = run_12 & (s11_iters > 5'd16);
+    wire ea_12 = ev_12 & cont_12;
     wire t_neg_12 = s11_rt[26];
     wire p_neg_12 = ~s11_rp[26];
-    wire act_12 = s11_iters > 5'd15;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o12_x = s11_x & { 28{run_12} };
+    wire [27:0] o12_y = s11_y & { 28{run_12} };
+    wire [27:0] o12_z = s11_z & { 28{run_12} };
+    wire [27:0] o12_u = s11_u;
+    wire [27:0] o12_v = s11_v;
+    wire [27:0] o12_w = s11_w;
     wire [27:0] n12_x;
     wire [27:0] n12_y;
     wire [27:0] n12_z;
@@ -679,13 +962,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n12_v;
     wire [27:0] n12_w;
     vinterp_accurate_cordic_rotate u_rot_12 (.k(6'd15), .t_neg(t_neg_12), .p_neg(p_neg_12),
-        .x(s11_x), .x_next(n12_x),
-        .y(s11_y), .y_next(n12_y),
-        .z(s11_z), .z_next(n12_z),
-        .u(s11_u), .u_next(n12_u),
-        .v(s11_v), .v_next(n12_v),
-        .w(s11_w), .w_next(n12_w));
+        .x(o12_x), .x_next(n12_x),
+        .y(o12_y), .y_next(n12_y),
+        .z(o12_z), .z_next(n12_z),
+        .u(o12_u), .u_next(n12_u),
+        .v(o12_v), .v_next(n12_v),
+        .w(o12_w), .w_next(n12_w));
     reg        s12_valid;
+    // s12_live: the vector runs iteration 16 (stage 13).
+    reg        s12_live;
     reg [4:0] s12_iters;
     reg [26:0] s12_rt;
     reg [26:0] s12_rp;
@@ -702,28 +987,49 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s12_valid <= 1'b0;
+            s12_live <= 1'b0;
         end else if (ce) begin
             s12_valid <= s11_valid;
+            s12_live <= s11_valid & cont_12;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
+        if (ev_12) begin
+            s12_x <= run_12 ? n12_x : s11_x;
+            s12_y <= run_12 ? n12_y : s11_y;
+            s12_z <= run_12 ? n12_z : s11_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_12) begin
             s12_iters <= s11_iters;
             s12_rt <= rt_next_12;
             s12_rp <= rp_next_12;
-            s12_x <= act_12 ? n12_x : s11_x;
-            s12_y <= act_12 ? n12_y : s11_y;
-            s12_z <= act_12 ? n12_z : s11_z;
-            s12_u <= act_12 ? n12_u : s11_u;
-            s12_v <= act_12 ? n12_v : s11_v;
-            s12_w <= act_12 ? n12_w : s11_w;
+            s12_u <= n12_u;
+            s12_v <= n12_v;
+            s12_w <= n12_w;
         end
     end
 
     // Stage 13: iteration 16 (shift 16, elementary angle 27'h146).
+    // run: the vector in stage 12 runs this iteration; otherwise it only carries x, y, z.
+    wire run_13 = s12_live;
+    wire ev_13 = ce & s12_valid;
+    // The vector runs stage 14 too: only then are u, v, w and the residuals needed.
+    wire cont_13 = run_13 & (s12_iters > 5'd17);
+    wire ea_13 = ev_13 & cont_13;
     wire t_neg_13 = s12_rt[26];
     wire p_neg_13 = ~s12_rp[26];
-    wire act_13 = s12_iters > 5'd16;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o13_x = s12_x & { 28{run_13} };
+    wire [27:0] o13_y = s12_y & { 28{run_13} };
+    wire [27:0] o13_z = s12_z & { 28{run_13} };
+    wire [27:0] o13_u = s12_u;
+    wire [27:0] o13_v = s12_v;
+    wire [27:0] o13_w = s12_w;
     wire [27:0] n13_x;
     wire [27:0] n13_y;
     wire [27:0] n13_z;
@@ -731,14 +1037,15 @@ module vinterp_accurate_cordic (
     wire [27:0] n13_v;
     wire [27:0] n13_w;
     vinterp_accurate_cordic_rotate u_rot_13 (.k(6'd16), .t_neg(t_neg_13), .p_neg(p_neg_13),
-        .x(s12_x), .x_next(n13_x),
-        .y(s12_y), .y_next(n13_y),
-        .z(s12_z), .z_next(n13_z),
-        .u(s12_u), .u_next(n13_u),
-        .v(s12_v), .v_next(n13_v),
-        .w(s12_w), .w_next(n13_w));
+        .x(o13_x), .x_next(n13_x),
+        .y(o13_y), .y_next(n13_y),
+        .z(o13_z), .z_next(n13_z),
+        .u(o13_u), .u_next(n13_u),
+        .v(o13_v), .v_next(n13_v),
+        .w(o13_w), .w_next(n13_w));
     reg        s13_valid;
-    reg [4:0] s13_iters;
+    // s13_live: the vector runs iteration 17 (stage 14).
+    reg        s13_live;
     // Only the signs of the residuals decide the last iteration.
     /* verilator lint_off UNUSEDSIGNAL */
     reg [26:0] s13_rt;
@@ -757,28 +1064,45 @@ module vinterp_accurate_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s13_valid <= 1'b0;
+            s13_live <= 1'b0;
         end else if (ce) begin
             s13_valid <= s12_valid;
+            s13_live <= s12_valid & cont_13;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
-            s13_iters <= s12_iters;
+        if (ev_13) begin
+            s13_x <= run_13 ? n13_x : s12_x;
+            s13_y <= run_13 ? n13_y : s12_y;
+            s13_z <= run_13 ? n13_z : s12_z;
+        end
+    end
+    // u, v, w, the residuals and iters: only when the stage runs.
+    always @(posedge clk) begin
+        if (ea_13) begin
             s13_rt <= rt_next_13;
             s13_rp <= rp_next_13;
-            s13_x <= act_13 ? n13_x : s12_x;
-            s13_y <= act_13 ? n13_y : s12_y;
-            s13_z <= act_13 ? n13_z : s12_z;
-            s13_u <= act_13 ? n13_u : s12_u;
-            s13_v <= act_13 ? n13_v : s12_v;
-            s13_w <= act_13 ? n13_w : s12_w;
+            s13_u <= n13_u;
+            s13_v <= n13_v;
+            s13_w <= n13_w;
         end
     end
 
     // Stage 14: iteration 17 (shift 17, elementary angle 27'ha3).
+    // run: the vector in stage 13 runs this iteration; otherwise it only carries x, y, z.
+    wire run_14 = s13_live;
+    wire ev_14 = ce & s13_valid;
     wire t_neg_14 = s13_rt[26];
     wire p_neg_14 = ~s13_rp[26];
-    wire act_14 = s13_iters > 5'd17;
+    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
+    // residuals were not loaded for such a vector, so they hold).
+    wire [27:0] o14_x = s13_x & { 28{run_14} };
+    wire [27:0] o14_y = s13_y & { 28{run_14} };
+    wire [27:0] o14_z = s13_z & { 28{run_14} };
+    wire [27:0] o14_u = s13_u;
+    wire [27:0] o14_v = s13_v;
+    wire [27:0] o14_w = s13_w;
     wire [27:0] n14_x;
     wire [27:0] n14_y;
     wire [27:0] n14_z;
@@ -795,12 +1119,12 @@ module vinterp_accurate_cordic (
     wire [27:0] n14_w;
     /* verilator lint_on UNUSEDSIGNAL */
     vinterp_accurate_cordic_rotate u_rot_14 (.k(6'd17), .t_neg(t_neg_14), .p_neg(p_neg_14),
-        .x(s13_x), .x_next(n14_x),
-        .y(s13_y), .y_next(n14_y),
-        .z(s13_z), .z_next(n14_z),
-        .u(s13_u), .u_next(n14_u),
-        .v(s13_v), .v_next(n14_v),
-        .w(s13_w), .w_next(n14_w));
+        .x(o14_x), .x_next(n14_x),
+        .y(o14_y), .y_next(n14_y),
+        .z(o14_z), .z_next(n14_z),
+        .u(o14_u), .u_next(n14_u),
+        .v(o14_v), .v_next(n14_v),
+        .w(o14_w), .w_next(n14_w));
     reg        s14_valid;
     reg [27:0] s14_x;
     reg [27:0] s14_y;
@@ -812,15 +1136,16 @@ module vinterp_accurate_cordic (
             s14_valid <= s13_valid;
         end
     end
+    // x, y, z: the iteration's result, or the finished result carried on.
     always @(posedge clk) begin
-        if (ce) begin
-            s14_x <= act_14 ? n14_x : s13_x;
-            s14_y <= act_14 ? n14_y : s13_y;
-            s14_z <= act_14 ? n14_z : s13_z;
+        if (ev_14) begin
+            s14_x <= run_14 ? n14_x : s13_x;
+            s14_y <= run_14 ? n14_y : s13_y;
+            s14_z <= run_14 ? n14_z : s13_z;
         end
     end
 
-    // Output stage: resolve, round, saturate.
+    // Output stage: resolve, round, saturate; loads for a valid vector only.
     wire [15:0] f_x;
     vinterp_accurate_cordic_finish u_fin_x (.v(s14_x), .y(f_x));
     wire [15:0] f_y;
@@ -834,8 +1159,9 @@ module vinterp_accurate_cordic (
             out_valid <= s14_valid;
         end
     end
+    wire eo = ce & s14_valid;
     always @(posedge clk) begin
-        if (ce) begin
+        if (eo) begin
             x <= f_x;
             y <= f_y;
             z <= f_z;

@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
+//   clock-gating       = none
 //   config-hash        = 666150314b6b6d09
 //   frac-bits          = 26
 //   state-bits         = 28

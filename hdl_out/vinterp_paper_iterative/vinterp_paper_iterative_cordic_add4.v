@@ -14,6 +14,7 @@
 //   force-large-rom    = false
 // Derived:
 //   arch               = iterative
+//   clock-gating       = none
 //   config-hash        = a85a6a255324c371
 //   frac-bits          = 13
 //   state-bits         = 16

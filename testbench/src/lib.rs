@@ -7,6 +7,7 @@
 
 pub mod files;
 pub mod package;
+pub mod power;
 pub mod sim;
 pub mod vectors;
 

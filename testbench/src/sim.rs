@@ -371,8 +371,8 @@ pub fn place_route(name: &str, work: &Path) -> Result<PnrReport> {
     Ok(PnrReport { device: "iCE40 HX8K CT256".into(), fmax_mhz: if out.status.success() { fmax } else { None }, outcome })
 }
 
-/// Synthesize with Yosys: `synth -top` then `check -assert` (no latches, no undriven or
-/// multiply driven nets), generic cell count; then `synth_ice40` cell counts.
+/// Synthesize with Yosys: `synth -top` then `check -assert` (no latches outside the clock
+/// gate `*_icg` of a `--clock-gating latch` package, no undriven or multiply driven nets), generic cell count; then `synth_ice40` cell counts.
 pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
     synth_files(&pkg.name, &pkg.top, &pkg.module_paths(), work)
 }
@@ -387,7 +387,7 @@ pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Res
     let ice_json = work.join(format!("{name}-ice40.json"));
     let netlist = work.join(format!("{name}-ice40-netlist.json"));
     let script = format!(
-        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_*\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top} -json {n}\ntee -q -o {i} stat -json\n",
+        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_* %u *_icg %d\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top} -json {n}\ntee -q -o {i} stat -json\n",
         files = files.join(" "),
         g = generic_json.display(),
         i = ice_json.display(),

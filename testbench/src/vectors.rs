@@ -483,6 +483,39 @@ pub mod texture {
         super::cordic::shard(v, shard)
     }
 
+    /// `count` beats all in one mode from the texture on the perspective plane, for the power
+    /// flow: trilinear beats of the footprints inside the mip range (one outside it is level l
+    /// twice with fraction 0), or bilinear beats of two pixels each (the DVS mode).
+    pub fn beats_in_mode(unit: &FilterUnit, tex: &Texture, count: u64, seed: u64, bilinear: bool) -> Result<Vec<Beat>> {
+        let c = unit.config();
+        let tex = tex.convert(c.channels, c.texel_bits).context("converting the texture to the unit's format")?;
+        let view = PlaneView { width: 320, height: 240, ..Default::default() };
+        let fps = plane_footprints(&tex, c, &view).context("sampling the texture")?;
+        anyhow::ensure!(!fps.is_empty(), "the texture plane has no samples");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut pos = rng.random_range(0..fps.len());
+        let mut next = |rng: &mut rand_chacha::ChaCha8Rng| {
+            pos = (pos + 1 + rng.random_range(0..16usize)) % fps.len();
+            fps[pos]
+        };
+        let level = |fp: &Footprint| match fp {
+            Footprint::Bilinear { quad, .. } => *quad,
+            Footprint::Trilinear { a, .. } => *a,
+        };
+        Ok((0..count)
+            .map(|_| {
+                if bilinear {
+                    Beat::Bilinear { a: level(&next(&mut rng)), b: Some(level(&next(&mut rng))) }
+                } else {
+                    match next(&mut rng) {
+                        Footprint::Trilinear { a, b, frac, .. } => Beat::Trilinear { a, b, frac },
+                        Footprint::Bilinear { quad, .. } => Beat::Trilinear { a: quad, b: quad, frac: 0 },
+                    }
+                }
+            })
+            .collect())
+    }
+
     /// The vector file of some beats, expected outputs from the golden model.
     pub fn file(unit: &FilterUnit, beats: &[Beat], seed: u64) -> VectorFile {
         let mut ctr = FilterCounters::default();

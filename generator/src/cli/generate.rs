@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating};
 use crate::emit::Emitter;
 use crate::package::{package_with_testbench, write_package};
 use crate::presets::all_presets;
@@ -19,6 +19,10 @@ pub struct GenerateCordic {
     /// pipelined | iterative.
     #[arg(long, default_value = "pipelined")]
     pub arch: Arch,
+    /// none | latch: clock the registers with an enable through a latch-based clock gate
+    /// (ASIC targets; `none` puts a multiplexer in front of each flip-flop).
+    #[arg(long, default_value = "none")]
+    pub clock_gating: Gating,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -39,7 +43,8 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
-    let rtl = CordicRtl { core, arch: g.arch, name };
+    let name = if g.name.is_none() && g.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating);
     write_one(&rtl, &g.out)
 }
 

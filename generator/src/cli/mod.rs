@@ -15,6 +15,7 @@ mod hvp;
 mod render;
 mod report_accuracy;
 mod report_power;
+mod report_shading;
 mod report_rom;
 pub mod report_synth;
 mod table;
@@ -80,7 +81,7 @@ pub enum ReportWhat {
     /// additions and shifts left, beside the paper's Table 2, and the ROM's synthesized cost.
     Rom(report_rom::ReportRom),
     /// The analytic Phong / Gouraud shading power ratio against triangle size (Eq. 6-9, Fig. 5).
-    ShadingPower(report_power::ReportShadingPower),
+    ShadingPower(report_shading::ReportShadingPower),
     /// An adaptive run of a scene summarized like the paper's Tables 1 and 4.
     Savings(hvp::ReportSavings),
     /// What accuracy costs: error, cycles, golden-model time, area and teapot PSNR against
@@ -88,6 +89,10 @@ pub enum ReportWhat {
     Accuracy(report_accuracy::ReportAccuracy),
     /// Yosys (and nextpnr-ice40 when installed) results of every package in hdl_out/.
     Synth(report_synth::ReportSynth),
+    /// Gate-level energy per vector of CORDIC packages in each runtime mode (Yosys onto a
+    /// Liberty library, the package's testbench on the netlist, switching activity), beside
+    /// the paper's Table 3.
+    Power(report_power::ReportPower),
 }
 
 #[derive(Subcommand, Debug)]
@@ -262,9 +267,10 @@ pub fn run() -> ExitCode {
         Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
         Command::Report { what: ReportWhat::Texture(r) } => texture::report(&r),
         Command::Report { what: ReportWhat::Rom(r) } => report_rom::report(&r),
-        Command::Report { what: ReportWhat::ShadingPower(r) } => report_power::report(&r),
+        Command::Report { what: ReportWhat::ShadingPower(r) } => report_shading::report(&r),
         Command::Report { what: ReportWhat::Accuracy(r) } => report_accuracy::report(&r),
         Command::Report { what: ReportWhat::Synth(r) } => report_synth::report(&r),
+        Command::Report { what: ReportWhat::Power(r) } => report_power::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),

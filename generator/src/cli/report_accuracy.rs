@@ -165,7 +165,7 @@ pub fn sweep_rows(base: &CordicConfig, sweep: Sweep, values: Option<&[u32]>) -> 
 fn synth_cached(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<testbench::sim::SynthReport> {
     use sha2::{Digest, Sha256};
     let name = CordicRtl::default_name(core, arch, None);
-    let rtl = CordicRtl { core: core.clone(), arch, name: name.clone() };
+    let rtl = CordicRtl::new(core.clone(), arch, name.clone());
     let files = crate::emit::Emitter::modules(&rtl)?;
     let mut h = Sha256::new();
     for f in &files {
@@ -273,7 +273,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             }
             None => None,
         };
-        let rtl = CordicRtl { core: core.clone(), arch: Arch::Pipelined, name: String::new() };
+        let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, String::new());
         rows.push(AccuracyRow {
             label: label.clone(),
             config_hash: c.hash(),

@@ -1,73 +1,230 @@
-//! `agr report shading-power`: the paper's analytic model (Eq. 6-9), the Phong / Gouraud power
-//! ratio of one equilateral triangle against its size, like Fig. 5, for the given unit costs
-//! and for a range of multiplier-to-adder cost ratios.
+//! `agr report power`: energy per vector of CORDIC packages in each runtime mode, from a
+//! gate-level simulation on a Liberty library (OSU 0.18 um by default) that PASSed bit-exactly;
+//! the breakdown by category and by part of the design; the mode ratios beside the paper's
+//! Table 3. The work is done by [`crate::power`].
 
+use std::io::IsTerminal;
+use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use clap::Args;
-use golden::power::{min_side, shading_power, UnitCosts};
 use serde_json::json;
+use testbench::package::Package;
+use testbench::power::CATEGORIES;
 
 use super::plot::{draw, Panel, Series};
 use super::table::{Format, Table};
+use crate::power::{categories_per_vector, cordic_workloads, measure, texture_workloads, Activity, PackagePower, PAPER_TABLE_3};
+
+/// The paper's Table 4 fit (NOTES.md): energy of one bilinear and one trilinear computation,
+/// 1e-5 mW units, at the full supply; the DVS mode scales the bilinear one by (1.6 / 2.5)^2.
+pub const PAPER_TABLE_4_FIT: (f64, f64) = (3.91, 8.22);
+pub const DVS_FACTOR: f64 = 0.4096;
 
 #[derive(Args, Debug)]
-pub struct ReportShadingPower {
-    /// Normalized cost of an adder (and a subtracter).
-    #[arg(long, default_value_t = 1.0)]
-    pub adder_cost: f64,
-    /// Normalized cost of a multiplier.
-    #[arg(long, default_value_t = 1.5)]
-    pub multiplier_cost: f64,
-    /// Normalized cost of a divider.
-    #[arg(long, default_value_t = 4.0)]
-    pub divider_cost: f64,
-    /// Multiplier costs of the extra curves of the plot (Fig. 5's family), comma-separated.
-    #[arg(long, value_delimiter = ',', default_values_t = vec![1.0, 2.0, 3.0])]
-    pub curves: Vec<f64>,
-    /// Largest triangle side, pixels.
-    #[arg(long, default_value_t = 30)]
-    pub max_side: u32,
+pub struct ReportPower {
+    /// Package folders to measure, CORDIC or texture (default: the paper presets in hdl_out/:
+    /// both CORDIC architectures without and with clock gating, texture_paper and
+    /// texture_paper_reduced).
+    #[arg(long = "package")]
+    pub packages: Vec<PathBuf>,
+    /// The texture the texture units' beats sample (default: astronaut.png of ../shared/data).
+    #[arg(long)]
+    pub texture: Option<PathBuf>,
+    /// Liberty file of the standard cells (default: the OSU 0.18 um library; scripts/test and
+    /// scripts/install-osu018 install it; or $AGR_LIBERTY).
+    #[arg(long)]
+    pub liberty: Option<PathBuf>,
+    /// Vectors (CORDIC) or beats (texture) per mode.
+    #[arg(long, default_value_t = 500)]
+    pub vectors: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// random | zero (theta = phi = 0 on every vector).
+    #[arg(long, value_enum, default_value = "random")]
+    pub activity: ActivityArg,
+    /// Work folder (mapped netlists, simulations; reused when the sources are unchanged).
+    #[arg(long, default_value = "build/report-power")]
+    pub build: PathBuf,
     #[arg(long, value_enum, default_value = "md")]
     pub format: Format,
-    /// Draw the ratio against the side into FILE.png (or .svg).
+    /// Draw energy per vector against the iterations into FILE.png (or .svg).
     #[arg(long)]
-    pub plot: Option<std::path::PathBuf>,
+    pub plot: Option<PathBuf>,
 }
 
-pub fn report(a: &ReportShadingPower) -> Result<ExitCode> {
-    let u = UnitCosts { add: a.adder_cost, mul: a.multiplier_cost, div: a.divider_cost };
-    u.validate()?;
-    anyhow::ensure!(a.max_side >= 3, "invalid parameter `max-side`: {} is below 3 pixels", a.max_side);
-    let sides: Vec<f64> = std::iter::once(min_side()).chain((3..=a.max_side).map(f64::from).filter(|&x| x > min_side())).collect();
-    let rows: Vec<_> = sides.iter().map(|&x| shading_power(x, &u)).collect();
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum ActivityArg {
+    Random,
+    Zero,
+}
+
+fn paper_ratio(iters: u32) -> Option<f64> {
+    let full = PAPER_TABLE_3[0].1;
+    PAPER_TABLE_3.iter().find(|(i, _)| *i == iters).map(|(_, e)| e / full)
+}
+
+pub fn report(a: &ReportPower) -> Result<ExitCode> {
+    let root = std::env::current_dir()?;
+    let liberty = match &a.liberty {
+        Some(l) => l.clone(),
+        None => testbench::power::default_liberty(&root).context(
+            "no liberty file: install the OSU 0.18 um cells with scripts/install-osu018 (or scripts/test), or give --liberty FILE",
+        )?,
+    };
+    anyhow::ensure!(liberty.is_file(), "invalid parameter `liberty`: {} is not a file", liberty.display());
+    let dirs: Vec<PathBuf> = if a.packages.is_empty() {
+        crate::presets::POWER_PRESETS.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect()
+    } else {
+        a.packages.clone()
+    };
+    let activity = match a.activity {
+        ActivityArg::Random => Activity::Random,
+        ActivityArg::Zero => Activity::Zero,
+    };
+    let tty = std::io::stderr().is_terminal();
+    let t0 = Instant::now();
+    let progress = |s: &str| {
+        if tty {
+            eprint!("\r\x1b[2K[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
+        } else {
+            eprintln!("[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
+        }
+    };
+    let mut results: Vec<(PackagePower, f64)> = Vec::new();
+    for d in &dirs {
+        let pkg = Package::open(d)?;
+        let t = Instant::now();
+        let work = a.build.join(&pkg.name);
+        let workloads = match pkg.core.as_str() {
+            "texture" => {
+                let tex = match &a.texture {
+                    Some(t) => t.clone(),
+                    None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE)?,
+                };
+                texture_workloads(&pkg, &tex, a.vectors, a.seed, &work.join("vectors"))?
+            }
+            _ => cordic_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
+        };
+        let r = measure(&pkg, &liberty, &work, &workloads, &progress)?;
+        results.push((r, t.elapsed().as_secs_f64()));
+    }
+    if tty {
+        eprintln!();
+    }
     match a.format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&json!({"unit_costs": u, "rows": rows}))?),
+        Format::Json => {
+            let v: Vec<_> = results.iter().map(|(r, s)| json!({"power": r, "seconds": s, "paper_table_3_uj": PAPER_TABLE_3})).collect();
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
         f => {
-            let mut t = Table::new(&["side x (px)", "pixels p", "P_dda", "P_gouraud (Eq. 6)", "P_phong (Eq. 7)", "Phong / Gouraud (Eq. 9)"]);
-            for r in &rows {
-                t.push(vec![format!("{:.2}", r.side), format!("{:.2}", r.pixels), format!("{:.2}", r.dda), format!("{:.2}", r.gouraud), format!("{:.2}", r.phong), format!("{:.3}", r.ratio)]);
+            let mut modes = Table::new(&[
+                "package", "clock gating", "mode", "vectors", "pJ per result", "ratio", "pJ without front end and ROM", "ratio without front end and ROM", "paper ratio (printed)",
+                "clock", "flop internal", "comb internal", "net switching", "leakage", "MACs performed / total", "cycles", "toggles per result",
+            ]);
+            for (r, _) in &results {
+                // CORDIC: against the full iterations; texture: against trilinear.
+                let full = if r.unit == "pixel" { r.modes.first() } else { r.full() };
+                let (full, full_nf) = full.map(|m| m.per_vector()).unwrap_or((0.0, 0.0));
+                for m in &r.modes {
+                    let (e, nf) = m.per_vector();
+                    let c = categories_per_vector(m);
+                    let paper = match (m.iters, r.unit.as_str(), m.outputs_per_vector) {
+                        (Some(i), _, _) => paper_ratio(i).map(|p| format!("{p:.3}")),
+                        (None, "pixel", 2) => Some(format!("{:.3} ({:.3} at DVS)", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
+                        (None, "pixel", _) => Some("1.000".into()),
+                        _ => None,
+                    };
+                    let mut row = vec![
+                        r.package.clone(),
+                        r.clock_gating.clone(),
+                        m.label.clone(),
+                        m.run.vectors.to_string(),
+                        format!("{e:.2} pJ/{}", r.unit),
+                        if m.outputs_per_vector == 2 { format!("{:.3} ({:.3} at DVS)", e / full, DVS_FACTOR * e / full) } else { format!("{:.3}", e / full) },
+                        format!("{nf:.2}"),
+                        format!("{:.3}", nf / full_nf),
+                        paper.unwrap_or_else(|| "-".into()),
+                    ];
+                    row.extend(c.iter().map(|v| format!("{v:.3}")));
+                    row.push(m.macs.map(|(t, p)| format!("{p} / {t}")).unwrap_or_else(|| "-".into()));
+                    row.push(format!("{:.0}", m.run.cycles));
+                    row.push(format!("{:.0}", m.run.energy.toggles as f64 / m.outputs()));
+                    modes.push(row);
+                }
+            }
+            // Texture reductions: a reduced unit against the unreduced one on the same beats.
+            let mut red = Table::new(&["reduced package", "against", "mode", "MACs removed", "energy saved", "saved / removed"]);
+            for (r, _) in results.iter().filter(|(r, _)| r.unit == "pixel") {
+                for (b, _) in results.iter().filter(|(b, _)| b.unit == "pixel" && b.package != r.package) {
+                    for (m, mb) in r.modes.iter().zip(&b.modes) {
+                        let (Some((t, p)), Some((tb, pb))) = (m.macs, mb.macs) else { continue };
+                        if t != tb || pb != tb || p == t || m.run.vectors != mb.run.vectors {
+                            continue; // not the same beats, or `b` is reduced too
+                        }
+                        let removed = 1.0 - p as f64 / t as f64;
+                        let saved = 1.0 - m.per_vector().0 / mb.per_vector().0;
+                        red.push(vec![r.package.clone(), b.package.clone(), m.label.clone(), format!("{:.1}%", 100.0 * removed), format!("{:.1}%", 100.0 * saved), format!("{:.2}", saved / removed)]);
+                    }
+                }
+            }
+            let mut parts = Table::new(&["package", "part", "front end", "cells", "flip-flops and latches", "area"]);
+            let mut by_mode_headers = vec!["package".to_string(), "part".to_string()];
+            let max_modes = results.iter().map(|(r, _)| r.modes.len()).max().unwrap_or(0);
+            for k in 0..max_modes {
+                by_mode_headers.push(format!("mode {} pJ/vector", k + 1));
+            }
+            let mut by_mode = Table { headers: by_mode_headers, rows: Vec::new() };
+            for (r, _) in &results {
+                for (g, name) in r.groups.iter().enumerate() {
+                    let (c, ff, area) = r.cells[g];
+                    if c == 0 {
+                        continue;
+                    }
+                    parts.push(vec![r.package.clone(), name.clone(), if r.frontend[g] { "yes" } else { "no" }.into(), c.to_string(), ff.to_string(), format!("{area:.0}")]);
+                    let mut row = vec![r.package.clone(), name.clone()];
+                    for k in 0..max_modes {
+                        row.push(r.modes.get(k).map(|m| format!("{:.2}", m.run.energy.group(g) / m.run.vectors.max(1) as f64)).unwrap_or_default());
+                    }
+                    by_mode.push(row);
+                }
             }
             if f == Format::Csv {
-                print!("{}", t.csv());
+                print!("{}", modes.csv());
             } else {
                 println!(
-                    "Shading power of one equilateral triangle (paper section 3.1.1; adder {}, multiplier {}, divider {}; p = 0.43 x^2 + 0.13 x - 0.56, p >= 3)\n",
-                    u.add, u.mul, u.div
+                    "Gate-level energy per vector ({} on {}, {} {:?} vectors per mode, seed {}; zero-delay Icarus runs of the package's testbench that PASSed; no clock tree, no wire loads: compare ratios)\n",
+                    results.first().map(|r| r.0.liberty.as_str()).unwrap_or(""),
+                    liberty.display(),
+                    a.vectors,
+                    activity,
+                    a.seed
                 );
-                print!("{}", t.md());
+                print!("{}", modes.md());
+                println!("\nCategories ({}) are pJ per result. Paper ratios: Table 3 (TSMC 0.25 um, Power Compiler; it leaves out the ROM access) for the CORDIC, the Table 4 fit (bilinear / trilinear computation = 3.91 / 8.22) for the texture unit; \"at DVS\" scales the bilinear mode by (1.6 / 2.5)^2, the paper's supply change (the runs are at the library's nominal supply).\n", CATEGORIES.join(", "));
+                if !red.rows.is_empty() {
+                    print!("{}\n", red.md());
+                }
+                print!("{}", parts.md());
+                println!("\nEnergy per part and mode (modes in the order of the first table):\n");
+                print!("{}", by_mode.md());
+                for (r, s) in &results {
+                    println!("\n{}: mapped in {:.0} s, simulated in {:.0} s, {s:.0} s in all", r.package, r.map_seconds, r.modes.iter().map(|m| m.run.sim_seconds).sum::<f64>());
+                }
             }
         }
     }
     if let Some(path) = &a.plot {
-        let mut series = vec![Series { label: format!("mul = {} (given)", u.mul), points: rows.iter().map(|r| (r.side, r.ratio)).collect(), markers_only: false }];
-        for &m in &a.curves {
-            let uc = UnitCosts { mul: m, ..u };
-            uc.validate()?;
-            series.push(Series { label: format!("mul = {m}"), points: sides.iter().map(|&x| (x, shading_power(x, &uc).ratio)).collect(), markers_only: false });
+        let mut series = Vec::new();
+        for (r, _) in &results {
+            let full = r.full().map(|m| m.per_vector().1).unwrap_or(1.0);
+            series.push(Series { label: format!("{} (no front end/ROM)", r.package), points: r.modes.iter().filter_map(|m| m.iters.map(|i| (i as f64, m.per_vector().1 / full))).collect(), markers_only: false });
         }
-        draw(path, &[Panel { title: "Phong / Gouraud power, one triangle (Fig. 5)".into(), x_label: "triangle side (pixels)".into(), y_label: "power ratio".into(), series, log_y: false }])?;
+        series.retain(|s| !s.points.is_empty());
+        series.push(Series { label: "paper Table 3".into(), points: PAPER_TABLE_3.iter().map(|(i, e)| (*i as f64, e / PAPER_TABLE_3[0].1)).collect(), markers_only: true });
+        draw(path, &[Panel { title: "CORDIC energy per vector against iterations".into(), x_label: "iterations".into(), y_label: "energy / energy at full iterations".into(), series, log_y: false }])?;
         eprintln!("agr: wrote {}", path.display());
     }
     Ok(ExitCode::SUCCESS)

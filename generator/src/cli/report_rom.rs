@@ -79,7 +79,7 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
         let rep = if synth {
             bar.set_message(format!("yosys, R = {}", c.rom_iterations));
             let name = format!("rom_w{}_r{}", c.width, c.rom_iterations);
-            let rtl = CordicRtl { core: core.clone(), arch: Arch::Pipelined, name: name.clone() };
+            let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, name.clone());
             let dir = a.build.join(&name);
             let files = rtl.rom_probe()?;
             let paths = files.iter().map(|f| dir.join(&f.path)).collect::<Vec<_>>();

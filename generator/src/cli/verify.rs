@@ -14,7 +14,7 @@ use testbench::sim::{self, RunResult, Simulator, SynthReport};
 use testbench::vectors::cordic as vec_cordic;
 
 use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating};
 use crate::package::{package_with_testbench, write_package};
 use crate::presets::{preset_packages, preset_vinterp_packages};
 use crate::vinterp_rtl::VinterpRtl;
@@ -122,6 +122,9 @@ pub struct VerifyCordic {
     /// Architecture(s).
     #[arg(long, value_enum, default_value = "both")]
     pub arch: ArchChoice,
+    /// none | latch (see `agr generate cordic --help`).
+    #[arg(long, default_value = "none")]
+    pub clock_gating: Gating,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -421,7 +424,7 @@ pub fn full_matrix() -> Result<Vec<(Job, bool)>> {
                 for arch in Arch::ALL {
                     let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
                     let name = CordicRtl::default_name(&core, arch, None);
-                    out.push((Job::Cordic(CordicRtl { core: core.clone(), arch, name }, VectorPlan { exhaustive, ..random(200_000) }), false));
+                    out.push((Job::Cordic(CordicRtl::new(core.clone(), arch, name), VectorPlan { exhaustive, ..random(200_000) }), false));
                 }
             }
         }
@@ -526,8 +529,11 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .archs()
                 .into_iter()
                 .map(|arch| {
-                    let name = CordicRtl::default_name(&core, arch, None);
-                    (Job::Cordic(CordicRtl { core: core.clone(), arch, name }, plan), true)
+                    let mut name = CordicRtl::default_name(&core, arch, None);
+                    if v.clock_gating == Gating::Latch {
+                        name.push_str("_cg");
+                    }
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating), plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))

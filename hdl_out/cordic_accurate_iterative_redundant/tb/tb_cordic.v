@@ -8,6 +8,7 @@
 // clamped to R..N). Both: pseudo-random clock-enable stalls (and input bubbles) unless
 // +nostall; the first mismatches printed decoded (angles in radians, expected, got); ends
 // with `PASS <n> vectors`, or `FAIL ...` and a non-zero exit ($fatal). +trace dumps a VCD
+// (+trace_dut: of the design only, as the power flow reads it)
 // (+TRACE_FILE=<path>, default trace.vcd).
 // Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_DEPTH, and
 // AGR_LAT (pipelined) or AGR_ITERATIVE, AGR_R, AGR_N (iterative).
@@ -97,7 +98,8 @@ module tb;
         if ($test$plusargs("trace")) begin
             if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
             $dumpfile(trace_file);
-            $dumpvars(0, tb);
+            if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
+            else $dumpvars(0, tb);
         end
         #12 rst = 1'b0;
     end

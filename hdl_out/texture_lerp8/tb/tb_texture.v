@@ -10,7 +10,8 @@
 // flight. clk_core is checked for glitches (no high or low
 // phase shorter than half a clk_full period), for its period in each mode, and vdd_sel for
 // following the mode while the unit runs. Pseudo-random input bubbles unless +nostall. Ends
-// with `PASS <n> vectors ...`, or `FAIL ...` and a non-zero exit. +trace dumps a VCD.
+// with `PASS <n> vectors ...`, or `FAIL ...` and a non-zero exit. +trace dumps a VCD
+// (+trace_dut: of the design only, as the power flow reads it).
 // Defines: AGR_DUT, AGR_B, AGR_C, AGR_F, AGR_TW, AGR_LAT, AGR_DEPTH.
 `timescale 1ns / 1ps
 `default_nettype none
@@ -123,7 +124,8 @@ module tb;
         if ($test$plusargs("trace")) begin
             if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
             $dumpfile(trace_file);
-            $dumpvars(0, tb);
+            if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
+            else $dumpvars(0, tb);
         end
         #37 rst = 1'b0;
     end

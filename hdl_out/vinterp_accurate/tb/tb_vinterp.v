@@ -5,7 +5,7 @@
 // on each of its steps k = 0..steps-1 (agr verify vinterp writes them). A span is started
 // when busy is low, from its k = 0 line; every output is checked in order against the next
 // line. Pseudo-random clock-enable stalls unless +nostall. Ends with `PASS <n> vectors`, or
-// `FAIL ...` and a non-zero exit. +trace dumps a VCD.
+// `FAIL ...` and a non-zero exit. +trace dumps a VCD (+trace_dut: of the design only).
 // Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_D, AGR_S, AGR_LAT, AGR_PER (most cycles per
 // vector: 1 for the pipelined CORDIC), AGR_DEPTH.
 `timescale 1ns / 1ps
@@ -88,7 +88,8 @@ module tb;
         if ($test$plusargs("trace")) begin
             if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
             $dumpfile(trace_file);
-            $dumpvars(0, tb);
+            if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
+            else $dumpvars(0, tb);
         end
         #12 rst = 1'b0;
     end

@@ -1,0 +1,121 @@
+//! The gate-level power flow end to end on small cores (W = 6, modes 4 and 8): Yosys onto the
+//! OSU 0.18 um cells, the package's testbench on the netlist (it must PASS), energy from the
+//! switching activity. The breakdowns add up, energy rises with activity, a lower runtime mode
+//! costs less than the full one (pipelined and iterative, with and without clock gating), a
+//! run whose vectors are wrong is an error, and `agr report power` prints it all.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{root, run, scratch};
+use generator::cordic_rtl::{Arch, CordicRtl, Gating};
+use generator::package::{package_with_testbench, write_package};
+use generator::power::{cordic_workloads, measure, Activity, PackagePower};
+use golden::cordic::{Cordic, CordicParams};
+use testbench::package::Package;
+
+fn liberty() -> PathBuf {
+    testbench::power::default_liberty(&root()).expect("the OSU 0.18 um liberty: run scripts/install-osu018 (scripts/test does)")
+}
+
+fn small(arch: Arch, gating: Gating, dir: &Path) -> Package {
+    let (cfg, _) = CordicParams { width: Some(6), modes: Some(vec![4, 8]), ..Default::default() }.resolve().unwrap();
+    let core = Cordic::new(cfg).unwrap();
+    let name = format!("p6_{}_{}", arch.name(), gating.name());
+    let rtl = CordicRtl::new(core, arch, name.clone()).with_gating(gating);
+    let out = dir.join(&name);
+    write_package(&out, &package_with_testbench(&rtl).unwrap()).unwrap();
+    Package::open(&out).unwrap()
+}
+
+fn measure_modes(pkg: &Package, work: &Path, activity: Activity) -> PackagePower {
+    let w = cordic_workloads(pkg, 120, 3, activity, &work.join("vectors")).unwrap();
+    measure(pkg, &liberty(), work, &w, &|_| {}).unwrap()
+}
+
+fn per_vector(p: &PackagePower, iters: u32) -> (f64, f64) {
+    p.modes.iter().find(|m| m.iters == Some(iters)).unwrap().per_vector()
+}
+
+fn check_sums(p: &PackagePower) {
+    for m in &p.modes {
+        let e = &m.run.energy;
+        let total = e.total();
+        let by_cat: f64 = (0..5).map(|c| e.category(c)).sum();
+        let by_group: f64 = (0..e.groups.len()).map(|g| e.group(g)).sum();
+        assert!((by_cat - total).abs() <= 1e-9 * total && (by_group - total).abs() <= 1e-9 * total, "{}: sums", p.package);
+        assert!(total > 0.0 && e.category(0) > 0.0, "{}: clock energy", p.package);
+        assert!(e.without_frontend() < total);
+        assert_eq!(m.run.vectors, 120, "the testbench PASSed all vectors");
+    }
+}
+
+#[test]
+fn pipelined_core_energy_adds_up_rises_with_activity_and_falls_with_the_mode() {
+    let dir = scratch("power-pipelined");
+    let pkg = small(Arch::Pipelined, Gating::None, &dir);
+    let rnd = measure_modes(&pkg, &dir.join("work"), Activity::Random);
+    check_sums(&rnd);
+    let zero = measure_modes(&pkg, &dir.join("work"), Activity::Zero);
+    let (r8, _) = per_vector(&rnd, 8);
+    let (z8, _) = per_vector(&zero, 8);
+    // The same clocking, much less data switching.
+    assert!(z8 < 0.6 * r8, "zero vectors {z8:.1} pJ against random {r8:.1} pJ");
+    // Every stage at or above iters holds: 4 of the 8 iterations cost clearly less than the
+    // full 8 (without clock gating every flip-flop still takes the clock, about a quarter of
+    // the energy here, and x, y, z are carried to the output).
+    let (r4, r4_nf) = per_vector(&rnd, 4);
+    let (_, r8_nf) = per_vector(&rnd, 8);
+    assert!(r4 < 0.85 * r8, "4 iterations {r4:.1} pJ against 8: {r8:.1} pJ");
+    assert!(r4_nf < 0.85 * r8_nf);
+    // The parts named by the package's rules all took cells.
+    for (g, name) in rnd.groups.iter().enumerate() {
+        if name != "control" {
+            assert!(rnd.cells[g].0 > 0, "part {name} has no cells");
+        }
+    }
+}
+
+#[test]
+fn clock_gating_and_the_iterative_core_save_in_lower_modes() {
+    let dir = scratch("power-gated");
+    for (arch, gating) in [(Arch::Pipelined, Gating::Latch), (Arch::Iterative, Gating::None), (Arch::Iterative, Gating::Latch)] {
+        let pkg = small(arch, gating, &dir);
+        let p = measure_modes(&pkg, &dir.join("work"), Activity::Random);
+        check_sums(&p);
+        let (r4, _) = per_vector(&p, 4);
+        let (r8, _) = per_vector(&p, 8);
+        assert!(r4 < 0.75 * r8, "{}: 4 iterations {r4:.1} pJ against 8: {r8:.1} pJ", p.package);
+    }
+}
+
+#[test]
+fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios() {
+    let dir = scratch("power-fail");
+    let pkg = small(Arch::Pipelined, Gating::None, &dir);
+    let work = dir.join("work");
+    let w = cordic_workloads(&pkg, 20, 1, Activity::Random, &work.join("vectors")).unwrap();
+    // Corrupt one expected value (the last hex digit of the last vector).
+    let text = std::fs::read_to_string(&w[0].path).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let last = lines.last_mut().unwrap();
+    let c = last.pop().unwrap();
+    last.push(if c == '0' { '1' } else { '0' });
+    std::fs::write(&w[0].path, lines.join("\n") + "\n").unwrap();
+    let e = measure(&pkg, &liberty(), &work, &w[..1], &|_| {}).unwrap_err();
+    assert!(format!("{e:#}").contains("did not PASS"), "{e:#}");
+
+    let o = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--vectors", "40", "--build", work.to_str().unwrap(), "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let modes = v[0]["power"]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 2);
+    assert_eq!(v[0]["paper_table_3_uj"][1][1].as_f64(), Some(1.21));
+    let md = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--vectors", "40", "--build", work.to_str().unwrap()], None);
+    let s = String::from_utf8_lossy(&md.stdout);
+    assert!(s.contains("ratio without front end and ROM") && s.contains("stage 1 (iteration 0)"), "{s}");
+    // A liberty that is not a file is named.
+    let bad = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--liberty", "/nonexistent.lib"], None);
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("liberty"));
+}

@@ -1,0 +1,14 @@
+cordic_paper_iterative_cg_icg.v
+cordic_paper_iterative_cg_csa.v
+cordic_paper_iterative_cg_compress4.v
+cordic_paper_iterative_cg_csnorm.v
+cordic_paper_iterative_cg_add4.v
+cordic_paper_iterative_cg_add2.v
+cordic_paper_iterative_cg_shr.v
+cordic_paper_iterative_cg_angle.v
+cordic_paper_iterative_cg_front.v
+cordic_paper_iterative_cg_rom.v
+cordic_paper_iterative_cg_rotate.v
+cordic_paper_iterative_cg_atan.v
+cordic_paper_iterative_cg_finish.v
+cordic_paper_iterative_cg.v

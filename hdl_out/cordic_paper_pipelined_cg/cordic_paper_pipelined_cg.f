@@ -1,0 +1,13 @@
+cordic_paper_pipelined_cg_icg.v
+cordic_paper_pipelined_cg_csa.v
+cordic_paper_pipelined_cg_compress4.v
+cordic_paper_pipelined_cg_csnorm.v
+cordic_paper_pipelined_cg_add4.v
+cordic_paper_pipelined_cg_add2.v
+cordic_paper_pipelined_cg_shr.v
+cordic_paper_pipelined_cg_angle.v
+cordic_paper_pipelined_cg_front.v
+cordic_paper_pipelined_cg_rom.v
+cordic_paper_pipelined_cg_rotate.v
+cordic_paper_pipelined_cg_finish.v
+cordic_paper_pipelined_cg.v
