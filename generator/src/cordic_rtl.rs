@@ -349,6 +349,11 @@ impl CordicRtl {
         if self.gating == Gating::Latch {
             keep.push(format!("{m}_icg"));
         }
+        if self.arch == Arch::Iterative {
+            // The iterative core's datapath modules take no constant inputs: keeping them apart
+            // through mapping costs nothing and names every one of their cells.
+            keep.extend(["rotate", "angle", "atan"].iter().map(|x| format!("{m}_{x}")));
+        }
         let mut groups = vec![g("front end".into(), &["u_front."], true)];
         let c = self.core.config();
         match self.arch {
@@ -369,7 +374,7 @@ impl CordicRtl {
             Arch::Iterative => {
                 groups.push(g("ROM".into(), &["u_rom.", "rom_", "u_cg_r.", "gclk_r", "er"], true));
                 groups.push(g("iteration stage".into(), &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "o_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "more", "u_cg_s.", "gclk_s", "es"], false));
-                groups.push(g("finish and output".into(), &["u_fin_", "f_", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
+                groups.push(g("finish and output".into(), &["u_fin_", "f_", "fo_", "resolve", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
             }
         }
         PowerSpec { keep, groups, unit: "vector".into() }

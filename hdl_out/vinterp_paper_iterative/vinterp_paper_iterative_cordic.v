@@ -113,14 +113,23 @@ module vinterp_paper_iterative_cordic (
         .v_c(s_v_c), .v_c_next(n_v_c),
         .w_s(s_w_s), .w_s_next(n_w_s),
         .w_c(s_w_c), .w_c_next(n_w_c));
-    wire [9:0] f_x;
-    vinterp_paper_iterative_cordic_finish u_fin_x (.s(s_x_s), .c(s_x_c), .y(f_x));
-    wire [9:0] f_y;
-    vinterp_paper_iterative_cordic_finish u_fin_y (.s(s_y_s), .c(s_y_c), .y(f_y));
-    wire [9:0] f_z;
-    vinterp_paper_iterative_cordic_finish u_fin_z (.s(s_z_s), .c(s_z_c), .y(f_z));
     // Iterate while i < iters and i < 10.
     wire more = (i < it) && (i < 4'd10);
+    // The finish sees the state only in the resolve cycle (its operands are forced to 0 in
+    // the others), so it does not switch on every iteration.
+    wire resolve = running & ~more;
+    wire [15:0] fo_x_s = s_x_s & { 16{resolve} };
+    wire [15:0] fo_x_c = s_x_c & { 16{resolve} };
+    wire [9:0] f_x;
+    vinterp_paper_iterative_cordic_finish u_fin_x (.s(fo_x_s), .c(fo_x_c), .y(f_x));
+    wire [15:0] fo_y_s = s_y_s & { 16{resolve} };
+    wire [15:0] fo_y_c = s_y_c & { 16{resolve} };
+    wire [9:0] f_y;
+    vinterp_paper_iterative_cordic_finish u_fin_y (.s(fo_y_s), .c(fo_y_c), .y(f_y));
+    wire [15:0] fo_z_s = s_z_s & { 16{resolve} };
+    wire [15:0] fo_z_c = s_z_c & { 16{resolve} };
+    wire [9:0] f_z;
+    vinterp_paper_iterative_cordic_finish u_fin_z (.s(fo_z_s), .c(fo_z_c), .y(f_z));
     assign busy = running;
     always @(posedge clk) begin
         if (rst) begin
@@ -139,7 +148,7 @@ module vinterp_paper_iterative_cordic (
     // Power: the state loads only on a start (the ROM entry) and in the iteration cycles; the
     // outputs only in the resolve cycle; iters only on a start.
     wire es = ce & (running ? more : start);
-    wire eo = ce & running & ~more;
+    wire eo = ce & resolve;
     always @(posedge clk) begin
         if (es && !running) begin
             i <= 4'd5;
