@@ -8,6 +8,7 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
+use crate::cordic_rtl::Gating;
 use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
 const TEMPLATES: &[(&str, &str)] = &[
@@ -16,6 +17,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("blend", include_str!("../templates/texture/blend.v.tera")),
     ("clkmux", include_str!("../templates/texture/clkmux.v.tera")),
     ("dual", include_str!("../templates/texture/dual.v.tera")),
+    ("icg", include_str!("../templates/cordic/icg.v.tera")),
 ];
 
 /// Pipeline stages of a bilinear unit.
@@ -35,6 +37,8 @@ pub struct TextureRtl {
     pub tag_bits: u32,
     /// clk_core cycles between raising the supply and returning to clk_full.
     pub settle_cycles: u32,
+    /// Clock gating of the bilinear units' registers (paper arithmetic).
+    pub gating: Gating,
 }
 
 impl TextureRtl {
@@ -42,8 +46,12 @@ impl TextureRtl {
     pub fn power_spec(&self) -> PowerSpec {
         let m = &self.name;
         let g = |name: &str, prefixes: &[&str]| GroupRule { name: name.into(), prefixes: prefixes.iter().map(|p| p.to_string()).collect(), frontend: false };
+        let mut keep = vec![format!("{m}_bilinear"), format!("{m}_blend"), format!("{m}_clkmux")];
+        if self.gating == Gating::Latch {
+            keep.push(format!("{m}_icg"));
+        }
         PowerSpec {
-            keep: vec![format!("{m}_bilinear"), format!("{m}_blend"), format!("{m}_clkmux")],
+            keep,
             groups: vec![
                 g("bilinear unit a", &["u_a.", "bil_a"]),
                 g("bilinear unit b", &["u_b.", "bil_b"]),
@@ -56,13 +64,17 @@ impl TextureRtl {
 
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
-        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES }
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None }
     }
 
     /// Check the emitter's own parameters.
     pub fn validate(&self) -> Result<()> {
         anyhow::ensure!((1..=32).contains(&self.tag_bits), "invalid parameter `tag-bits`: {} is outside 1..=32", self.tag_bits);
         anyhow::ensure!((1..=255).contains(&self.settle_cycles), "invalid parameter `settle-cycles`: {} is outside 1..=255", self.settle_cycles);
+        anyhow::ensure!(
+            self.gating == Gating::None || self.unit.config().arith == golden::texture::Arith::Paper,
+            "invalid parameter `clock-gating`: latch gating is generated for the paper arithmetic only (this unit is lerp8)"
+        );
         Ok(())
     }
 
@@ -91,6 +103,7 @@ impl TextureRtl {
         let mut p = self.unit.config().parameters();
         p.push(("tag-bits", self.tag_bits.to_string()));
         p.push(("settle-cycles", self.settle_cycles.to_string()));
+        p.push(("clock-gating", self.gating.name().to_string()));
         p
     }
 
@@ -125,6 +138,7 @@ impl TextureRtl {
         ctx.insert("settle_lit", &hex_literal(self.settle_cycles as i64 - 1, sb));
         ctx.insert("minus_one", &hex_literal(-1, sb));
         ctx.insert("latency", &self.latency());
+        ctx.insert("gated", &(self.gating == Gating::Latch));
         let derived = vec![
             ("weight bits", format!("{}", 2 * f + 1)),
             ("bilinear latency", format!("{BILINEAR_LATENCY} cycles")),
@@ -152,7 +166,11 @@ impl Emitter for TextureRtl {
             golden::texture::Arith::Lerp8 => "bilinear_lerp8",
         };
         let mut files = Vec::new();
-        for (tpl, suffix) in [(bil, "bilinear"), ("blend", "blend"), ("clkmux", "clkmux"), ("dual", "")] {
+        let mut parts = vec![(bil, "bilinear"), ("blend", "blend"), ("clkmux", "clkmux"), ("dual", "")];
+        if self.gating == Gating::Latch {
+            parts.insert(0, ("icg", "icg"));
+        }
+        for (tpl, suffix) in parts {
             let mut text = render(&t, tpl, &self.context(tpl, suffix))?;
             text.push('\n');
             let path = if suffix.is_empty() { format!("{}.v", self.name) } else { format!("{}_{suffix}.v", self.name) };
@@ -173,6 +191,7 @@ impl Emitter for TextureRtl {
             "config": c,
             "config_hash": c.hash(),
             "tag_bits": self.tag_bits,
+            "clock_gating": self.gating.name(),
             "settle_cycles": self.settle_cycles,
             "latency": self.latency(),
             "derived": {

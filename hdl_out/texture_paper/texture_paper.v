@@ -9,6 +9,7 @@
 //   msbs             = 0
 //   tag-bits         = 16
 //   settle-cycles    = 4
+//   clock-gating     = none
 // Derived:
 //   weight bits      = 17
 //   bilinear latency = 4 cycles

@@ -120,6 +120,11 @@ pub struct GenerateTexture {
     /// clk_core cycles the DVS controller waits after raising the supply.
     #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
+    /// none | latch: clock the bilinear units' registers through latch-based clock gates, so
+    /// that a skipped or merged-away MAC's registers get no clock (ASIC targets; paper
+    /// arithmetic).
+    #[arg(long, default_value = "none")]
+    pub clock_gating: Gating,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -132,7 +137,8 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
     let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
-    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles };
+    let name = if g.name.is_none() && g.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating };
     rtl.validate()?;
     write_one(&rtl, &g.out)
 }

@@ -93,6 +93,9 @@ pub struct VerifyTexture {
     /// clk_core cycles the DVS controller waits after raising the supply.
     #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
+    /// none | latch (see `agr generate texture --help`).
+    #[arg(long, default_value = "none")]
+    pub clock_gating: Gating,
 }
 
 /// The texture the texture-filter vectors sample when none is given.
@@ -556,7 +559,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         (Some(VerifyWhat::Texture(v)), false) => {
             let unit = v.unit.unit()?;
             let name = TextureRtl::default_name(unit.config(), v.unit.plain_preset());
-            let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles };
+            let name = if v.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+            let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles, gating: v.clock_gating };
             rtl.validate()?;
             let tex = match &v.texture {
                 Some(p) => p.clone(),
