@@ -179,3 +179,22 @@ fn texture_testbench_reports_a_corrupted_pixel() {
         assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH beat {k} "))), "{:?}", r.messages);
     }
 }
+
+/// `--clock-gating latch`: both CORDIC architectures and a texture unit with both reductions,
+/// bit-exact on both simulators with stalls and bubbles, lint-clean, and Yosys finds no latch
+/// outside the clock gates.
+#[test]
+fn clock_gated_cores_with_yosys() {
+    let out = verify(&["cordic", "--width", "8", "--rom-iterations", "2", "--clock-gating", "latch", "--count", "20000"], "rtl-cg-cordic");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    assert_eq!(out.matches("yosys:").count(), 2, "{out}");
+    let tex = texture_data();
+    let out = verify(
+        &["texture", "--texel-bits", "4", "--channels", "2", "--frac-bits", "3", "--k", "0.1", "--msbs", "2", "--clock-gating", "latch", "--beats", "3000", "--texture", &tex],
+        "rtl-cg-tex",
+    );
+    assert!(out.contains("yosys:"), "{out}");
+    // The lerp8 arithmetic has no gated form: the flag is named.
+    let o = run(&["generate", "texture", "--preset", "lerp8", "--clock-gating", "latch", "--out", root().join("target/agr-tests/cg-lerp8").to_str().unwrap()], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("clock-gating"), "{}", String::from_utf8_lossy(&o.stderr));
+}
