@@ -154,7 +154,8 @@ pub struct Built {
     pub build_seconds: f64,
 }
 
-fn run_tool(cmd: &mut Command, what: &str, log: &Path) -> Result<String> {
+/// Run a tool, keep its output in `log`, and fail with its last lines when it fails.
+pub(crate) fn run_tool(cmd: &mut Command, what: &str, log: &Path) -> Result<String> {
     let out = cmd.output().with_context(|| format!("starting {what}"))?;
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     let _ = std::fs::write(log, &text);

@@ -407,14 +407,29 @@ pub mod texture {
 
     /// The beats: hard ones, then `count` from the texture (converted to the unit's channels
     /// and width) and random quads.
-    pub fn beats(unit: &FilterUnit, tex: &Texture, count: u64, seed: u64) -> Result<Vec<Beat>> {
+    /// The texture in the unit's format and its footprints on a 320 x 240 perspective plane.
+    fn plane(unit: &FilterUnit, tex: &Texture) -> Result<(Texture, Vec<Footprint>)> {
         let c = unit.config();
-        let mut out: Vec<Beat> = hard_beats(unit).into_iter().map(|(_, b)| b).collect();
         let tex = tex.convert(c.channels, c.texel_bits).context("converting the texture to the unit's format")?;
-        let hard = out.len();
         let view = PlaneView { width: 320, height: 240, ..Default::default() };
         let fps = plane_footprints(&tex, c, &view).context("sampling the texture")?;
         anyhow::ensure!(!fps.is_empty(), "the texture plane has no samples");
+        Ok((tex, fps))
+    }
+
+    /// The quad of a footprint's (first) level.
+    fn level_quad(fp: &Footprint) -> Quad {
+        match fp {
+            Footprint::Bilinear { quad, .. } => *quad,
+            Footprint::Trilinear { a, .. } => *a,
+        }
+    }
+
+    pub fn beats(unit: &FilterUnit, tex: &Texture, count: u64, seed: u64) -> Result<Vec<Beat>> {
+        let c = unit.config();
+        let mut out: Vec<Beat> = hard_beats(unit).into_iter().map(|(_, b)| b).collect();
+        let (tex, fps) = plane(unit, tex)?;
+        let hard = out.len();
         // Named samples of the texture: across the wrap seam (repeat) and at the clamped edge,
         // the last mip level (bilinear, 1 x 1), trilinear into the last level, and the LOD
         // fraction just below the top of a level (all-ones).
@@ -443,10 +458,6 @@ pub mod texture {
         let mut next_fp = |rng: &mut rand_chacha::ChaCha8Rng| {
             pos = (pos + 1 + rng.random_range(0..16usize)) % fps.len();
             fps[pos]
-        };
-        let level_quad = |fp: &Footprint| match fp {
-            Footprint::Bilinear { quad, .. } => *quad,
-            Footprint::Trilinear { a, .. } => *a,
         };
         let target = hard + 14 + count as usize;
         let mut bilinear = true;
@@ -487,25 +498,17 @@ pub mod texture {
     /// flow: trilinear beats of the footprints inside the mip range (one outside it is level l
     /// twice with fraction 0), or bilinear beats of two pixels each (the DVS mode).
     pub fn beats_in_mode(unit: &FilterUnit, tex: &Texture, count: u64, seed: u64, bilinear: bool) -> Result<Vec<Beat>> {
-        let c = unit.config();
-        let tex = tex.convert(c.channels, c.texel_bits).context("converting the texture to the unit's format")?;
-        let view = PlaneView { width: 320, height: 240, ..Default::default() };
-        let fps = plane_footprints(&tex, c, &view).context("sampling the texture")?;
-        anyhow::ensure!(!fps.is_empty(), "the texture plane has no samples");
+        let (_, fps) = plane(unit, tex)?;
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         let mut pos = rng.random_range(0..fps.len());
         let mut next = |rng: &mut rand_chacha::ChaCha8Rng| {
             pos = (pos + 1 + rng.random_range(0..16usize)) % fps.len();
             fps[pos]
         };
-        let level = |fp: &Footprint| match fp {
-            Footprint::Bilinear { quad, .. } => *quad,
-            Footprint::Trilinear { a, .. } => *a,
-        };
         Ok((0..count)
             .map(|_| {
                 if bilinear {
-                    Beat::Bilinear { a: level(&next(&mut rng)), b: Some(level(&next(&mut rng))) }
+                    Beat::Bilinear { a: level_quad(&next(&mut rng)), b: Some(level_quad(&next(&mut rng))) }
                 } else {
                     match next(&mut rng) {
                         Footprint::Trilinear { a, b, frac, .. } => Beat::Trilinear { a, b, frac },

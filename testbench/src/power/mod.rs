@@ -30,7 +30,7 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::package::Package;
-use crate::sim::{require_tool, sources_hash, testbench_for};
+use crate::sim::{require_tool, run_tool as run, sources_hash, testbench_for};
 pub use energy::{Energy, CATEGORIES};
 pub use liberty::Library;
 pub use netlist::{GroupRule, Netlist};
@@ -76,17 +76,6 @@ pub struct Mapped {
     pub seconds: f64,
     /// Whether this call ran Yosys (false: reused for the same sources and library).
     pub rebuilt: bool,
-}
-
-fn run(cmd: &mut Command, what: &str, log: &Path) -> Result<String> {
-    let out = cmd.output().with_context(|| format!("starting {what}"))?;
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    let _ = std::fs::write(log, &text);
-    if !out.status.success() {
-        let tail: Vec<&str> = text.lines().rev().take(20).collect();
-        bail!("{what} failed ({}); log {}:\n{}", out.status, log.display(), tail.into_iter().rev().collect::<Vec<_>>().join("\n"));
-    }
-    Ok(text)
 }
 
 /// A Yosys techmap of the generic latches (`$_DLATCH_P_`, `$_DLATCH_N_`) onto the library's
