@@ -91,14 +91,18 @@ module cordic_accurate_pipelined (
             s0_live <= in_valid & (iters > 5'd4);
         end
     end
-    // x, y, z for every valid vector; u, v, w, the residuals and iters only for one that runs
-    // stage 1.
+    // The ROM entry for every valid vector (one enable for the whole ROM output register, so
+    // that an FPGA flow maps the ROM and this register to block RAM); the residuals and iters
+    // only for a vector that runs stage 1.
     wire e0 = ce & in_valid;
     always @(posedge clk) begin
         if (e0) begin
             s0_x <= rom_x;
             s0_y <= rom_y;
             s0_z <= rom_z;
+            s0_u <= rom_u;
+            s0_v <= rom_v;
+            s0_w <= rom_w;
         end
     end
     wire e0a = e0 & (iters > 5'd4);
@@ -107,9 +111,6 @@ module cordic_accurate_pipelined (
             s0_iters <= iters;
             s0_rt <= front_rt;
             s0_rp <= front_rp;
-            s0_u <= rom_u;
-            s0_v <= rom_v;
-            s0_w <= rom_w;
         end
     end
 
@@ -122,14 +123,15 @@ module cordic_accurate_pipelined (
     wire ea_1 = ev_1 & cont_1;
     wire t_neg_1 = s0_rt[26];
     wire p_neg_1 = ~s0_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o1_x = s0_x & { 28{run_1} };
     wire [27:0] o1_y = s0_y & { 28{run_1} };
     wire [27:0] o1_z = s0_z & { 28{run_1} };
-    wire [27:0] o1_u = s0_u;
-    wire [27:0] o1_v = s0_v;
-    wire [27:0] o1_w = s0_w;
+    wire [27:0] o1_u = s0_u & { 28{run_1} };
+    wire [27:0] o1_v = s0_v & { 28{run_1} };
+    wire [27:0] o1_w = s0_w & { 28{run_1} };
     wire [27:0] n1_x;
     wire [27:0] n1_y;
     wire [27:0] n1_z;
@@ -197,8 +199,9 @@ module cordic_accurate_pipelined (
     wire ea_2 = ev_2 & cont_2;
     wire t_neg_2 = s1_rt[26];
     wire p_neg_2 = ~s1_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o2_x = s1_x & { 28{run_2} };
     wire [27:0] o2_y = s1_y & { 28{run_2} };
     wire [27:0] o2_z = s1_z & { 28{run_2} };
@@ -272,8 +275,9 @@ module cordic_accurate_pipelined (
     wire ea_3 = ev_3 & cont_3;
     wire t_neg_3 = s2_rt[26];
     wire p_neg_3 = ~s2_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o3_x = s2_x & { 28{run_3} };
     wire [27:0] o3_y = s2_y & { 28{run_3} };
     wire [27:0] o3_z = s2_z & { 28{run_3} };
@@ -347,8 +351,9 @@ module cordic_accurate_pipelined (
     wire ea_4 = ev_4 & cont_4;
     wire t_neg_4 = s3_rt[26];
     wire p_neg_4 = ~s3_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o4_x = s3_x & { 28{run_4} };
     wire [27:0] o4_y = s3_y & { 28{run_4} };
     wire [27:0] o4_z = s3_z & { 28{run_4} };
@@ -422,8 +427,9 @@ module cordic_accurate_pipelined (
     wire ea_5 = ev_5 & cont_5;
     wire t_neg_5 = s4_rt[26];
     wire p_neg_5 = ~s4_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o5_x = s4_x & { 28{run_5} };
     wire [27:0] o5_y = s4_y & { 28{run_5} };
     wire [27:0] o5_z = s4_z & { 28{run_5} };
@@ -497,8 +503,9 @@ module cordic_accurate_pipelined (
     wire ea_6 = ev_6 & cont_6;
     wire t_neg_6 = s5_rt[26];
     wire p_neg_6 = ~s5_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o6_x = s5_x & { 28{run_6} };
     wire [27:0] o6_y = s5_y & { 28{run_6} };
     wire [27:0] o6_z = s5_z & { 28{run_6} };
@@ -572,8 +579,9 @@ module cordic_accurate_pipelined (
     wire ea_7 = ev_7 & cont_7;
     wire t_neg_7 = s6_rt[26];
     wire p_neg_7 = ~s6_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o7_x = s6_x & { 28{run_7} };
     wire [27:0] o7_y = s6_y & { 28{run_7} };
     wire [27:0] o7_z = s6_z & { 28{run_7} };
@@ -647,8 +655,9 @@ module cordic_accurate_pipelined (
     wire ea_8 = ev_8 & cont_8;
     wire t_neg_8 = s7_rt[26];
     wire p_neg_8 = ~s7_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o8_x = s7_x & { 28{run_8} };
     wire [27:0] o8_y = s7_y & { 28{run_8} };
     wire [27:0] o8_z = s7_z & { 28{run_8} };
@@ -722,8 +731,9 @@ module cordic_accurate_pipelined (
     wire ea_9 = ev_9 & cont_9;
     wire t_neg_9 = s8_rt[26];
     wire p_neg_9 = ~s8_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o9_x = s8_x & { 28{run_9} };
     wire [27:0] o9_y = s8_y & { 28{run_9} };
     wire [27:0] o9_z = s8_z & { 28{run_9} };
@@ -797,8 +807,9 @@ module cordic_accurate_pipelined (
     wire ea_10 = ev_10 & cont_10;
     wire t_neg_10 = s9_rt[26];
     wire p_neg_10 = ~s9_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o10_x = s9_x & { 28{run_10} };
     wire [27:0] o10_y = s9_y & { 28{run_10} };
     wire [27:0] o10_z = s9_z & { 28{run_10} };
@@ -872,8 +883,9 @@ module cordic_accurate_pipelined (
     wire ea_11 = ev_11 & cont_11;
     wire t_neg_11 = s10_rt[26];
     wire p_neg_11 = ~s10_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o11_x = s10_x & { 28{run_11} };
     wire [27:0] o11_y = s10_y & { 28{run_11} };
     wire [27:0] o11_z = s10_z & { 28{run_11} };
@@ -947,8 +959,9 @@ module cordic_accurate_pipelined (
     wire ea_12 = ev_12 & cont_12;
     wire t_neg_12 = s11_rt[26];
     wire p_neg_12 = ~s11_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o12_x = s11_x & { 28{run_12} };
     wire [27:0] o12_y = s11_y & { 28{run_12} };
     wire [27:0] o12_z = s11_z & { 28{run_12} };
@@ -1022,8 +1035,9 @@ module cordic_accurate_pipelined (
     wire ea_13 = ev_13 & cont_13;
     wire t_neg_13 = s12_rt[26];
     wire p_neg_13 = ~s12_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o13_x = s12_x & { 28{run_13} };
     wire [27:0] o13_y = s12_y & { 28{run_13} };
     wire [27:0] o13_z = s12_z & { 28{run_13} };
@@ -1095,8 +1109,9 @@ module cordic_accurate_pipelined (
     wire ev_14 = ce & s13_valid;
     wire t_neg_14 = s13_rt[26];
     wire p_neg_14 = ~s13_rp[26];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [27:0] o14_x = s13_x & { 28{run_14} };
     wire [27:0] o14_y = s13_y & { 28{run_14} };
     wire [27:0] o14_z = s13_z & { 28{run_14} };

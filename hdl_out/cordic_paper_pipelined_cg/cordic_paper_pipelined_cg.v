@@ -99,8 +99,9 @@ module cordic_paper_pipelined_cg (
             s0_live <= in_valid & (iters > 4'd5);
         end
     end
-    // x, y, z for every valid vector; u, v, w, the residuals and iters only for one that runs
-    // stage 1.
+    // The ROM entry for every valid vector (one enable for the whole ROM output register, so
+    // that an FPGA flow maps the ROM and this register to block RAM); the residuals and iters
+    // only for a vector that runs stage 1.
     wire e0 = ce & in_valid;
     wire gclk0;
     cordic_paper_pipelined_cg_icg u_cg0 (.clk(clk), .en(e0), .gclk(gclk0));
@@ -112,6 +113,12 @@ module cordic_paper_pipelined_cg (
             s0_y_c <= 16'd0;
             s0_z_s <= { {1{rom_z[14]}}, rom_z };
             s0_z_c <= 16'd0;
+            s0_u_s <= { {1{rom_u[14]}}, rom_u };
+            s0_u_c <= 16'd0;
+            s0_v_s <= { {1{rom_v[14]}}, rom_v };
+            s0_v_c <= 16'd0;
+            s0_w_s <= { {1{rom_w[14]}}, rom_w };
+            s0_w_c <= 16'd0;
         end
     end
     wire e0a = e0 & (iters > 4'd5);
@@ -122,12 +129,6 @@ module cordic_paper_pipelined_cg (
             s0_iters <= iters;
             s0_rt <= front_rt;
             s0_rp <= front_rp;
-            s0_u_s <= { {1{rom_u[14]}}, rom_u };
-            s0_u_c <= 16'd0;
-            s0_v_s <= { {1{rom_v[14]}}, rom_v };
-            s0_v_c <= 16'd0;
-            s0_w_s <= { {1{rom_w[14]}}, rom_w };
-            s0_w_c <= 16'd0;
         end
     end
 
@@ -140,20 +141,21 @@ module cordic_paper_pipelined_cg (
     wire ea_1 = ev_1 & cont_1;
     wire t_neg_1 = s0_rt[15];
     wire p_neg_1 = ~s0_rp[15];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [15:0] o1_x_s = s0_x_s & { 16{run_1} };
     wire [15:0] o1_x_c = s0_x_c & { 16{run_1} };
     wire [15:0] o1_y_s = s0_y_s & { 16{run_1} };
     wire [15:0] o1_y_c = s0_y_c & { 16{run_1} };
     wire [15:0] o1_z_s = s0_z_s & { 16{run_1} };
     wire [15:0] o1_z_c = s0_z_c & { 16{run_1} };
-    wire [15:0] o1_u_s = s0_u_s;
-    wire [15:0] o1_u_c = s0_u_c;
-    wire [15:0] o1_v_s = s0_v_s;
-    wire [15:0] o1_v_c = s0_v_c;
-    wire [15:0] o1_w_s = s0_w_s;
-    wire [15:0] o1_w_c = s0_w_c;
+    wire [15:0] o1_u_s = s0_u_s & { 16{run_1} };
+    wire [15:0] o1_u_c = s0_u_c & { 16{run_1} };
+    wire [15:0] o1_v_s = s0_v_s & { 16{run_1} };
+    wire [15:0] o1_v_c = s0_v_c & { 16{run_1} };
+    wire [15:0] o1_w_s = s0_w_s & { 16{run_1} };
+    wire [15:0] o1_w_c = s0_w_c & { 16{run_1} };
     wire [15:0] n1_x_s;
     wire [15:0] n1_x_c;
     wire [15:0] n1_y_s;
@@ -249,8 +251,9 @@ module cordic_paper_pipelined_cg (
     wire ea_2 = ev_2 & cont_2;
     wire t_neg_2 = s1_rt[15];
     wire p_neg_2 = ~s1_rp[15];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [15:0] o2_x_s = s1_x_s & { 16{run_2} };
     wire [15:0] o2_x_c = s1_x_c & { 16{run_2} };
     wire [15:0] o2_y_s = s1_y_s & { 16{run_2} };
@@ -358,8 +361,9 @@ module cordic_paper_pipelined_cg (
     wire ea_3 = ev_3 & cont_3;
     wire t_neg_3 = s2_rt[15];
     wire p_neg_3 = ~s2_rp[15];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [15:0] o3_x_s = s2_x_s & { 16{run_3} };
     wire [15:0] o3_x_c = s2_x_c & { 16{run_3} };
     wire [15:0] o3_y_s = s2_y_s & { 16{run_3} };
@@ -467,8 +471,9 @@ module cordic_paper_pipelined_cg (
     wire ea_4 = ev_4 & cont_4;
     wire t_neg_4 = s3_rt[15];
     wire p_neg_4 = ~s3_rp[15];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [15:0] o4_x_s = s3_x_s & { 16{run_4} };
     wire [15:0] o4_x_c = s3_x_c & { 16{run_4} };
     wire [15:0] o4_y_s = s3_y_s & { 16{run_4} };
@@ -574,8 +579,9 @@ module cordic_paper_pipelined_cg (
     wire ev_5 = ce & s4_valid;
     wire t_neg_5 = s4_rt[15];
     wire p_neg_5 = ~s4_rp[15];
-    // Rotate operands: x, y, z forced to 0 when the stage does not run (u, v, w and the
-    // residuals were not loaded for such a vector, so they hold).
+    // Rotate operands: x, y, z (at stage 1 all words: stage 0 loads every vector) forced to 0
+    // when the stage does not run (u, v, w and the residuals were not loaded for such a
+    // vector, so they hold).
     wire [15:0] o5_x_s = s4_x_s & { 16{run_5} };
     wire [15:0] o5_x_c = s4_x_c & { 16{run_5} };
     wire [15:0] o5_y_s = s4_y_s & { 16{run_5} };
