@@ -344,7 +344,6 @@ impl Model {
             // W x ns = 1e-9 J = 1e3 pJ.
             by[g][LEAK] += l * act.time_ns * 1e3;
         }
-        let _ = (CLOCK, FLOP, COMB);
         Energy { groups: self.groups.iter().map(|g| g.0.clone()).collect(), frontend: self.groups.iter().map(|g| g.1).collect(), by_group: by, toggles: act.toggles(), time_ns: act.time_ns }
     }
 }

@@ -197,7 +197,14 @@ pub fn measure(m: &Mapped, vvp: &Path, model: &energy::Model, nl: &Netlist, vect
     let vectors = std::fs::canonicalize(vectors).with_context(|| format!("vector file {}", vectors.display()))?;
     let fifo = m.dir.join(format!("{tag}.vcd.fifo"));
     let _ = std::fs::remove_file(&fifo);
-    run(Command::new("mkfifo").arg(&fifo), "mkfifo", &m.dir.join("mkfifo.log"))?;
+    {
+        use std::os::unix::ffi::OsStrExt;
+        let c = std::ffi::CString::new(fifo.as_os_str().as_bytes()).context("the pipe path has a NUL byte")?;
+        // SAFETY: `c` is a valid NUL-terminated path for the duration of the call.
+        if unsafe { libc::mkfifo(c.as_ptr(), 0o600) } != 0 {
+            return Err(std::io::Error::last_os_error()).with_context(|| format!("creating the pipe {}", fifo.display()));
+        }
+    }
     let t0 = Instant::now();
     let log_path = m.dir.join(format!("{tag}.log"));
     let log = std::fs::File::create(&log_path)?;
