@@ -53,22 +53,14 @@ pub enum Gating {
     Latch,
 }
 
-impl Gating {
-    pub fn name(self) -> &'static str {
-        match self {
-            Gating::None => "none",
-            Gating::Latch => "latch",
-        }
-    }
-}
+golden::str_enum!(Gating { None = "none", Latch = "latch" });
 
-impl std::str::FromStr for Gating {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "none" => Ok(Gating::None),
-            "latch" => Ok(Gating::Latch),
-            _ => Err(format!("`{s}` is not one of: none, latch")),
+impl Gating {
+    /// What a gated package's default name gets appended (`_cg`), nothing otherwise.
+    pub fn name_suffix(self) -> &'static str {
+        match self {
+            Gating::None => "",
+            Gating::Latch => "_cg",
         }
     }
 }
@@ -372,8 +364,8 @@ impl CordicRtl {
                 groups.push(g("finish and output".into(), &["u_fin_", "f_", "x", "y", "z", "out_valid", "eo", "u_cg_o.", "gclk_o"], false));
             }
             Arch::Iterative => {
-                groups.push(g("ROM".into(), &["u_rom.", "rom_", "u_cg_r.", "gclk_r", "er"], true));
-                groups.push(g("iteration stage".into(), &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "o_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "more", "u_cg_s.", "gclk_s", "es"], false));
+                groups.push(g("ROM".into(), &["u_rom.", "rom_"], true));
+                groups.push(g("iteration stage".into(), &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "more", "u_cg_s.", "gclk_s", "es"], false));
                 groups.push(g("finish and output".into(), &["u_fin_", "f_", "fo_", "resolve", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
             }
         }

@@ -147,9 +147,6 @@ impl ModePower {
 }
 
 impl PackagePower {
-    pub fn total_cells(&self) -> (u64, u64, f64) {
-        self.cells.iter().fold((0, 0, 0.0), |a, c| (a.0 + c.0, a.1 + c.1, a.2 + c.2))
-    }
     /// The mode with the most iterations (the reference of the ratios).
     pub fn full(&self) -> Option<&ModePower> {
         self.modes.iter().max_by_key(|m| m.iters.unwrap_or(0))

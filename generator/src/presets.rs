@@ -18,9 +18,7 @@ pub fn preset_packages() -> Vec<CordicRtl> {
             c.adder = a;
             name = format!("{name}_{}", a.name());
         }
-        if gating == Gating::Latch {
-            name.push_str("_cg");
-        }
+        name.push_str(gating.name_suffix());
         CordicRtl::new(Cordic::new(c).expect("presets are valid"), arch, name).with_gating(gating)
     };
     vec![

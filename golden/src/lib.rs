@@ -10,7 +10,9 @@
 //! This crate depends on no other crate of the workspace.
 
 /// `ALL`, `name()`, `Display` and `FromStr` for a fieldless enum from `Variant = "name"`
-/// pairs: the names used on the command line and in files.
+/// pairs: the names used on the command line and in files (exported for the generator's own
+/// named enums).
+#[macro_export]
 macro_rules! str_enum {
     ($t:ty { $($v:ident = $s:literal),* $(,)? }) => {
         impl $t {

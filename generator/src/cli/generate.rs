@@ -43,7 +43,7 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
-    let name = if g.name.is_none() && g.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+    let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
     let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating);
     write_one(&rtl, &g.out)
 }
@@ -137,7 +137,7 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
     let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
-    let name = if g.name.is_none() && g.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+    let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
     let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating };
     rtl.validate()?;
     write_one(&rtl, &g.out)

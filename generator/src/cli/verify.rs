@@ -532,10 +532,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .archs()
                 .into_iter()
                 .map(|arch| {
-                    let mut name = CordicRtl::default_name(&core, arch, None);
-                    if v.clock_gating == Gating::Latch {
-                        name.push_str("_cg");
-                    }
+                    let name = CordicRtl::default_name(&core, arch, None) + v.clock_gating.name_suffix();
                     (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating), plan), true)
                 })
                 .collect();
@@ -559,7 +556,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         (Some(VerifyWhat::Texture(v)), false) => {
             let unit = v.unit.unit()?;
             let name = TextureRtl::default_name(unit.config(), v.unit.plain_preset());
-            let name = if v.clock_gating == Gating::Latch { format!("{name}_cg") } else { name };
+            let name = name + v.clock_gating.name_suffix();
             let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles, gating: v.clock_gating };
             rtl.validate()?;
             let tex = match &v.texture {

@@ -35,8 +35,7 @@ pub use energy::{Energy, CATEGORIES};
 pub use liberty::Library;
 pub use netlist::{GroupRule, Netlist};
 
-/// The Debian package that holds the OSU 0.18 um standard cells, and the liberty inside it.
-pub const OSU018_DEB: &str = "qflow-tech-osu018";
+/// Where the liberty lies inside the Debian package `qflow-tech-osu018` (the OSU 0.18 um cells).
 pub const OSU018_LIB: &str = "usr/share/qflow/tech/osu018/osu018_stdcells.lib";
 
 /// Where the OSU 0.18 um liberty is on this machine: `$AGR_LIBERTY`, the qflow install, or the
@@ -73,9 +72,8 @@ pub struct Mapped {
     pub netlist_v: PathBuf,
     pub netlist_json: PathBuf,
     pub cells_v: PathBuf,
+    /// Seconds Yosys took (0 when the netlist was reused for the same sources and script).
     pub seconds: f64,
-    /// Whether this call ran Yosys (false: reused for the same sources and library).
-    pub rebuilt: bool,
 }
 
 /// A Yosys techmap of the generic latches (`$_DLATCH_P_`, `$_DLATCH_N_`) onto the library's
@@ -118,7 +116,6 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
         cells_v: dir.join("cells.v"),
         dir: dir.clone(),
         seconds: 0.0,
-        rebuilt: false,
     };
     std::fs::write(&m.cells_v, cells::models(lib)?)?;
     let files: Vec<String> = pkg.module_paths().iter().map(|p| p.display().to_string()).collect();
@@ -155,7 +152,7 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
     let t0 = Instant::now();
     run(Command::new("yosys").arg("-q").arg("-s").arg(&script_path), "yosys (mapping onto the liberty)", &dir.join("yosys.log"))?;
     std::fs::write(dir.join("stamp"), &stamp)?;
-    Ok(Mapped { seconds: t0.elapsed().as_secs_f64(), rebuilt: true, ..m })
+    Ok(Mapped { seconds: t0.elapsed().as_secs_f64(), ..m })
 }
 
 /// One measured gate-level run.
@@ -166,12 +163,6 @@ pub struct PowerRun {
     pub cycles: f64,
     pub energy: Energy,
     pub sim_seconds: f64,
-}
-
-impl PowerRun {
-    pub fn per_vector(&self) -> f64 {
-        self.energy.total() / self.vectors.max(1) as f64
-    }
 }
 
 /// Build the gate-level simulation of a mapped package (Icarus).

@@ -178,6 +178,8 @@ impl Netlist {
             }
             self.instances[i].group = g.unwrap_or(usize::MAX);
         }
+        // Which cells got their group by a name (the votes of the fan-out walk below).
+        let named: Vec<bool> = self.instances.iter().map(|c| c.group != usize::MAX).collect();
         let out_group: HashMap<usize, usize> = self.outputs.iter().filter_map(|&b| by_name(&self.bit_name[b]).map(|g| (b, g))).collect();
         for i in 0..self.instances.len() {
             if self.instances[i].group != usize::MAX {
@@ -197,9 +199,8 @@ impl Netlist {
                             continue;
                         }
                         seen[l] = true;
-                        let g = self.instances[l].group;
-                        if g != usize::MAX && by_name(&self.instances[l].name).or_else(|| out_bits(&self.instances[l]).iter().find_map(|&b| by_name(&self.bit_name[b]))).is_some() {
-                            *votes.entry(g).or_default() += 1;
+                        if named[l] {
+                            *votes.entry(self.instances[l].group).or_default() += 1;
                         } else {
                             q.push_back(l);
                         }
