@@ -8,4 +8,6 @@ pub mod package;
 pub mod power;
 pub mod presets;
 pub mod texture_rtl;
+pub mod trace;
+pub mod unit_energy;
 pub mod vinterp_rtl;

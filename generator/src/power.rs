@@ -33,8 +33,10 @@ pub struct Workload {
     /// The runtime iterations (CORDIC), when the workload has one mode.
     pub iters: Option<u32>,
     pub path: PathBuf,
-    /// Results (vectors, pixels) per line of the file: 2 for the texture unit's bilinear beats.
-    pub outputs_per_vector: u64,
+    /// Results (vectors, pixels) of the whole file: a texture unit's bilinear beat gives two.
+    pub outputs: u64,
+    /// The texture unit's bilinear (DVS) mode.
+    pub dvs: bool,
     /// The golden model's MAC counters over the workload (texture units).
     pub macs: Option<(u64, u64)>,
 }
@@ -70,7 +72,7 @@ pub fn cordic_workloads(pkg: &Package, count: u64, seed: u64, activity: Activity
             .collect();
         let path = dir.join(format!("{}-{}-iters{m}-{count}-{seed}.hex", pkg.name, match activity { Activity::Random => "random", Activity::Zero => "zero" }));
         vec_cordic::file(&core, &inputs, seed).write(&path)?;
-        out.push(Workload { label: format!("{m} iterations"), iters: Some(m), path, outputs_per_vector: 1, macs: None });
+        out.push(Workload { label: format!("{m} iterations"), iters: Some(m), path, outputs: count, dvs: false, macs: None });
     }
     Ok(out)
 }
@@ -103,7 +105,8 @@ pub fn texture_workloads(pkg: &Package, texture: &Path, count: u64, seed: u64, d
         }
         let path = dir.join(format!("{}-{stem}-{}-{count}-{seed}.hex", pkg.name, if bilinear { "bilinear" } else { "trilinear" }));
         vt::file(&unit, &beats, seed).write(&path)?;
-        out.push(Workload { label: label.into(), iters: None, path, outputs_per_vector: if bilinear { 2 } else { 1 }, macs: Some((ctr.macs_total, ctr.macs_performed)) });
+        let outputs = beats.iter().map(|b| b.pixels() as u64).sum();
+        out.push(Workload { label: label.into(), iters: None, path, outputs, dvs: bilinear, macs: Some((ctr.macs_total, ctr.macs_performed)) });
     }
     Ok(out)
 }
@@ -128,8 +131,10 @@ pub struct ModePower {
     pub label: String,
     pub iters: Option<u32>,
     pub run: PowerRun,
-    /// Results per vector (the texture unit's bilinear beats give two pixels).
-    pub outputs_per_vector: u64,
+    /// Results of the run (the texture unit's bilinear beats give two pixels).
+    pub outputs: u64,
+    /// The texture unit's bilinear (DVS) mode.
+    pub dvs: bool,
     /// MACs of the golden model over the run: total, performed.
     pub macs: Option<(u64, u64)>,
 }
@@ -137,7 +142,7 @@ pub struct ModePower {
 impl ModePower {
     /// Results (vectors, pixels) of the run.
     pub fn outputs(&self) -> f64 {
-        (self.run.vectors * self.outputs_per_vector).max(1) as f64
+        self.outputs.max(1) as f64
     }
     /// Energy per result, pJ: everything, and without the front-end groups.
     pub fn per_vector(&self) -> (f64, f64) {
@@ -166,7 +171,8 @@ pub fn measure(pkg: &Package, liberty: &Path, work: &Path, workloads: &[Workload
     for (k, w) in workloads.iter().enumerate() {
         progress(&format!("{}: gate-level run {}/{}: {}", pkg.name, k + 1, workloads.len(), w.label));
         let run = power::measure(&mapped, &vvp, &model, &nl, &w.path, &format!("run{k}"))?;
-        modes.push(ModePower { label: w.label.clone(), iters: w.iters, run, outputs_per_vector: w.outputs_per_vector, macs: w.macs });
+        anyhow::ensure!(run.vectors > 0, "{}: the gate-level run checked no vector", w.path.display());
+        modes.push(ModePower { label: w.label.clone(), iters: w.iters, run, outputs: w.outputs, dvs: w.dvs, macs: w.macs });
     }
     Ok(PackagePower {
         package: pkg.name.clone(),

@@ -81,3 +81,23 @@ pub fn all_presets() -> Vec<Box<dyn Emitter>> {
     v.extend(preset_texture_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
     v
 }
+
+/// The units `agr report unit-energy` measures for the adaptive renderer's energy model: the
+/// paper's pipelined CORDIC (the anchor of the adder unit), and the paper's texture unit with
+/// four channels (the two presets) and with one channel (the scenes' grey textures), without
+/// reductions, with k = 0.05 alone, with N = 6 alone and with both.
+pub fn unit_energy_packages() -> (CordicRtl, Vec<crate::texture_rtl::TextureRtl>) {
+    use golden::texture::{FilterConfig, FilterUnit, TexturePreset};
+    use crate::texture_rtl::TextureRtl;
+    let cordic = preset_packages().into_iter().next().expect("the paper pipelined preset comes first");
+    let mut tex = preset_texture_packages();
+    tex.retain(|t| t.unit.config().arith == golden::texture::Arith::Paper);
+    let base = FilterConfig::preset(TexturePreset::Paper);
+    let reduced = FilterConfig::preset(TexturePreset::PaperReduced);
+    for (k, n) in [(0, 0), (reduced.weight_threshold, 0), (0, reduced.merge_msbs), (reduced.weight_threshold, reduced.merge_msbs)] {
+        let cfg = FilterConfig { channels: 1, weight_threshold: k, merge_msbs: n, ..base.clone() };
+        let name = TextureRtl::default_name(&cfg, None);
+        tex.push(TextureRtl::new(FilterUnit::new(cfg).expect("valid"), name));
+    }
+    (cordic, tex)
+}

@@ -20,7 +20,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("phong_cordic_accurate", |b| b.iter(|| render_frame(&acc, 0, &RenderOptions::default())));
     let paper = teapot("paper", 10);
     g.bench_function("phong_cordic_paper_10", |b| b.iter(|| render_frame(&paper, 0, &RenderOptions::default())));
-    g.bench_function("phong_f64_reference", |b| b.iter(|| render_frame(&acc, 0, &RenderOptions { reference: true })));
+    g.bench_function("phong_f64_reference", |b| b.iter(|| render_frame(&acc, 0, &RenderOptions { reference: true, ..Default::default() })));
     g.finish();
 }
 

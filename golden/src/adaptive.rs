@@ -138,6 +138,8 @@ pub fn work(r: &ObjectReport, o: &Object) -> Work {
         blends: c.filter.blends,
         lerps: c.filter.lerps,
         dvs: r.filter == Some(Filter::Bilinear),
+        cordic_config: r.cordic_config.clone().zip(r.cordic_iters).filter(|_| c.cordic_vectors > 0),
+        texture_config: r.texture_config.clone().map(|h| (h, c.texture_samples)).filter(|_| c.texture_samples > 0),
     }
 }
 
@@ -182,9 +184,16 @@ pub fn render_adaptive_frames(scene: &Scene, range: std::ops::Range<u32>) -> Vec
 
 /// [`render_adaptive_frames`] for one frame with its accumulation buffer.
 pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache) -> AdaptiveFrame {
+    render_adaptive_with(scene, index, cache, false)
+}
+
+/// [`render_adaptive_cached`], with `trace`: the adaptive frame records what it sends to the
+/// hardware units ([`RenderedFrame::traces`]; the reference does not).
+pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, trace: bool) -> AdaptiveFrame {
+    let opts = RenderOptions { trace, ..Default::default() };
     let n = scene.lights.len();
     if !scene.rules.spread_lights || n < 2 {
-        return render_adaptive(scene, index);
+        return adaptive_frame(scene, index, &opts);
     }
     let change = scene.rules.scene_changes.iter().copied().filter(|&c| c <= index).max().unwrap_or(0);
     if index == change || cache.contributions.len() != n {
@@ -198,7 +207,7 @@ pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache)
         one.background = DVec3::ZERO;
     }
     let (adapted, decisions) = adapt(&one, index);
-    let mut adaptive = render_frame(&adapted, index, &RenderOptions::default());
+    let mut adaptive = render_frame(&adapted, index, &opts);
     cache.contributions[j] = Some(std::mem::take(&mut adaptive.linear));
     let (w, h) = (scene.camera.width, scene.camera.height);
     let mut sum = vec![DVec3::ZERO; (w * h) as usize];
@@ -210,15 +219,19 @@ pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache)
     adaptive.frame = crate::renderer::to_frame(&sum, w, h);
     adaptive.linear = sum;
     // The reference: every light, this frame.
-    let reference = render_frame(scene, index, &RenderOptions { reference: true });
+    let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
     compare(scene, &adapted, decisions, adaptive, reference)
 }
 
 /// Render frame `index` adaptively and as the full-quality reference.
 pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
+    adaptive_frame(scene, index, &RenderOptions::default())
+}
+
+fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFrame {
     let (adapted, decisions) = adapt(scene, index);
-    let adaptive = render_frame(&adapted, index, &RenderOptions::default());
-    let reference = render_frame(scene, index, &RenderOptions { reference: true });
+    let adaptive = render_frame(&adapted, index, opts);
+    let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
     compare(scene, &adapted, decisions, adaptive, reference)
 }
 
@@ -237,6 +250,7 @@ fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adapt
                 reference.normalizations = 0;
                 reference.cordic_vectors = rr.counters.fragments;
                 reference.cordic_iterations = rr.counters.fragments * interp.cordic().config().iterations as u64;
+                reference.cordic_config = Some((interp.cordic().config().hash(), interp.cordic().config().iterations));
             }
             (scene.energy.energy(&work(ar, ao)), scene.energy.energy(&reference))
         })

@@ -14,6 +14,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
+use crate::unit_energy::{UnitEnergies, UnitSource};
 
 /// Constants of the CSF.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -228,11 +229,17 @@ pub struct EnergyModel {
     /// Use the paper's Table 3 ratios instead (2.24 : 1.21 : 0.5 uJ at 10 : 8 : 6 iterations),
     /// scaled so that 10 iterations cost what the addition count says.
     pub table_3: bool,
+    /// Measured unit energies (not part of a scene file: the command line loads them). When
+    /// set, the CORDIC vectors and texture pixels of a configuration they hold cost what was
+    /// measured, in adder units of [`UnitEnergies::adder_pj`]; `table_3` and the addition
+    /// count apply to configurations they do not hold.
+    #[serde(skip)]
+    pub measured: Option<std::sync::Arc<UnitEnergies>>,
 }
 
 impl Default for EnergyModel {
     fn default() -> Self {
-        EnergyModel { units: crate::power::UnitCosts::default(), dvs_factor: (1.6f64 / 2.5).powi(2), cordic_additions_per_iteration: 14.0, table_3: false }
+        EnergyModel { units: crate::power::UnitCosts::default(), dvs_factor: (1.6f64 / 2.5).powi(2), cordic_additions_per_iteration: 14.0, table_3: false, measured: None }
     }
 }
 
@@ -259,7 +266,7 @@ impl Energy {
 }
 
 /// The inputs of the energy model for one object (the renderer's counters).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Work {
     pub dda_additions: u64,
     pub lighting_evaluations: u64,
@@ -276,9 +283,36 @@ pub struct Work {
     /// Lerps of the lerp8 arithmetic (1 multiplication, 2 additions each).
     pub lerps: u64,
     pub dvs: bool,
+    /// The CORDIC core's configuration hash and the vectors' iterations (CORDIC normals).
+    pub cordic_config: Option<(String, u32)>,
+    /// The texture unit's configuration hash and the samples it filtered.
+    pub texture_config: Option<(String, u64)>,
 }
 
 impl EnergyModel {
+    /// Where the CORDIC energy of some work comes from.
+    pub fn cordic_source(&self, w: &Work) -> UnitSource {
+        match (&self.measured, &w.cordic_config) {
+            (None, _) | (_, None) => UnitSource::Ops,
+            (Some(m), Some((hash, iters))) => match m.cordic_of(hash) {
+                None => UnitSource::NotMeasured { reason: format!("CORDIC configuration {hash} not measured") },
+                Some(c) if c.at(*iters).is_none() => UnitSource::NotMeasured { reason: format!("{iters} iterations outside the measured modes of {}", c.package) },
+                Some(c) => UnitSource::Measured { package: c.package.clone() },
+            },
+        }
+    }
+
+    /// Where the texture energy of some work comes from.
+    pub fn texture_source(&self, w: &Work) -> UnitSource {
+        match (&self.measured, &w.texture_config) {
+            (None, _) | (_, None) => UnitSource::Ops,
+            (Some(m), Some((hash, _))) => match m.texture_of(hash) {
+                None => UnitSource::NotMeasured { reason: format!("texture unit configuration {hash} not measured") },
+                Some(t) => UnitSource::Measured { package: t.package.clone() },
+            },
+        }
+    }
+
     /// Energy of some work.
     pub fn energy(&self, w: &Work) -> Energy {
         let u = &self.units;
@@ -286,7 +320,13 @@ impl EnergyModel {
         let lighting = w.lighting_evaluations as f64 * (4.0 * u.mul + 3.0 * u.add);
         let per_spec = if w.fast_phong { u.mul + 2.0 * u.add + u.div } else { w.shininess.log2().ceil().max(1.0) * u.mul };
         let specular = w.specular_evaluations as f64 * per_spec;
-        let cordic = if self.table_3 && w.cordic_vectors > 0 {
+        let measured_cordic = match (&self.measured, &w.cordic_config) {
+            (Some(m), Some((hash, iters))) => m.cordic_of(hash).and_then(|c| c.at(*iters)).map(|pj| w.cordic_vectors as f64 * pj / m.adder_pj * u.add),
+            _ => None,
+        };
+        let cordic = if let Some(e) = measured_cordic {
+            e
+        } else if self.table_3 && w.cordic_vectors > 0 {
             let iters = w.cordic_iterations as f64 / w.cordic_vectors as f64;
             let ratio = Curve { points: vec![[6.0, 0.5 / 2.24], [8.0, 1.21 / 2.24], [10.0, 1.0]] }.eval(iters);
             w.cordic_vectors as f64 * ratio * 10.0 * self.cordic_additions_per_iteration * u.add
@@ -294,7 +334,13 @@ impl EnergyModel {
             w.cordic_iterations as f64 * self.cordic_additions_per_iteration * u.add
         };
         let normals = cordic + w.normalizations as f64 * (3.0 * u.mul + 4.0 * u.div + 2.0 * u.add);
-        let tex = w.macs_performed as f64 * (u.mul + u.add) + w.macs_to_add as f64 * u.add + w.blends as f64 * (2.0 * u.mul + u.add) + w.lerps as f64 * (u.mul + 2.0 * u.add);
+        let measured_tex = match (&self.measured, &w.texture_config) {
+            // Every sample of a trilinear-mode unit is a trilinear beat (one outside the mip
+            // range runs with LOD fraction 0); the DVS mode filters bilinear pairs.
+            (Some(m), Some((hash, samples))) => m.texture_of(hash).map(|t| *samples as f64 * if w.dvs { t.bilinear_pj } else { t.trilinear_pj } / m.adder_pj * u.add),
+            _ => None,
+        };
+        let tex = measured_tex.unwrap_or_else(|| w.macs_performed as f64 * (u.mul + u.add) + w.macs_to_add as f64 * u.add + w.blends as f64 * (2.0 * u.mul + u.add) + w.lerps as f64 * (u.mul + 2.0 * u.add));
         let texture = tex * if w.dvs { self.dvs_factor } else { 1.0 };
         Energy { dda, lighting, specular, normals, texture, total: dda + lighting + specular + normals + texture }
     }
@@ -339,7 +385,7 @@ mod tests {
         let e = m.energy(&w);
         assert_eq!(e.lighting, 90.0);
         assert_eq!(e.specular, 120.0, "8 multiplications for s = 256");
-        let f = m.energy(&Work { fast_phong: true, ..w });
+        let f = m.energy(&Work { fast_phong: true, ..w.clone() });
         assert_eq!(f.specular, 75.0, "Eq. 11: 1 + 1 + 1.5 + 4 = 7.5");
         let c10 = m.energy(&Work { cordic_vectors: 1, cordic_iterations: 10, ..Default::default() }).normals;
         let c6 = m.energy(&Work { cordic_vectors: 1, cordic_iterations: 6, ..Default::default() }).normals;
@@ -348,6 +394,6 @@ mod tests {
         let r = t3.energy(&Work { cordic_vectors: 1, cordic_iterations: 6, ..Default::default() }).normals / c10;
         assert!((r - 0.5 / 2.24).abs() < 1e-12, "Table 3: 6 iterations cost 22% of 10");
         let tex = Work { macs_performed: 8, blends: 1, ..Default::default() };
-        assert!((m.energy(&Work { dvs: true, ..tex }).texture - 0.4096 * m.energy(&tex).texture).abs() < 1e-12);
+        assert!((m.energy(&Work { dvs: true, ..tex.clone() }).texture - 0.4096 * m.energy(&tex).texture).abs() < 1e-12);
     }
 }

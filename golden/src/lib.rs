@@ -53,6 +53,7 @@ pub mod render;
 pub mod renderer;
 pub mod scene;
 pub mod texture;
+pub mod unit_energy;
 
 pub use error::{ConfigError, InputError};
 

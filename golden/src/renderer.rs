@@ -31,10 +31,11 @@ use glam::{DVec3, DVec4};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::cordic::CordicInput;
 use crate::raster::{scan_triangle_rows, DdaCounters, ScreenVertex};
 use crate::render::{look_at, slerp, Frame};
 use crate::scene::{Light, NormalMode, Object, Scene, ShadingMode};
-use crate::texture::{Filter, FilterCounters, FilterUnit, Lod, Sampler};
+use crate::texture::{Filter, FilterCounters, FilterUnit, Footprint, Lod, Sampler};
 
 /// Camera-space near plane.
 pub const NEAR: f64 = 0.01;
@@ -47,6 +48,28 @@ pub struct RenderOptions {
     /// Render the full-quality reference: every object Phong with f64 normals, its texture
     /// trilinear without MAC reductions, the exact specular power; the same motion blur.
     pub reference: bool,
+    /// Record what each object sends to the hardware units ([`RenderedFrame::traces`]).
+    pub trace: bool,
+}
+
+/// What one object's drawing sent to the hardware units in a frame, in the order a
+/// scan-line renderer sends it (band by band from the top, triangle by triangle, span by span;
+/// sub-frame by sub-frame under motion blur).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UnitTrace {
+    /// The CORDIC's inputs, one per span step, at the object's iterations (the spans the
+    /// vector interpolator could set up; a span it refuses is drawn with f64 normals).
+    pub cordic: Vec<CordicInput>,
+    /// The texture unit's footprints, one per shaded textured pixel (see
+    /// [`crate::texture::Beat::stream`] for the beats they make).
+    pub texture: Vec<Footprint>,
+}
+
+impl UnitTrace {
+    fn append(&mut self, o: &mut UnitTrace) {
+        self.cordic.append(&mut o.cordic);
+        self.texture.append(&mut o.texture);
+    }
 }
 
 /// What one object cost in a frame.
@@ -96,7 +119,11 @@ pub struct ObjectReport {
     pub shading: ShadingMode,
     pub normals: NormalMode,
     pub cordic_iters: Option<u32>,
+    /// The configuration hash of the CORDIC core that ran (with `cordic_iters`).
+    pub cordic_config: Option<String>,
     pub filter: Option<Filter>,
+    /// The configuration hash of the texture filter unit that ran.
+    pub texture_config: Option<String>,
     pub moving: bool,
     /// The stages that ran: transform and raster always; one of triangle-, vertex- and
     /// pixel-lighting; specular, cordic, texture and motion-blur only when they did work.
@@ -127,6 +154,8 @@ pub struct RenderedFrame {
     pub linear: Vec<DVec3>,
     pub subframes: u32,
     pub objects: Vec<ObjectReport>,
+    /// Per object, with [`RenderOptions::trace`] (else empty).
+    pub traces: Vec<UnitTrace>,
 }
 
 /// Clamp and round linear colours to an RGB8 frame.
@@ -239,7 +268,7 @@ impl Shader<'_> {
 }
 
 /// Draw one object at time t into colour and depth (bands in parallel).
-fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &mut [f64], ctr: &mut ObjectCounters) {
+fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &mut [f64], ctr: &mut ObjectCounters, trace: Option<&mut UnitTrace>) {
     let o = md.obj;
     let cam = &scene.camera;
     let (w, h) = (cam.width, cam.height);
@@ -338,31 +367,38 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     }
     // Bands in parallel.
     let rows = BAND_ROWS as usize * w as usize;
-    let band_ctrs: Vec<ObjectCounters> = color
+    let tracing = trace.is_some();
+    let mut bands: Vec<(ObjectCounters, UnitTrace)> = color
         .par_chunks_mut(rows)
         .zip(depth.par_chunks_mut(rows))
         .enumerate()
         .map(|(b, (col, dep))| {
             let mut bc = ObjectCounters::default();
+            let mut bt = UnitTrace::default();
             let mut dda = DdaCounters::default();
             let y_lo = b as u32 * BAND_ROWS;
             let y_hi = (y_lo + BAND_ROWS).min(h);
             for s in &setups {
                 scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| {
-                    shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc);
+                    shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc, tracing.then_some(&mut bt));
                 });
             }
             bc.dda = dda;
-            bc
+            (bc, bt)
         })
         .collect();
-    for b in &band_ctrs {
+    for (b, _) in &bands {
         ctr.add(b);
+    }
+    if let Some(tr) = trace {
+        for (_, bt) in bands.iter_mut() {
+            tr.append(bt);
+        }
     }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]; 3], span: &crate::raster::Span, y_lo: u32, w: u32, col: &mut [DVec3], dep: &mut [f64], ctr: &mut ObjectCounters) {
+fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]; 3], span: &crate::raster::Span, y_lo: u32, w: u32, col: &mut [DVec3], dep: &mut [f64], ctr: &mut ObjectCounters, mut trace: Option<&mut UnitTrace>) {
     let o = md.obj;
     let n_at = |a: &[f64]| DVec3::new(a[1], a[2], a[3]);
     let phong = matches!(md.shading, ShadingMode::Phong | ShadingMode::FastPhong);
@@ -382,7 +418,15 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
                     let core = interp.cordic();
                     let vecs = interp.to_polar(a.to_array()).and_then(|pa| interp.to_polar(b.to_array()).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
                     match vecs {
-                        Ok(s) => out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::new(core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])))),
+                        Ok(s) => {
+                            if let Some(tr) = trace.as_deref_mut() {
+                                tr.cordic.extend((0..s.steps).map(|k| {
+                                    let (theta, phi) = interp.step_angles(&s, k);
+                                    CordicInput { theta, phi, iters: *iters }
+                                }));
+                            }
+                            out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::new(core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2]))));
+                        }
                         Err(_) => out.extend((k0..k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
                     }
                     k0 = k1;
@@ -413,6 +457,11 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
             let d = |g: [f64; 2], num: f64| -> [f64; 2] { [(g[0] * iw - num * grad[2][0]) / (iw * iw), (g[1] * iw - num * grad[2][1]) / (iw * iw)] };
             let (du, dv) = (d(grad[0], a[4]), d(grad[1], a[5]));
             let lod = Lod::Derivatives { ds_dx: du[0], dt_dx: dv[0], ds_dy: du[1], dt_dy: dv[1] };
+            if let Some(tr) = trace.as_deref_mut() {
+                if let Ok(f) = sampler.footprint(texture, u, v, lod) {
+                    tr.texture.push(f);
+                }
+            }
             if let Ok(t) = sampler.sample(texture, u, v, lod, &mut ctr.filter) {
                 ctr.texture_samples += 1;
                 let max = ((1u32 << texture.bits) - 1) as f64;
@@ -447,11 +496,12 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
     let t0 = index as f64 / scene.animation.fps;
     let all: Vec<Modes> = scene.objects.iter().map(|o| modes(o, opts)).collect();
     let mut reports: Vec<ObjectCounters> = vec![ObjectCounters::default(); all.len()];
+    let mut traces: Vec<UnitTrace> = vec![UnitTrace::default(); if opts.trace { all.len() } else { 0 }];
     let mut base_col = vec![scene.background; n];
     let mut base_dep = vec![0.0f64; n];
     for (k, md) in all.iter().enumerate() {
         if !md.obj.moving() {
-            draw_object(scene, md, t0, &mut base_col, &mut base_dep, &mut reports[k]);
+            draw_object(scene, md, t0, &mut base_col, &mut base_dep, &mut reports[k], traces.get_mut(k));
             reports[k].subframes = 1;
         }
     }
@@ -466,7 +516,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
             let mut dep = base_dep.clone();
             for (k, md) in all.iter().enumerate() {
                 if md.obj.moving() {
-                    draw_object(scene, md, ts, &mut col, &mut dep, &mut reports[k]);
+                    draw_object(scene, md, ts, &mut col, &mut dep, &mut reports[k], traces.get_mut(k));
                     reports[k].subframes += 1;
                 }
             }
@@ -482,18 +532,23 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
     let objects = all
         .iter()
         .zip(reports)
-        .map(|(m, counters)| ObjectReport {
+        .map(|(m, counters)| {
+            let cordic = (m.normals == NormalMode::Cordic && matches!(m.shading, ShadingMode::Phong | ShadingMode::FastPhong)).then_some(m.obj.cordic.as_ref()).flatten();
+            ObjectReport {
             name: m.obj.name.clone(),
             shading: m.shading,
             normals: m.normals,
-            cordic_iters: (m.normals == NormalMode::Cordic && matches!(m.shading, ShadingMode::Phong | ShadingMode::FastPhong)).then(|| m.obj.cordic.as_ref().map(|c| c.1)).flatten(),
+            cordic_iters: cordic.map(|c| c.1),
+            cordic_config: cordic.map(|c| c.0.cordic().config().hash()),
             filter: m.sampler.as_ref().map(|s| s.filter),
+            texture_config: m.sampler.as_ref().map(|s| s.unit.config().hash()),
             moving: m.obj.moving(),
             stages: stages(m.shading, &counters),
             counters,
+        }
         })
         .collect();
-    RenderedFrame { frame, linear: final_col, subframes, objects }
+    RenderedFrame { frame, linear: final_col, subframes, objects, traces }
 }
 
 /// A sheet of three frames side by side: reference, approximation, and their absolute

@@ -93,7 +93,7 @@ fn cordic_normals_approach_the_f64_render() {
         ))
     };
     let s = mk("accurate", 18);
-    let reference = render_frame(&s, 0, &RenderOptions { reference: true }).frame;
+    let reference = render_frame(&s, 0, &RenderOptions { reference: true, ..Default::default() }).frame;
     let acc = render_frame(&s, 0, &RenderOptions::default());
     assert!(acc.objects[0].counters.cordic_vectors > 10_000);
     let p_acc = acc.frame.psnr(&reference);
@@ -101,4 +101,37 @@ fn cordic_normals_approach_the_f64_render() {
     let psnr = |iters| render_frame(&mk("paper", iters), 0, &RenderOptions::default()).frame.psnr(&reference);
     let (p6, p8, p10) = (psnr(6), psnr(8), psnr(10));
     assert!(p6 < p8 && p8 < p10 && p10 <= p_acc, "{p6} {p8} {p10} {p_acc}");
+}
+
+#[test]
+fn the_trace_is_what_the_units_were_given() {
+    // A CORDIC-normal Phong ball at 4 of 8 iterations and a textured ball filtered
+    // bilinearly, beside an untraced Gouraud one.
+    let tex = data().join("brick.png");
+    let s = scene(&format!(
+        "{CAM}\n[[object]]\nname = \"cordic\"\nshape = \"sphere\"\nposition = [-1.2, 0, 0]\nnormals = \"cordic\"\ncordic = {{ width = 6, iters = 4 }}\n[object.material]\nks = 0.5\n\
+         [[object]]\nname = \"textured\"\nshape = \"sphere\"\nposition = [1.2, 0, 0]\nshading = \"gouraud\"\n[object.material]\ntexture = \"{}\"\nfilter = \"bilinear\"\n\
+         [[object]]\nname = \"plain\"\nshape = \"sphere\"\nposition = [0, 1.2, 0]\nshading = \"gouraud\"\n",
+        tex.display()
+    ));
+    let plain = render_frame(&s, 0, &RenderOptions::default());
+    assert!(plain.traces.is_empty(), "no trace unless asked");
+    let r = render_frame(&s, 0, &RenderOptions { trace: true, ..Default::default() });
+    assert_eq!(r.frame, plain.frame, "tracing changes nothing drawn");
+    let (c, t, p) = (&r.traces[0], &r.traces[1], &r.traces[2]);
+    // One CORDIC input per span step the interpolator ran, all at the object's iterations.
+    assert_eq!(c.cordic.len() as u64, r.objects[0].counters.cordic_vectors);
+    assert!(c.cordic.len() > 500 && c.cordic.iter().all(|i| i.iters == 4));
+    assert!(c.texture.is_empty() && p.cordic.is_empty() && p.texture.is_empty());
+    // One footprint per shaded textured pixel; in pairs in the bilinear mode.
+    assert_eq!(t.texture.len() as u64, r.objects[1].counters.texture_samples);
+    let beats = golden::texture::Beat::stream(&t.texture, golden::texture::Filter::Bilinear);
+    assert_eq!(beats.len(), t.texture.len().div_ceil(2));
+    assert_eq!(beats.iter().map(|b| b.pixels()).sum::<usize>(), t.texture.len());
+    let tri = golden::texture::Beat::stream(&t.texture, golden::texture::Filter::Trilinear);
+    assert_eq!(tri.len(), t.texture.len());
+    // The same trace with any thread count (bands are appended in order).
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let r1 = one.install(|| render_frame(&s, 0, &RenderOptions { trace: true, ..Default::default() }));
+    assert_eq!(r1.traces, r.traces);
 }

@@ -519,6 +519,39 @@ pub mod texture {
             .collect())
     }
 
+    /// The beat of one vector line (the inverse of [`file`]); `None` when a field holds what
+    /// no beat of this unit writes.
+    pub fn beat_of_row(unit: &FilterUnit, row: &[i64]) -> Option<Beat> {
+        let c = unit.config();
+        if row.len() != SIGNED.len() {
+            return None;
+        }
+        let mask = (1i64 << c.texel_bits) - 1;
+        let texels = |v: &[i64]| -> [[u16; 4]; 4] {
+            let mut t = [[0u16; 4]; 4];
+            for (i, q) in t.iter_mut().enumerate() {
+                // The file holds T3..T0.
+                let packed = v[3 - i];
+                for (ch, x) in q.iter_mut().enumerate().take(c.channels as usize) {
+                    *x = ((packed >> (ch as u32 * c.texel_bits)) & mask) as u16;
+                }
+            }
+            t
+        };
+        let one = unit.one() as i64;
+        if [row[2], row[3], row[4], row[9], row[10]].iter().any(|&f| !(0..one).contains(&f)) {
+            return None;
+        }
+        let qa = Quad { texels: texels(&row[5..9]), xf: row[3] as u32, yf: row[4] as u32 };
+        let qb = Quad { texels: texels(&row[11..15]), xf: row[9] as u32, yf: row[10] as u32 };
+        match (row[0], row[1]) {
+            (0, 0) => Some(Beat::Trilinear { a: qa, b: qb, frac: row[2] as u32 }),
+            (1, 0) => Some(Beat::Bilinear { a: qa, b: None }),
+            (1, 1) => Some(Beat::Bilinear { a: qa, b: Some(qb) }),
+            _ => None,
+        }
+    }
+
     /// The vector file of some beats, expected outputs from the golden model.
     pub fn file(unit: &FilterUnit, beats: &[Beat], seed: u64) -> VectorFile {
         let mut ctr = FilterCounters::default();
@@ -547,6 +580,24 @@ pub mod texture {
 #[cfg(test)]
 mod texture_tests {
     use golden::texture::{Beat, FilterConfig, FilterUnit, Texture, TexturePreset};
+
+    #[test]
+    fn vector_lines_give_back_their_beats() {
+        for p in [TexturePreset::Paper, TexturePreset::PaperReduced] {
+            let unit = FilterUnit::new(FilterConfig::preset(p)).unwrap();
+            let data: Vec<u16> = (0..16 * 16 * 4).map(|i| ((i * 53) % 256) as u16).collect();
+            let tex = Texture::new(16, 16, 4, 8, data).unwrap();
+            let beats = super::texture::beats(&unit, &tex, 300, 5).unwrap();
+            let f = super::texture::file(&unit, &beats, 5);
+            let back: Vec<Beat> = f.vectors.iter().map(|r| super::texture::beat_of_row(&unit, r).unwrap()).collect();
+            // A bilinear beat without a second pixel writes quad b as zeros and reads back None.
+            assert_eq!(back, beats);
+            let mut bad = f.vectors[0].clone();
+            bad[0] = 0;
+            bad[1] = 1;
+            assert_eq!(super::texture::beat_of_row(&unit, &bad), None, "trilinear mode with a pair");
+        }
+    }
 
     #[test]
     fn texture_beats_hold_the_named_samples_and_switch_modes() {

@@ -111,10 +111,75 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Which unit energies the adaptive renderer's energy model takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum EnergySource {
+    /// The measured unit energies (generator/data/unit_energy.json, or --unit-energy FILE)
+    /// for the CORDIC and texture configurations they hold, operation counts for the rest.
+    Measured,
+    /// Operation counts only (adder 1, multiplier 1.5, divider 4 and the scene's [energy]).
+    Ops,
+}
+
+/// The energy-model options of `agr report savings` and `agr render --adaptive`.
+#[derive(Args, Debug, Clone)]
+pub struct EnergyArgs {
+    #[arg(long, value_enum, default_value = "measured")]
+    pub energy_model: EnergySource,
+    /// A unit-energy file written by `agr report unit-energy` (default: the committed one
+    /// built into agr).
+    #[arg(long, value_name = "FILE")]
+    pub unit_energy: Option<PathBuf>,
+}
+
+impl EnergyArgs {
+    /// Load the measurements into the scene's model; returns what was loaded, for reports.
+    pub fn apply(&self, scene: &mut Scene) -> Result<Option<String>> {
+        if self.energy_model == EnergySource::Ops {
+            anyhow::ensure!(self.unit_energy.is_none(), "invalid parameter `unit-energy`: given with --energy-model ops");
+            return Ok(None);
+        }
+        let (u, from) = crate::unit_energy::load(self.unit_energy.as_deref())?;
+        let text = format!("{from}: {} on {}, {} vectors per CORDIC mode and {} beats per texture mode; 1 adder unit = {:.3} pJ (the {} vector at full iterations costs N x {} additions)", u.command, u.liberty, u.vectors, u.beats, u.adder_pj, u.cordic[0].package, u.additions_per_iteration);
+        scene.energy.measured = Some(u);
+        Ok(Some(text))
+    }
+}
+
+/// Which source each unit's energy came from, over some frames: (unit, source) -> objects.
+#[derive(Default, Debug)]
+pub struct SourcesUsed(pub std::collections::BTreeMap<(String, String), Vec<String>>);
+
+impl SourcesUsed {
+    /// Record the sources of one object's adaptive work.
+    pub fn add(&mut self, scene: &Scene, k: usize, rep: &golden::renderer::ObjectReport) {
+        let o = &scene.objects[k];
+        let w = golden::adaptive::work(rep, o);
+        let mut put = |unit: &str, src: String| {
+            let v = self.0.entry((unit.to_string(), src)).or_default();
+            if !v.contains(&o.name) {
+                v.push(o.name.clone());
+            }
+        };
+        if w.cordic_vectors > 0 {
+            put("CORDIC normals", scene.energy.cordic_source(&w).to_string());
+        }
+        if w.texture_config.is_some() {
+            put("texture filter", scene.energy.texture_source(&w).to_string());
+        }
+    }
+
+    pub fn lines(&self) -> Vec<String> {
+        self.0.iter().map(|((unit, src), objs)| format!("{unit}: {src} for {}", objs.join(", "))).collect()
+    }
+}
+
 /// `agr report savings`.
 #[derive(Args, Debug)]
 pub struct ReportSavings {
     pub scene: PathBuf,
+    #[command(flatten)]
+    pub energy: EnergyArgs,
     /// Frames a..b (default all).
     #[arg(long, value_parser = super::render::parse_range)]
     pub frames: Option<(u32, u32)>,
@@ -123,10 +188,12 @@ pub struct ReportSavings {
 }
 
 pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
-    let scene = Scene::load(&a.scene)?;
+    let mut scene = Scene::load(&a.scene)?;
+    let loaded = a.energy.apply(&mut scene)?;
     let (f0, f1) = a.frames.unwrap_or((0, scene.animation.frames));
     anyhow::ensure!(f1 <= scene.animation.frames, "invalid parameter `frames`: past the scene's {} frames", scene.animation.frames);
     let bar = progress((f1 - f0) as u64, "adaptive frames");
+    let mut sources = SourcesUsed::default();
     let n = scene.objects.len();
     // Per object: distance, pixels, triangles drawn, energy (adaptive, reference), bilinear /
     // trilinear samples (adaptive, reference).
@@ -137,6 +204,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
         psnr.push(r.psnr_db);
         for k in 0..n {
             let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);
+            sources.add(&scene, k, ao);
             let e = &mut acc[k];
             e.0 += d.observation.distance;
             e.1 += ao.counters.pixels_shaded;
@@ -173,6 +241,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
                 "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr,
+                "energy_model": {"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"},
                 "texture": {"conversion_pct": conv, "bilinear": bi, "trilinear": tri, "reference_trilinear": ref_tri,
                             "table_4_model_mw": {"reference": p_ref, "adaptive": p_ad, "saved_pct": pct(p_ad, p_ref)}},
             }))?);
@@ -189,6 +258,12 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                 print!("{}{}", t1.csv(), t4.csv());
             } else {
                 println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, mean PSNR {:.2} dB\n", a.scene.display(), f1 - f0, pct(ta, tr), mean_psnr);
+                println!("Energy model: {}", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)"));
+                for l in sources.lines() {
+                    println!("- {l}");
+                }
+                let u = &scene.energy.units;
+                println!("- DDA, lighting, specular: operation counts (adder {}, multiplier {}, divider {})\n", u.add, u.mul, u.div);
                 println!("Per object (like Table 1):\n");
                 print!("{}", t1.md());
                 println!("\nTexture filtering (like Table 4; P = N_bi a s + N_tri b with a = 3.91e-5 mW, b = 8.22e-5 mW, s = {dvs:.2} in DVS mode, the paper's fit):\n");

@@ -16,6 +16,7 @@ mod render;
 mod report_accuracy;
 mod report_power;
 mod report_shading;
+mod report_unit_energy;
 mod report_rom;
 pub mod report_synth;
 mod table;
@@ -93,6 +94,10 @@ pub enum ReportWhat {
     /// Liberty library, the package's testbench on the netlist, switching activity), beside
     /// the paper's Table 3.
     Power(report_power::ReportPower),
+    /// Measure the unit energies of the adaptive renderer's energy model (the paper's
+    /// pipelined CORDIC per iterations, the paper's texture units per mode and reduction)
+    /// with the power flow, and write them as data (generator/data/unit_energy.json).
+    UnitEnergy(report_unit_energy::ReportUnitEnergy),
 }
 
 #[derive(Subcommand, Debug)]
@@ -271,6 +276,7 @@ pub fn run() -> ExitCode {
         Command::Report { what: ReportWhat::Accuracy(r) } => report_accuracy::report(&r),
         Command::Report { what: ReportWhat::Synth(r) } => report_synth::report(&r),
         Command::Report { what: ReportWhat::Power(r) } => report_power::report(&r),
+        Command::Report { what: ReportWhat::UnitEnergy(r) } => report_unit_energy::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),

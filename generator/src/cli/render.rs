@@ -38,6 +38,14 @@ pub struct Render {
     /// Amplification of the difference panel.
     #[arg(long, default_value_t = 8.0)]
     pub gain: f64,
+    /// Also write what the frames send to the hardware units into DIR: the CORDIC's inputs
+    /// per span step and the texture unit's beats, per configuration and mode, as golden-vector
+    /// files, and trace.json (`agr report power --trace DIR` measures them).
+    #[arg(long, value_name = "DIR")]
+    pub trace: Option<PathBuf>,
+    /// With --adaptive: the energy model's unit energies.
+    #[command(flatten)]
+    pub energy: super::hvp::EnergyArgs,
 }
 
 pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
@@ -51,7 +59,9 @@ pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn run(a: &Render) -> Result<ExitCode> {
-    let scene = Scene::load(&a.scene)?;
+    let mut scene = Scene::load(&a.scene)?;
+    anyhow::ensure!(a.adaptive || (a.energy.unit_energy.is_none() && a.energy.energy_model == super::hvp::EnergySource::Measured), "invalid parameter `energy-model` / `unit-energy`: the energy model runs with --adaptive only");
+    let loaded = if a.adaptive { a.energy.apply(&mut scene)? } else { None };
     let total = scene.animation.frames;
     let (f0, f1) = a.frames.unwrap_or((0, total));
     anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
@@ -60,10 +70,19 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
     let mut cache = golden::adaptive::LightCache::default();
+    let mut recorder = crate::trace::Recorder::default();
+    let tracing = a.trace.is_some();
+    let mut sources = super::hvp::SourcesUsed::default();
     for i in f0..f1 {
         if a.adaptive {
             let t = std::time::Instant::now();
-            let r = golden::adaptive::render_adaptive_cached(&scene, i, &mut cache);
+            let r = golden::adaptive::render_adaptive_with(&scene, i, &mut cache, tracing);
+            if tracing {
+                recorder.add(&golden::adaptive::adapt(&scene, i).0, &r.adaptive)?;
+            }
+            for (k, o) in r.adaptive.objects.iter().enumerate() {
+                sources.add(&scene, k, o);
+            }
             let ms = t.elapsed().as_secs_f64() * 1e3;
             save_png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
             save_png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
@@ -88,12 +107,15 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             continue;
         }
         let t = std::time::Instant::now();
-        let r = render_frame(&scene, i, &RenderOptions::default());
+        let r = render_frame(&scene, i, &RenderOptions { trace: tracing, ..Default::default() });
         let ms = t.elapsed().as_secs_f64() * 1e3;
+        if tracing {
+            recorder.add(&scene, &r)?;
+        }
         save_png(&r.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
         let mut psnr = None;
         if a.reference {
-            let rr = render_frame(&scene, i, &RenderOptions { reference: true });
+            let rr = render_frame(&scene, i, &RenderOptions { reference: true, ..Default::default() });
             save_png(&rr.frame, &a.out.join(format!("reference_{i:04}.png")))?;
             psnr = Some(r.frame.psnr(&rr.frame));
             if a.sheet {
@@ -115,9 +137,20 @@ pub fn run(a: &Render) -> Result<ExitCode> {
         "viewport": [scene.camera.width, scene.camera.height],
         "pixels_per_degree": scene.viewing.pixels_per_degree(scene.camera.width),
         "fps": scene.animation.fps,
+        "energy_model": if a.adaptive { json!({"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"}) } else { json!(null) },
         "frames": frames,
     });
     testbench::files::write_atomic(&a.out.join("report.json"), serde_json::to_string_pretty(&report)?.as_bytes())?;
+    if let Some(dir) = &a.trace {
+        let m = recorder.write(dir, &a.scene.display().to_string(), (f0, f1), a.adaptive)?;
+        for e in &m.entries {
+            eprintln!("agr: trace {}: {} {} ({}), {} vectors, {} results, from {}", e.file, e.core, e.config_hash, e.mode, e.vectors, e.results, e.objects.join(", "));
+        }
+        if m.entries.is_empty() {
+            eprintln!("agr: trace: the frames sent nothing to a CORDIC or texture unit (no CORDIC-normal Phong object, no texture)");
+        }
+        eprintln!("agr: wrote {}", dir.join(crate::trace::MANIFEST).display());
+    }
     for f in &frames {
         if a.adaptive {
             let modes: Vec<String> = f["objects"]

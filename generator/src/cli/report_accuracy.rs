@@ -238,7 +238,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             None => super::texture::data_file("teapot.obj")?,
         };
         let scene = teapot_scene(&path, a.render_width, a.render_height)?;
-        let reference = render_frame(&scene, 0, &RenderOptions { reference: true }).frame;
+        let reference = render_frame(&scene, 0, &RenderOptions { reference: true, ..Default::default() }).frame;
         Some((scene, reference))
     };
     let bar = progress(rows_in.len() as u64, "accuracy sweep");

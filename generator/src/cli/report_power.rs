@@ -45,6 +45,11 @@ pub struct ReportPower {
     /// random | zero (theta = phi = 0 on every vector).
     #[arg(long, value_enum, default_value = "random")]
     pub activity: ActivityArg,
+    /// Measure the workloads of a scene instead of random vectors: a folder written by `agr
+    /// render SCENE --trace DIR` (each package on the trace files of its configuration, one
+    /// per mode, cut to --vectors in runs of consecutive vectors).
+    #[arg(long, value_name = "DIR", conflicts_with = "activity")]
+    pub trace: Option<PathBuf>,
     /// Work folder (mapped netlists, simulations; reused when the sources are unchanged).
     #[arg(long, default_value = "build/report-power")]
     pub build: PathBuf,
@@ -98,15 +103,16 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
         let pkg = Package::open(d)?;
         let t = Instant::now();
         let work = a.build.join(&pkg.name);
-        let workloads = match pkg.core.as_str() {
-            "texture" => {
+        let workloads = match (pkg.core.as_str(), &a.trace) {
+            (_, Some(dir)) => crate::trace::workloads(&pkg, dir, a.vectors, &work.join("trace"))?,
+            ("texture", None) => {
                 let tex = match &a.texture {
                     Some(t) => t.clone(),
                     None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE)?,
                 };
                 texture_workloads(&pkg, &tex, a.vectors, a.seed, &work.join("vectors"))?
             }
-            _ => cordic_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
+            (_, None) => cordic_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
         };
         let r = measure(&pkg, &liberty, &work, &workloads, &progress)?;
         results.push((r, t.elapsed().as_secs_f64()));
@@ -131,10 +137,10 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 for m in &r.modes {
                     let (e, nf) = m.per_vector();
                     let c = categories_per_vector(m);
-                    let paper = match (m.iters, r.unit.as_str(), m.outputs_per_vector) {
+                    let paper = match (m.iters, r.unit.as_str(), m.dvs) {
                         (Some(i), _, _) => paper_ratio(i).map(|p| format!("{p:.3}")),
-                        (None, "pixel", 2) => Some(format!("{:.3} ({:.3} at DVS)", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
-                        (None, "pixel", _) => Some("1.000".into()),
+                        (None, "pixel", true) => Some(format!("{:.3} ({:.3} at DVS)", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
+                        (None, "pixel", false) => Some("1.000".into()),
                         _ => None,
                     };
                     let mut row = vec![
@@ -143,7 +149,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                         m.label.clone(),
                         m.run.vectors.to_string(),
                         format!("{e:.2} pJ/{}", r.unit),
-                        if m.outputs_per_vector == 2 { format!("{:.3} ({:.3} at DVS)", e / full, DVS_FACTOR * e / full) } else { format!("{:.3}", e / full) },
+                        if m.dvs { format!("{:.3} ({:.3} at DVS)", e / full, DVS_FACTOR * e / full) } else { format!("{:.3}", e / full) },
                         format!("{nf:.2}"),
                         format!("{:.3}", nf / full_nf),
                         paper.unwrap_or_else(|| "-".into()),
@@ -194,13 +200,14 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             if f == Format::Csv {
                 print!("{}", modes.csv());
             } else {
+                let what = match &a.trace {
+                    Some(d) => format!("the scene trace {} (at most {} vectors per mode)", d.display(), a.vectors),
+                    None => format!("{} {:?} vectors per mode, seed {}", a.vectors, activity, a.seed),
+                };
                 println!(
-                    "Gate-level energy per vector ({} on {}, {} {:?} vectors per mode, seed {}; zero-delay Icarus runs of the package's testbench that PASSed; no clock tree, no wire loads: compare ratios)\n",
+                    "Gate-level energy per vector ({} on {}, {what}; zero-delay Icarus runs of the package's testbench that PASSed; no clock tree, no wire loads: compare ratios)\n",
                     results.first().map(|r| r.0.liberty.as_str()).unwrap_or(""),
                     liberty.display(),
-                    a.vectors,
-                    activity,
-                    a.seed
                 );
                 print!("{}", modes.md());
                 println!("\nCategories ({}) are pJ per result. Paper ratios: Table 3 (TSMC 0.25 um, Power Compiler; it leaves out the ROM access) for the CORDIC, the Table 4 fit (bilinear / trilinear computation = 3.91 / 8.22) for the texture unit; \"at DVS\" scales the bilinear mode by (1.6 / 2.5)^2, the paper's supply change (the runs are at the library's nominal supply).\n", CATEGORIES.join(", "));

@@ -26,6 +26,29 @@ impl Beat {
         matches!(self, Beat::Bilinear { .. })
     }
 
+    /// The beats a stream of footprints makes in a unit set to `filter`: in trilinear mode one
+    /// beat per footprint (a footprint outside the mip range, which reads one level, is that
+    /// level twice with LOD fraction 0: what a trilinear datapath does); in the bilinear (DVS)
+    /// mode two consecutive footprints per beat (the last one alone when their number is odd),
+    /// each its first level's quad.
+    pub fn stream(footprints: &[super::Footprint], filter: super::Filter) -> Vec<Beat> {
+        use super::{Filter, Footprint};
+        let quad = |f: &Footprint| match f {
+            Footprint::Bilinear { quad, .. } => *quad,
+            Footprint::Trilinear { a, .. } => *a,
+        };
+        match filter {
+            Filter::Trilinear => footprints
+                .iter()
+                .map(|f| match *f {
+                    Footprint::Trilinear { a, b, frac, .. } => Beat::Trilinear { a, b, frac },
+                    Footprint::Bilinear { quad, .. } => Beat::Trilinear { a: quad, b: quad, frac: 0 },
+                })
+                .collect(),
+            Filter::Bilinear => footprints.chunks(2).map(|p| Beat::Bilinear { a: quad(&p[0]), b: p.get(1).map(quad) }).collect(),
+        }
+    }
+
     /// The golden outputs: pixel A (the blended one in trilinear mode) and pixel B.
     pub fn emulate(&self, unit: &FilterUnit, ctr: &mut FilterCounters) -> (Texel, Option<Texel>) {
         match self {
