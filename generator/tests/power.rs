@@ -90,10 +90,19 @@ fn clock_gating_and_the_iterative_core_save_in_lower_modes() {
     }
 }
 
+/// The package `agr generate cordic --width 6` writes (modes: 8), which a scene's
+/// `cordic = { width = 6 }` matches.
+fn generated_w6(dir: &Path) -> Package {
+    let out = dir.join("w6");
+    let o = run(&["generate", "cordic", "--width", "6", "--out", out.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    Package::open(&out).unwrap()
+}
+
 #[test]
-fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios() {
+fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios_of_random_and_scene_vectors() {
     let dir = scratch("power-fail");
-    let pkg = small(Arch::Pipelined, Gating::None, &dir);
+    let pkg = generated_w6(&dir);
     let work = dir.join("work");
     let w = cordic_workloads(&pkg, 20, 1, Activity::Random, &work.join("vectors")).unwrap();
     // Corrupt one expected value (the last hex digit of the last vector).
@@ -110,7 +119,7 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let modes = v[0]["power"]["modes"].as_array().unwrap();
-    assert_eq!(modes.len(), 2);
+    assert_eq!(modes.len(), 1, "the package's one configured mode");
     assert_eq!(v[0]["paper_table_3_uj"][1][1].as_f64(), Some(1.21));
     let md = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--vectors", "40", "--build", work.to_str().unwrap()], None);
     let s = String::from_utf8_lossy(&md.stdout);
@@ -118,4 +127,40 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios() {
     // A liberty that is not a file is named.
     let bad = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--liberty", "/nonexistent.lib"], None);
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("liberty"));
+
+    // A scene's workload: two CORDIC-normal balls at 4 and 8 iterations of the W = 6 core.
+    let scene = dir.join("balls.toml");
+    std::fs::write(
+        &scene,
+        "[camera]\nposition = [0, 0, 6]\nlook_at = [0, 0, 0]\nfov = 30\nviewport = [64, 48]\n\n[[light]]\nkind = \"directional\"\ndirection = [0, 0, 1]\n\n\
+         [[object]]\nname = \"four\"\nshape = \"sphere\"\nposition = [-1.1, 0, 0]\nnormals = \"cordic\"\ncordic = { width = 6, iters = 4 }\n\n\
+         [[object]]\nname = \"eight\"\nshape = \"sphere\"\nposition = [1.1, 0, 0]\nnormals = \"cordic\"\ncordic = { width = 6, iters = 8 }\n",
+    )
+    .unwrap();
+    let trace = dir.join("trace");
+    let r = run(&["render", scene.to_str().unwrap(), "--out", dir.join("frames").to_str().unwrap(), "--trace", trace.to_str().unwrap()], None);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let m = generator::trace::read_manifest(&trace).unwrap();
+    let hash = generator::power::package_core(&pkg).unwrap().config().hash();
+    let entries: Vec<(Option<u32>, u64, &str)> = m.entries.iter().map(|e| (e.iters, e.vectors, e.config_hash.as_str())).collect();
+    assert_eq!(entries.len(), 2, "{entries:?}");
+    assert!(entries.iter().all(|e| e.2 == hash && e.1 > 40), "{entries:?}");
+    assert_eq!((entries[0].0, entries[1].0), (Some(4), Some(8)));
+    let t = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--trace", trace.to_str().unwrap(), "--vectors", "40", "--build", work.to_str().unwrap(), "--format", "json"], None);
+    assert!(t.status.success(), "{}", String::from_utf8_lossy(&t.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&t.stdout).unwrap();
+    let modes = v[0]["power"]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 2);
+    let pj = |k: usize| -> f64 { modes[k]["run"]["energy"]["by_group"].as_array().unwrap().iter().flat_map(|g| g.as_array().unwrap().iter().map(|x| x.as_f64().unwrap())).sum() };
+    for (k, iters) in [(0, 4), (1, 8)] {
+        assert_eq!(modes[k]["iters"].as_u64(), Some(iters));
+        assert_eq!(modes[k]["run"]["vectors"].as_u64(), Some(40), "40 trace vectors PASSed");
+        assert!(modes[k]["label"].as_str().unwrap().contains("trace: 40 of"));
+    }
+    assert!(pj(0) < pj(1), "the scene's 4-iteration vectors cost less than its 8-iteration ones");
+    // A package of another configuration has no trace there: named, before any work.
+    let other = small(Arch::Pipelined, Gating::None, &dir);
+    let e = run(&["report", "power", "--package", other.dir.to_str().unwrap(), "--trace", trace.to_str().unwrap(), "--build", work.to_str().unwrap()], None);
+    let err = String::from_utf8_lossy(&e.stderr);
+    assert!(!e.status.success() && err.contains("no trace of package p6_pipelined_none"), "{err}");
 }
