@@ -131,8 +131,8 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 "clock", "flop internal", "comb internal", "net switching", "leakage", "MACs performed / total", "cycles", "toggles per result",
             ]);
             for (r, _) in &results {
-                // CORDIC: against the full iterations; texture: against trilinear.
-                let full = if r.unit == "pixel" { r.modes.first() } else { r.full() };
+                // CORDIC: against the full iterations; texture: against the trilinear mode.
+                let full = if r.unit == "pixel" { r.modes.iter().find(|m| !m.dvs) } else { r.full() };
                 let (full, full_nf) = full.map(|m| m.per_vector()).unwrap_or((0.0, 0.0));
                 for m in &r.modes {
                     let (e, nf) = m.per_vector();
@@ -162,7 +162,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 }
             }
             // Texture reductions: a reduced unit against the unreduced one on the same beats.
-            let mut red = Table::new(&["reduced package", "against", "mode", "MACs removed", "energy saved", "saved / removed"]);
+            let mut red = Table::new(&["reduced package", "against", "mode", "MACs removed", "energy saved", "saved / removed", "pays (saves >= 2/3 of its MAC share)"]);
             for (r, _) in results.iter().filter(|(r, _)| r.unit == "pixel") {
                 for (b, _) in results.iter().filter(|(b, _)| b.unit == "pixel" && b.package != r.package) {
                     for (m, mb) in r.modes.iter().zip(&b.modes) {
@@ -172,7 +172,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                         }
                         let removed = 1.0 - p as f64 / t as f64;
                         let saved = 1.0 - m.per_vector().0 / mb.per_vector().0;
-                        red.push(vec![r.package.clone(), b.package.clone(), m.label.clone(), format!("{:.1}%", 100.0 * removed), format!("{:.1}%", 100.0 * saved), format!("{:.2}", saved / removed)]);
+                        red.push(vec![r.package.clone(), b.package.clone(), m.label.clone(), format!("{:.1}%", 100.0 * removed), format!("{:.1}%", 100.0 * saved), format!("{:.2}", saved / removed), if saved >= 2.0 / 3.0 * removed { "yes".into() } else if saved <= 0.0 { "no: costs more than it saves (its merge and threshold logic and registers switch on every pixel)".into() } else { "no: its own logic and registers eat the saving".into() }]);
                     }
                 }
             }
