@@ -1,6 +1,29 @@
 //! Two's-complement fixed-point primitives shared by the models, written exactly as the
 //! hardware computes them: modular words of a given width, arithmetic right shifts,
-//! conditional negation by XOR plus carry-in, and carry-save (3:2 and 4:2) compressors.
+//! conditional negation by XOR plus carry-in, carry-save (3:2 and 4:2) compressors, and the
+//! rounding modes. This module uses no other module of the crate.
+
+use serde::{Deserialize, Serialize};
+
+/// Rounding of a value to fewer fraction bits (a result to its output width).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rounding {
+    Truncate,
+    HalfUp,
+    HalfEven,
+}
+
+/// Rounding of a datapath's internal right shifts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShiftRounding {
+    Truncate,
+    HalfUp,
+}
+
+crate::str_enum!(Rounding { Truncate = "truncate", HalfUp = "half-up", HalfEven = "half-even" });
+crate::str_enum!(ShiftRounding { Truncate = "truncate", HalfUp = "half-up" });
 
 /// Sign-extend the low `bits` bits of `v` (that is, reduce `v` modulo 2^bits into the signed
 /// range), as a `bits`-wide register holds it.
@@ -63,8 +86,7 @@ pub fn compress4(a: i64, b: i64, c: i64, d: i64, cin0: bool, cin1: bool, bits: u
 
 /// Round a value with `drop` fraction bits too many: truncate, half-up or half-even.
 #[inline(always)]
-pub fn round_drop(v: i64, drop: u32, mode: crate::cordic::Rounding) -> i64 {
-    use crate::cordic::Rounding;
+pub fn round_drop(v: i64, drop: u32, mode: Rounding) -> i64 {
     if drop == 0 {
         return v;
     }
@@ -91,7 +113,6 @@ pub fn saturate(v: i64, bits: u32) -> i64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cordic::Rounding;
     use proptest::prelude::*;
 
     proptest! {

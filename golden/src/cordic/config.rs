@@ -16,26 +16,12 @@ pub enum AdderStyle {
     Redundant,
 }
 
-/// Rounding of the final result from F internal fraction bits to W - 1 output bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Rounding {
-    Truncate,
-    HalfUp,
-    HalfEven,
-}
-
-/// Rounding of the internal right shifts of the datapath.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ShiftRounding {
-    Truncate,
-    HalfUp,
-}
+/// The rounding modes are the fixed-point primitives' ([`crate::fixed`]); the CORDIC's
+/// configuration names them: `rounding` of the final result from F internal fraction bits to
+/// W - 1 output bits, `shift_rounding` of the datapath's internal right shifts.
+pub use crate::fixed::{Rounding, ShiftRounding};
 
 str_enum!(AdderStyle { Tree = "tree", Compressor = "compressor", Redundant = "redundant" });
-str_enum!(Rounding { Truncate = "truncate", HalfUp = "half-up", HalfEven = "half-even" });
-str_enum!(ShiftRounding { Truncate = "truncate", HalfUp = "half-up" });
 str_enum!(Preset { Paper = "paper", Accurate = "accurate" });
 
 /// The named configurations.
