@@ -46,10 +46,11 @@ fn small_width_tree_exhaustive_with_yosys() {
     assert!(out.contains("yosys:"), "{out}");
 }
 
+/// (Yosys on the compressor adder: `clock_gated_cores_with_yosys`, W = 8, R = 2.)
 #[test]
-fn width_8_rom_2_compressor_with_yosys() {
+fn width_8_rom_2_compressor_truncated() {
     verify(
-        &["cordic", "--width", "8", "--iterations", "9", "--guard-bits", "3", "--angle-bits", "10", "--rom-iterations", "2", "--adder", "compressor", "--rounding", "truncate", "--count", "50000"],
+        &["cordic", "--width", "8", "--iterations", "9", "--guard-bits", "3", "--angle-bits", "10", "--rom-iterations", "2", "--adder", "compressor", "--rounding", "truncate", "--count", "50000", "--no-synth"],
         "rtl-w8",
     );
 }
