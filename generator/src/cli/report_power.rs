@@ -71,15 +71,33 @@ fn paper_ratio(iters: u32) -> Option<f64> {
     PAPER_TABLE_3.iter().find(|(i, _)| *i == iters).map(|(_, e)| e / full)
 }
 
-pub fn report(a: &ReportPower) -> Result<ExitCode> {
-    let root = std::env::current_dir()?;
-    let liberty = match &a.liberty {
+/// The liberty of a power command: the flag, or the default library.
+pub(crate) fn liberty(flag: &Option<PathBuf>) -> Result<PathBuf> {
+    let liberty = match flag {
         Some(l) => l.clone(),
-        None => testbench::power::default_liberty(&root).context(
+        None => testbench::power::default_liberty(&std::env::current_dir()?).context(
             "no liberty file: install the OSU 0.18 um cells with scripts/install-osu018 (or scripts/test), or give --liberty FILE",
         )?,
     };
     anyhow::ensure!(liberty.is_file(), "invalid parameter `liberty`: {} is not a file", liberty.display());
+    Ok(liberty)
+}
+
+/// A progress line on stderr with the seconds since `t0`: rewritten in place on a terminal,
+/// one line per step otherwise (logs).
+pub(crate) fn stage_progress(t0: Instant) -> impl Fn(&str) {
+    let tty = std::io::stderr().is_terminal();
+    move |s: &str| {
+        if tty {
+            eprint!("\r\x1b[2K[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
+        } else {
+            eprintln!("[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
+        }
+    }
+}
+
+pub fn report(a: &ReportPower) -> Result<ExitCode> {
+    let liberty = liberty(&a.liberty)?;
     let dirs: Vec<PathBuf> = if a.packages.is_empty() {
         crate::presets::POWER_PRESETS.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect()
     } else {
@@ -91,13 +109,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
     };
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
-    let progress = |s: &str| {
-        if tty {
-            eprint!("\r\x1b[2K[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
-        } else {
-            eprintln!("[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
-        }
-    };
+    let progress = stage_progress(t0);
     let mut results: Vec<(PackagePower, f64)> = Vec::new();
     for d in &dirs {
         let pkg = Package::open(d)?;

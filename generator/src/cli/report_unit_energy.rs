@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 
 use super::table::Table;
@@ -38,12 +38,7 @@ pub struct ReportUnitEnergy {
 }
 
 pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
-    let root = std::env::current_dir()?;
-    let liberty = match &a.liberty {
-        Some(l) => l.clone(),
-        None => testbench::power::default_liberty(&root).context("no liberty file: install the OSU 0.18 um cells with scripts/install-osu018, or give --liberty FILE")?,
-    };
-    anyhow::ensure!(liberty.is_file(), "invalid parameter `liberty`: {} is not a file", liberty.display());
+    let liberty = super::report_power::liberty(&a.liberty)?;
     let texture = match &a.texture {
         Some(t) => t.clone(),
         None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE)?,
@@ -54,13 +49,7 @@ pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
     }
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
-    let progress = |s: &str| {
-        if tty {
-            eprint!("\r\x1b[2K[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
-        } else {
-            eprintln!("[{:>5.0} s] {s}", t0.elapsed().as_secs_f64());
-        }
-    };
+    let progress = super::report_power::stage_progress(t0);
     let settings = Settings { liberty: &liberty, texture: &texture, vectors: a.vectors, beats: a.beats, seed: a.seed, build: &a.build, command };
     let (u, _) = measure_units(&settings, &progress)?;
     if tty {
