@@ -65,41 +65,53 @@ enum Bucket {
     Texture(FilterUnit, Vec<Beat>),
 }
 
+/// A unit's mode in a trace: the CORDIC's iterations, or the texture unit's filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum Mode {
+    Iters(u32),
+    Filter(&'static str),
+}
+
 /// Collects the traces of rendered frames.
 #[derive(Default)]
 pub struct Recorder {
     /// (core, config hash, mode) -> the unit, its work, the objects.
-    buckets: BTreeMap<(String, String, String), (Bucket, Vec<String>)>,
+    buckets: BTreeMap<(&'static str, String, Mode), (Bucket, Vec<String>)>,
 }
 
 impl Recorder {
-    /// Add one frame rendered with tracing; `scene` is the scene as drawn (for the adaptive
-    /// renderer, the adapted one: the modes the controller chose).
+    /// The bucket of `key` (made by `new` the first time), with `object` among its senders.
+    fn bucket(&mut self, key: (&'static str, String, Mode), object: &str, new: impl FnOnce() -> Bucket) -> &mut Bucket {
+        let e = self.buckets.entry(key).or_insert_with(|| (new(), Vec::new()));
+        if !e.1.iter().any(|n| n == object) {
+            e.1.push(object.to_string());
+        }
+        &mut e.0
+    }
+
+    /// Add one frame rendered with tracing. `scene` holds the objects' units (for the
+    /// adaptive renderer the scene as loaded: the controller changes modes, not units); the
+    /// modes are the frame's (the iterations each CORDIC input carries, the filter each
+    /// object ran).
     pub fn add(&mut self, scene: &Scene, frame: &RenderedFrame) -> Result<()> {
         anyhow::ensure!(frame.traces.len() == scene.objects.len(), "the frame was rendered without tracing");
         for ((o, rep), tr) in scene.objects.iter().zip(&frame.objects).zip(&frame.traces) {
             if !tr.cordic.is_empty() {
-                let (interp, iters) = o.cordic.as_ref().context("a CORDIC trace from an object without a CORDIC")?;
+                let (interp, _) = o.cordic.as_ref().context("a CORDIC trace from an object without a CORDIC")?;
                 let core = interp.cordic();
-                let key = ("cordic".to_string(), core.config().hash(), format!("{iters:02} iterations"));
-                let e = self.buckets.entry(key).or_insert_with(|| (Bucket::Cordic(core.clone(), Vec::new()), Vec::new()));
-                if let Bucket::Cordic(_, v) = &mut e.0 {
-                    v.extend_from_slice(&tr.cordic);
-                }
-                if !e.1.contains(&o.name) {
-                    e.1.push(o.name.clone());
+                let hash = core.config().hash();
+                for run in tr.cordic.chunk_by(|a, b| a.iters == b.iters) {
+                    if let Bucket::Cordic(_, v) = self.bucket(("cordic", hash.clone(), Mode::Iters(run[0].iters)), &o.name, || Bucket::Cordic(core.clone(), Vec::new())) {
+                        v.extend_from_slice(run);
+                    }
                 }
             }
             if !tr.texture.is_empty() {
                 let (_, sampler) = o.material.texture.as_ref().context("a texture trace from an object without a texture")?;
                 let filter = rep.filter.unwrap_or(sampler.filter);
-                let key = ("texture".to_string(), sampler.unit.config().hash(), filter.name().to_string());
-                let e = self.buckets.entry(key).or_insert_with(|| (Bucket::Texture(sampler.unit.clone(), Vec::new()), Vec::new()));
-                if let Bucket::Texture(_, v) = &mut e.0 {
+                let key = ("texture", sampler.unit.config().hash(), Mode::Filter(filter.name()));
+                if let Bucket::Texture(_, v) = self.bucket(key, &o.name, || Bucket::Texture(sampler.unit.clone(), Vec::new())) {
                     v.extend(Beat::stream(&tr.texture, filter));
-                }
-                if !e.1.contains(&o.name) {
-                    e.1.push(o.name.clone());
                 }
             }
         }
@@ -112,18 +124,19 @@ impl Recorder {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let mut entries = Vec::new();
         for ((core, hash, mode), (bucket, objects)) in &self.buckets {
-            let (file, vf, results, iters, config) = match bucket {
-                Bucket::Cordic(c, inputs) => {
-                    let iters = inputs[0].iters;
-                    (format!("cordic-{hash}-iters{iters}.hex"), vc::file(c, inputs, 0), inputs.len() as u64, Some(iters), serde_json::to_value(c.config())?)
-                }
+            let (label, iters) = match *mode {
+                Mode::Iters(i) => (format!("{i} iterations"), Some(i)),
+                Mode::Filter(f) => (f.to_string(), None),
+            };
+            let (file, vf, results, config) = match bucket {
+                Bucket::Cordic(c, inputs) => (format!("cordic-{hash}-iters{}.hex", inputs[0].iters), vc::file(c, inputs, 0), inputs.len() as u64, serde_json::to_value(c.config())?),
                 Bucket::Texture(u, beats) => {
                     let px = beats.iter().map(|b| b.pixels() as u64).sum();
-                    (format!("texture-{hash}-{mode}.hex"), vt::file(u, beats, 0), px, None, serde_json::to_value(u.config())?)
+                    (format!("texture-{hash}-{label}.hex"), vt::file(u, beats, 0), px, serde_json::to_value(u.config())?)
                 }
             };
             vf.write(&dir.join(&file))?;
-            entries.push(TraceEntry { core: core.clone(), config_hash: hash.clone(), config, mode: mode.trim_start_matches('0').to_string(), iters, file, vectors: vf.vectors.len() as u64, results, objects: objects.clone() });
+            entries.push(TraceEntry { core: core.to_string(), config_hash: hash.clone(), config, mode: label, iters, file, vectors: vf.vectors.len() as u64, results, objects: objects.clone() });
         }
         let m = Manifest { scene: scene.to_string(), frames, adaptive, entries };
         testbench::files::write_atomic(&dir.join(MANIFEST), (serde_json::to_string_pretty(&m)? + "\n").as_bytes())?;
@@ -163,9 +176,13 @@ pub fn keep(n: usize, max: usize) -> Vec<std::ops::Range<usize>> {
 pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec<Workload>> {
     anyhow::ensure!(max > 0, "invalid parameter `vectors`: 0");
     let m = read_manifest(dir)?;
-    let (hash, signed): (String, &[bool]) = match pkg.core.as_str() {
-        "cordic" => (crate::power::package_core(pkg)?.config().hash(), &vc::SIGNED),
-        "texture" => (crate::power::package_filter(pkg)?.config().hash(), &vt::SIGNED),
+    // The texture unit decodes its lines back into beats (pixels and MAC counts).
+    let (hash, signed, unit): (String, &[bool], Option<FilterUnit>) = match pkg.core.as_str() {
+        "cordic" => (crate::power::package_core(pkg)?.config().hash(), &vc::SIGNED, None),
+        "texture" => {
+            let u = crate::power::package_filter(pkg)?;
+            (u.config().hash(), &vt::SIGNED, Some(u))
+        }
         other => bail!("{}: the power workloads are defined for CORDIC and texture packages (this one is `{other}`)", pkg.dir.display()),
     };
     let mine: Vec<&TraceEntry> = m.entries.iter().filter(|e| e.core == pkg.core && e.config_hash == hash).collect();
@@ -190,14 +207,13 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
         } else {
             format!("{} (trace: {kept})", e.mode)
         };
-        let (outputs, macs, dvs) = if pkg.core == "texture" {
-            let unit = crate::power::package_filter(pkg)?;
+        let (outputs, macs, dvs) = if let Some(unit) = &unit {
             let mut ctr = golden::texture::FilterCounters::default();
             let mut px = 0;
             for (k, row) in sub.vectors.iter().enumerate() {
-                let b = vt::beat_of_row(&unit, row).with_context(|| format!("{}: vector {} is not a beat of this unit", path.display(), k + 1))?;
+                let b = vt::beat_of_row(unit, row).with_context(|| format!("{}: vector {} is not a beat of this unit", path.display(), k + 1))?;
                 px += b.pixels() as u64;
-                b.emulate(&unit, &mut ctr);
+                b.emulate(unit, &mut ctr);
             }
             (px, Some((ctr.macs_total, ctr.macs_performed)), e.mode == Filter::Bilinear.name())
         } else {

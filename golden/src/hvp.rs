@@ -290,27 +290,40 @@ pub struct Work {
 }
 
 impl EnergyModel {
+    /// The measured energy of the work's CORDIC vectors, pJ per vector and per adder unit,
+    /// or why the operation count applies.
+    fn cordic_measured(&self, w: &Work) -> Result<(f64, f64, &str), UnitSource> {
+        let (Some(m), Some((hash, iters))) = (&self.measured, &w.cordic_config) else { return Err(UnitSource::Ops) };
+        let c = m.cordic_of(hash).ok_or_else(|| UnitSource::NotMeasured { reason: format!("CORDIC configuration {hash} not measured") })?;
+        let pj = c.at(*iters).ok_or_else(|| UnitSource::NotMeasured { reason: format!("{iters} iterations outside the measured modes of {}", c.package) })?;
+        Ok((pj, m.adder_pj, &c.package))
+    }
+
+    /// The measured energy of the work's texture pixels in its mode (before the DVS supply
+    /// scaling), pJ per pixel and per adder unit, or why the operation count applies.
+    fn texture_measured(&self, w: &Work) -> Result<(f64, f64, &str), UnitSource> {
+        let (Some(m), Some((hash, _))) = (&self.measured, &w.texture_config) else { return Err(UnitSource::Ops) };
+        let t = m.texture_of(hash).ok_or_else(|| UnitSource::NotMeasured { reason: format!("texture unit configuration {hash} not measured") })?;
+        // Every sample of a trilinear-mode unit is a trilinear beat (one outside the mip
+        // range runs with LOD fraction 0); the DVS mode filters bilinear pairs.
+        Ok((if w.dvs { t.bilinear_pj } else { t.trilinear_pj }, m.adder_pj, &t.package))
+    }
+
+    fn source(r: Result<(f64, f64, &str), UnitSource>) -> UnitSource {
+        match r {
+            Ok((_, _, package)) => UnitSource::Measured { package: package.to_string() },
+            Err(s) => s,
+        }
+    }
+
     /// Where the CORDIC energy of some work comes from.
     pub fn cordic_source(&self, w: &Work) -> UnitSource {
-        match (&self.measured, &w.cordic_config) {
-            (None, _) | (_, None) => UnitSource::Ops,
-            (Some(m), Some((hash, iters))) => match m.cordic_of(hash) {
-                None => UnitSource::NotMeasured { reason: format!("CORDIC configuration {hash} not measured") },
-                Some(c) if c.at(*iters).is_none() => UnitSource::NotMeasured { reason: format!("{iters} iterations outside the measured modes of {}", c.package) },
-                Some(c) => UnitSource::Measured { package: c.package.clone() },
-            },
-        }
+        Self::source(self.cordic_measured(w))
     }
 
     /// Where the texture energy of some work comes from.
     pub fn texture_source(&self, w: &Work) -> UnitSource {
-        match (&self.measured, &w.texture_config) {
-            (None, _) | (_, None) => UnitSource::Ops,
-            (Some(m), Some((hash, _))) => match m.texture_of(hash) {
-                None => UnitSource::NotMeasured { reason: format!("texture unit configuration {hash} not measured") },
-                Some(t) => UnitSource::Measured { package: t.package.clone() },
-            },
-        }
+        Self::source(self.texture_measured(w))
     }
 
     /// Energy of some work.
@@ -320,12 +333,8 @@ impl EnergyModel {
         let lighting = w.lighting_evaluations as f64 * (4.0 * u.mul + 3.0 * u.add);
         let per_spec = if w.fast_phong { u.mul + 2.0 * u.add + u.div } else { w.shininess.log2().ceil().max(1.0) * u.mul };
         let specular = w.specular_evaluations as f64 * per_spec;
-        let measured_cordic = match (&self.measured, &w.cordic_config) {
-            (Some(m), Some((hash, iters))) => m.cordic_of(hash).and_then(|c| c.at(*iters)).map(|pj| w.cordic_vectors as f64 * pj / m.adder_pj * u.add),
-            _ => None,
-        };
-        let cordic = if let Some(e) = measured_cordic {
-            e
+        let cordic = if let Ok((pj, adder_pj, _)) = self.cordic_measured(w) {
+            w.cordic_vectors as f64 * pj / adder_pj * u.add
         } else if self.table_3 && w.cordic_vectors > 0 {
             let iters = w.cordic_iterations as f64 / w.cordic_vectors as f64;
             let ratio = Curve { points: vec![[6.0, 0.5 / 2.24], [8.0, 1.21 / 2.24], [10.0, 1.0]] }.eval(iters);
@@ -334,12 +343,8 @@ impl EnergyModel {
             w.cordic_iterations as f64 * self.cordic_additions_per_iteration * u.add
         };
         let normals = cordic + w.normalizations as f64 * (3.0 * u.mul + 4.0 * u.div + 2.0 * u.add);
-        let measured_tex = match (&self.measured, &w.texture_config) {
-            // Every sample of a trilinear-mode unit is a trilinear beat (one outside the mip
-            // range runs with LOD fraction 0); the DVS mode filters bilinear pairs.
-            (Some(m), Some((hash, samples))) => m.texture_of(hash).map(|t| *samples as f64 * if w.dvs { t.bilinear_pj } else { t.trilinear_pj } / m.adder_pj * u.add),
-            _ => None,
-        };
+        let samples = w.texture_config.as_ref().map_or(0, |t| t.1);
+        let measured_tex = self.texture_measured(w).ok().map(|(pj, adder_pj, _)| samples as f64 * pj / adder_pj * u.add);
         let tex = measured_tex.unwrap_or_else(|| w.macs_performed as f64 * (u.mul + u.add) + w.macs_to_add as f64 * u.add + w.blends as f64 * (2.0 * u.mul + u.add) + w.lerps as f64 * (u.mul + 2.0 * u.add));
         let texture = tex * if w.dvs { self.dvs_factor } else { 1.0 };
         Energy { dda, lighting, specular, normals, texture, total: dda + lighting + specular + normals + texture }

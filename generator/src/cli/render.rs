@@ -78,7 +78,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             let t = std::time::Instant::now();
             let r = golden::adaptive::render_adaptive_with(&scene, i, &mut cache, tracing);
             if tracing {
-                recorder.add(&golden::adaptive::adapt(&scene, i).0, &r.adaptive)?;
+                recorder.add(&scene, &r.adaptive)?;
             }
             for (k, o) in r.adaptive.objects.iter().enumerate() {
                 sources.add(&scene, k, o);
