@@ -56,7 +56,6 @@ pub fn measure_units(s: &Settings, progress: &dyn Fn(&str)) -> Result<(UnitEnerg
     anyhow::ensure!(s.vectors > 0, "invalid parameter `vectors`: 0");
     anyhow::ensure!(s.beats > 0, "invalid parameter `beats`: 0");
     let (cordic, textures) = crate::presets::unit_energy_packages();
-    let lib = testbench::power::Library::read(s.liberty)?;
     let mut results = Vec::new();
     let pdir = s.build.join("packages");
     let cpkg = package(&cordic, &pdir.join(&cordic.name))?;
@@ -87,7 +86,7 @@ pub fn measure_units(s: &Settings, progress: &dyn Fn(&str)) -> Result<(UnitEnerg
     let additions = golden::hvp::EnergyModel::default().cordic_additions_per_iteration;
     let u = UnitEnergies {
         command: s.command.clone(),
-        liberty: lib.name.clone(),
+        liberty: results[0].liberty.clone(),
         vectors: s.vectors,
         beats: s.beats,
         seed: s.seed,

@@ -457,12 +457,12 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
             let d = |g: [f64; 2], num: f64| -> [f64; 2] { [(g[0] * iw - num * grad[2][0]) / (iw * iw), (g[1] * iw - num * grad[2][1]) / (iw * iw)] };
             let (du, dv) = (d(grad[0], a[4]), d(grad[1], a[5]));
             let lod = Lod::Derivatives { ds_dx: du[0], dt_dx: dv[0], ds_dy: du[1], dt_dy: dv[1] };
-            if let Some(tr) = trace.as_deref_mut() {
-                if let Ok(f) = sampler.footprint(texture, u, v, lod) {
+            // Sampler::sample, with the footprint kept for the trace.
+            if let Ok(f) = sampler.footprint(texture, u, v, lod) {
+                if let Some(tr) = trace.as_deref_mut() {
                     tr.texture.push(f);
                 }
-            }
-            if let Ok(t) = sampler.sample(texture, u, v, lod, &mut ctr.filter) {
+                let t = sampler.filter_footprint(&f, &mut ctr.filter);
                 ctr.texture_samples += 1;
                 let max = ((1u32 << texture.bits) - 1) as f64;
                 let tc = if texture.channels == 1 { DVec3::splat(t[0] as f64 / max) } else { DVec3::new(t[0] as f64, t[1] as f64, t[2] as f64) / max };
