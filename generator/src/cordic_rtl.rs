@@ -55,6 +55,31 @@ pub enum Gating {
 
 golden::str_enum!(Gating { None = "none", Latch = "latch" });
 
+/// Where the pipelined core resolves (adds the carry-save pair, rounds, saturates) the state of
+/// a vector that runs fewer than N iterations.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+pub enum Resolve {
+    /// In the first stage the vector does not run, by a finish of that stage's own; the stages
+    /// after it carry the W-bit result (3W bits instead of the 6(W + G + 1)-bit state): the
+    /// lower modes switch far less, for one finish per stage more area.
+    #[default]
+    Early,
+    /// In the output stage only: every stage carries the finished state on (the smaller core).
+    Output,
+}
+
+golden::str_enum!(Resolve { Early = "early", Output = "output" });
+
+impl Resolve {
+    /// What a package's default name gets appended: `_ro` for `output`, nothing for the default.
+    pub fn name_suffix(self) -> &'static str {
+        match self {
+            Resolve::Early => "",
+            Resolve::Output => "_ro",
+        }
+    }
+}
+
 impl Gating {
     /// What a gated package's default name gets appended (`_cg`), nothing otherwise.
     pub fn name_suffix(self) -> &'static str {
@@ -91,6 +116,9 @@ pub struct CordicRtl {
     pub arch: Arch,
     pub name: String,
     pub gating: Gating,
+    /// Where the pipelined core resolves a vector that stops before the last stage (the
+    /// iterative core always resolves from its final-state register).
+    pub resolve: Resolve,
 }
 
 #[derive(Serialize)]
@@ -126,11 +154,15 @@ struct Stage {
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default() }
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
         CordicRtl { gating, ..self }
+    }
+
+    pub fn with_resolve(self, resolve: Resolve) -> CordicRtl {
+        CordicRtl { resolve, ..self }
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -166,9 +198,23 @@ impl CordicRtl {
     }
 
     /// Pipelined latency in cycles: the ROM stage, N - R iteration stages, the output stage.
+    /// The iterative core's latency at its most iterations is the same number.
     pub fn latency(&self) -> u32 {
         let c = self.core.config();
         c.iterations - c.rom_iterations + 2
+    }
+
+    /// The iterative core's cycles from a start to its result at `iters` (clamped to R..N as
+    /// the RTL does): the load, one per iteration R..iters-1, the resolve.
+    pub fn iterative_latency(&self, iters: u32) -> u32 {
+        self.iterative_interval(iters) + 1
+    }
+
+    /// The iterative core's cycles between starts of back-to-back vectors at `iters`: its
+    /// latency less the resolve cycle, in which the next vector loads.
+    pub fn iterative_interval(&self, iters: u32) -> u32 {
+        let c = self.core.config();
+        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1
     }
 
     /// Bits of the shift-amount ports (hold 2(N-1)).
@@ -191,8 +237,15 @@ impl CordicRtl {
             ("prescale c2, c1", format!("{}, {} (x 2^-{})", core.c2(), core.c1(), core.frac_bits())),
         ];
         match self.arch {
-            Arch::Pipelined => d.push(("latency", format!("{} cycles", self.latency()))),
-            Arch::Iterative => d.push(("cycles per vector", format!("iters - {} + 2", core.config().rom_iterations))),
+            Arch::Pipelined => {
+                d.push(("latency", format!("{} cycles", self.latency())));
+                d.push(("resolve", self.resolve.name().to_string()));
+            }
+            Arch::Iterative => {
+                let r = core.config().rom_iterations;
+                d.push(("latency", format!("iters - {r} + 2 cycles")));
+                d.push(("cycles per vector", format!("iters - {r} + 1")));
+            }
         }
         let bounds: Vec<String> =
             core.config().modes.iter().map(|&m| format!("{m}: {:.3}", core.bound(m).ulps)).collect();
@@ -258,6 +311,7 @@ impl CordicRtl {
         ctx.insert("shift_rounding", c.shift_rounding.name());
         ctx.insert("redundant", &redundant);
         ctx.insert("gated", &(self.gating == Gating::Latch));
+        ctx.insert("early", &(self.resolve == Resolve::Early));
         ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
         ctx.insert("words", &WORD_NAMES);
         let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
@@ -356,17 +410,27 @@ impl CordicRtl {
                         .iter()
                         .map(|p| format!("{p}{k}."))
                         .chain(["s", "o", "n"].iter().map(|p| format!("{p}{k}_")))
-                        .chain(["run_", "cont_", "ev_", "ea_", "t_neg_", "p_neg_", "rt_next_", "rp_next_", "gclk_v", "gclk_a"].iter().map(|p| format!("{p}{k}")))
+                        .chain(["fi", "q"].iter().map(|p| format!("{p}{k}_")))
+                        .chain(["u_fx_", "u_cg_r"].iter().map(|p| format!("{p}{k}{}", if *p == "u_fx_" { "_" } else { "." })))
+                        .chain(
+                            ["run_", "cont_", "ev_", "ea_", "ex_", "er_", "fin_", "t_neg_", "p_neg_", "rt_next_", "rp_next_", "gclk_v", "gclk_a", "gclk_r"]
+                                .iter()
+                                .map(|p| format!("{p}{k}")),
+                        )
                         .collect();
                     let ps: Vec<&str> = ps.iter().map(String::as_str).collect();
                     groups.push(g(format!("stage {k} (iteration {})", c.rom_iterations + k - 1), &ps, false));
                 }
-                groups.push(g("finish and output".into(), &["u_fin_", "f_", "x", "y", "z", "out_valid", "eo", "u_cg_o.", "gclk_o"], false));
+                groups.push(g("finish and output".into(), &["u_fin_", "q_", "f_", "x", "y", "z", "out_valid", "eo", "u_cg_o.", "gclk_o"], false));
             }
             Arch::Iterative => {
                 groups.push(g("ROM".into(), &["u_rom.", "rom_"], true));
-                groups.push(g("iteration stage".into(), &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "more", "u_cg_s.", "gclk_s", "es"], false));
-                groups.push(g("finish and output".into(), &["u_fin_", "f_", "fo_", "resolve", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
+                groups.push(g(
+                    "iteration stage".into(),
+                    &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "last", "has_iter", "running", "u_cg_s.", "gclk_s", "es"],
+                    false,
+                ));
+                groups.push(g("final state, finish and output".into(), &["u_fin_", "f_", "fin", "ef", "u_cg_f.", "gclk_f", "q_", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
             }
         }
         PowerSpec { keep, groups, unit: "vector".into() }
@@ -425,14 +489,18 @@ impl Emitter for CordicRtl {
             "top": self.name,
             "arch": self.arch.name(),
             "clock_gating": self.gating.name(),
+            "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,
             "ports": ports,
-            "latency": if self.arch == Arch::Pipelined { Some(self.latency()) } else { None },
+            "latency": match self.arch {
+                Arch::Pipelined => json!(self.latency()),
+                Arch::Iterative => json!(format!("iters - {} + 2", c.rom_iterations)),
+            },
             "cycles_per_vector": match self.arch {
                 Arch::Pipelined => "1".to_string(),
-                Arch::Iterative => format!("iters - {} + 2", c.rom_iterations),
+                Arch::Iterative => format!("iters - {} + 1", c.rom_iterations),
             },
             "rom": {
                 "entries": rom.entries().len(),

@@ -38,16 +38,17 @@ impl VinterpRtl {
     }
 
     /// Cycles from a step's issue to its vector: the pipelined CORDIC's latency, or the
-    /// iterative one's longest vector (N - R + 2).
+    /// iterative one's at its most iterations (N - R + 2).
     pub fn latency(&self) -> u32 {
         self.cordic().latency()
     }
 
-    /// Cycles per vector at most: 1 (pipelined) or N - R + 2 (iterative).
+    /// Cycles per vector at most: 1 (pipelined) or N - R + 1 (iterative: a step is issued in
+    /// the CORDIC's resolve cycle).
     pub fn cycles_per_vector(&self) -> u32 {
         match self.arch {
             Arch::Pipelined => 1,
-            Arch::Iterative => self.cordic().latency(),
+            Arch::Iterative => self.cordic().iterative_interval(self.interp.config().cordic.iterations),
         }
     }
 

@@ -82,4 +82,16 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("rom-iterations"), "{err}");
     assert!(!bad.exists());
+    // --resolve is the pipelined core's: named in the error for the iterative one.
+    let o = run(&["generate", "cordic", "--width", "8", "--arch", "iterative", "--resolve", "output", "--out", bad.to_str().unwrap()], None);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`resolve`"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!bad.exists());
+    // The pipelined core records where it resolves, and the non-default choice names the package.
+    let ro = d.join("ro");
+    let o = run(&["generate", "cordic", "--width", "8", "--resolve", "output", "--out", ro.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let params: serde_json::Value = serde_json::from_slice(&tree(&ro)["params.json"]).unwrap();
+    assert_eq!(params["resolve"], "output");
+    assert!(params["name"].as_str().unwrap().ends_with("_ro"), "{}", params["name"]);
 }

@@ -9,7 +9,7 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{root, run, scratch};
-use generator::cordic_rtl::{Arch, CordicRtl, Gating};
+use generator::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use generator::package::{package_with_testbench, write_package};
 use generator::power::{cordic_workloads, measure, Activity, PackagePower};
 use golden::cordic::{Cordic, CordicParams};
@@ -20,10 +20,14 @@ fn liberty() -> PathBuf {
 }
 
 fn small(arch: Arch, gating: Gating, dir: &Path) -> Package {
+    small_resolved(arch, gating, Resolve::default(), dir)
+}
+
+fn small_resolved(arch: Arch, gating: Gating, resolve: Resolve, dir: &Path) -> Package {
     let (cfg, _) = CordicParams { width: Some(6), modes: Some(vec![4, 8]), ..Default::default() }.resolve().unwrap();
     let core = Cordic::new(cfg).unwrap();
-    let name = format!("p6_{}_{}", arch.name(), gating.name());
-    let rtl = CordicRtl::new(core, arch, name.clone()).with_gating(gating);
+    let name = format!("p6_{}_{}_{}", arch.name(), gating.name(), resolve.name());
+    let rtl = CordicRtl::new(core, arch, name.clone()).with_gating(gating).with_resolve(resolve);
     let out = dir.join(&name);
     write_package(&out, &package_with_testbench(&rtl).unwrap()).unwrap();
     Package::open(&out).unwrap()
@@ -78,16 +82,26 @@ fn pipelined_core_energy_adds_up_rises_with_activity_and_falls_with_the_mode() {
 }
 
 #[test]
-fn clock_gating_and_the_iterative_core_save_in_lower_modes() {
+fn clock_gating_the_iterative_core_and_early_resolve_save_in_lower_modes() {
     let dir = scratch("power-gated");
-    for (arch, gating) in [(Arch::Pipelined, Gating::Latch), (Arch::Iterative, Gating::None), (Arch::Iterative, Gating::Latch)] {
-        let pkg = small(arch, gating, &dir);
+    let mut ratio = Vec::new();
+    for (arch, gating, resolve) in [
+        (Arch::Pipelined, Gating::Latch, Resolve::Early),
+        (Arch::Pipelined, Gating::Latch, Resolve::Output),
+        (Arch::Iterative, Gating::None, Resolve::Early),
+        (Arch::Iterative, Gating::Latch, Resolve::Early),
+    ] {
+        let pkg = small_resolved(arch, gating, resolve, &dir);
         let p = measure_modes(&pkg, &dir.join("work"), Activity::Random);
         check_sums(&p);
-        let (r4, _) = per_vector(&p, 4);
-        let (r8, _) = per_vector(&p, 8);
+        let (r4, r4_nf) = per_vector(&p, 4);
+        let (r8, r8_nf) = per_vector(&p, 8);
         assert!(r4 < 0.75 * r8, "{}: 4 iterations {r4:.1} pJ against 8: {r8:.1} pJ", p.package);
+        ratio.push(r4_nf / r8_nf);
     }
+    // Resolving a vector in the first stage it does not run, and carrying its W-bit result
+    // instead of its state, saves in the lower mode what carrying the state costs.
+    assert!(ratio[0] < ratio[1] - 0.03, "4 / 8 without the front end: early resolve {:.3}, output {:.3}", ratio[0], ratio[1]);
 }
 
 /// The package `agr generate cordic --width 6` writes (modes: 8), which a scene's

@@ -56,9 +56,9 @@ fn width_8_rom_2_compressor_truncated() {
 }
 
 #[test]
-fn width_12_rom_5_redundant_half_even_rounded_shifts() {
+fn width_12_rom_5_redundant_half_even_rounded_shifts_resolved_at_the_output() {
     verify(
-        &["cordic", "--width", "12", "--rom-iterations", "5", "--adder", "redundant", "--rounding", "half-even", "--shift-rounding", "half-up", "--count", "50000", "--no-synth"],
+        &["cordic", "--width", "12", "--rom-iterations", "5", "--adder", "redundant", "--rounding", "half-even", "--shift-rounding", "half-up", "--resolve", "output", "--count", "50000", "--no-synth"],
         "rtl-w12",
     );
 }

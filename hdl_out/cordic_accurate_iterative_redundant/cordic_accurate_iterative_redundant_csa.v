@@ -22,7 +22,8 @@
 //   iters-bits         = 5
 //   rom                = 512 entries x 6 words x 28 bits = 86016 bits
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
-//   cycles per vector  = iters - 4 + 2
+//   latency            = iters - 4 + 2 cycles
+//   cycles per vector  = iters - 4 + 1
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

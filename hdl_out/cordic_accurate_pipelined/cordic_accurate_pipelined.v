@@ -23,6 +23,7 @@
 //   rom                = 512 entries x 6 words x 28 bits = 86016 bits
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = 16 cycles
+//   resolve            = early
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none
@@ -40,9 +41,13 @@
 // 4..17; the output stage resolves, rounds and saturates.
 // Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
 // residual and iters registers load only when the vector also runs the next stage (they hold
-// otherwise); a stage at or above the vector's iters does not run: its x, y, z registers carry
-// the finished result on to the output stage, with its rotate operands isolated (forced to 0)
-// so that nothing switches on them.
+// otherwise). A stage at or above the vector's iters does not run: its rotate operands are
+// isolated (forced to 0) so that nothing switches on them.
+// Early resolve (--resolve early): a stage's x, y, z registers load only when the vector runs
+// the stage; the first stage a vector does not run resolves, rounds and saturates its final
+// state (its own finish, whose operands are isolated for the other vectors) into a 48-bit
+// result register, and the stages after it carry those 48 bits on to the output instead of
+// the 84-bit state.
 module cordic_accurate_pipelined (
     input  wire        clk,
     input  wire        rst,
@@ -146,6 +151,9 @@ module cordic_accurate_pipelined (
         .v(o1_v), .v_next(n1_v),
         .w(o1_w), .w_next(n1_w));
     reg        s1_valid;
+    // s1_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s1_res_x, _y, _z.
+    reg        s1_state;
     // s1_live: the vector runs iteration 5 (stage 2).
     reg        s1_live;
     reg [4:0] s1_iters;
@@ -164,18 +172,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s1_valid <= 1'b0;
+            s1_state <= 1'b0;
             s1_live <= 1'b0;
         end else if (ce) begin
             s1_valid <= s0_valid;
+            s1_state <= run_1;
             s1_live <= s0_valid & cont_1;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_1 = ev_1 & run_1;
     always @(posedge clk) begin
-        if (ev_1) begin
-            s1_x <= run_1 ? n1_x : s0_x;
-            s1_y <= run_1 ? n1_y : s0_y;
-            s1_z <= run_1 ? n1_z : s0_z;
+        if (ex_1) begin
+            s1_x <= n1_x;
+            s1_y <= n1_y;
+            s1_z <= n1_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 0, or stage 0 holds it: iters <= 4), carried on when it was resolved before.
+    wire fin_1 = s0_valid & ~run_1;
+    wire [27:0] fi1_x = s0_x & { 28{fin_1} };
+    wire [15:0] q1_x;
+    cordic_accurate_pipelined_finish u_fx_1_x (.v(fi1_x), .y(q1_x));
+    reg [15:0] s1_res_x;
+    wire [27:0] fi1_y = s0_y & { 28{fin_1} };
+    wire [15:0] q1_y;
+    cordic_accurate_pipelined_finish u_fx_1_y (.v(fi1_y), .y(q1_y));
+    reg [15:0] s1_res_y;
+    wire [27:0] fi1_z = s0_z & { 28{fin_1} };
+    wire [15:0] q1_z;
+    cordic_accurate_pipelined_finish u_fx_1_z (.v(fi1_z), .y(q1_z));
+    reg [15:0] s1_res_z;
+    wire er_1 = ev_1 & ~run_1;
+    always @(posedge clk) begin
+        if (er_1) begin
+            s1_res_x <= q1_x;
+            s1_res_y <= q1_y;
+            s1_res_z <= q1_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -222,6 +256,9 @@ module cordic_accurate_pipelined (
         .v(o2_v), .v_next(n2_v),
         .w(o2_w), .w_next(n2_w));
     reg        s2_valid;
+    // s2_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s2_res_x, _y, _z.
+    reg        s2_state;
     // s2_live: the vector runs iteration 6 (stage 3).
     reg        s2_live;
     reg [4:0] s2_iters;
@@ -240,18 +277,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s2_valid <= 1'b0;
+            s2_state <= 1'b0;
             s2_live <= 1'b0;
         end else if (ce) begin
             s2_valid <= s1_valid;
+            s2_state <= run_2;
             s2_live <= s1_valid & cont_2;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_2 = ev_2 & run_2;
     always @(posedge clk) begin
-        if (ev_2) begin
-            s2_x <= run_2 ? n2_x : s1_x;
-            s2_y <= run_2 ? n2_y : s1_y;
-            s2_z <= run_2 ? n2_z : s1_z;
+        if (ex_2) begin
+            s2_x <= n2_x;
+            s2_y <= n2_y;
+            s2_z <= n2_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 1), carried on when it was resolved before.
+    wire fin_2 = s1_valid & ~run_2 & s1_state;
+    wire [27:0] fi2_x = s1_x & { 28{fin_2} };
+    wire [15:0] q2_x;
+    cordic_accurate_pipelined_finish u_fx_2_x (.v(fi2_x), .y(q2_x));
+    reg [15:0] s2_res_x;
+    wire [27:0] fi2_y = s1_y & { 28{fin_2} };
+    wire [15:0] q2_y;
+    cordic_accurate_pipelined_finish u_fx_2_y (.v(fi2_y), .y(q2_y));
+    reg [15:0] s2_res_y;
+    wire [27:0] fi2_z = s1_z & { 28{fin_2} };
+    wire [15:0] q2_z;
+    cordic_accurate_pipelined_finish u_fx_2_z (.v(fi2_z), .y(q2_z));
+    reg [15:0] s2_res_z;
+    wire er_2 = ev_2 & ~run_2;
+    always @(posedge clk) begin
+        if (er_2) begin
+            s2_res_x <= fin_2 ? q2_x : s1_res_x;
+            s2_res_y <= fin_2 ? q2_y : s1_res_y;
+            s2_res_z <= fin_2 ? q2_z : s1_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -298,6 +361,9 @@ module cordic_accurate_pipelined (
         .v(o3_v), .v_next(n3_v),
         .w(o3_w), .w_next(n3_w));
     reg        s3_valid;
+    // s3_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s3_res_x, _y, _z.
+    reg        s3_state;
     // s3_live: the vector runs iteration 7 (stage 4).
     reg        s3_live;
     reg [4:0] s3_iters;
@@ -316,18 +382,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s3_valid <= 1'b0;
+            s3_state <= 1'b0;
             s3_live <= 1'b0;
         end else if (ce) begin
             s3_valid <= s2_valid;
+            s3_state <= run_3;
             s3_live <= s2_valid & cont_3;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_3 = ev_3 & run_3;
     always @(posedge clk) begin
-        if (ev_3) begin
-            s3_x <= run_3 ? n3_x : s2_x;
-            s3_y <= run_3 ? n3_y : s2_y;
-            s3_z <= run_3 ? n3_z : s2_z;
+        if (ex_3) begin
+            s3_x <= n3_x;
+            s3_y <= n3_y;
+            s3_z <= n3_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 2), carried on when it was resolved before.
+    wire fin_3 = s2_valid & ~run_3 & s2_state;
+    wire [27:0] fi3_x = s2_x & { 28{fin_3} };
+    wire [15:0] q3_x;
+    cordic_accurate_pipelined_finish u_fx_3_x (.v(fi3_x), .y(q3_x));
+    reg [15:0] s3_res_x;
+    wire [27:0] fi3_y = s2_y & { 28{fin_3} };
+    wire [15:0] q3_y;
+    cordic_accurate_pipelined_finish u_fx_3_y (.v(fi3_y), .y(q3_y));
+    reg [15:0] s3_res_y;
+    wire [27:0] fi3_z = s2_z & { 28{fin_3} };
+    wire [15:0] q3_z;
+    cordic_accurate_pipelined_finish u_fx_3_z (.v(fi3_z), .y(q3_z));
+    reg [15:0] s3_res_z;
+    wire er_3 = ev_3 & ~run_3;
+    always @(posedge clk) begin
+        if (er_3) begin
+            s3_res_x <= fin_3 ? q3_x : s2_res_x;
+            s3_res_y <= fin_3 ? q3_y : s2_res_y;
+            s3_res_z <= fin_3 ? q3_z : s2_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -374,6 +466,9 @@ module cordic_accurate_pipelined (
         .v(o4_v), .v_next(n4_v),
         .w(o4_w), .w_next(n4_w));
     reg        s4_valid;
+    // s4_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s4_res_x, _y, _z.
+    reg        s4_state;
     // s4_live: the vector runs iteration 8 (stage 5).
     reg        s4_live;
     reg [4:0] s4_iters;
@@ -392,18 +487,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s4_valid <= 1'b0;
+            s4_state <= 1'b0;
             s4_live <= 1'b0;
         end else if (ce) begin
             s4_valid <= s3_valid;
+            s4_state <= run_4;
             s4_live <= s3_valid & cont_4;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_4 = ev_4 & run_4;
     always @(posedge clk) begin
-        if (ev_4) begin
-            s4_x <= run_4 ? n4_x : s3_x;
-            s4_y <= run_4 ? n4_y : s3_y;
-            s4_z <= run_4 ? n4_z : s3_z;
+        if (ex_4) begin
+            s4_x <= n4_x;
+            s4_y <= n4_y;
+            s4_z <= n4_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 3), carried on when it was resolved before.
+    wire fin_4 = s3_valid & ~run_4 & s3_state;
+    wire [27:0] fi4_x = s3_x & { 28{fin_4} };
+    wire [15:0] q4_x;
+    cordic_accurate_pipelined_finish u_fx_4_x (.v(fi4_x), .y(q4_x));
+    reg [15:0] s4_res_x;
+    wire [27:0] fi4_y = s3_y & { 28{fin_4} };
+    wire [15:0] q4_y;
+    cordic_accurate_pipelined_finish u_fx_4_y (.v(fi4_y), .y(q4_y));
+    reg [15:0] s4_res_y;
+    wire [27:0] fi4_z = s3_z & { 28{fin_4} };
+    wire [15:0] q4_z;
+    cordic_accurate_pipelined_finish u_fx_4_z (.v(fi4_z), .y(q4_z));
+    reg [15:0] s4_res_z;
+    wire er_4 = ev_4 & ~run_4;
+    always @(posedge clk) begin
+        if (er_4) begin
+            s4_res_x <= fin_4 ? q4_x : s3_res_x;
+            s4_res_y <= fin_4 ? q4_y : s3_res_y;
+            s4_res_z <= fin_4 ? q4_z : s3_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -450,6 +571,9 @@ module cordic_accurate_pipelined (
         .v(o5_v), .v_next(n5_v),
         .w(o5_w), .w_next(n5_w));
     reg        s5_valid;
+    // s5_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s5_res_x, _y, _z.
+    reg        s5_state;
     // s5_live: the vector runs iteration 9 (stage 6).
     reg        s5_live;
     reg [4:0] s5_iters;
@@ -468,18 +592,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s5_valid <= 1'b0;
+            s5_state <= 1'b0;
             s5_live <= 1'b0;
         end else if (ce) begin
             s5_valid <= s4_valid;
+            s5_state <= run_5;
             s5_live <= s4_valid & cont_5;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_5 = ev_5 & run_5;
     always @(posedge clk) begin
-        if (ev_5) begin
-            s5_x <= run_5 ? n5_x : s4_x;
-            s5_y <= run_5 ? n5_y : s4_y;
-            s5_z <= run_5 ? n5_z : s4_z;
+        if (ex_5) begin
+            s5_x <= n5_x;
+            s5_y <= n5_y;
+            s5_z <= n5_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 4), carried on when it was resolved before.
+    wire fin_5 = s4_valid & ~run_5 & s4_state;
+    wire [27:0] fi5_x = s4_x & { 28{fin_5} };
+    wire [15:0] q5_x;
+    cordic_accurate_pipelined_finish u_fx_5_x (.v(fi5_x), .y(q5_x));
+    reg [15:0] s5_res_x;
+    wire [27:0] fi5_y = s4_y & { 28{fin_5} };
+    wire [15:0] q5_y;
+    cordic_accurate_pipelined_finish u_fx_5_y (.v(fi5_y), .y(q5_y));
+    reg [15:0] s5_res_y;
+    wire [27:0] fi5_z = s4_z & { 28{fin_5} };
+    wire [15:0] q5_z;
+    cordic_accurate_pipelined_finish u_fx_5_z (.v(fi5_z), .y(q5_z));
+    reg [15:0] s5_res_z;
+    wire er_5 = ev_5 & ~run_5;
+    always @(posedge clk) begin
+        if (er_5) begin
+            s5_res_x <= fin_5 ? q5_x : s4_res_x;
+            s5_res_y <= fin_5 ? q5_y : s4_res_y;
+            s5_res_z <= fin_5 ? q5_z : s4_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -526,6 +676,9 @@ module cordic_accurate_pipelined (
         .v(o6_v), .v_next(n6_v),
         .w(o6_w), .w_next(n6_w));
     reg        s6_valid;
+    // s6_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s6_res_x, _y, _z.
+    reg        s6_state;
     // s6_live: the vector runs iteration 10 (stage 7).
     reg        s6_live;
     reg [4:0] s6_iters;
@@ -544,18 +697,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s6_valid <= 1'b0;
+            s6_state <= 1'b0;
             s6_live <= 1'b0;
         end else if (ce) begin
             s6_valid <= s5_valid;
+            s6_state <= run_6;
             s6_live <= s5_valid & cont_6;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_6 = ev_6 & run_6;
     always @(posedge clk) begin
-        if (ev_6) begin
-            s6_x <= run_6 ? n6_x : s5_x;
-            s6_y <= run_6 ? n6_y : s5_y;
-            s6_z <= run_6 ? n6_z : s5_z;
+        if (ex_6) begin
+            s6_x <= n6_x;
+            s6_y <= n6_y;
+            s6_z <= n6_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 5), carried on when it was resolved before.
+    wire fin_6 = s5_valid & ~run_6 & s5_state;
+    wire [27:0] fi6_x = s5_x & { 28{fin_6} };
+    wire [15:0] q6_x;
+    cordic_accurate_pipelined_finish u_fx_6_x (.v(fi6_x), .y(q6_x));
+    reg [15:0] s6_res_x;
+    wire [27:0] fi6_y = s5_y & { 28{fin_6} };
+    wire [15:0] q6_y;
+    cordic_accurate_pipelined_finish u_fx_6_y (.v(fi6_y), .y(q6_y));
+    reg [15:0] s6_res_y;
+    wire [27:0] fi6_z = s5_z & { 28{fin_6} };
+    wire [15:0] q6_z;
+    cordic_accurate_pipelined_finish u_fx_6_z (.v(fi6_z), .y(q6_z));
+    reg [15:0] s6_res_z;
+    wire er_6 = ev_6 & ~run_6;
+    always @(posedge clk) begin
+        if (er_6) begin
+            s6_res_x <= fin_6 ? q6_x : s5_res_x;
+            s6_res_y <= fin_6 ? q6_y : s5_res_y;
+            s6_res_z <= fin_6 ? q6_z : s5_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -602,6 +781,9 @@ module cordic_accurate_pipelined (
         .v(o7_v), .v_next(n7_v),
         .w(o7_w), .w_next(n7_w));
     reg        s7_valid;
+    // s7_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s7_res_x, _y, _z.
+    reg        s7_state;
     // s7_live: the vector runs iteration 11 (stage 8).
     reg        s7_live;
     reg [4:0] s7_iters;
@@ -620,18 +802,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s7_valid <= 1'b0;
+            s7_state <= 1'b0;
             s7_live <= 1'b0;
         end else if (ce) begin
             s7_valid <= s6_valid;
+            s7_state <= run_7;
             s7_live <= s6_valid & cont_7;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_7 = ev_7 & run_7;
     always @(posedge clk) begin
-        if (ev_7) begin
-            s7_x <= run_7 ? n7_x : s6_x;
-            s7_y <= run_7 ? n7_y : s6_y;
-            s7_z <= run_7 ? n7_z : s6_z;
+        if (ex_7) begin
+            s7_x <= n7_x;
+            s7_y <= n7_y;
+            s7_z <= n7_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 6), carried on when it was resolved before.
+    wire fin_7 = s6_valid & ~run_7 & s6_state;
+    wire [27:0] fi7_x = s6_x & { 28{fin_7} };
+    wire [15:0] q7_x;
+    cordic_accurate_pipelined_finish u_fx_7_x (.v(fi7_x), .y(q7_x));
+    reg [15:0] s7_res_x;
+    wire [27:0] fi7_y = s6_y & { 28{fin_7} };
+    wire [15:0] q7_y;
+    cordic_accurate_pipelined_finish u_fx_7_y (.v(fi7_y), .y(q7_y));
+    reg [15:0] s7_res_y;
+    wire [27:0] fi7_z = s6_z & { 28{fin_7} };
+    wire [15:0] q7_z;
+    cordic_accurate_pipelined_finish u_fx_7_z (.v(fi7_z), .y(q7_z));
+    reg [15:0] s7_res_z;
+    wire er_7 = ev_7 & ~run_7;
+    always @(posedge clk) begin
+        if (er_7) begin
+            s7_res_x <= fin_7 ? q7_x : s6_res_x;
+            s7_res_y <= fin_7 ? q7_y : s6_res_y;
+            s7_res_z <= fin_7 ? q7_z : s6_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -678,6 +886,9 @@ module cordic_accurate_pipelined (
         .v(o8_v), .v_next(n8_v),
         .w(o8_w), .w_next(n8_w));
     reg        s8_valid;
+    // s8_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s8_res_x, _y, _z.
+    reg        s8_state;
     // s8_live: the vector runs iteration 12 (stage 9).
     reg        s8_live;
     reg [4:0] s8_iters;
@@ -696,18 +907,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s8_valid <= 1'b0;
+            s8_state <= 1'b0;
             s8_live <= 1'b0;
         end else if (ce) begin
             s8_valid <= s7_valid;
+            s8_state <= run_8;
             s8_live <= s7_valid & cont_8;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_8 = ev_8 & run_8;
     always @(posedge clk) begin
-        if (ev_8) begin
-            s8_x <= run_8 ? n8_x : s7_x;
-            s8_y <= run_8 ? n8_y : s7_y;
-            s8_z <= run_8 ? n8_z : s7_z;
+        if (ex_8) begin
+            s8_x <= n8_x;
+            s8_y <= n8_y;
+            s8_z <= n8_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 7), carried on when it was resolved before.
+    wire fin_8 = s7_valid & ~run_8 & s7_state;
+    wire [27:0] fi8_x = s7_x & { 28{fin_8} };
+    wire [15:0] q8_x;
+    cordic_accurate_pipelined_finish u_fx_8_x (.v(fi8_x), .y(q8_x));
+    reg [15:0] s8_res_x;
+    wire [27:0] fi8_y = s7_y & { 28{fin_8} };
+    wire [15:0] q8_y;
+    cordic_accurate_pipelined_finish u_fx_8_y (.v(fi8_y), .y(q8_y));
+    reg [15:0] s8_res_y;
+    wire [27:0] fi8_z = s7_z & { 28{fin_8} };
+    wire [15:0] q8_z;
+    cordic_accurate_pipelined_finish u_fx_8_z (.v(fi8_z), .y(q8_z));
+    reg [15:0] s8_res_z;
+    wire er_8 = ev_8 & ~run_8;
+    always @(posedge clk) begin
+        if (er_8) begin
+            s8_res_x <= fin_8 ? q8_x : s7_res_x;
+            s8_res_y <= fin_8 ? q8_y : s7_res_y;
+            s8_res_z <= fin_8 ? q8_z : s7_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -754,6 +991,9 @@ module cordic_accurate_pipelined (
         .v(o9_v), .v_next(n9_v),
         .w(o9_w), .w_next(n9_w));
     reg        s9_valid;
+    // s9_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s9_res_x, _y, _z.
+    reg        s9_state;
     // s9_live: the vector runs iteration 13 (stage 10).
     reg        s9_live;
     reg [4:0] s9_iters;
@@ -772,18 +1012,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s9_valid <= 1'b0;
+            s9_state <= 1'b0;
             s9_live <= 1'b0;
         end else if (ce) begin
             s9_valid <= s8_valid;
+            s9_state <= run_9;
             s9_live <= s8_valid & cont_9;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_9 = ev_9 & run_9;
     always @(posedge clk) begin
-        if (ev_9) begin
-            s9_x <= run_9 ? n9_x : s8_x;
-            s9_y <= run_9 ? n9_y : s8_y;
-            s9_z <= run_9 ? n9_z : s8_z;
+        if (ex_9) begin
+            s9_x <= n9_x;
+            s9_y <= n9_y;
+            s9_z <= n9_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 8), carried on when it was resolved before.
+    wire fin_9 = s8_valid & ~run_9 & s8_state;
+    wire [27:0] fi9_x = s8_x & { 28{fin_9} };
+    wire [15:0] q9_x;
+    cordic_accurate_pipelined_finish u_fx_9_x (.v(fi9_x), .y(q9_x));
+    reg [15:0] s9_res_x;
+    wire [27:0] fi9_y = s8_y & { 28{fin_9} };
+    wire [15:0] q9_y;
+    cordic_accurate_pipelined_finish u_fx_9_y (.v(fi9_y), .y(q9_y));
+    reg [15:0] s9_res_y;
+    wire [27:0] fi9_z = s8_z & { 28{fin_9} };
+    wire [15:0] q9_z;
+    cordic_accurate_pipelined_finish u_fx_9_z (.v(fi9_z), .y(q9_z));
+    reg [15:0] s9_res_z;
+    wire er_9 = ev_9 & ~run_9;
+    always @(posedge clk) begin
+        if (er_9) begin
+            s9_res_x <= fin_9 ? q9_x : s8_res_x;
+            s9_res_y <= fin_9 ? q9_y : s8_res_y;
+            s9_res_z <= fin_9 ? q9_z : s8_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -830,6 +1096,9 @@ module cordic_accurate_pipelined (
         .v(o10_v), .v_next(n10_v),
         .w(o10_w), .w_next(n10_w));
     reg        s10_valid;
+    // s10_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s10_res_x, _y, _z.
+    reg        s10_state;
     // s10_live: the vector runs iteration 14 (stage 11).
     reg        s10_live;
     reg [4:0] s10_iters;
@@ -848,18 +1117,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s10_valid <= 1'b0;
+            s10_state <= 1'b0;
             s10_live <= 1'b0;
         end else if (ce) begin
             s10_valid <= s9_valid;
+            s10_state <= run_10;
             s10_live <= s9_valid & cont_10;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_10 = ev_10 & run_10;
     always @(posedge clk) begin
-        if (ev_10) begin
-            s10_x <= run_10 ? n10_x : s9_x;
-            s10_y <= run_10 ? n10_y : s9_y;
-            s10_z <= run_10 ? n10_z : s9_z;
+        if (ex_10) begin
+            s10_x <= n10_x;
+            s10_y <= n10_y;
+            s10_z <= n10_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 9), carried on when it was resolved before.
+    wire fin_10 = s9_valid & ~run_10 & s9_state;
+    wire [27:0] fi10_x = s9_x & { 28{fin_10} };
+    wire [15:0] q10_x;
+    cordic_accurate_pipelined_finish u_fx_10_x (.v(fi10_x), .y(q10_x));
+    reg [15:0] s10_res_x;
+    wire [27:0] fi10_y = s9_y & { 28{fin_10} };
+    wire [15:0] q10_y;
+    cordic_accurate_pipelined_finish u_fx_10_y (.v(fi10_y), .y(q10_y));
+    reg [15:0] s10_res_y;
+    wire [27:0] fi10_z = s9_z & { 28{fin_10} };
+    wire [15:0] q10_z;
+    cordic_accurate_pipelined_finish u_fx_10_z (.v(fi10_z), .y(q10_z));
+    reg [15:0] s10_res_z;
+    wire er_10 = ev_10 & ~run_10;
+    always @(posedge clk) begin
+        if (er_10) begin
+            s10_res_x <= fin_10 ? q10_x : s9_res_x;
+            s10_res_y <= fin_10 ? q10_y : s9_res_y;
+            s10_res_z <= fin_10 ? q10_z : s9_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -906,6 +1201,9 @@ module cordic_accurate_pipelined (
         .v(o11_v), .v_next(n11_v),
         .w(o11_w), .w_next(n11_w));
     reg        s11_valid;
+    // s11_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s11_res_x, _y, _z.
+    reg        s11_state;
     // s11_live: the vector runs iteration 15 (stage 12).
     reg        s11_live;
     reg [4:0] s11_iters;
@@ -924,18 +1222,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s11_valid <= 1'b0;
+            s11_state <= 1'b0;
             s11_live <= 1'b0;
         end else if (ce) begin
             s11_valid <= s10_valid;
+            s11_state <= run_11;
             s11_live <= s10_valid & cont_11;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_11 = ev_11 & run_11;
     always @(posedge clk) begin
-        if (ev_11) begin
-            s11_x <= run_11 ? n11_x : s10_x;
-            s11_y <= run_11 ? n11_y : s10_y;
-            s11_z <= run_11 ? n11_z : s10_z;
+        if (ex_11) begin
+            s11_x <= n11_x;
+            s11_y <= n11_y;
+            s11_z <= n11_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 10), carried on when it was resolved before.
+    wire fin_11 = s10_valid & ~run_11 & s10_state;
+    wire [27:0] fi11_x = s10_x & { 28{fin_11} };
+    wire [15:0] q11_x;
+    cordic_accurate_pipelined_finish u_fx_11_x (.v(fi11_x), .y(q11_x));
+    reg [15:0] s11_res_x;
+    wire [27:0] fi11_y = s10_y & { 28{fin_11} };
+    wire [15:0] q11_y;
+    cordic_accurate_pipelined_finish u_fx_11_y (.v(fi11_y), .y(q11_y));
+    reg [15:0] s11_res_y;
+    wire [27:0] fi11_z = s10_z & { 28{fin_11} };
+    wire [15:0] q11_z;
+    cordic_accurate_pipelined_finish u_fx_11_z (.v(fi11_z), .y(q11_z));
+    reg [15:0] s11_res_z;
+    wire er_11 = ev_11 & ~run_11;
+    always @(posedge clk) begin
+        if (er_11) begin
+            s11_res_x <= fin_11 ? q11_x : s10_res_x;
+            s11_res_y <= fin_11 ? q11_y : s10_res_y;
+            s11_res_z <= fin_11 ? q11_z : s10_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -982,6 +1306,9 @@ module cordic_accurate_pipelined (
         .v(o12_v), .v_next(n12_v),
         .w(o12_w), .w_next(n12_w));
     reg        s12_valid;
+    // s12_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s12_res_x, _y, _z.
+    reg        s12_state;
     // s12_live: the vector runs iteration 16 (stage 13).
     reg        s12_live;
     reg [4:0] s12_iters;
@@ -1000,18 +1327,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s12_valid <= 1'b0;
+            s12_state <= 1'b0;
             s12_live <= 1'b0;
         end else if (ce) begin
             s12_valid <= s11_valid;
+            s12_state <= run_12;
             s12_live <= s11_valid & cont_12;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_12 = ev_12 & run_12;
     always @(posedge clk) begin
-        if (ev_12) begin
-            s12_x <= run_12 ? n12_x : s11_x;
-            s12_y <= run_12 ? n12_y : s11_y;
-            s12_z <= run_12 ? n12_z : s11_z;
+        if (ex_12) begin
+            s12_x <= n12_x;
+            s12_y <= n12_y;
+            s12_z <= n12_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 11), carried on when it was resolved before.
+    wire fin_12 = s11_valid & ~run_12 & s11_state;
+    wire [27:0] fi12_x = s11_x & { 28{fin_12} };
+    wire [15:0] q12_x;
+    cordic_accurate_pipelined_finish u_fx_12_x (.v(fi12_x), .y(q12_x));
+    reg [15:0] s12_res_x;
+    wire [27:0] fi12_y = s11_y & { 28{fin_12} };
+    wire [15:0] q12_y;
+    cordic_accurate_pipelined_finish u_fx_12_y (.v(fi12_y), .y(q12_y));
+    reg [15:0] s12_res_y;
+    wire [27:0] fi12_z = s11_z & { 28{fin_12} };
+    wire [15:0] q12_z;
+    cordic_accurate_pipelined_finish u_fx_12_z (.v(fi12_z), .y(q12_z));
+    reg [15:0] s12_res_z;
+    wire er_12 = ev_12 & ~run_12;
+    always @(posedge clk) begin
+        if (er_12) begin
+            s12_res_x <= fin_12 ? q12_x : s11_res_x;
+            s12_res_y <= fin_12 ? q12_y : s11_res_y;
+            s12_res_z <= fin_12 ? q12_z : s11_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -1058,6 +1411,9 @@ module cordic_accurate_pipelined (
         .v(o13_v), .v_next(n13_v),
         .w(o13_w), .w_next(n13_w));
     reg        s13_valid;
+    // s13_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s13_res_x, _y, _z.
+    reg        s13_state;
     // s13_live: the vector runs iteration 17 (stage 14).
     reg        s13_live;
     // Only the signs of the residuals decide the last iteration.
@@ -1078,18 +1434,44 @@ module cordic_accurate_pipelined (
     always @(posedge clk) begin
         if (rst) begin
             s13_valid <= 1'b0;
+            s13_state <= 1'b0;
             s13_live <= 1'b0;
         end else if (ce) begin
             s13_valid <= s12_valid;
+            s13_state <= run_13;
             s13_live <= s12_valid & cont_13;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_13 = ev_13 & run_13;
     always @(posedge clk) begin
-        if (ev_13) begin
-            s13_x <= run_13 ? n13_x : s12_x;
-            s13_y <= run_13 ? n13_y : s12_y;
-            s13_z <= run_13 ? n13_z : s12_z;
+        if (ex_13) begin
+            s13_x <= n13_x;
+            s13_y <= n13_y;
+            s13_z <= n13_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 12), carried on when it was resolved before.
+    wire fin_13 = s12_valid & ~run_13 & s12_state;
+    wire [27:0] fi13_x = s12_x & { 28{fin_13} };
+    wire [15:0] q13_x;
+    cordic_accurate_pipelined_finish u_fx_13_x (.v(fi13_x), .y(q13_x));
+    reg [15:0] s13_res_x;
+    wire [27:0] fi13_y = s12_y & { 28{fin_13} };
+    wire [15:0] q13_y;
+    cordic_accurate_pipelined_finish u_fx_13_y (.v(fi13_y), .y(q13_y));
+    reg [15:0] s13_res_y;
+    wire [27:0] fi13_z = s12_z & { 28{fin_13} };
+    wire [15:0] q13_z;
+    cordic_accurate_pipelined_finish u_fx_13_z (.v(fi13_z), .y(q13_z));
+    reg [15:0] s13_res_z;
+    wire er_13 = ev_13 & ~run_13;
+    always @(posedge clk) begin
+        if (er_13) begin
+            s13_res_x <= fin_13 ? q13_x : s12_res_x;
+            s13_res_y <= fin_13 ? q13_y : s12_res_y;
+            s13_res_z <= fin_13 ? q13_z : s12_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -1141,32 +1523,66 @@ module cordic_accurate_pipelined (
         .v(o14_v), .v_next(n14_v),
         .w(o14_w), .w_next(n14_w));
     reg        s14_valid;
+    // s14_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s14_res_x, _y, _z.
+    reg        s14_state;
     reg [27:0] s14_x;
     reg [27:0] s14_y;
     reg [27:0] s14_z;
     always @(posedge clk) begin
         if (rst) begin
             s14_valid <= 1'b0;
+            s14_state <= 1'b0;
         end else if (ce) begin
             s14_valid <= s13_valid;
+            s14_state <= run_14;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_14 = ev_14 & run_14;
     always @(posedge clk) begin
-        if (ev_14) begin
-            s14_x <= run_14 ? n14_x : s13_x;
-            s14_y <= run_14 ? n14_y : s13_y;
-            s14_z <= run_14 ? n14_z : s13_z;
+        if (ex_14) begin
+            s14_x <= n14_x;
+            s14_y <= n14_y;
+            s14_z <= n14_z;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 13), carried on when it was resolved before.
+    wire fin_14 = s13_valid & ~run_14 & s13_state;
+    wire [27:0] fi14_x = s13_x & { 28{fin_14} };
+    wire [15:0] q14_x;
+    cordic_accurate_pipelined_finish u_fx_14_x (.v(fi14_x), .y(q14_x));
+    reg [15:0] s14_res_x;
+    wire [27:0] fi14_y = s13_y & { 28{fin_14} };
+    wire [15:0] q14_y;
+    cordic_accurate_pipelined_finish u_fx_14_y (.v(fi14_y), .y(q14_y));
+    reg [15:0] s14_res_y;
+    wire [27:0] fi14_z = s13_z & { 28{fin_14} };
+    wire [15:0] q14_z;
+    cordic_accurate_pipelined_finish u_fx_14_z (.v(fi14_z), .y(q14_z));
+    reg [15:0] s14_res_z;
+    wire er_14 = ev_14 & ~run_14;
+    always @(posedge clk) begin
+        if (er_14) begin
+            s14_res_x <= fin_14 ? q14_x : s13_res_x;
+            s14_res_y <= fin_14 ? q14_y : s13_res_y;
+            s14_res_z <= fin_14 ? q14_z : s13_res_z;
         end
     end
 
-    // Output stage: resolve, round, saturate; loads for a valid vector only.
-    wire [15:0] f_x;
-    cordic_accurate_pipelined_finish u_fin_x (.v(s14_x), .y(f_x));
-    wire [15:0] f_y;
-    cordic_accurate_pipelined_finish u_fin_y (.v(s14_y), .y(f_y));
-    wire [15:0] f_z;
-    cordic_accurate_pipelined_finish u_fin_z (.v(s14_z), .y(f_z));
+    // Output stage: the state of a vector that ran the last stage, resolved, rounded and
+    // saturated (s14_x, _y, _z change only for such a vector), or the result resolved before;
+    // loads for a valid vector only.
+    wire [15:0] q_x;
+    cordic_accurate_pipelined_finish u_fin_x (.v(s14_x), .y(q_x));
+    wire [15:0] f_x = s14_state ? q_x : s14_res_x;
+    wire [15:0] q_y;
+    cordic_accurate_pipelined_finish u_fin_y (.v(s14_y), .y(q_y));
+    wire [15:0] f_y = s14_state ? q_y : s14_res_y;
+    wire [15:0] q_z;
+    cordic_accurate_pipelined_finish u_fin_z (.v(s14_z), .y(q_z));
+    wire [15:0] f_z = s14_state ? q_z : s14_res_z;
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;

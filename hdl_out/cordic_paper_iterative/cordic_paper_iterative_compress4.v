@@ -22,7 +22,8 @@
 //   iters-bits         = 4
 //   rom                = 2048 entries x 6 words x 15 bits = 184320 bits
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
-//   cycles per vector  = iters - 5 + 2
+//   latency            = iters - 5 + 2 cycles
+//   cycles per vector  = iters - 5 + 1
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

@@ -23,6 +23,7 @@
 //   rom                = 512 entries x 6 words x 28 bits = 86016 bits
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = 16 cycles
+//   resolve            = early
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -23,6 +23,7 @@
 //   rom                = 2048 entries x 6 words x 15 bits = 184320 bits
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
 //   latency            = 7 cycles
+//   resolve            = early
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none
@@ -40,9 +41,13 @@
 // 5..9; the output stage resolves, rounds and saturates.
 // Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
 // residual and iters registers load only when the vector also runs the next stage (they hold
-// otherwise); a stage at or above the vector's iters does not run: its x, y, z registers carry
-// the finished result on to the output stage, with its rotate operands isolated (forced to 0)
-// so that nothing switches on them.
+// otherwise). A stage at or above the vector's iters does not run: its rotate operands are
+// isolated (forced to 0) so that nothing switches on them.
+// Early resolve (--resolve early): a stage's x, y, z registers load only when the vector runs
+// the stage; the first stage a vector does not run resolves, rounds and saturates its final
+// state (its own finish, whose operands are isolated for the other vectors) into a 30-bit
+// result register, and the stages after it carry those 30 bits on to the output instead of
+// the 48-bit carry-save pairs of the state.
 module vinterp_paper_cordic (
     input  wire        clk,
     input  wire        rst,
@@ -176,6 +181,9 @@ module vinterp_paper_cordic (
         .w_s(o1_w_s), .w_s_next(n1_w_s),
         .w_c(o1_w_c), .w_c_next(n1_w_c));
     reg        s1_valid;
+    // s1_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s1_res_x, _y, _z.
+    reg        s1_state;
     // s1_live: the vector runs iteration 6 (stage 2).
     reg        s1_live;
     reg [3:0] s1_iters;
@@ -200,21 +208,50 @@ module vinterp_paper_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s1_valid <= 1'b0;
+            s1_state <= 1'b0;
             s1_live <= 1'b0;
         end else if (ce) begin
             s1_valid <= s0_valid;
+            s1_state <= run_1;
             s1_live <= s0_valid & cont_1;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_1 = ev_1 & run_1;
     always @(posedge clk) begin
-        if (ev_1) begin
-            s1_x_s <= run_1 ? n1_x_s : s0_x_s;
-            s1_x_c <= run_1 ? n1_x_c : s0_x_c;
-            s1_y_s <= run_1 ? n1_y_s : s0_y_s;
-            s1_y_c <= run_1 ? n1_y_c : s0_y_c;
-            s1_z_s <= run_1 ? n1_z_s : s0_z_s;
-            s1_z_c <= run_1 ? n1_z_c : s0_z_c;
+        if (ex_1) begin
+            s1_x_s <= n1_x_s;
+            s1_x_c <= n1_x_c;
+            s1_y_s <= n1_y_s;
+            s1_y_c <= n1_y_c;
+            s1_z_s <= n1_z_s;
+            s1_z_c <= n1_z_c;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 0, or stage 0 holds it: iters <= 5), carried on when it was resolved before.
+    wire fin_1 = s0_valid & ~run_1;
+    wire [15:0] fi1_x_s = s0_x_s & { 16{fin_1} };
+    wire [15:0] fi1_x_c = s0_x_c & { 16{fin_1} };
+    wire [9:0] q1_x;
+    vinterp_paper_cordic_finish u_fx_1_x (.s(fi1_x_s), .c(fi1_x_c), .y(q1_x));
+    reg [9:0] s1_res_x;
+    wire [15:0] fi1_y_s = s0_y_s & { 16{fin_1} };
+    wire [15:0] fi1_y_c = s0_y_c & { 16{fin_1} };
+    wire [9:0] q1_y;
+    vinterp_paper_cordic_finish u_fx_1_y (.s(fi1_y_s), .c(fi1_y_c), .y(q1_y));
+    reg [9:0] s1_res_y;
+    wire [15:0] fi1_z_s = s0_z_s & { 16{fin_1} };
+    wire [15:0] fi1_z_c = s0_z_c & { 16{fin_1} };
+    wire [9:0] q1_z;
+    vinterp_paper_cordic_finish u_fx_1_z (.s(fi1_z_s), .c(fi1_z_c), .y(q1_z));
+    reg [9:0] s1_res_z;
+    wire er_1 = ev_1 & ~run_1;
+    always @(posedge clk) begin
+        if (er_1) begin
+            s1_res_x <= q1_x;
+            s1_res_y <= q1_y;
+            s1_res_z <= q1_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -282,6 +319,9 @@ module vinterp_paper_cordic (
         .w_s(o2_w_s), .w_s_next(n2_w_s),
         .w_c(o2_w_c), .w_c_next(n2_w_c));
     reg        s2_valid;
+    // s2_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s2_res_x, _y, _z.
+    reg        s2_state;
     // s2_live: the vector runs iteration 7 (stage 3).
     reg        s2_live;
     reg [3:0] s2_iters;
@@ -306,21 +346,50 @@ module vinterp_paper_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s2_valid <= 1'b0;
+            s2_state <= 1'b0;
             s2_live <= 1'b0;
         end else if (ce) begin
             s2_valid <= s1_valid;
+            s2_state <= run_2;
             s2_live <= s1_valid & cont_2;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_2 = ev_2 & run_2;
     always @(posedge clk) begin
-        if (ev_2) begin
-            s2_x_s <= run_2 ? n2_x_s : s1_x_s;
-            s2_x_c <= run_2 ? n2_x_c : s1_x_c;
-            s2_y_s <= run_2 ? n2_y_s : s1_y_s;
-            s2_y_c <= run_2 ? n2_y_c : s1_y_c;
-            s2_z_s <= run_2 ? n2_z_s : s1_z_s;
-            s2_z_c <= run_2 ? n2_z_c : s1_z_c;
+        if (ex_2) begin
+            s2_x_s <= n2_x_s;
+            s2_x_c <= n2_x_c;
+            s2_y_s <= n2_y_s;
+            s2_y_c <= n2_y_c;
+            s2_z_s <= n2_z_s;
+            s2_z_c <= n2_z_c;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 1), carried on when it was resolved before.
+    wire fin_2 = s1_valid & ~run_2 & s1_state;
+    wire [15:0] fi2_x_s = s1_x_s & { 16{fin_2} };
+    wire [15:0] fi2_x_c = s1_x_c & { 16{fin_2} };
+    wire [9:0] q2_x;
+    vinterp_paper_cordic_finish u_fx_2_x (.s(fi2_x_s), .c(fi2_x_c), .y(q2_x));
+    reg [9:0] s2_res_x;
+    wire [15:0] fi2_y_s = s1_y_s & { 16{fin_2} };
+    wire [15:0] fi2_y_c = s1_y_c & { 16{fin_2} };
+    wire [9:0] q2_y;
+    vinterp_paper_cordic_finish u_fx_2_y (.s(fi2_y_s), .c(fi2_y_c), .y(q2_y));
+    reg [9:0] s2_res_y;
+    wire [15:0] fi2_z_s = s1_z_s & { 16{fin_2} };
+    wire [15:0] fi2_z_c = s1_z_c & { 16{fin_2} };
+    wire [9:0] q2_z;
+    vinterp_paper_cordic_finish u_fx_2_z (.s(fi2_z_s), .c(fi2_z_c), .y(q2_z));
+    reg [9:0] s2_res_z;
+    wire er_2 = ev_2 & ~run_2;
+    always @(posedge clk) begin
+        if (er_2) begin
+            s2_res_x <= fin_2 ? q2_x : s1_res_x;
+            s2_res_y <= fin_2 ? q2_y : s1_res_y;
+            s2_res_z <= fin_2 ? q2_z : s1_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -388,6 +457,9 @@ module vinterp_paper_cordic (
         .w_s(o3_w_s), .w_s_next(n3_w_s),
         .w_c(o3_w_c), .w_c_next(n3_w_c));
     reg        s3_valid;
+    // s3_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s3_res_x, _y, _z.
+    reg        s3_state;
     // s3_live: the vector runs iteration 8 (stage 4).
     reg        s3_live;
     reg [3:0] s3_iters;
@@ -412,21 +484,50 @@ module vinterp_paper_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s3_valid <= 1'b0;
+            s3_state <= 1'b0;
             s3_live <= 1'b0;
         end else if (ce) begin
             s3_valid <= s2_valid;
+            s3_state <= run_3;
             s3_live <= s2_valid & cont_3;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_3 = ev_3 & run_3;
     always @(posedge clk) begin
-        if (ev_3) begin
-            s3_x_s <= run_3 ? n3_x_s : s2_x_s;
-            s3_x_c <= run_3 ? n3_x_c : s2_x_c;
-            s3_y_s <= run_3 ? n3_y_s : s2_y_s;
-            s3_y_c <= run_3 ? n3_y_c : s2_y_c;
-            s3_z_s <= run_3 ? n3_z_s : s2_z_s;
-            s3_z_c <= run_3 ? n3_z_c : s2_z_c;
+        if (ex_3) begin
+            s3_x_s <= n3_x_s;
+            s3_x_c <= n3_x_c;
+            s3_y_s <= n3_y_s;
+            s3_y_c <= n3_y_c;
+            s3_z_s <= n3_z_s;
+            s3_z_c <= n3_z_c;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 2), carried on when it was resolved before.
+    wire fin_3 = s2_valid & ~run_3 & s2_state;
+    wire [15:0] fi3_x_s = s2_x_s & { 16{fin_3} };
+    wire [15:0] fi3_x_c = s2_x_c & { 16{fin_3} };
+    wire [9:0] q3_x;
+    vinterp_paper_cordic_finish u_fx_3_x (.s(fi3_x_s), .c(fi3_x_c), .y(q3_x));
+    reg [9:0] s3_res_x;
+    wire [15:0] fi3_y_s = s2_y_s & { 16{fin_3} };
+    wire [15:0] fi3_y_c = s2_y_c & { 16{fin_3} };
+    wire [9:0] q3_y;
+    vinterp_paper_cordic_finish u_fx_3_y (.s(fi3_y_s), .c(fi3_y_c), .y(q3_y));
+    reg [9:0] s3_res_y;
+    wire [15:0] fi3_z_s = s2_z_s & { 16{fin_3} };
+    wire [15:0] fi3_z_c = s2_z_c & { 16{fin_3} };
+    wire [9:0] q3_z;
+    vinterp_paper_cordic_finish u_fx_3_z (.s(fi3_z_s), .c(fi3_z_c), .y(q3_z));
+    reg [9:0] s3_res_z;
+    wire er_3 = ev_3 & ~run_3;
+    always @(posedge clk) begin
+        if (er_3) begin
+            s3_res_x <= fin_3 ? q3_x : s2_res_x;
+            s3_res_y <= fin_3 ? q3_y : s2_res_y;
+            s3_res_z <= fin_3 ? q3_z : s2_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -494,6 +595,9 @@ module vinterp_paper_cordic (
         .w_s(o4_w_s), .w_s_next(n4_w_s),
         .w_c(o4_w_c), .w_c_next(n4_w_c));
     reg        s4_valid;
+    // s4_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s4_res_x, _y, _z.
+    reg        s4_state;
     // s4_live: the vector runs iteration 9 (stage 5).
     reg        s4_live;
     // Only the signs of the residuals decide the last iteration.
@@ -520,21 +624,50 @@ module vinterp_paper_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s4_valid <= 1'b0;
+            s4_state <= 1'b0;
             s4_live <= 1'b0;
         end else if (ce) begin
             s4_valid <= s3_valid;
+            s4_state <= run_4;
             s4_live <= s3_valid & cont_4;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_4 = ev_4 & run_4;
     always @(posedge clk) begin
-        if (ev_4) begin
-            s4_x_s <= run_4 ? n4_x_s : s3_x_s;
-            s4_x_c <= run_4 ? n4_x_c : s3_x_c;
-            s4_y_s <= run_4 ? n4_y_s : s3_y_s;
-            s4_y_c <= run_4 ? n4_y_c : s3_y_c;
-            s4_z_s <= run_4 ? n4_z_s : s3_z_s;
-            s4_z_c <= run_4 ? n4_z_c : s3_z_c;
+        if (ex_4) begin
+            s4_x_s <= n4_x_s;
+            s4_x_c <= n4_x_c;
+            s4_y_s <= n4_y_s;
+            s4_y_c <= n4_y_c;
+            s4_z_s <= n4_z_s;
+            s4_z_c <= n4_z_c;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 3), carried on when it was resolved before.
+    wire fin_4 = s3_valid & ~run_4 & s3_state;
+    wire [15:0] fi4_x_s = s3_x_s & { 16{fin_4} };
+    wire [15:0] fi4_x_c = s3_x_c & { 16{fin_4} };
+    wire [9:0] q4_x;
+    vinterp_paper_cordic_finish u_fx_4_x (.s(fi4_x_s), .c(fi4_x_c), .y(q4_x));
+    reg [9:0] s4_res_x;
+    wire [15:0] fi4_y_s = s3_y_s & { 16{fin_4} };
+    wire [15:0] fi4_y_c = s3_y_c & { 16{fin_4} };
+    wire [9:0] q4_y;
+    vinterp_paper_cordic_finish u_fx_4_y (.s(fi4_y_s), .c(fi4_y_c), .y(q4_y));
+    reg [9:0] s4_res_y;
+    wire [15:0] fi4_z_s = s3_z_s & { 16{fin_4} };
+    wire [15:0] fi4_z_c = s3_z_c & { 16{fin_4} };
+    wire [9:0] q4_z;
+    vinterp_paper_cordic_finish u_fx_4_z (.s(fi4_z_s), .c(fi4_z_c), .y(q4_z));
+    reg [9:0] s4_res_z;
+    wire er_4 = ev_4 & ~run_4;
+    always @(posedge clk) begin
+        if (er_4) begin
+            s4_res_x <= fin_4 ? q4_x : s3_res_x;
+            s4_res_y <= fin_4 ? q4_y : s3_res_y;
+            s4_res_z <= fin_4 ? q4_z : s3_res_z;
         end
     end
     // u, v, w, the residuals and iters: only when the stage runs.
@@ -616,6 +749,9 @@ module vinterp_paper_cordic (
         .w_s(o5_w_s), .w_s_next(n5_w_s),
         .w_c(o5_w_c), .w_c_next(n5_w_c));
     reg        s5_valid;
+    // s5_state: the vector ran this stage (x, y, z hold its state, not yet resolved);
+    // otherwise its result is in s5_res_x, _y, _z.
+    reg        s5_state;
     reg [15:0] s5_x_s;
     reg [15:0] s5_x_c;
     reg [15:0] s5_y_s;
@@ -625,29 +761,63 @@ module vinterp_paper_cordic (
     always @(posedge clk) begin
         if (rst) begin
             s5_valid <= 1'b0;
+            s5_state <= 1'b0;
         end else if (ce) begin
             s5_valid <= s4_valid;
+            s5_state <= run_5;
         end
     end
-    // x, y, z: the iteration's result, or the finished result carried on.
+    // x, y, z: the iteration's result, loaded only when the stage runs.
+    wire ex_5 = ev_5 & run_5;
     always @(posedge clk) begin
-        if (ev_5) begin
-            s5_x_s <= run_5 ? n5_x_s : s4_x_s;
-            s5_x_c <= run_5 ? n5_x_c : s4_x_c;
-            s5_y_s <= run_5 ? n5_y_s : s4_y_s;
-            s5_y_c <= run_5 ? n5_y_c : s4_y_c;
-            s5_z_s <= run_5 ? n5_z_s : s4_z_s;
-            s5_z_c <= run_5 ? n5_z_c : s4_z_c;
+        if (ex_5) begin
+            s5_x_s <= n5_x_s;
+            s5_x_c <= n5_x_c;
+            s5_y_s <= n5_y_s;
+            s5_y_c <= n5_y_c;
+            s5_z_s <= n5_z_s;
+            s5_z_c <= n5_z_c;
+        end
+    end
+    // The result of a vector that does not run this stage: resolved here when its state is
+    // final (it ran stage 4), carried on when it was resolved before.
+    wire fin_5 = s4_valid & ~run_5 & s4_state;
+    wire [15:0] fi5_x_s = s4_x_s & { 16{fin_5} };
+    wire [15:0] fi5_x_c = s4_x_c & { 16{fin_5} };
+    wire [9:0] q5_x;
+    vinterp_paper_cordic_finish u_fx_5_x (.s(fi5_x_s), .c(fi5_x_c), .y(q5_x));
+    reg [9:0] s5_res_x;
+    wire [15:0] fi5_y_s = s4_y_s & { 16{fin_5} };
+    wire [15:0] fi5_y_c = s4_y_c & { 16{fin_5} };
+    wire [9:0] q5_y;
+    vinterp_paper_cordic_finish u_fx_5_y (.s(fi5_y_s), .c(fi5_y_c), .y(q5_y));
+    reg [9:0] s5_res_y;
+    wire [15:0] fi5_z_s = s4_z_s & { 16{fin_5} };
+    wire [15:0] fi5_z_c = s4_z_c & { 16{fin_5} };
+    wire [9:0] q5_z;
+    vinterp_paper_cordic_finish u_fx_5_z (.s(fi5_z_s), .c(fi5_z_c), .y(q5_z));
+    reg [9:0] s5_res_z;
+    wire er_5 = ev_5 & ~run_5;
+    always @(posedge clk) begin
+        if (er_5) begin
+            s5_res_x <= fin_5 ? q5_x : s4_res_x;
+            s5_res_y <= fin_5 ? q5_y : s4_res_y;
+            s5_res_z <= fin_5 ? q5_z : s4_res_z;
         end
     end
 
-    // Output stage: resolve, round, saturate; loads for a valid vector only.
-    wire [9:0] f_x;
-    vinterp_paper_cordic_finish u_fin_x (.s(s5_x_s), .c(s5_x_c), .y(f_x));
-    wire [9:0] f_y;
-    vinterp_paper_cordic_finish u_fin_y (.s(s5_y_s), .c(s5_y_c), .y(f_y));
-    wire [9:0] f_z;
-    vinterp_paper_cordic_finish u_fin_z (.s(s5_z_s), .c(s5_z_c), .y(f_z));
+    // Output stage: the state of a vector that ran the last stage, resolved, rounded and
+    // saturated (s5_x, _y, _z change only for such a vector), or the result resolved before;
+    // loads for a valid vector only.
+    wire [9:0] q_x;
+    vinterp_paper_cordic_finish u_fin_x (.s(s5_x_s), .c(s5_x_c), .y(q_x));
+    wire [9:0] f_x = s5_state ? q_x : s5_res_x;
+    wire [9:0] q_y;
+    vinterp_paper_cordic_finish u_fin_y (.s(s5_y_s), .c(s5_y_c), .y(q_y));
+    wire [9:0] f_y = s5_state ? q_y : s5_res_y;
+    wire [9:0] q_z;
+    vinterp_paper_cordic_finish u_fin_z (.s(s5_z_s), .c(s5_z_c), .y(q_z));
+    wire [9:0] f_z = s5_state ? q_z : s5_res_z;
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;

@@ -23,6 +23,7 @@
 //   rom                = 2048 entries x 6 words x 15 bits = 184320 bits
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
 //   latency            = 7 cycles
+//   resolve            = early
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

@@ -22,7 +22,7 @@
 `default_nettype none
 // CORDIC vector interpolator (paper section 5): a DDA over the polar angles in front of the
 // iterative 3D CORDIC vinterp_paper_iterative_cordic. Issues a step whenever the CORDIC is free: one interpolated,
-// normalized vector per completion (iters - 5 + 2 cycles).
+// normalized vector every iters - 5 + 1 cycles, each iters - 5 + 2 cycles after its issue.
 //
 // Ports
 //   clk, rst (synchronous, active high), ce (clock enable: low holds every register).

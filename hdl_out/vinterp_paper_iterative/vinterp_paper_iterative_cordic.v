@@ -22,21 +22,25 @@
 //   iters-bits         = 4
 //   rom                = 2048 entries x 6 words x 15 bits = 184320 bits
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
-//   cycles per vector  = iters - 5 + 2
+//   latency            = iters - 5 + 2 cycles
+//   cycles per vector  = iters - 5 + 1
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none
 // Iterative 3D CORDIC: one iteration stage reused (barrel shifters), start/busy/done handshake.
-// A vector takes iters - 5 + 2 cycles: the start edge loads the ROM entry (the first 5
-// iterations), one cycle per iteration 5..iters-1, one cycle to resolve, round and saturate.
+// A vector's result is at the outputs iters - 5 + 2 cycles after its start: the start edge
+// loads the ROM entry (the first 5 iterations), one cycle per iteration 5..iters-1 (the
+// last writes the final state into its own register), one cycle to resolve, round and saturate.
+// The next start is taken in the resolve cycle, so a vector is issued every iters - 5 + 1
+// cycles.
 //
 // Ports
 //   clk, rst (synchronous, active high), ce (clock enable: low holds every register).
 //   start, theta, phi, iters: sampled on a rising edge with ce high while busy is low.
 //     theta, phi: 12-bit binary angles, full scale pi (phi in [-pi/2, pi/2]);
 //     iters: 5..10 (below 5 acts as 5, above 10 as 10).
-//   busy: a vector is in flight. done: high for one ce-cycle when x, y, z hold a new result;
-//   x, y, z keep it until the next done. A start may be given in the cycle done is high.
+//   busy: the iteration stage holds a vector. done: high for one ce-cycle when x, y, z hold a
+//   new result; x, y, z keep it until the next done. Results come in the order of the starts.
 module vinterp_paper_iterative_cordic (
     input  wire        clk,
     input  wire        rst,
@@ -63,7 +67,10 @@ module vinterp_paper_iterative_cordic (
     wire [14:0] rom_w;
     vinterp_paper_iterative_cordic_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
 
+    // running: the state s holds a vector being iterated; fin: the final state f waits for
+    // its resolve edge.
     reg        running;
+    reg        fin;
     reg [3:0] i;
     reg [3:0] it;
     reg [15:0] rt;
@@ -92,6 +99,12 @@ module vinterp_paper_iterative_cordic (
     wire [15:0] n_w_s;
     reg [15:0] s_w_c;
     wire [15:0] n_w_c;
+    reg [15:0] f_x_s;
+    reg [15:0] f_x_c;
+    reg [15:0] f_y_s;
+    reg [15:0] f_y_c;
+    reg [15:0] f_z_s;
+    reg [15:0] f_z_c;
     wire [15:0] alpha;
     vinterp_paper_iterative_cordic_atan u_atan (.i(i), .alpha(alpha));
     wire t_neg = rt[15];
@@ -113,42 +126,41 @@ module vinterp_paper_iterative_cordic (
         .v_c(s_v_c), .v_c_next(n_v_c),
         .w_s(s_w_s), .w_s_next(n_w_s),
         .w_c(s_w_c), .w_c_next(n_w_c));
-    // Iterate while i < iters and i < 10.
-    wire more = (i < it) && (i < 4'd10);
-    // The finish sees the state only in the resolve cycle (its operands are forced to 0 in
-    // the others), so it does not switch on every iteration.
-    wire resolve = running & ~more;
-    wire [15:0] fo_x_s = s_x_s & { 16{resolve} };
-    wire [15:0] fo_x_c = s_x_c & { 16{resolve} };
-    wire [9:0] f_x;
-    vinterp_paper_iterative_cordic_finish u_fin_x (.s(fo_x_s), .c(fo_x_c), .y(f_x));
-    wire [15:0] fo_y_s = s_y_s & { 16{resolve} };
-    wire [15:0] fo_y_c = s_y_c & { 16{resolve} };
-    wire [9:0] f_y;
-    vinterp_paper_iterative_cordic_finish u_fin_y (.s(fo_y_s), .c(fo_y_c), .y(f_y));
-    wire [15:0] fo_z_s = s_z_s & { 16{resolve} };
-    wire [15:0] fo_z_c = s_z_c & { 16{resolve} };
-    wire [9:0] f_z;
-    vinterp_paper_iterative_cordic_finish u_fin_z (.s(fo_z_s), .c(fo_z_c), .y(f_z));
+    // A start runs iterations when iters > 5 (iteration 5 is then the first); the
+    // iteration in progress is the last when the next one would reach iters or 10.
+    wire has_iter = iters > 4'd5;
+    wire [3:0] i1 = i + 4'd1;
+    wire last = ~((i1 < it) && (i1 < 4'd10));
+    // The finish sees only f, which changes once per vector.
+    wire [9:0] q_x;
+    vinterp_paper_iterative_cordic_finish u_fin_x (.s(f_x_s), .c(f_x_c), .y(q_x));
+    wire [9:0] q_y;
+    vinterp_paper_iterative_cordic_finish u_fin_y (.s(f_y_s), .c(f_y_c), .y(q_y));
+    wire [9:0] q_z;
+    vinterp_paper_iterative_cordic_finish u_fin_z (.s(f_z_s), .c(f_z_c), .y(q_z));
     assign busy = running;
     always @(posedge clk) begin
         if (rst) begin
             running <= 1'b0;
+            fin <= 1'b0;
             done <= 1'b0;
         end else if (ce) begin
-            done <= 1'b0;
-            if (!running) begin
-                running <= start;
-            end else if (!more) begin
-                running <= 1'b0;
-                done <= 1'b1;
+            done <= fin;
+            fin <= running ? last : (start & ~has_iter);
+            if (running) begin
+                running <= ~last;
+            end else begin
+                running <= start & has_iter;
             end
         end
     end
-    // Power: the state loads only on a start (the ROM entry) and in the iteration cycles; the
-    // outputs only in the resolve cycle; iters only on a start.
-    wire es = ce & (running ? more : start);
-    wire eo = ce & resolve;
+    // Power: the state s loads only on a start that iterates and in the iteration cycles but
+    // the last, so the rotate stage switches once per iteration and never on a finished
+    // vector; f loads once per vector (from the last iteration, or from the ROM entry when
+    // there is none); the outputs only in the resolve cycle; iters only on a start.
+    wire es = ce & (running ? ~last : (start & has_iter));
+    wire ef = ce & (running ? last : (start & ~has_iter));
+    wire eo = ce & fin;
     always @(posedge clk) begin
         if (es && !running) begin
             i <= 4'd5;
@@ -168,7 +180,7 @@ module vinterp_paper_iterative_cordic (
             s_w_s <= { {1{rom_w[14]}}, rom_w };
             s_w_c <= 16'd0;
         end else if (es) begin
-            i <= i + 4'd1;
+            i <= i1;
             rt <= rt_next;
             rp <= rp_next;
             s_x_s <= n_x_s;
@@ -186,10 +198,27 @@ module vinterp_paper_iterative_cordic (
         end
     end
     always @(posedge clk) begin
+        if (ef && !running) begin
+            f_x_s <= { {1{rom_x[14]}}, rom_x };
+            f_x_c <= 16'd0;
+            f_y_s <= { {1{rom_y[14]}}, rom_y };
+            f_y_c <= 16'd0;
+            f_z_s <= { {1{rom_z[14]}}, rom_z };
+            f_z_c <= 16'd0;
+        end else if (ef) begin
+            f_x_s <= n_x_s;
+            f_x_c <= n_x_c;
+            f_y_s <= n_y_s;
+            f_y_c <= n_y_c;
+            f_z_s <= n_z_s;
+            f_z_c <= n_z_c;
+        end
+    end
+    always @(posedge clk) begin
         if (eo) begin
-            x <= f_x;
-            y <= f_y;
-            z <= f_z;
+            x <= q_x;
+            y <= q_y;
+            z <= q_z;
         end
     end
 endmodule

@@ -7,7 +7,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 
 use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use crate::emit::Emitter;
 use crate::package::{package_with_testbench, write_package};
 use crate::presets::all_presets;
@@ -23,6 +23,12 @@ pub struct GenerateCordic {
     /// (ASIC targets; `none` puts a multiplexer in front of each flip-flop).
     #[arg(long, default_value = "none")]
     pub clock_gating: Gating,
+    /// early | output (pipelined core): resolve a vector that runs fewer than N iterations in
+    /// the first stage it does not run and carry the W-bit result on (default: the lower modes
+    /// switch far less), or carry its state to the output stage (`output`: a smaller core,
+    /// default name suffix `_ro`).
+    #[arg(long)]
+    pub resolve: Option<Resolve>,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -43,9 +49,21 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
-    let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
-    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating);
+    let resolve = resolve_for(g.arch, g.resolve)?;
+    let name = if g.name.is_none() { format!("{name}{}{}", resolve.name_suffix(), g.clock_gating.name_suffix()) } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve);
     write_one(&rtl, &g.out)
+}
+
+/// `--resolve` is a choice of the pipelined core only.
+pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
+    match (arch, resolve) {
+        (Arch::Iterative, Some(r)) => anyhow::bail!(
+            "invalid parameter `resolve`: `{}` applies to the pipelined core only (the iterative core resolves from its final-state register)",
+            r.name()
+        ),
+        (_, r) => Ok(r.unwrap_or_default()),
+    }
 }
 
 /// Write one package into `out` (replacing it) and say so.

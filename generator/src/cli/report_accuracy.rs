@@ -290,7 +290,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             vectors: st.count,
             exhaustive,
             pipelined_latency: rtl.latency(),
-            iterative_cycles: iters - c.rom_iterations + 2,
+            iterative_cycles: rtl.iterative_interval(*iters),
             golden_ns_per_vector: ns,
             synth_pipelined: sp,
             synth_iterative: si,

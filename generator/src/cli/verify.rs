@@ -14,7 +14,7 @@ use testbench::sim::{self, RunResult, Simulator, SynthReport};
 use testbench::vectors::cordic as vec_cordic;
 
 use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use crate::package::{package_with_testbench, write_package};
 use crate::presets::{preset_packages, preset_vinterp_packages};
 use crate::vinterp_rtl::VinterpRtl;
@@ -128,6 +128,10 @@ pub struct VerifyCordic {
     /// none | latch (see `agr generate cordic --help`).
     #[arg(long, default_value = "none")]
     pub clock_gating: Gating,
+    /// early | output: where the pipelined core resolves a vector that stops early (see `agr
+    /// generate cordic --help`).
+    #[arg(long)]
+    pub resolve: Option<Resolve>,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -159,7 +163,7 @@ impl SimChoice {
     }
 }
 
-#[derive(Clone, Copy, Debug, ValueEnum)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum ArchChoice {
     Pipelined,
     Iterative,
@@ -407,6 +411,12 @@ pub fn full_matrix() -> Result<Vec<(Job, bool)>> {
     let random = |count| VectorPlan { count, exhaustive: false, seed: 1, shard: None };
     for rtl in preset_packages() {
         let exhaustive = vec_cordic::exhaustive_count(&rtl.core) <= 1 << 26;
+        if rtl.arch == Arch::Pipelined && rtl.gating == Gating::None {
+            // The same preset resolved at the output stage (the smaller core).
+            let ro = rtl.clone().with_resolve(Resolve::Output);
+            let ro = CordicRtl { name: format!("{}{}", ro.name, Resolve::Output.name_suffix()), ..ro };
+            out.push((Job::Cordic(ro, VectorPlan { exhaustive, ..random(1_000_000) }), true));
+        }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
     for rtl in preset_vinterp_packages() {
@@ -527,13 +537,17 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         (Some(VerifyWhat::Cordic(v)), false) => {
             let core = v.cfg.core()?;
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
+            if v.arch == ArchChoice::Iterative {
+                super::generate::resolve_for(Arch::Iterative, v.resolve)?;
+            }
             let jobs = v
                 .arch
                 .archs()
                 .into_iter()
                 .map(|arch| {
-                    let name = CordicRtl::default_name(&core, arch, None) + v.clock_gating.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating), plan), true)
+                    let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + v.clock_gating.name_suffix();
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve), plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))

@@ -4,8 +4,9 @@
 // then one vector per word, {theta, phi, iters, x, y, z} (agr vectors cordic).
 // Pipelined core (default): one vector per enabled clock; checks every output in order and
 // its latency (AGR_LAT cycles). Iterative core (`define AGR_ITERATIVE): starts a vector whenever
-// busy is low; checks every result at done and the cycles it took (iters - R + 2, iters
-// clamped to R..N). Both: pseudo-random clock-enable stalls (and input bubbles) unless
+// busy is low; checks every result at done, in order, the cycles from its start (iters - R + 2,
+// iters clamped to R..N), and that a start follows the one before after iters - R + 1 enabled
+// cycles (the next vector loads in the resolve cycle). Both: pseudo-random clock-enable stalls (and input bubbles) unless
 // +nostall; the first mismatches printed decoded (angles in radians, expected, got); ends
 // with `PASS <n> vectors`, or `FAIL ...` and a non-zero exit ($fatal). +trace dumps a VCD
 // (+trace_dut: of the design only, as the power flow reads it)
@@ -45,13 +46,13 @@ module tb;
     wire busy;
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
                   .iters(iters), .busy(busy), .done(result), .x(x), .y(y), .z(z));
-    integer tstart, eff;
+    integer eff, gap;
 `else
-    integer tin [0:DEPTH-1];
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
                   .iters(iters), .out_valid(result), .x(x), .y(y), .z(z));
 `endif
 
+    integer tin [0:DEPTH-1];
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, sent, got, errors, tick, cycles, took, want, limit;
@@ -114,10 +115,20 @@ module tb;
             if (last_ce) begin
                 tick = tick + 1;
                 if (last_drive) begin
-`ifdef AGR_ITERATIVE
-                    tstart = tick;
-`else
                     tin[sent] = tick;
+`ifdef AGR_ITERATIVE
+                    // Back to back: a start is taken in the resolve cycle of the one before,
+                    // iters - R + 1 enabled cycles after that one's start.
+                    if (sent > 0 && tick - tin[sent - 1] != gap) begin
+                        errors = errors + 1;
+                        if (errors <= 10)
+                            $display("MISMATCH vector %0d started %0d cycles after the one before (expected %0d)",
+                                sent, tick - tin[sent - 1], gap);
+                    end
+                    gap = iters;
+                    if (gap < R) gap = R;
+                    if (gap > N) gap = N;
+                    gap = gap - R + 1;
 `endif
                     sent = sent + 1;
                 end
@@ -128,11 +139,10 @@ module tb;
                     if (eff < R) eff = R;
                     if (eff > N) eff = N;
                     want = eff - R + 2;
-                    took = tick - tstart + 1;
 `else
                     want = LAT;
-                    took = tick - tin[got] + 1;
 `endif
+                    took = tick - tin[got] + 1;
                     if (x !== e[3*W-1:2*W] || y !== e[2*W-1:W] || z !== e[W-1:0] || took != want) begin
                         errors = errors + 1;
                         if (errors <= 10)
@@ -160,7 +170,7 @@ module tb;
             lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
             ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
 `ifdef AGR_ITERATIVE
-            drive = !busy && (sent < count) && (sent == got);
+            drive = !busy && (sent < count);
 `else
             drive = (sent < count) && (stall ? (lfsr[9:7] != 3'd0) : 1'b1);
 `endif
