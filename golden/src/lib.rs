@@ -7,6 +7,11 @@
 //! configuration, and a set of named hard cases. Everything downstream (ROM contents, golden
 //! vectors, Verilog, testbenches, reports) is derived from these types.
 //!
+//! The crate has three parts, each a folder with a module doc of what it holds and what it may
+//! use: [`units`] (the bit-accurate hardware models), [`perception`] (the HVP rules and the
+//! energy models) and [`render`] (scenes, the golden and the adaptive renderer). They depend
+//! one way: units <- perception <- render.
+//!
 //! This crate depends on no other crate of the workspace.
 
 /// `ALL`, `name()`, `Display` and `FromStr` for a fieldless enum from `Variant = "name"`
@@ -40,20 +45,16 @@ macro_rules! str_enum {
     };
 }
 
-pub mod adaptive;
-pub mod cordic;
 pub mod error;
-pub mod fixed;
-pub mod hvp;
-pub mod interp;
-pub mod mesh;
-pub mod power;
-pub mod raster;
+pub mod perception;
 pub mod render;
-pub mod renderer;
-pub mod scene;
-pub mod texture;
-pub mod unit_energy;
+pub mod units;
+
+// The modules by their short names (`golden::cordic`, `golden::scene`, ...), as the other
+// crates and the tests use them.
+pub use perception::{hvp, power, unit_energy};
+pub use render::{adaptive, mesh, raster, renderer, scene};
+pub use units::{cordic, fixed, interp, texture};
 
 pub use error::{ConfigError, InputError};
 

@@ -242,7 +242,7 @@ fn teapot_gamma_statistics_match_the_papers_fig_14() {
     let mesh = golden::mesh::Mesh::load_obj(&path).unwrap();
     let it = interp(Preset::Accurate);
     let n = it.cordic().config().iterations;
-    let rep = golden::interp::gamma::gamma_report(&it, &mesh, 16, n, 5.0).unwrap();
+    let rep = golden::render::gamma::gamma_report(&it, &mesh, 16, n, 5.0).unwrap();
     assert_eq!(rep.edges + rep.skipped, mesh.edges().len() as u64);
     let total: u64 = rep.bins.iter().map(|b| b.edges).sum();
     assert_eq!(total, rep.edges);

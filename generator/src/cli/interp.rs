@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use glam::DVec3;
-use golden::interp::gamma::gamma_report;
+use golden::render::gamma::gamma_report;
 use golden::interp::reference::{angle_between, slerp};
 use golden::interp::{Interp, InterpConfig};
 use golden::mesh::Mesh;

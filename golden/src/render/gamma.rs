@@ -6,8 +6,8 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use super::reference::{angle_between, nlerp, polar_path, slerp};
-use super::Interp;
+use crate::interp::reference::{angle_between, nlerp, polar_path, slerp};
+use crate::interp::Interp;
 use crate::mesh::Mesh;
 
 /// One gamma bin (degrees, [lo, hi)).
@@ -42,7 +42,7 @@ pub struct GammaReport {
 pub fn gamma_report(it: &Interp, mesh: &Mesh, steps: u32, iters: u32, bin_deg: f64) -> Result<GammaReport, crate::InputError> {
     let c = it.cordic();
     let normals = mesh.vertex_normals();
-    let polars: Vec<Option<super::Polar>> = normals.iter().map(|n| n.and_then(|n| it.to_polar(n.to_array()).ok())).collect();
+    let polars: Vec<Option<crate::interp::Polar>> = normals.iter().map(|n| n.and_then(|n| it.to_polar(n.to_array()).ok())).collect();
     let nbins = (180.0 / bin_deg).ceil() as usize;
     let mut bins: Vec<GammaBin> = (0..nbins)
         .map(|b| GammaBin { lo_deg: b as f64 * bin_deg, hi_deg: ((b + 1) as f64 * bin_deg).min(180.0), ..Default::default() })

@@ -24,7 +24,6 @@
 //! * Pole rule: an endpoint whose azimuth is undefined takes the other endpoint's azimuth (both
 //!   undefined: 0), so a span that starts or ends at a pole is a meridian.
 
-pub mod gamma;
 pub mod reference;
 
 use serde::{Deserialize, Serialize};

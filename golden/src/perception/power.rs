@@ -16,7 +16,7 @@ pub struct UnitCosts {
 }
 
 impl Default for UnitCosts {
-    /// The paper's (its reference [28]): adder 1, multiplier 1.5, divider 4.
+    /// The paper's (its reference \[28\]): adder 1, multiplier 1.5, divider 4.
     fn default() -> Self {
         UnitCosts { add: 1.0, mul: 1.5, div: 4.0 }
     }
