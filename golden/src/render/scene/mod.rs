@@ -1,6 +1,11 @@
 //! Scene files (TOML): camera, viewing geometry, animation, lights and objects, parsed with
 //! serde and validated into a [`Scene`]. Every error names the file, the line and the key.
 //!
+//! This file holds the scene's types and the validation ([`Scene::parse`]); `spec.rs` the
+//! file's serde form (what a scene file may say, with its defaults), `locate.rs` the line
+//! lookup that puts a line number into an error, `shapes.rs` the built-in shapes and the UV
+//! generation of [`MeshData`].
+//!
 //! ```toml
 //! [camera]
 //! position = [0, 2, 8]       # world units
@@ -71,7 +76,15 @@ use serde::Deserialize;
 
 use crate::cordic::{CordicParams, Preset};
 use crate::interp::{Interp, InterpConfig};
-use crate::texture::{Arith, Filter, FilterConfig, FilterUnit, Sampler, Texture, Wrap};
+use crate::texture::{FilterConfig, FilterUnit, Sampler, Texture};
+
+mod locate;
+mod shapes;
+mod spec;
+
+use locate::locate;
+pub use shapes::MeshData;
+use spec::*;
 
 /// A scene that cannot be used: file, line (when known), key, what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -87,51 +100,8 @@ fn d3(v: [f64; 3]) -> DVec3 {
     DVec3::from_array(v)
 }
 
-#[derive(Deserialize, Debug)]
-#[serde(deny_unknown_fields)]
-struct SceneSpec {
-    camera: CameraSpec,
-    #[serde(default)]
-    viewing: Viewing,
-    #[serde(default)]
-    animation: Animation,
-    #[serde(default = "default_background")]
-    background: [f64; 3],
-    /// Ambient light intensity I_a.
-    #[serde(default = "one")]
-    ambient: f64,
-    #[serde(default, rename = "light")]
-    lights: Vec<LightSpec>,
-    #[serde(default, rename = "object")]
-    objects: Vec<ObjectSpec>,
-    /// The adaptive controller's decision rules (the paper's by default).
-    #[serde(default)]
-    hvp: crate::hvp::Rules,
-    /// The energy model's unit costs (the paper's by default).
-    #[serde(default)]
-    energy: crate::hvp::EnergyModel,
-}
-
-fn default_background() -> [f64; 3] {
-    [0.0, 0.0, 0.0]
-}
 fn one() -> f64 {
     1.0
-}
-
-#[derive(Deserialize, Debug, Clone)]
-#[serde(deny_unknown_fields)]
-struct CameraSpec {
-    position: [f64; 3],
-    look_at: [f64; 3],
-    #[serde(default = "up")]
-    up: [f64; 3],
-    fov: f64,
-    viewport: [u32; 2],
-}
-
-fn up() -> [f64; 3] {
-    [0.0, 1.0, 0.0]
 }
 
 /// The viewing geometry that turns pixels into degrees of visual angle.
@@ -188,29 +158,6 @@ impl Default for Animation {
     }
 }
 
-#[derive(Deserialize, Debug, Clone)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-enum LightSpec {
-    Directional {
-        direction: [f64; 3],
-        #[serde(default = "white")]
-        color: [f64; 3],
-        #[serde(default = "one")]
-        intensity: f64,
-    },
-    Point {
-        position: [f64; 3],
-        #[serde(default = "white")]
-        color: [f64; 3],
-        #[serde(default = "one")]
-        intensity: f64,
-    },
-}
-
-fn white() -> [f64; 3] {
-    [1.0, 1.0, 1.0]
-}
-
 /// A light: colour times intensity, and where it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
@@ -245,14 +192,6 @@ pub enum NormalMode {
     Cordic,
 }
 
-#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-enum ShapeSpec {
-    Sphere,
-    Cube,
-    Plane,
-}
-
 /// How texture coordinates are made for a mesh without its own.
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -261,229 +200,6 @@ pub enum UvMap {
     Planar,
     Spherical,
     Cylindrical,
-}
-
-#[derive(Deserialize, Debug, Clone, Default)]
-#[serde(deny_unknown_fields)]
-struct CordicSpec {
-    preset: Option<Preset>,
-    width: Option<u32>,
-    rom_iterations: Option<u32>,
-    iters: Option<u32>,
-}
-
-#[derive(Deserialize, Debug, Clone)]
-#[serde(deny_unknown_fields)]
-struct MaterialSpec {
-    #[serde(default = "grey")]
-    color: [f64; 3],
-    #[serde(default = "ka")]
-    ka: f64,
-    #[serde(default = "kd")]
-    kd: f64,
-    #[serde(default = "ks")]
-    ks: f64,
-    #[serde(default = "shininess")]
-    shininess: f64,
-    texture: Option<PathBuf>,
-    #[serde(default = "repeat")]
-    wrap: Wrap,
-    #[serde(default = "trilinear")]
-    filter: Filter,
-    #[serde(default = "paper")]
-    arith: Arith,
-    #[serde(default)]
-    k: f64,
-    #[serde(default)]
-    msbs: u32,
-    #[serde(default = "auto")]
-    uv: UvMap,
-    #[serde(default = "uv_scale")]
-    uv_scale: [f64; 2],
-}
-
-fn grey() -> [f64; 3] {
-    [0.8, 0.8, 0.8]
-}
-fn ka() -> f64 {
-    0.1
-}
-fn kd() -> f64 {
-    0.7
-}
-fn ks() -> f64 {
-    0.3
-}
-fn shininess() -> f64 {
-    20.0
-}
-fn repeat() -> Wrap {
-    Wrap::Repeat
-}
-fn trilinear() -> Filter {
-    Filter::Trilinear
-}
-fn paper() -> Arith {
-    Arith::Paper
-}
-fn auto() -> UvMap {
-    UvMap::Auto
-}
-fn uv_scale() -> [f64; 2] {
-    [1.0, 1.0]
-}
-
-impl Default for MaterialSpec {
-    fn default() -> Self {
-        toml::from_str("").expect("every material field has a default")
-    }
-}
-
-#[derive(Deserialize, Debug, Clone)]
-#[serde(deny_unknown_fields)]
-struct ObjectSpec {
-    name: String,
-    mesh: Option<PathBuf>,
-    shape: Option<ShapeSpec>,
-    /// Subdivisions of a built-in shape.
-    segments: Option<u32>,
-    #[serde(default)]
-    position: [f64; 3],
-    #[serde(default)]
-    rotation: [f64; 3],
-    #[serde(default = "white")]
-    scale: [f64; 3],
-    #[serde(default)]
-    velocity: [f64; 3],
-    #[serde(default)]
-    angular_velocity: [f64; 3],
-    #[serde(default = "phong")]
-    shading: ShadingMode,
-    #[serde(default = "linear")]
-    normals: NormalMode,
-    cordic: Option<CordicSpec>,
-    #[serde(default)]
-    cull_back: bool,
-    #[serde(default)]
-    material: MaterialSpec,
-    /// Force each adaptive rule on or off for this object (default: the controller decides).
-    #[serde(default)]
-    adaptive: crate::hvp::Overrides,
-}
-
-fn phong() -> ShadingMode {
-    ShadingMode::Phong
-}
-fn linear() -> NormalMode {
-    NormalMode::Linear
-}
-
-/// Triangles with per-vertex normals and (optionally) texture coordinates, object space.
-#[derive(Clone, Debug)]
-pub struct MeshData {
-    pub positions: Vec<DVec3>,
-    pub normals: Vec<DVec3>,
-    pub uvs: Option<Vec<[f64; 2]>>,
-    pub triangles: Vec<[u32; 3]>,
-}
-
-impl MeshData {
-    /// A UV sphere of radius 1, `n` segments around and n / 2 from pole to pole.
-    pub fn sphere(n: u32) -> MeshData {
-        let (nu, nv) = (n.max(3), (n / 2).max(2));
-        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
-        for j in 0..=nv {
-            let phi = std::f64::consts::PI * (j as f64 / nv as f64 - 0.5);
-            for i in 0..=nu {
-                let th = std::f64::consts::TAU * i as f64 / nu as f64;
-                let p = DVec3::new(phi.cos() * th.cos(), phi.sin(), -phi.cos() * th.sin());
-                m.positions.push(p);
-                m.normals.push(p);
-                m.uvs.as_mut().unwrap().push([i as f64 / nu as f64, 1.0 - j as f64 / nv as f64]);
-            }
-        }
-        let row = nu + 1;
-        for j in 0..nv {
-            for i in 0..nu {
-                let (a, b, c, d) = (j * row + i, j * row + i + 1, (j + 1) * row + i + 1, (j + 1) * row + i);
-                m.triangles.push([a, b, c]);
-                m.triangles.push([a, c, d]);
-            }
-        }
-        m
-    }
-
-    /// A cube from -1 to 1, `n` x `n` quads per face, flat normals, each face's UVs 0..1.
-    pub fn cube(n: u32) -> MeshData {
-        let n = n.max(1);
-        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
-        let faces = [(DVec3::X, DVec3::NEG_Z, DVec3::Y), (DVec3::NEG_X, DVec3::Z, DVec3::Y), (DVec3::Y, DVec3::X, DVec3::NEG_Z), (DVec3::NEG_Y, DVec3::X, DVec3::Z), (DVec3::Z, DVec3::X, DVec3::Y), (DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y)];
-        for (nrm, u, v) in faces {
-            let base = m.positions.len() as u32;
-            for j in 0..=n {
-                for i in 0..=n {
-                    let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
-                    m.positions.push(nrm + u * (2.0 * s - 1.0) + v * (2.0 * t - 1.0));
-                    m.normals.push(nrm);
-                    m.uvs.as_mut().unwrap().push([s, 1.0 - t]);
-                }
-            }
-            for j in 0..n {
-                for i in 0..n {
-                    let (a, b, c, d) = (base + j * (n + 1) + i, base + j * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i);
-                    m.triangles.push([a, b, c]);
-                    m.triangles.push([a, c, d]);
-                }
-            }
-        }
-        m
-    }
-
-    /// The square -1..1 in the xz plane facing +y, `n` x `n` quads, UVs 0..1.
-    pub fn plane(n: u32) -> MeshData {
-        let n = n.max(1);
-        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
-        for j in 0..=n {
-            for i in 0..=n {
-                let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
-                m.positions.push(DVec3::new(2.0 * s - 1.0, 0.0, 2.0 * t - 1.0));
-                m.normals.push(DVec3::Y);
-                m.uvs.as_mut().unwrap().push([s, t]);
-            }
-        }
-        for j in 0..n {
-            for i in 0..n {
-                let (a, b, c, d) = (j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
-                m.triangles.push([a, c, b]);
-                m.triangles.push([a, d, c]);
-            }
-        }
-        m
-    }
-
-    /// The bounding box (lowest, highest corner) of the positions.
-    pub fn bounds(&self) -> (DVec3, DVec3) {
-        self.positions.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
-    }
-
-    /// Generated texture coordinates, from the bounding box.
-    fn generate_uvs(&mut self, map: UvMap) {
-        let (lo, hi) = self.bounds();
-        let c = (lo + hi) * 0.5;
-        let size = (hi - lo).max(DVec3::splat(1e-12));
-        let uv = |p: DVec3| -> [f64; 2] {
-            let d = p - c;
-            match map {
-                UvMap::Planar => [(p.x - lo.x) / size.x, (p.z - lo.z) / size.z],
-                UvMap::Cylindrical => [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, (p.y - lo.y) / size.y],
-                UvMap::Spherical | UvMap::Auto => {
-                    let r = d.length().max(1e-12);
-                    [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, 0.5 - (d.y / r).asin() / std::f64::consts::PI]
-                }
-            }
-        };
-        self.uvs = Some(self.positions.iter().map(|&p| uv(p)).collect());
-    }
 }
 
 /// An object's material; the texture comes with its sampler.
@@ -560,74 +276,6 @@ pub struct Scene {
     pub objects: Vec<Object>,
     pub rules: crate::hvp::Rules,
     pub energy: crate::hvp::EnergyModel,
-}
-
-/// The line of `key` (a serde path like `object[1].material.ks`) in the TOML text, found by
-/// walking the table headers.
-fn locate(text: &str, key: &str) -> Option<usize> {
-    let mut parts: Vec<(String, Option<usize>)> = Vec::new();
-    for seg in key.split('.') {
-        match seg.split_once('[') {
-            Some((name, rest)) => parts.push((name.to_string(), rest.trim_end_matches(']').parse().ok())),
-            None => parts.push((seg.to_string(), None)),
-        }
-    }
-    let leaf = parts.pop()?.0;
-    // The table the key lives in, e.g. "object" #1, then "object.material".
-    let mut table = String::new();
-    let mut index = None;
-    for (name, idx) in &parts {
-        if !table.is_empty() {
-            table.push('.');
-        }
-        table.push_str(name);
-        if idx.is_some() {
-            index = *idx;
-        }
-    }
-    let array_name = parts.iter().find(|p| p.1.is_some()).map(|p| p.0.clone());
-    let mut seen = -1i64;
-    let mut current: String;
-    let mut in_target = table.is_empty();
-    let mut fallback = None;
-    for (n, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if let Some(h) = l.strip_prefix("[[").and_then(|r| r.strip_suffix("]]")) {
-            current = h.trim().to_string();
-            if Some(&current) == array_name.as_ref() {
-                seen += 1;
-            }
-        } else if let Some(h) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
-            current = h.trim().to_string();
-        } else {
-            let (k, _) = l.split_once('=').unwrap_or(("", ""));
-            if k.trim() == leaf || k.trim().trim_matches('"') == leaf {
-                if in_target {
-                    return Some(n + 1);
-                }
-            }
-            // A key inside an inline table of the target (e.g. cordic = { iters = 9 }).
-            if in_target && l.contains(&format!("{leaf} =")) {
-                fallback = fallback.or(Some(n + 1));
-            }
-            continue;
-        }
-        in_target = current == table && (index.is_none() || seen == index.unwrap_or(0) as i64);
-        if in_target && table.is_empty() {
-            in_target = false;
-        }
-        if !in_target && current.split('.').next() == table.split('.').next() && parts.len() > 1 {
-            // Sub-table of the indexed array element: [object.material] after the right [[object]].
-            in_target = current == table && seen == index.unwrap_or(0) as i64;
-        }
-        if in_target {
-            fallback = fallback.or(Some(n + 1));
-        }
-    }
-    if table.is_empty() {
-        return text.lines().position(|l| l.trim_start().starts_with(&format!("{leaf} ")) || l.trim_start().starts_with(&format!("{leaf}="))).map(|n| n + 1);
-    }
-    fallback
 }
 
 impl Scene {

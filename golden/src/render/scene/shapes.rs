@@ -1,0 +1,114 @@
+//! Mesh data of a scene object: the built-in shapes (sphere, cube, plane) and the texture
+//! coordinates generated for a mesh without its own (planar, spherical, cylindrical).
+
+use glam::DVec3;
+
+use super::UvMap;
+
+/// Triangles with per-vertex normals and (optionally) texture coordinates, object space.
+#[derive(Clone, Debug)]
+pub struct MeshData {
+    pub positions: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub uvs: Option<Vec<[f64; 2]>>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl MeshData {
+    /// A UV sphere of radius 1, `n` segments around and n / 2 from pole to pole.
+    pub fn sphere(n: u32) -> MeshData {
+        let (nu, nv) = (n.max(3), (n / 2).max(2));
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        for j in 0..=nv {
+            let phi = std::f64::consts::PI * (j as f64 / nv as f64 - 0.5);
+            for i in 0..=nu {
+                let th = std::f64::consts::TAU * i as f64 / nu as f64;
+                let p = DVec3::new(phi.cos() * th.cos(), phi.sin(), -phi.cos() * th.sin());
+                m.positions.push(p);
+                m.normals.push(p);
+                m.uvs.as_mut().unwrap().push([i as f64 / nu as f64, 1.0 - j as f64 / nv as f64]);
+            }
+        }
+        let row = nu + 1;
+        for j in 0..nv {
+            for i in 0..nu {
+                let (a, b, c, d) = (j * row + i, j * row + i + 1, (j + 1) * row + i + 1, (j + 1) * row + i);
+                m.triangles.push([a, b, c]);
+                m.triangles.push([a, c, d]);
+            }
+        }
+        m
+    }
+
+    /// A cube from -1 to 1, `n` x `n` quads per face, flat normals, each face's UVs 0..1.
+    pub fn cube(n: u32) -> MeshData {
+        let n = n.max(1);
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        let faces = [(DVec3::X, DVec3::NEG_Z, DVec3::Y), (DVec3::NEG_X, DVec3::Z, DVec3::Y), (DVec3::Y, DVec3::X, DVec3::NEG_Z), (DVec3::NEG_Y, DVec3::X, DVec3::Z), (DVec3::Z, DVec3::X, DVec3::Y), (DVec3::NEG_Z, DVec3::NEG_X, DVec3::Y)];
+        for (nrm, u, v) in faces {
+            let base = m.positions.len() as u32;
+            for j in 0..=n {
+                for i in 0..=n {
+                    let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                    m.positions.push(nrm + u * (2.0 * s - 1.0) + v * (2.0 * t - 1.0));
+                    m.normals.push(nrm);
+                    m.uvs.as_mut().unwrap().push([s, 1.0 - t]);
+                }
+            }
+            for j in 0..n {
+                for i in 0..n {
+                    let (a, b, c, d) = (base + j * (n + 1) + i, base + j * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i + 1, base + (j + 1) * (n + 1) + i);
+                    m.triangles.push([a, b, c]);
+                    m.triangles.push([a, c, d]);
+                }
+            }
+        }
+        m
+    }
+
+    /// The square -1..1 in the xz plane facing +y, `n` x `n` quads, UVs 0..1.
+    pub fn plane(n: u32) -> MeshData {
+        let n = n.max(1);
+        let mut m = MeshData { positions: vec![], normals: vec![], uvs: Some(vec![]), triangles: vec![] };
+        for j in 0..=n {
+            for i in 0..=n {
+                let (s, t) = (i as f64 / n as f64, j as f64 / n as f64);
+                m.positions.push(DVec3::new(2.0 * s - 1.0, 0.0, 2.0 * t - 1.0));
+                m.normals.push(DVec3::Y);
+                m.uvs.as_mut().unwrap().push([s, t]);
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i);
+                m.triangles.push([a, c, b]);
+                m.triangles.push([a, d, c]);
+            }
+        }
+        m
+    }
+
+    /// The bounding box (lowest, highest corner) of the positions.
+    pub fn bounds(&self) -> (DVec3, DVec3) {
+        self.positions.iter().fold((DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY)), |(lo, hi), &p| (lo.min(p), hi.max(p)))
+    }
+
+    /// Generated texture coordinates, from the bounding box.
+    pub(super) fn generate_uvs(&mut self, map: UvMap) {
+        let (lo, hi) = self.bounds();
+        let c = (lo + hi) * 0.5;
+        let size = (hi - lo).max(DVec3::splat(1e-12));
+        let uv = |p: DVec3| -> [f64; 2] {
+            let d = p - c;
+            match map {
+                UvMap::Planar => [(p.x - lo.x) / size.x, (p.z - lo.z) / size.z],
+                UvMap::Cylindrical => [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, (p.y - lo.y) / size.y],
+                UvMap::Spherical | UvMap::Auto => {
+                    let r = d.length().max(1e-12);
+                    [0.5 + d.z.atan2(d.x) / std::f64::consts::TAU, 0.5 - (d.y / r).asin() / std::f64::consts::PI]
+                }
+            }
+        };
+        self.uvs = Some(self.positions.iter().map(|&p| uv(p)).collect());
+    }
+}
