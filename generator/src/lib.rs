@@ -1,6 +1,7 @@
 //! The `agr` generator: Verilog emitters for the golden cores (from `tera` templates), package
 //! writing, and the command line. `main.rs` only calls [`cli::run`].
 
+pub mod accuracy;
 pub mod cli;
 pub mod cordic_rtl;
 pub mod emit;
@@ -10,4 +11,5 @@ pub mod presets;
 pub mod texture_rtl;
 pub mod trace;
 pub mod unit_energy;
+pub mod verify;
 pub mod vinterp_rtl;

@@ -5,36 +5,10 @@
 use std::process::ExitCode;
 
 use anyhow::Result;
-use golden::cordic::reference::ErrorStats;
-use golden::cordic::{Cordic, CordicInput};
 use serde_json::json;
 
 use super::CordicArgs;
-
-/// Largest input space (per mode) measured exhaustively.
-const EXHAUSTIVE_MAX: u64 = 1 << 24;
-
-pub(crate) fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStats, bool) {
-    let c = core.config();
-    let pm = core.phi_max_raw();
-    let half = 1i64 << (c.angle_bits - 1);
-    let space = (2 * half as u64) * (2 * pm as u64 + 1);
-    let mut st = ErrorStats::default();
-    let exhaustive = space <= EXHAUSTIVE_MAX;
-    if exhaustive {
-        for theta in -half..half {
-            for phi in -pm..=pm {
-                st.add(core, theta, phi, iters);
-            }
-        }
-    } else {
-        let inputs = testbench::vectors::cordic::inputs(core, samples, seed, false).unwrap_or_default();
-        for CordicInput { theta, phi, .. } in inputs {
-            st.add(core, theta, phi, iters);
-        }
-    }
-    (st, exhaustive)
-}
+use crate::accuracy::measure;
 
 pub fn cordic(args: &CordicArgs, samples: u64, seed: u64, all_iters: bool, as_json: bool) -> Result<ExitCode> {
     let core = args.core()?;

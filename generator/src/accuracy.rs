@@ -1,0 +1,282 @@
+//! What accuracy costs: the sweeps of `agr report accuracy` (over N, G, the adder style, R or
+//! the runtime iterations of a CORDIC configuration), each row measured for its error against
+//! the f64 reference (every input when the space is small, else seeded samples and the hard
+//! cases), its bound, its time (pipelined latency, iterative cycles per vector, golden-model
+//! ns per vector), its area (Yosys, cached by source hash) and the PSNR of a teapot whose
+//! normals come through the interpolator at that precision; and the Pareto fronts of
+//! (cycles, error) and (LUTs, error). The command (cli/report_accuracy.rs) parses the flags,
+//! prints and plots.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::ValueEnum;
+use golden::cordic::reference::ErrorStats;
+use golden::cordic::{AdderStyle, Cordic, CordicConfig, CordicInput};
+use golden::interp::{Interp, InterpConfig};
+use golden::render::Frame;
+use golden::renderer::{render_frame, RenderOptions};
+use golden::scene::{NormalMode, Scene};
+use serde::Serialize;
+
+use crate::cordic_rtl::{Arch, CordicRtl};
+
+/// Largest input space (per mode) measured exhaustively.
+pub const EXHAUSTIVE_MAX: u64 = 1 << 24;
+
+/// The error of `core` at `iters` against the f64 reference: over every input when the space
+/// has at most [`EXHAUSTIVE_MAX`] pairs (then `true`), else over `samples` seeded inputs after
+/// the hard cases.
+pub fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStats, bool) {
+    let c = core.config();
+    let pm = core.phi_max_raw();
+    let half = 1i64 << (c.angle_bits - 1);
+    let space = (2 * half as u64) * (2 * pm as u64 + 1);
+    let mut st = ErrorStats::default();
+    let exhaustive = space <= EXHAUSTIVE_MAX;
+    if exhaustive {
+        for theta in -half..half {
+            for phi in -pm..=pm {
+                st.add(core, theta, phi, iters);
+            }
+        }
+    } else {
+        let inputs = testbench::vectors::cordic::inputs(core, samples, seed, false).unwrap_or_default();
+        for CordicInput { theta, phi, .. } in inputs {
+            st.add(core, theta, phi, iters);
+        }
+    }
+    (st, exhaustive)
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
+pub enum Sweep {
+    /// N, the iterations of the core (modes = [N]).
+    Iters,
+    /// G, the internal guard bits.
+    GuardBits,
+    /// The adder style (tree, compressor, redundant).
+    Adder,
+    /// R, the ROM depth.
+    Rom,
+    /// The runtime iterations R..=N of one core.
+    RuntimeIters,
+}
+
+/// One row of the report.
+#[derive(Clone, Debug, Serialize)]
+pub struct AccuracyRow {
+    pub label: String,
+    pub config_hash: String,
+    pub width: u32,
+    pub iterations: u32,
+    pub guard_bits: u32,
+    pub rom_iterations: u32,
+    pub adder: String,
+    pub iters: u32,
+    pub bound_ulps: f64,
+    pub max_ulps: f64,
+    pub mean_ulps: f64,
+    pub rms_ulps: f64,
+    pub vectors: u64,
+    pub exhaustive: bool,
+    pub pipelined_latency: u32,
+    pub iterative_cycles: u32,
+    pub golden_ns_per_vector: f64,
+    pub synth_pipelined: Option<testbench::sim::SynthReport>,
+    pub synth_iterative: Option<testbench::sim::SynthReport>,
+    pub psnr_db: Option<f64>,
+    pub pareto_cycles: bool,
+    pub pareto_luts: bool,
+}
+
+/// The (label, core, iters) rows of a sweep.
+pub fn sweep_rows(base: &CordicConfig, sweep: Sweep, values: Option<&[u32]>) -> Result<Vec<(String, Cordic, u32)>> {
+    let mk = |c: CordicConfig| -> Result<Cordic> { Ok(Cordic::new(c)?) };
+    let mut out = Vec::new();
+    match sweep {
+        Sweep::Iters => {
+            let v: Vec<u32> = values.map(<[u32]>::to_vec).unwrap_or_else(|| (base.rom_iterations.max(1) + 1..=base.iterations + 4).collect());
+            for n in v {
+                let core = mk(CordicConfig { iterations: n, modes: vec![n], ..base.clone() }).with_context(|| format!("N = {n}"))?;
+                out.push((format!("N={n}"), core, n));
+            }
+        }
+        Sweep::GuardBits => {
+            let v: Vec<u32> = values.map(<[u32]>::to_vec).unwrap_or_else(|| (base.guard_bits.saturating_sub(2)..=base.guard_bits + 3).collect());
+            for g in v {
+                let core = mk(CordicConfig { guard_bits: g, modes: vec![base.iterations], ..base.clone() }).with_context(|| format!("G = {g}"))?;
+                out.push((format!("G={g}"), core, base.iterations));
+            }
+        }
+        Sweep::Adder => {
+            anyhow::ensure!(values.is_none(), "invalid parameter `values`: the adder sweep takes no values");
+            for &a in AdderStyle::ALL {
+                out.push((a.name().to_string(), mk(CordicConfig { adder: a, modes: vec![base.iterations], ..base.clone() })?, base.iterations));
+            }
+        }
+        Sweep::Rom => {
+            let v: Vec<u32> = values.map(<[u32]>::to_vec).unwrap_or_else(|| (0..=base.iterations.min(5)).collect());
+            for r in v {
+                let core = mk(CordicConfig { rom_iterations: r, modes: vec![base.iterations], ..base.clone() }).with_context(|| format!("R = {r}"))?;
+                out.push((format!("R={r}"), core, base.iterations));
+            }
+        }
+        Sweep::RuntimeIters => {
+            let core = mk(CordicConfig { modes: (base.rom_iterations..=base.iterations).collect(), ..base.clone() })?;
+            let v: Vec<u32> = values.map(<[u32]>::to_vec).unwrap_or_else(|| (base.rom_iterations..=base.iterations).collect());
+            for i in v {
+                core.check_input(0, 0, i).map_err(|e| anyhow::anyhow!("invalid parameter `values`: {e}"))?;
+                out.push((format!("iters={i}"), core.clone(), i));
+            }
+        }
+    }
+    anyhow::ensure!(!out.is_empty(), "invalid parameter `values`: the sweep is empty");
+    Ok(out)
+}
+
+/// Yosys on a core, cached under `build` by the package's source hash.
+pub fn synth_cached(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<testbench::sim::SynthReport> {
+    use sha2::{Digest, Sha256};
+    let name = CordicRtl::default_name(core, arch, None);
+    let rtl = CordicRtl::new(core.clone(), arch, name.clone());
+    let files = crate::emit::Emitter::modules(&rtl)?;
+    let mut h = Sha256::new();
+    for f in &files {
+        h.update(f.contents.as_bytes());
+    }
+    let stamp: String = h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
+    let dir = build.join(&name);
+    let cache = dir.join(format!("synth-{stamp}.json"));
+    if let Ok(text) = std::fs::read_to_string(&cache) {
+        if let Ok(r) = serde_json::from_str(&text) {
+            return Ok(r);
+        }
+    }
+    crate::package::write_package(&dir.join("rtl"), &files)?;
+    let paths: Vec<PathBuf> = files.iter().map(|f| dir.join("rtl").join(&f.path)).collect();
+    let r = testbench::sim::synth_files(&name, &name, &paths, &dir.join("yosys"))?;
+    testbench::files::write_atomic(&cache, serde_json::to_string_pretty(&r)?.as_bytes())?;
+    Ok(r)
+}
+
+pub fn ns_per_vector(core: &Cordic, iters: u32, seed: u64) -> Result<f64> {
+    let mut inputs = testbench::vectors::cordic::inputs(core, 200_000, seed, false)?;
+    for i in &mut inputs {
+        i.iters = iters;
+    }
+    let inputs: Vec<CordicInput> = inputs;
+    let mut out = Vec::with_capacity(inputs.len());
+    core.emulate_batch(&inputs[..1000.min(inputs.len())], &mut out);
+    out.clear();
+    let t = Instant::now();
+    core.emulate_batch(&inputs, &mut out);
+    Ok(t.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64)
+}
+
+/// The report's teapot: Phong, one directional light, seen from the front-left and above,
+/// filling most of the frame.
+pub fn teapot_scene(mesh: &std::path::Path, width: u32, height: u32) -> Result<Scene> {
+    let text = format!(
+        "[camera]\nposition = [0, 4, 9]\nlook_at = [0, 1.2, 0]\nfov = 40\nviewport = [{width}, {height}]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.4, 0.7, 0.6]\n\n[[object]]\nname = \"teapot\"\nmesh = {:?}\nrotation = [0, -30, 0]\n[object.material]\ncolor = [0.85, 0.55, 0.25]\nks = 0.5\nshininess = 30\n",
+        mesh.display().to_string()
+    );
+    Ok(Scene::parse(&text, std::path::Path::new("teapot.toml"))?)
+}
+
+/// Mark the rows on the Pareto front of (cost, max error): no other row is at most as costly
+/// and at most as wrong, and better in one.
+pub fn pareto(points: &[(f64, f64)]) -> Vec<bool> {
+    points
+        .iter()
+        .map(|&(c, e)| !points.iter().any(|&(c2, e2)| c2 <= c && e2 <= e && (c2 < c || e2 < e)))
+        .collect()
+}
+
+/// What a sweep measures besides the error: the random inputs when the input space is too
+/// large for an exhaustive run, Yosys on which architectures (none: no synthesis, results
+/// cached under `build` by source hash), and the teapot scene with its f64-normal reference
+/// frame (None: no PSNR).
+pub struct SweepOptions {
+    pub samples: u64,
+    pub seed: u64,
+    pub synth: Vec<Arch>,
+    pub build: PathBuf,
+    pub render: Option<(Scene, Frame)>,
+}
+
+/// Measure each (label, core, iters) row of a sweep; `bar` advances once per row. A measured
+/// error above the row's bound is an error. The rows come back with their Pareto marks.
+pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indicatif::ProgressBar) -> Result<Vec<AccuracyRow>> {
+    let mut rows = Vec::new();
+    for (label, core, iters) in rows_in {
+        bar.set_message(format!("{label}: error"));
+        let (st, exhaustive) = measure(core, *iters, opts.samples, opts.seed);
+        let b = core.bound(*iters);
+        anyhow::ensure!(st.max <= b.ulps, "{label}: measured {} ulps exceeds the bound {} ulps", st.max, b.ulps);
+        let ns = ns_per_vector(core, *iters, opts.seed)?;
+        let c = core.config();
+        let mut sp = None;
+        let mut si = None;
+        {
+            for &arch in &opts.synth {
+                bar.set_message(format!("{label}: yosys {}", arch.name()));
+                let r = Some(synth_cached(core, arch, &opts.build)?);
+                match arch {
+                    Arch::Pipelined => sp = r,
+                    Arch::Iterative => si = r,
+                }
+            }
+        }
+        let psnr = match &opts.render {
+            Some((scene, reference)) => {
+                bar.set_message(format!("{label}: render"));
+                let mut scene = scene.clone();
+                let interp = Interp::new(InterpConfig::for_cordic(c.clone(), 12))?;
+                scene.objects[0].normals = NormalMode::Cordic;
+                scene.objects[0].cordic = Some((std::sync::Arc::new(interp), *iters));
+                Some(render_frame(&scene, 0, &RenderOptions::default()).frame.psnr(reference))
+            }
+            None => None,
+        };
+        let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, String::new());
+        rows.push(AccuracyRow {
+            label: label.clone(),
+            config_hash: c.hash(),
+            width: c.width,
+            iterations: c.iterations,
+            guard_bits: c.guard_bits,
+            rom_iterations: c.rom_iterations,
+            adder: c.adder.name().to_string(),
+            iters: *iters,
+            bound_ulps: b.ulps,
+            max_ulps: st.max,
+            mean_ulps: st.mean(),
+            rms_ulps: st.rms(),
+            vectors: st.count,
+            exhaustive,
+            pipelined_latency: rtl.latency(),
+            iterative_cycles: rtl.iterative_interval(*iters),
+            golden_ns_per_vector: ns,
+            synth_pipelined: sp,
+            synth_iterative: si,
+            psnr_db: psnr,
+            pareto_cycles: false,
+            pareto_luts: false,
+        });
+        bar.inc(1);
+    }
+    let cyc: Vec<(f64, f64)> = rows.iter().map(|r| (r.iterative_cycles as f64, r.max_ulps)).collect();
+    for (r, p) in rows.iter_mut().zip(pareto(&cyc)) {
+        r.pareto_cycles = p;
+    }
+    let lut = |r: &AccuracyRow| r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref()).map(|s| s.ice40_lut4 as f64);
+    if rows.iter().all(|r| lut(r).is_some()) {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (lut(r).unwrap_or(0.0), r.max_ulps)).collect();
+        for (r, p) in rows.iter_mut().zip(pareto(&pts)) {
+            r.pareto_luts = p;
+        }
+    }
+    Ok(rows)
+}

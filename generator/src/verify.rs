@@ -1,0 +1,375 @@
+//! Verification of generated packages against the golden model: a package's vectors (hard
+//! cases, then seeded random or exhaustive ones) written into vector files, the package
+//! simulated on Verilator and Icarus with its self-checking testbench, linted and synthesized,
+//! and the outcome as a [`PackageReport`]; several packages at a time ([`run_jobs`]); the matrix
+//! of `agr verify --all` ([`full_matrix`]). `agr verify` (cli/verify.rs) parses the flags and
+//! prints.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use golden::cordic::{AdderStyle, Cordic, CordicParams};
+use serde::Serialize;
+use testbench::package::Package;
+use testbench::sim::{self, RunResult, Simulator, SynthReport};
+use testbench::vectors::cordic as vec_cordic;
+use testbench::vectors::texture as vec_texture;
+use testbench::vectors::vinterp as vec_vinterp;
+
+use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
+use crate::package::{package_with_testbench, write_package};
+use crate::presets::{preset_packages, preset_texture_packages, preset_vinterp_packages};
+use crate::texture_rtl::TextureRtl;
+use crate::vinterp_rtl::VinterpRtl;
+
+/// Which vectors a verification runs.
+#[derive(Clone, Copy, Debug)]
+pub struct VectorPlan {
+    pub count: u64,
+    pub exhaustive: bool,
+    pub seed: u64,
+    pub shard: Option<(u64, u64)>,
+}
+
+/// Options of one verification.
+#[derive(Clone, Debug)]
+pub struct VerifyOptions {
+    pub sims: Vec<Simulator>,
+    pub build: PathBuf,
+    pub lint: bool,
+    pub synth: bool,
+    pub nostall: bool,
+    /// Vectors Icarus checks at most (None: all).
+    pub icarus_max: Option<u64>,
+}
+
+/// The outcome for one package.
+#[derive(Clone, Debug, Serialize)]
+pub struct PackageReport {
+    pub name: String,
+    pub vectors: u64,
+    pub lint_warnings: Vec<String>,
+    pub synth: Option<SynthReport>,
+    pub runs: Vec<RunResult>,
+    /// Simulator build seconds (0 when reused), per run.
+    pub build_seconds: Vec<f64>,
+    /// Vectors Icarus runs (all, or the capped subset).
+    pub icarus_vectors: u64,
+}
+
+impl PackageReport {
+    /// Vectors a simulator should have checked.
+    pub fn expected(&self, sim: Simulator) -> u64 {
+        match sim {
+            Simulator::Icarus => self.icarus_vectors,
+            Simulator::Verilator => self.vectors,
+        }
+    }
+
+    pub fn passed(&self) -> bool {
+        self.lint_warnings.is_empty() && !self.runs.is_empty() && self.runs.iter().all(|r| r.passed && r.vectors == self.expected(r.sim))
+    }
+}
+
+/// One package to verify, with the vectors it runs.
+#[derive(Clone, Debug)]
+pub enum Job {
+    Cordic(CordicRtl, VectorPlan),
+    /// A vector interpolator and the number of random spans after the hard ones.
+    Vinterp(VinterpRtl, VectorPlan),
+    /// A texture filter, its beats, and the texture they sample.
+    Texture(TextureRtl, VectorPlan, PathBuf),
+}
+
+impl Job {
+    pub fn name(&self) -> &str {
+        match self {
+            Job::Cordic(r, _) => &r.name,
+            Job::Vinterp(r, _) => &r.name,
+            Job::Texture(r, _, _) => &r.name,
+        }
+    }
+
+    fn files(&self) -> Result<Vec<crate::emit::GeneratedFile>> {
+        match self {
+            Job::Cordic(r, _) => package_with_testbench(r),
+            Job::Vinterp(r, _) => package_with_testbench(r),
+            Job::Texture(r, _, _) => package_with_testbench(r),
+        }
+    }
+
+    /// Write the vector files under `root`: every chunk (at most DEPTH vectors each), and the
+    /// chunk Icarus runs when it is capped. Returns the vector count.
+    fn write_vectors(&self, root: &Path, icarus_max: Option<u64>) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+        match self {
+            Job::Cordic(rtl, plan) => {
+                let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
+                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::file(&rtl.core, v, plan.seed))
+            }
+            Job::Texture(rtl, plan, tex) => {
+                let texture = golden::texture::Texture::load(tex)?;
+                let beats = vec_texture::shard(vec_texture::beats(&rtl.unit, &texture, plan.count, plan.seed)?, plan.shard);
+                write_chunks(root, &beats, sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed))
+            }
+            Job::Vinterp(rtl, plan) => {
+                let mut chunks = Vec::new();
+                let spans = vec_vinterp::shard_spans(vec_vinterp::spans(&rtl.interp, plan.count, plan.seed)?, plan.shard);
+                // Chunks of whole spans.
+                let (mut start, mut lines, mut total) = (0usize, 0u64, 0u64);
+                let mut groups = Vec::new();
+                for (k, (s, _)) in spans.iter().enumerate() {
+                    if lines + s.steps as u64 > sim::DEPTH as u64 {
+                        groups.push(start..k);
+                        start = k;
+                        lines = 0;
+                    }
+                    lines += s.steps as u64;
+                    total += s.steps as u64;
+                }
+                groups.push(start..spans.len());
+                for (k, g) in groups.into_iter().enumerate() {
+                    let p = root.join(format!("vectors-{k}.hex"));
+                    vec_vinterp::file(&rtl.interp, &spans[g], plan.seed).write(&p)?;
+                    chunks.push(p);
+                }
+                match icarus_max {
+                    Some(m) if m < total => {
+                        // Whole spans, in order, skipping any that would overflow the cap.
+                        let mut n = 0u64;
+                        let mut sub = Vec::new();
+                        for sp in &spans {
+                            if n + sp.0.steps as u64 <= m {
+                                n += sp.0.steps as u64;
+                                sub.push(*sp);
+                            }
+                        }
+                        let p = root.join("vectors-icarus.hex");
+                        let f = vec_vinterp::file(&rtl.interp, &sub, plan.seed);
+                        f.write(&p)?;
+                        Ok((total, chunks, vec![p], f.vectors.len() as u64))
+                    }
+                    _ => Ok((total, chunks.clone(), chunks, total)),
+                }
+            }
+        }
+    }
+}
+
+/// Write one vector per item, in files of at most `depth` vectors (`vectors-K.hex`), and,
+/// when Icarus is capped below their number, the first `icarus_max` in `vectors-icarus.hex`.
+/// Returns (vectors, the chunks, the files Icarus runs, the vectors Icarus checks).
+fn write_chunks<T>(root: &Path, items: &[T], depth: usize, icarus_max: Option<u64>, file: impl Fn(&[T]) -> testbench::vectors::VectorFile) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+    let mut chunks = Vec::new();
+    for (k, chunk) in items.chunks(depth).enumerate() {
+        let p = root.join(format!("vectors-{k}.hex"));
+        file(chunk).write(&p)?;
+        chunks.push(p);
+    }
+    let total = items.len() as u64;
+    match icarus_max {
+        Some(m) if m < total => {
+            let p = root.join("vectors-icarus.hex");
+            file(&items[..m as usize]).write(&p)?;
+            Ok((total, chunks, vec![p], m))
+        }
+        _ => Ok((total, chunks.clone(), chunks, total)),
+    }
+}
+
+/// Verify one package: write it, lint, synthesize, simulate every chunk of vectors on every
+/// simulator.
+pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> {
+    let name = job.name().to_string();
+    let root = opts.build.join(&name);
+    let pkg_dir = root.join("pkg");
+    write_package(&pkg_dir, &job.files()?)?;
+    let pkg = Package::open(&pkg_dir)?;
+    let lint_warnings = if opts.lint { sim::lint(&pkg)? } else { Vec::new() };
+    let synth = if opts.synth {
+        let r = sim::synth(&pkg, &root.join("yosys"))?;
+        testbench::files::write_atomic(&root.join("synth.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+        Some(r)
+    } else {
+        None
+    };
+    let (total, chunks, icarus_chunks, icarus_vectors) = job.write_vectors(&root, opts.icarus_max)?;
+    let mut runs = Vec::new();
+    let mut build_seconds = Vec::new();
+    let extra: Vec<&str> = if opts.nostall { vec!["+nostall"] } else { vec![] };
+    for &s in &opts.sims {
+        let built = sim::build(&pkg, s, &root).with_context(|| format!("{name}: building for {}", s.name()))?;
+        build_seconds.push(built.build_seconds);
+        let mut agg: Option<RunResult> = None;
+        let files = if s == Simulator::Icarus { &icarus_chunks } else { &chunks };
+        for c in files {
+            let r = sim::run(&built, c, &extra)?;
+            agg = Some(match agg {
+                None => r,
+                Some(mut a) => {
+                    a.passed &= r.passed;
+                    a.vectors += r.vectors;
+                    a.mismatches += r.mismatches;
+                    a.seconds += r.seconds;
+                    a.messages.extend(r.messages);
+                    a
+                }
+            });
+        }
+        runs.extend(agg);
+    }
+    Ok(PackageReport { name, vectors: total, lint_warnings, synth, runs, build_seconds, icarus_vectors })
+}
+
+/// What `agr verify` prints for a package: a line with lint and synthesis, one per simulator
+/// run, and the first lint warnings and simulator messages.
+pub fn report_lines(r: &PackageReport) -> Vec<String> {
+    let mut out = Vec::new();
+    let lint = if r.lint_warnings.is_empty() { "lint clean".to_string() } else { format!("lint: {} warnings", r.lint_warnings.len()) };
+    let synth = match &r.synth {
+        Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
+        None => "yosys skipped".into(),
+    };
+    out.push(format!("{}: {} vectors; {lint}; {synth}", r.name, r.vectors));
+    for w in r.lint_warnings.iter().take(10) {
+        out.push(format!("    {w}"));
+    }
+    for (run, b) in r.runs.iter().zip(&r.build_seconds) {
+        let build = if *b > 0.0 { format!("built in {b:.1} s") } else { "build reused".into() };
+        out.push(format!(
+            "  {:9} {} {} vectors checked, {} mismatches, {:.0} vectors/s ({build})",
+            run.sim.name(),
+            if run.passed { "PASS" } else { "FAIL" },
+            run.vectors,
+            run.mismatches,
+            run.vectors_per_second()
+        ));
+        for m in run.messages.iter().take(10) {
+            out.push(format!("    {m}"));
+        }
+    }
+    out
+}
+
+/// The full matrix of `agr verify --all`: the presets, then a grid; the texture-filter jobs
+/// sample `tex`.
+pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
+    let mut out = Vec::new();
+    let random = |count| VectorPlan { count, exhaustive: false, seed: 1, shard: None };
+    for rtl in preset_packages() {
+        let exhaustive = vec_cordic::exhaustive_count(&rtl.core) <= 1 << 26;
+        if rtl.arch == Arch::Pipelined && rtl.gating == Gating::None {
+            // The same preset resolved at the output stage (the smaller core).
+            let ro = rtl.clone().with_resolve(Resolve::Output);
+            let ro = CordicRtl { name: format!("{}{}", ro.name, Resolve::Output.name_suffix()), ..ro };
+            out.push((Job::Cordic(ro, VectorPlan { exhaustive, ..random(1_000_000) }), true));
+        }
+        out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
+    }
+    for rtl in preset_vinterp_packages() {
+        out.push((Job::Vinterp(rtl, random(2000)), true));
+    }
+    let tex = tex.to_path_buf();
+    for rtl in preset_texture_packages() {
+        out.push((Job::Texture(rtl, random(50_000), tex.clone()), true));
+    }
+    for rtl in texture_grid()? {
+        out.push((Job::Texture(rtl, random(20_000), tex.clone()), false));
+    }
+    for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
+        for r in [0u32, 2, 5] {
+            for adder in AdderStyle::ALL.iter().copied() {
+                let (cfg, _) = CordicParams { width: Some(w), rom_iterations: Some(r), adder: Some(adder), ..Default::default() }.resolve()?;
+                let core = Cordic::new(cfg)?;
+                for arch in Arch::ALL {
+                    let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
+                    let name = CordicRtl::default_name(&core, arch, None);
+                    out.push((Job::Cordic(CordicRtl::new(core.clone(), arch, name), VectorPlan { exhaustive, ..random(200_000) }), false));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The texture-filter grid of `verify --all`: the smallest and largest widths and some in
+/// between, each in the paper arithmetic without and with both reductions, and in lerp8.
+pub fn texture_grid() -> Result<Vec<TextureRtl>> {
+    use golden::texture::{Arith, FilterConfig, FilterUnit};
+    let mut out = Vec::new();
+    for (b, c, f) in [(1u32, 1u32, 1u32), (4, 2, 3), (8, 4, 8), (12, 3, 10), (16, 1, 12)] {
+        let plain = FilterConfig { arith: Arith::Paper, texel_bits: b, channels: c, frac_bits: f, weight_threshold: 0, merge_msbs: 0 };
+        let reduced = FilterConfig { weight_threshold: FilterConfig::threshold_raw(0.1, f).max(1), merge_msbs: b.div_ceil(2), ..plain.clone() };
+        let lerp = FilterConfig { arith: Arith::Lerp8, ..plain.clone() };
+        for cfg in [plain, reduced, lerp] {
+            let name = TextureRtl::default_name(&cfg, None);
+            out.push(TextureRtl::new(FilterUnit::new(cfg)?, name));
+        }
+    }
+    Ok(out)
+}
+
+/// What a run of several packages found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Summary {
+    /// Packages run (including those that could not be built or run).
+    pub packages: usize,
+    /// Vectors checked over all simulators.
+    pub vectors: u64,
+    pub mismatches: u64,
+    /// Packages that failed or could not be run.
+    pub failed: usize,
+}
+
+/// Verify `jobs`, `parallel` at a time (each `(job, synthesize)`), with a progress bar; `line`
+/// gets each package's report lines as it finishes (or its error); the reports go to `report`
+/// (JSON).
+pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path, line: &(dyn Fn(&str) + Sync)) -> Result<Summary> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}] {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let next = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<PackageReport>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|sc| {
+        for _ in 0..parallel.max(1) {
+            sc.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some((job, synth)) = jobs.get(k) else { break };
+                bar.set_message(job.name().to_string());
+                let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
+                let r = verify_package(job, &o).with_context(|| job.name().to_string());
+                match &r {
+                    Ok(rep) => bar.suspend(|| report_lines(rep).iter().for_each(|l| line(l))),
+                    Err(e) => bar.suspend(|| line(&format!("{}: ERROR {e:#}", job.name()))),
+                }
+                results.lock().unwrap()[k] = Some(r);
+                bar.inc(1);
+            });
+        }
+    });
+    bar.finish_and_clear();
+    let mut reports = Vec::new();
+    let mut failed = 0usize;
+    let mut errors = 0usize;
+    for r in results.into_inner().unwrap().into_iter().flatten() {
+        match r {
+            Ok(rep) => {
+                if !rep.passed() {
+                    failed += 1;
+                }
+                reports.push(rep);
+            }
+            Err(_) => {
+                failed += 1;
+                errors += 1;
+            }
+        }
+    }
+    testbench::files::write_atomic(report, serde_json::to_string_pretty(&reports)?.as_bytes())?;
+    let vectors: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.vectors).sum();
+    let mismatches: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
+    Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed })
+}
