@@ -11,9 +11,34 @@ pub mod power;
 pub mod sim;
 pub mod vectors;
 
+/// The set-up the three testbenches share (reading the vector file, the VCD dump), spliced
+/// into each at its `// @agr-common` line so that a package's testbench stays one file.
+pub const TB_COMMON: &str = include_str!("../tb/tb_common.vh");
+
+/// A testbench source with [`TB_COMMON`] spliced in at its marker line.
+fn spliced(source: &str) -> String {
+    const MARKER: &str = "    // @agr-common (testbench/tb/tb_common.vh)\n";
+    assert_eq!(source.matches(MARKER).count(), 1, "a testbench has one splice marker");
+    source.replacen(MARKER, TB_COMMON, 1)
+}
+
 /// The self-checking testbench of the CORDIC cores (both architectures).
-pub const TB_CORDIC: &str = include_str!("../tb/tb_cordic.v");
+pub static TB_CORDIC: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_cordic.v")));
 /// The self-checking testbench of the vector interpolator.
-pub const TB_VINTERP: &str = include_str!("../tb/tb_vinterp.v");
+pub static TB_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_vinterp.v")));
 /// The self-checking testbench of the dual bilinear texture filter.
-pub const TB_TEXTURE: &str = include_str!("../tb/tb_texture.v");
+pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_texture.v")));
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_testbench_holds_the_shared_set_up_once_and_no_marker() {
+        for tb in [&*super::TB_CORDIC, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
+            assert_eq!(tb.matches(super::TB_COMMON).count(), 1);
+            assert!(!tb.contains("@agr-common"));
+            // The shared tasks are called, and their code is not repeated beside them.
+            assert!(tb.contains("agr_read_vectors;\n") && tb.contains("agr_trace;\n"));
+            assert_eq!(tb.matches("$readmemh(path").count(), 1);
+        }
+    }
+}

@@ -104,7 +104,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
                 ("AGR_PER".into(), num(&["cycles_per_vector"])?.to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
             ];
-            return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP, defines, depth: DEPTH });
+            return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP.as_str(), defines, depth: DEPTH });
         }
         "texture" => {
             let defines = vec![
@@ -116,7 +116,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
                 ("AGR_LAT".into(), num(&["latency"])?.to_string()),
                 ("AGR_DEPTH".into(), TEXTURE_DEPTH.to_string()),
             ];
-            return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE, defines, depth: TEXTURE_DEPTH });
+            return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE.as_str(), defines, depth: TEXTURE_DEPTH });
         }
         c => bail!("no testbench for core `{c}`"),
     }
@@ -136,7 +136,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         }
         a => bail!("unknown arch `{a}`"),
     }
-    Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC, defines, depth: DEPTH })
+    Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC.as_str(), defines, depth: DEPTH })
 }
 
 fn testbench(pkg: &Package) -> Result<(&'static str, Vec<(String, String)>)> {

@@ -64,6 +64,8 @@ module tb;
         angle = $itor($signed(raw)) * PI / (2.0 ** (A - 1));
     endfunction
 
+    // @agr-common (testbench/tb/tb_common.vh)
+
     initial begin
         clk = 1'b0;
         rst = 1'b1;
@@ -80,28 +82,14 @@ module tb;
         last_ce = 1'b0;
         last_drive = 1'b0;
         lfsr = 32'h1;
-        if (!$value$plusargs("VECTORS=%s", path)) begin
-            $display("FAIL no +VECTORS=<file> given");
-            $fatal(1);
-        end
+        agr_read_vectors;
         stall = !$test$plusargs("nostall");
-        $readmemh(path, mem);
-        count = mem[0];
-        if (count > DEPTH) begin
-            $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
-            $fatal(1);
-        end
 `ifdef AGR_ITERATIVE
         limit = 2 * (N + 3) * (count + 1) + 100;
 `else
         limit = 8 * (count + LAT) + 100;
 `endif
-        if ($test$plusargs("trace")) begin
-            if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
-            $dumpfile(trace_file);
-            if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
-            else $dumpvars(0, tb);
-        end
+        agr_trace;
         #12 rst = 1'b0;
     end
 

@@ -55,6 +55,8 @@ module tb;
     reg [31:0] lfsr;
     reg [VW-1:0] e;
 
+    // @agr-common (testbench/tb/tb_common.vh)
+
     initial begin
         clk = 1'b0;
         rst = 1'b1;
@@ -73,24 +75,10 @@ module tb;
         last_ce = 1'b0;
         last_start = 1'b0;
         lfsr = 32'h1;
-        if (!$value$plusargs("VECTORS=%s", path)) begin
-            $display("FAIL no +VECTORS=<file> given");
-            $fatal(1);
-        end
+        agr_read_vectors;
         stall = !$test$plusargs("nostall");
-        $readmemh(path, mem);
-        count = mem[0];
-        if (count > DEPTH) begin
-            $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
-            $fatal(1);
-        end
         limit = 4 * ((PER + 1) * count + LAT) + 100;
-        if ($test$plusargs("trace")) begin
-            if (!$value$plusargs("TRACE_FILE=%s", trace_file)) trace_file = "trace.vcd";
-            $dumpfile(trace_file);
-            if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
-            else $dumpvars(0, tb);
-        end
+        agr_trace;
         #12 rst = 1'b0;
     end
 
