@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 
 use crate::emit::{Emitter, GeneratedFile};
 
@@ -53,6 +53,47 @@ pub fn package_with_testbench(e: &dyn Emitter) -> Result<Vec<GeneratedFile>> {
 }
 
 /// Write files into `dir`, replacing it whole.
+/// May a package be written into `dir`, replacing what it holds? Yes when `dir` does not
+/// exist, is an empty folder, or is a package agr wrote (a `params.json` whose `generator`
+/// is agr's, beside the `.core` of the package it names); anything else (a folder with other
+/// files, a file, a device) only with `force`. The error names the folder and the way out.
+pub fn check_out_dir(dir: &Path, force: bool) -> Result<()> {
+    if force {
+        return Ok(());
+    }
+    let meta = match std::fs::symlink_metadata(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(e).with_context(|| format!("reading {}", dir.display())),
+        Ok(m) => m,
+    };
+    let refuse = |what: &str| anyhow::anyhow!("invalid parameter `out`: {} {what}; agr writes a package only into a missing or empty folder or one it wrote before (give --force to replace it)", dir.display());
+    if meta.file_type().is_symlink() {
+        return Err(refuse("is a symbolic link"));
+    }
+    if !meta.is_dir() {
+        return Err(refuse("is not a folder"));
+    }
+    let mut entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
+    if entries.next().is_none() {
+        return Ok(());
+    }
+    if is_agr_package(dir) {
+        Ok(())
+    } else {
+        Err(refuse("holds files that are not a package agr wrote"))
+    }
+}
+
+/// A folder agr wrote: its `params.json` names agr as the generator and the `.core` of the
+/// package it names is beside it.
+fn is_agr_package(dir: &Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(dir.join("params.json")) else { return false };
+    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
+    let by_agr = v.get("generator").and_then(|g| g.as_str()).is_some_and(|g| g.starts_with("agr "));
+    let core = v.get("name").and_then(|n| n.as_str()).map(|n| dir.join(format!("{n}.core")));
+    by_agr && core.is_some_and(|c| c.is_file())
+}
+
 pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<()> {
     testbench::files::replace_dir(dir, |tmp| {
         for f in files {

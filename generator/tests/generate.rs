@@ -95,3 +95,45 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     assert_eq!(params["resolve"], "output");
     assert!(params["name"].as_str().unwrap().ends_with("_ro"), "{}", params["name"]);
 }
+
+#[test]
+fn generate_writes_only_into_a_missing_or_empty_folder_or_its_own_package() {
+    let d = scratch("gen-out-safety");
+    let gen = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["generate", "cordic", "--width", "6", "--out", out.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        run(&args, None)
+    };
+    // A user's folder: refused, nothing in it touched.
+    let user = d.join("notes");
+    std::fs::create_dir_all(user.join("sub")).unwrap();
+    std::fs::write(user.join("todo.txt"), "mine").unwrap();
+    let o = gen(&user, &[]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("`out`") && err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read_to_string(user.join("todo.txt")).unwrap(), "mine");
+    assert!(user.join("sub").is_dir());
+    // A file: refused and kept as it was (no hidden copy beside it).
+    let file = d.join("a-file");
+    std::fs::write(&file, "data").unwrap();
+    assert!(!gen(&file, &[]).status.success());
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "data");
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 2, "nothing else written beside them");
+    // Missing, then its own package again: written, then replaced.
+    let pkg = d.join("pkg");
+    assert!(gen(&pkg, &[]).status.success());
+    assert!(gen(&pkg, &[]).status.success());
+    assert!(pkg.join("params.json").is_file());
+    // An empty folder is fine.
+    let empty = d.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert!(gen(&empty, &[]).status.success());
+    // --force replaces the user's folder and the file as asked, leaving no hidden copies.
+    assert!(gen(&user, &["--force"]).status.success());
+    assert!(!user.join("todo.txt").exists() && user.join("params.json").is_file());
+    assert!(gen(&file, &["--force"]).status.success());
+    assert!(file.join("params.json").is_file());
+    let hidden: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).filter(|n| n.starts_with('.')).collect();
+    assert!(hidden.is_empty(), "{hidden:?}");
+}

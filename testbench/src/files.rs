@@ -34,6 +34,11 @@ pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result
         std::fs::rename(dir, &old).with_context(|| format!("moving {} aside", dir.display()))?;
     }
     std::fs::rename(&tmp, dir).with_context(|| format!("renaming {} to {}", tmp.display(), dir.display()))?;
-    let _ = std::fs::remove_dir_all(&old);
+    // What was there: a folder, or (replaced on purpose) a file or a symbolic link.
+    match std::fs::symlink_metadata(&old) {
+        Ok(m) if m.is_dir() => std::fs::remove_dir_all(&old).with_context(|| format!("removing {}", old.display()))?,
+        Ok(_) => std::fs::remove_file(&old).with_context(|| format!("removing {}", old.display()))?,
+        Err(_) => {}
+    }
     Ok(())
 }

@@ -9,7 +9,7 @@ use clap::Args;
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use crate::emit::Emitter;
-use crate::package::{package_with_testbench, write_package};
+use crate::package::{check_out_dir, package_with_testbench, write_package};
 use crate::presets::all_presets;
 
 #[derive(Args, Debug)]
@@ -32,9 +32,12 @@ pub struct GenerateCordic {
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
-    /// Output folder (the package is written into it, replacing it).
+    /// Output folder: missing, empty, or a package agr wrote before (replaced).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the output folder whatever it holds.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Is this a legal Verilog identifier (so the package and module names work)?
@@ -52,7 +55,7 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let resolve = resolve_for(g.arch, g.resolve)?;
     let name = if g.name.is_none() { format!("{name}{}{}", resolve.name_suffix(), g.clock_gating.name_suffix()) } else { name };
     let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve);
-    write_one(&rtl, &g.out)
+    write_one(&rtl, &g.out, g.force)
 }
 
 /// `--resolve` is a choice of the pipelined core only.
@@ -66,8 +69,9 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
     }
 }
 
-/// Write one package into `out` (replacing it) and say so.
-fn write_one(e: &dyn Emitter, out: &Path) -> Result<ExitCode> {
+/// Write one package into `out` (replacing it when it may: [`check_out_dir`]) and say so.
+fn write_one(e: &dyn Emitter, out: &Path, force: bool) -> Result<ExitCode> {
+    check_out_dir(out, force)?;
     let files = package_with_testbench(e)?;
     write_package(out, &files).with_context(|| format!("writing {}", out.display()))?;
     println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
@@ -81,9 +85,13 @@ pub fn is_plain_preset(a: &CordicArgs) -> bool {
 }
 
 /// Write every preset package under `out` (one folder each, named after the package).
-pub fn write_all(out: &Path) -> Result<Vec<String>> {
+pub fn write_all(out: &Path, force: bool) -> Result<Vec<String>> {
+    let presets = all_presets();
+    for e in &presets {
+        check_out_dir(&out.join(e.name()), force)?;
+    }
     let mut names = Vec::new();
-    for e in all_presets() {
+    for e in presets {
         let dir = out.join(e.name());
         write_package(&dir, &package_with_testbench(e.as_ref())?).with_context(|| format!("writing {}", dir.display()))?;
         names.push(e.name().to_string());
@@ -91,8 +99,8 @@ pub fn write_all(out: &Path) -> Result<Vec<String>> {
     Ok(names)
 }
 
-pub fn all(out: &Path, synth: bool) -> Result<ExitCode> {
-    for n in write_all(out)? {
+pub fn all(out: &Path, synth: bool, force: bool) -> Result<ExitCode> {
+    for n in write_all(out, force)? {
         println!("wrote {}", out.join(&n).display());
         if synth {
             let pkg = testbench::package::Package::open(&out.join(&n))?;
@@ -114,9 +122,12 @@ pub struct GenerateVinterp {
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
-    /// Output folder.
+    /// Output folder: missing, empty, or a package agr wrote before (replaced).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the output folder whatever it holds.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
@@ -125,7 +136,7 @@ pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset));
     check_name(&name)?;
     let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
-    write_one(&rtl, &g.out)
+    write_one(&rtl, &g.out, g.force)
 }
 
 #[derive(Args, Debug)]
@@ -146,9 +157,12 @@ pub struct GenerateTexture {
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
-    /// Output folder.
+    /// Output folder: missing, empty, or a package agr wrote before (replaced).
     #[arg(long)]
     pub out: PathBuf,
+    /// Replace the output folder whatever it holds.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
@@ -158,5 +172,5 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
     let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating };
     rtl.validate()?;
-    write_one(&rtl, &g.out)
+    write_one(&rtl, &g.out, g.force)
 }

@@ -158,6 +158,10 @@ pub enum GenerateWhat {
         /// it (work files under build/generate-synth/).
         #[arg(long)]
         synth: bool,
+        /// Replace a package folder under `out` whatever it holds (by default only a package
+        /// agr wrote, or an empty folder, is replaced).
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -282,7 +286,7 @@ pub fn run() -> ExitCode {
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
-        Command::Generate { what: GenerateWhat::All { out, synth } } => generate::all(&out, synth),
+        Command::Generate { what: GenerateWhat::All { out, synth, force } } => generate::all(&out, synth, force),
         Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
