@@ -48,6 +48,8 @@ pub struct VerifyOptions {
 pub struct PackageReport {
     pub name: String,
     pub vectors: u64,
+    /// `clean`, `warnings` or `skipped` (`--no-lint`).
+    pub lint: &'static str,
     pub lint_warnings: Vec<String>,
     pub synth: Option<SynthReport>,
     pub runs: Vec<RunResult>,
@@ -217,14 +219,22 @@ pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> 
         }
         runs.extend(agg);
     }
-    Ok(PackageReport { name, vectors: total, lint_warnings, synth, runs, build_seconds, icarus_vectors })
+    let lint = match (opts.lint, lint_warnings.is_empty()) {
+        (false, _) => "skipped",
+        (true, true) => "clean",
+        (true, false) => "warnings",
+    };
+    Ok(PackageReport { name, vectors: total, lint, lint_warnings, synth, runs, build_seconds, icarus_vectors })
 }
 
 /// What `agr verify` prints for a package: a line with lint and synthesis, one per simulator
 /// run, and the first lint warnings and simulator messages.
 pub fn report_lines(r: &PackageReport) -> Vec<String> {
     let mut out = Vec::new();
-    let lint = if r.lint_warnings.is_empty() { "lint clean".to_string() } else { format!("lint: {} warnings", r.lint_warnings.len()) };
+    let lint = match r.lint {
+        "warnings" => format!("lint: {} warnings", r.lint_warnings.len()),
+        other => format!("lint {other}"),
+    };
     let synth = match &r.synth {
         Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
         None => "yosys skipped".into(),

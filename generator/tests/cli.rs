@@ -194,6 +194,10 @@ fn generate_texture_names_bad_parameters() {
         (vec!["--msbs", "9"], "`msbs`"),
         (vec!["--tag-bits", "0"], "`tag-bits`"),
         (vec!["--name", "9bad"], "`name`"),
+        // Reserved words of Verilog-2005 and of SystemVerilog (as Verilator reads the files).
+        (vec!["--name", "module"], "reserved word"),
+        (vec!["--name", "wire"], "reserved word"),
+        (vec!["--name", "logic"], "reserved word"),
     ] {
         let out = d.join("pkg");
         let mut all = vec!["generate", "texture", "--out", out.to_str().unwrap()];
@@ -260,4 +264,20 @@ fn hvp_commands_and_the_savings_report() {
     assert!(out.contains("energy saved, PSNR") && out.contains("far-fast gouraud"), "{out}");
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("report.json")).unwrap()).unwrap();
     assert!(report["frames"][0]["saved_pct"].as_f64().unwrap() > 5.0);
+}
+
+#[test]
+fn printing_into_a_closed_pipe_ends_quietly() {
+    use std::io::Write;
+    use std::process::Stdio;
+    // `agr eval cordic < lines | head -1` and `agr cordic info | head -1`: the reader goes
+    // away; agr ends without a panic and without an error message, as other Unix tools do.
+    for (args, input) in [(vec!["eval", "cordic", "--preset", "paper"], "{\"theta\": 0.3, \"phi\": -0.2}\n".repeat(50_000)), (vec!["cordic", "info", "--preset", "paper"], String::new())] {
+        let mut child = common::agr().args(&args).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take());
+        let _ = child.stdin.take().unwrap().write_all(input.as_bytes());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.is_empty() && o.status.code() != Some(101), "{args:?}: {:?}: {err}", o.status);
+    }
 }

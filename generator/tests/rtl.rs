@@ -46,6 +46,21 @@ fn small_width_tree_exhaustive_with_yosys() {
     assert!(out.contains("yosys:"), "{out}");
 }
 
+#[test]
+fn no_lint_says_lint_skipped_in_the_output_and_the_report() {
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--arch", "pipelined", "--count", "200", "--no-lint", "--no-synth"],
+        "rtl-nolint",
+    );
+    assert!(out.contains("lint skipped") && !out.contains("lint clean"), "{out}");
+    let report = root().join("target/agr-tests/rtl-nolint/verify-report.json");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(report).unwrap()).unwrap();
+    assert_eq!(v[0]["lint"], "skipped");
+    // Linted, the same package says clean.
+    let out = verify(&["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--arch", "pipelined", "--count", "200", "--no-synth"], "rtl-nolint");
+    assert!(out.contains("lint clean"), "{out}");
+}
+
 /// (Yosys on the compressor adder: `clock_gated_cores_with_yosys`, W = 8, R = 2.)
 #[test]
 fn width_8_rom_2_compressor_truncated() {

@@ -308,6 +308,12 @@ impl Scene {
         if d3(c.position) == d3(c.look_at) {
             return Err(err("camera.look_at".into(), "equals the camera position".into()));
         }
+        // The view matrix needs an up vector that is not along the view direction (else every
+        // pixel would be black and no error said so).
+        let (view, up) = (d3(c.look_at) - d3(c.position), d3(c.up));
+        if !up.is_finite() || view.cross(up).length() <= 1e-9 * view.length() * up.length() {
+            return Err(err("camera.up".into(), format!("{:?} is zero or along the view direction (from position to look_at); give an up vector across it", c.up)));
+        }
         let a = &spec.animation;
         if a.frames == 0 || !(a.fps > 0.0) || a.subframes == 0 || a.subframes > 256 || !(a.shutter > 0.0 && a.shutter <= 1.0) {
             return Err(err("animation".into(), "frames and subframes (at most 256) must be positive, fps positive, shutter in (0, 1]".into()));
@@ -453,6 +459,15 @@ mod tests {
         let e = Scene::parse(&bad, Path::new("s.toml")).unwrap_err();
         assert_eq!(e.key, "object[0].mesh");
         assert!(e.message.contains("nope.obj"), "{e}");
+        // An up vector along the view direction (looking straight down with the default up,
+        // or an explicit up of zero or along the view) leaves no view matrix.
+        for (from, to) in [("position = [0, 0, 5]", "position = [0, 5, 0]"), ("fov = 45", "fov = 45\nup = [0, 0, 0]"), ("fov = 45", "fov = 45\nup = [0, 0, -2]")] {
+            let e = Scene::parse(&BASE.replace(from, to), Path::new("s.toml")).unwrap_err();
+            assert_eq!(e.key, "camera.up", "{to}: {e}");
+        }
+        let e = Scene::parse(&BASE.replace("fov = 45", "fov = 45\nup = [0, 0, 1]"), Path::new("s.toml")).unwrap_err();
+        assert_eq!(e.line, Some(5), "{e}");
+        assert!(Scene::parse(&BASE.replace("fov = 45", "fov = 45\nup = [1, 1, 0]"), Path::new("s.toml")).is_ok());
     }
 
     #[test]
