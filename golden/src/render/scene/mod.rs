@@ -10,7 +10,7 @@
 //! [camera]
 //! position = [0, 2, 8]       # world units
 //! look_at = [0, 1, 0]
-//! up = [0, 1, 0]             # optional
+//! up = [0, 1, 0]             # optional; not zero, not along the view direction
 //! fov = 45                   # vertical, degrees
 //! viewport = [640, 480]
 //!
