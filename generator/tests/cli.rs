@@ -12,7 +12,14 @@ fn eval_cordic_answers_each_line_in_order_and_names_bad_lines() {
     assert_eq!(o.status.code(), Some(1), "bad lines give a non-zero exit");
     let out = String::from_utf8(o.stdout).unwrap();
     let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(lines.len(), 3);
+    // One output line per input line: the bad ones are error objects in place.
+    assert_eq!(lines.len(), 5);
+    for (k, n) in [(2, 3), (3, 4)] {
+        assert_eq!(lines[k]["line"], n, "{}", lines[k]);
+        assert!(lines[k]["error"].as_str().is_some_and(|e| !e.is_empty()) && lines[k].get("raw").is_none());
+    }
+    assert!(lines[3]["error"].as_str().unwrap().contains("phi"));
+    let lines: Vec<&serde_json::Value> = [0, 1, 4].iter().map(|&k| &lines[k]).collect();
     let core = Cordic::preset(Preset::Paper);
     for (k, (t, p, it)) in [(0.3, -0.2, 10), (1.0, 0.5, 6), (-3.1, 1.5, 10)].into_iter().enumerate() {
         let raw: Vec<i64> = lines[k]["raw"].as_array().unwrap().iter().map(|v| v.as_i64().unwrap()).collect();
@@ -114,6 +121,8 @@ fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
         assert!(x["slerp_deviation_rad"].as_f64().unwrap() < 0.02);
     }
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 2"));
+    let second: serde_json::Value = serde_json::from_str(out.lines().nth(1).unwrap()).unwrap();
+    assert_eq!(second["line"], 2, "the bad span answers in its place");
     let o = run(&["report", "interp", "--preset", "accurate", "--mesh", common::root().join("../shared/data/teapot.obj").to_str().unwrap(), "--format", "json"], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -133,8 +142,11 @@ fn eval_sampler_answers_rgba_and_names_bad_input() {
     let o = run(&["eval", "sampler", "--texture", &brick], Some(input));
     assert_eq!(o.status.code(), Some(1), "one bad line");
     let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
-    assert_eq!(lines.len(), 2);
-    for l in &lines {
+    // The bad third line answers with an error object in its place.
+    assert_eq!(lines.len(), 3);
+    assert_eq!(lines[2]["line"], 3, "{}", lines[2]);
+    let lines = &lines[..2];
+    for l in lines {
         let rgba: Vec<u64> = l["rgba"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap()).collect();
         assert_eq!((rgba[0], rgba[1], rgba[3]), (rgba[2], rgba[2], 255), "L8 gives r = g = b, opaque");
         let exact = l["exact"][0].as_f64().unwrap();

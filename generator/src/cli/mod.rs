@@ -241,9 +241,9 @@ impl CordicArgs {
     }
 }
 
-/// Answer JSON lines from stdin, one output line per input line, in order: `f` turns a line
-/// into its answer; a bad line gets an error on stderr naming its number, and the exit code
-/// is 1 when any line was bad.
+/// Answer JSON lines from stdin, one output line per input line, in order (blank lines are
+/// skipped): `f` turns a line into its answer; a bad line gets `{"line": n, "error": "..."}`
+/// in its place and the same error on stderr, and the exit code is 1 when any line was bad.
 pub fn json_lines(mut f: impl FnMut(&str) -> anyhow::Result<serde_json::Value>) -> anyhow::Result<ExitCode> {
     use std::io::{BufRead, Write};
     let stdin = std::io::stdin();
@@ -258,6 +258,7 @@ pub fn json_lines(mut f: impl FnMut(&str) -> anyhow::Result<serde_json::Value>) 
             Ok(v) => writeln!(out, "{v}")?,
             Err(e) => {
                 bad += 1;
+                writeln!(out, "{}", serde_json::json!({"line": k + 1, "error": format!("{e:#}")}))?;
                 out.flush()?;
                 eprintln!("agr: stdin line {}: {e:#}", k + 1);
             }
