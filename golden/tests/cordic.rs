@@ -330,3 +330,51 @@ proptest! {
         }
     }
 }
+
+/// Far from [-pi, pi] a radian azimuth is reduced exactly: the binary angle is the one nearest
+/// the exact input, checked against libm's sin and cos (which reduce exactly) and by the
+/// accurate preset's "within 1 ulp at the radian input" claim, at magnitudes up to f64::MAX.
+#[test]
+fn large_radian_azimuths_are_reduced_exactly() {
+    use golden::cordic::reduce::binary_angle;
+    let core = Cordic::preset(Preset::Accurate);
+    let a = core.config().angle_bits;
+    let full = (1u64 << a) as f64;
+    let mut thetas = vec![4.0, -4.0, 1e6, 1e12, -1e12, 1e15, 1e16, 1e22, 1e100, 1e300, -1e300, f64::MAX, -f64::MAX];
+    thetas.extend((0..60).map(|k| 1.37f64.powi(k * 12) * if k % 2 == 0 { 1.0 } else { -1.0 }));
+    let mut checked = 0;
+    for &theta in &thetas {
+        if theta.abs() <= std::f64::consts::PI {
+            continue;
+        }
+        // The angle libm sees, in binary-angle steps (libm's error is far below a step).
+        let steps = theta.sin().atan2(theta.cos()) / (2.0 * std::f64::consts::PI) * full;
+        let frac = steps - steps.floor();
+        if (frac - 0.5).abs() < 1e-3 {
+            continue; // too close to a tie for the f64 check
+        }
+        let want = (steps.round().rem_euclid(full)) as u64;
+        assert_eq!(binary_angle(theta, a), want, "theta = {theta:e}");
+        // Sign symmetry: -theta is the negated angle modulo 2^A.
+        assert_eq!(binary_angle(-theta, a), want.wrapping_neg() & ((1u64 << a) - 1), "-theta = {:e}", -theta);
+        for phi in [0.0, 0.7, -1.2] {
+            let (t, p) = (core.theta_to_raw(theta).unwrap(), core.phi_to_raw(phi).unwrap());
+            let out = core.eval(t, p, core.config().iterations).unwrap();
+            let e = error_ulps(&core, out, theta, phi);
+            assert!(e <= 1.0, "theta={theta:e} phi={phi}: {e} ulps");
+        }
+        checked += 1;
+    }
+    assert!(checked > 60, "{checked} magnitudes checked");
+    // Within [-pi, pi] the direct conversion is kept, and it agrees with the exact reduction
+    // away from ties.
+    for k in 0..2000 {
+        let theta = -3.14 + k as f64 * 0.00314;
+        let steps = theta / (2.0 * std::f64::consts::PI) * full;
+        if (steps - steps.floor() - 0.5).abs() < 1e-6 {
+            continue;
+        }
+        let raw = core.theta_to_raw(theta).unwrap();
+        assert_eq!(raw.rem_euclid(1 << a) as u64, binary_angle(theta, a), "theta = {theta}");
+    }
+}

@@ -49,6 +49,7 @@ mod batch;
 mod bound;
 mod ops;
 pub mod cases;
+pub mod reduce;
 mod config;
 pub mod reference;
 mod rom;
@@ -488,9 +489,15 @@ impl Cordic {
     }
 
     /// Azimuth in radians -> raw binary angle (wrapped into [-pi, pi), rounded to nearest).
+    /// Any finite f64 is accepted: beyond [-pi, pi] the reduction modulo 2 pi is exact
+    /// ([`reduce::binary_angle`]), so the result is the binary angle nearest the exact input.
     pub fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
         if !theta.is_finite() {
             return Err(InputError::new("theta", format!("{theta} is not a finite number")));
+        }
+        if theta.abs() > std::f64::consts::PI {
+            let a = self.cfg.angle_bits;
+            return Ok(wrap(reduce::binary_angle(theta, a) as i64, a));
         }
         let steps = (theta / self.angle_step()).round();
         let full = (1u64 << self.cfg.angle_bits) as f64;
