@@ -105,7 +105,7 @@ impl Job {
     fn write_vectors(&self, root: &Path, icarus_max: Option<u64>) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
         match self {
             Job::Cordic(rtl, plan) => {
-                let inputs = vec_cordic::shard(vec_cordic::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive)?, plan.shard);
+                let inputs = vec_cordic::sharded_inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
                 write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::file(&rtl.core, v, plan.seed))
             }
             Job::Texture(rtl, plan, tex) => {

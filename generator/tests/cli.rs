@@ -99,6 +99,14 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
     }
     let o = run(&["vectors", "cordic", "--preset", "paper", "--count", "500", "--shard", "3/2", "--out", p1.to_str().unwrap()], None);
     assert!(!o.status.success());
+    // A count past what a file holds is an error naming it (it aborted on the allocation),
+    // and nothing is written.
+    let huge = d.join("huge.hex");
+    let o = run(&["vectors", "cordic", "--preset", "paper", "--count", "100000000000", "--out", huge.to_str().unwrap()], None);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("`count`") && err.contains("--shard") && !err.contains("panicked") && !err.contains("memory allocation"), "{err}");
+    assert!(!huge.exists());
 }
 
 #[test]

@@ -164,6 +164,24 @@ mod tests {
     use super::*;
 
     #[test]
+    fn a_shard_is_built_alone_and_equals_the_shard_of_the_whole() {
+        use golden::cordic::{AdderStyle, Cordic, CordicParams};
+        let (cfg, _) = CordicParams { width: Some(4), adder: Some(AdderStyle::Tree), ..Default::default() }.resolve().unwrap();
+        let core = Cordic::new(cfg).unwrap();
+        for exhaustive in [false, true] {
+            let all = cordic::inputs(&core, 1000, 7, exhaustive).unwrap();
+            for shard in [(1, 1), (1, 3), (3, 3), (2, 7)] {
+                let whole = cordic::shard(all.clone(), Some(shard));
+                let alone = cordic::sharded_inputs(&core, 1000, 7, exhaustive, Some(shard)).unwrap();
+                assert_eq!(whole, alone, "exhaustive {exhaustive}, shard {shard:?}");
+            }
+        }
+        // Past the per-file limit: an error naming the parameter, unless sharded below it.
+        let e = cordic::sharded_inputs(&core, cordic::MAX_VECTORS + 1, 7, false, None).unwrap_err();
+        assert!(e.to_string().contains("`count`"), "{e}");
+    }
+
+    #[test]
     fn round_trip() {
         let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 4), ("c".into(), 10), ("d".into(), 64), ("e".into(), 60)] };
         let v = VectorFile {
@@ -195,8 +213,9 @@ pub mod cordic {
     use golden::cordic::{cases, Cordic, CordicInput};
     use rand::{Rng, SeedableRng};
 
-    /// Largest exhaustive sweep written in one go.
-    pub const MAX_EXHAUSTIVE: u64 = 1 << 28;
+    /// Most vectors one file holds (after sharding): the inputs are held in memory, 24 bytes
+    /// each, so 2^28 take 6.4 GB. A larger sweep is written in shards (`--shard K/M`).
+    pub const MAX_VECTORS: u64 = 1 << 28;
 
     /// The field layout of a core's vectors.
     pub fn layout(core: &Cordic) -> Layout {
@@ -218,33 +237,53 @@ pub mod cordic {
 
     /// The inputs: hard cases then `count` random ones, or the exhaustive sweep.
     pub fn inputs(core: &Cordic, count: u64, seed: u64, exhaustive: bool) -> Result<Vec<CordicInput>> {
+        sharded_inputs(core, count, seed, exhaustive, None)
+    }
+
+    /// Shard `shard = (k, m)` of [`inputs`] (every m-th vector from the k-th, counting the hard
+    /// cases), built without holding the others: the same vectors as `shard(inputs(..))`, in
+    /// memory for the shard only. More than [`MAX_VECTORS`] in the shard is an error naming
+    /// `count` or `exhaustive`.
+    pub fn sharded_inputs(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<CordicInput>> {
         let c = core.config();
-        let mut v: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
-        if exhaustive {
-            let total = exhaustive_count(core);
-            if total > MAX_EXHAUSTIVE {
-                bail!("an exhaustive sweep of this config has {total} vectors, over {MAX_EXHAUSTIVE}: use --count (and --shard)");
+        let hard: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
+        let (k, m) = shard.unwrap_or((1, 1));
+        let total = hard.len() as u64 + if exhaustive { exhaustive_count(core) } else { count };
+        let kept = total / m + u64::from(total % m >= k);
+        if kept > MAX_VECTORS {
+            if exhaustive {
+                bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {MAX_VECTORS} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(MAX_VECTORS));
             }
-            let half = 1i64 << (c.angle_bits - 1);
-            let pm = core.phi_max_raw();
-            v.reserve(total as usize);
+            bail!("invalid parameter `count`: {count} vectors, {kept} in this shard, over {MAX_VECTORS} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(MAX_VECTORS));
+        }
+        let mut v = Vec::with_capacity(kept as usize);
+        let mut index = 0u64;
+        let mut keep = |x: CordicInput, v: &mut Vec<CordicInput>| {
+            if index % m == k - 1 {
+                v.push(x);
+            }
+            index += 1;
+        };
+        for x in hard {
+            keep(x, &mut v);
+        }
+        let half = 1i64 << (c.angle_bits - 1);
+        let pm = core.phi_max_raw();
+        if exhaustive {
             for iters in c.rom_iterations..=c.iterations {
                 for theta in -half..half {
                     for phi in -pm..=pm {
-                        v.push(CordicInput { theta, phi, iters });
+                        keep(CordicInput { theta, phi, iters }, &mut v);
                     }
                 }
             }
         } else {
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            let half = 1i64 << (c.angle_bits - 1);
-            let pm = core.phi_max_raw();
-            v.reserve(count as usize);
             for _ in 0..count {
                 let theta = rng.random_range(-half..half);
                 let phi = rng.random_range(-pm..=pm);
                 let iters = rng.random_range(c.rom_iterations..=c.iterations);
-                v.push(CordicInput { theta, phi, iters });
+                keep(CordicInput { theta, phi, iters }, &mut v);
             }
         }
         Ok(v)

@@ -43,7 +43,7 @@ pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
 
 pub fn cordic(v: &VectorsCordic) -> Result<ExitCode> {
     let core = v.cfg.core()?;
-    let inputs = vec_cordic::shard(vec_cordic::inputs(&core, v.count, v.seed, v.exhaustive)?, v.shard);
+    let inputs = vec_cordic::sharded_inputs(&core, v.count, v.seed, v.exhaustive, v.shard)?;
     let file = vec_cordic::file(&core, &inputs, v.seed);
     file.write(&v.out)?;
     println!("wrote {} vectors to {}", file.vectors.len(), v.out.display());
