@@ -239,7 +239,9 @@ fn render_writes_every_example_scene_and_its_report() {
         assert!(o.status.success(), "{}: {}", s.display(), String::from_utf8_lossy(&o.stderr));
         let report: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
         let f = &report["frames"][0];
-        assert!(f["psnr_db"].as_f64().is_some() || f["psnr_db"] == "identical");
+        // A number, or null with identical_to_reference (the PSNR of equal frames is infinite).
+        assert!(f["psnr_db"].as_f64().is_some() != (f["identical_to_reference"] == true), "{s:?}: {f}");
+        assert!(f.get("render_ms").is_none(), "timings only with --timings");
         for obj in f["objects"].as_array().unwrap() {
             assert!(obj["counters"]["pixels_shaded"].as_u64().unwrap() > 0, "{}: {} drew nothing", s.display(), obj["name"]);
         }
@@ -300,4 +302,35 @@ fn printing_into_a_closed_pipe_ends_quietly() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.is_empty() && o.status.code() != Some(101), "{args:?}: {:?}: {err}", o.status);
     }
+}
+
+#[test]
+fn the_same_render_gives_the_same_report_and_psnr_is_reported_one_way() {
+    let scene = root().join("scenes/teapot_lights_spread.toml");
+    let (a, b) = (scratch("render-det-a"), scratch("render-det-b"));
+    for out in [&a, &b] {
+        let o = run(&["render", scene.to_str().unwrap(), "--adaptive", "--frames", "0..4", "--out", out.to_str().unwrap()], None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let ra = std::fs::read(a.join("report.json")).unwrap();
+    assert_eq!(ra, std::fs::read(b.join("report.json")).unwrap(), "report.json is deterministic");
+    let v: serde_json::Value = serde_json::from_slice(&ra).unwrap();
+    // From frame 3 on every light's latest contribution is in: equal to its reference.
+    let f3 = &v["frames"][3];
+    assert_eq!((f3["psnr_db"].clone(), f3["identical_to_reference"].clone()), (serde_json::Value::Null, serde_json::json!(true)), "{f3}");
+    assert!(v["frames"][0]["psnr_db"].as_f64().is_some());
+    let o = run(&["render", scene.to_str().unwrap(), "--frames", "0..1", "--timings", "--out", a.to_str().unwrap()], None);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(a.join("report.json")).unwrap()).unwrap();
+    assert!(v["frames"][0]["render_ms"].as_f64().is_some());
+    // The savings report: the same representation, and no "-0.00 dB" mean over equal frames.
+    let o = run(&["report", "savings", scene.to_str().unwrap(), "--frames", "3..5", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for (p, i) in s["psnr_db"].as_array().unwrap().iter().zip(s["identical_to_reference"].as_array().unwrap()) {
+        assert!(p.as_f64().is_some() != (i == true), "{s}");
+    }
+    let o = run(&["report", "savings", scene.to_str().unwrap(), "--frames", "3..5"], None);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(!text.contains("-0.00 dB") && !text.contains("inf dB"), "{text}");
 }

@@ -223,7 +223,12 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let frames = (f1 - f0) as f64;
     let pct = |a: f64, r: f64| if r > 0.0 { let p = 100.0 * (1.0 - a / r); if p.abs() < 0.05 { 0.0 } else { p } } else { 0.0 };
     let (ta, tr): (f64, f64) = acc.iter().fold((0.0, 0.0), |s, e| (s.0 + e.3, s.1 + e.4));
-    let mean_psnr = psnr.iter().filter(|p| p.is_finite()).sum::<f64>() / psnr.iter().filter(|p| p.is_finite()).count().max(1) as f64;
+    // PSNR of frames equal to their reference is infinite: JSON null beside
+    // `identical_to_reference`, and left out of the mean (which is null when every frame is).
+    let finite: Vec<f64> = psnr.iter().copied().filter(|p| p.is_finite()).collect();
+    let mean_psnr = (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64);
+    let identical: Vec<bool> = psnr.iter().map(|p| !p.is_finite()).collect();
+    let psnr_json: Vec<Option<f64>> = psnr.iter().map(|p| p.is_finite().then_some(*p)).collect();
     // Table 4: texture samples converted from trilinear to bilinear, and the DVS power model.
     let (bi, tri, ref_tri): (u64, u64, u64) = acc.iter().fold((0, 0, 0), |s, e| (s.0 + e.5, s.1 + e.6, s.2 + e.8 + e.7));
     let conv = if ref_tri > 0 { 100.0 * (ref_tri - tri.min(ref_tri)) as f64 / ref_tri as f64 } else { 0.0 };
@@ -240,7 +245,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             })).collect();
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
-                "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr,
+                "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr_json, "identical_to_reference": identical, "mean_psnr_db": mean_psnr,
                 "energy_model": {"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"},
                 "texture": {"conversion_pct": conv, "bilinear": bi, "trilinear": tri, "reference_trilinear": ref_tri,
                             "table_4_model_mw": {"reference": p_ref, "adaptive": p_ad, "saved_pct": pct(p_ad, p_ref)}},
@@ -257,7 +262,12 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             if f == Format::Csv {
                 print!("{}{}", t1.csv(), t4.csv());
             } else {
-                println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, mean PSNR {:.2} dB\n", a.scene.display(), f1 - f0, pct(ta, tr), mean_psnr);
+                let quality = match mean_psnr {
+                    Some(p) if identical.iter().any(|&i| i) => format!("mean PSNR {p:.2} dB ({} frame(s) identical to the reference)", identical.iter().filter(|&&i| i).count()),
+                    Some(p) => format!("mean PSNR {p:.2} dB"),
+                    None => "every frame identical to the reference".to_string(),
+                };
+                println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, {quality}\n", a.scene.display(), f1 - f0, pct(ta, tr));
                 println!("Energy model: {}", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)"));
                 for l in sources.lines() {
                     println!("- {l}");

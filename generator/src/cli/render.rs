@@ -46,6 +46,20 @@ pub struct Render {
     /// With --adaptive: the energy model's unit energies.
     #[command(flatten)]
     pub energy: super::hvp::EnergyArgs,
+    /// Also record each frame's render time (`render_ms`) in report.json (left out by
+    /// default, so that the same scene gives the same file).
+    #[arg(long)]
+    pub timings: bool,
+}
+
+/// A frame's PSNR against its reference as the reports give it: a number, or null with
+/// `identical_to_reference` true when the frames are equal (the PSNR is infinite).
+fn psnr_fields(psnr: Option<f64>) -> (serde_json::Value, serde_json::Value) {
+    match psnr {
+        None => (json!(null), json!(null)),
+        Some(p) if p.is_finite() => (json!(p), json!(false)),
+        Some(_) => (json!(null), json!(true)),
+    }
 }
 
 pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
@@ -69,6 +83,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
+    let mut times = Vec::new();
     let mut cache = golden::adaptive::LightCache::default();
     let mut recorder = crate::trace::Recorder::default();
     let tracing = a.trace.is_some();
@@ -98,11 +113,17 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 .map(|((d, o), (e, re))| json!({"decision": d, "rendered": o, "energy": e, "energy_reference": re,
                     "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 }}))
                 .collect();
-            frames.push(json!({
-                "frame": i, "subframes": r.adaptive.subframes, "render_ms": ms,
-                "psnr_db": if r.psnr_db.is_finite() { json!(r.psnr_db) } else { json!("identical") },
+            let (psnr, identical) = psnr_fields(Some(r.psnr_db));
+            let mut f = json!({
+                "frame": i, "subframes": r.adaptive.subframes,
+                "psnr_db": psnr, "identical_to_reference": identical,
                 "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
-            }));
+            });
+            if a.timings {
+                f["render_ms"] = json!(ms);
+            }
+            times.push(ms);
+            frames.push(f);
             bar.inc(1);
             continue;
         }
@@ -122,13 +143,19 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 save_png(&sheet(&rr.frame, &r.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
             }
         }
-        frames.push(json!({
+        let (psnr, identical) = psnr_fields(psnr);
+        let mut f = json!({
             "frame": i,
             "subframes": r.subframes,
-            "render_ms": ms,
-            "psnr_db": psnr.map(|p| if p.is_finite() { json!(p) } else { json!("identical") }),
+            "psnr_db": psnr,
+            "identical_to_reference": identical,
             "objects": r.objects,
-        }));
+        });
+        if a.timings {
+            f["render_ms"] = json!(ms);
+        }
+        times.push(ms);
+        frames.push(f);
         bar.inc(1);
     }
     bar.finish_and_clear();
@@ -151,7 +178,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
         }
         eprintln!("agr: wrote {}", dir.join(crate::trace::MANIFEST).display());
     }
-    for f in &frames {
+    for (f, ms) in frames.iter().zip(&times) {
         if a.adaptive {
             let modes: Vec<String> = f["objects"]
                 .as_array()
@@ -172,25 +199,22 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 })
                 .unwrap_or_default();
             println!(
-                "frame {}: {:.1}% energy saved, PSNR {} dB; {}",
+                "frame {}: {:.1}% energy saved, {}; {}",
                 f["frame"],
                 f["saved_pct"].as_f64().unwrap_or(0.0),
-                f["psnr_db"].as_f64().map(|p| format!("{p:.2}")).unwrap_or_else(|| "inf".into()),
+                f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB")).unwrap_or_else(|| "identical to the reference".into()),
                 modes.join("; ")
             );
             continue;
         }
         println!(
-            "frame {}: {} sub-frame(s), {:.0} ms{}",
+            "frame {}: {} sub-frame(s), {ms:.0} ms{}",
             f["frame"],
             f["subframes"],
-            f["render_ms"].as_f64().unwrap_or(0.0),
-            match &f["psnr_db"] {
-                serde_json::Value::Null => String::new(),
-                v => match v.as_f64() {
-                    Some(p) => format!(", PSNR {p:.2} dB"),
-                    None => ", identical to the reference".to_string(),
-                },
+            match (f["psnr_db"].as_f64(), f["identical_to_reference"].as_bool()) {
+                (Some(p), _) => format!(", PSNR {p:.2} dB"),
+                (None, Some(true)) => ", identical to the reference".to_string(),
+                _ => String::new(),
             }
         );
     }
