@@ -121,6 +121,10 @@ fn report_synth_reads_yosys_and_nextpnr() {
     // The second run reuses the cached result for the same sources.
     let again = json(&args);
     assert_eq!(again[0]["synth"], *s);
+    // The markdown header names the tool once.
+    let o = run(&args[..args.len() - 2], None);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("Yosys ") && !text.contains("Yosys Yosys"), "{text}");
     let o = run(&["report", "synth", "--dir", root().join("golden").to_str().unwrap()], None);
     assert!(String::from_utf8_lossy(&o.stderr).contains("no packages"));
 }

@@ -53,6 +53,7 @@ fn no_lint_says_lint_skipped_in_the_output_and_the_report() {
         "rtl-nolint",
     );
     assert!(out.contains("lint skipped") && !out.contains("lint clean"), "{out}");
+    assert!(out.contains("\n1 package, "), "one package, in the singular: {out}");
     let report = root().join("target/agr-tests/rtl-nolint/verify-report.json");
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(report).unwrap()).unwrap();
     assert_eq!(v[0]["lint"], "skipped");

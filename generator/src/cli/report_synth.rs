@@ -117,7 +117,10 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
             if f == Format::Csv {
                 print!("{}", t.csv());
             } else {
-                println!("Yosys {} (`synth -flatten`, `synth_ice40`){}\n", rows.first().map(|r| r.1.yosys.as_str()).unwrap_or(""), if pnr { "; nextpnr-ice40 on an HX8K, I/O unconstrained" } else { "" });
+                // `yosys -V` says "Yosys 0.23 (...)": name the tool once.
+                let v = rows.first().map(|r| r.1.yosys.as_str()).unwrap_or("");
+                let v = v.strip_prefix("Yosys ").unwrap_or(v);
+                println!("Yosys {v} (`synth -flatten`, `synth_ice40`){}\n", if pnr { "; nextpnr-ice40 on an HX8K, I/O unconstrained" } else { "" });
                 print!("{}", t.md());
             }
         }

@@ -181,8 +181,9 @@ fn options(a: &VerifyArgs) -> VerifyOptions {
 fn run_all(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path) -> Result<ExitCode> {
     let s = run_jobs(jobs, opts, parallel, report, &|l| println!("{l}"))?;
     println!(
-        "{} packages, {} vectors checked over all simulators, {} mismatches, {} failed; report in {}",
+        "{} package{}, {} vectors checked over all simulators, {} mismatches, {} failed; report in {}",
         s.packages,
+        if s.packages == 1 { "" } else { "s" },
         s.vectors,
         s.mismatches,
         s.failed,
