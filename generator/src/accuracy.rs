@@ -133,6 +133,12 @@ pub fn sweep_rows(base: &CordicConfig, sweep: Sweep, values: Option<&[u32]>) -> 
         }
     }
     anyhow::ensure!(!out.is_empty(), "invalid parameter `values`: the sweep is empty");
+    if let Some(v) = values {
+        let mut seen = std::collections::BTreeSet::new();
+        if let Some(d) = v.iter().find(|x| !seen.insert(**x)) {
+            anyhow::bail!("invalid parameter `values`: {d} is given twice");
+        }
+    }
     Ok(out)
 }
 

@@ -334,3 +334,22 @@ fn the_same_render_gives_the_same_report_and_psnr_is_reported_one_way() {
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(!text.contains("-0.00 dB") && !text.contains("inf dB"), "{text}");
 }
+
+#[test]
+fn out_of_range_flags_are_errors_naming_them_and_the_csf_stays_a_number() {
+    let scene = root().join("scenes/cube_textured.toml");
+    let out = scratch("bad-flags").join("r");
+    for g in ["0", "-1", "NaN"] {
+        let gain = format!("--gain={g}");
+        let o = run(&["render", scene.to_str().unwrap(), "--out", out.to_str().unwrap(), &gain], None);
+        assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`gain`"), "--gain {g}: {}", String::from_utf8_lossy(&o.stderr));
+        assert!(!out.exists(), "nothing written");
+    }
+    let o = run(&["report", "accuracy", "--sweep", "runtime-iters", "--values", "6,6", "--no-synth", "--no-render"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`values`"), "{}", String::from_utf8_lossy(&o.stderr));
+    // Far past the eye's resolution the sensitivity is 0, not NaN.
+    let o = run(&["hvp", "csf", "--rho", "1e300", "--velocity", "1", "--json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["csf"].as_f64(), Some(0.0), "{v}");
+}

@@ -73,6 +73,7 @@ pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
 }
 
 pub fn run(a: &Render) -> Result<ExitCode> {
+    anyhow::ensure!(a.gain.is_finite() && a.gain > 0.0, "invalid parameter `gain`: {} must be a positive number", a.gain);
     let mut scene = Scene::load(&a.scene)?;
     anyhow::ensure!(a.adaptive || (a.energy.unit_energy.is_none() && a.energy.energy_model == super::hvp::EnergySource::Measured), "invalid parameter `energy-model` / `unit-energy`: the energy model runs with --adaptive only");
     let loaded = if a.adaptive { a.energy.apply(&mut scene)? } else { None };

@@ -39,7 +39,14 @@ pub fn csf(rho: f64, v: f64, p: &CsfParams) -> f64 {
     let k = 6.1 + 7.3 * (p.c2 * v / 3.0).log10().abs().powi(3);
     let rho_max = 45.9 / (p.c2 * v + 2.0);
     let a = 2.0 * std::f64::consts::PI * p.c1 * rho;
-    p.c0 * k * p.c2 * v * a * a * (-4.0 * std::f64::consts::PI * p.c1 * rho / rho_max).exp()
+    let s = p.c0 * k * p.c2 * v * a * a * (-4.0 * std::f64::consts::PI * p.c1 * rho / rho_max).exp();
+    // At frequencies so high that a^2 overflows the exponential has long underflowed: the
+    // product is inf x 0; the sensitivity there is 0.
+    if s.is_nan() && rho.is_finite() && rho > 0.0 {
+        0.0
+    } else {
+        s
+    }
 }
 
 /// Screen speed (pixels per frame) to degrees per second.

@@ -51,6 +51,9 @@ impl Mesh {
         if mesh.triangles.is_empty() {
             return Err(err("no triangles".into()));
         }
+        if let Some(k) = mesh.positions.iter().position(|p| !p.is_finite()) {
+            return Err(err(format!("vertex {} has a coordinate that is not a finite number ({:?})", k + 1, mesh.positions[k].to_array())));
+        }
         if has_n && normals.len() == mesh.positions.len() {
             mesh.normals = Some(normals);
         }
@@ -151,6 +154,13 @@ mod obj_tests {
         assert_eq!(m.uvs.as_ref().unwrap()[2], [0.0, 0.0], "v = 1 is the top row, t = 0");
         let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/teapot.obj"))).unwrap();
         assert!(t.normals.is_none() && t.uvs.is_none(), "the teapot has positions only");
+        // A vertex that is not a finite number: an error naming the file and the vertex.
+        for bad in ["nan", "inf", "-inf"] {
+            let q = dir.join("bad.obj");
+            std::fs::write(&q, format!("v 0 0 0\nv 1 {bad} 0\nv 0 1 0\nf 1 2 3\n")).unwrap();
+            let e = Mesh::load_obj(&q).unwrap_err().to_string();
+            assert!(e.contains("bad.obj") && e.contains("vertex 2"), "{bad}: {e}");
+        }
         std::fs::remove_dir_all(dir).unwrap();
     }
 }

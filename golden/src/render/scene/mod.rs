@@ -86,6 +86,10 @@ use locate::locate;
 pub use shapes::MeshData;
 use spec::*;
 
+/// Largest magnitude of an object's position, rotation (degrees), scale, velocity (units per
+/// second) and angular velocity (degrees per second) components.
+pub const MAX_COORD: f64 = 1e9;
+
 /// A scene that cannot be used: file, line (when known), key, what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}{}: `{key}`: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
@@ -354,6 +358,17 @@ impl Scene {
                 (None, Some(ShapeSpec::Plane)) => MeshData::plane(o.segments.unwrap_or(1)),
                 _ => return Err(err(key("mesh"), "give exactly one of `mesh` (an OBJ file) and `shape` (sphere, cube, plane)".into())),
             };
+            // Placement and motion: finite and within MAX_COORD (1e300 overflowed the
+            // transforms into NaN pixels without a word), and no scale of 0 (a degenerate
+            // model matrix).
+            for (k, v) in [("position", o.position), ("rotation", o.rotation), ("scale", o.scale), ("velocity", o.velocity), ("angular_velocity", o.angular_velocity)] {
+                if v.iter().any(|x| !x.is_finite() || x.abs() > MAX_COORD) {
+                    return Err(err(key(k), format!("{v:?}: every component must be a finite number of magnitude at most {MAX_COORD:e}")));
+                }
+            }
+            if o.scale.contains(&0.0) {
+                return Err(err(key("scale"), format!("{:?}: a scale of 0 flattens the object", o.scale)));
+            }
             let m = &o.material;
             for (k, v) in [("ka", m.ka), ("kd", m.kd), ("ks", m.ks)] {
                 if !(v >= 0.0 && v.is_finite()) {
@@ -464,6 +479,11 @@ mod tests {
         for (from, to) in [("position = [0, 0, 5]", "position = [0, 5, 0]"), ("fov = 45", "fov = 45\nup = [0, 0, 0]"), ("fov = 45", "fov = 45\nup = [0, 0, -2]")] {
             let e = Scene::parse(&BASE.replace(from, to), Path::new("s.toml")).unwrap_err();
             assert_eq!(e.key, "camera.up", "{to}: {e}");
+        }
+        // Placement and motion out of range, or a zero scale: errors naming the key and line.
+        for (to, key) in [("scale = [0, 0, 0]", "object[1].scale"), ("velocity = [1e300, 0, 0]", "object[1].velocity"), ("position = [0, nan, 0]", "object[1].position"), ("angular_velocity = [0, inf, 0]", "object[1].angular_velocity")] {
+            let e = Scene::parse(&BASE.replace("shape = \"cube\"", &format!("shape = \"cube\"\n{to}")), Path::new("s.toml")).unwrap_err();
+            assert_eq!((e.key.as_str(), e.line), (key, Some(18)), "{to}: {e}");
         }
         let e = Scene::parse(&BASE.replace("fov = 45", "fov = 45\nup = [0, 0, 1]"), Path::new("s.toml")).unwrap_err();
         assert_eq!(e.line, Some(5), "{e}");
