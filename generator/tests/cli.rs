@@ -107,6 +107,18 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("`count`") && err.contains("--shard") && !err.contains("panicked") && !err.contains("memory allocation"), "{err}");
     assert!(!huge.exists());
+    // `--out -` streams the file to standard output (the note goes to stderr).
+    let o = run(&["vectors", "cordic", "--preset", "paper", "--count", "5", "--out", "-"], None);
+    assert!(o.status.success());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.starts_with("// agr golden vectors") && !text.contains("wrote"), "{text}");
+    // A link is followed: the link stays, its target gets the vectors (the same file the
+    // stream gives).
+    let link = d.join("link.hex");
+    std::os::unix::fs::symlink(&p1, &link).unwrap();
+    assert!(run(&["vectors", "cordic", "--preset", "paper", "--count", "5", "--out", link.to_str().unwrap()], None).status.success());
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert_eq!(std::fs::read_to_string(&p1).unwrap(), text);
 }
 
 #[test]

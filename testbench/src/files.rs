@@ -5,14 +5,47 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-/// Write `contents` to `path` atomically (temporary file in the same folder, then rename).
+/// Write `contents` to `path`. A regular file (or a missing one) is replaced atomically: a
+/// temporary file in the same folder, then a rename over it (a failed write removes the
+/// temporary). A symbolic link is followed: its target is replaced the same way, the link
+/// stays. Anything else that is not a folder (a device, a FIFO) and `-` (standard output) is
+/// written as a stream, never replaced. Every error names `path`.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    write_through(path, contents, 0)
+}
+
+fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
+    use std::io::Write;
+    if path.as_os_str() == "-" {
+        let mut out = std::io::stdout().lock();
+        return out.write_all(contents).and_then(|_| out.flush()).context("writing standard output");
+    }
+    let target = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.file_type().is_symlink() => {
+            anyhow::ensure!(links < 40, "{}: too many levels of symbolic links", path.display());
+            // Follow the link (relative links are relative to the link's folder).
+            let t = std::fs::read_link(path).with_context(|| format!("reading the link {}", path.display()))?;
+            let base = path.parent().unwrap_or(Path::new("."));
+            let t = if t.is_absolute() { t } else { base.join(t) };
+            return write_through(&t, contents, links + 1).with_context(|| format!("writing {} (a link to {})", path.display(), t.display()));
+        }
+        Ok(m) if m.is_dir() => anyhow::bail!("{} is a folder, not a file", path.display()),
+        Ok(m) if !m.is_file() => {
+            // A device or a FIFO: write into it.
+            let mut f = std::fs::OpenOptions::new().write(true).open(path).with_context(|| format!("opening {}", path.display()))?;
+            return f.write_all(contents).and_then(|_| f.flush()).with_context(|| format!("writing {}", path.display()));
+        }
+        _ => path,
+    };
+    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
-    let name = path.file_name().with_context(|| format!("{} is not a file path", path.display()))?;
+    let name = target.file_name().with_context(|| format!("{} is not a file path", target.display()))?;
     let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
-    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("renaming {} to {}", tmp.display(), path.display()))?;
+    if let Err(e) = std::fs::write(&tmp, contents) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("writing {} (through {})", target.display(), tmp.display()));
+    }
+    std::fs::rename(&tmp, target).with_context(|| format!("renaming {} to {}", tmp.display(), target.display()))?;
     Ok(())
 }
 
@@ -41,4 +74,56 @@ pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result
         Err(_) => {}
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scratch(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("agr-files-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    #[test]
+    fn a_link_is_followed_and_a_fifo_is_written_as_a_stream() {
+        let d = scratch("links");
+        // A regular file is replaced; no temporary is left.
+        let f = d.join("a.txt");
+        std::fs::write(&f, "old").unwrap();
+        write_atomic(&f, b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&f).unwrap(), "new");
+        // A (relative) link stays a link; its target gets the contents.
+        let link = d.join("link.txt");
+        std::os::unix::fs::symlink("a.txt", &link).unwrap();
+        write_atomic(&link, b"through the link").unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&f).unwrap(), "through the link");
+        // A dangling link creates its target.
+        let dangling = d.join("dangling.txt");
+        std::os::unix::fs::symlink("made.txt", &dangling).unwrap();
+        write_atomic(&dangling, b"made").unwrap();
+        assert_eq!(std::fs::read_to_string(d.join("made.txt")).unwrap(), "made");
+        // A FIFO is written into, not replaced.
+        let fifo = d.join("pipe");
+        assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read(&fifo).unwrap())
+        };
+        write_atomic(&fifo, b"streamed").unwrap();
+        assert_eq!(reader.join().unwrap(), b"streamed");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        // A folder is an error naming it; a link loop is an error, not a stack overflow.
+        assert!(write_atomic(&d, b"x").unwrap_err().to_string().contains("is a folder"));
+        std::os::unix::fs::symlink("loop2", d.join("loop1")).unwrap();
+        std::os::unix::fs::symlink("loop1", d.join("loop2")).unwrap();
+        assert!(format!("{:#}", write_atomic(&d.join("loop1"), b"x").unwrap_err()).contains("too many levels"));
+        let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+        assert!(names.iter().all(|n| !n.starts_with('.')), "no temporaries left: {names:?}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
 }

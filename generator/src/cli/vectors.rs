@@ -25,7 +25,8 @@ pub struct VectorsCordic {
     /// Keep shard K of M (K/M, 1-based).
     #[arg(long, value_parser = parse_shard)]
     pub shard: Option<(u64, u64)>,
-    /// Output file.
+    /// Output file (replaced atomically; a link is followed; a device or FIFO is written
+    /// into; `-` is standard output).
     #[arg(long)]
     pub out: PathBuf,
 }
@@ -46,6 +47,7 @@ pub fn cordic(v: &VectorsCordic) -> Result<ExitCode> {
     let inputs = vec_cordic::sharded_inputs(&core, v.count, v.seed, v.exhaustive, v.shard)?;
     let file = vec_cordic::file(&core, &inputs, v.seed);
     file.write(&v.out)?;
-    println!("wrote {} vectors to {}", file.vectors.len(), v.out.display());
+    // With `--out -` the vectors are standard output: the note goes to stderr.
+    eprintln!("agr: wrote {} vectors to {}", file.vectors.len(), if v.out.as_os_str() == "-" { "standard output".into() } else { v.out.display().to_string() });
     Ok(ExitCode::SUCCESS)
 }
