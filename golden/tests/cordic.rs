@@ -378,3 +378,24 @@ fn large_radian_azimuths_are_reduced_exactly() {
         assert_eq!(raw.rem_euclid(1 << a) as u64, binary_angle(theta, a), "theta = {theta}");
     }
 }
+
+/// A width and N with no faithful core: the guard and angle bits that minimise the bound at N
+/// are derived and the result says it is not faithful (it used to be refused until every
+/// parameter was given).
+#[test]
+fn no_faithful_core_at_the_given_n_derives_the_least_error() {
+    let (cfg, derived) = CordicParams { width: Some(7), iterations: Some(8), ..Default::default() }.resolve().unwrap();
+    assert_eq!((cfg.width, cfg.iterations), (7, 8));
+    let core = Cordic::new(cfg.clone()).unwrap();
+    let b = core.bound(8);
+    assert!(!b.faithful && b.ulps > 1.0);
+    let names: Vec<&str> = derived.iter().map(|d| d.param).collect();
+    assert_eq!(names, ["guard-bits", "angle-bits", "angle-guard-bits"]);
+    assert!(derived.iter().all(|d| d.why.contains("NOT faithful")));
+    // Within a few hundredths of an ulp of the most bits the search allows.
+    let most = CordicConfig { guard_bits: 20, angle_bits: 32, angle_guard_bits: 10, ..cfg.clone() };
+    let b_most = Cordic::new(most).unwrap().bound(8).ulps;
+    assert!(b.ulps <= b_most + 0.03, "{} against {b_most}", b.ulps);
+    // Without N there is nothing to trade: still an error naming the parameter.
+    assert!(CordicParams { width: Some(7), rounding: Some(Rounding::Truncate), ..Default::default() }.resolve().is_err());
+}

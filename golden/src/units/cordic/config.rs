@@ -314,6 +314,43 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
         }
         return Ok((cfg, derived));
     }
+    if let Some(n) = p.iterations {
+        // No faithful core at this N: the guard and angle bits that minimise the error bound
+        // at N, each in turn the smallest value within 0.01 ulps of the minimum (more bits
+        // shave off ever less), said to be not faithful.
+        let at = |g: u32, a: u32, ga: u32| -> Option<(f64, CordicConfig)> {
+            let mut c = fill_defaults(p, n, g, a, Some(ga));
+            c.width = w;
+            c.rom_iterations = c.rom_iterations.min(n);
+            c.modes.retain(|&m| m >= c.rom_iterations && m <= n);
+            if c.modes.is_empty() {
+                c.modes = vec![n];
+            }
+            let core = super::Cordic::new(c.clone()).ok()?;
+            Some((core.bound(n).ulps, c))
+        };
+        let best = |vals: &[u32], f: &dyn Fn(u32) -> Option<(f64, CordicConfig)>| -> Option<u32> {
+            let bounds: Vec<(u32, f64)> = vals.iter().filter_map(|&v| f(v).map(|(b, _)| (v, b))).collect();
+            let min = bounds.iter().map(|&(_, b)| b).fold(f64::INFINITY, f64::min);
+            bounds.iter().find(|&&(_, b)| b <= min + 0.01).map(|&(v, _)| v)
+        };
+        if let Some(g) = best(&g_range(p.guard_bits), &|g| at(g, am, gam)) {
+            if let Some(a) = best(&a_range, &|a| at(g, a, gam)) {
+                if let Some(ga) = best(&ga_range, &|ga| at(g, a, ga)) {
+                    if let Some((ulps, cfg)) = at(g, a, ga) {
+                        let why = format!("smallest error bound at N = {n}: {ulps:.3} ulps; NOT faithful (no core within 1 ulp exists at width {w} with N = {n})");
+                        let mut derived = Vec::new();
+                        for (param, given, value) in [("guard-bits", p.guard_bits, g), ("angle-bits", p.angle_bits, a), ("angle-guard-bits", p.angle_guard_bits, ga)] {
+                            if given.is_none() {
+                                derived.push(Derived { param, value: value.to_string(), why: why.clone() });
+                            }
+                        }
+                        return Ok((cfg, derived));
+                    }
+                }
+            }
+        }
+    }
     if p.rounding == Some(Rounding::Truncate) {
         return Err(ConfigError::new(
             "rounding",
