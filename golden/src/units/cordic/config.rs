@@ -270,7 +270,8 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
     }
     let a_max = super::MAX_ANGLE_BITS;
     let g_max = SEARCH_MAX_GUARD.min(super::MAX_STATE_BITS.saturating_sub(w + 3));
-    let faithful = |n: u32, g: u32, a: u32, ga: u32| -> Option<CordicConfig> {
+    // A candidate configuration and its error bound at N.
+    let candidate = |n: u32, g: u32, a: u32, ga: u32| -> Option<(super::ErrorBound, CordicConfig)> {
         let mut c = fill_defaults(p, n, g, a, Some(ga));
         c.width = w;
         // The ROM depth is a hardware choice: keep it legal while searching N.
@@ -280,8 +281,9 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
             c.modes = vec![n];
         }
         let core = super::Cordic::new(c.clone()).ok()?;
-        core.bound(n).faithful.then_some(c)
+        Some((core.bound(n), c))
     };
+    let faithful = |n: u32, g: u32, a: u32, ga: u32| candidate(n, g, a, ga).filter(|(b, _)| b.faithful).map(|(_, c)| c);
     let n_range: Vec<u32> = match p.iterations {
         Some(n) => vec![n],
         None => (p.rom_iterations.unwrap_or(1).max(1)..=SEARCH_MAX_ITERATIONS).collect(),
@@ -318,17 +320,7 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
         // No faithful core at this N: the guard and angle bits that minimise the error bound
         // at N, each in turn the smallest value within 0.01 ulps of the minimum (more bits
         // shave off ever less), said to be not faithful.
-        let at = |g: u32, a: u32, ga: u32| -> Option<(f64, CordicConfig)> {
-            let mut c = fill_defaults(p, n, g, a, Some(ga));
-            c.width = w;
-            c.rom_iterations = c.rom_iterations.min(n);
-            c.modes.retain(|&m| m >= c.rom_iterations && m <= n);
-            if c.modes.is_empty() {
-                c.modes = vec![n];
-            }
-            let core = super::Cordic::new(c.clone()).ok()?;
-            Some((core.bound(n).ulps, c))
-        };
+        let at = |g: u32, a: u32, ga: u32| candidate(n, g, a, ga).map(|(b, c)| (b.ulps, c));
         let best = |vals: &[u32], f: &dyn Fn(u32) -> Option<(f64, CordicConfig)>| -> Option<u32> {
             let bounds: Vec<(u32, f64)> = vals.iter().filter_map(|&v| f(v).map(|(b, _)| (v, b))).collect();
             let min = bounds.iter().map(|&(_, b)| b).fold(f64::INFINITY, f64::min);
