@@ -5,6 +5,7 @@ pub mod accuracy;
 pub mod cli;
 pub mod cordic_rtl;
 pub mod emit;
+pub mod outdir;
 pub mod package;
 pub mod power;
 pub mod presets;

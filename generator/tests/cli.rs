@@ -365,3 +365,32 @@ fn out_of_range_flags_are_errors_naming_them_and_the_csf_stays_a_number() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(v["csf"].as_f64(), Some(0.0), "{v}");
 }
+
+#[test]
+fn a_render_folder_holds_the_last_runs_frames_only() {
+    // Five still frames of a small scene.
+    let scene = root().join("scenes/teapot_lights_spread.toml");
+    let d = scratch("render-reuse");
+    let out = d.join("r");
+    let render = |frames: &str| run(&["render", scene.to_str().unwrap(), "--frames", frames, "--out", out.to_str().unwrap()], None);
+    assert!(render("0..3").status.success());
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    // What a killed run leaves: a frame being written, a report being written by a process
+    // that is gone.
+    std::fs::write(out.join("frame_0007.agr-tmp.png"), "partial").unwrap();
+    std::fs::write(out.join(".report.json.tmp-4000000"), "partial").unwrap();
+    let o = render("0..1");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut names: Vec<String> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+    names.sort();
+    assert_eq!(names, [".agr-render", "frame_0000.png", "notes.txt", "report.json"], "the old frames and temporaries are gone, the user's file stays");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(v["frames"].as_array().unwrap().len(), 1);
+    // A folder with frame files agr did not write is refused, and they stay.
+    let other = d.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("frame_0000.png"), "not ours").unwrap();
+    let o = run(&["render", scene.to_str().unwrap(), "--frames", "0..1", "--out", other.to_str().unwrap()], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`out`"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(other.join("frame_0000.png")).unwrap(), "not ours");
+}

@@ -49,6 +49,22 @@ fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
     Ok(())
 }
 
+/// Remove what killed runs left beside `parent/name`: `.name.tmp-PID` and `.name.old-PID`
+/// (folders or files) of processes that no longer run.
+fn remove_stale(parent: &Path, name: &str) {
+    let Ok(entries) = std::fs::read_dir(parent) else { return };
+    for e in entries.flatten() {
+        let n = e.file_name().to_string_lossy().to_string();
+        let pid = [".tmp-", ".old-"].iter().find_map(|k| n.strip_prefix(&format!(".{name}{k}"))).and_then(|p| p.parse::<u32>().ok());
+        if let Some(pid) = pid {
+            if pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists() {
+                let p = e.path();
+                let _ = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
+            }
+        }
+    }
+}
+
 /// Replace the folder `dir` by a new one filled by `fill`, atomically from a reader's point of
 /// view: the new folder is built beside it and renamed into place.
 pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
@@ -57,6 +73,7 @@ pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result
     let name = dir.file_name().with_context(|| format!("{} is not a folder path", dir.display()))?.to_string_lossy().to_string();
     let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
     let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+    remove_stale(parent, &name);
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
     if let Err(e) = fill(&tmp) {
@@ -124,6 +141,24 @@ mod tests {
         assert!(format!("{:#}", write_atomic(&d.join("loop1"), b"x").unwrap_err()).contains("too many levels"));
         let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
         assert!(names.iter().all(|n| !n.starts_with('.')), "no temporaries left: {names:?}");
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn replacing_a_folder_removes_what_killed_runs_left() {
+        let d = scratch("stale");
+        // A killed run's half-built folder and moved-aside one (a PID that does not run), and a
+        // live process's (this one's parent is running: keep it).
+        std::fs::create_dir_all(d.join(".pkg.tmp-4000001/sub")).unwrap();
+        std::fs::create_dir_all(d.join(".pkg.old-4000002")).unwrap();
+        let live = format!(".pkg.tmp-{}", std::os::unix::process::parent_id());
+        std::fs::create_dir_all(d.join(&live)).unwrap();
+        replace_dir(&d.join("pkg"), |t| Ok(std::fs::write(t.join("f"), "x")?)).unwrap();
+        let mut names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).collect();
+        names.sort();
+        let mut want = vec![live, "pkg".to_string()];
+        want.sort();
+        assert_eq!(names, want);
         std::fs::remove_dir_all(&d).unwrap();
     }
 }

@@ -81,7 +81,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let (f0, f1) = a.frames.unwrap_or((0, total));
     anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
     anyhow::ensure!(!a.sheet || a.reference || a.adaptive, "invalid parameter `sheet`: needs --reference or --adaptive");
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    crate::outdir::prepare_render_dir(&a.out)?;
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
     let mut times = Vec::new();
