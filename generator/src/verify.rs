@@ -318,6 +318,27 @@ pub fn texture_grid() -> Result<Vec<TextureRtl>> {
     Ok(out)
 }
 
+/// The lock file of a build folder: one `agr verify` at a time uses it (two runs sharing the
+/// simulator builds broke each other's links).
+pub const BUILD_LOCK: &str = ".agr-verify.lock";
+
+/// Take the build folder's lock for the rest of the run (released when the file is dropped),
+/// waiting, and saying so, while another run holds it.
+pub fn lock_build(build: &Path) -> Result<std::fs::File> {
+    std::fs::create_dir_all(build).with_context(|| format!("creating {}", build.display()))?;
+    let path = build.join(BUILD_LOCK);
+    let f = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(&path).with_context(|| format!("opening {}", path.display()))?;
+    match f.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            eprintln!("agr: waiting for another agr verify using {}", build.display());
+            f.lock().with_context(|| format!("locking {}", path.display()))?;
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(e).with_context(|| format!("locking {}", path.display())),
+    }
+    Ok(f)
+}
+
 /// What a run of several packages found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Summary {
@@ -336,6 +357,7 @@ pub struct Summary {
 pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path, line: &(dyn Fn(&str) + Sync)) -> Result<Summary> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
+    let _lock = lock_build(&opts.build)?;
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}] {msg}")

@@ -215,3 +215,28 @@ fn clock_gated_cores_with_yosys() {
     let o = run(&["generate", "texture", "--preset", "lerp8", "--clock-gating", "latch", "--out", root().join("target/agr-tests/cg-lerp8").to_str().unwrap()], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("clock-gating"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+#[test]
+fn a_second_verify_on_the_same_build_folder_waits_for_the_first() {
+    use std::process::Stdio;
+    let b = root().join("target/agr-tests/rtl-lock");
+    std::fs::create_dir_all(&b).unwrap();
+    // Hold the build folder's lock as a running verify does.
+    let lock = std::fs::OpenOptions::new().create(true).truncate(false).write(true).open(b.join(".agr-verify.lock")).unwrap();
+    lock.lock().unwrap();
+    let mut child = common::agr()
+        .args(["verify", "cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree"])
+        .args(["--arch", "pipelined", "--count", "100", "--sim", "icarus", "--no-synth", "--no-lint", "--build", b.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    assert!(child.try_wait().unwrap().is_none(), "it waits while the lock is held");
+    drop(lock);
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("waiting for another agr verify"), "{err}");
+    assert!(String::from_utf8_lossy(&o.stdout).contains(" 0 mismatches, 0 failed"));
+}
