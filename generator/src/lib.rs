@@ -9,6 +9,7 @@ pub mod outdir;
 pub mod package;
 pub mod power;
 pub mod presets;
+pub mod progress;
 pub mod texture_rtl;
 pub mod trace;
 pub mod unit_energy;

@@ -358,11 +358,7 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     let _lock = lock_build(&opts.build)?;
-    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}] {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = crate::progress::bar(jobs.len() as u64, 40, "");
     let next = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<PackageReport>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
     std::thread::scope(|sc| {

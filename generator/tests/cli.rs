@@ -394,3 +394,18 @@ fn a_render_folder_holds_the_last_runs_frames_only() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`out`"), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(std::fs::read_to_string(other.join("frame_0000.png")).unwrap(), "not ours");
 }
+
+#[test]
+fn long_work_prints_plain_progress_lines_when_stderr_is_not_a_terminal() {
+    let out = scratch("progress-lines").join("r");
+    let o = common::agr()
+        .args(["render", root().join("scenes/teapot_distances.toml").to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .env("AGR_PROGRESS_SECONDS", "0.02")
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("agr: [") && l.ends_with(" frames")).collect();
+    assert!(!lines.is_empty(), "{err}");
+    assert!(lines.iter().all(|l| l.contains("/3 ")), "{lines:?}");
+}

@@ -48,12 +48,8 @@ impl Table {
     }
 }
 
-/// A progress bar on stderr for a sweep of `len` steps.
+/// A progress bar on stderr for a sweep of `len` steps (plain lines when stderr is no
+/// terminal: `crate::progress`).
 pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new(len);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} [{elapsed_precise}] {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_message(what.to_string());
-    bar
+    crate::progress::bar(len, 30, what)
 }
