@@ -91,6 +91,13 @@ pub struct AccuracyRow {
     pub pareto_luts: bool,
 }
 
+impl AccuracyRow {
+    /// The iCE40 LUT4 count of the row's synthesized core (pipelined, else iterative).
+    pub fn ice40_lut4(&self) -> Option<f64> {
+        self.synth_pipelined.as_ref().or(self.synth_iterative.as_ref()).map(|s| s.ice40_lut4 as f64)
+    }
+}
+
 /// The (label, core, iters) rows of a sweep.
 pub fn sweep_rows(base: &CordicConfig, sweep: Sweep, values: Option<&[u32]>) -> Result<Vec<(String, Cordic, u32)>> {
     let mk = |c: CordicConfig| -> Result<Cordic> { Ok(Cordic::new(c)?) };
@@ -225,14 +232,12 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
         let c = core.config();
         let mut sp = None;
         let mut si = None;
-        {
-            for &arch in &opts.synth {
-                bar.set_message(format!("{label}: yosys {}", arch.name()));
-                let r = Some(synth_cached(core, arch, &opts.build)?);
-                match arch {
-                    Arch::Pipelined => sp = r,
-                    Arch::Iterative => si = r,
-                }
+        for &arch in &opts.synth {
+            bar.set_message(format!("{label}: yosys {}", arch.name()));
+            let r = Some(synth_cached(core, arch, &opts.build)?);
+            match arch {
+                Arch::Pipelined => sp = r,
+                Arch::Iterative => si = r,
             }
         }
         let psnr = match &opts.render {
@@ -277,9 +282,8 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
     for (r, p) in rows.iter_mut().zip(pareto(&cyc)) {
         r.pareto_cycles = p;
     }
-    let lut = |r: &AccuracyRow| r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref()).map(|s| s.ice40_lut4 as f64);
-    if rows.iter().all(|r| lut(r).is_some()) {
-        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (lut(r).unwrap_or(0.0), r.max_ulps)).collect();
+    if rows.iter().all(|r| r.ice40_lut4().is_some()) {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.ice40_lut4().unwrap_or(0.0), r.max_ulps)).collect();
         for (r, p) in rows.iter_mut().zip(pareto(&pts)) {
             r.pareto_luts = p;
         }

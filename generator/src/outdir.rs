@@ -19,16 +19,10 @@ fn is_output(name: &str) -> bool {
     name == "report.json" || numbered("frame_") || numbered("reference_") || numbered("sheet_")
 }
 
-/// A temporary a render leaves when killed: `*.agr-tmp.png` (a frame being written) or
-/// `.report.json.tmp-PID`, when no process PID runs any more.
+/// A temporary a render leaves when killed: `*.agr-tmp.png` (a frame being written) or the
+/// report's `write_atomic` temporary of a process that no longer runs.
 fn is_stale_temporary(name: &str) -> bool {
-    if name.ends_with(".agr-tmp.png") {
-        return true;
-    }
-    match name.strip_prefix(".report.json.tmp-").and_then(|p| p.parse::<u32>().ok()) {
-        Some(pid) => pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists(),
-        None => false,
-    }
+    name.ends_with(&format!(".{}", golden::render::PNG_TEMP_EXTENSION)) || testbench::files::is_stale_temporary(name, "report.json")
 }
 
 /// A report.json that agr's render wrote (it names the scene and lists the frames).

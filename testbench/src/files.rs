@@ -49,18 +49,20 @@ fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
     Ok(())
 }
 
-/// Remove what killed runs left beside `parent/name`: `.name.tmp-PID` and `.name.old-PID`
-/// (folders or files) of processes that no longer run.
+/// Is `entry` a temporary that a killed run left for `name` (`.name.tmp-PID`, the temporary of
+/// [`write_atomic`] and [`replace_dir`], or `.name.old-PID`), its process no longer running?
+pub fn is_stale_temporary(entry: &str, name: &str) -> bool {
+    let pid = [".tmp-", ".old-"].iter().find_map(|k| entry.strip_prefix(&format!(".{name}{k}"))).and_then(|p| p.parse::<u32>().ok());
+    pid.is_some_and(|pid| pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists())
+}
+
+/// Remove what killed runs left beside `parent/name` ([`is_stale_temporary`]), folders or files.
 fn remove_stale(parent: &Path, name: &str) {
     let Ok(entries) = std::fs::read_dir(parent) else { return };
     for e in entries.flatten() {
-        let n = e.file_name().to_string_lossy().to_string();
-        let pid = [".tmp-", ".old-"].iter().find_map(|k| n.strip_prefix(&format!(".{name}{k}"))).and_then(|p| p.parse::<u32>().ok());
-        if let Some(pid) = pid {
-            if pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists() {
-                let p = e.path();
-                let _ = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
-            }
+        if is_stale_temporary(&e.file_name().to_string_lossy(), name) {
+            let p = e.path();
+            let _ = if p.is_dir() { std::fs::remove_dir_all(&p) } else { std::fs::remove_file(&p) };
         }
     }
 }

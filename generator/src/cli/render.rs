@@ -85,6 +85,15 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
     let mut times = Vec::new();
+    // A frame's report (with its render time only under --timings) and its time for the
+    // printed summary.
+    let mut push = |mut f: serde_json::Value, ms: f64| {
+        if a.timings {
+            f["render_ms"] = json!(ms);
+        }
+        times.push(ms);
+        frames.push(f);
+    };
     let mut cache = golden::adaptive::LightCache::default();
     let mut recorder = crate::trace::Recorder::default();
     let tracing = a.trace.is_some();
@@ -115,16 +124,12 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                     "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 }}))
                 .collect();
             let (psnr, identical) = psnr_fields(Some(r.psnr_db));
-            let mut f = json!({
+            let f = json!({
                 "frame": i, "subframes": r.adaptive.subframes,
                 "psnr_db": psnr, "identical_to_reference": identical,
                 "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
             });
-            if a.timings {
-                f["render_ms"] = json!(ms);
-            }
-            times.push(ms);
-            frames.push(f);
+            push(f, ms);
             bar.inc(1);
             continue;
         }
@@ -145,18 +150,14 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             }
         }
         let (psnr, identical) = psnr_fields(psnr);
-        let mut f = json!({
+        let f = json!({
             "frame": i,
             "subframes": r.subframes,
             "psnr_db": psnr,
             "identical_to_reference": identical,
             "objects": r.objects,
         });
-        if a.timings {
-            f["render_ms"] = json!(ms);
-        }
-        times.push(ms);
-        frames.push(f);
+        push(f, ms);
         bar.inc(1);
     }
     bar.finish_and_clear();

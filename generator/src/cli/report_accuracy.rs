@@ -100,7 +100,6 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
     let rows = sweep(&rows_in, &opts, &bar)?;
     bar.finish_and_clear();
     let cyc: Vec<(f64, f64)> = rows.iter().map(|r| (r.iterative_cycles as f64, r.max_ulps)).collect();
-    let lut = |r: &AccuracyRow| r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref()).map(|s| s.ice40_lut4 as f64);
     print!("{}", render_rows(&rows, &base, a, synth));
     if let Some(path) = &a.plot {
         let mut panels = vec![Panel {
@@ -114,8 +113,8 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             ],
             log_y: true,
         }];
-        if rows.iter().all(|r| lut(r).is_some()) {
-            let pts: Vec<(f64, f64)> = rows.iter().map(|r| (lut(r).unwrap_or(0.0), r.max_ulps)).collect();
+        if rows.iter().all(|r| r.ice40_lut4().is_some()) {
+            let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.ice40_lut4().unwrap_or(0.0), r.max_ulps)).collect();
             let mut sorted = pts.clone();
             sorted.sort_by(|x, y| x.0.total_cmp(&y.0));
             panels.push(Panel {
@@ -124,7 +123,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
                 y_label: "max error (ulps)".into(),
                 series: vec![
                     Series { label: "max error".into(), points: sorted, markers_only: false },
-                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_luts).map(|r| (lut(r).unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
+                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_luts).map(|r| (r.ice40_lut4().unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
                 ],
                 log_y: true,
             });

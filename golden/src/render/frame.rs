@@ -59,13 +59,16 @@ pub fn slerp(a: DVec3, b: DVec3, t: f64) -> DVec3 {
     a * (((1.0 - t) * om).sin() / s) + b * ((t * om).sin() / s)
 }
 
+/// The extension of a PNG being written by [`save_png`] (renamed over the target when done).
+pub const PNG_TEMP_EXTENSION: &str = "agr-tmp.png";
+
 /// Save a frame as PNG, atomically (temporary file, then rename).
 pub fn save_png(frame: &Frame, path: &std::path::Path) -> Result<(), image::ImageError> {
     let mut img = image::RgbImage::new(frame.width, frame.height);
     for (i, p) in frame.rgb.iter().enumerate() {
         img.put_pixel(i as u32 % frame.width, i as u32 / frame.width, image::Rgb(*p));
     }
-    let tmp = path.with_extension("agr-tmp.png");
+    let tmp = path.with_extension(PNG_TEMP_EXTENSION);
     img.save(&tmp)?;
     std::fs::rename(&tmp, path).map_err(image::ImageError::IoError)
 }
