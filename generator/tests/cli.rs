@@ -185,6 +185,35 @@ fn eval_sampler_answers_rgba_and_names_bad_input() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/x.png"));
 }
 
+/// A 16-bit PNG keeps its 16 bits; --texel-bits / --channels convert it, and say so.
+#[test]
+fn eval_sampler_honours_16_bit_textures_and_converts_on_request() {
+    let dir = scratch("tex16");
+    let p = dir.join("g16.png");
+    let value = |i: u32, j: u32| (1000 * (4 * j + i) + 37) as u16;
+    image::ImageBuffer::from_fn(4, 4, |i, j| image::Luma([value(i, j)])).save(&p).unwrap();
+    let tex = p.to_str().unwrap();
+    // Texel (2, 1)'s centre at lod 0 is that texel, exactly.
+    let input = format!("{{\"s\": {}, \"t\": {}, \"lod\": 0}}\n", 2.5 / 4.0, 1.5 / 4.0);
+    let o = run(&["eval", "sampler", "--texture", tex, "--filter", "bilinear"], Some(&input));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = value(2, 1) as u64;
+    assert!(v > 255);
+    assert_eq!(l["rgba"], serde_json::json!([v, v, v, 65535]), "{l}");
+    assert!(o.stderr.is_empty(), "nothing converted: {}", String::from_utf8_lossy(&o.stderr));
+    // Given a unit format, the texture is converted to it (top 8 bits; 3 channels copying the
+    // gray one), with a note.
+    let o = run(&["eval", "sampler", "--texture", tex, "--filter", "bilinear", "--texel-bits", "8", "--channels", "3"], Some(&input));
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let l: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(l["rgba"], serde_json::json!([v >> 8, v >> 8, v >> 8, 255]), "{l}");
+    assert_eq!(l["exact"].as_array().unwrap().len(), 3);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("converted from 1 channel(s) x 16 bits"), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(&["eval", "sampler", "--texture", tex, "--texel-bits", "17"], Some(&input));
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("texel-bits"), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
 #[test]
 fn report_texture_json_counts_add_up_on_every_texture() {
     let o = run(&["report", "texture", "--width", "160", "--height", "120", "--k", "0,0.05,0.2", "--msbs", "8,4", "--format", "json"], None);
@@ -327,6 +356,7 @@ fn the_same_render_gives_the_same_report_and_psnr_is_reported_one_way() {
     let ra = std::fs::read(a.join("report.json")).unwrap();
     assert_eq!(ra, std::fs::read(b.join("report.json")).unwrap(), "report.json is deterministic");
     let v: serde_json::Value = serde_json::from_slice(&ra).unwrap();
+    let v0 = v.clone();
     // From frame 3 on every light's latest contribution is in: equal to its reference.
     let f3 = &v["frames"][3];
     assert_eq!((f3["psnr_db"].clone(), f3["identical_to_reference"].clone()), (serde_json::Value::Null, serde_json::json!(true)), "{f3}");
@@ -342,6 +372,13 @@ fn the_same_render_gives_the_same_report_and_psnr_is_reported_one_way() {
     for (p, i) in s["psnr_db"].as_array().unwrap().iter().zip(s["identical_to_reference"].as_array().unwrap()) {
         assert!(p.as_f64().is_some() != (i == true), "{s}");
     }
+    // It renders as `agr render --adaptive` does (one code path): spread lights save energy
+    // from a late start too, and frame by frame its PSNR is the render's.
+    assert!(s["saved_pct"].as_f64().unwrap() > 10.0, "{s}");
+    let o = run(&["report", "savings", scene.to_str().unwrap(), "--frames", "0..4", "--format", "json"], None);
+    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rendered: Vec<serde_json::Value> = v0["frames"].as_array().unwrap().iter().map(|f| f["psnr_db"].clone()).collect();
+    assert_eq!(s["psnr_db"].as_array().unwrap(), &rendered, "{s}");
     let o = run(&["report", "savings", scene.to_str().unwrap(), "--frames", "3..5"], None);
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(!text.contains("-0.00 dB") && !text.contains("inf dB"), "{text}");

@@ -115,4 +115,14 @@ fn lights_spread_over_frames_add_up_to_the_full_image() {
         assert_eq!(4 * a.lighting_evaluations, r.lighting_evaluations, "one light of four per frame");
         assert!(f.totals().2 > 10.0);
     }
+    // A run that starts late (or one frame alone) draws the lights it missed first: it shows
+    // what the run from the scene change shows, pixel for pixel, at the same energy.
+    for k in [1, 3, 4] {
+        let late = golden::adaptive::render_adaptive(&s, k);
+        assert_eq!(late.adaptive.frame, frames[k as usize].adaptive.frame, "frame {k} alone");
+        assert_eq!(late.totals().0.total, frames[k as usize].totals().0.total, "frame {k} alone");
+    }
+    let mut cache = golden::adaptive::LightCache::default();
+    let skipped: Vec<_> = [0, 2, 4].iter().map(|&k| golden::adaptive::render_adaptive_cached(&s, k, &mut cache)).collect();
+    assert_eq!(skipped[2].adaptive.frame, frames[4].adaptive.frame, "frames 0, 2, 4");
 }

@@ -135,3 +135,26 @@ fn the_trace_is_what_the_units_were_given() {
     let r1 = one.install(|| render_frame(&s, 0, &RenderOptions { trace: true, ..Default::default() }));
     assert_eq!(r1.traces, r.traces);
 }
+
+/// A 16-bit texture renders at its own depth: the brick texture widened to 16 bits (v 257,
+/// exactly the same colours) renders within rounding of the 8-bit one.
+#[test]
+fn a_16_bit_texture_renders_like_its_8_bit_original() {
+    let dir = std::env::temp_dir().join(format!("agr-tex16-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = image::open(data().join("brick.png")).unwrap().to_rgb8();
+    let wide = image::ImageBuffer::from_fn(src.width(), src.height(), |x, y| image::Rgb(src.get_pixel(x, y).0.map(|v| v as u16 * 257)));
+    wide.save(dir.join("brick16.png")).unwrap();
+    std::fs::copy(data().join("brick.png"), dir.join("brick8.png")).unwrap();
+    let mk = |tex: &str| {
+        let text = format!("{CAM}\n[[object]]\nname = \"c\"\nshape = \"cube\"\nrotation = [20, 35, 0]\nshading = \"gouraud\"\n[object.material]\nka = 0.3\nkd = 0.8\ntexture = \"{tex}\"\nfilter = \"trilinear\"\nuv_scale = [4, 4]\n");
+        Scene::parse(&text, &dir.join("s.toml")).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let (s8, s16) = (mk("brick8.png"), mk("brick16.png"));
+    let (r8, r16) = (render_frame(&s8, 0, &RenderOptions::default()), render_frame(&s16, 0, &RenderOptions::default()));
+    let c16 = s16.objects[0].material.texture.as_ref().unwrap().1.unit.config().clone();
+    assert_eq!(c16.texel_bits, 16, "the unit takes the file's 16 bits");
+    let p = r16.frame.psnr(&r8.frame);
+    assert!(p > 45.0, "PSNR {p} dB");
+    std::fs::remove_dir_all(dir).unwrap();
+}

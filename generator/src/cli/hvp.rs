@@ -199,8 +199,9 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     // trilinear samples (adaptive, reference).
     let mut acc = vec![(0.0f64, 0u64, 0u64, 0.0f64, 0.0f64, 0u64, 0u64, 0u64, 0u64, 0u64); n];
     let mut psnr = Vec::new();
+    let mut cache = golden::adaptive::LightCache::default();
     for i in f0..f1 {
-        let r = golden::adaptive::render_adaptive(&scene, i);
+        let r = golden::adaptive::render_adaptive_cached(&scene, i, &mut cache);
         psnr.push(r.psnr_db);
         for k in 0..n {
             let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);

@@ -109,14 +109,16 @@ pub fn data_file(name: &str) -> Result<PathBuf> {
 /// `agr eval sampler`.
 #[derive(Args, Debug)]
 pub struct EvalSampler {
-    /// The texture (PNG; gray images are L8, others RGBA8).
+    /// The texture (PNG; gray images have 1 channel, others 4 (RGBA); 8 or 16 bits per
+    /// channel, as the file has them).
     #[arg(long)]
     pub texture: PathBuf,
     #[arg(long, default_value = "trilinear")]
     pub filter: Filter,
     #[arg(long, default_value = "repeat")]
     pub wrap: Wrap,
-    /// The unit; its channels and texel width follow the texture.
+    /// The unit; its channels and texel width follow the texture unless --channels /
+    /// --texel-bits are given, which convert the texture to them (a note on stderr says so).
     #[command(flatten)]
     pub unit: TextureArgs,
 }
@@ -134,11 +136,25 @@ struct SampleIn {
 }
 
 pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
-    let tex = Texture::load(&a.texture)?;
-    anyhow::ensure!(a.unit.channels.is_none() && a.unit.texel_bits.is_none(), "the sampler takes `channels` and `texel-bits` from the texture; do not give them");
+    let (tex, notes) = Texture::load_noting(&a.texture)?;
+    for n in notes {
+        eprintln!("note: {}: {n}", a.texture.display());
+    }
+    // The unit's format: the texture's, unless given; a given one converts the texture.
     let mut cfg = a.unit.config()?;
-    cfg.channels = tex.channels;
-    cfg.texel_bits = tex.bits;
+    cfg.channels = a.unit.channels.unwrap_or(tex.channels);
+    cfg.texel_bits = a.unit.texel_bits.unwrap_or(tex.bits);
+    if a.unit.texel_bits.is_none() {
+        cfg.merge_msbs = cfg.merge_msbs.min(tex.bits);
+    }
+    let tex = if (cfg.channels, cfg.texel_bits) != (tex.channels, tex.bits) {
+        let t = tex.convert(cfg.channels, cfg.texel_bits).map_err(|e| anyhow::anyhow!("invalid parameter `{}`: {}", if a.unit.channels.is_some() { "channels" } else { "texel-bits" }, e.message))?;
+        eprintln!("note: {}: converted from {} channel(s) x {} bits to the unit's {} x {} (channel c is the file's c mod {}; {})", a.texture.display(), tex.channels, tex.bits, cfg.channels, cfg.texel_bits, tex.channels,
+            if cfg.texel_bits < tex.bits { "texels keep their top bits" } else if cfg.texel_bits > tex.bits { "texels repeat their bits" } else { "texels unchanged" });
+        t
+    } else {
+        tex
+    };
     let sampler = Sampler { unit: FilterUnit::new(cfg)?, filter: a.filter, wrap: a.wrap };
     super::json_lines(|line| {
         let v: SampleIn = serde_json::from_str(line)?;
@@ -151,12 +167,17 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
         let texel = sampler.sample(&tex, v.s, v.t, lod, &mut ctr)?;
         let exact = sampler.sample_f64(&tex, v.s, v.t, lod)?;
         let lodv = Sampler::lod_value(&tex, lod)?;
-        let (rgba, exact) = if tex.channels == 1 {
-            let m = (1u32 << tex.bits) - 1;
-            ([texel[0] as u32, texel[0] as u32, texel[0] as u32, m], vec![exact[0]])
-        } else {
-            ([texel[0] as u32, texel[1] as u32, texel[2] as u32, texel[3] as u32], exact.to_vec())
+        // `rgba`: one channel is gray (r = g = b); two are r, g; a missing alpha is opaque.
+        // `exact` has the unit's channels.
+        let m = (1u32 << tex.bits) - 1;
+        let t = |c: usize| texel[c] as u32;
+        let rgba = match tex.channels {
+            1 => [t(0), t(0), t(0), m],
+            2 => [t(0), t(1), 0, m],
+            3 => [t(0), t(1), t(2), m],
+            _ => [t(0), t(1), t(2), t(3)],
         };
+        let exact = exact[..tex.channels as usize].to_vec();
         let choice = match sampler.choose(&tex, lodv) {
             golden::texture::sampler::LevelChoice::Bilinear { level } => json!({"filter": "bilinear", "level": level}),
             golden::texture::sampler::LevelChoice::Trilinear { level, frac } => json!({"filter": "trilinear", "level": level, "lod_frac": frac}),

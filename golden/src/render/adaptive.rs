@@ -167,16 +167,21 @@ impl AdaptiveFrame {
     }
 }
 
-/// The accumulation buffer of section 4A: the latest contribution of each light.
+/// The accumulation buffer of section 4A: the latest contribution of each light, and the frame
+/// it holds them for (the one rendered last), so that a run that starts past a scene change,
+/// or skips frames, first draws the lights it missed.
 #[derive(Clone, Debug, Default)]
 pub struct LightCache {
     contributions: Vec<Option<Vec<DVec3>>>,
+    last: Option<u32>,
 }
 
 /// Render frames `range` adaptively, each beside its reference. With `spread_lights`, frame
 /// k after the last scene change draws only light (k - change) mod L (the ambient term with
 /// light 0) and shows the sum of the latest contribution of every light: complete from the
 /// L-th frame after a change on (for a still view), at 1/L of the lighting work per frame.
+/// Every command that renders adaptively (`agr render --adaptive`, `agr report savings`) goes
+/// through [`render_adaptive_with`], so they agree frame by frame.
 pub fn render_adaptive_frames(scene: &Scene, range: std::ops::Range<u32>) -> Vec<AdaptiveFrame> {
     let mut cache = LightCache::default();
     range.map(|i| render_adaptive_cached(scene, i, &mut cache)).collect()
@@ -187,6 +192,29 @@ pub fn render_adaptive_cached(scene: &Scene, index: u32, cache: &mut LightCache)
     render_adaptive_with(scene, index, cache, false)
 }
 
+/// Frame `index` of a spread-lights run draws this light, counted from this scene change.
+fn spread_light(scene: &Scene, index: u32) -> (u32, usize) {
+    let change = scene.rules.scene_changes.iter().copied().filter(|&c| c <= index).max().unwrap_or(0);
+    (change, ((index - change) as usize) % scene.lights.len())
+}
+
+/// Draw frame `index`'s one light adaptively into the cache: (adapted one-light scene, its
+/// decisions, its frame).
+fn draw_light(scene: &Scene, index: u32, cache: &mut LightCache, opts: &RenderOptions) -> (Scene, Vec<ObjectDecision>, RenderedFrame) {
+    let (_, j) = spread_light(scene, index);
+    let mut one = scene.clone();
+    one.lights = vec![scene.lights[j]];
+    if j != 0 {
+        one.ambient = 0.0;
+        one.background = DVec3::ZERO;
+    }
+    let (adapted, decisions) = adapt(&one, index);
+    let mut frame = render_frame(&adapted, index, opts);
+    cache.contributions[j] = Some(std::mem::take(&mut frame.linear));
+    cache.last = Some(index);
+    (adapted, decisions, frame)
+}
+
 /// [`render_adaptive_cached`], with `trace`: the adaptive frame records what it sends to the
 /// hardware units ([`RenderedFrame::traces`]; the reference does not).
 pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, trace: bool) -> AdaptiveFrame {
@@ -195,20 +223,20 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
     if !scene.rules.spread_lights || n < 2 {
         return adaptive_frame(scene, index, &opts);
     }
-    let change = scene.rules.scene_changes.iter().copied().filter(|&c| c <= index).max().unwrap_or(0);
-    if index == change || cache.contributions.len() != n {
+    let (change, _) = spread_light(scene, index);
+    if index == change || cache.contributions.len() != n || cache.last.is_none_or(|l| l < change || l >= index) {
         cache.contributions = vec![None; n];
+        cache.last = None;
     }
-    let j = ((index - change) as usize) % n;
-    let mut one = scene.clone();
-    one.lights = vec![scene.lights[j]];
-    if j != 0 {
-        one.ambient = 0.0;
-        one.background = DVec3::ZERO;
+    // Frames this cache has not seen since the change (a run that starts late or skips):
+    // their lights are drawn first, as a run from the change would have drawn them.
+    if cache.last.is_none_or(|l| l + 1 < index) {
+        let from = cache.last.map_or(change, |l| l + 1).max(index.saturating_sub(n as u32 - 1)).max(change);
+        for k in from..index {
+            draw_light(scene, k, cache, &RenderOptions::default());
+        }
     }
-    let (adapted, decisions) = adapt(&one, index);
-    let mut adaptive = render_frame(&adapted, index, &opts);
-    cache.contributions[j] = Some(std::mem::take(&mut adaptive.linear));
+    let (adapted, decisions, mut adaptive) = draw_light(scene, index, cache, &opts);
     let (w, h) = (scene.camera.width, scene.camera.height);
     let mut sum = vec![DVec3::ZERO; (w * h) as usize];
     for c in cache.contributions.iter().flatten() {
@@ -223,9 +251,10 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
     compare(scene, &adapted, decisions, adaptive, reference)
 }
 
-/// Render frame `index` adaptively and as the full-quality reference.
+/// Render frame `index` adaptively and as the full-quality reference (with `spread_lights`,
+/// the frames since the last scene change that it needs are drawn first).
 pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
-    adaptive_frame(scene, index, &RenderOptions::default())
+    render_adaptive_cached(scene, index, &mut LightCache::default())
 }
 
 fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFrame {

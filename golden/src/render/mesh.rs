@@ -67,8 +67,12 @@ impl Mesh {
     /// Area-weighted vertex normals: each face's unnormalized normal (twice its area times
     /// its unit normal) added to its vertices, vertices at the same position welded (an OBJ
     /// duplicates seam vertices), then normalized. `None` where the sum vanishes.
+    ///
+    /// Positions weld by value: `-0.0` and `+0.0` are one position (adding `0.0` maps `-0.0`
+    /// to `+0.0` and leaves every other value, NaN aside, which `from_obj` refuses).
     pub fn vertex_normals(&self) -> Vec<Option<DVec3>> {
-        let key = |p: DVec3| (p.x.to_bits(), p.y.to_bits(), p.z.to_bits());
+        let bits = |c: f64| (c + 0.0).to_bits();
+        let key = |p: DVec3| (bits(p.x), bits(p.y), bits(p.z));
         let mut weld: HashMap<(u64, u64, u64), usize> = HashMap::new();
         let ids: Vec<usize> = self
             .positions
@@ -136,6 +140,53 @@ mod tests {
         }
         assert!(Mesh::load_obj(&dir.join("missing.obj")).unwrap_err().to_string().contains("missing.obj"));
         std::fs::remove_dir_all(dir).unwrap();
+    }
+
+    /// A seam whose two copies differ only in the sign of a zero coordinate is one position.
+    #[test]
+    fn signed_zeros_weld() {
+        // Two triangles meeting along the edge from (0, 0, 0) to (0, 1, 0); the right one's
+        // copies of that edge have x = -0.0, as a mirrored OBJ half writes them.
+        let m = Mesh {
+            positions: vec![
+                DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 1.0, 0.0), DVec3::new(-1.0, 0.0, -1.0),
+                DVec3::new(-0.0, 0.0, 0.0), DVec3::new(-0.0, 1.0, -0.0), DVec3::new(1.0, 0.0, -1.0),
+            ],
+            triangles: vec![[0, 2, 1], [3, 4, 5]],
+            normals: None,
+            uvs: None,
+        };
+        let n = m.vertex_normals();
+        for (a, b) in [(0, 3), (1, 4)] {
+            assert_eq!(n[a], n[b], "copies {a} and {b} of one seam position");
+            // Both faces add to the seam vertex: its normal lies between them, along -z.
+            let v = n[a].unwrap();
+            assert!(v.x.abs() < 1e-12 && v.z < -0.99, "{v:?}");
+        }
+    }
+
+    /// On the teapot (whose seams carry both +0.0 and -0.0), every two vertices at equal
+    /// positions (f64 `==`) get the same normal.
+    #[test]
+    fn teapot_seams_have_one_normal() {
+        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/teapot.obj"))).unwrap();
+        let n = t.vertex_normals();
+        let mut order: Vec<usize> = (0..t.positions.len()).collect();
+        let k = |p: DVec3| [p.x, p.y, p.z];
+        order.sort_by(|&a, &b| k(t.positions[a]).partial_cmp(&k(t.positions[b])).unwrap());
+        let (mut pairs, mut signed) = (0, 0);
+        for w in order.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if t.positions[a] == t.positions[b] {
+                pairs += 1;
+                let bits = |p: DVec3| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()];
+                if bits(t.positions[a]) != bits(t.positions[b]) {
+                    signed += 1;
+                }
+                assert_eq!(n[a], n[b], "vertices {a} and {b} at {:?}", t.positions[a]);
+            }
+        }
+        assert!(pairs > 0 && signed > 0, "the teapot has seams that differ in a zero's sign ({pairs} pairs, {signed} signed)");
     }
 }
 

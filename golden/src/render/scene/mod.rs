@@ -389,8 +389,12 @@ impl Scene {
                     let mut cfg = FilterConfig::preset(crate::texture::TexturePreset::Paper);
                     cfg.arith = m.arith;
                     cfg.channels = tex.channels;
+                    cfg.texel_bits = tex.bits;
                     cfg.weight_threshold = FilterConfig::threshold_raw(m.k, cfg.frac_bits);
                     cfg.merge_msbs = m.msbs;
+                    if m.msbs > tex.bits {
+                        return Err(err(key("material.msbs"), format!("{} is more than the texture's {} bits per texel", m.msbs, tex.bits)));
+                    }
                     let unit = FilterUnit::new(cfg).map_err(|e| err(key(&format!("material.{}", e.param)), e.message))?;
                     if mesh.uvs.is_none() || m.uv != UvMap::Auto {
                         mesh.generate_uvs(m.uv);

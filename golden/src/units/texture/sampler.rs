@@ -110,19 +110,46 @@ impl Texture {
         Ok(Texture { channels, bits, levels })
     }
 
-    /// Load a PNG (or any format `image` reads): gray images become 1-channel L8 textures,
-    /// everything else RGBA8 (alpha 255 where the file has none).
+    /// Load a PNG (or any format `image` reads) at the file's own depth: gray images become
+    /// 1-channel textures, everything else RGBA, with B = 8 for 8-bit files and B = 16 for
+    /// 16-bit ones. [`Texture::load_noting`] also says what was converted.
     pub fn load(path: &Path) -> Result<Texture, TextureError> {
+        Texture::load_noting(path).map(|(t, _)| t)
+    }
+
+    /// [`Texture::load`], and what it changed on the way, one sentence each (empty when the
+    /// texels are the file's): an alpha channel dropped from a gray image, an opaque alpha
+    /// added to RGB, floating-point samples rounded to 16 bits.
+    pub fn load_noting(path: &Path) -> Result<(Texture, Vec<String>), TextureError> {
+        use image::ColorType as C;
         let err = |m: String| TextureError { path: path.display().to_string(), message: m };
         let img = image::open(path).map_err(|e| err(e.to_string()))?;
         let (w, h) = (img.width(), img.height());
-        let gray = matches!(img.color(), image::ColorType::L8 | image::ColorType::L16 | image::ColorType::La8 | image::ColorType::La16);
-        let (channels, data): (u32, Vec<u16>) = if gray {
-            (1, img.to_luma8().into_raw().into_iter().map(u16::from).collect())
-        } else {
-            (4, img.to_rgba8().into_raw().into_iter().map(u16::from).collect())
+        let color = img.color();
+        let gray = matches!(color, C::L8 | C::L16 | C::La8 | C::La16);
+        let mut notes = Vec::new();
+        let bits = match color {
+            C::L8 | C::La8 | C::Rgb8 | C::Rgba8 => 8,
+            C::L16 | C::La16 | C::Rgb16 | C::Rgba16 => 16,
+            other => {
+                notes.push(format!("{other:?} samples rounded to 16-bit integers"));
+                16
+            }
         };
-        Texture::new(w, h, channels, 8, data).map_err(|e| err(e.to_string()))
+        if matches!(color, C::La8 | C::La16) {
+            notes.push("a gray image's alpha channel dropped (gray textures have 1 channel)".to_string());
+        }
+        if matches!(color, C::Rgb8 | C::Rgb16 | C::Rgb32F) {
+            notes.push(format!("RGB given an opaque alpha channel ({})", (1u32 << bits) - 1));
+        }
+        let (channels, data): (u32, Vec<u16>) = match (gray, bits) {
+            (true, 8) => (1, img.to_luma8().into_raw().into_iter().map(u16::from).collect()),
+            (true, _) => (1, img.to_luma16().into_raw()),
+            (false, 8) => (4, img.to_rgba8().into_raw().into_iter().map(u16::from).collect()),
+            (false, _) => (4, img.to_rgba16().into_raw()),
+        };
+        let t = Texture::new(w, h, channels, bits, data).map_err(|e| err(e.to_string()))?;
+        Ok((t, notes))
     }
 
     /// The same texture with `channels` channels (channel c copies channel c mod the source's)
@@ -391,5 +418,28 @@ mod tests {
         assert_eq!(rescale(0xab, 8, 12), 0xaba);
         assert_eq!(rescale(1, 1, 8), 0xff);
         assert_eq!(rescale(0xff, 8, 8), 0xff);
+    }
+
+    /// A file's depth is kept (16 bits stay 16 bits); what is changed on the way is said.
+    #[test]
+    fn load_keeps_the_depth_and_notes_conversions() {
+        let dir = std::env::temp_dir().join(format!("agr-tex16-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let rgb = dir.join("rgb16.png");
+        image::ImageBuffer::from_fn(2, 2, |i, j| image::Rgb([300 * i as u16 + 1, 40000 + j as u16, 65535])).save(&rgb).unwrap();
+        let (t, notes) = Texture::load_noting(&rgb).unwrap();
+        assert_eq!((t.channels, t.bits), (4, 16));
+        assert_eq!(t.texel(0, 1, 1), [301, 40001, 65535, 65535]);
+        assert!(notes.len() == 1 && notes[0].contains("opaque alpha"), "{notes:?}");
+        let la = dir.join("la16.png");
+        image::ImageBuffer::from_fn(2, 2, |i, _| image::LumaA([7 + i as u16, 9])).save(&la).unwrap();
+        let (t, notes) = Texture::load_noting(&la).unwrap();
+        assert_eq!((t.channels, t.bits, t.texel(0, 1, 0)[0]), (1, 16, 8));
+        assert!(notes.iter().any(|n| n.contains("alpha channel dropped")), "{notes:?}");
+        let l8 = dir.join("l8.png");
+        image::ImageBuffer::from_fn(2, 2, |i, _| image::Luma([200 + i as u8])).save(&l8).unwrap();
+        let (t, notes) = Texture::load_noting(&l8).unwrap();
+        assert_eq!((t.channels, t.bits, t.texel(0, 1, 0)[0], notes.len()), (1, 8, 201, 0));
+        std::fs::remove_dir_all(dir).unwrap();
     }
 }
