@@ -446,3 +446,45 @@ fn long_work_prints_plain_progress_lines_when_stderr_is_not_a_terminal() {
     assert!(!lines.is_empty(), "{err}");
     assert!(lines.iter().all(|l| l.contains("/3 ")), "{lines:?}");
 }
+
+/// `agr render`'s memory bound (golden::render::memory) holds: the peak resident memory of a
+/// 2048 x 2048 render stays under it (plus what does not grow with the pixels), and is not far
+/// below it (the bound says what a render holds); past the bound, a clear error before any work.
+#[test]
+fn a_render_stays_within_its_stated_memory_bound() {
+    let dir = scratch("render-memory");
+    let scene = |moving: bool| {
+        let p = dir.join(if moving { "moving.toml" } else { "still.toml" });
+        let v = if moving { "velocity = [1, 0, 0]\n" } else { "" };
+        std::fs::write(&p, format!("[camera]\nposition = [0, 0, 6]\nlook_at = [0, 0, 0]\nfov = 30\nviewport = [2048, 2048]\n\n[animation]\nframes = 1\nfps = 30\nsubframes = 4\n\n[[light]]\nkind = \"directional\"\ndirection = [0, 0, 1]\n\n[[object]]\nname = \"ball\"\nshape = \"sphere\"\nsegments = 16\nscale = [0.2, 0.2, 0.2]\n{v}")).unwrap();
+        p
+    };
+    let pixels = 2048u64 * 2048;
+    for (moving, sheet) in [(false, false), (true, true)] {
+        let bound = golden::render::memory::RenderMemory { moving, spread_lights: 0, sheet }.bytes(2048, 2048);
+        let out = dir.join(format!("out-{moving}"));
+        let p = scene(moving);
+        let mut args = vec!["render", p.to_str().unwrap(), "--out", out.to_str().unwrap(), "--reference"];
+        if sheet {
+            args.push("--sheet");
+        }
+        let child = common::agr().args(&args).stdout(std::process::Stdio::null()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        // This child's own peak resident set (wait4), not the test process's other children's.
+        let (mut status, mut usage) = (0i32, unsafe { std::mem::zeroed::<libc::rusage>() });
+        let pid = unsafe { libc::wait4(child.id() as i32, &mut status, 0, &mut usage) };
+        assert_eq!(pid, child.id() as i32);
+        assert!(libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0, "moving {moving}: {status}");
+        let peak = usage.ru_maxrss as u64 * 1024;
+        let fixed = 48 << 20;
+        assert!(peak <= bound + fixed, "moving {moving}: peak {peak} B over the bound {bound} B ({} B/pixel)", bound / pixels);
+        assert!(peak * 10 >= bound * 6, "moving {moving}: peak {peak} B, far below the bound {bound} B: the bound says little");
+    }
+    // Past the bound: refused before anything is written, naming the key and the flag.
+    let out = dir.join("refused");
+    let o = run(&["render", scene(true).to_str().unwrap(), "--out", out.to_str().unwrap(), "--reference", "--sheet", "--max-memory", "100M"], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("`camera.viewport`") && err.contains("--max-memory") && err.contains("109 bytes per pixel"), "{err}");
+    assert!(!out.exists());
+    let o = run(&["render", scene(true).to_str().unwrap(), "--out", out.to_str().unwrap(), "--max-memory", "lots"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("max-memory"));
+}

@@ -190,6 +190,7 @@ pub struct ReportSavings {
 pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let mut scene = Scene::load(&a.scene)?;
     let loaded = a.energy.apply(&mut scene)?;
+    super::render::check_memory(&scene, &a.scene, false, true, None)?;
     let (f0, f1) = a.frames.unwrap_or((0, scene.animation.frames));
     anyhow::ensure!(f1 <= scene.animation.frames, "invalid parameter `frames`: past the scene's {} frames", scene.animation.frames);
     let bar = progress((f1 - f0) as u64, "adaptive frames");

@@ -50,6 +50,61 @@ pub struct Render {
     /// default, so that the same scene gives the same file).
     #[arg(long)]
     pub timings: bool,
+    /// Refuse a render whose pixel buffers would need more than this (bytes, or with a
+    /// suffix: 512M, 4G, 1.5GiB; default: the memory the system says is available). The bound
+    /// per pixel is `golden::render::memory`'s (38 bytes for a still frame, 109 for a moving
+    /// one with a sheet, plus 24 per light with spread lights).
+    #[arg(long, value_parser = parse_size, value_name = "SIZE")]
+    pub max_memory: Option<u64>,
+}
+
+/// A byte count: digits with an optional fraction and a K, M, G or T suffix (powers of 1024;
+/// `B` and `iB` accepted after it).
+pub(crate) fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let body = t.trim_end_matches("iB").trim_end_matches('B');
+    let (num, mult) = match body.chars().last() {
+        Some(c @ ('K' | 'k' | 'M' | 'm' | 'G' | 'g' | 'T' | 't')) => (&body[..body.len() - 1], 1u64 << (10 * (1 + "KMGT".find(c.to_ascii_uppercase()).unwrap()))),
+        _ => (body, 1),
+    };
+    let v: f64 = num.trim().parse().map_err(|_| format!("`{s}` is not a size (bytes, or a number with K, M, G or T)"))?;
+    if !(v.is_finite() && v > 0.0) || v * mult as f64 >= u64::MAX as f64 {
+        return Err(format!("`{s}` is not a positive size"));
+    }
+    Ok((v * mult as f64) as u64)
+}
+
+/// The memory the system says is available (`MemAvailable` of /proc/meminfo), if it says.
+fn available_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Refuse a render whose pixel buffers exceed `max` (default: the available memory), with an
+/// error naming the scene's `camera.viewport` and the flag.
+pub(crate) fn check_memory(scene: &Scene, path: &std::path::Path, sheet: bool, adaptive: bool, max: Option<u64>) -> Result<()> {
+    let (limit, what) = match max {
+        Some(m) => (m, "--max-memory"),
+        None => match available_memory() {
+            Some(m) => (m, "the memory available (--max-memory to set it)"),
+            None => return Ok(()),
+        },
+    };
+    let spread = if adaptive && scene.rules.spread_lights && scene.lights.len() >= 2 { scene.lights.len() as u32 } else { 0 };
+    let m = golden::render::memory::RenderMemory { moving: scene.objects.iter().any(|o| o.moving()), spread_lights: spread, sheet };
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    let need = m.bytes(w, h);
+    let gb = |b: u64| b as f64 / (1u64 << 30) as f64;
+    anyhow::ensure!(
+        need <= limit,
+        "invalid parameter `camera.viewport` in {}: {w} x {h} pixels need about {:.2} GiB ({} bytes per pixel{}{}{}), more than {what}, {:.2} GiB",
+        path.display(), gb(need), m.bytes_per_pixel(),
+        if m.moving { ", motion blur" } else { "" }, if sheet { ", sheet" } else { "" }, if spread > 0 { format!(", {spread} spread lights") } else { String::new() },
+        gb(limit)
+    );
+    Ok(())
 }
 
 /// A frame's PSNR against its reference as the reports give it: a number, or null with
@@ -81,6 +136,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let (f0, f1) = a.frames.unwrap_or((0, total));
     anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
     anyhow::ensure!(!a.sheet || a.reference || a.adaptive, "invalid parameter `sheet`: needs --reference or --adaptive");
+    check_memory(&scene, &a.scene, a.sheet, a.adaptive, a.max_memory)?;
     crate::outdir::prepare_render_dir(&a.out)?;
     let bar = progress((f1 - f0) as u64, "frames");
     let mut frames = Vec::new();
@@ -134,7 +190,9 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             continue;
         }
         let t = std::time::Instant::now();
-        let r = render_frame(&scene, i, &RenderOptions { trace: tracing, ..Default::default() });
+        let mut r = render_frame(&scene, i, &RenderOptions { trace: tracing, ..Default::default() });
+        // Only the rounded frame is kept while the reference is drawn (golden::render::memory).
+        r.linear = Vec::new();
         let ms = t.elapsed().as_secs_f64() * 1e3;
         if tracing {
             recorder.add(&scene, &r)?;

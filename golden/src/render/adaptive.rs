@@ -143,7 +143,7 @@ pub fn work(r: &ObjectReport, o: &Object) -> Work {
     }
 }
 
-/// One adaptive frame beside its reference.
+/// One adaptive frame beside its reference (both rounded: their `linear` colours are dropped).
 #[derive(Clone, Debug)]
 pub struct AdaptiveFrame {
     pub adaptive: RenderedFrame,
@@ -245,7 +245,7 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
         }
     }
     adaptive.frame = crate::renderer::to_frame(&sum, w, h);
-    adaptive.linear = sum;
+    drop(sum);
     // The reference: every light, this frame.
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
     compare(scene, &adapted, decisions, adaptive, reference)
@@ -259,13 +259,16 @@ pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
 
 fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFrame {
     let (adapted, decisions) = adapt(scene, index);
-    let adaptive = render_frame(&adapted, index, opts);
+    let mut adaptive = render_frame(&adapted, index, opts);
+    // The rounded frame is what is compared and kept (see `crate::render::memory`).
+    adaptive.linear = Vec::new();
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
     compare(scene, &adapted, decisions, adaptive, reference)
 }
 
 /// Weigh an adaptive frame (of the `adapted` scene) against the reference frame of `scene`.
-fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, reference: RenderedFrame) -> AdaptiveFrame {
+fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
+    reference.linear = Vec::new();
     let energy = adapted
         .objects
         .iter()

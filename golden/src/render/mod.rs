@@ -10,7 +10,8 @@
 //!   [`crate::perception`] choose each object's modes per frame);
 //! - [`frame`]: the RGB8 frame with its PSNR, PNG output, the camera's view matrix, spherical
 //!   interpolation (its items are re-exported here);
-//! - [`gamma`]: the paper's Fig. 14 study of the interpolator over a mesh's edges.
+//! - [`gamma`]: the paper's Fig. 14 study of the interpolator over a mesh's edges;
+//! - [`memory`]: the bound on what a render holds per pixel.
 //!
 //! The renderer uses the units' public API ([`crate::units`]) and the perception models; the
 //! units never use it.
@@ -18,6 +19,7 @@
 pub mod adaptive;
 pub mod frame;
 pub mod gamma;
+pub mod memory;
 pub mod mesh;
 pub mod raster;
 pub mod renderer;
