@@ -240,3 +240,38 @@ fn a_second_verify_on_the_same_build_folder_waits_for_the_first() {
     assert!(err.contains("waiting for another agr verify"), "{err}");
     assert!(String::from_utf8_lossy(&o.stdout).contains(" 0 mismatches, 0 failed"));
 }
+
+/// `rst` acts whatever `ce` is (the documented behaviour): the testbenches check it, and a core
+/// whose reset waited for `ce` fails them on both simulators.
+#[test]
+fn a_reset_with_ce_low_clears_the_core_and_the_testbench_checks_it() {
+    use testbench::package::Package;
+    use testbench::sim::{self, Simulator};
+    use testbench::vectors::cordic as vc;
+    let base = root().join("target").join("agr-tests").join("rtl-reset-ce");
+    for arch in ["pipelined", "iterative"] {
+        let pkg_dir = base.join(arch).join("pkg");
+        let _ = std::fs::remove_dir_all(&pkg_dir);
+        let o = run(&["generate", "cordic", "--preset", "paper", "--arch", arch, "--out", pkg_dir.to_str().unwrap()], None);
+        assert!(o.status.success());
+        let core = golden::cordic::Cordic::preset(golden::cordic::Preset::Paper);
+        let vpath = base.join(arch).join("v.hex");
+        vc::file(&core, &vc::inputs(&core, 40, 5, false).unwrap(), 5).write(&vpath).unwrap();
+        let pkg = Package::open(&pkg_dir).unwrap();
+        for s in Simulator::ALL {
+            let r = sim::run(&sim::build(&pkg, s, &base.join(arch).join("good")).unwrap(), &vpath, &[]).unwrap();
+            assert!(r.passed, "{arch} {}: {:?}", s.name(), r.messages);
+        }
+        // The mutant: every register's reset waits for ce.
+        let top = pkg_dir.join(format!("{}.v", pkg.name));
+        let text = std::fs::read_to_string(&top).unwrap();
+        let mutant = text.replace("if (rst)", "if (rst && ce)");
+        assert_ne!(mutant, text, "{arch}: the core has a synchronous reset to mutate");
+        std::fs::write(&top, mutant).unwrap();
+        let pkg = Package::open(&pkg_dir).unwrap();
+        for s in Simulator::ALL {
+            let r = sim::run(&sim::build(&pkg, s, &base.join(arch).join("mutant")).unwrap(), &vpath, &[]).unwrap();
+            assert!(!r.passed, "{arch} {}: a reset that waits for ce passed", s.name());
+        }
+    }
+}

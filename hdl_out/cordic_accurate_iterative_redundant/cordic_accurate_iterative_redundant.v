@@ -35,7 +35,8 @@
 // cycles.
 //
 // Ports
-//   clk, rst (synchronous, active high), ce (clock enable: low holds every register).
+//   clk, rst (synchronous, active high; acts whatever ce is: ends an iteration), ce (clock
+//   enable: low holds every other register). Cycles count rising edges with ce high.
 //   start, theta, phi, iters: sampled on a rising edge with ce high while busy is low.
 //     theta, phi: 22-bit binary angles, full scale pi (phi in [-pi/2, pi/2]);
 //     iters: 4..18 (below 4 acts as 4, above 18 as 18).

@@ -30,13 +30,14 @@
 // Pipelined 3D CORDIC: one vector per clock, latency 16 cycles.
 //
 // Ports
-//   clk, rst (synchronous, active high: clears the valid bits), ce (clock enable: low holds
-//   every register).
+//   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
+//   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
 //     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi in
 //     [-pi/2, pi/2]); iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi),
-//     out_valid high 16 ce-cycles after the input was sampled.
+//     Counting rising edges with ce high from the one that sampled the input (edge 0), the
+//     result and out_valid are registered on edge 16.
 // Stages: the input edge loads the ROM entry (the first 4 iterations); one stage per iteration
 // 4..17; the output stage resolves, rounds and saturates.
 // Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,

@@ -24,7 +24,8 @@
 // pipelined 3D CORDIC vinterp_paper_cordic. Streams one interpolated, normalized vector per clock.
 //
 // Ports
-//   clk, rst (synchronous, active high), ce (clock enable: low holds every register).
+//   clk, rst (synchronous, active high; acts whatever ce is: ends a span), ce (clock enable:
+//   low holds every other register). Cycles count rising edges with ce high.
 //   start, theta0, phi0, dtheta, dphi, steps, iters: one span, sampled on a rising edge with
 //     ce high while busy is low (steps = 0 is ignored). theta0, phi0: 12-bit binary angles
 //     (full scale pi); dtheta (26 bits), dphi (27 bits): signed per-step increments

@@ -42,6 +42,8 @@ module tb;
     // drive: the input is presented; result: a new result is at the outputs.
     reg drive;
     wire result;
+    // warm: the reset check before the vectors (the checker waits).
+    reg warm;
 `ifdef AGR_ITERATIVE
     wire busy;
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
@@ -120,7 +122,33 @@ module tb;
         limit = 8 * (count + LAT) + 100;
 `endif
         agr_trace;
-        #12 rst = 1'b0;
+        // rst acts whatever ce is (ce low holds every other register): two vectors enter with
+        // ce high, then a reset with ce low must clear them, or they come out as results the
+        // golden vectors do not have (and out_valid / busy stay unknown on Icarus).
+        warm = 1'b1;
+        rst = 1'b0;
+        ce = 1'b1;
+        drive = 1'b1;
+        @(posedge clk);
+        @(posedge clk);
+        #1;
+        drive = 1'b0;
+        ce = 1'b0;
+        rst = 1'b1;
+        @(posedge clk);
+        #1;
+        if (result !== 1'b0) begin
+            $display("FAIL a reset with ce low left the result valid (%b)", result);
+            $fatal(1);
+        end
+`ifdef AGR_ITERATIVE
+        if (busy !== 1'b0) begin
+            $display("FAIL a reset with ce low left the core busy (%b)", busy);
+            $fatal(1);
+        end
+`endif
+        warm = 1'b0;
+        #2 rst = 1'b0;
     end
 
     always #5 clk = ~clk;
@@ -128,7 +156,7 @@ module tb;
     // Everything happens at the falling edge: look at what the last rising edge did, then
     // set the inputs for the next one.
     always @(negedge clk) begin
-        if (!rst) begin
+        if (!rst && !warm) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 tick = tick + 1;

@@ -52,6 +52,8 @@ module tb;
     reg [2047:0] trace_file;
     integer count, next_span, got, errors, cycles, limit;
     reg stall, last_ce, last_start;
+    // warm: the reset check before the spans (the checker waits).
+    reg warm;
     reg [31:0] lfsr;
     reg [VW-1:0] e;
 
@@ -109,13 +111,36 @@ module tb;
         stall = !$test$plusargs("nostall");
         limit = 4 * ((PER + 1) * count + LAT) + 100;
         agr_trace;
-        #12 rst = 1'b0;
+        // rst acts whatever ce is (ce low holds every other register): a span of 3 steps starts
+        // with ce high, then a reset with ce low must end it, or its steps come out as vectors
+        // the golden file does not have (and busy / out_valid stay unknown on Icarus).
+        warm = 1'b1;
+        rst = 1'b0;
+        ce = 1'b1;
+        start = 1'b1;
+        steps = 3;
+        @(posedge clk);
+        #1;
+        start = 1'b0;
+        @(posedge clk);
+        #1;
+        ce = 1'b0;
+        rst = 1'b1;
+        @(posedge clk);
+        #1;
+        if (busy !== 1'b0 || out_valid !== 1'b0) begin
+            $display("FAIL a reset with ce low left the interpolator busy (%b) or its output valid (%b)", busy, out_valid);
+            $fatal(1);
+        end
+        steps = {S{1'b0}};
+        warm = 1'b0;
+        #2 rst = 1'b0;
     end
 
     always #5 clk = ~clk;
 
     always @(negedge clk) begin
-        if (!rst) begin
+        if (!rst && !warm) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 if (last_start) begin

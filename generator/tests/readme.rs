@@ -1,0 +1,202 @@
+//! Every command of README.md runs as written: each line of its shell blocks that calls `agr`
+//! (or `cargo run ... --bin agr --`) runs in a copy of the workspace's layout and must exit 0;
+//! a few long ones run with smaller counts (each substitution listed below, with the reason),
+//! and the longest ones are parsed by agr's own command line only (listed below, with their
+//! time). Inline commands of the prose (`agr ...` in backticks with a flag and without
+//! placeholders) must parse, but for arguments they leave out.
+
+mod common;
+
+use std::path::Path;
+use std::time::Instant;
+
+use clap::Parser;
+use common::{root, scratch};
+
+/// Substitutions that keep a command's path but shrink its work: (command prefix, from, to).
+const SMALLER: &[(&str, &str, &str)] = &[
+    ("agr verify cordic --preset paper --count 100000", "--count 100000", "--count 2000"),
+    // A 1/4 shard is 18.9 M vectors (minutes); 1/256 is the same sweep's 295 k.
+    ("agr verify cordic --width 6 --exhaustive", "--shard 1/4", "--shard 1/256"),
+    ("agr verify vinterp --preset accurate", "--spans 300", "--spans 20"),
+    ("agr verify texture --preset lerp8", "--beats 20000", "--beats 500"),
+    ("agr report texture --random-fractions", "1000000", "20000"),
+    ("agr report power --package", "--vectors 200", "--vectors 4"),
+];
+
+/// Commands only parsed: each takes many minutes here (their time is in the README).
+const PARSE_ONLY: &[&str] = &[
+    "agr verify --all --icarus-max 2000",     // the whole matrix, about half an hour
+    "agr report accuracy --plot build/accuracy.png", // N = 6..14 with Yosys, 25 minutes
+    "agr report synth",                       // Yosys and nextpnr on every package
+    "agr generate all --synth",               // Yosys on every package
+    "agr report power",                       // every paper preset through the power flow
+    "agr report rom --preset paper",          // Yosys on six ROMs
+];
+
+/// The commands of the README's shell blocks, comments cut, `cargo run ... --` as `agr`;
+/// `echo '...' | agr ...` with its input.
+fn block_commands(readme: &str) -> Vec<(usize, String, Option<String>)> {
+    let mut out = Vec::new();
+    let mut in_block = false;
+    for (k, line) in readme.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with("```") {
+            in_block = !in_block && t.len() > 3 && matches!(&t[3..], "sh" | "bash" | "console");
+            continue;
+        }
+        if !in_block {
+            continue;
+        }
+        let cmd = t.split(" #").next().unwrap().trim();
+        let cmd = match cmd.split_once(" --bin agr -- ") {
+            Some((cargo, rest)) if cargo.starts_with("cargo run") => format!("agr {rest}"),
+            _ => cmd.to_string(),
+        };
+        if cmd.starts_with("agr ") {
+            out.push((k + 1, cmd, None));
+        } else if let Some((echo, agr)) = cmd.strip_prefix("echo '").and_then(|c| c.split_once("' | ")) {
+            if agr.starts_with("agr ") {
+                out.push((k + 1, agr.to_string(), Some(format!("{echo}\n"))));
+            }
+        }
+    }
+    out
+}
+
+/// Inline commands of the prose: backticked `agr ...` with a flag and no placeholder
+/// (an upper-case word such as SCENE, DIR or P, `[`, `...`).
+fn inline_commands(readme: &str) -> Vec<String> {
+    let mut prose = String::new();
+    let mut in_block = false;
+    for line in readme.lines() {
+        if line.trim().starts_with("```") {
+            in_block = !in_block;
+            continue;
+        }
+        if !in_block {
+            prose.push_str(line);
+            prose.push('\n');
+        }
+    }
+    let mut out = Vec::new();
+    for (k, span) in prose.split('`').enumerate() {
+        let span = span.split_whitespace().collect::<Vec<_>>().join(" ");
+        if k % 2 == 1 && span.starts_with("agr ") && span.contains(" --") {
+            let placeholder = span.split(' ').any(|w| {
+                let w = w.trim_end_matches(".toml");
+                w.len() >= 1 && w.chars().all(|c| c.is_ascii_uppercase()) || w.contains('[') || w.contains("...")
+            });
+            if !placeholder {
+                out.push(span);
+            }
+        }
+    }
+    out
+}
+
+/// An inline command parses, but for what it leaves out: the prose also names a command with
+/// some of its flags (`agr render --adaptive`); what it gives must be right, what it leaves out
+/// may be required.
+fn inline_parses(cmd: &str) -> Result<(), String> {
+    match generator::cli::Cli::try_parse_from(words(cmd)) {
+        Ok(_) => Ok(()),
+        Err(e) => {
+            let fragment = match e.kind() {
+                clap::error::ErrorKind::MissingRequiredArgument => true,
+                clap::error::ErrorKind::InvalidValue => cmd.split(' ').next_back().is_some_and(|w| w.starts_with("--")) && e.to_string().contains("a value is required"),
+                _ => false,
+            };
+            if fragment { Ok(()) } else { Err(e.to_string().lines().next().unwrap_or("").to_string()) }
+        }
+    }
+}
+
+fn words(cmd: &str) -> Vec<String> {
+    cmd.split_whitespace().map(str::to_string).collect()
+}
+
+/// The workspace's layout in `dir`: the inputs linked, hdl_out copied (a README command
+/// regenerates it), `../shared` linked beside it.
+fn layout(dir: &Path) -> std::path::PathBuf {
+    let main = dir.join("main");
+    std::fs::create_dir_all(&main).unwrap();
+    for d in ["scenes", "generator", "golden", "testbench", "scripts"] {
+        std::os::unix::fs::symlink(root().join(d), main.join(d)).unwrap();
+    }
+    std::os::unix::fs::symlink(root().join("../shared"), dir.join("shared")).unwrap();
+    let copy = std::process::Command::new("cp").args(["-r"]).arg(root().join("hdl_out")).arg(main.join("hdl_out")).status().unwrap();
+    assert!(copy.success());
+    main
+}
+
+#[test]
+fn every_readme_command_runs_as_written() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let cmds = block_commands(&readme);
+    assert!(cmds.len() >= 30, "the README's shell blocks: {} agr commands", cmds.len());
+    // Every listed substitution and parse-only command is still in the README.
+    for (prefix, from, _) in SMALLER {
+        assert!(cmds.iter().any(|(_, c, _)| c.starts_with(prefix) && c.contains(from)), "SMALLER lists `{prefix}` ... `{from}`, which the README no longer has");
+    }
+    for p in PARSE_ONLY {
+        assert!(cmds.iter().any(|(_, c, _)| c == p), "PARSE_ONLY lists `{p}`, which the README no longer has");
+    }
+    let dir = scratch("readme");
+    let main = layout(&dir);
+    let mut failures = Vec::new();
+    for (line, cmd, stdin) in &cmds {
+        let parsed = generator::cli::Cli::try_parse_from(words(cmd));
+        if let Err(e) = parsed {
+            failures.push(format!("README.md:{line}: `{cmd}` does not parse: {e}"));
+            continue;
+        }
+        if PARSE_ONLY.contains(&cmd.as_str()) {
+            continue;
+        }
+        let mut run = cmd.clone();
+        for (prefix, from, to) in SMALLER {
+            if run.starts_with(prefix) {
+                run = run.replacen(from, to, 1);
+            }
+        }
+        let t = Instant::now();
+        let o = {
+            use std::io::Write;
+            use std::process::Stdio;
+            let mut child = common::agr().args(&words(&run)[1..]).current_dir(&main).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+            let mut input = child.stdin.take().unwrap();
+            input.write_all(stdin.as_deref().unwrap_or("").as_bytes()).unwrap();
+            drop(input);
+            child.wait_with_output().unwrap()
+        };
+        if stdin.is_some() {
+            assert!(!o.stdout.is_empty(), "README.md:{line}: `{run}` answered nothing");
+        }
+        eprintln!("README.md:{line}: `{run}`: {:?} in {:.1} s", o.status.code(), t.elapsed().as_secs_f64());
+        if !o.status.success() {
+            let err = String::from_utf8_lossy(&o.stderr);
+            failures.push(format!("README.md:{line}: `{run}` failed ({:?}): {}", o.status, err.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+        }
+    }
+    for cmd in inline_commands(&readme) {
+        if let Err(e) = inline_parses(&cmd) {
+            failures.push(format!("README.md prose: `{cmd}` does not parse: {e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The extraction itself, on a small README.
+#[test]
+fn readme_commands_are_extracted_from_shell_blocks_and_prose() {
+    let text = "Intro `agr render SCENE --out DIR` and `agr cordic info --preset paper`.\n\n```sh\nagr cordic info   # a comment\ncargo run --release -p generator --bin agr -- generate all --out hdl_out\nscripts/test\necho '{\"a\": 1}' | agr eval cordic\n```\n\n```text\nagr not a command\n```\n";
+    assert_eq!(block_commands(text), vec![(4, "agr cordic info".to_string(), None), (5, "agr generate all --out hdl_out".to_string(), None), (7, "agr eval cordic".to_string(), Some("{\"a\": 1}\n".to_string()))]);
+    assert_eq!(inline_commands(text), vec!["agr cordic info --preset paper".to_string()]);
+    for ok in ["agr render --adaptive", "agr render --trace", "agr cordic info --preset paper"] {
+        assert_eq!(inline_parses(ok), Ok(()), "{ok}");
+    }
+    for bad in ["agr render --adaptiv", "agr report accuracy --sweep nonsense", "agr cordic info --preset nope", "agr verify --all --icarus-max many"] {
+        assert!(inline_parses(bad).is_err(), "{bad}");
+    }
+}
