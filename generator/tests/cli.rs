@@ -488,3 +488,52 @@ fn a_render_stays_within_its_stated_memory_bound() {
     let o = run(&["render", scene(true).to_str().unwrap(), "--out", out.to_str().unwrap(), "--max-memory", "lots"], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("max-memory"));
 }
+
+/// Messages and CSV cells: extreme numbers in scientific form, the error names the parameter
+/// given, a missing scene file is named without an empty key, the scale factors print their
+/// exponent and value, and CSV cells are plain numbers (units in the headers).
+#[test]
+fn messages_name_what_they_mean_and_csv_cells_are_numbers() {
+    let o = run(&["hvp", "csf", "--rho", "1e300", "--velocity", "1"], None);
+    let t = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && t.contains("1e300") && t.len() < 80, "{t}");
+    let o = run(&["hvp", "decide", "--speed", "1e300", "--distance", "60", "--rho", "8"], None);
+    let t = String::from_utf8_lossy(&o.stdout);
+    assert!(t.lines().all(|l| l.len() < 120), "{t}");
+    let o = run(&["generate", "vinterp", "--preset", "paper", "--step-bits", "64", "--out", scratch("msg-vinterp").join("p").to_str().unwrap()], None);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("`step-bits`") && !e.contains("dda-frac-bits"), "{e}");
+    let o = run(&["report", "savings", "nonexist.toml"], None);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains("nonexist.toml") && !e.contains("``"), "{e}");
+    // c2 = prod K_i^2 and c1 = prod K_i over N = 10, K_i = 1 / sqrt(1 + 2^-2i): the printed
+    // value is the word times 2^-F, within one unit of it.
+    let o = run(&["cordic", "info", "--preset", "paper"], None);
+    let t = String::from_utf8_lossy(&o.stdout).to_string();
+    let k2: f64 = (0..10).map(|i| 1.0 / (1.0 + 4f64.powi(-i))).product();
+    for (name, want) in [("c2 = prod K_i^2", k2), ("c1 = prod K_i", k2.sqrt())] {
+        let line = t.lines().find(|l| l.trim_start().starts_with(name)).unwrap_or_else(|| panic!("{t}"));
+        let v: f64 = line.rsplit("= ").next().unwrap().trim_end_matches(')').parse().unwrap_or_else(|_| panic!("{line}"));
+        assert!(line.contains("(x 2^-13 = ") && (v - want).abs() < 2f64.powi(-13), "{line}: want {want}");
+    }
+    // CSV: every cell past the label columns is a number, a boolean, or empty.
+    let scene = root().join("scenes/teapot_adaptive.toml");
+    for (args, labels) in [
+        (vec!["report", "rom", "--preset", "paper", "--no-synth", "--format", "csv"], 0),
+        (vec!["report", "accuracy", "--sweep", "runtime-iters", "--values", "6,8", "--no-synth", "--no-render", "--format", "csv"], 1),
+        (vec!["report", "savings", scene.to_str().unwrap(), "--frames", "0..1", "--format", "csv"], 1),
+    ] {
+        let o = run(&args, None);
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout).to_string();
+        for line in text.lines() {
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.iter().any(|c| c.chars().any(|ch| ch.is_ascii_alphabetic()) && c.parse::<f64>().is_err() && !["true", "false"].contains(c)) && cells[labels..].iter().all(|c| c.parse::<f64>().is_err()) {
+                continue; // a header line
+            }
+            for c in &cells[labels..] {
+                assert!(c.is_empty() || c.parse::<f64>().is_ok() || ["true", "false"].contains(c), "{args:?}: cell `{c}` of `{line}`");
+            }
+        }
+    }
+}

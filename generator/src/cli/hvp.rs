@@ -11,7 +11,7 @@ use golden::hvp::{csf, degrees_per_second, CsfParams, Force, Observation, Overri
 use golden::scene::{Scene, Viewing};
 use serde_json::json;
 
-use super::table::{progress, Format, Table};
+use super::table::{given, num, progress, Format, Table};
 
 #[derive(Subcommand, Debug)]
 pub enum HvpCmd {
@@ -72,7 +72,7 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             if *json {
                 println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": velocity.abs().max(p.drift), "csf": s}));
             } else {
-                println!("CSF({rho} cpd, {velocity} deg/s) = {s:.4}");
+                println!("CSF({} cpd, {} deg/s) = {}", given(*rho), given(*velocity), num(s, 4));
             }
         }
         HvpCmd::Decide(d) => {
@@ -94,9 +94,9 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             if d.json {
                 println!("{}", json!({"observation": obs, "csf": sens, "decision": dec}));
             } else {
-                println!("{:.2} px/frame at {} fps = {:.2} deg/s (at {:.2} px/deg), distance {}", d.speed, d.fps, obs.velocity_deg_s, ppd, d.distance);
+                println!("{} px/frame at {} fps = {} deg/s (at {:.2} px/deg), distance {}", num(d.speed, 2), given(d.fps), num(obs.velocity_deg_s, 2), ppd, given(d.distance));
                 if let Some(s) = sens {
-                    println!("texture: CSF = {s:.2} ({} the bilinear threshold {})", if s < rules.bilinear_below_csf { "below" } else { "at or above" }, rules.bilinear_below_csf);
+                    println!("texture: CSF = {} ({} the bilinear threshold {})", num(s, 2), if s < rules.bilinear_below_csf { "below" } else { "at or above" }, rules.bilinear_below_csf);
                 }
                 println!(
                     "shading: {}{}; CORDIC iterations: {}; texture filter: {}",
@@ -254,13 +254,14 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             }))?);
         }
         f => {
-            let mut t1 = Table::new(&["object", "mean distance", "pixels / triangle", "energy saved"]);
+            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved"], &["object", "mean_distance", "pixels_per_triangle", "energy_saved_pct"]);
             for (o, e) in scene.objects.iter().zip(&acc) {
-                t1.push(vec![o.name.clone(), format!("{:.1}", e.0 / frames), format!("{:.1}", if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 }), format!("{:.1}%", pct(e.3, e.4))]);
+                let (d, ppt, saved) = (format!("{:.1}", e.0 / frames), format!("{:.1}", if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 }), format!("{:.1}", pct(e.3, e.4)));
+                t1.push2(vec![o.name.clone(), d.clone(), ppt.clone(), format!("{saved}%")], vec![o.name.clone(), d, ppt, saved]);
             }
-            let mut t4 = Table::new(&["converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
-            t4.push(vec!["reference".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
-            t4.push(vec![format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))]);
+            let mut t4 = Table::with_csv(&["converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"], &["run", "converted_pct", "bilinear_samples", "trilinear_samples", "power_table_4_mw", "saving_pct"]);
+            t4.push2(vec!["reference".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()], vec!["reference".into(), "0.0".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0.0".into()]);
+            t4.push2(vec![format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))], vec!["adaptive".into(), format!("{conv:.1}"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}", pct(p_ad, p_ref))]);
             if f == Format::Csv {
                 print!("{}{}", t1.csv(), t4.csv());
             } else {

@@ -40,23 +40,25 @@ pub fn cordic(args: &CordicArgs, as_json: bool) -> Result<ExitCode> {
     println!("  {:18} {}", "frac-bits F", core.frac_bits());
     println!("  {:18} {}", "state-bits", core.state_bits());
     println!("  {:18} {}", "residual-bits", core.residual_bits());
-    println!("  {:18} {} (x 2^-{0})", "c2 = prod K_i^2", core.c2());
-    println!("  {:18} {} (x 2^-{})", "c1 = prod K_i", core.c1(), core.frac_bits());
+    let f = core.frac_bits();
+    let scaled = |v: i64| v as f64 / (1u64 << f) as f64;
+    println!("  {:18} {} (x 2^-{f} = {:.6})", "c2 = prod K_i^2", core.c2(), scaled(core.c2() as i64));
+    println!("  {:18} {} (x 2^-{f} = {:.6})", "c1 = prod K_i", core.c1(), scaled(core.c1() as i64));
     println!("rom");
     println!(
-        "  full layout        {} entries x 6 words x {} bits = {} bits ({:.1} Kb)",
+        "  full layout        {} entries x 6 words x {} bits = {} bits ({})",
         rom.entries().len(),
         rom.word_bits(),
         rom.bits(),
-        rom.bits() as f64 / 1000.0
+        super::table::kbits(rom.bits() as u64)
     );
     println!(
-        "  packed layout      {} x 4 + {} x 2 words x {} bits = {} bits ({:.1} Kb)",
+        "  packed layout      {} x 4 + {} x 2 words x {} bits = {} bits ({})",
         packed.xyuv.len(),
         packed.zw.len(),
         rom.word_bits(),
         packed.bits(),
-        packed.bits() as f64 / 1000.0
+        super::table::kbits(packed.bits() as u64)
     );
     println!("per vector, by runtime iters");
     println!("  {:>5} {:>12} {:>14} {:>9} {:>5} {:>5} {:>6} {:>6}", "iters", "bound (ulp)", "radians (ulp)", "computed", "adds", "CPAs", "CSAs", "shifts");

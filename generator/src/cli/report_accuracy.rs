@@ -141,8 +141,11 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
             serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
         }
         f => {
-            let mut t = Table::new(&[
+            let mut t = Table::with_csv(&[
                 "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", "golden ns/vector", "cells", "LUT4 / carry / DFF", "teapot PSNR (dB)", "Pareto",
+            ], &[
+                "row", "iters", "bound_ulps", "max_ulps", "mean_ulps", "rms_ulps", "vectors", "exhaustive", "pipelined_latency_cycles", "iterative_cycles", "golden_ns_per_vector",
+                "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts",
             ]);
             for r in rows {
                 let s = r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref());
@@ -152,7 +155,29 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     (false, true) => "LUTs",
                     _ => "",
                 };
-                t.push(vec![
+                let opt = |v: Option<String>| v.unwrap_or_default();
+                let csv = vec![
+                    r.label.clone(),
+                    r.iters.to_string(),
+                    format!("{:.2}", r.bound_ulps),
+                    format!("{:.2}", r.max_ulps),
+                    format!("{:.3}", r.mean_ulps),
+                    format!("{:.3}", r.rms_ulps),
+                    r.vectors.to_string(),
+                    r.exhaustive.to_string(),
+                    r.pipelined_latency.to_string(),
+                    r.iterative_cycles.to_string(),
+                    format!("{:.0}", r.golden_ns_per_vector),
+                    opt(s.map(|s| s.generic_cells.to_string())),
+                    opt(s.map(|s| s.ice40_lut4.to_string())),
+                    opt(s.map(|s| s.ice40_carry.to_string())),
+                    opt(s.map(|s| s.ice40_dff.to_string())),
+                    opt(r.psnr_db.filter(|p| p.is_finite()).map(|p| format!("{p:.2}"))),
+                    opt(r.psnr_db.map(|p| (!p.is_finite()).to_string())),
+                    r.pareto_cycles.to_string(),
+                    r.pareto_luts.to_string(),
+                ];
+                t.push2(vec![
                     r.label.clone(),
                     r.iters.to_string(),
                     format!("{:.2}", r.bound_ulps),
@@ -167,7 +192,7 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     s.map(|s| format!("{} / {} / {}", s.ice40_lut4, s.ice40_carry, s.ice40_dff)).unwrap_or_else(|| "-".into()),
                     r.psnr_db.map(|p| if p.is_finite() { format!("{p:.2}") } else { "identical".into() }).unwrap_or_else(|| "-".into()),
                     pareto.into(),
-                ]);
+                ], csv);
             }
             if f == Format::Csv {
                 t.csv()

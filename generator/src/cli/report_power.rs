@@ -138,9 +138,12 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
         f => {
-            let mut modes = Table::new(&[
+            let mut modes = Table::with_csv(&[
                 "package", "clock gating", "mode", "vectors", "pJ per result", "ratio", "pJ without front end and ROM", "ratio without front end and ROM", "paper ratio (printed)",
                 "clock", "flop internal", "comb internal", "net switching", "leakage", "MACs performed / total", "cycles", "toggles per result",
+            ], &[
+                "package", "clock_gating", "mode", "iters", "dvs", "vectors", "result", "pj_per_result", "ratio", "ratio_at_dvs", "pj_without_front_end", "ratio_without_front_end", "paper_ratio",
+                "clock_pj", "flop_internal_pj", "comb_internal_pj", "net_switching_pj", "leakage_pj", "macs_performed", "macs_total", "cycles", "toggles_per_result",
             ]);
             for (r, _) in &results {
                 // CORDIC: against the full iterations; texture: against the trilinear mode.
@@ -170,7 +173,34 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                     row.push(m.macs.map(|(t, p)| format!("{p} / {t}")).unwrap_or_else(|| "-".into()));
                     row.push(format!("{:.0}", m.run.cycles));
                     row.push(format!("{:.0}", m.run.energy.toggles as f64 / m.outputs()));
-                    modes.push(row);
+                    // CSV: plain numbers (empty where there is none), units in the header.
+                    let paper_csv = match (m.iters, r.unit.as_str(), m.dvs) {
+                        (Some(i), _, _) => paper_ratio(i).map(|p| format!("{p:.3}")),
+                        (None, "pixel", true) => Some(format!("{:.3}", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
+                        (None, "pixel", false) => Some("1.000".into()),
+                        _ => None,
+                    };
+                    let mut csv = vec![
+                        r.package.clone(),
+                        r.clock_gating.clone(),
+                        m.label.clone(),
+                        m.iters.map(|i| i.to_string()).unwrap_or_default(),
+                        m.dvs.to_string(),
+                        m.run.vectors.to_string(),
+                        r.unit.clone(),
+                        format!("{e:.2}"),
+                        format!("{:.3}", e / full),
+                        if m.dvs { format!("{:.3}", DVS_FACTOR * e / full) } else { String::new() },
+                        format!("{nf:.2}"),
+                        format!("{:.3}", nf / full_nf),
+                        paper_csv.unwrap_or_default(),
+                    ];
+                    csv.extend(c.iter().map(|v| format!("{v:.3}")));
+                    csv.push(m.macs.map(|(_, p)| p.to_string()).unwrap_or_default());
+                    csv.push(m.macs.map(|(t, _)| t.to_string()).unwrap_or_default());
+                    csv.push(format!("{:.0}", m.run.cycles));
+                    csv.push(format!("{:.0}", m.run.energy.toggles as f64 / m.outputs()));
+                    modes.push2(row, csv);
                 }
             }
             // Texture reductions: a reduced unit against the unreduced one on the same beats.
@@ -194,7 +224,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             for k in 0..max_modes {
                 by_mode_headers.push(format!("mode {} pJ/vector", k + 1));
             }
-            let mut by_mode = Table { headers: by_mode_headers, rows: Vec::new() };
+            let mut by_mode = Table { headers: by_mode_headers, ..Default::default() };
             for (r, _) in &results {
                 for (g, name) in r.groups.iter().enumerate() {
                     let (c, ff, area) = r.cells[g];

@@ -10,7 +10,7 @@ use clap::Args;
 use golden::cordic::{Cordic, CordicConfig};
 use serde_json::json;
 
-use super::table::{progress, Format, Table};
+use super::table::{kbits, progress, Format, Table};
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl};
 
@@ -118,25 +118,49 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
         f => {
-            let mut t = Table::new(&[
+            let mut t = Table::with_csv(&[
                 "R", "entries", "paper layout (W-bit words)", "paper's Table 2 (printed)", "ours: full", "ours: packed", "adds / shifts left at N",
                 "saved (ours)", "saved (paper, printed)", "Yosys cells", "iCE40 LUT4 / DFF / BRAM",
+            ], &[
+                "r", "address_bits", "entries", "paper_layout_bits", "paper_table_2_kbits", "word_bits", "full_bits", "packed_bits", "additions", "shifts",
+                "additions_saved", "shifts_saved", "paper_additions_saved", "paper_shifts_saved", "yosys_cells", "ice40_lut4", "ice40_dff", "ice40_bram",
             ]);
             for r in &rows {
                 let p = paper(r.r);
-                t.push(vec![
+                let opt = |v: Option<String>| v.unwrap_or_default();
+                let csv = vec![
+                    r.r.to_string(),
+                    r.address_bits.to_string(),
+                    r.entries.to_string(),
+                    r.paper_layout_bits.to_string(),
+                    opt(p.map(|p| p.1.to_string())),
+                    r.word_bits.to_string(),
+                    r.full_bits.to_string(),
+                    r.packed_bits.to_string(),
+                    r.additions.to_string(),
+                    r.shifts.to_string(),
+                    r.additions_saved.to_string(),
+                    r.shifts_saved.to_string(),
+                    opt(p.map(|p| p.2.to_string())),
+                    opt(p.map(|p| p.3.to_string())),
+                    opt(r.synth.as_ref().map(|s| s.generic_cells.to_string())),
+                    opt(r.synth.as_ref().map(|s| s.ice40_lut4.to_string())),
+                    opt(r.synth.as_ref().map(|s| s.ice40_dff.to_string())),
+                    opt(r.synth.as_ref().map(|s| s.ice40_bram.to_string())),
+                ];
+                t.push2(vec![
                     r.r.to_string(),
                     format!("2^{} = {}", r.address_bits, r.entries),
-                    format!("{} bits ({:.1} Kb)", r.paper_layout_bits, r.paper_layout_bits as f64 / 1000.0),
+                    format!("{} bits ({})", r.paper_layout_bits, kbits(r.paper_layout_bits)),
                     p.map(|p| format!("{} Kb", p.1)).unwrap_or_else(|| "-".into()),
-                    format!("{} x {} bits = {:.1} Kb", r.entries * 6, r.word_bits, r.full_bits as f64 / 1000.0),
-                    format!("{:.1} Kb", r.packed_bits as f64 / 1000.0),
+                    format!("{} x {} bits = {}", r.entries * 6, r.word_bits, kbits(r.full_bits)),
+                    kbits(r.packed_bits),
                     format!("{}A / {}S", r.additions, r.shifts),
                     format!("{}A / {}S", r.additions_saved, r.shifts_saved),
                     p.map(|p| format!("{}A / {}S", p.2, p.3)).unwrap_or_else(|| "-".into()),
                     r.synth.as_ref().map(|s| s.generic_cells.to_string()).unwrap_or_else(|| "-".into()),
                     r.synth.as_ref().map(|s| format!("{} / {} / {}", s.ice40_lut4, s.ice40_dff, s.ice40_bram)).unwrap_or_else(|| "-".into()),
-                ]);
+                ], csv);
             }
             if f == Format::Csv {
                 print!("{}", t.csv());

@@ -104,7 +104,7 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
         f => {
-            let mut t = Table::new(&["package", "core", "generic cells", "iCE40 LUT4", "carry", "DFF", "BRAM", "fmax (nextpnr, HX8K)"]);
+            let mut t = Table::with_csv(&["package", "core", "generic cells", "iCE40 LUT4", "carry", "DFF", "BRAM", "fmax (nextpnr, HX8K)"], &["package", "core", "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "ice40_bram", "fmax_mhz", "pnr_outcome"]);
             for (p, r) in &rows {
                 let fmax = match &r.pnr {
                     Some(PnrReport { fmax_mhz: Some(f), .. }) => format!("{f:.1} MHz"),
@@ -112,7 +112,13 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                     None if pnr => "-".into(),
                     None => "nextpnr-ice40 not run".into(),
                 };
-                t.push(vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string(), fmax]);
+                let (fmax_csv, outcome) = match &r.pnr {
+                    Some(PnrReport { fmax_mhz: Some(f), .. }) => (format!("{f:.1}"), "routed".to_string()),
+                    Some(x) => (String::new(), x.outcome.clone()),
+                    None => (String::new(), if pnr { String::new() } else { "not run".into() }),
+                };
+                let csv = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string(), fmax_csv, outcome];
+                t.push2(vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string(), fmax], csv);
             }
             if f == Format::Csv {
                 print!("{}", t.csv());

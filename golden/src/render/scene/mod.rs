@@ -92,7 +92,7 @@ pub const MAX_COORD: f64 = 1e9;
 
 /// A scene that cannot be used: file, line (when known), key, what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}{}: `{key}`: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+#[error("{file}{}: {}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if key.is_empty() { String::new() } else { format!("`{key}`: ") })]
 pub struct SceneError {
     pub file: String,
     pub line: Option<usize>,
@@ -286,6 +286,7 @@ impl Scene {
     /// Read and validate a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
+        // No key: the file itself could not be read.
         let text = std::fs::read_to_string(path).map_err(|e| SceneError { file: file.clone(), line: None, key: String::new(), message: e.to_string() })?;
         Scene::parse(&text, path)
     }

@@ -92,11 +92,11 @@ pub struct Span {
 impl Interp {
     pub fn new(cfg: InterpConfig) -> Result<Interp, ConfigError> {
         let cordic = Cordic::new(cfg.cordic.clone())?;
-        if cfg.dda_frac_bits > MAX_DDA_FRAC_BITS {
-            return Err(ConfigError::new("dda-frac-bits", format!("must be at most {MAX_DDA_FRAC_BITS} (got {})", cfg.dda_frac_bits)));
-        }
         if !(1..=MAX_STEP_BITS).contains(&cfg.step_bits) {
             return Err(ConfigError::new("step-bits", format!("must be in 1..={MAX_STEP_BITS} (got {})", cfg.step_bits)));
+        }
+        if cfg.dda_frac_bits > MAX_DDA_FRAC_BITS {
+            return Err(ConfigError::new("dda-frac-bits", format!("must be at most {MAX_DDA_FRAC_BITS} (got {})", cfg.dda_frac_bits)));
         }
         let (_, g) = crate::cordic::gains(cfg.cordic.iterations);
         let gain = (g * (1u64 << cordic.frac_bits()) as f64).round() as i64;
