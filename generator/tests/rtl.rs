@@ -261,6 +261,8 @@ fn a_reset_with_ce_low_clears_the_core_and_the_testbench_checks_it() {
         for s in Simulator::ALL {
             let r = sim::run(&sim::build(&pkg, s, &base.join(arch).join("good")).unwrap(), &vpath, &[]).unwrap();
             assert!(r.passed, "{arch} {}: {:?}", s.name(), r.messages);
+            // A file shorter than the memory fills its range: no "Not enough words" warning.
+            assert!(r.messages.is_empty(), "{arch} {}: {:?}", s.name(), r.messages);
         }
         // The mutant: every register's reset waits for ce.
         let top = pkg_dir.join(format!("{}.v", pkg.name));

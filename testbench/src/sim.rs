@@ -19,6 +19,12 @@ pub const DEPTH: usize = 1 << 20;
 /// The same for the texture testbench, whose vectors are about 360 bits wide.
 pub const TEXTURE_DEPTH: usize = 1 << 16;
 
+/// The memory depth of the testbench of a core (`cordic`, `vinterp`, `texture`): its memory is
+/// `mem[0:depth]`, word 0 the count.
+pub fn depth_of(core: &str) -> usize {
+    if core == "texture" { TEXTURE_DEPTH } else { DEPTH }
+}
+
 /// A simulator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -230,7 +236,7 @@ pub struct RunResult {
     pub mismatches: u64,
     pub seconds: f64,
     pub exit_code: Option<i32>,
-    /// The MISMATCH / FAIL lines, if any.
+    /// The MISMATCH / FAIL lines and the simulator's warnings, if any.
     pub messages: Vec<String>,
 }
 
@@ -272,6 +278,9 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
                     vectors_n = n;
                 }
             }
+            messages.push(l.to_string());
+        } else if l.starts_with("WARNING") || l.starts_with("%Warning") {
+            // A simulator's warning (a testbench runs without any).
             messages.push(l.to_string());
         }
     }

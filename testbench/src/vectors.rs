@@ -78,6 +78,9 @@ impl Layout {
     }
 }
 
+/// The comment before the padding word at the end of a vector file.
+const PAD_COMMENT: &str = "the testbench memory's last word, so that $readmemh fills its whole range (not a vector)";
+
 /// A vector file in memory.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct VectorFile {
@@ -107,6 +110,12 @@ impl VectorFile {
         for v in &self.vectors {
             s.push_str(&self.layout.pack_hex(v));
             s.push('\n');
+        }
+        // The testbench's memory is mem[0:depth]; a file that ends short of it makes Icarus warn
+        // "Not enough words" on every run, so a shorter file sets the last word (never a vector).
+        let depth = crate::sim::depth_of(&self.core);
+        if self.vectors.len() < depth {
+            let _ = writeln!(s, "// {PAD_COMMENT}\n@{depth:x}\n{:0d$x}", 0, d = d);
         }
         s
     }
@@ -148,6 +157,9 @@ impl VectorFile {
             let l = l.trim();
             if l.is_empty() || l.starts_with("//") {
                 continue;
+            }
+            if l.starts_with('@') {
+                break; // the memory's last word (see `render`): no vector follows
             }
             let v = layout.unpack_hex(l, signed).with_context(|| format!("{}:{}: not a {}-bit hex vector: `{l}`", path.display(), ln + 1, layout.bits()))?;
             vectors.push(v);
