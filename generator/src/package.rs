@@ -99,9 +99,9 @@ pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<()> {
         for f in files {
             let p = tmp.join(&f.path);
             if let Some(parent) = p.parent() {
-                std::fs::create_dir_all(parent)?;
+                std::fs::create_dir_all(parent).with_context(|| format!("creating {}", dir.join(&f.path).parent().unwrap_or(dir).display()))?;
             }
-            std::fs::write(&p, &f.contents)?;
+            std::fs::write(&p, &f.contents).with_context(|| format!("writing {}", dir.join(&f.path).display()))?;
         }
         Ok(())
     })

@@ -537,3 +537,54 @@ fn messages_name_what_they_mean_and_csv_cells_are_numbers() {
         }
     }
 }
+
+/// A full disk (a file-size limit, as `ulimit -f` sets; `/dev/full` for standard output): every
+/// write error names the file it was writing, exits 2 without a panic, and leaves no partial
+/// temporary behind.
+#[test]
+fn write_errors_name_the_file_and_leave_no_temporaries() {
+    use std::os::unix::process::CommandExt;
+    let dir = scratch("disk-full");
+    let limited = |args: &[&str]| {
+        let mut c = common::agr();
+        c.args(args).current_dir(&dir);
+        // SAFETY: between fork and exec only async-signal-safe calls (setrlimit, signal).
+        unsafe {
+            c.pre_exec(|| {
+                let lim = libc::rlimit { rlim_cur: 1024, rlim_max: 1024 };
+                libc::setrlimit(libc::RLIMIT_FSIZE, &lim);
+                // Past the limit a write fails with EFBIG instead of killing the process.
+                libc::signal(libc::SIGXFSZ, libc::SIG_IGN);
+                Ok(())
+            });
+        }
+        c.output().unwrap()
+    };
+    let scene = root().join("scenes/teapot_cordic.toml");
+    for (args, names) in [
+        (vec!["generate", "cordic", "--preset", "accurate", "--out", "pkg"], "pkg/cordic_accurate_pipelined"),
+        (vec!["vectors", "cordic", "--preset", "paper", "--count", "100000", "--out", "v.hex"], "v.hex"),
+        (vec!["render", scene.to_str().unwrap(), "--out", "frames"], "frames/frame_0000.png"),
+        (vec!["report", "accuracy", "--sweep", "runtime-iters", "--values", "6", "--no-synth", "--no-render", "--plot", "acc.png"], "acc.png"),
+    ] {
+        let o = limited(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(names) && err.contains("File too large") && !err.contains("panicked"), "{args:?}: {err}");
+    }
+    let mut stack = vec![dir.clone()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().to_string();
+            assert!(!name.contains(".tmp") && !name.contains("agr-tmp"), "left behind: {}", p.display());
+            if p.is_dir() {
+                stack.push(p);
+            }
+        }
+    }
+    // Standard output on a full device: an error, not a panic.
+    let o = common::agr().args(["cordic", "info", "--preset", "paper"]).stdout(std::fs::File::create("/dev/full").unwrap()).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.code() == Some(2) && err.contains("writing standard output") && !err.contains("panicked"), "{err}");
+}

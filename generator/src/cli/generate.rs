@@ -105,7 +105,7 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
 fn write_one(e: &dyn Emitter, out: &Path, force: bool) -> Result<ExitCode> {
     check_out_dir(out, force)?;
     let files = package_with_testbench(e)?;
-    write_package(out, &files).with_context(|| format!("writing {}", out.display()))?;
+    write_package(out, &files).with_context(|| format!("writing package {}", out.display()))?;
     println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
     Ok(ExitCode::SUCCESS)
 }
@@ -125,7 +125,7 @@ pub fn write_all(out: &Path, force: bool) -> Result<Vec<String>> {
     let mut names = Vec::new();
     for e in presets {
         let dir = out.join(e.name());
-        write_package(&dir, &package_with_testbench(e.as_ref())?).with_context(|| format!("writing {}", dir.display()))?;
+        write_package(&dir, &package_with_testbench(e.as_ref())?).with_context(|| format!("writing package {}", dir.display()))?;
         names.push(e.name().to_string());
     }
     Ok(names)

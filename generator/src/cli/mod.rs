@@ -271,7 +271,38 @@ pub fn json_lines(mut f: impl FnMut(&str) -> anyhow::Result<serde_json::Value>) 
 /// Parse and run; errors go to stderr with a non-zero exit.
 pub fn run() -> ExitCode {
     let cli = Cli::parse();
-    let r = match cli.command {
+    // `println!` panics when standard output cannot be written (a full disk, a closed file):
+    // that is an error of the run, reported like any other, not a crash with a backtrace.
+    const STDOUT_FAILED: &str = "failed printing to stdout";
+    let default_hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let msg = info.payload().downcast_ref::<String>().map(String::as_str).or_else(|| info.payload().downcast_ref::<&str>().copied()).unwrap_or("");
+        if !msg.starts_with(STDOUT_FAILED) {
+            default_hook(info);
+        }
+    }));
+    let r = match std::panic::catch_unwind(move || dispatch(cli.command)) {
+        Ok(r) => r,
+        Err(p) => {
+            let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_default();
+            if let Some(why) = msg.strip_prefix(STDOUT_FAILED) {
+                Err(anyhow::anyhow!("writing standard output{why}"))
+            } else {
+                std::panic::resume_unwind(p)
+            }
+        }
+    };
+    match r {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("agr: error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
+    match command {
         Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
         Command::Eval { what: EvalWhat::Interp(a) } => interp::eval(&a),
         Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
@@ -294,12 +325,5 @@ pub fn run() -> ExitCode {
         Command::Render(r) => render::run(&r),
         Command::Hvp { what } => hvp::run(&what),
         Command::Report { what: ReportWhat::Savings(r) } => hvp::savings(&r),
-    };
-    match r {
-        Ok(code) => code,
-        Err(e) => {
-            eprintln!("agr: error: {e:#}");
-            ExitCode::from(2)
-        }
     }
 }

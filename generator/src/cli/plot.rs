@@ -58,6 +58,8 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     }
+    // A failed write leaves no partial temporary behind.
+    let drawn = (|| -> Result<()> {
     match ext.as_str() {
         "png" => {
             register_font()?;
@@ -72,6 +74,12 @@ pub fn draw(path: &Path, panels: &[Panel]) -> Result<()> {
             root.present().map_err(|e| anyhow::anyhow!("writing {}: {e}", path.display()))?;
         }
         _ => bail!("invalid parameter `plot`: {} must end in .png or .svg", path.display()),
+    }
+    Ok(())
+    })();
+    if let Err(e) = drawn {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
     }
     std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
     Ok(())

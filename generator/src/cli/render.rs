@@ -107,6 +107,11 @@ pub(crate) fn check_memory(scene: &Scene, path: &std::path::Path, sheet: bool, a
     Ok(())
 }
 
+/// Write a frame as PNG; an error names the file.
+fn png(frame: &golden::render::Frame, path: &std::path::Path) -> Result<()> {
+    save_png(frame, path).with_context(|| format!("writing {}", path.display()))
+}
+
 /// A frame's PSNR against its reference as the reports give it: a number, or null with
 /// `identical_to_reference` true when the frames are equal (the PSNR is infinite).
 fn psnr_fields(psnr: Option<f64>) -> (serde_json::Value, serde_json::Value) {
@@ -165,10 +170,10 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 sources.add(&scene, k, o);
             }
             let ms = t.elapsed().as_secs_f64() * 1e3;
-            save_png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
-            save_png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
+            png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png")))?;
+            png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
             if a.sheet {
-                save_png(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
+                png(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
             }
             let (ea, er, saved) = r.totals();
             let objects: Vec<serde_json::Value> = r
@@ -197,14 +202,14 @@ pub fn run(a: &Render) -> Result<ExitCode> {
         if tracing {
             recorder.add(&scene, &r)?;
         }
-        save_png(&r.frame, &a.out.join(format!("frame_{i:04}.png"))).with_context(|| format!("writing frame {i}"))?;
+        png(&r.frame, &a.out.join(format!("frame_{i:04}.png")))?;
         let mut psnr = None;
         if a.reference {
             let rr = render_frame(&scene, i, &RenderOptions { reference: true, ..Default::default() });
-            save_png(&rr.frame, &a.out.join(format!("reference_{i:04}.png")))?;
+            png(&rr.frame, &a.out.join(format!("reference_{i:04}.png")))?;
             psnr = Some(r.frame.psnr(&rr.frame));
             if a.sheet {
-                save_png(&sheet(&rr.frame, &r.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
+                png(&sheet(&rr.frame, &r.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
             }
         }
         let (psnr, identical) = psnr_fields(psnr);

@@ -69,7 +69,11 @@ pub fn save_png(frame: &Frame, path: &std::path::Path) -> Result<(), image::Imag
         img.put_pixel(i as u32 % frame.width, i as u32 / frame.width, image::Rgb(*p));
     }
     let tmp = path.with_extension(PNG_TEMP_EXTENSION);
-    img.save(&tmp)?;
+    // A failed write (a full disk) leaves no partial temporary behind.
+    if let Err(e) = img.save(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
     std::fs::rename(&tmp, path).map_err(image::ImageError::IoError)
 }
 
