@@ -122,7 +122,10 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios_of_rand
     // Corrupt one expected value (the last hex digit of the last vector).
     let text = std::fs::read_to_string(&w[0].path).unwrap();
     let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
-    let last = lines.last_mut().unwrap();
+    // The last vector: the last line before the memory's padding word (`@` address).
+    let pad = lines.iter().position(|l| l.starts_with('@')).unwrap_or(lines.len());
+    let k = (0..pad).rev().find(|&k| !lines[k].starts_with("//")).unwrap();
+    let last = &mut lines[k];
     let c = last.pop().unwrap();
     last.push(if c == '0' { '1' } else { '0' });
     std::fs::write(&w[0].path, lines.join("\n") + "\n").unwrap();
