@@ -156,18 +156,19 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     _ => "",
                 };
                 let opt = |v: Option<String>| v.unwrap_or_default();
-                let csv = vec![
+                // The error columns, the same in both forms.
+                let errors = vec![
                     r.label.clone(),
                     r.iters.to_string(),
                     format!("{:.2}", r.bound_ulps),
                     format!("{:.2}", r.max_ulps),
                     format!("{:.3}", r.mean_ulps),
                     format!("{:.3}", r.rms_ulps),
-                    r.vectors.to_string(),
-                    r.exhaustive.to_string(),
-                    r.pipelined_latency.to_string(),
-                    r.iterative_cycles.to_string(),
-                    format!("{:.0}", r.golden_ns_per_vector),
+                ];
+                let (latency, cycles, ns) = (r.pipelined_latency.to_string(), r.iterative_cycles.to_string(), format!("{:.0}", r.golden_ns_per_vector));
+                let mut csv = errors.clone();
+                csv.extend([r.vectors.to_string(), r.exhaustive.to_string(), latency.clone(), cycles.clone(), ns.clone()]);
+                csv.extend([
                     opt(s.map(|s| s.generic_cells.to_string())),
                     opt(s.map(|s| s.ice40_lut4.to_string())),
                     opt(s.map(|s| s.ice40_carry.to_string())),
@@ -176,23 +177,19 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     opt(r.psnr_db.map(|p| (!p.is_finite()).to_string())),
                     r.pareto_cycles.to_string(),
                     r.pareto_luts.to_string(),
-                ];
-                t.push2(vec![
-                    r.label.clone(),
-                    r.iters.to_string(),
-                    format!("{:.2}", r.bound_ulps),
-                    format!("{:.2}", r.max_ulps),
-                    format!("{:.3}", r.mean_ulps),
-                    format!("{:.3}", r.rms_ulps),
+                ]);
+                let mut md = errors;
+                md.extend([
                     format!("{}{}", r.vectors, if r.exhaustive { " (all)" } else { "" }),
-                    r.pipelined_latency.to_string(),
-                    r.iterative_cycles.to_string(),
-                    format!("{:.0}", r.golden_ns_per_vector),
+                    latency,
+                    cycles,
+                    ns,
                     s.map(|s| s.generic_cells.to_string()).unwrap_or_else(|| "-".into()),
                     s.map(|s| format!("{} / {} / {}", s.ice40_lut4, s.ice40_carry, s.ice40_dff)).unwrap_or_else(|| "-".into()),
                     r.psnr_db.map(|p| if p.is_finite() { format!("{p:.2}") } else { "identical".into() }).unwrap_or_else(|| "-".into()),
                     pareto.into(),
-                ], csv);
+                ]);
+                t.push2(md, csv);
             }
             if f == Format::Csv {
                 t.csv()

@@ -152,12 +152,17 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 for m in &r.modes {
                     let (e, nf) = m.per_vector();
                     let c = categories_per_vector(m);
-                    let paper = match (m.iters, r.unit.as_str(), m.dvs) {
-                        (Some(i), _, _) => paper_ratio(i).map(|p| format!("{p:.3}")),
-                        (None, "pixel", true) => Some(format!("{:.3} ({:.3} at DVS)", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
-                        (None, "pixel", false) => Some("1.000".into()),
+                    // The paper's ratio (and, for the bilinear mode, at DVS).
+                    let paper_value = match (m.iters, r.unit.as_str(), m.dvs) {
+                        (Some(i), _, _) => paper_ratio(i).map(|p| (p, None)),
+                        (None, "pixel", true) => Some((PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, Some(DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1))),
+                        (None, "pixel", false) => Some((1.0, None)),
                         _ => None,
                     };
+                    let paper = paper_value.map(|(p, dvs)| match dvs {
+                        Some(d) => format!("{p:.3} ({d:.3} at DVS)"),
+                        None => format!("{p:.3}"),
+                    });
                     let mut row = vec![
                         r.package.clone(),
                         r.clock_gating.clone(),
@@ -174,12 +179,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                     row.push(format!("{:.0}", m.run.cycles));
                     row.push(format!("{:.0}", m.run.energy.toggles as f64 / m.outputs()));
                     // CSV: plain numbers (empty where there is none), units in the header.
-                    let paper_csv = match (m.iters, r.unit.as_str(), m.dvs) {
-                        (Some(i), _, _) => paper_ratio(i).map(|p| format!("{p:.3}")),
-                        (None, "pixel", true) => Some(format!("{:.3}", PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1)),
-                        (None, "pixel", false) => Some("1.000".into()),
-                        _ => None,
-                    };
+                    let paper_csv = paper_value.map(|(p, _)| format!("{p:.3}"));
                     let mut csv = vec![
                         r.package.clone(),
                         r.clock_gating.clone(),
