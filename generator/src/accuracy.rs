@@ -87,8 +87,14 @@ pub struct AccuracyRow {
     pub synth_pipelined: Option<testbench::sim::SynthReport>,
     pub synth_iterative: Option<testbench::sim::SynthReport>,
     pub psnr_db: Option<f64>,
+    /// The first synthesized architecture placed and routed on ECP5 (`--ecp5`).
+    pub ecp5: Option<testbench::ecp5::Ecp5Report>,
+    /// Its latency in time: its latency in cycles at the row's iterations over its Fmax.
+    pub latency_ns: Option<f64>,
     pub pareto_cycles: bool,
     pub pareto_luts: bool,
+    /// On the Pareto front of (latency ns, max error).
+    pub pareto_ns: bool,
 }
 
 impl AccuracyRow {
@@ -149,8 +155,9 @@ pub fn sweep_rows(base: &CordicConfig, sweep: Sweep, values: Option<&[u32]>) -> 
     Ok(out)
 }
 
-/// Yosys on a core, cached under `build` by the package's source hash.
-pub fn synth_cached(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<testbench::sim::SynthReport> {
+/// A core's RTL written under `build` (once per source hash): its name, folder, source hash
+/// and module files.
+fn emitted(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<(String, PathBuf, String, Vec<PathBuf>)> {
     use sha2::{Digest, Sha256};
     let name = CordicRtl::default_name(core, arch, None);
     let rtl = CordicRtl::new(core.clone(), arch, name.clone());
@@ -161,15 +168,43 @@ pub fn synth_cached(core: &Cordic, arch: Arch, build: &std::path::Path) -> Resul
     }
     let stamp: String = h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
     let dir = build.join(&name);
+    let paths: Vec<PathBuf> = files.iter().map(|f| dir.join("rtl").join(&f.path)).collect();
+    let written = std::fs::read_to_string(dir.join("rtl.stamp")).is_ok_and(|s| s == stamp) && paths.iter().all(|p| p.is_file());
+    if !written {
+        crate::package::write_package(&dir.join("rtl"), &files)?;
+        testbench::files::write_atomic(&dir.join("rtl.stamp"), stamp.as_bytes())?;
+    }
+    Ok((name, dir, stamp, paths))
+}
+
+/// Yosys on a core, cached under `build` by the package's source hash.
+pub fn synth_cached(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<testbench::sim::SynthReport> {
+    let (name, dir, stamp, paths) = emitted(core, arch, build)?;
     let cache = dir.join(format!("synth-{stamp}.json"));
     if let Ok(text) = std::fs::read_to_string(&cache) {
         if let Ok(r) = serde_json::from_str(&text) {
             return Ok(r);
         }
     }
-    crate::package::write_package(&dir.join("rtl"), &files)?;
-    let paths: Vec<PathBuf> = files.iter().map(|f| dir.join("rtl").join(&f.path)).collect();
     let r = testbench::sim::synth_files(&name, &name, &paths, &dir.join("yosys"))?;
+    testbench::files::write_atomic(&cache, serde_json::to_string_pretty(&r)?.as_bytes())?;
+    Ok(r)
+}
+
+/// The core placed and routed on an ECP5 behind input registers (`testbench::ecp5`), cached
+/// under `build` by source hash, device and seed (a result that did not route is retried).
+pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &str, seed: u64) -> Result<testbench::ecp5::Ecp5Report> {
+    let (name, dir, stamp, paths) = emitted(core, arch, build)?;
+    let (dev, _, _) = testbench::ecp5::device(device)?;
+    let cache = dir.join(format!("ecp5-{stamp}-{dev}-seed{seed}.json"));
+    if let Ok(text) = std::fs::read_to_string(&cache) {
+        if let Ok(r) = serde_json::from_str::<testbench::ecp5::Ecp5Report>(&text) {
+            if r.outcome == "routed" {
+                return Ok(r);
+            }
+        }
+    }
+    let r = testbench::ecp5::place_route(&name, &name, &paths, &dir.join("ecp5"), dev, seed)?;
     testbench::files::write_atomic(&cache, serde_json::to_string_pretty(&r)?.as_bytes())?;
     Ok(r)
 }
@@ -217,6 +252,8 @@ pub struct SweepOptions {
     pub synth: Vec<Arch>,
     pub build: PathBuf,
     pub render: Option<(Scene, Frame)>,
+    /// Place and route the first of `synth` on ECP5: (device, seed).
+    pub ecp5: Option<(String, u64)>,
 }
 
 /// Measure each (label, core, iters) row of a sweep; `bar` advances once per row. A measured
@@ -239,6 +276,19 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
                 Arch::Pipelined => sp = r,
                 Arch::Iterative => si = r,
             }
+        }
+        let mut ecp5 = None;
+        let mut latency_ns = None;
+        if let (Some((device, seed)), Some(&arch)) = (&opts.ecp5, opts.synth.first()) {
+            bar.set_message(format!("{label}: ECP5 {}", arch.name()));
+            let r = ecp5_cached(core, arch, &opts.build, device, *seed)?;
+            let rtl = CordicRtl::new(core.clone(), arch, String::new());
+            let cycles = match arch {
+                Arch::Pipelined => rtl.latency(),
+                Arch::Iterative => rtl.iterative_latency(*iters),
+            };
+            latency_ns = r.fmax_mhz.map(|f| cycles as f64 * 1e3 / f);
+            ecp5 = Some(r);
         }
         let psnr = match &opts.render {
             Some((scene, reference)) => {
@@ -273,14 +323,23 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
             synth_pipelined: sp,
             synth_iterative: si,
             psnr_db: psnr,
+            ecp5,
+            latency_ns,
             pareto_cycles: false,
             pareto_luts: false,
+            pareto_ns: false,
         });
         bar.inc(1);
     }
     let cyc: Vec<(f64, f64)> = rows.iter().map(|r| (r.iterative_cycles as f64, r.max_ulps)).collect();
     for (r, p) in rows.iter_mut().zip(pareto(&cyc)) {
         r.pareto_cycles = p;
+    }
+    if rows.iter().all(|r| r.latency_ns.is_some()) {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
+        for (r, p) in rows.iter_mut().zip(pareto(&pts)) {
+            r.pareto_ns = p;
+        }
     }
     if rows.iter().all(|r| r.ice40_lut4().is_some()) {
         let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.ice40_lut4().unwrap_or(0.0), r.max_ulps)).collect();

@@ -5,6 +5,7 @@
 //! This crate takes a package folder (as `agr generate` writes it, described by its
 //! `params.json`) and a vector file; it never calls the generator.
 
+pub mod ecp5;
 pub mod files;
 pub mod package;
 pub mod power;

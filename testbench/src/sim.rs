@@ -327,6 +327,9 @@ pub struct SynthReport {
     /// nextpnr-ice40 place and route, when it was run.
     #[serde(default)]
     pub pnr: Option<PnrReport>,
+    /// ECP5 synthesis, place and route behind input registers ([`crate::ecp5`]), when run.
+    #[serde(default)]
+    pub ecp5: Option<crate::ecp5::Ecp5Report>,
 }
 
 /// The outcome of `nextpnr-ice40` on a synthesized package.
@@ -434,5 +437,6 @@ pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Res
         yosys: tool_version("yosys"),
         sources: sources_hash(paths)?,
         pnr: None,
+        ecp5: None,
     })
 }

@@ -52,6 +52,13 @@ pub struct ReportAccuracy {
     /// Which architecture Yosys synthesizes per row.
     #[arg(long, value_enum, default_value = "pipelined")]
     pub synth_arch: SynthArch,
+    /// Also place and route the synthesized architecture (the first of --synth-arch) on ECP5
+    /// behind input registers, for the latency in ns and its Pareto front (1-10 minutes per
+    /// row; cached by source hash, device and seed).
+    #[arg(long)]
+    pub ecp5: bool,
+    #[command(flatten)]
+    pub ecp5_args: super::report_synth::Ecp5Args,
     /// Skip the teapot render.
     #[arg(long)]
     pub no_render: bool,
@@ -96,7 +103,13 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
         Some((scene, reference))
     };
     let bar = progress(rows_in.len() as u64, "accuracy sweep");
-    let opts = SweepOptions { samples: a.samples, seed: a.seed, synth: if synth { archs } else { Vec::new() }, build: a.build.clone(), render };
+    anyhow::ensure!(!a.ecp5 || synth, "invalid parameter `ecp5`: it places what Yosys synthesizes (not with --no-synth)");
+    if a.ecp5 {
+        testbench::ecp5::device(&a.ecp5_args.ecp5_device)?;
+        testbench::ecp5::require()?;
+    }
+    let ecp5 = a.ecp5.then(|| (a.ecp5_args.ecp5_device.clone(), a.ecp5_args.pnr_seed));
+    let opts = SweepOptions { samples: a.samples, seed: a.seed, synth: if synth { archs } else { Vec::new() }, build: a.build.clone(), render, ecp5 };
     let rows = sweep(&rows_in, &opts, &bar)?;
     bar.finish_and_clear();
     let cyc: Vec<(f64, f64)> = rows.iter().map(|r| (r.iterative_cycles as f64, r.max_ulps)).collect();
@@ -128,6 +141,20 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
                 log_y: true,
             });
         }
+        if rows.iter().all(|r| r.latency_ns.is_some()) {
+            let mut pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
+            pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            panels.push(Panel {
+                title: "error against latency on ECP5".into(),
+                x_label: "latency (ns)".into(),
+                y_label: "max error (ulps)".into(),
+                series: vec![
+                    Series { label: "max error".into(), points: pts, markers_only: true },
+                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_ns).map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
+                ],
+                log_y: true,
+            });
+        }
         draw(path, &panels)?;
         eprintln!("agr: wrote {}", path.display());
     }
@@ -142,19 +169,16 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
         }
         f => {
             let mut t = Table::with_csv(&[
-                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", "golden ns/vector", "cells", "LUT4 / carry / DFF", "teapot PSNR (dB)", "Pareto",
+                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", "golden ns/vector", "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "teapot PSNR (dB)", "Pareto",
             ], &[
                 "row", "iters", "bound_ulps", "max_ulps", "mean_ulps", "rms_ulps", "vectors", "exhaustive", "pipelined_latency_cycles", "iterative_cycles", "golden_ns_per_vector",
-                "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts",
+                "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "ecp5_total_lut4", "ecp5_fmax_mhz", "latency_ns", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts", "pareto_ns",
             ]);
             for r in rows {
                 let s = r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref());
-                let pareto = match (r.pareto_cycles, r.pareto_luts) {
-                    (true, true) => "cycles, LUTs",
-                    (true, false) => "cycles",
-                    (false, true) => "LUTs",
-                    _ => "",
-                };
+                let pareto: Vec<&str> = [(r.pareto_cycles, "cycles"), (r.pareto_luts, "LUTs"), (r.pareto_ns, "ns")].iter().filter(|p| p.0).map(|p| p.1).collect();
+                let pareto = pareto.join(", ");
+                let e5 = r.ecp5.as_ref();
                 let opt = |v: Option<String>| v.unwrap_or_default();
                 // The error columns, the same in both forms.
                 let errors = vec![
@@ -173,10 +197,14 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     opt(s.map(|s| s.ice40_lut4.to_string())),
                     opt(s.map(|s| s.ice40_carry.to_string())),
                     opt(s.map(|s| s.ice40_dff.to_string())),
+                    opt(e5.map(|e| e.total_lut4().to_string())),
+                    opt(e5.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}"))),
+                    opt(r.latency_ns.map(|l| format!("{l:.1}"))),
                     opt(r.psnr_db.filter(|p| p.is_finite()).map(|p| format!("{p:.2}"))),
                     opt(r.psnr_db.map(|p| (!p.is_finite()).to_string())),
                     r.pareto_cycles.to_string(),
                     r.pareto_luts.to_string(),
+                    r.pareto_ns.to_string(),
                 ]);
                 let mut md = errors;
                 md.extend([
@@ -186,6 +214,8 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     ns,
                     s.map(|s| s.generic_cells.to_string()).unwrap_or_else(|| "-".into()),
                     s.map(|s| format!("{} / {} / {}", s.ice40_lut4, s.ice40_carry, s.ice40_dff)).unwrap_or_else(|| "-".into()),
+                    e5.map(|e| format!("{} / {}", e.total_lut4(), e.fmax_mhz.map(|f| format!("{f:.1}")).unwrap_or_else(|| e.outcome.clone()))).unwrap_or_else(|| "-".into()),
+                    r.latency_ns.map(|l| format!("{l:.1}")).unwrap_or_else(|| "-".into()),
                     r.psnr_db.map(|p| if p.is_finite() { format!("{p:.2}") } else { "identical".into() }).unwrap_or_else(|| "-".into()),
                     pareto.into(),
                 ]);
@@ -210,7 +240,7 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     a.render_width,
                     a.render_height,
                     t.md(),
-                    "\nPareto: not dominated in (iterative cycles, max error) or (LUT4, max error).\n"
+                    "\nPareto: not dominated in (iterative cycles, max error), (iCE40 LUT4, max error) or, with --ecp5, (latency in ns on ECP5, max error). ECP5 LUT4 counts logic LUT4s plus two per carry cell.\n"
                 )
             }
         }
