@@ -37,12 +37,19 @@ const PARSE_ONLY: &[&str] = &[
 /// The commands of the README's shell blocks, comments cut, `cargo run ... --` as `agr`;
 /// `echo '...' | agr ...` with its input.
 fn block_commands(readme: &str) -> Vec<(usize, String, Option<String>)> {
+    block_commands_by_block(readme).into_iter().map(|(_, l, c, i)| (l, c, i)).collect()
+}
+
+/// [`block_commands`] with the index of the shell block each is in.
+fn block_commands_by_block(readme: &str) -> Vec<(usize, usize, String, Option<String>)> {
     let mut out = Vec::new();
     let mut in_block = false;
+    let mut block = 0;
     for (k, line) in readme.lines().enumerate() {
         let t = line.trim();
         if t.starts_with("```") {
             in_block = !in_block && t.len() > 3 && matches!(&t[3..], "sh" | "bash" | "console");
+            block += 1;
             continue;
         }
         if !in_block {
@@ -54,10 +61,10 @@ fn block_commands(readme: &str) -> Vec<(usize, String, Option<String>)> {
             _ => cmd.to_string(),
         };
         if cmd.starts_with("agr ") {
-            out.push((k + 1, cmd, None));
+            out.push((block, k + 1, cmd, None));
         } else if let Some((echo, agr)) = cmd.strip_prefix("echo '").and_then(|c| c.split_once("' | ")) {
             if agr.starts_with("agr ") {
-                out.push((k + 1, agr.to_string(), Some(format!("{echo}\n"))));
+                out.push((block, k + 1, agr.to_string(), Some(format!("{echo}\n"))));
             }
         }
     }
@@ -130,6 +137,42 @@ fn layout(dir: &Path) -> std::path::PathBuf {
     main
 }
 
+/// Run one shell block's commands in order in `main` (parse-only ones skipped, the listed
+/// substitutions applied); the failures.
+fn run_block(block: &[(usize, String, Option<String>)], main: &Path) -> Vec<String> {
+    let mut failures = Vec::new();
+    for (line, cmd, stdin) in block {
+        if PARSE_ONLY.contains(&cmd.as_str()) || generator::cli::Cli::try_parse_from(words(cmd)).is_err() {
+            continue;
+        }
+        let mut run = cmd.clone();
+        for (prefix, from, to) in SMALLER {
+            if run.starts_with(prefix) {
+                run = run.replacen(from, to, 1);
+            }
+        }
+        let t = Instant::now();
+        let o = {
+            use std::io::Write;
+            use std::process::Stdio;
+            let mut child = common::agr().args(&words(&run)[1..]).current_dir(main).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+            let mut input = child.stdin.take().unwrap();
+            input.write_all(stdin.as_deref().unwrap_or("").as_bytes()).unwrap();
+            drop(input);
+            child.wait_with_output().unwrap()
+        };
+        eprintln!("README.md:{line}: `{run}`: {:?} in {:.1} s", o.status.code(), t.elapsed().as_secs_f64());
+        if stdin.is_some() && o.stdout.is_empty() {
+            failures.push(format!("README.md:{line}: `{run}` answered nothing"));
+        }
+        if !o.status.success() {
+            let err = String::from_utf8_lossy(&o.stderr);
+            failures.push(format!("README.md:{line}: `{run}` failed ({:?}): {}", o.status, err.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+        }
+    }
+    failures
+}
+
 #[test]
 fn every_readme_command_runs_as_written() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
@@ -145,40 +188,41 @@ fn every_readme_command_runs_as_written() {
     let dir = scratch("readme");
     let main = layout(&dir);
     let mut failures = Vec::new();
-    for (line, cmd, stdin) in &cmds {
-        let parsed = generator::cli::Cli::try_parse_from(words(cmd));
-        if let Err(e) = parsed {
+    for (line, cmd, _) in &cmds {
+        if let Err(e) = generator::cli::Cli::try_parse_from(words(cmd)) {
             failures.push(format!("README.md:{line}: `{cmd}` does not parse: {e}"));
-            continue;
-        }
-        if PARSE_ONLY.contains(&cmd.as_str()) {
-            continue;
-        }
-        let mut run = cmd.clone();
-        for (prefix, from, to) in SMALLER {
-            if run.starts_with(prefix) {
-                run = run.replacen(from, to, 1);
-            }
-        }
-        let t = Instant::now();
-        let o = {
-            use std::io::Write;
-            use std::process::Stdio;
-            let mut child = common::agr().args(&words(&run)[1..]).current_dir(&main).stdin(Stdio::piped()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
-            let mut input = child.stdin.take().unwrap();
-            input.write_all(stdin.as_deref().unwrap_or("").as_bytes()).unwrap();
-            drop(input);
-            child.wait_with_output().unwrap()
-        };
-        if stdin.is_some() {
-            assert!(!o.stdout.is_empty(), "README.md:{line}: `{run}` answered nothing");
-        }
-        eprintln!("README.md:{line}: `{run}`: {:?} in {:.1} s", o.status.code(), t.elapsed().as_secs_f64());
-        if !o.status.success() {
-            let err = String::from_utf8_lossy(&o.stderr);
-            failures.push(format!("README.md:{line}: `{run}` failed ({:?}): {}", o.status, err.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
         }
     }
+    // A block's commands run in order (one may use what the one before wrote). The blocks
+    // that regenerate hdl_out run first, alone; the others then run on two threads (`agr
+    // verify` runs that share the build folder wait for each other through its lock).
+    let mut blocks: Vec<Vec<(usize, String, Option<String>)>> = Vec::new();
+    let mut last = usize::MAX;
+    for (b, line, cmd, stdin) in block_commands_by_block(&readme) {
+        if b != last {
+            blocks.push(Vec::new());
+            last = b;
+        }
+        blocks.last_mut().unwrap().push((line, cmd, stdin));
+    }
+    let writes_hdl_out = |b: &Vec<(usize, String, Option<String>)>| b.iter().any(|(_, c, _)| c.contains("--out hdl_out"));
+    let (first, rest): (Vec<_>, Vec<_>) = blocks.into_iter().partition(writes_hdl_out);
+    for b in &first {
+        failures.extend(run_block(b, &main));
+    }
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let found = std::sync::Mutex::new(Vec::new());
+    std::thread::scope(|sc| {
+        for _ in 0..2 {
+            sc.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(b) = rest.get(k) else { break };
+                let f = run_block(b, &main);
+                found.lock().unwrap().extend(f);
+            });
+        }
+    });
+    failures.extend(found.into_inner().unwrap());
     for cmd in inline_commands(&readme) {
         if let Err(e) = inline_parses(&cmd) {
             failures.push(format!("README.md prose: `{cmd}` does not parse: {e}"));
