@@ -243,7 +243,7 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                 if let Some(first) = rows.iter().find_map(|r| r.1.ecp5.as_ref()) {
                     println!(
                         "\nECP5 {} ({}, `synth_ecp5`, `--out-of-context`, seed {}; one register on every input but the clocks, counted in FF; latency and throughput at the full iterations and the slowest clock's achieved Fmax):\n",
-                        first.device, first.nextpnr, first.seed
+                        first.device, testbench::ecp5::version_of(&first.nextpnr), first.seed
                     );
                     print!("{}", e5.md());
                 }
