@@ -197,12 +197,9 @@ pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &
     let (name, dir, stamp, paths) = emitted(core, arch, build)?;
     let (dev, _, _) = testbench::ecp5::device(device)?;
     let cache = dir.join(format!("ecp5-{stamp}-{dev}-seed{seed}.json"));
-    if let Ok(text) = std::fs::read_to_string(&cache) {
-        if let Ok(r) = serde_json::from_str::<testbench::ecp5::Ecp5Report>(&text) {
-            if r.outcome == "routed" {
-                return Ok(r);
-            }
-        }
+    let cached = std::fs::read_to_string(&cache).ok().and_then(|t| serde_json::from_str::<testbench::ecp5::Ecp5Report>(&t).ok());
+    if let Some(r) = cached.filter(|r| r.routed_on(dev, seed)) {
+        return Ok(r);
     }
     let r = testbench::ecp5::place_route(&name, &name, &paths, &dir.join("ecp5"), dev, seed)?;
     testbench::files::write_atomic(&cache, serde_json::to_string_pretty(&r)?.as_bytes())?;

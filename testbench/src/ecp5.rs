@@ -80,6 +80,12 @@ pub struct Ecp5Report {
 }
 
 impl Ecp5Report {
+    /// Whether this result can stand for a run on `device_name` with `seed`: it routed there
+    /// (a result that did not route is retried).
+    pub fn routed_on(&self, device_name: &str, seed: u64) -> bool {
+        device(device_name).is_ok_and(|(dev, _, package)| self.device == format!("{dev} {package}")) && self.seed == seed && self.outcome == "routed"
+    }
+
     /// LUT4s in all: logic ones and two per carry cell.
     pub fn total_lut4(&self) -> u64 {
         self.lut4 + 2 * self.carry

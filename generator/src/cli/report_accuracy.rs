@@ -179,7 +179,6 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                 let pareto: Vec<&str> = [(r.pareto_cycles, "cycles"), (r.pareto_luts, "LUTs"), (r.pareto_ns, "ns")].iter().filter(|p| p.0).map(|p| p.1).collect();
                 let pareto = pareto.join(", ");
                 let e5 = r.ecp5.as_ref();
-                let opt = |v: Option<String>| v.unwrap_or_default();
                 // The error columns, the same in both forms.
                 let errors = vec![
                     r.label.clone(),
@@ -193,15 +192,15 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                 let mut csv = errors.clone();
                 csv.extend([r.vectors.to_string(), r.exhaustive.to_string(), latency.clone(), cycles.clone(), ns.clone()]);
                 csv.extend([
-                    opt(s.map(|s| s.generic_cells.to_string())),
-                    opt(s.map(|s| s.ice40_lut4.to_string())),
-                    opt(s.map(|s| s.ice40_carry.to_string())),
-                    opt(s.map(|s| s.ice40_dff.to_string())),
-                    opt(e5.map(|e| e.total_lut4().to_string())),
-                    opt(e5.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}"))),
-                    opt(r.latency_ns.map(|l| format!("{l:.1}"))),
-                    opt(r.psnr_db.filter(|p| p.is_finite()).map(|p| format!("{p:.2}"))),
-                    opt(r.psnr_db.map(|p| (!p.is_finite()).to_string())),
+                    s.map(|s| s.generic_cells.to_string()).unwrap_or_default(),
+                    s.map(|s| s.ice40_lut4.to_string()).unwrap_or_default(),
+                    s.map(|s| s.ice40_carry.to_string()).unwrap_or_default(),
+                    s.map(|s| s.ice40_dff.to_string()).unwrap_or_default(),
+                    e5.map(|e| e.total_lut4().to_string()).unwrap_or_default(),
+                    e5.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}")).unwrap_or_default(),
+                    r.latency_ns.map(|l| format!("{l:.1}")).unwrap_or_default(),
+                    r.psnr_db.filter(|p| p.is_finite()).map(|p| format!("{p:.2}")).unwrap_or_default(),
+                    r.psnr_db.map(|p| (!p.is_finite()).to_string()).unwrap_or_default(),
                     r.pareto_cycles.to_string(),
                     r.pareto_luts.to_string(),
                     r.pareto_ns.to_string(),

@@ -127,13 +127,12 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
             ]);
             for r in &rows {
                 let p = paper(r.r);
-                let opt = |v: Option<String>| v.unwrap_or_default();
                 let csv = vec![
                     r.r.to_string(),
                     r.address_bits.to_string(),
                     r.entries.to_string(),
                     r.paper_layout_bits.to_string(),
-                    opt(p.map(|p| p.1.to_string())),
+                    p.map(|p| p.1.to_string()).unwrap_or_default(),
                     r.word_bits.to_string(),
                     r.full_bits.to_string(),
                     r.packed_bits.to_string(),
@@ -141,12 +140,12 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
                     r.shifts.to_string(),
                     r.additions_saved.to_string(),
                     r.shifts_saved.to_string(),
-                    opt(p.map(|p| p.2.to_string())),
-                    opt(p.map(|p| p.3.to_string())),
-                    opt(r.synth.as_ref().map(|s| s.generic_cells.to_string())),
-                    opt(r.synth.as_ref().map(|s| s.ice40_lut4.to_string())),
-                    opt(r.synth.as_ref().map(|s| s.ice40_dff.to_string())),
-                    opt(r.synth.as_ref().map(|s| s.ice40_bram.to_string())),
+                    p.map(|p| p.2.to_string()).unwrap_or_default(),
+                    p.map(|p| p.3.to_string()).unwrap_or_default(),
+                    r.synth.as_ref().map(|s| s.generic_cells.to_string()).unwrap_or_default(),
+                    r.synth.as_ref().map(|s| s.ice40_lut4.to_string()).unwrap_or_default(),
+                    r.synth.as_ref().map(|s| s.ice40_dff.to_string()).unwrap_or_default(),
+                    r.synth.as_ref().map(|s| s.ice40_bram.to_string()).unwrap_or_default(),
                 ];
                 t.push2(vec![
                     r.r.to_string(),

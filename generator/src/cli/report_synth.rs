@@ -118,11 +118,8 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: bool, ecp5: O
         });
     }
     if let Some(e) = ecp5 {
-        let (dev, _, package) = testbench::ecp5::device(&e.ecp5_device)?;
-        // A cached result that routed on this device and seed is reused; a failure is retried.
-        let have = rep.ecp5.as_ref().is_some_and(|r| r.device == format!("{dev} {package}") && r.seed == e.pnr_seed && r.outcome == "routed");
-        if rerun || !have {
-            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), dev, e.pnr_seed)?);
+        if rerun || !rep.ecp5.as_ref().is_some_and(|r| r.routed_on(&e.ecp5_device, e.pnr_seed)) {
+            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed)?);
         }
     }
     std::fs::create_dir_all(work)?;
@@ -198,24 +195,29 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                     None => (String::new(), if pnr { String::new() } else { "not run".into() }),
                 };
                 let time = in_time(r, *tm);
-                let opt = |v: Option<String>| v.unwrap_or_default();
                 let e = r.ecp5.as_ref();
-                let mut csv = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string(), fmax_csv, outcome];
+                // The Yosys and iCE40 columns, the same in both forms.
+                let cells = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string()];
+                let mut csv = cells.clone();
                 csv.extend([
-                    opt(e.map(|e| e.lut4.to_string())),
-                    opt(e.map(|e| e.carry.to_string())),
-                    opt(e.map(|e| e.total_lut4().to_string())),
-                    opt(e.map(|e| e.ff.to_string())),
-                    opt(e.map(|e| e.bram.to_string())),
-                    opt(e.map(|e| e.dsp.to_string())),
-                    opt(e.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}"))),
-                    opt(e.map(|e| e.outcome.clone())),
+                    fmax_csv,
+                    outcome,
+                    e.map(|e| e.lut4.to_string()).unwrap_or_default(),
+                    e.map(|e| e.carry.to_string()).unwrap_or_default(),
+                    e.map(|e| e.total_lut4().to_string()).unwrap_or_default(),
+                    e.map(|e| e.ff.to_string()).unwrap_or_default(),
+                    e.map(|e| e.bram.to_string()).unwrap_or_default(),
+                    e.map(|e| e.dsp.to_string()).unwrap_or_default(),
+                    e.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}")).unwrap_or_default(),
+                    e.map(|e| e.outcome.clone()).unwrap_or_default(),
                     tm.0.to_string(),
                     tm.1.to_string(),
-                    opt(time.map(|x| format!("{:.1}", x.0))),
-                    opt(time.map(|x| format!("{:.2}", x.1 / 1e6))),
+                    time.map(|x| format!("{:.1}", x.0)).unwrap_or_default(),
+                    time.map(|x| format!("{:.2}", x.1 / 1e6)).unwrap_or_default(),
                 ]);
-                t.push2(vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string(), fmax], csv);
+                let mut md = cells;
+                md.push(fmax);
+                t.push2(md, csv);
                 if let Some(e) = e {
                     let clocks = if e.clocks.len() > 1 { format!(" ({})", e.clocks.iter().map(|(c, f)| format!("{c} {f:.1}")).collect::<Vec<_>>().join(", ")) } else { String::new() };
                     e5.push(vec![

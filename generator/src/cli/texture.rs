@@ -147,15 +147,17 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
     if a.unit.texel_bits.is_none() {
         cfg.merge_msbs = cfg.merge_msbs.min(tex.bits);
     }
+    // The unit validates its format (naming the flag) before the texture is converted to it.
+    let unit = FilterUnit::new(cfg.clone())?;
     let tex = if (cfg.channels, cfg.texel_bits) != (tex.channels, tex.bits) {
-        let t = tex.convert(cfg.channels, cfg.texel_bits).map_err(|e| anyhow::anyhow!("invalid parameter `{}`: {}", if a.unit.channels.is_some() { "channels" } else { "texel-bits" }, e.message))?;
+        let t = tex.convert(cfg.channels, cfg.texel_bits).with_context(|| format!("converting {}", a.texture.display()))?;
         eprintln!("note: {}: converted from {} channel(s) x {} bits to the unit's {} x {} (channel c is the file's c mod {}; {})", a.texture.display(), tex.channels, tex.bits, cfg.channels, cfg.texel_bits, tex.channels,
             if cfg.texel_bits < tex.bits { "texels keep their top bits" } else if cfg.texel_bits > tex.bits { "texels repeat their bits" } else { "texels unchanged" });
         t
     } else {
         tex
     };
-    let sampler = Sampler { unit: FilterUnit::new(cfg)?, filter: a.filter, wrap: a.wrap };
+    let sampler = Sampler { unit, filter: a.filter, wrap: a.wrap };
     super::json_lines(|line| {
         let v: SampleIn = serde_json::from_str(line)?;
         let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
