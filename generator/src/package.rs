@@ -19,6 +19,7 @@ pub fn package_files(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String
     let kind = params.get("core").and_then(|v| v.as_str()).unwrap_or("core").to_string();
     let what = match kind.as_str() {
         "cordic" => "3D CORDIC",
+        "cascade" => "3D rotation by a 2D-CORDIC cascade (the baseline)",
         "vinterp" => "CORDIC vector interpolator",
         "texture" => "dual bilinear texture filter",
         _ => "core",

@@ -72,11 +72,27 @@ pub fn preset_texture_packages() -> Vec<crate::texture_rtl::TextureRtl> {
         .collect()
 }
 
-/// Every preset package `agr generate all` writes into `hdl_out/`: the CORDIC, interpolator
-/// and texture presets, in that order.
+/// The 2D-CORDIC cascade presets, the baseline beside the 3D CORDIC presets: the paper's
+/// widths and iterations, and faithful at 16 bits.
+pub fn preset_cascade_packages() -> Vec<crate::cascade_rtl::CascadeRtl> {
+    use crate::cascade_rtl::CascadeRtl;
+    use golden::cascade::Cascade;
+    [Preset::Paper, Preset::Accurate]
+        .into_iter()
+        .map(|p| {
+            let core = Cascade::preset(p);
+            let name = CascadeRtl::default_name(&core, Some(p));
+            CascadeRtl { core, name }
+        })
+        .collect()
+}
+
+/// Every preset package `agr generate all` writes into `hdl_out/`: the CORDIC, cascade,
+/// interpolator and texture presets, in that order.
 pub fn all_presets() -> Vec<Box<dyn Emitter>> {
     let mut v: Vec<Box<dyn Emitter>> = Vec::new();
     v.extend(preset_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
+    v.extend(preset_cascade_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
     v.extend(preset_vinterp_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
     v.extend(preset_texture_packages().into_iter().map(|r| Box::new(r) as Box<dyn Emitter>));
     v

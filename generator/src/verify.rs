@@ -12,13 +12,15 @@ use golden::cordic::{AdderStyle, Cordic, CordicParams};
 use serde::Serialize;
 use testbench::package::Package;
 use testbench::sim::{self, RunResult, Simulator, SynthReport};
+use testbench::vectors::cascade as vec_cascade;
 use testbench::vectors::cordic as vec_cordic;
 use testbench::vectors::texture as vec_texture;
 use testbench::vectors::vinterp as vec_vinterp;
 
+use crate::cascade_rtl::CascadeRtl;
 use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use crate::package::{package_with_testbench, write_package};
-use crate::presets::{preset_packages, preset_texture_packages, preset_vinterp_packages};
+use crate::presets::{preset_cascade_packages, preset_packages, preset_texture_packages, preset_vinterp_packages};
 use crate::texture_rtl::TextureRtl;
 use crate::vinterp_rtl::VinterpRtl;
 
@@ -77,6 +79,8 @@ impl PackageReport {
 #[derive(Clone, Debug)]
 pub enum Job {
     Cordic(CordicRtl, VectorPlan),
+    /// A 2D-CORDIC cascade (the baseline).
+    Cascade(CascadeRtl, VectorPlan),
     /// A vector interpolator and the number of random spans after the hard ones.
     Vinterp(VinterpRtl, VectorPlan),
     /// A texture filter, its beats, and the texture they sample.
@@ -87,6 +91,7 @@ impl Job {
     pub fn name(&self) -> &str {
         match self {
             Job::Cordic(r, _) => &r.name,
+            Job::Cascade(r, _) => &r.name,
             Job::Vinterp(r, _) => &r.name,
             Job::Texture(r, _, _) => &r.name,
         }
@@ -95,6 +100,7 @@ impl Job {
     fn files(&self) -> Result<Vec<crate::emit::GeneratedFile>> {
         match self {
             Job::Cordic(r, _) => package_with_testbench(r),
+            Job::Cascade(r, _) => package_with_testbench(r),
             Job::Vinterp(r, _) => package_with_testbench(r),
             Job::Texture(r, _, _) => package_with_testbench(r),
         }
@@ -107,6 +113,10 @@ impl Job {
             Job::Cordic(rtl, plan) => {
                 let inputs = vec_cordic::sharded_inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
                 write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::file(&rtl.core, v, plan.seed))
+            }
+            Job::Cascade(rtl, plan) => {
+                let inputs = vec_cascade::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
+                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cascade::file(&rtl.core, v, plan.seed))
             }
             Job::Texture(rtl, plan, tex) => {
                 let texture = golden::texture::Texture::load(tex)?;
@@ -275,6 +285,14 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
+    for rtl in preset_cascade_packages() {
+        let exhaustive = vec_cascade::exhaustive_count(&rtl.core) <= 1 << 26;
+        out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
+    }
+    for rtl in cascade_grid()? {
+        let exhaustive = vec_cascade::exhaustive_count(&rtl.core) <= 1 << 22;
+        out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(200_000) }), false));
+    }
     for rtl in preset_vinterp_packages() {
         out.push((Job::Vinterp(rtl, random(2000)), true));
     }
@@ -298,6 +316,31 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             }
         }
     }
+    Ok(out)
+}
+
+/// The cascade grid of `verify --all`: faithful cascades from the smallest width to 28 bits,
+/// both shift roundings, the widest (32 bits, not faithful), and one- and two-iteration corners.
+pub fn cascade_grid() -> Result<Vec<CascadeRtl>> {
+    use golden::cascade::{Cascade, CascadeParams};
+    use golden::cordic::ShiftRounding;
+    let mut out = Vec::new();
+    let mut push = |p: CascadeParams| -> Result<()> {
+        let (cfg, _) = p.resolve()?;
+        let core = Cascade::new(cfg)?;
+        let name = CascadeRtl::default_name(&core, None);
+        out.push(CascadeRtl { core, name });
+        Ok(())
+    };
+    for w in [4u32, 8, 12, 16, 24, 28] {
+        for sr in [ShiftRounding::Truncate, ShiftRounding::HalfUp] {
+            push(CascadeParams { width: Some(w), shift_rounding: Some(sr), ..Default::default() })?;
+        }
+    }
+    // The widest: no faithful cascade exists at 32 bits (it would need more angle bits).
+    push(CascadeParams { width: Some(32), iterations: Some(33), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() })?;
+    push(CascadeParams { width: Some(6), iterations: Some(1), guard_bits: Some(0), angle_bits: Some(6), ..Default::default() })?;
+    push(CascadeParams { width: Some(8), iterations: Some(2), guard_bits: Some(1), angle_bits: Some(8), angle_guard_bits: Some(0), ..Default::default() })?;
     Ok(out)
 }
 

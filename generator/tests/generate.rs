@@ -42,6 +42,7 @@ fn generated_verilog_follows_the_rules() {
         let package = path.split('/').next().unwrap();
         let params: serde_json::Value = serde_json::from_slice(&files[&format!("{package}/params.json")]).unwrap();
         let expected: &[&str] = match params["core"].as_str().unwrap() {
+            "cascade" => &["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits", "rounding", "shift-rounding"],
             "texture" => &["arith", "texel-bits", "channels", "frac-bits", "k", "msbs", "tag-bits", "settle-cycles"],
             // The top lists the DDA's parameters too; the CORDIC inside lists its own.
             "vinterp" if stem == package => &["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits", "rom-iterations", "adder", "rounding", "shift-rounding", "modes", "step-bits", "dda-frac-bits"],
@@ -94,6 +95,45 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     let params: serde_json::Value = serde_json::from_slice(&tree(&ro)["params.json"]).unwrap();
     assert_eq!(params["resolve"], "output");
     assert!(params["name"].as_str().unwrap().ends_with("_ro"), "{}", params["name"]);
+}
+
+#[test]
+fn generate_cordic2d_cascade_writes_a_package_and_rejects_bad_parameters() {
+    let d = scratch("gen-cascade");
+    let out = d.join("pkg");
+    let o = run(&["generate", "cordic2d-cascade", "--width", "12", "--out", out.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // What was derived is said, as for the 3D CORDIC.
+    assert!(String::from_utf8_lossy(&o.stderr).contains("agr: derived iterations = "));
+    let t = tree(&out);
+    let params: serde_json::Value = serde_json::from_slice(&t["params.json"]).unwrap();
+    assert_eq!(params["core"], "cascade");
+    let n = params["config"]["iterations"].as_u64().unwrap();
+    assert_eq!(params["latency"], 2 * n + 1);
+    assert!(params["error_bound"][0]["faithful"].as_bool().unwrap());
+    let name = params["name"].as_str().unwrap();
+    let f = String::from_utf8(t[&format!("{name}.f")].clone()).unwrap();
+    assert!(f.lines().all(|l| t.contains_key(l)));
+    assert_eq!(f.lines().last().unwrap(), format!("{name}.v"));
+    // The testbench is the CORDIC's, told that the core has no iters port.
+    let core = String::from_utf8(t[&format!("{name}.core")].clone()).unwrap();
+    assert!(core.contains("AGR_NO_ITERS"), "{core}");
+    // Bad parameters: named, nothing written.
+    let bad = d.join("bad");
+    for (args, param) in [
+        (vec!["--width", "3"], "`width`"),
+        (vec!["--width", "16", "--rounding", "truncate"], "`rounding`"),
+        (vec!["--preset", "paper", "--iterations", "0"], "`iterations`"),
+        (vec!["--preset", "paper", "--angle-bits", "40"], "`angle-bits`"),
+    ] {
+        let mut all = vec!["generate", "cordic2d-cascade", "--out", bad.to_str().unwrap()];
+        all.extend(args.iter().copied());
+        let o = run(&all, None);
+        assert!(!o.status.success(), "{all:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(param), "{all:?}: {err}");
+        assert!(!bad.exists());
+    }
 }
 
 #[test]

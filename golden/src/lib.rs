@@ -54,7 +54,7 @@ pub mod units;
 // crates and the tests use them.
 pub use perception::{hvp, power, unit_energy};
 pub use render::{adaptive, mesh, raster, renderer, scene};
-pub use units::{cordic, fixed, interp, texture};
+pub use units::{cascade, cordic, fixed, interp, texture};
 
 pub use error::{ConfigError, InputError};
 

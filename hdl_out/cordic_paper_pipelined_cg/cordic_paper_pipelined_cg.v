@@ -36,7 +36,7 @@
 //     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi in
 //     [-pi/2, pi/2]); iters: iterations to run, 5..10 (below 5 acts as 5, above 10 as 10).
 //   out_valid, x, y, z: the result, 10-bit Q1.9, (cos phi cos theta, cos phi sin theta, sin phi),
-//     Counting rising edges with ce high from the one that sampled the input (edge 0), the
+//     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 7.
 // Stages: the input edge loads the ROM entry (the first 5 iterations); one stage per iteration
 // 5..9; the output stage resolves, rounds and saturates.

@@ -36,7 +36,7 @@
 //     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi in
 //     [-pi/2, pi/2]); iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi),
-//     Counting rising edges with ce high from the one that sampled the input (edge 0), the
+//     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 16.
 // Stages: the input edge loads the ROM entry (the first 4 iterations); one stage per iteration
 // 4..17; the output stage resolves, rounds and saturates.

@@ -124,6 +124,17 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
             ];
             return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE.as_str(), defines, depth: TEXTURE_DEPTH });
         }
+        "cascade" => {
+            let defines = vec![
+                ("AGR_DUT".to_string(), s("top")?.to_string()),
+                ("AGR_A".into(), num(&["config", "angle_bits"])?.to_string()),
+                ("AGR_W".into(), num(&["config", "width"])?.to_string()),
+                ("AGR_DEPTH".into(), DEPTH.to_string()),
+                ("AGR_NO_ITERS".into(), "1".into()),
+                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+            ];
+            return Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC.as_str(), defines, depth: DEPTH });
+        }
         c => bail!("no testbench for core `{c}`"),
     }
     let mut defines = vec![

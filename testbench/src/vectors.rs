@@ -322,6 +322,83 @@ pub mod cordic {
     }
 }
 
+/// Golden vectors of a 2D-CORDIC cascade: its hard cases, then seeded random inputs (or every
+/// input with `exhaustive`), each with the golden model's expected output; no iters field.
+pub mod cascade {
+    use super::{Layout, VectorFile};
+    use anyhow::{bail, Result};
+    use golden::cascade::Cascade;
+    use rand::{Rng, SeedableRng};
+
+    /// The field layout of a cascade's vectors.
+    pub fn layout(core: &Cascade) -> Layout {
+        let c = core.config();
+        let (a, w) = (c.angle_bits, c.width);
+        Layout { fields: vec![("theta".into(), a), ("phi".into(), a), ("x".into(), w), ("y".into(), w), ("z".into(), w)] }
+    }
+
+    /// Which fields are signed.
+    pub const SIGNED: [bool; 5] = [true; 5];
+
+    /// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation.
+    pub fn exhaustive_count(core: &Cascade) -> u64 {
+        (1u64 << core.config().angle_bits) * (2 * core.phi_max_raw() as u64 + 1)
+    }
+
+    /// Shard `(k, m)` (every m-th from the k-th, 1-based, counting the hard cases) of the hard
+    /// cases then `count` random inputs, or the exhaustive sweep, as (theta, phi).
+    pub fn inputs(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<(i64, i64)>> {
+        let hard: Vec<(i64, i64)> = core.hard_cases().into_iter().map(|(_, t, p)| (t, p)).collect();
+        let (k, m) = shard.unwrap_or((1, 1));
+        let total = hard.len() as u64 + if exhaustive { exhaustive_count(core) } else { count };
+        let kept = total / m + u64::from(total % m >= k);
+        if kept > super::cordic::MAX_VECTORS {
+            let param = if exhaustive { "exhaustive" } else { "count" };
+            bail!("invalid parameter `{param}`: {kept} vectors in this shard, over {} per file: use --shard K/M with M >= {}", super::cordic::MAX_VECTORS, total.div_ceil(super::cordic::MAX_VECTORS));
+        }
+        let mut v = Vec::with_capacity(kept as usize);
+        let mut index = 0u64;
+        let mut keep = |x: (i64, i64), v: &mut Vec<(i64, i64)>| {
+            if index % m == k - 1 {
+                v.push(x);
+            }
+            index += 1;
+        };
+        for x in hard {
+            keep(x, &mut v);
+        }
+        let half = 1i64 << (core.config().angle_bits - 1);
+        let pm = core.phi_max_raw();
+        if exhaustive {
+            for theta in -half..half {
+                for phi in -pm..=pm {
+                    keep((theta, phi), &mut v);
+                }
+            }
+        } else {
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+            for _ in 0..count {
+                let theta = rng.random_range(-half..half);
+                let phi = rng.random_range(-pm..=pm);
+                keep((theta, phi), &mut v);
+            }
+        }
+        Ok(v)
+    }
+
+    /// The vector file of given inputs, expected outputs from the golden model.
+    pub fn file(core: &Cascade, inputs: &[(i64, i64)], seed: u64) -> VectorFile {
+        let vectors = inputs
+            .iter()
+            .map(|&(t, p)| {
+                let o = core.emulate(t, p);
+                vec![t, p, o[0], o[1], o[2]]
+            })
+            .collect();
+        VectorFile { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
+    }
+}
+
 /// Golden vectors of a vector interpolator: named hard spans (the seam, the poles, antipodes,
 /// identical endpoints, one step, the longest span) then seeded random spans; one line per
 /// output vector, the span's inputs repeated on each of its steps.

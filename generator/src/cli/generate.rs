@@ -1,4 +1,5 @@
-//! `agr generate cordic` (one package) and `agr generate all` (the presets, hdl_out/).
+//! `agr generate cordic`, `cordic2d-cascade`, `vinterp`, `texture` (one package each) and
+//! `agr generate all` (the presets, hdl_out/).
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -88,6 +89,28 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = if g.name.is_none() { format!("{name}{}{}", resolve.name_suffix(), g.clock_gating.name_suffix()) } else { name };
     let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve);
     write_one(&rtl, &g.out, g.force)
+}
+
+#[derive(Args, Debug)]
+pub struct GenerateCascade {
+    #[command(flatten)]
+    pub cfg: super::CascadeArgs,
+    /// Package and top-module name (default: derived from the configuration).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Output folder: missing, empty, or a package agr wrote before (replaced).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Replace the output folder whatever it holds.
+    #[arg(long)]
+    pub force: bool,
+}
+
+pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
+    let core = g.cfg.core()?;
+    let name = g.name.clone().unwrap_or_else(|| crate::cascade_rtl::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
+    check_name(&name)?;
+    write_one(&crate::cascade_rtl::CascadeRtl { core, name }, &g.out, g.force)
 }
 
 /// `--resolve` is a choice of the pipelined core only.

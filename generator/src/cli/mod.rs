@@ -145,6 +145,9 @@ pub enum CordicCmd {
 pub enum GenerateWhat {
     /// One CORDIC package.
     Cordic(generate::GenerateCordic),
+    /// One 2D-CORDIC cascade package: the conventional 3D rotation by two 2D rotation
+    /// CORDICs in series (pipelined), the baseline to compare the 3D CORDIC with.
+    Cordic2dCascade(generate::GenerateCascade),
     /// One vector-interpolator package (DDA + pipelined CORDIC).
     Vinterp(generate::GenerateVinterp),
     /// One dual-bilinear texture filter package.
@@ -169,6 +172,8 @@ pub enum GenerateWhat {
 pub enum VectorsWhat {
     /// CORDIC golden vectors: the hard cases plus seeded random ones, or every input.
     Cordic(vectors::VectorsCordic),
+    /// 2D-CORDIC cascade golden vectors (no iters field).
+    Cordic2dCascade(vectors::VectorsCascade),
 }
 
 /// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
@@ -238,6 +243,67 @@ impl CordicArgs {
             eprintln!("agr: derived {} = {} ({})", d.param, d.value, d.why);
         }
         Ok(golden::cordic::Cordic::new(cfg)?)
+    }
+}
+
+/// The configuration of a 2D-CORDIC cascade, as flags. Given only --width, the rest is derived
+/// for a faithful (<= 1 ulp) result, as for the 3D CORDIC.
+#[derive(Args, Debug, Clone, Default)]
+pub struct CascadeArgs {
+    /// Start from a preset: paper (the 3D paper preset's W, N, G, A and rounding), accurate
+    /// (faithful at 16 bits); other flags override its values.
+    #[arg(long)]
+    pub preset: Option<Preset>,
+    /// W: output bits (Q1.(W-1)).
+    #[arg(long)]
+    pub width: Option<u32>,
+    /// N: iterations of each 2D core.
+    #[arg(long)]
+    pub iterations: Option<u32>,
+    /// G: internal guard bits.
+    #[arg(long)]
+    pub guard_bits: Option<u32>,
+    /// A: input angle bits (full scale pi).
+    #[arg(long)]
+    pub angle_bits: Option<u32>,
+    /// Extra fraction bits of the angle residual path.
+    #[arg(long)]
+    pub angle_guard_bits: Option<u32>,
+    /// Result rounding: truncate | half-up | half-even.
+    #[arg(long)]
+    pub rounding: Option<Rounding>,
+    /// Internal shift rounding: truncate | half-up.
+    #[arg(long)]
+    pub shift_rounding: Option<ShiftRounding>,
+}
+
+impl CascadeArgs {
+    pub fn params(&self) -> golden::cascade::CascadeParams {
+        golden::cascade::CascadeParams {
+            preset: self.preset,
+            width: self.width,
+            iterations: self.iterations,
+            guard_bits: self.guard_bits,
+            angle_bits: self.angle_bits,
+            angle_guard_bits: self.angle_guard_bits,
+            rounding: self.rounding,
+            shift_rounding: self.shift_rounding,
+        }
+    }
+
+    /// Only --preset given.
+    pub fn plain_preset(&self) -> Option<Preset> {
+        let p = CascadeArgs { preset: self.preset, ..Default::default() };
+        (self.params() == p.params()).then_some(self.preset).flatten()
+    }
+
+    /// Resolve and validate; prints what was derived on stderr.
+    pub fn core(&self) -> anyhow::Result<golden::cascade::Cascade> {
+        let (cfg, derived) = self.params().resolve()?;
+        for d in &derived {
+            eprintln!("agr: derived {} = {} ({})", d.param, d.value, d.why);
+        }
+        Ok(golden::cascade::Cascade::new(cfg)?)
     }
 }
 
@@ -318,6 +384,8 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
+        Command::Generate { what: GenerateWhat::Cordic2dCascade(g) } => generate::cascade(&g),
+        Command::Vectors { what: VectorsWhat::Cordic2dCascade(v) } => vectors::cascade(&v),
         Command::Generate { what: GenerateWhat::All { out, synth, force } } => generate::all(&out, synth, force),
         Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),

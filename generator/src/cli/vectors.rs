@@ -1,4 +1,4 @@
-//! `agr vectors cordic`: a golden-vector file.
+//! `agr vectors cordic` and `agr vectors cordic2d-cascade`: a golden-vector file.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -31,6 +31,27 @@ pub struct VectorsCordic {
     pub out: PathBuf,
 }
 
+#[derive(Args, Debug)]
+pub struct VectorsCascade {
+    #[command(flatten)]
+    pub cfg: super::CascadeArgs,
+    /// Random vectors after the hard cases.
+    #[arg(long, default_value_t = 10_000)]
+    pub count: u64,
+    /// Seed of the random vectors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Every input (all angle pairs) instead of random ones.
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Keep shard K of M (K/M, 1-based).
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<(u64, u64)>,
+    /// Output file (replaced atomically; `-` is standard output).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
 /// Parse `K/M` with 1 <= K <= M.
 pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
     let (k, m) = s.split_once('/').ok_or_else(|| format!("`{s}` is not K/M"))?;
@@ -48,6 +69,15 @@ pub fn cordic(v: &VectorsCordic) -> Result<ExitCode> {
     let file = vec_cordic::file(&core, &inputs, v.seed);
     file.write(&v.out)?;
     // With `--out -` the vectors are standard output: the note goes to stderr.
+    eprintln!("agr: wrote {} vectors to {}", file.vectors.len(), if v.out.as_os_str() == "-" { "standard output".into() } else { v.out.display().to_string() });
+    Ok(ExitCode::SUCCESS)
+}
+
+pub fn cascade(v: &VectorsCascade) -> Result<ExitCode> {
+    let core = v.cfg.core()?;
+    let inputs = testbench::vectors::cascade::inputs(&core, v.count, v.seed, v.exhaustive, v.shard)?;
+    let file = testbench::vectors::cascade::file(&core, &inputs, v.seed);
+    file.write(&v.out)?;
     eprintln!("agr: wrote {} vectors to {}", file.vectors.len(), if v.out.as_os_str() == "-" { "standard output".into() } else { v.out.display().to_string() });
     Ok(ExitCode::SUCCESS)
 }

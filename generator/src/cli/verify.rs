@@ -58,6 +58,8 @@ pub struct VerifyArgs {
 pub enum VerifyWhat {
     /// Verify one CORDIC configuration.
     Cordic(VerifyCordic),
+    /// Verify one 2D-CORDIC cascade (the baseline).
+    Cordic2dCascade(VerifyCascade),
     /// Verify one vector interpolator (hard spans + random spans).
     Vinterp(VerifyVinterp),
     /// Verify one dual-bilinear texture filter (hard beats + beats from a real texture, in
@@ -125,6 +127,24 @@ pub struct VerifyCordic {
     /// generate cordic --help`).
     #[arg(long)]
     pub resolve: Option<Resolve>,
+    /// Random vectors after the hard cases.
+    #[arg(long, default_value_t = 100_000)]
+    pub count: u64,
+    /// Every input instead of random ones.
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Seed of the random vectors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Run shard K of M of the vectors (K/M).
+    #[arg(long, value_parser = super::vectors::parse_shard)]
+    pub shard: Option<(u64, u64)>,
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyCascade {
+    #[command(flatten)]
+    pub cfg: super::CascadeArgs,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -221,6 +241,12 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
+        }
+        (Some(VerifyWhat::Cordic2dCascade(v)), false) => {
+            let core = v.cfg.core()?;
+            let name = crate::cascade_rtl::CascadeRtl::default_name(&core, v.cfg.plain_preset());
+            let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
+            run_all(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name }, plan), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;

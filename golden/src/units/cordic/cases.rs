@@ -13,7 +13,11 @@ pub struct HardCase {
 
 /// Named azimuths (raw) of a configuration.
 pub fn hard_thetas(core: &Cordic) -> Vec<(&'static str, i64)> {
-    let a = core.config().angle_bits;
+    named_thetas(core.config().angle_bits)
+}
+
+/// The named azimuths of A-bit binary angles (shared with the 2D cascade).
+pub fn named_thetas(a: u32) -> Vec<(&'static str, i64)> {
     let pi = 1i64 << (a - 1);
     let half = pi / 2;
     let quarter = pi / 4;
@@ -38,7 +42,12 @@ pub fn hard_thetas(core: &Cordic) -> Vec<(&'static str, i64)> {
 
 /// Named elevations (raw) of a configuration.
 pub fn hard_phis(core: &Cordic) -> Vec<(&'static str, i64)> {
-    let pm = core.phi_max_raw();
+    named_phis(core.config().angle_bits)
+}
+
+/// The named elevations of A-bit binary angles (shared with the 2D cascade).
+pub fn named_phis(a: u32) -> Vec<(&'static str, i64)> {
+    let pm = 1i64 << (a - 2);
     vec![
         ("phi=0", 0),
         ("phi=+pi/2", pm),

@@ -1,0 +1,329 @@
+//! The Verilog emitter of the 2D-CORDIC cascade (the baseline the 3D CORDIC is compared with):
+//! every module of a package, from the validated golden [`golden::cascade::Cascade`] (widths,
+//! elementary angles, prescale and the canonical digits of the z scale all come from it). The
+//! adders, shifters, angle steps and the finish are the 3D CORDIC's templates at the cascade's
+//! widths.
+
+use anyhow::Result;
+use golden::cascade::Cascade;
+use golden::cordic::Preset;
+use serde::Serialize;
+use serde_json::json;
+
+use testbench::power::{GroupRule, PowerSpec};
+
+use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+
+const TEMPLATES: &[(&str, &str)] = &[
+    ("add2", include_str!("../templates/cordic/add2.v.tera")),
+    ("shr", include_str!("../templates/cordic/shr.v.tera")),
+    ("angle", include_str!("../templates/cordic/angle.v.tera")),
+    ("finish", include_str!("../templates/cordic/finish.v.tera")),
+    ("iter", include_str!("../templates/cascade/iter.v.tera")),
+    ("cascade", include_str!("../templates/cascade/cascade.v.tera")),
+];
+
+/// What the package's modules are called in reports.
+const CORE: &str = "2D-CORDIC cascade";
+
+/// A cascade package to emit.
+#[derive(Clone, Debug)]
+pub struct CascadeRtl {
+    pub core: Cascade,
+    pub name: String,
+}
+
+#[derive(Serialize)]
+struct Stage {
+    k: u32,
+    i: u32,
+    prev: u32,
+    alpha: String,
+    has_r: bool,
+}
+
+#[derive(Serialize)]
+struct ZOp {
+    what: String,
+    t: String,
+    left: bool,
+    amount: u32,
+    first: bool,
+    acc_in: String,
+    acc: String,
+    neg: &'static str,
+}
+
+#[derive(Serialize)]
+struct AzStage {
+    k: u32,
+    i: u32,
+    prev: u32,
+    alpha: String,
+    has_r: bool,
+    valid_in: String,
+    ysrc: String,
+    zops: Vec<ZOp>,
+    acc_out: String,
+    carry_y: bool,
+}
+
+impl CascadeRtl {
+    /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
+    pub fn default_name(core: &Cascade, preset: Option<Preset>) -> String {
+        let c = core.config();
+        match preset {
+            Some(p) => format!("cordic2d_cascade_{}", p.name()),
+            None => format!("cordic2d_cascade_w{}_n{}_{}", c.width, c.iterations, &c.hash()[..6]),
+        }
+    }
+
+    /// Latency in cycles: N per core and the output stage.
+    pub fn latency(&self) -> u32 {
+        self.core.latency()
+    }
+
+    /// z-scale digits per azimuth stage: the digits spread evenly, first stages first.
+    fn digits_per_stage(&self) -> usize {
+        self.core.digits().len().div_ceil(self.core.config().iterations as usize)
+    }
+
+    /// Bits of the z shifter's amount port (holds the largest right shift).
+    fn z_shift_bits(&self) -> u32 {
+        let (f, zg) = (self.core.frac_bits(), self.core.z_guard_bits());
+        let most = self.core.digits().iter().map(|d| -d.shift(f, zg)).max().unwrap_or(0).max(1);
+        bits_for(most as u64)
+    }
+
+    fn has_right_shift(&self) -> bool {
+        let (f, zg) = (self.core.frac_bits(), self.core.z_guard_bits());
+        self.core.digits().iter().any(|d| d.shift(f, zg) < 0)
+    }
+
+    fn derived(&self) -> Vec<(&'static str, String)> {
+        let c = &self.core;
+        let b = c.bound();
+        let digits: Vec<String> = c.digits().iter().map(|d| format!("{}2^{}", if d.neg { "-" } else { "+" }, d.exp as i64 - c.frac_bits() as i64)).collect();
+        vec![
+            ("arch", "pipelined".into()),
+            ("config-hash", c.config().hash()),
+            ("frac-bits", c.frac_bits().to_string()),
+            ("state-bits", c.state_bits().to_string()),
+            ("residual-bits", c.residual_bits().to_string()),
+            ("z-bits", format!("{} ({} z guard bits)", c.z_bits(), c.z_guard_bits())),
+            ("prescale c0", format!("{} (x 2^-{})", c.c0(), c.frac_bits())),
+            ("z scale K", format!("{} (x 2^-{}) = {}", c.z_scale(), c.frac_bits(), digits.join(" "))),
+            ("latency", format!("{} cycles", self.latency())),
+            ("error bound (ulps)", format!("{:.3}", b.ulps)),
+        ]
+    }
+
+    fn context(&self) -> tera::Context {
+        let core = &self.core;
+        let c = core.config();
+        let n = core.state_bits();
+        let rb = core.residual_bits();
+        let nz = core.z_bits();
+        let zg = core.z_guard_bits();
+        let g = c.guard_bits;
+        let kb = bits_for((c.iterations - 1).max(1) as u64);
+        let mut ctx = tera::Context::new();
+        ctx.insert("m", &self.name);
+        ctx.insert("n", &n);
+        ctx.insert("n1", &(n - 1));
+        ctx.insert("nz", &nz);
+        ctx.insert("nz1", &(nz - 1));
+        ctx.insert("zg", &zg);
+        ctx.insert("rb", &rb);
+        ctx.insert("rb1", &(rb - 1));
+        ctx.insert("a", &c.angle_bits);
+        ctx.insert("a1", &(c.angle_bits - 1));
+        ctx.insert("w", &c.width);
+        ctx.insert("g", &g);
+        ctx.insert("ga", &c.angle_guard_bits);
+        ctx.insert("frac", &core.frac_bits());
+        ctx.insert("n_iter", &c.iterations);
+        ctx.insert("kb", &kb);
+        ctx.insert("kb1", &(kb - 1));
+        ctx.insert("kbz", &self.z_shift_bits());
+        ctx.insert("adder", "tree");
+        ctx.insert("add2_what", "of the 2D iterations");
+        ctx.insert("redundant", &false);
+        ctx.insert("rounding", c.rounding.name());
+        ctx.insert("shift_rounding", c.shift_rounding.name());
+        ctx.insert("latency", &self.latency());
+        ctx.insert("c0", &core.c0());
+        ctx.insert("c0_hex", &hex_literal(core.c0(), n));
+        ctx.insert("neg_c0_hex", &hex_literal(-core.c0(), n));
+        ctx.insert("m_scale", &core.z_scale());
+        ctx.insert("digits", core.digits());
+        let alpha = |i: u32| hex_literal(core.alpha()[i as usize], rb);
+        ctx.insert("alpha0", &alpha(0));
+        let nn = c.iterations;
+        let elev: Vec<Stage> = (2..=nn).map(|k| Stage { k, i: k - 1, prev: k - 1, alpha: alpha(k - 1), has_r: k < nn }).collect();
+        ctx.insert("elev", &elev);
+        // The z terms, spread over the azimuth stages.
+        let (f, per) = (core.frac_bits(), self.digits_per_stage());
+        let digits = core.digits();
+        let mut azim = Vec::new();
+        let mut acc_prev = String::new();
+        for k in 1..=nn {
+            let lo = ((k - 1) as usize * per).min(digits.len());
+            let hi = (k as usize * per).min(digits.len());
+            let ysrc = if k == 1 { format!("e{nn}_y") } else { format!("z{}_y", k - 1) };
+            let mut zops = Vec::new();
+            for (j, d) in digits.iter().enumerate().take(hi).skip(lo) {
+                let s = d.shift(f, zg);
+                let acc = format!("zacc{j}");
+                zops.push(ZOp {
+                    what: format!("{}2^{}", if d.neg { "-" } else { "+" }, d.exp as i64 - f as i64),
+                    t: format!("zt{j}"),
+                    left: s >= 0,
+                    amount: s.unsigned_abs() as u32,
+                    first: j == 0,
+                    acc_in: acc_prev.clone(),
+                    acc: acc.clone(),
+                    neg: if d.neg { "1'b1" } else { "1'b0" },
+                });
+                acc_prev = acc;
+            }
+            let acc_out = if zops.is_empty() { format!("z{}_acc", k - 1) } else { acc_prev.clone() };
+            // Later stages read the accumulator from this stage's register.
+            acc_prev = format!("z{k}_acc");
+            azim.push(AzStage {
+                k,
+                i: k - 1,
+                prev: k - 1,
+                alpha: alpha(k - 1),
+                has_r: k < nn,
+                valid_in: if k == 1 { format!("e{nn}_valid") } else { format!("a{}_valid", k - 1) },
+                ysrc,
+                zops,
+                acc_out,
+                carry_y: hi < digits.len(),
+            });
+        }
+        ctx.insert("azim", &azim);
+        ctx
+    }
+
+    /// The finish template's variables at a word width `bits` dropping `drop` bits.
+    fn finish_ctx(&self, ctx: &mut tera::Context, bits: u32, drop: u32) {
+        let w = self.core.config().width;
+        let qb = bits + 1 - drop;
+        ctx.insert("n", &bits);
+        ctx.insert("n1", &(bits - 1));
+        ctx.insert("g", &drop);
+        ctx.insert("frac", &(self.core.frac_bits() + bits - self.core.state_bits()));
+        ctx.insert("qb1", &(qb - 1));
+        ctx.insert("sat_max", &hex_literal((1i64 << (w - 1)) - 1, qb));
+        ctx.insert("sat_min", &hex_literal(-(1i64 << (w - 1)), qb));
+        ctx.insert("max_hex", &format!("{:x}", (1u64 << (w - 1)) - 1));
+        ctx.insert("min_hex", &format!("{:x}", 1u64 << (w - 1)));
+    }
+
+    /// How the power flow splits the cascade: the elevation core, the azimuth core, the z
+    /// scaling and the output stage.
+    pub fn power_spec(&self) -> PowerSpec {
+        let n = self.core.config().iterations;
+        let g = |name: &str, prefixes: Vec<String>| GroupRule { name: name.into(), prefixes, frontend: false };
+        let per_stage = |core: &str, fixed: &[&str]| -> Vec<String> {
+            let mut v: Vec<String> = fixed.iter().map(|p| p.to_string()).collect();
+            for k in 1..=n {
+                v.extend([format!("{core}{k}_"), format!("u_{core}{k}."), format!("u_{core}{k}"), format!("x_{core}{k}"), format!("y_{core}{k}"), format!("r_{core}{k}")]);
+            }
+            v
+        };
+        let mut z: Vec<String> = vec!["u_zt".into(), "u_zacc".into(), "zy_".into(), "zt".into(), "zacc".into()];
+        for k in 1..=n {
+            z.push(format!("z{k}_"));
+        }
+        PowerSpec {
+            keep: vec![format!("{}_finish", self.name), format!("{}_finish_z", self.name), format!("{}_iter", self.name)],
+            groups: vec![
+                g("elevation core", per_stage("e", &["phi_r", "d_e1"])),
+                g("azimuth core", per_stage("a", &["coarse", "th_r", "d_a1", "neg_y_a1"])),
+                g("z scaling", z),
+                g("finish and output", ["u_fin_", "f_", "x", "y", "z", "out_valid"].iter().map(|p| p.to_string()).collect()),
+            ],
+            unit: "vector".into(),
+        }
+    }
+}
+
+impl Emitter for CascadeRtl {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        let t = templates(TEMPLATES)?;
+        let params = self.core.config().parameters();
+        let derived = self.derived();
+        let base = self.context();
+        let mut files = Vec::new();
+        let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
+            ctx.insert("header", &verilog_header(&module, CORE, &params, &derived));
+            ctx.insert("footer", VERILOG_FOOTER);
+            let mut text = render(&t, tpl, ctx)?;
+            if !text.ends_with('\n') {
+                text.push('\n');
+            }
+            files.push(GeneratedFile { path: format!("{module}.v"), contents: text });
+            Ok(())
+        };
+        let m = &self.name;
+        let (n, nz) = (self.core.state_bits(), self.core.z_bits());
+        for (tpl, sfx) in [("shr", ""), ("add2", ""), ("angle", ""), ("iter", "")] {
+            emit(tpl, format!("{m}_{tpl}{sfx}"), &mut base.clone())?;
+        }
+        // The z word's shifter and adder: the same templates at its width.
+        let mut zctx = base.clone();
+        zctx.insert("sfx", "_z");
+        zctx.insert("n", &nz);
+        zctx.insert("n1", &(nz - 1));
+        zctx.insert("add2_what", "of the z scaling (shift-add by the digits of K)");
+        if self.has_right_shift() {
+            let kbz = self.z_shift_bits();
+            zctx.insert("kb", &kbz);
+            zctx.insert("kb1", &(kbz - 1));
+            emit("shr", format!("{m}_shr_z"), &mut zctx.clone())?;
+        }
+        if self.core.digits().len() > 1 {
+            emit("add2", format!("{m}_add2_z"), &mut zctx.clone())?;
+        }
+        let mut fctx = base.clone();
+        self.finish_ctx(&mut fctx, n, self.core.config().guard_bits);
+        emit("finish", format!("{m}_finish"), &mut fctx)?;
+        let mut fz = base.clone();
+        fz.insert("sfx", "_z");
+        self.finish_ctx(&mut fz, nz, self.core.config().guard_bits + self.core.z_guard_bits());
+        emit("finish", format!("{m}_finish_z"), &mut fz)?;
+        emit("cascade", m.clone(), &mut base.clone())?;
+        Ok(files)
+    }
+
+    fn params_json(&self) -> Result<serde_json::Value> {
+        let core = &self.core;
+        let c = core.config();
+        Ok(json!({
+            "generator": GENERATOR,
+            "core": "cascade",
+            "name": self.name,
+            "top": self.name,
+            "arch": "pipelined",
+            "config": c,
+            "config_hash": c.hash(),
+            "derived": core.derived_values(),
+            "ports": {
+                "inputs": {"clk": 1, "rst": 1, "ce": 1, "in_valid": 1, "theta": c.angle_bits, "phi": c.angle_bits},
+                "outputs": {"out_valid": 1, "x": c.width, "y": c.width, "z": c.width},
+            },
+            "latency": self.latency(),
+            "cycles_per_vector": "1",
+            "error_bound": [core.bound()],
+            "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
+            "power": self.power_spec(),
+        }))
+    }
+}

@@ -1,0 +1,9 @@
+cordic2d_cascade_accurate_shr.v
+cordic2d_cascade_accurate_add2.v
+cordic2d_cascade_accurate_angle.v
+cordic2d_cascade_accurate_iter.v
+cordic2d_cascade_accurate_shr_z.v
+cordic2d_cascade_accurate_add2_z.v
+cordic2d_cascade_accurate_finish.v
+cordic2d_cascade_accurate_finish_z.v
+cordic2d_cascade_accurate.v
