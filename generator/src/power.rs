@@ -77,6 +77,36 @@ pub fn cordic_workloads(pkg: &Package, count: u64, seed: u64, activity: Activity
     Ok(out)
 }
 
+/// The golden core of a 2D-CORDIC cascade package, from its params.json.
+pub fn package_cascade(pkg: &Package) -> Result<golden::cascade::Cascade> {
+    let cfg: golden::cascade::CascadeConfig = serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?)
+        .with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))?;
+    Ok(golden::cascade::Cascade::new(cfg)?)
+}
+
+/// The one workload of a cascade package (it has no runtime modes: every vector runs N
+/// iterations in each core): `count` vectors.
+pub fn cascade_workloads(pkg: &Package, count: u64, seed: u64, activity: Activity, dir: &Path) -> Result<Vec<Workload>> {
+    if count == 0 {
+        bail!("invalid parameter `vectors`: 0");
+    }
+    let core = package_cascade(pkg)?;
+    let c = core.config();
+    let half = 1i64 << (c.angle_bits - 1);
+    let pm = core.phi_max_raw();
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let inputs: Vec<(i64, i64)> = (0..count)
+        .map(|_| match activity {
+            Activity::Random => (rng.random_range(-half..half), rng.random_range(-pm..=pm)),
+            Activity::Zero => (0, 0),
+        })
+        .collect();
+    let path = dir.join(format!("{}-{}-{count}-{seed}.hex", pkg.name, match activity { Activity::Random => "random", Activity::Zero => "zero" }));
+    testbench::vectors::cascade::file(&core, &inputs, seed).write(&path)?;
+    Ok(vec![Workload { label: format!("{} + {} iterations", c.iterations, c.iterations), iters: None, path, outputs: count, dvs: false, macs: None }])
+}
+
 /// The golden filter unit of a texture package, from its params.json.
 pub fn package_filter(pkg: &Package) -> Result<golden::texture::FilterUnit> {
     let cfg: golden::texture::FilterConfig = serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?)

@@ -37,6 +37,7 @@ pub const POWER_PRESETS: &[&str] = &[
     "cordic_paper_iterative",
     "cordic_paper_pipelined_cg",
     "cordic_paper_iterative_cg",
+    "cordic2d_cascade_paper",
     "texture_paper",
     "texture_paper_reduced",
 ];

@@ -167,3 +167,50 @@ fn report_accuracy_places_on_ecp5_and_marks_the_latency_front() {
     let o = run(&["report", "accuracy", "--width", "4", "--no-synth", "--ecp5"], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`ecp5`"));
 }
+
+/// `report compare`: a 3D CORDIC and the cascade of its width, placed on ECP5 and measured at
+/// gate level; every figure follows from the parts the other reports measure (latency in ns
+/// from the cycles and the Fmax, the ratios from the rows), the measured error stays within
+/// each bound, and a package of another kind is refused, naming the parameter.
+#[test]
+fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
+    let d = scratch("report-compare");
+    let (p3, p2) = (d.join("p3"), d.join("p2"));
+    let o = run(&["generate", "cordic", "--width", "6", "--rom-iterations", "2", "--modes", "4,6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--out", p3.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(&["generate", "cordic2d-cascade", "--width", "6", "--out", p2.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let build = d.join("build");
+    let pb = d.join("power");
+    let v = json(&["report", "compare", "--package", p3.to_str().unwrap(), "--package", p2.to_str().unwrap(), "--vectors", "60", "--samples", "2000",
+        "--build", build.to_str().unwrap(), "--power-build", pb.to_str().unwrap(), "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    // Two modes of the 3D core, one row of the cascade.
+    assert_eq!(rows.len(), 3, "{v}");
+    for r in rows {
+        let f = r["fmax_mhz"].as_f64().unwrap();
+        assert!(f > 20.0 && f < 500.0, "{r}");
+        let lat = r["latency_cycles"].as_f64().unwrap();
+        assert!((r["latency_ns"].as_f64().unwrap() - lat * 1e3 / f).abs() < 1e-9, "{r}");
+        assert!(r["measured_ulps"].as_f64().unwrap() <= r["bound_ulps"].as_f64().unwrap(), "{r}");
+        assert!(r["pj_per_vector"].as_f64().unwrap() > 0.0 && r["total_lut4"].as_u64().unwrap() > 0, "{r}");
+    }
+    let cascade = rows.iter().find(|r| r["design"] == "2D-CORDIC cascade").unwrap();
+    let n = cascade["iters"].as_u64().unwrap();
+    assert_eq!(cascade["latency_cycles"].as_u64(), Some(2 * n + 1));
+    // The lower mode of the 3D core costs less energy than its full mode (fewer stages switch).
+    let e = |iters: u64| rows.iter().find(|r| r["iters"] == iters && r["design"] != "2D-CORDIC cascade").unwrap()["pj_per_vector"].as_f64().unwrap();
+    assert!(e(4) < e(6), "{v}");
+    for x in v["ratios_to_baseline"].as_array().unwrap() {
+        let r = rows.iter().find(|r| r["mode"] == x["mode"] && r["package"] == x["package"]).unwrap();
+        let q = r["pj_per_vector"].as_f64().unwrap() / cascade["pj_per_vector"].as_f64().unwrap();
+        assert!((x["energy"].as_f64().unwrap() - q).abs() < 1e-12, "{x}");
+        let q = r["latency_ns"].as_f64().unwrap() / cascade["latency_ns"].as_f64().unwrap();
+        assert!((x["latency_ns"].as_f64().unwrap() - q).abs() < 1e-12, "{x}");
+    }
+    // A texture package is not a rotation.
+    let t = d.join("t");
+    assert!(run(&["generate", "texture", "--preset", "paper", "--out", t.to_str().unwrap()], None).status.success());
+    let o = run(&["report", "compare", "--package", t.to_str().unwrap(), "--no-ecp5", "--no-power"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`package`"), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -14,6 +14,7 @@ mod plot;
 mod hvp;
 mod render;
 mod report_accuracy;
+mod report_compare;
 mod report_power;
 mod report_shading;
 mod report_unit_energy;
@@ -88,6 +89,9 @@ pub enum ReportWhat {
     /// What accuracy costs: error, cycles, golden-model time, area and teapot PSNR against
     /// iterations (or guard bits, adder, ROM depth, runtime iterations).
     Accuracy(report_accuracy::ReportAccuracy),
+    /// The 3D CORDIC beside the conventional 2D-CORDIC cascade of its width: error, ECP5 area
+    /// and Fmax, latency (cycles, ns), throughput and gate-level energy per vector per mode.
+    Compare(report_compare::ReportCompare),
     /// Yosys (and nextpnr-ice40 when installed) results of every package in hdl_out/.
     Synth(report_synth::ReportSynth),
     /// Gate-level energy per vector of CORDIC packages in each runtime mode (Yosys onto a
@@ -377,6 +381,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Report { what: ReportWhat::ShadingPower(r) } => report_shading::report(&r),
         Command::Report { what: ReportWhat::Accuracy(r) } => report_accuracy::report(&r),
         Command::Report { what: ReportWhat::Synth(r) } => report_synth::report(&r),
+        Command::Report { what: ReportWhat::Compare(r) } => report_compare::report(&r),
         Command::Report { what: ReportWhat::Power(r) } => report_power::report(&r),
         Command::Report { what: ReportWhat::UnitEnergy(r) } => report_unit_energy::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),

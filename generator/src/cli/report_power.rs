@@ -16,7 +16,7 @@ use testbench::power::CATEGORIES;
 
 use super::plot::{draw, Panel, Series};
 use super::table::{Format, Table};
-use crate::power::{categories_per_vector, cordic_workloads, measure, texture_workloads, Activity, PackagePower, PAPER_TABLE_3};
+use crate::power::{cascade_workloads, categories_per_vector, cordic_workloads, measure, texture_workloads, Activity, PackagePower, PAPER_TABLE_3};
 
 /// The paper's Table 4 fit (NOTES.md): energy of one bilinear and one trilinear computation,
 /// 1e-5 mW units, at the full supply; the DVS mode scales the bilinear one by (1.6 / 2.5)^2.
@@ -25,9 +25,9 @@ pub const DVS_FACTOR: f64 = 0.4096;
 
 #[derive(Args, Debug)]
 pub struct ReportPower {
-    /// Package folders to measure, CORDIC or texture (default: the paper presets in hdl_out/:
-    /// both CORDIC architectures without and with clock gating, texture_paper and
-    /// texture_paper_reduced).
+    /// Package folders to measure, CORDIC, cascade or texture (default: the paper presets in
+    /// hdl_out/: both CORDIC architectures without and with clock gating, the paper-width
+    /// 2D-CORDIC cascade beside them, texture_paper and texture_paper_reduced).
     #[arg(long = "package")]
     pub packages: Vec<PathBuf>,
     /// The texture the texture units' beats sample (default: astronaut.png of ../shared/data).
@@ -124,6 +124,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 };
                 texture_workloads(&pkg, &tex, a.vectors, a.seed, &work.join("vectors"))?
             }
+            ("cascade", None) => cascade_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
             (_, None) => cordic_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
         };
         let r = measure(&pkg, &liberty, &work, &workloads, &progress)?;

@@ -1,0 +1,288 @@
+//! `agr report compare`: the paper's 3D CORDIC beside the conventional baseline, a 2D-CORDIC
+//! cascade of the same width: error (bound and measured against f64), area and Fmax on ECP5
+//! (behind input registers), latency in cycles and ns, throughput, and gate-level energy per
+//! vector on the OSU 0.18 um cells, per runtime mode; then the 3D core's ratios to the cascade
+//! of its width. What a user needs before choosing the paper's design. Synthesis and place and
+//! route are [`super::report_synth`]'s (cached by source hash under its build folder), energy is
+//! [`crate::power`]'s.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use rand::{Rng, SeedableRng};
+use testbench::package::Package;
+
+use super::report_synth::{package_timing, synth_package, Ecp5Args};
+use super::table::{Format, Table};
+use crate::power::{cascade_workloads, cordic_workloads, measure, package_cascade, package_core, Activity};
+
+/// The packages compared by default: the paper and accurate pipelined cores of hdl_out/ and
+/// the cascades of their widths.
+pub const DEFAULT_PACKAGES: &[&str] = &["cordic_paper_pipelined", "cordic2d_cascade_paper", "cordic_accurate_pipelined", "cordic2d_cascade_accurate"];
+
+#[derive(Args, Debug)]
+pub struct ReportCompare {
+    /// Package folders (CORDIC or cascade; repeatable). Default: hdl_out/ cordic_paper_pipelined,
+    /// cordic2d_cascade_paper, cordic_accurate_pipelined, cordic2d_cascade_accurate.
+    #[arg(long = "package")]
+    pub packages: Vec<PathBuf>,
+    /// Random inputs of the measured error, after the hard cases (per mode).
+    #[arg(long, default_value_t = 200_000)]
+    pub samples: u64,
+    /// Vectors of each gate-level energy run (per mode).
+    #[arg(long, default_value_t = 500)]
+    pub vectors: u64,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Skip the ECP5 place and route (area and time columns stay empty).
+    #[arg(long)]
+    pub no_ecp5: bool,
+    /// Skip the gate-level energy runs.
+    #[arg(long)]
+    pub no_power: bool,
+    #[command(flatten)]
+    pub ecp5: Ecp5Args,
+    /// Liberty file of the energy runs (default: the OSU 0.18 um library, or $AGR_LIBERTY).
+    #[arg(long)]
+    pub liberty: Option<PathBuf>,
+    /// Work folder of the synthesis and place and route (shared with `agr report synth`).
+    #[arg(long, default_value = "build/report-synth")]
+    pub build: PathBuf,
+    /// Work folder of the energy runs.
+    #[arg(long, default_value = "build/report-power")]
+    pub power_build: PathBuf,
+    #[arg(long, value_enum, default_value = "md")]
+    pub format: Format,
+}
+
+/// One row: a package in one mode.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Row {
+    pub package: String,
+    pub design: String,
+    pub width: u32,
+    pub mode: String,
+    /// Iterations of the mode (the cascade: N of each core).
+    pub iters: u32,
+    pub bound_ulps: f64,
+    pub measured_ulps: f64,
+    pub total_lut4: Option<u64>,
+    pub ff: Option<u64>,
+    pub bram: Option<u64>,
+    pub dsp: Option<u64>,
+    pub fmax_mhz: Option<f64>,
+    pub latency_cycles: u64,
+    pub cycles_per_vector: u64,
+    pub latency_ns: Option<f64>,
+    pub mvectors_per_second: Option<f64>,
+    pub pj_per_vector: Option<f64>,
+}
+
+/// Largest error (ulps, binary angles) of a 3D CORDIC package at `iters` over its hard cases
+/// and `samples` seeded random inputs.
+fn cordic_error(core: &golden::cordic::Cordic, iters: u32, samples: u64, seed: u64) -> f64 {
+    let mut st = golden::cordic::reference::ErrorStats::default();
+    for h in golden::cordic::cases::hard_cases(core).into_iter().filter(|h| h.input.iters == iters) {
+        st.add(core, h.input.theta, h.input.phi, iters);
+    }
+    let half = 1i64 << (core.config().angle_bits - 1);
+    let pm = core.phi_max_raw();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for _ in 0..samples {
+        st.add(core, rng.random_range(-half..half), rng.random_range(-pm..=pm), iters);
+    }
+    st.max
+}
+
+fn cascade_error(core: &golden::cascade::Cascade, samples: u64, seed: u64) -> f64 {
+    let mut worst = core.hard_cases().iter().map(|&(_, t, p)| core.error_ulps(t, p)).fold(0.0, f64::max);
+    let half = 1i64 << (core.config().angle_bits - 1);
+    let pm = core.phi_max_raw();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    for _ in 0..samples {
+        worst = worst.max(core.error_ulps(rng.random_range(-half..half), rng.random_range(-pm..=pm)));
+    }
+    worst
+}
+
+pub fn report(a: &ReportCompare) -> Result<ExitCode> {
+    let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
+    testbench::ecp5::device(&a.ecp5.ecp5_device)?;
+    let ecp5 = if a.no_ecp5 {
+        None
+    } else {
+        testbench::ecp5::require()?;
+        Some(&a.ecp5)
+    };
+    let liberty = if a.no_power { None } else { Some(super::report_power::liberty(&a.liberty)?) };
+    let progress = super::report_power::stage_progress(Instant::now());
+    let mut rows = Vec::new();
+    for d in &dirs {
+        let pkg = Package::open(d)?;
+        if pkg.core != "cordic" && pkg.core != "cascade" {
+            bail!("invalid parameter `package`: {} is a `{}` package; compare takes CORDIC and cascade packages", d.display(), pkg.core);
+        }
+        progress(&format!("{}: synthesis{}", pkg.name, if ecp5.is_some() { " and ECP5 place and route" } else { "" }));
+        let synth = synth_package(&pkg, &a.build.join(&pkg.name), false, false, ecp5).with_context(|| pkg.name.clone())?;
+        let (lat, per_full) = package_timing(&pkg)?;
+        let work = a.power_build.join(&pkg.name);
+        let power = match &liberty {
+            Some(lib) => {
+                let w = if pkg.core == "cascade" {
+                    cascade_workloads(&pkg, a.vectors, a.seed, Activity::Random, &work.join("vectors"))?
+                } else {
+                    cordic_workloads(&pkg, a.vectors, a.seed, Activity::Random, &work.join("vectors"))?
+                };
+                Some(measure(&pkg, lib, &work, &w, &progress)?)
+            }
+            None => None,
+        };
+        // A cached ECP5 result is not shown when the run skips ECP5 (the header says skipped).
+        let e = if ecp5.is_some() { synth.ecp5.as_ref() } else { None };
+        let fmax = e.and_then(|e| e.fmax_mhz);
+        // (mode label, iterations, bound, measured, cycles per vector, pJ per vector)
+        let mut modes: Vec<(String, u32, f64, f64, u64, Option<f64>)> = Vec::new();
+        let design;
+        let width;
+        if pkg.core == "cascade" {
+            let core = package_cascade(&pkg)?;
+            let c = core.config();
+            design = "2D-CORDIC cascade".to_string();
+            width = c.width;
+            let pj = power.as_ref().and_then(|p| p.modes.first()).map(|m| m.per_vector().0);
+            progress(&format!("{}: error against f64", pkg.name));
+            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, cascade_error(&core, a.samples, a.seed), per_full, pj));
+        } else {
+            let core = package_core(&pkg)?;
+            let c = core.config();
+            let arch = pkg.params["arch"].as_str().unwrap_or("");
+            design = format!("3D CORDIC, {arch}, {}, R = {}", c.adder, c.rom_iterations);
+            width = c.width;
+            progress(&format!("{}: error against f64", pkg.name));
+            for &m in c.modes.iter().rev() {
+                let pj = power.as_ref().and_then(|p| p.modes.iter().find(|x| x.iters == Some(m))).map(|x| x.per_vector().0);
+                // An iterative core takes fewer cycles per vector in a lower mode.
+                let per = if arch == "iterative" { (m - c.rom_iterations + 1) as u64 } else { per_full };
+                modes.push((format!("{m} iterations"), m, core.bound(m).ulps, cordic_error(&core, m, a.samples, a.seed), per, pj));
+            }
+        }
+        for (mode, iters, bound, measured, per, pj) in modes {
+            rows.push(Row {
+                package: pkg.name.clone(),
+                design: design.clone(),
+                width,
+                mode,
+                iters,
+                bound_ulps: bound,
+                measured_ulps: measured,
+                total_lut4: e.map(|e| e.total_lut4()),
+                ff: e.map(|e| e.ff),
+                bram: e.map(|e| e.bram),
+                dsp: e.map(|e| e.dsp),
+                fmax_mhz: fmax,
+                latency_cycles: lat,
+                cycles_per_vector: per,
+                latency_ns: fmax.map(|f| lat as f64 * 1e3 / f),
+                mvectors_per_second: fmax.map(|f| f / per as f64),
+                pj_per_vector: pj,
+            });
+        }
+    }
+    eprintln!();
+    // The 3D rows against the cascade of their width at its full iterations.
+    let ratio = |x: Option<f64>, y: Option<f64>| -> Option<f64> { Some(x? / y?).filter(|r| r.is_finite()) };
+    let mut ratios = Vec::new();
+    for r in rows.iter().filter(|r| !r.design.starts_with("2D")) {
+        if let Some(b) = rows.iter().find(|b| b.design.starts_with("2D") && b.width == r.width) {
+            ratios.push((
+                r.clone(),
+                b.package.clone(),
+                ratio(r.total_lut4.map(|v| v as f64), b.total_lut4.map(|v| v as f64)),
+                ratio(r.latency_ns, b.latency_ns),
+                ratio(r.mvectors_per_second, b.mvectors_per_second),
+                ratio(r.pj_per_vector, b.pj_per_vector),
+            ));
+        }
+    }
+    let f2 = |v: Option<f64>, d: usize| v.map(|v| format!("{v:.d$}")).unwrap_or_else(|| "-".into());
+    let u = |v: Option<u64>| v.map(|v| v.to_string()).unwrap_or_else(|| "-".into());
+    match a.format {
+        Format::Json => {
+            let v: Vec<serde_json::Value> = ratios
+                .iter()
+                .map(|(r, b, l, t, th, e)| serde_json::json!({"package": r.package, "mode": r.mode, "baseline": b, "lut4": l, "latency_ns": t, "throughput": th, "energy": e}))
+                .collect();
+            println!("{}", serde_json::to_string_pretty(&serde_json::json!({"rows": rows, "ratios_to_baseline": v}))?);
+        }
+        f => {
+            let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)"];
+            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector"];
+            let mut t = Table::with_csv(&md_head, &csv_head);
+            for r in &rows {
+                let opt = |v: Option<f64>, d: usize| v.map(|v| format!("{v:.d$}")).unwrap_or_default();
+                let ou = |v: Option<u64>| v.map(|v| v.to_string()).unwrap_or_default();
+                t.push2(
+                    vec![
+                        r.package.clone(),
+                        r.design.clone(),
+                        r.width.to_string(),
+                        r.mode.clone(),
+                        format!("{:.3}", r.bound_ulps),
+                        format!("{:.3}", r.measured_ulps),
+                        u(r.total_lut4),
+                        u(r.ff),
+                        u(r.bram),
+                        u(r.dsp),
+                        f2(r.fmax_mhz, 1),
+                        format!("{} / {}", r.latency_cycles, f2(r.latency_ns, 1)),
+                        f2(r.mvectors_per_second, 1),
+                        f2(r.pj_per_vector, 1),
+                    ],
+                    vec![
+                        r.package.clone(),
+                        r.design.clone(),
+                        r.width.to_string(),
+                        r.mode.clone(),
+                        r.iters.to_string(),
+                        format!("{:.4}", r.bound_ulps),
+                        format!("{:.4}", r.measured_ulps),
+                        ou(r.total_lut4),
+                        ou(r.ff),
+                        ou(r.bram),
+                        ou(r.dsp),
+                        opt(r.fmax_mhz, 1),
+                        r.latency_cycles.to_string(),
+                        r.cycles_per_vector.to_string(),
+                        opt(r.latency_ns, 2),
+                        opt(r.mvectors_per_second, 3),
+                        opt(r.pj_per_vector, 2),
+                    ],
+                );
+            }
+            if f == Format::Csv {
+                print!("{}", t.csv());
+                return Ok(ExitCode::SUCCESS);
+            }
+            println!(
+                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over the hard cases and {} seeded random inputs. Area and time: ECP5 {} behind input registers (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
+                a.samples,
+                if a.no_ecp5 { "(skipped)".to_string() } else { format!("{}, seed {}", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
+                a.vectors,
+                liberty.as_ref().map(|l| format!(" on {}", l.display())).unwrap_or_else(|| " (skipped)".into())
+            );
+            print!("{}", t.md());
+            if !ratios.is_empty() {
+                let mut rt = Table::new(&["3D package", "mode", "baseline", "LUT4", "latency (ns)", "throughput", "energy per vector"]);
+                for (r, b, l, lat, th, e) in &ratios {
+                    rt.push(vec![r.package.clone(), r.mode.clone(), b.clone(), f2(*l, 2), f2(*lat, 2), f2(*th, 2), f2(*e, 2)]);
+                }
+                println!("\nThe 3D CORDIC as a multiple of the cascade of its width (below 1 is better for LUT4, latency and energy, above 1 for throughput):\n");
+                print!("{}", rt.md());
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
