@@ -201,7 +201,8 @@ pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &
     if let Some(r) = cached.filter(|r| r.routed_on(dev, seed)) {
         return Ok(r);
     }
-    let r = testbench::ecp5::place_route(&name, &name, &paths, &dir.join("ecp5"), dev, seed)?;
+    let rules = CordicRtl::new(core.clone(), arch, name.clone()).power_spec().groups;
+    let r = testbench::ecp5::place_route(&name, &name, &paths, &dir.join("ecp5"), dev, seed, &rules)?;
     testbench::files::write_atomic(&cache, serde_json::to_string_pretty(&r)?.as_bytes())?;
     Ok(r)
 }

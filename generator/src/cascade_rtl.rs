@@ -234,7 +234,10 @@ impl CascadeRtl {
             }
             v
         };
-        let mut z: Vec<String> = vec!["u_zt".into(), "u_zacc".into(), "zy_".into(), "zt".into(), "zacc".into()];
+        let mut z: Vec<String> = vec!["zy_".into()];
+        for j in 0..self.core.digits().len() {
+            z.extend([format!("zt{j}"), format!("u_zt{j}."), format!("zacc{j}"), format!("u_zacc{j}.")]);
+        }
         for k in 1..=n {
             z.push(format!("z{k}_"));
         }

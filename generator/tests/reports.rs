@@ -125,6 +125,21 @@ fn report_synth_reads_yosys_nextpnr_ice40_and_ecp5() {
     let f5 = e["fmax_mhz"].as_f64().unwrap();
     assert!(f5 > 20.0 && f5 < 500.0, "{f5}");
     assert!(e["lut4"].as_u64().unwrap() > 0 && e["carry"].as_u64().unwrap() > 0, "{e}");
+    // Every cell is in one part: the parts add up to the totals, and the named parts are the
+    // package's power groups (the input registers apart).
+    let parts = e["parts"].as_array().unwrap();
+    for k in ["lut4", "carry", "ff", "bram", "dsp"] {
+        assert_eq!(parts.iter().map(|p| p[k].as_u64().unwrap()).sum::<u64>(), e[k].as_u64().unwrap(), "{k}: {e}");
+    }
+    assert!(parts.iter().any(|p| p["part"] == "iteration stage" && p["carry"].as_u64().unwrap() > 0), "{e}");
+    assert!(parts.iter().any(|p| p["part"] == "input registers" && p["ff"].as_u64() == e["input_register_bits"].as_u64()), "{e}");
+    // The critical path is the clock's period at the achieved frequency, split into logic and
+    // routing, through named parts.
+    let cp = &e["critical_path"];
+    let delay = cp["delay_ns"].as_f64().unwrap();
+    assert!((cp["logic_ns"].as_f64().unwrap() + cp["routing_ns"].as_f64().unwrap() - delay).abs() < 1e-9, "{cp}");
+    assert!(delay <= 1e3 / f5 + 1e-6 && delay > 0.5 * 1e3 / f5, "{cp} at {f5} MHz");
+    assert!(!cp["through"].as_array().unwrap().is_empty() && cp["from"].as_str().is_some_and(|s| !s.is_empty()), "{cp}");
     let params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(pkg.join("params.json")).unwrap()).unwrap();
     let (a, ib, n) = (params["config"]["angle_bits"].as_u64().unwrap(), params["derived"]["iters_bits"].as_u64().unwrap(), params["config"]["iterations"].as_u64().unwrap());
     // rst, ce, start, theta, phi, iters; clk is not registered.

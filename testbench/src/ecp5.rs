@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use crate::power::netlist::{group_of, GroupRule};
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +78,48 @@ pub struct Ecp5Report {
     pub outcome: String,
     /// Time of synthesis and place and route, s.
     pub seconds: f64,
+    /// Where the cells go, per part of the design (the package's power groups).
+    #[serde(default)]
+    pub parts: Vec<PartUse>,
+    /// nextpnr's critical path of the slowest clock, when it routed.
+    #[serde(default)]
+    pub critical_path: Option<CriticalPath>,
+}
+
+/// The cells of one part of the design on ECP5.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct PartUse {
+    pub part: String,
+    pub lut4: u64,
+    pub carry: u64,
+    pub ff: u64,
+    pub bram: u64,
+    pub dsp: u64,
+}
+
+impl PartUse {
+    /// LUT4s in all: logic ones and two per carry cell.
+    pub fn total_lut4(&self) -> u64 {
+        self.lut4 + 2 * self.carry
+    }
+}
+
+/// nextpnr's critical path: where it starts and ends, what it goes through, and how its delay
+/// splits into logic and routing.
+#[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
+pub struct CriticalPath {
+    pub clock: String,
+    pub delay_ns: f64,
+    pub logic_ns: f64,
+    pub routing_ns: f64,
+    /// The start and end cells (flip-flops or block RAMs), names inside the core.
+    pub from: String,
+    pub to: String,
+    /// The parts the path runs through, in order (consecutive repeats merged).
+    pub through: Vec<String>,
+    /// Carry cells (CCU2C) and LUT4s on the path.
+    pub carry_cells: u64,
+    pub luts: u64,
 }
 
 impl Ecp5Report {
@@ -155,7 +198,7 @@ pub fn wrapper(top: &str, ports: &[(String, bool, u64)]) -> Result<String> {
 /// route it on `device` with `seed`, and read cells and the achieved clock frequencies. A
 /// design that does not fit or route reports nextpnr's error as its outcome; a missing tool or
 /// a Yosys failure is an error.
-pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device_name: &str, seed: u64) -> Result<Ecp5Report> {
+pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device_name: &str, seed: u64, rules: &[GroupRule]) -> Result<Ecp5Report> {
     let tool = require()?;
     crate::sim::require_tool("yosys")?;
     let (dev, flag, package) = device(device_name)?;
@@ -211,7 +254,10 @@ pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device
         .output()
         .map(|o| version_of(&format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))))
         .unwrap_or_default();
+    let (parts, critical_path) = analyse(work, name, top, rules)?;
     Ok(Ecp5Report {
+        parts,
+        critical_path,
         device: format!("{dev} {package}"),
         seed,
         nextpnr: version,
@@ -229,9 +275,144 @@ pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device
     })
 }
 
+/// The name of the net a Yosys-named ECP5 cell drives (`u_core.r_a1_CCU2C_S0_1` drives
+/// `u_core.r_a1`): the name up to its first cell-type marker.
+fn net_of(cell: &str) -> &str {
+    const MARKERS: &[&str] = &["_TRELLIS_", "_LUT4", "_CCU2C", "_PFUMX", "_L6MUX21", "_DP16KD", "_MULT18X18D", "_ALU54B", "$"];
+    let cut = MARKERS.iter().filter_map(|m| cell.find(m)).filter(|&i| i > 0).min().unwrap_or(cell.len());
+    &cell[..cut]
+}
+
+/// The part a cell of the wrapped design belongs to: the input registers, the first of the
+/// package's `rules` that claims it or the net it drives, else its instance inside the core,
+/// else the core's own logic.
+fn part_of(cell: &str, rules: &[GroupRule]) -> String {
+    // The wrapper's own cells: its input registers `r_<port>`, and the core's output
+    // registers, which take the names of the wrapper's output nets.
+    let inner = match cell.strip_prefix("u_core.") {
+        Some(i) => i,
+        // Yosys names a cell after a net on one of its pins: `r_theta_TRELLIS_FF_Q` drives
+        // r_theta (an input register); `r_start_L6MUX21_SD_...` only reads r_start (core logic).
+        None if net_of(cell).starts_with("r_") && cell[net_of(cell).len()..].starts_with("_TRELLIS_FF_Q") => return "input registers".into(),
+        None if net_of(cell).starts_with("r_") => return "other logic".into(),
+        None => cell,
+    };
+    if let Some(g) = group_of(rules, inner).or_else(|| group_of(rules, net_of(inner))) {
+        return rules[g].name.clone();
+    }
+    match inner.split_once('.') {
+        Some((inst, _)) => format!("instance {inst}"),
+        None => "other logic".into(),
+    }
+}
+
+/// Per-part cells from the placed design's netlist and the critical path from nextpnr's
+/// report, both kept in `work` by [`place_route`] (so a cached result can be analysed again).
+pub fn analyse(work: &Path, name: &str, top: &str, rules: &[GroupRule]) -> Result<(Vec<PartUse>, Option<CriticalPath>)> {
+    let net = work.join(format!("{name}-ecp5.json"));
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&net).with_context(|| format!("reading {}", net.display()))?).with_context(|| net.display().to_string())?;
+    let cells = v["modules"][format!("{top}_ecp5")]["cells"].as_object().with_context(|| format!("{}: no cells of {top}_ecp5", net.display()))?;
+    let mut parts: Vec<PartUse> = Vec::new();
+    for (cname, c) in cells {
+        let part = part_of(cname, rules);
+        let k = match parts.iter().position(|p| p.part == part) {
+            Some(k) => k,
+            None => {
+                parts.push(PartUse { part, ..PartUse::default() });
+                parts.len() - 1
+            }
+        };
+        let p = &mut parts[k];
+        match c["type"].as_str().unwrap_or("") {
+            "LUT4" => p.lut4 += 1,
+            "CCU2C" => p.carry += 1,
+            "DP16KD" => p.bram += 1,
+            "MULT18X18D" => p.dsp += 1,
+            t if t.starts_with("TRELLIS_FF") => p.ff += 1,
+            _ => {}
+        }
+    }
+    // The rules' order, then the others by size.
+    parts.sort_by_key(|p| (rules.iter().position(|r| r.name == p.part).unwrap_or(rules.len()), std::cmp::Reverse(p.total_lut4() + p.ff)));
+    let report = work.join(format!("{name}-nextpnr-ecp5.json"));
+    let Ok(text) = std::fs::read_to_string(&report) else { return Ok((parts, None)) };
+    let r: serde_json::Value = serde_json::from_str(&text).with_context(|| report.display().to_string())?;
+    // The slowest clock's path.
+    let slowest = r["fmax"].as_object().and_then(|m| m.iter().filter_map(|(k, f)| f["achieved"].as_f64().map(|a| (k.clone(), a))).min_by(|a, b| a.1.total_cmp(&b.1)));
+    let paths = r["critical_paths"].as_array().cloned().unwrap_or_default();
+    let pick = paths.iter().find(|p| slowest.as_ref().is_some_and(|(c, _)| p["to"].as_str().is_some_and(|t| t.ends_with(c.as_str())))).or(paths.first());
+    let Some(p) = pick else { return Ok((parts, None)) };
+    let steps = p["path"].as_array().cloned().unwrap_or_default();
+    let (mut logic, mut routing, mut carry, mut luts) = (0.0, 0.0, 0u64, 0u64);
+    let mut through: Vec<String> = Vec::new();
+    let mut seen_cells = std::collections::BTreeSet::new();
+    for s in &steps {
+        let d = s["delay"].as_f64().unwrap_or(0.0);
+        if s["type"] == "routing" { routing += d } else { logic += d }
+        for end in ["from", "to"] {
+            let Some(cell) = s[end]["cell"].as_str() else { continue };
+            if seen_cells.insert(cell.to_string()) {
+                // A carry cell's two halves (`...$CCU2_COMB0`, `...$CCU2_COMB1`) count once.
+                let base = cell.rsplit_once("$CCU2_COMB").map_or(cell, |(b, _)| b);
+                let is_carry = cell.contains("$CCU2_COMB") || cells.get(base).and_then(|c| c["type"].as_str()) == Some("CCU2C");
+                if is_carry {
+                    if seen_cells.insert(format!("{base}#carry")) {
+                        carry += 1;
+                    }
+                } else if cells.get(cell).and_then(|c| c["type"].as_str()) == Some("LUT4") {
+                    luts += 1;
+                }
+            }
+            // Cells nextpnr inserts (`$nextpnr_CCU2C_62`, carry-chain feed-ins) belong to the
+            // part around them.
+            if cell.starts_with('$') {
+                continue;
+            }
+            let part = part_of(cell, rules);
+            if through.last() != Some(&part) {
+                through.push(part);
+            }
+        }
+    }
+    let strip = |c: &str| c.strip_prefix("u_core.").unwrap_or(c).to_string();
+    let first = steps.first().and_then(|s| s["from"]["cell"].as_str()).unwrap_or("");
+    let last = steps.last().and_then(|s| s["to"]["cell"].as_str()).unwrap_or("");
+    Ok((parts, Some(CriticalPath {
+        clock: slowest.map(|s| s.0).unwrap_or_default(),
+        delay_ns: logic + routing,
+        logic_ns: logic,
+        routing_ns: routing,
+        from: strip(first),
+        to: strip(last),
+        through,
+        carry_cells: carry,
+        luts,
+    })))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cells_go_to_the_part_of_the_net_they_drive() {
+        assert_eq!(net_of("u_core.r_a1_CCU2C_S0_1"), "u_core.r_a1");
+        assert_eq!(net_of("u_core.a10_y_TRELLIS_FF_Q_11"), "u_core.a10_y");
+        assert_eq!(net_of("x_TRELLIS_FF_Q_3_DI_LUT4_Z"), "x");
+        let rules = vec![
+            GroupRule { name: "stage 1".into(), prefixes: vec!["s1_".into(), "u_rot_1.".into()], frontend: false },
+            GroupRule { name: "output".into(), prefixes: vec!["x".into()], frontend: false },
+        ];
+        assert_eq!(part_of("u_core.s1_x_TRELLIS_FF_Q", &rules), "stage 1");
+        assert_eq!(part_of("u_core.u_rot_1.sum_CCU2C_S0", &rules), "stage 1");
+        // `x` names the net x and its bits only, not x1.
+        assert_eq!(part_of("x_TRELLIS_FF_Q_2", &rules), "output");
+        assert_eq!(part_of("u_core.x1_LUT4_Z", &rules), "other logic");
+        assert_eq!(part_of("r_theta_TRELLIS_FF_Q_4", &rules), "input registers");
+        // Named after the input it reads, not a register of it.
+        assert_eq!(part_of("r_start_L6MUX21_SD_Z_LUT4_Z", &rules), "other logic");
+        assert_eq!(part_of("u_core.u_rom.data_DP16KD", &rules), "instance u_rom");
+    }
 
     #[test]
     fn the_wrapper_registers_every_input_but_the_clocks() {

@@ -118,8 +118,23 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: bool, ecp5: O
         });
     }
     if let Some(e) = ecp5 {
+        // The parts of the design, as the power flow names them (a package without a power
+        // section is split by instance).
+        let rules = testbench::power::PowerSpec::of(pkg).map(|s| s.groups).unwrap_or_default();
         if rerun || !rep.ecp5.as_ref().is_some_and(|r| r.routed_on(&e.ecp5_device, e.pnr_seed)) {
-            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed)?);
+            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed, &rules)?);
+        } else if let Some(r) = rep.ecp5.as_mut() {
+            // A cached result: the parts follow the package's rules of today (its params.json
+            // may have changed while the sources did not), from the files the run kept; a result
+            // cached without them is placed and routed anew.
+            match testbench::ecp5::analyse(&work.join("ecp5"), &pkg.name, &pkg.top, &rules) {
+                Ok((parts, cp)) => {
+                    r.parts = parts;
+                    r.critical_path = cp;
+                }
+                Err(_) if r.parts.is_empty() => rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed, &rules)?),
+                Err(_) => {}
+            }
         }
     }
     std::fs::create_dir_all(work)?;
@@ -248,6 +263,22 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                         first.device, testbench::ecp5::version_of(&first.nextpnr), first.seed
                     );
                     print!("{}", e5.md());
+                    // Where the LUTs and the critical path go, package by package.
+                    for (p, r, _) in &rows {
+                        let Some(e) = r.ecp5.as_ref().filter(|e| !e.parts.is_empty()) else { continue };
+                        println!("\n{} on ECP5, by part (LUT4 = logic + 2 x carry):\n", p.name);
+                        let mut pt = Table::new(&["part", "LUT4", "carry", "FF", "BRAM", "DSP"]);
+                        for u in &e.parts {
+                            pt.push(vec![u.part.clone(), u.total_lut4().to_string(), u.carry.to_string(), u.ff.to_string(), u.bram.to_string(), u.dsp.to_string()]);
+                        }
+                        print!("{}", pt.md());
+                        if let Some(c) = &e.critical_path {
+                            println!(
+                                "\nCritical path ({}): {:.2} ns ({:.2} logic, {:.2} routing; {} carry cells, {} LUT4), {} -> {}, through {}.",
+                                c.clock, c.delay_ns, c.logic_ns, c.routing_ns, c.carry_cells, c.luts, c.from, c.to, c.through.join(" -> ")
+                            );
+                        }
+                    }
                 }
             }
         }

@@ -74,6 +74,11 @@ fn matches(rule: &GroupRule, name: &str) -> bool {
     })
 }
 
+/// The first of `rules` that claims a (hierarchical, flattened) cell or net name.
+pub fn group_of(rules: &[GroupRule], name: &str) -> Option<usize> {
+    rules.iter().position(|r| matches(r, name))
+}
+
 impl Netlist {
     /// Read `path` (Yosys JSON), take module `top`, check every cell type against `lib`.
     pub fn read(path: &Path, top: &str, lib: &Library, rules: &[GroupRule]) -> Result<Netlist> {
