@@ -119,6 +119,10 @@ pub struct CordicRtl {
     /// Where the pipelined core resolves a vector that stops before the last stage (the
     /// iterative core always resolves from its final-state register).
     pub resolve: Resolve,
+    /// The pipelined core's angle recoding in pipeline stages of this many angle steps each
+    /// (0: all R steps in the ROM's cycle, the default): ceil(R / K) cycles more of latency,
+    /// one chain of K residual adders per cycle, and a registered ROM address.
+    pub front_steps: u32,
 }
 
 #[derive(Serialize)]
@@ -154,7 +158,7 @@ struct Stage {
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default() }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), front_steps: 0 }
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -163,6 +167,34 @@ impl CordicRtl {
 
     pub fn with_resolve(self, resolve: Resolve) -> CordicRtl {
         CordicRtl { resolve, ..self }
+    }
+
+    /// With the front end in stages of `front_steps` angle steps (pipelined core only:
+    /// [`CordicRtl::check`] says so).
+    pub fn with_front_steps(self, front_steps: u32) -> CordicRtl {
+        CordicRtl { front_steps, ..self }
+    }
+
+    /// Pipeline stages of the front end: ceil(R / K), 0 without --front-steps.
+    pub fn front_stages(&self) -> u32 {
+        if self.front_steps == 0 { 0 } else { self.core.config().rom_iterations.div_ceil(self.front_steps) }
+    }
+
+    /// The choices that do not go together, as an error naming the flag.
+    pub fn check(&self) -> Result<()> {
+        if self.front_steps > 0 {
+            anyhow::ensure!(
+                self.arch == Arch::Pipelined,
+                "invalid parameter `front-steps`: the pipelined core's option (the iterative core reads its ROM in the cycle of the start)"
+            );
+            anyhow::ensure!(self.core.config().rom_iterations > 0, "invalid parameter `front-steps`: with R = 0 there is no angle recoding in front of the ROM to pipeline");
+        }
+        Ok(())
+    }
+
+    /// What a package's default name gets appended for the front-end stages: `_fs<K>`.
+    pub fn front_suffix(front_steps: u32) -> String {
+        if front_steps > 0 { format!("_fs{front_steps}") } else { String::new() }
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -201,7 +233,7 @@ impl CordicRtl {
     /// The iterative core's latency at its most iterations is the same number.
     pub fn latency(&self) -> u32 {
         let c = self.core.config();
-        c.iterations - c.rom_iterations + 2
+        c.iterations - c.rom_iterations + 2 + self.front_stages()
     }
 
     /// The iterative core's cycles from a start to its result at `iters` (clamped to R..N as
@@ -240,6 +272,7 @@ impl CordicRtl {
             Arch::Pipelined => {
                 d.push(("latency", format!("{} cycles", self.latency())));
                 d.push(("resolve", self.resolve.name().to_string()));
+                d.push(("front-steps", self.front_steps.to_string()));
             }
             Arch::Iterative => {
                 let r = core.config().rom_iterations;
@@ -264,7 +297,12 @@ impl CordicRtl {
         if self.core.config().adder == AdderStyle::Redundant {
             v.push("csnorm");
         }
-        v.extend(["add4", "add2", "shr", "angle", "front", "rom", "rotate"]);
+        v.extend(["add4", "add2", "shr", "angle"]);
+        // With --front-steps the top module holds the staged recoding itself.
+        if self.front_stages() == 0 {
+            v.push("front");
+        }
+        v.extend(["rom", "rotate"]);
         if self.arch == Arch::Iterative {
             v.push("atan");
         }
@@ -312,6 +350,36 @@ impl CordicRtl {
         ctx.insert("redundant", &redundant);
         ctx.insert("gated", &(self.gating == Gating::Latch));
         ctx.insert("early", &(self.resolve == Resolve::Early));
+        #[derive(Serialize)]
+        struct FrontStage {
+            k: u32,
+            lo: u32,
+            hi: u32,
+            last: bool,
+            valid_in: String,
+            steps: Vec<Step>,
+        }
+        let fk = self.front_steps;
+        let fstages: Vec<FrontStage> = if fk == 0 || self.arch != Arch::Pipelined {
+            Vec::new()
+        } else {
+            let p = self.front_stages();
+            (1..=p)
+                .map(|k| {
+                    let (lo, hi) = ((k - 1) * fk, (k * fk).min(r));
+                    FrontStage {
+                        k,
+                        lo,
+                        hi,
+                        last: k == p,
+                        valid_in: if k == 1 { "in_valid".into() } else { format!("fe{}_valid", k - 1) },
+                        steps: (lo..hi).map(|i| Step { i, alpha: hex_literal(core.alpha()[i as usize], rb) }).collect(),
+                    }
+                })
+                .collect()
+        };
+        ctx.insert("fstages", &fstages);
+        ctx.insert("fk", &fk);
         ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
         ctx.insert("words", &WORD_NAMES);
         let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
@@ -391,7 +459,10 @@ impl CordicRtl {
     pub fn power_spec(&self) -> PowerSpec {
         let m = &self.name;
         let g = |name: String, prefixes: &[&str], frontend: bool| GroupRule { name, prefixes: prefixes.iter().map(|p| p.to_string()).collect(), frontend };
-        let mut keep = vec![format!("{m}_front"), format!("{m}_rom"), format!("{m}_finish")];
+        let mut keep = vec![format!("{m}_rom"), format!("{m}_finish")];
+        if self.front_stages() == 0 {
+            keep.push(format!("{m}_front"));
+        }
         if self.gating == Gating::Latch {
             keep.push(format!("{m}_icg"));
         }
@@ -400,7 +471,12 @@ impl CordicRtl {
             // through mapping costs nothing and names every one of their cells.
             keep.extend(["rotate", "angle", "atan"].iter().map(|x| format!("{m}_{x}")));
         }
-        let mut groups = vec![g("front end".into(), &["u_front."], true)];
+        let mut front: Vec<String> = ["u_front.", "coarse", "fe0_", "u_fe_", "v_in", "a_in", "rt_in", "rp_in", "it_in"].iter().map(|s| s.to_string()).collect();
+        for k in 1..=self.front_stages() {
+            front.extend([format!("fe{k}_"), format!("fr{k}_"), format!("efe{k}"), format!("u_cg_fe{k}."), format!("gclk_fe{k}")]);
+        }
+        let front: Vec<&str> = front.iter().map(String::as_str).collect();
+        let mut groups = vec![g("front end".into(), &front, true)];
         let c = self.core.config();
         match self.arch {
             Arch::Pipelined => {
@@ -490,6 +566,7 @@ impl Emitter for CordicRtl {
             "arch": self.arch.name(),
             "clock_gating": self.gating.name(),
             "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
+            "front_steps": self.front_steps,
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,

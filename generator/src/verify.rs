@@ -283,6 +283,14 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             let ro = CordicRtl { name: format!("{}{}", ro.name, Resolve::Output.name_suffix()), ..ro };
             out.push((Job::Cordic(ro, VectorPlan { exhaustive, ..random(1_000_000) }), true));
         }
+        if rtl.arch == Arch::Pipelined && rtl.gating == Gating::None {
+            // The same preset with its angle recoding in stages of one and two steps.
+            for k in [1, 2] {
+                let fs = rtl.clone().with_front_steps(k);
+                let fs = CordicRtl { name: format!("{}{}", fs.name, CordicRtl::front_suffix(k)), ..fs };
+                out.push((Job::Cordic(fs, VectorPlan { exhaustive, ..random(1_000_000) }), false));
+            }
+        }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
     for rtl in preset_cascade_packages() {

@@ -324,3 +324,18 @@ fn cascade_testbench_reports_a_corrupted_vector() {
         assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH vector {k}:")) && m.contains("rad")), "{:?}", r.messages);
     }
 }
+
+#[test]
+fn front_end_in_stages_paper_and_accurate_with_gating_and_every_iters() {
+    // One and two angle steps per front stage (5 and 3 stages at R = 5), latch gating, the
+    // accurate core resolved at the output; the latency the testbench checks grows by the stages.
+    let out = verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "1", "--count", "20000", "--no-synth"], "rtl-fs1");
+    assert!(out.contains("_fs1: "), "{out}");
+    verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "2", "--clock-gating", "latch", "--count", "20000"], "rtl-fs2-cg");
+    verify(&["cordic", "--preset", "accurate", "--arch", "pipelined", "--front-steps", "3", "--resolve", "output", "--count", "10000", "--no-synth"], "rtl-fs3-acc");
+    // R = N: no iteration after the ROM, every input.
+    verify(&["cordic", "--width", "6", "--rom-iterations", "3", "--iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "pipelined", "--front-steps", "2", "--exhaustive", "--no-synth"], "rtl-fs-rn");
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-fs1/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1/pkg/params.json")).unwrap()).unwrap();
+    let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
+    assert_eq!(params["latency"].as_u64(), Some((c.iterations - c.rom_iterations + 2 + c.rom_iterations) as u64));
+}

@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = 16 cycles
 //   resolve            = early
+//   front-steps        = 0
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none
@@ -67,13 +68,18 @@ module cordic_accurate_pipelined (
     wire [26:0] front_rt;
     wire [26:0] front_rp;
     cordic_accurate_pipelined_front u_front (.theta(theta), .phi(phi), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
+    wire        v_in = in_valid;
+    wire [8:0] a_in = rom_addr;
+    wire [26:0] rt_in = front_rt;
+    wire [26:0] rp_in = front_rp;
+    wire [4:0] it_in = iters;
     wire [27:0] rom_x;
     wire [27:0] rom_y;
     wire [27:0] rom_z;
     wire [27:0] rom_u;
     wire [27:0] rom_v;
     wire [27:0] rom_w;
-    cordic_accurate_pipelined_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
+    cordic_accurate_pipelined_rom u_rom (.addr(a_in), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
 
     // Stage 0: the state after 4 iterations, loaded for a valid input only.
     reg        s0_valid;
@@ -93,14 +99,14 @@ module cordic_accurate_pipelined (
             s0_valid <= 1'b0;
             s0_live <= 1'b0;
         end else if (ce) begin
-            s0_valid <= in_valid;
-            s0_live <= in_valid & (iters > 5'd4);
+            s0_valid <= v_in;
+            s0_live <= v_in & (it_in > 5'd4);
         end
     end
     // The ROM entry for every valid vector (one enable for the whole ROM output register, so
     // that an FPGA flow maps the ROM and this register to block RAM); the residuals and iters
     // only for a vector that runs stage 1.
-    wire e0 = ce & in_valid;
+    wire e0 = ce & v_in;
     always @(posedge clk) begin
         if (e0) begin
             s0_x <= rom_x;
@@ -111,12 +117,12 @@ module cordic_accurate_pipelined (
             s0_w <= rom_w;
         end
     end
-    wire e0a = e0 & (iters > 5'd4);
+    wire e0a = e0 & (it_in > 5'd4);
     always @(posedge clk) begin
         if (e0a) begin
-            s0_iters <= iters;
-            s0_rt <= front_rt;
-            s0_rp <= front_rp;
+            s0_iters <= it_in;
+            s0_rt <= rt_in;
+            s0_rp <= rp_in;
         end
     end
 

@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = 16 cycles
 //   resolve            = early
+//   front-steps        = 0
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -127,6 +127,9 @@ pub struct VerifyCordic {
     /// generate cordic --help`).
     #[arg(long)]
     pub resolve: Option<Resolve>,
+    /// Pipelined core: the front end in stages of K angle steps (see `agr generate cordic --help`).
+    #[arg(long, default_value_t = 0)]
+    pub front_steps: u32,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -229,6 +232,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
             if v.arch == ArchChoice::Iterative {
                 super::generate::resolve_for(Arch::Iterative, v.resolve)?;
+                CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_front_steps(v.front_steps).check()?;
             }
             let jobs = v
                 .arch
@@ -236,8 +240,10 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .into_iter()
                 .map(|arch| {
                     let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
-                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + v.clock_gating.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve), plan), true)
+                    // --arch both: the front-end register applies to the pipelined core.
+                    let fs = if arch == Arch::Pipelined { v.front_steps } else { 0 };
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &CordicRtl::front_suffix(fs) + v.clock_gating.name_suffix();
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_front_steps(fs), plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
