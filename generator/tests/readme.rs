@@ -32,6 +32,7 @@ const PARSE_ONLY: &[&str] = &[
     "agr generate all --synth",               // Yosys on every package
     "agr report power",                       // every paper preset through the power flow
     "agr report rom --preset paper",          // Yosys on six ROMs
+    "agr report compare",                     // four cores placed on ECP5 and through the power flow
 ];
 
 /// The commands of the README's shell blocks, comments cut, `cargo run ... --` as `agr`;

@@ -267,9 +267,9 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 return Ok(ExitCode::SUCCESS);
             }
             println!(
-                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over the hard cases and {} seeded random inputs. Area and time: ECP5 {} behind input registers (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
+                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
                 a.samples,
-                if a.no_ecp5 { "(skipped)".to_string() } else { format!("{}, seed {}", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
+                if a.no_ecp5 { " skipped".to_string() } else { format!(" {} (seed {}), behind input registers", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
                 a.vectors,
                 liberty.as_ref().map(|l| format!(" on {}", l.display())).unwrap_or_else(|| " (skipped)".into())
             );

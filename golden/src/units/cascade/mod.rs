@@ -42,7 +42,7 @@ use serde::Serialize;
 use crate::cordic::reference::unit_vector;
 use crate::cordic::ShiftRounding;
 use crate::error::{ConfigError, InputError};
-use crate::fixed::{cond_neg, round_drop, saturate, sra, sra_round, wrap, Rounding};
+use crate::fixed::{cond_neg, round_drop, saturate, sra, sra_round, wrap};
 
 /// Narrowest output width.
 pub const MIN_WIDTH: u32 = crate::cordic::MIN_WIDTH;
@@ -376,16 +376,7 @@ impl Cascade {
         let right = self.digits.iter().filter(|d| d.shift(self.frac, self.z_guard) < 0).count() as f64;
         let rounding_xy = (k + 1.0) * e * u;
         let rounding_z = m * e * u + right * tau * u * 0.5f64.powi(self.z_guard as i32);
-        let out_round = |g: u32| -> f64 {
-            if g == 0 {
-                0.0
-            } else {
-                match cfg.rounding {
-                    Rounding::Truncate => 1.0 - 0.5f64.powi(g as i32),
-                    Rounding::HalfUp | Rounding::HalfEven => 0.5,
-                }
-            }
-        };
+        let out_round = |g: u32| crate::cordic::output_rounding_ulps(cfg.rounding, g);
         let (or_xy, or_z) = (out_round(cfg.guard_bits), out_round(cfg.guard_bits + self.z_guard));
         let ulp = self.ulp();
         let d = |angle: f64| -> f64 {

@@ -4,6 +4,7 @@
 
 use super::*;
 use crate::cordic::Preset;
+use crate::fixed::Rounding;
 use proptest::prelude::*;
 
 fn core(w: u32, n: u32, g: u32, a: u32, ga: u32, sr: ShiftRounding, r: Rounding) -> Cascade {

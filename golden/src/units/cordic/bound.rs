@@ -56,6 +56,18 @@ pub struct ErrorBound {
     pub faithful: bool,
 }
 
+/// The worst error, in output ulps, of rounding away `dropped` fraction bits: 1 - 2^-dropped
+/// truncated, 1/2 rounded to nearest, none when nothing is dropped.
+pub fn output_rounding_ulps(rounding: Rounding, dropped: u32) -> f64 {
+    if dropped == 0 {
+        return 0.0;
+    }
+    match rounding {
+        Rounding::Truncate => 1.0 - 0.5f64.powi(dropped as i32),
+        Rounding::HalfUp | Rounding::HalfEven => 0.5,
+    }
+}
+
 impl Cordic {
     /// The worst-case error bound when a vector runs `iters` iterations (clamped to R..=N).
     pub fn bound(&self, iters: u32) -> ErrorBound {
@@ -91,14 +103,7 @@ impl Cordic {
         let rounding_xy = exy * ulp_int;
         let rounding_z = ez * ulp_int;
         let g = cfg.guard_bits;
-        let out_round = if g == 0 {
-            0.0
-        } else {
-            match cfg.rounding {
-                Rounding::Truncate => 1.0 - 0.5f64.powi(g as i32),
-                Rounding::HalfUp | Rounding::HalfEven => 0.5,
-            }
-        };
+        let out_round = output_rounding_ulps(cfg.rounding, g);
         let d = |angle: f64| -> f64 {
             let dxy = scale_xy + std::f64::consts::SQRT_2 * angle + rounding_xy;
             let dz = scale_z + angle + rounding_z;

@@ -55,7 +55,7 @@ pub mod reference;
 mod rom;
 
 pub use batch::LANES;
-pub use bound::{ErrorBound, F64_MARGIN};
+pub use bound::{output_rounding_ulps, ErrorBound, F64_MARGIN};
 pub use ops::OpCounts;
 pub use config::{derive_faithful, AdderStyle, CordicConfig, CordicParams, Derived, Preset, Rounding, ShiftRounding};
 pub use rom::{PackedRom, Rom};
