@@ -452,3 +452,35 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
     let mismatches: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
     Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The matrix of `verify --all` builds: every package has its own name (they share the
+    /// build folder), every CORDIC choice is legal, and it holds the baselines and the staged
+    /// front ends beside the presets.
+    #[test]
+    fn the_full_matrix_builds_with_unique_names() {
+        let jobs = full_matrix(Path::new("astronaut.png")).unwrap();
+        let mut names: Vec<&str> = jobs.iter().map(|(j, _)| j.name()).collect();
+        let n = names.len();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), n, "two packages of the matrix share a name");
+        for (j, _) in &jobs {
+            if let Job::Cordic(r, _) = j {
+                r.check().unwrap();
+            }
+        }
+        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2"] {
+            assert!(names.contains(&want), "{want} is not in the matrix");
+        }
+        let cascades = jobs.iter().filter(|(j, _)| matches!(j, Job::Cascade(..))).count();
+        assert_eq!(cascades, 2 + cascade_grid().unwrap().len());
+        // The widest and the narrowest cascade, and a one-iteration one.
+        let widths: Vec<u32> = cascade_grid().unwrap().iter().map(|c| c.core.config().width).collect();
+        assert!(widths.contains(&4) && widths.contains(&32));
+        assert!(cascade_grid().unwrap().iter().any(|c| c.core.config().iterations == 1));
+    }
+}
