@@ -122,6 +122,36 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
 }
 
 #[test]
+fn eval_cordic2d_cascade_accurate_is_within_one_ulp_and_names_bad_lines() {
+    let mut input = String::new();
+    let mut cases = Vec::new();
+    for k in 0..200 {
+        let t = -3.14159 + k as f64 * 0.0314;
+        let p = -1.5707 + (k * 7 % 200) as f64 * 0.0157;
+        input.push_str(&format!("{{\"theta\": {t}, \"phi\": {p}}}\n"));
+        cases.push((t, p));
+    }
+    input.push_str("{\"theta\": 0.1, \"phi\": 2.0}\n{\"theta\": 0.1, \"phi\": 0.0, \"iters\": 6}\n");
+    let o = run(&["eval", "cordic2d-cascade", "--preset", "accurate"], Some(&input));
+    // Two bad lines: answered in place, exit 1.
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 202);
+    let ulp = 2f64.powi(-15);
+    for (l, (t, p)) in lines.iter().zip(cases) {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let r = unit_vector(t, p);
+        for (j, key) in ["x", "y", "z"].into_iter().enumerate() {
+            assert!((v[key].as_f64().unwrap() - r[j]).abs() <= ulp, "{t} {p} {key}: {l}");
+        }
+    }
+    assert!(lines[200].contains("\"line\":201") && lines[200].contains("`phi`"), "{}", lines[200]);
+    // The cascade has no runtime iterations: an iters field is an unknown field.
+    assert!(lines[201].contains("\"line\":202") && lines[201].contains("iters"), "{}", lines[201]);
+}
+
+#[test]
 fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
     let o = run(
         &["eval", "interp", "--preset", "paper", "--iters", "8"],

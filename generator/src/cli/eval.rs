@@ -1,4 +1,5 @@
-//! `agr eval cordic`: JSON lines in, one JSON line out per input, in order.
+//! `agr eval cordic` and `agr eval cordic2d-cascade`: JSON lines in, one JSON line out per
+//! input, in order.
 
 use std::process::ExitCode;
 
@@ -24,6 +25,27 @@ pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
         let t = core.theta_to_raw(v.theta)?;
         let p = core.phi_to_raw(v.phi)?;
         let raw = core.eval(t, p, iters)?;
+        Ok(json!({
+            "x": core.output_value(raw[0]),
+            "y": core.output_value(raw[1]),
+            "z": core.output_value(raw[2]),
+            "raw": raw,
+        }))
+    })
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InCascade {
+    theta: f64,
+    phi: f64,
+}
+
+pub fn cascade(args: &super::CascadeArgs) -> Result<ExitCode> {
+    let core = args.core()?;
+    super::json_lines(|line| {
+        let v: InCascade = serde_json::from_str(line)?;
+        let raw = core.eval(core.theta_to_raw(v.theta)?, core.phi_to_raw(v.phi)?)?;
         Ok(json!({
             "x": core.output_value(raw[0]),
             "y": core.output_value(raw[1]),

@@ -108,6 +108,8 @@ pub enum ReportWhat {
 pub enum EvalWhat {
     /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in, {"x", "y", "z", "raw"} out.
     Cordic(CordicArgs),
+    /// The 2D-CORDIC cascade: {"theta": rad, "phi": rad} per line in, {"x", "y", "z", "raw"} out.
+    Cordic2dCascade(CascadeArgs),
     /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in; the
     /// span and its n vectors (float, raw, deviation from slerp) out.
     Interp(interp::InterpArgs),
@@ -374,6 +376,7 @@ pub fn run() -> ExitCode {
 fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
     match command {
         Command::Eval { what: EvalWhat::Cordic(a) } => eval::cordic(&a),
+        Command::Eval { what: EvalWhat::Cordic2dCascade(a) } => eval::cascade(&a),
         Command::Eval { what: EvalWhat::Interp(a) } => interp::eval(&a),
         Command::Report { what: ReportWhat::Interp(r) } => interp::report(&r),
         Command::Report { what: ReportWhat::Texture(r) } => texture::report(&r),

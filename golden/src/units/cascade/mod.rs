@@ -289,6 +289,22 @@ impl Cascade {
         Ok(self.emulate(theta, phi))
     }
 
+    /// Azimuth in radians -> raw binary angle (any finite value, reduced exactly; as the 3D
+    /// CORDIC's [`crate::cordic::theta_to_raw`]).
+    pub fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
+        crate::cordic::theta_to_raw(theta, self.cfg.angle_bits)
+    }
+
+    /// Elevation in radians -> raw binary angle (must lie in [-pi/2, pi/2]).
+    pub fn phi_to_raw(&self, phi: f64) -> Result<i64, InputError> {
+        crate::cordic::phi_to_raw(phi, self.cfg.angle_bits)
+    }
+
+    /// Raw output -> value (raw / 2^(W-1)).
+    pub fn output_value(&self, raw: i64) -> f64 {
+        raw as f64 * self.ulp()
+    }
+
     /// Raw binary angle -> radians.
     pub fn raw_to_radians(&self, raw: i64) -> f64 {
         raw as f64 * self.angle_step()

@@ -488,33 +488,14 @@ impl Cordic {
         Ok(self.emulate(theta, phi, iters))
     }
 
-    /// Azimuth in radians -> raw binary angle (wrapped into [-pi, pi), rounded to nearest).
-    /// Any finite f64 is accepted: beyond [-pi, pi] the reduction modulo 2 pi is exact
-    /// ([`reduce::binary_angle`]), so the result is the binary angle nearest the exact input.
+    /// Azimuth in radians -> raw binary angle ([`theta_to_raw`] at this core's A).
     pub fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
-        if !theta.is_finite() {
-            return Err(InputError::new("theta", format!("{theta} is not a finite number")));
-        }
-        if theta.abs() > std::f64::consts::PI {
-            let a = self.cfg.angle_bits;
-            return Ok(wrap(reduce::binary_angle(theta, a) as i64, a));
-        }
-        let steps = (theta / self.angle_step()).round();
-        let full = (1u64 << self.cfg.angle_bits) as f64;
-        Ok(wrap(steps.rem_euclid(full) as i64, self.cfg.angle_bits))
+        theta_to_raw(theta, self.cfg.angle_bits)
     }
 
-    /// Elevation in radians -> raw binary angle (rounded; must lie in [-pi/2, pi/2]).
+    /// Elevation in radians -> raw binary angle ([`phi_to_raw`] at this core's A).
     pub fn phi_to_raw(&self, phi: f64) -> Result<i64, InputError> {
-        if !phi.is_finite() {
-            return Err(InputError::new("phi", format!("{phi} is not a finite number")));
-        }
-        let raw = (phi / self.angle_step()).round();
-        let pm = self.phi_max_raw() as f64;
-        if raw.abs() > pm {
-            return Err(InputError::new("phi", format!("{phi} is outside [-pi/2, pi/2]")));
-        }
-        Ok(raw as i64)
+        phi_to_raw(phi, self.cfg.angle_bits)
     }
 
     /// Raw binary angle -> radians.
@@ -526,6 +507,36 @@ impl Cordic {
     pub fn output_value(&self, raw: i64) -> f64 {
         raw as f64 * self.ulp()
     }
+}
+
+/// Azimuth in radians -> A-bit raw binary angle (wrapped into [-pi, pi), rounded to nearest).
+/// Any finite f64 is accepted: beyond [-pi, pi] the reduction modulo 2 pi is exact
+/// ([`reduce::binary_angle`]), so the result is the binary angle nearest the exact input.
+pub fn theta_to_raw(theta: f64, a: u32) -> Result<i64, InputError> {
+    if !theta.is_finite() {
+        return Err(InputError::new("theta", format!("{theta} is not a finite number")));
+    }
+    if theta.abs() > std::f64::consts::PI {
+        return Ok(wrap(reduce::binary_angle(theta, a) as i64, a));
+    }
+    let step = std::f64::consts::PI / (1u64 << (a - 1)) as f64;
+    let steps = (theta / step).round();
+    let full = (1u64 << a) as f64;
+    Ok(wrap(steps.rem_euclid(full) as i64, a))
+}
+
+/// Elevation in radians -> A-bit raw binary angle (rounded; must lie in [-pi/2, pi/2]).
+pub fn phi_to_raw(phi: f64, a: u32) -> Result<i64, InputError> {
+    if !phi.is_finite() {
+        return Err(InputError::new("phi", format!("{phi} is not a finite number")));
+    }
+    let step = std::f64::consts::PI / (1u64 << (a - 1)) as f64;
+    let raw = (phi / step).round();
+    let pm = (1i64 << (a - 2)) as f64;
+    if raw.abs() > pm {
+        return Err(InputError::new("phi", format!("{phi} is outside [-pi/2, pi/2]")));
+    }
+    Ok(raw as i64)
 }
 
 /// The gains of `iters` iterations: prod (1 + 2^-2i) of the (x, y, u, v) group and its square
