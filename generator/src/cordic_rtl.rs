@@ -123,6 +123,9 @@ pub struct CordicRtl {
     /// (0: all R steps in the ROM's cycle, the default): ceil(R / K) cycles more of latency,
     /// one chain of K residual adders per cycle, and a registered ROM address.
     pub front_steps: u32,
+    /// The pipelined core registers the ROM's output before stage 0 (a block RAM's read
+    /// register): one cycle more, the RAM's clock-to-output apart from stage 1's logic.
+    pub rom_register: bool,
 }
 
 #[derive(Serialize)]
@@ -158,7 +161,7 @@ struct Stage {
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), front_steps: 0 }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), front_steps: 0, rom_register: false }
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -175,6 +178,11 @@ impl CordicRtl {
         CordicRtl { front_steps, ..self }
     }
 
+    /// With the ROM read register (pipelined core only).
+    pub fn with_rom_register(self, rom_register: bool) -> CordicRtl {
+        CordicRtl { rom_register, ..self }
+    }
+
     /// Pipeline stages of the front end: ceil(R / K), 0 without --front-steps.
     pub fn front_stages(&self) -> u32 {
         if self.front_steps == 0 { 0 } else { self.core.config().rom_iterations.div_ceil(self.front_steps) }
@@ -182,6 +190,10 @@ impl CordicRtl {
 
     /// The choices that do not go together, as an error naming the flag.
     pub fn check(&self) -> Result<()> {
+        anyhow::ensure!(
+            !(self.rom_register && self.arch != Arch::Pipelined),
+            "invalid parameter `rom-register`: the pipelined core's option (the iterative core reads its ROM in the cycle of the start)"
+        );
         if self.front_steps > 0 {
             anyhow::ensure!(
                 self.arch == Arch::Pipelined,
@@ -192,9 +204,11 @@ impl CordicRtl {
         Ok(())
     }
 
-    /// What a package's default name gets appended for the front-end stages: `_fs<K>`.
-    pub fn front_suffix(front_steps: u32) -> String {
-        if front_steps > 0 { format!("_fs{front_steps}") } else { String::new() }
+    /// What a package's default name gets appended for the front-end stages (`_fs<K>`) and
+    /// the ROM read register (`_rr`).
+    pub fn front_suffix(front_steps: u32, rom_register: bool) -> String {
+        let fs = if front_steps > 0 { format!("_fs{front_steps}") } else { String::new() };
+        fs + if rom_register { "_rr" } else { "" }
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -233,7 +247,7 @@ impl CordicRtl {
     /// The iterative core's latency at its most iterations is the same number.
     pub fn latency(&self) -> u32 {
         let c = self.core.config();
-        c.iterations - c.rom_iterations + 2 + self.front_stages()
+        c.iterations - c.rom_iterations + 2 + self.front_stages() + self.rom_register as u32
     }
 
     /// The iterative core's cycles from a start to its result at `iters` (clamped to R..N as
@@ -273,6 +287,7 @@ impl CordicRtl {
                 d.push(("latency", format!("{} cycles", self.latency())));
                 d.push(("resolve", self.resolve.name().to_string()));
                 d.push(("front-steps", self.front_steps.to_string()));
+                d.push(("rom-register", self.rom_register.to_string()));
             }
             Arch::Iterative => {
                 let r = core.config().rom_iterations;
@@ -380,6 +395,7 @@ impl CordicRtl {
         };
         ctx.insert("fstages", &fstages);
         ctx.insert("fk", &fk);
+        ctx.insert("rom_reg", &(self.rom_register && self.arch == Arch::Pipelined));
         ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
         ctx.insert("words", &WORD_NAMES);
         let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
@@ -480,7 +496,11 @@ impl CordicRtl {
         let c = self.core.config();
         match self.arch {
             Arch::Pipelined => {
-                groups.push(g("ROM and stage 0".into(), &["u_rom.", "rom_", "s0_", "e0", "e0a", "u_cg0.", "u_cg0a.", "gclk0", "gclk0a"], true));
+                groups.push(g(
+                    "ROM and stage 0".into(),
+                    &["u_rom.", "rom_", "romr_", "rq_", "erq", "u_cgrq.", "gclkrq", "v_s0", "it_s0", "rt_s0", "rp_s0", "s0_", "e0", "e0a", "u_cg0.", "u_cg0a.", "gclk0", "gclk0a"],
+                    true,
+                ));
                 for k in 1..=(c.iterations - c.rom_iterations) {
                     let ps: Vec<String> = ["u_rot_", "u_at_", "u_ap_", "u_cg_v", "u_cg_a"]
                         .iter()
@@ -567,6 +587,7 @@ impl Emitter for CordicRtl {
             "clock_gating": self.gating.name(),
             "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
             "front_steps": self.front_steps,
+            "rom_register": self.rom_register,
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,

@@ -284,10 +284,11 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             out.push((Job::Cordic(ro, VectorPlan { exhaustive, ..random(1_000_000) }), true));
         }
         if rtl.arch == Arch::Pipelined && rtl.gating == Gating::None {
-            // The same preset with its angle recoding in stages of one and two steps.
-            for k in [1, 2] {
-                let fs = rtl.clone().with_front_steps(k);
-                let fs = CordicRtl { name: format!("{}{}", fs.name, CordicRtl::front_suffix(k)), ..fs };
+            // The same preset with its angle recoding in stages of one and two steps, and with
+            // two steps and the ROM read register.
+            for (k, rr) in [(1, false), (2, false), (2, true)] {
+                let fs = rtl.clone().with_front_steps(k).with_rom_register(rr);
+                let fs = CordicRtl { name: format!("{}{}", fs.name, CordicRtl::front_suffix(k, rr)), ..fs };
                 out.push((Job::Cordic(fs, VectorPlan { exhaustive, ..random(1_000_000) }), false));
             }
         }
@@ -473,7 +474,7 @@ mod tests {
                 r.check().unwrap();
             }
         }
-        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2"] {
+        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr"] {
             assert!(names.contains(&want), "{want} is not in the matrix");
         }
         let cascades = jobs.iter().filter(|(j, _)| matches!(j, Job::Cascade(..))).count();

@@ -89,12 +89,17 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("`resolve`"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!bad.exists());
     // --front-steps: the pipelined core's, and only with a ROM to recode for.
-    for (args, what) in [(vec!["--arch", "iterative", "--front-steps", "1"], "pipelined core"), (vec!["--rom-iterations", "0", "--front-steps", "1"], "R = 0")] {
+    for (args, what) in [
+        (vec!["--arch", "iterative", "--front-steps", "1"], "pipelined core"),
+        (vec!["--rom-iterations", "0", "--front-steps", "1"], "R = 0"),
+        (vec!["--arch", "iterative", "--rom-register"], "pipelined core"),
+    ] {
         let mut all = vec!["generate", "cordic", "--width", "8", "--out", bad.to_str().unwrap()];
         all.extend(args.iter().copied());
         let o = run(&all, None);
         let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && err.contains("`front-steps`") && err.contains(what), "{all:?}: {err}");
+        let flag = if args.contains(&"--rom-register") { "`rom-register`" } else { "`front-steps`" };
+        assert!(!o.status.success() && err.contains(flag) && err.contains(what), "{all:?}: {err}");
         assert!(!bad.exists());
     }
     // The pipelined core records where it resolves, and the non-default choice names the package.

@@ -326,15 +326,19 @@ fn cascade_testbench_reports_a_corrupted_vector() {
 }
 
 #[test]
-fn front_end_in_stages_paper_and_accurate_with_gating_and_every_iters() {
+fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every_iters() {
     // One and two angle steps per front stage (5 and 3 stages at R = 5), latch gating, the
     // accurate core resolved at the output; the latency the testbench checks grows by the stages.
     let out = verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "1", "--count", "20000", "--no-synth"], "rtl-fs1");
     assert!(out.contains("_fs1: "), "{out}");
     verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "2", "--clock-gating", "latch", "--count", "20000"], "rtl-fs2-cg");
     verify(&["cordic", "--preset", "accurate", "--arch", "pipelined", "--front-steps", "3", "--resolve", "output", "--count", "10000", "--no-synth"], "rtl-fs3-acc");
-    // R = N: no iteration after the ROM, every input.
+    // With the ROM read register too, alone and gated.
+    verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "2", "--rom-register", "--count", "20000", "--no-synth"], "rtl-fs2-rr");
+    verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--rom-register", "--clock-gating", "latch", "--count", "10000", "--no-synth"], "rtl-rr-cg");
+    // R = N: no iteration after the ROM, every input, with and without the ROM read register.
     verify(&["cordic", "--width", "6", "--rom-iterations", "3", "--iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "pipelined", "--front-steps", "2", "--exhaustive", "--no-synth"], "rtl-fs-rn");
+    verify(&["cordic", "--width", "6", "--rom-iterations", "3", "--iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "pipelined", "--front-steps", "2", "--rom-register", "--exhaustive", "--no-synth"], "rtl-fs-rn-rr");
     let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-fs1/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1/pkg/params.json")).unwrap()).unwrap();
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     assert_eq!(params["latency"].as_u64(), Some((c.iterations - c.rom_iterations + 2 + c.rom_iterations) as u64));

@@ -25,6 +25,7 @@
 //   latency            = 7 cycles
 //   resolve            = early
 //   front-steps        = 0
+//   rom-register       = false
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none
@@ -82,6 +83,10 @@ module cordic_paper_pipelined_cg (
     wire [14:0] rom_v;
     wire [14:0] rom_w;
     cordic_paper_pipelined_cg_rom u_rom (.addr(a_in), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
+    wire        v_s0 = v_in;
+    wire [3:0] it_s0 = it_in;
+    wire [15:0] rt_s0 = rt_in;
+    wire [15:0] rp_s0 = rp_in;
 
     // Stage 0: the state after 5 iterations, loaded for a valid input only.
     reg        s0_valid;
@@ -107,14 +112,14 @@ module cordic_paper_pipelined_cg (
             s0_valid <= 1'b0;
             s0_live <= 1'b0;
         end else if (ce) begin
-            s0_valid <= v_in;
-            s0_live <= v_in & (it_in > 4'd5);
+            s0_valid <= v_s0;
+            s0_live <= v_s0 & (it_s0 > 4'd5);
         end
     end
     // The ROM entry for every valid vector (one enable for the whole ROM output register, so
     // that an FPGA flow maps the ROM and this register to block RAM); the residuals and iters
     // only for a vector that runs stage 1.
-    wire e0 = ce & v_in;
+    wire e0 = ce & v_s0;
     wire gclk0;
     cordic_paper_pipelined_cg_icg u_cg0 (.clk(clk), .en(e0), .gclk(gclk0));
     always @(posedge gclk0) begin
@@ -133,14 +138,14 @@ module cordic_paper_pipelined_cg (
             s0_w_c <= 16'd0;
         end
     end
-    wire e0a = e0 & (it_in > 4'd5);
+    wire e0a = e0 & (it_s0 > 4'd5);
     wire gclk0a;
     cordic_paper_pipelined_cg_icg u_cg0a (.clk(clk), .en(e0a), .gclk(gclk0a));
     always @(posedge gclk0a) begin
         begin
-            s0_iters <= it_in;
-            s0_rt <= rt_in;
-            s0_rp <= rp_in;
+            s0_iters <= it_s0;
+            s0_rt <= rt_s0;
+            s0_rp <= rp_s0;
         end
     end
 

@@ -25,6 +25,7 @@
 //   latency            = 7 cycles
 //   resolve            = early
 //   front-steps        = 0
+//   rom-register       = false
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

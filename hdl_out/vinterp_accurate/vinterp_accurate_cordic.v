@@ -25,6 +25,7 @@
 //   latency            = 16 cycles
 //   resolve            = early
 //   front-steps        = 0
+//   rom-register       = false
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none
@@ -80,6 +81,10 @@ module vinterp_accurate_cordic (
     wire [27:0] rom_v;
     wire [27:0] rom_w;
     vinterp_accurate_cordic_rom u_rom (.addr(a_in), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
+    wire        v_s0 = v_in;
+    wire [4:0] it_s0 = it_in;
+    wire [26:0] rt_s0 = rt_in;
+    wire [26:0] rp_s0 = rp_in;
 
     // Stage 0: the state after 4 iterations, loaded for a valid input only.
     reg        s0_valid;
@@ -99,14 +104,14 @@ module vinterp_accurate_cordic (
             s0_valid <= 1'b0;
             s0_live <= 1'b0;
         end else if (ce) begin
-            s0_valid <= v_in;
-            s0_live <= v_in & (it_in > 5'd4);
+            s0_valid <= v_s0;
+            s0_live <= v_s0 & (it_s0 > 5'd4);
         end
     end
     // The ROM entry for every valid vector (one enable for the whole ROM output register, so
     // that an FPGA flow maps the ROM and this register to block RAM); the residuals and iters
     // only for a vector that runs stage 1.
-    wire e0 = ce & v_in;
+    wire e0 = ce & v_s0;
     always @(posedge clk) begin
         if (e0) begin
             s0_x <= rom_x;
@@ -117,12 +122,12 @@ module vinterp_accurate_cordic (
             s0_w <= rom_w;
         end
     end
-    wire e0a = e0 & (it_in > 5'd4);
+    wire e0a = e0 & (it_s0 > 5'd4);
     always @(posedge clk) begin
         if (e0a) begin
-            s0_iters <= it_in;
-            s0_rt <= rt_in;
-            s0_rp <= rp_in;
+            s0_iters <= it_s0;
+            s0_rt <= rt_s0;
+            s0_rp <= rp_s0;
         end
     end
 

@@ -25,6 +25,7 @@
 //   latency            = 16 cycles
 //   resolve            = early
 //   front-steps        = 0
+//   rom-register       = false
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

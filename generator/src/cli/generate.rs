@@ -36,6 +36,11 @@ pub struct GenerateCordic {
     /// the ROM's cycle.
     #[arg(long, default_value_t = 0)]
     pub front_steps: u32,
+    /// Pipelined core: register the ROM's output before stage 0 (a block RAM's read
+    /// register), so that the RAM's clock-to-output and stage 1's logic take a cycle each (one
+    /// cycle more of latency; default name suffix `_rr`).
+    #[arg(long)]
+    pub rom_register: bool,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -92,8 +97,8 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
-    let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &CordicRtl::front_suffix(g.front_steps), g.clock_gating.name_suffix()) } else { name };
-    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_front_steps(g.front_steps);
+    let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &CordicRtl::front_suffix(g.front_steps, g.rom_register), g.clock_gating.name_suffix()) } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_front_steps(g.front_steps).with_rom_register(g.rom_register);
     rtl.check()?;
     write_one(&rtl, &g.out, g.force)
 }

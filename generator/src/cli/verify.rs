@@ -130,6 +130,9 @@ pub struct VerifyCordic {
     /// Pipelined core: the front end in stages of K angle steps (see `agr generate cordic --help`).
     #[arg(long, default_value_t = 0)]
     pub front_steps: u32,
+    /// Pipelined core: the ROM read register (see `agr generate cordic --help`).
+    #[arg(long)]
+    pub rom_register: bool,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -232,7 +235,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
             if v.arch == ArchChoice::Iterative {
                 super::generate::resolve_for(Arch::Iterative, v.resolve)?;
-                CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_front_steps(v.front_steps).check()?;
+                CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_front_steps(v.front_steps).with_rom_register(v.rom_register).check()?;
             }
             let jobs = v
                 .arch
@@ -241,9 +244,9 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .map(|arch| {
                     let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
                     // --arch both: the front-end register applies to the pipelined core.
-                    let fs = if arch == Arch::Pipelined { v.front_steps } else { 0 };
-                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &CordicRtl::front_suffix(fs) + v.clock_gating.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_front_steps(fs), plan), true)
+                    let (fs, rr) = if arch == Arch::Pipelined { (v.front_steps, v.rom_register) } else { (0, false) };
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &CordicRtl::front_suffix(fs, rr) + v.clock_gating.name_suffix();
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_front_steps(fs).with_rom_register(rr), plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
