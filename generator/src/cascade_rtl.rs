@@ -12,7 +12,7 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
-use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::emit::{bits_for, hex_literal, templates, Emitter, GeneratedFile, GENERATOR};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("add2", include_str!("../templates/cordic/add2.v.tera")),
@@ -266,13 +266,7 @@ impl Emitter for CascadeRtl {
         let base = self.context();
         let mut files = Vec::new();
         let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
-            ctx.insert("header", &verilog_header(&module, CORE, &params, &derived));
-            ctx.insert("footer", VERILOG_FOOTER);
-            let mut text = render(&t, tpl, ctx)?;
-            if !text.ends_with('\n') {
-                text.push('\n');
-            }
-            files.push(GeneratedFile { path: format!("{module}.v"), contents: text });
+            files.push(crate::emit::module_file(&t, tpl, &module, CORE, &params, &derived, ctx)?);
             Ok(())
         };
         let m = &self.name;

@@ -545,13 +545,7 @@ impl Emitter for CordicRtl {
         let derived = self.derived();
         let mut files = Vec::new();
         let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
-            ctx.insert("header", &verilog_header(&module, "3D CORDIC", &params, &derived));
-            ctx.insert("footer", VERILOG_FOOTER);
-            let mut text = render(&t, tpl, ctx)?;
-            if !text.ends_with('\n') {
-                text.push('\n');
-            }
-            files.push(GeneratedFile { path: format!("{module}.v"), contents: text });
+            files.push(crate::emit::module_file(&t, tpl, &module, "3D CORDIC", &params, &derived, ctx)?);
             Ok(())
         };
         for m in self.module_names() {

@@ -47,6 +47,19 @@ pub fn verilog_header(module: &str, core: &str, params: &[(&str, String)], deriv
 /// What closes every generated Verilog file.
 pub const VERILOG_FOOTER: &str = "`default_nettype wire";
 
+/// One module file from a template: the header (naming `module` of `core` with its
+/// parameters and derived values) and footer put into `ctx`, the text ending in a newline,
+/// the file named after the module.
+pub fn module_file(t: &tera::Tera, tpl: &str, module: &str, core: &str, params: &[(&str, String)], derived: &[(&str, String)], ctx: &mut tera::Context) -> Result<GeneratedFile> {
+    ctx.insert("header", &verilog_header(module, core, params, derived));
+    ctx.insert("footer", VERILOG_FOOTER);
+    let mut text = render(t, tpl, ctx)?;
+    if !text.ends_with('\n') {
+        text.push('\n');
+    }
+    Ok(GeneratedFile { path: format!("{module}.v"), contents: text })
+}
+
 /// Build a tera instance from (name, source) pairs.
 pub fn templates(sources: &[(&str, &str)]) -> Result<tera::Tera> {
     let mut t = tera::Tera::default();
