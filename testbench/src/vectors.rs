@@ -191,6 +191,16 @@ mod tests {
         // Past the per-file limit: an error naming the parameter, unless sharded below it.
         let e = cordic::sharded_inputs(&core, cordic::MAX_VECTORS + 1, 7, false, None).unwrap_err();
         assert!(e.to_string().contains("`count`"), "{e}");
+        // The cascade's vectors shard the same way.
+        let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams { width: Some(4), ..Default::default() }.resolve().unwrap().0).unwrap();
+        for exhaustive in [false, true] {
+            let all = cascade::inputs(&cas, 1000, 7, exhaustive, None).unwrap();
+            for shard in [(1, 1), (1, 3), (3, 3), (2, 7)] {
+                assert_eq!(cordic::shard(all.clone(), Some(shard)), cascade::inputs(&cas, 1000, 7, exhaustive, Some(shard)).unwrap(), "cascade, exhaustive {exhaustive}, shard {shard:?}");
+            }
+        }
+        let e = cascade::inputs(&cas, cordic::MAX_VECTORS + 1, 7, false, None).unwrap_err();
+        assert!(e.to_string().contains("`count`"), "{e}");
     }
 
     #[test]
@@ -216,12 +226,42 @@ mod tests {
     }
 }
 
+/// Shard `(k, m)` (every m-th item from the k-th, 1-based) of the hard cases followed by
+/// `more` items, which `fill` produces in order through the `keep` it is given, holding only
+/// the shard in memory. `exhaustive` says whether `more` is a whole sweep or a `count` of
+/// random items: more than [`cordic::MAX_VECTORS`] kept is an error naming that parameter.
+fn sharded<T>(hard: Vec<T>, more: u64, exhaustive: bool, shard: Option<(u64, u64)>, fill: impl FnOnce(&mut dyn FnMut(T))) -> Result<Vec<T>> {
+    let max = cordic::MAX_VECTORS;
+    let (k, m) = shard.unwrap_or((1, 1));
+    let total = hard.len() as u64 + more;
+    let kept = total / m + u64::from(total % m >= k);
+    if kept > max {
+        if exhaustive {
+            bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {max} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(max));
+        }
+        bail!("invalid parameter `count`: {more} vectors, {kept} in this shard, over {max} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(max));
+    }
+    let mut v = Vec::with_capacity(kept as usize);
+    let mut index = 0u64;
+    let mut keep = |x: T| {
+        if index % m == k - 1 {
+            v.push(x);
+        }
+        index += 1;
+    };
+    for x in hard {
+        keep(x);
+    }
+    fill(&mut keep);
+    Ok(v)
+}
+
 /// Golden vectors of a CORDIC core: the hard cases, then seeded random vectors (or every
 /// input with `exhaustive`), each with the golden model's expected output. `shard = (k, m)`
 /// keeps every m-th vector starting at the k-th (1-based), for spreading a sweep over machines.
 pub mod cordic {
     use super::{Layout, VectorFile};
-    use anyhow::{bail, Result};
+    use anyhow::Result;
     use golden::cordic::{cases, Cordic, CordicInput};
     use rand::{Rng, SeedableRng};
 
@@ -259,46 +299,28 @@ pub mod cordic {
     pub fn sharded_inputs(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<CordicInput>> {
         let c = core.config();
         let hard: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
-        let (k, m) = shard.unwrap_or((1, 1));
-        let total = hard.len() as u64 + if exhaustive { exhaustive_count(core) } else { count };
-        let kept = total / m + u64::from(total % m >= k);
-        if kept > MAX_VECTORS {
-            if exhaustive {
-                bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {MAX_VECTORS} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(MAX_VECTORS));
-            }
-            bail!("invalid parameter `count`: {count} vectors, {kept} in this shard, over {MAX_VECTORS} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(MAX_VECTORS));
-        }
-        let mut v = Vec::with_capacity(kept as usize);
-        let mut index = 0u64;
-        let mut keep = |x: CordicInput, v: &mut Vec<CordicInput>| {
-            if index % m == k - 1 {
-                v.push(x);
-            }
-            index += 1;
-        };
-        for x in hard {
-            keep(x, &mut v);
-        }
+        let more = if exhaustive { exhaustive_count(core) } else { count };
         let half = 1i64 << (c.angle_bits - 1);
         let pm = core.phi_max_raw();
-        if exhaustive {
-            for iters in c.rom_iterations..=c.iterations {
-                for theta in -half..half {
-                    for phi in -pm..=pm {
-                        keep(CordicInput { theta, phi, iters }, &mut v);
+        super::sharded(hard, more, exhaustive, shard, |keep| {
+            if exhaustive {
+                for iters in c.rom_iterations..=c.iterations {
+                    for theta in -half..half {
+                        for phi in -pm..=pm {
+                            keep(CordicInput { theta, phi, iters });
+                        }
                     }
                 }
+            } else {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                for _ in 0..count {
+                    let theta = rng.random_range(-half..half);
+                    let phi = rng.random_range(-pm..=pm);
+                    let iters = rng.random_range(c.rom_iterations..=c.iterations);
+                    keep(CordicInput { theta, phi, iters });
+                }
             }
-        } else {
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            for _ in 0..count {
-                let theta = rng.random_range(-half..half);
-                let phi = rng.random_range(-pm..=pm);
-                let iters = rng.random_range(c.rom_iterations..=c.iterations);
-                keep(CordicInput { theta, phi, iters }, &mut v);
-            }
-        }
-        Ok(v)
+        })
     }
 
     /// Keep shard k of m (1-based).
@@ -326,7 +348,7 @@ pub mod cordic {
 /// input with `exhaustive`), each with the golden model's expected output; no iters field.
 pub mod cascade {
     use super::{Layout, VectorFile};
-    use anyhow::{bail, Result};
+    use anyhow::Result;
     use golden::cascade::Cascade;
     use rand::{Rng, SeedableRng};
 
@@ -349,41 +371,25 @@ pub mod cascade {
     /// cases then `count` random inputs, or the exhaustive sweep, as (theta, phi).
     pub fn inputs(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<(i64, i64)>> {
         let hard: Vec<(i64, i64)> = core.hard_cases().into_iter().map(|(_, t, p)| (t, p)).collect();
-        let (k, m) = shard.unwrap_or((1, 1));
-        let total = hard.len() as u64 + if exhaustive { exhaustive_count(core) } else { count };
-        let kept = total / m + u64::from(total % m >= k);
-        if kept > super::cordic::MAX_VECTORS {
-            let param = if exhaustive { "exhaustive" } else { "count" };
-            bail!("invalid parameter `{param}`: {kept} vectors in this shard, over {} per file: use --shard K/M with M >= {}", super::cordic::MAX_VECTORS, total.div_ceil(super::cordic::MAX_VECTORS));
-        }
-        let mut v = Vec::with_capacity(kept as usize);
-        let mut index = 0u64;
-        let mut keep = |x: (i64, i64), v: &mut Vec<(i64, i64)>| {
-            if index % m == k - 1 {
-                v.push(x);
-            }
-            index += 1;
-        };
-        for x in hard {
-            keep(x, &mut v);
-        }
+        let more = if exhaustive { exhaustive_count(core) } else { count };
         let half = 1i64 << (core.config().angle_bits - 1);
         let pm = core.phi_max_raw();
-        if exhaustive {
-            for theta in -half..half {
-                for phi in -pm..=pm {
-                    keep((theta, phi), &mut v);
+        super::sharded(hard, more, exhaustive, shard, |keep| {
+            if exhaustive {
+                for theta in -half..half {
+                    for phi in -pm..=pm {
+                        keep((theta, phi));
+                    }
+                }
+            } else {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+                for _ in 0..count {
+                    let theta = rng.random_range(-half..half);
+                    let phi = rng.random_range(-pm..=pm);
+                    keep((theta, phi));
                 }
             }
-        } else {
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-            for _ in 0..count {
-                let theta = rng.random_range(-half..half);
-                let phi = rng.random_range(-pm..=pm);
-                keep((theta, phi), &mut v);
-            }
-        }
-        Ok(v)
+        })
     }
 
     /// The vector file of given inputs, expected outputs from the golden model.
