@@ -32,9 +32,8 @@ pub fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStat
     let c = core.config();
     let pm = core.phi_max_raw();
     let half = 1i64 << (c.angle_bits - 1);
-    let space = (2 * half as u64) * (2 * pm as u64 + 1);
     let mut st = ErrorStats::default();
-    let exhaustive = space <= EXHAUSTIVE_MAX;
+    let exhaustive = angle_pairs(c.angle_bits) <= EXHAUSTIVE_MAX;
     if exhaustive {
         for theta in -half..half {
             for phi in -pm..=pm {
@@ -48,6 +47,21 @@ pub fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStat
         }
     }
     (st, exhaustive)
+}
+
+/// Legal (theta, phi) pairs of A-bit binary angles: every azimuth, every elevation in
+/// [-pi/2, pi/2].
+fn angle_pairs(angle_bits: u32) -> u64 {
+    (1u64 << angle_bits) * ((1u64 << (angle_bits - 1)) + 1)
+}
+
+/// The largest error (ulps) of a 2D-CORDIC cascade against the f64 reference, chosen as
+/// [`measure`] chooses its inputs: every input when there are at most [`EXHAUSTIVE_MAX`]
+/// pairs (then `true`), else its hard cases and `samples` seeded inputs.
+pub fn measure_cascade(core: &golden::cascade::Cascade, samples: u64, seed: u64) -> (f64, bool) {
+    let exhaustive = angle_pairs(core.config().angle_bits) <= EXHAUSTIVE_MAX;
+    let inputs = testbench::vectors::cascade::inputs(core, samples, seed, exhaustive, None).unwrap_or_default();
+    (inputs.iter().map(|&(t, p)| core.error_ulps(t, p)).fold(0.0, f64::max), exhaustive)
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]

@@ -41,11 +41,14 @@ pub struct Workload {
     pub macs: Option<(u64, u64)>,
 }
 
+/// The `config` of a package's params.json as the core's config type.
+fn package_config<T: serde::de::DeserializeOwned>(pkg: &Package) -> Result<T> {
+    serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?).with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))
+}
+
 /// The golden core of a CORDIC package, from its params.json.
 pub fn package_core(pkg: &Package) -> Result<Cordic> {
-    let cfg: CordicConfig = serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?)
-        .with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))?;
-    Ok(Cordic::new(cfg)?)
+    Ok(Cordic::new(package_config::<CordicConfig>(pkg)?)?)
 }
 
 /// One vector file per runtime mode of a CORDIC package: `count` vectors, all in that mode.
@@ -79,9 +82,7 @@ pub fn cordic_workloads(pkg: &Package, count: u64, seed: u64, activity: Activity
 
 /// The golden core of a 2D-CORDIC cascade package, from its params.json.
 pub fn package_cascade(pkg: &Package) -> Result<golden::cascade::Cascade> {
-    let cfg: golden::cascade::CascadeConfig = serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?)
-        .with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))?;
-    Ok(golden::cascade::Cascade::new(cfg)?)
+    Ok(golden::cascade::Cascade::new(package_config(pkg)?)?)
 }
 
 /// The one workload of a cascade package (it has no runtime modes: every vector runs N
@@ -109,9 +110,7 @@ pub fn cascade_workloads(pkg: &Package, count: u64, seed: u64, activity: Activit
 
 /// The golden filter unit of a texture package, from its params.json.
 pub fn package_filter(pkg: &Package) -> Result<golden::texture::FilterUnit> {
-    let cfg: golden::texture::FilterConfig = serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?)
-        .with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))?;
-    Ok(golden::texture::FilterUnit::new(cfg)?)
+    Ok(golden::texture::FilterUnit::new(package_config(pkg)?)?)
 }
 
 /// Two vector files of a texture package: `count` trilinear beats (one pixel each) and

@@ -12,7 +12,6 @@ use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
 use clap::Args;
-use rand::{Rng, SeedableRng};
 use testbench::package::Package;
 
 use super::report_synth::{package_timing, synth_package, Ecp5Args};
@@ -29,7 +28,8 @@ pub struct ReportCompare {
     /// cordic2d_cascade_paper, cordic_accurate_pipelined, cordic2d_cascade_accurate.
     #[arg(long = "package")]
     pub packages: Vec<PathBuf>,
-    /// Random inputs of the measured error, after the hard cases (per mode).
+    /// Random inputs of the measured error, after the hard cases (per mode), when the input
+    /// space is too large to measure whole (over 2^24 angle pairs).
     #[arg(long, default_value_t = 200_000)]
     pub samples: u64,
     /// Vectors of each gate-level energy run (per mode).
@@ -63,12 +63,16 @@ pub struct ReportCompare {
 pub struct Row {
     pub package: String,
     pub design: String,
+    /// The 2D-CORDIC cascade, the baseline the 3D rows are divided by.
+    pub baseline: bool,
     pub width: u32,
     pub mode: String,
     /// Iterations of the mode (the cascade: N of each core).
     pub iters: u32,
     pub bound_ulps: f64,
     pub measured_ulps: f64,
+    /// The measured error is over every input (else hard cases and seeded samples).
+    pub exhaustive: bool,
     pub total_lut4: Option<u64>,
     pub ff: Option<u64>,
     pub bram: Option<u64>,
@@ -79,33 +83,6 @@ pub struct Row {
     pub latency_ns: Option<f64>,
     pub mvectors_per_second: Option<f64>,
     pub pj_per_vector: Option<f64>,
-}
-
-/// Largest error (ulps, binary angles) of a 3D CORDIC package at `iters` over its hard cases
-/// and `samples` seeded random inputs.
-fn cordic_error(core: &golden::cordic::Cordic, iters: u32, samples: u64, seed: u64) -> f64 {
-    let mut st = golden::cordic::reference::ErrorStats::default();
-    for h in golden::cordic::cases::hard_cases(core).into_iter().filter(|h| h.input.iters == iters) {
-        st.add(core, h.input.theta, h.input.phi, iters);
-    }
-    let half = 1i64 << (core.config().angle_bits - 1);
-    let pm = core.phi_max_raw();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for _ in 0..samples {
-        st.add(core, rng.random_range(-half..half), rng.random_range(-pm..=pm), iters);
-    }
-    st.max
-}
-
-fn cascade_error(core: &golden::cascade::Cascade, samples: u64, seed: u64) -> f64 {
-    let mut worst = core.hard_cases().iter().map(|&(_, t, p)| core.error_ulps(t, p)).fold(0.0, f64::max);
-    let half = 1i64 << (core.config().angle_bits - 1);
-    let pm = core.phi_max_raw();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    for _ in 0..samples {
-        worst = worst.max(core.error_ulps(rng.random_range(-half..half), rng.random_range(-pm..=pm)));
-    }
-    worst
 }
 
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
@@ -143,8 +120,8 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         // A cached ECP5 result is not shown when the run skips ECP5 (the header says skipped).
         let e = if ecp5.is_some() { synth.ecp5.as_ref() } else { None };
         let fmax = e.and_then(|e| e.fmax_mhz);
-        // (mode label, iterations, bound, measured, cycles per vector, pJ per vector)
-        let mut modes: Vec<(String, u32, f64, f64, u64, Option<f64>)> = Vec::new();
+        // (mode label, iterations, bound, (measured, over every input), cycles per vector, pJ per vector)
+        let mut modes: Vec<(String, u32, f64, (f64, bool), u64, Option<f64>)> = Vec::new();
         let design;
         let width;
         if pkg.core == "cascade" {
@@ -154,7 +131,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             width = c.width;
             let pj = power.as_ref().and_then(|p| p.modes.first()).map(|m| m.per_vector().0);
             progress(&format!("{}: error against f64", pkg.name));
-            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, cascade_error(&core, a.samples, a.seed), per_full, pj));
+            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, crate::accuracy::measure_cascade(&core, a.samples, a.seed), per_full, pj));
         } else {
             let core = package_core(&pkg)?;
             let c = core.config();
@@ -166,18 +143,21 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 let pj = power.as_ref().and_then(|p| p.modes.iter().find(|x| x.iters == Some(m))).map(|x| x.per_vector().0);
                 // An iterative core takes fewer cycles per vector in a lower mode.
                 let per = if arch == "iterative" { (m - c.rom_iterations + 1) as u64 } else { per_full };
-                modes.push((format!("{m} iterations"), m, core.bound(m).ulps, cordic_error(&core, m, a.samples, a.seed), per, pj));
+                let (st, all) = crate::accuracy::measure(&core, m, a.samples, a.seed);
+                modes.push((format!("{m} iterations"), m, core.bound(m).ulps, (st.max, all), per, pj));
             }
         }
-        for (mode, iters, bound, measured, per, pj) in modes {
+        for (mode, iters, bound, (measured, exhaustive), per, pj) in modes {
             rows.push(Row {
                 package: pkg.name.clone(),
                 design: design.clone(),
+                baseline: pkg.core == "cascade",
                 width,
                 mode,
                 iters,
                 bound_ulps: bound,
                 measured_ulps: measured,
+                exhaustive,
                 total_lut4: e.map(|e| e.total_lut4()),
                 ff: e.map(|e| e.ff),
                 bram: e.map(|e| e.bram),
@@ -195,8 +175,8 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     // The 3D rows against the cascade of their width at its full iterations.
     let ratio = |x: Option<f64>, y: Option<f64>| -> Option<f64> { Some(x? / y?).filter(|r| r.is_finite()) };
     let mut ratios = Vec::new();
-    for r in rows.iter().filter(|r| !r.design.starts_with("2D")) {
-        if let Some(b) = rows.iter().find(|b| b.design.starts_with("2D") && b.width == r.width) {
+    for r in rows.iter().filter(|r| !r.baseline) {
+        if let Some(b) = rows.iter().find(|b| b.baseline && b.width == r.width) {
             ratios.push((
                 r.clone(),
                 b.package.clone(),
@@ -219,7 +199,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         }
         f => {
             let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)"];
-            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector"];
+            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "measured_over_all_inputs", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector"];
             let mut t = Table::with_csv(&md_head, &csv_head);
             for r in &rows {
                 let opt = |v: Option<f64>, d: usize| v.map(|v| format!("{v:.d$}")).unwrap_or_default();
@@ -231,7 +211,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         r.width.to_string(),
                         r.mode.clone(),
                         format!("{:.3}", r.bound_ulps),
-                        format!("{:.3}", r.measured_ulps),
+                        format!("{:.3}{}", r.measured_ulps, if r.exhaustive { " (all inputs)" } else { "" }),
                         u(r.total_lut4),
                         u(r.ff),
                         u(r.bram),
@@ -249,6 +229,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         r.iters.to_string(),
                         format!("{:.4}", r.bound_ulps),
                         format!("{:.4}", r.measured_ulps),
+                        r.exhaustive.to_string(),
                         ou(r.total_lut4),
                         ou(r.ff),
                         ou(r.bram),
@@ -267,7 +248,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 return Ok(ExitCode::SUCCESS);
             }
             println!(
-                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
+                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over every input where there are at most 2^24 angle pairs, else the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
                 a.samples,
                 if a.no_ecp5 { " skipped".to_string() } else { format!(" {} (seed {}), behind input registers", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
                 a.vectors,
