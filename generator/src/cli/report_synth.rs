@@ -121,20 +121,23 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: bool, ecp5: O
         // The parts of the design, as the power flow names them (a package without a power
         // section is split by instance).
         let rules = testbench::power::PowerSpec::of(pkg).map(|s| s.groups).unwrap_or_default();
-        if rerun || !rep.ecp5.as_ref().is_some_and(|r| r.routed_on(&e.ecp5_device, e.pnr_seed)) {
-            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed, &rules)?);
-        } else if let Some(r) = rep.ecp5.as_mut() {
-            // A cached result: the parts follow the package's rules of today (its params.json
-            // may have changed while the sources did not), from the files the run kept; a result
-            // cached without them is placed and routed anew.
-            match testbench::ecp5::analyse(&work.join("ecp5"), &pkg.name, &pkg.top, &rules) {
+        // A cached result that routed there is kept, its parts following the package's rules
+        // of today (its params.json may have changed while the sources did not) from the files
+        // the run kept; a result without them, or none, is placed and routed (anew).
+        let cached = rep.ecp5.as_mut().filter(|r| !rerun && r.routed_on(&e.ecp5_device, e.pnr_seed));
+        let kept = match cached {
+            Some(r) => match testbench::ecp5::analyse(&work.join("ecp5"), &pkg.name, &pkg.top, &rules) {
                 Ok((parts, cp)) => {
                     r.parts = parts;
                     r.critical_path = cp;
+                    true
                 }
-                Err(_) if r.parts.is_empty() => rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed, &rules)?),
-                Err(_) => {}
-            }
+                Err(_) => !r.parts.is_empty(),
+            },
+            None => false,
+        };
+        if !kept {
+            rep.ecp5 = Some(testbench::ecp5::place_route(&pkg.name, &pkg.top, &paths, &work.join("ecp5"), &e.ecp5_device, e.pnr_seed, &rules)?);
         }
     }
     std::fs::create_dir_all(work)?;
