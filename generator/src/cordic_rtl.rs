@@ -103,6 +103,10 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("rom", include_str!("../templates/cordic/rom.v.tera")),
     ("rom_reg", include_str!("../templates/cordic/rom_reg.v.tera")),
     ("rotate", include_str!("../templates/cordic/rotate.v.tera")),
+    ("add4a", include_str!("../templates/cordic/add4a.v.tera")),
+    ("add4b", include_str!("../templates/cordic/add4b.v.tera")),
+    ("rota", include_str!("../templates/cordic/rota.v.tera")),
+    ("rotb", include_str!("../templates/cordic/rotb.v.tera")),
     ("atan", include_str!("../templates/cordic/atan.v.tera")),
     ("finish", include_str!("../templates/cordic/finish.v.tera")),
     ("pipelined", include_str!("../templates/cordic/pipelined.v.tera")),
@@ -119,13 +123,45 @@ pub struct CordicRtl {
     /// Where the pipelined core resolves a vector that stops before the last stage (the
     /// iterative core always resolves from its final-state register).
     pub resolve: Resolve,
-    /// The pipelined core's angle recoding in pipeline stages of this many angle steps each
-    /// (0: all R steps in the ROM's cycle, the default): ceil(R / K) cycles more of latency,
-    /// one chain of K residual adders per cycle, and a registered ROM address.
+    /// The pipelined core's extra pipeline registers (none by default).
+    pub pipe: Pipelining,
+}
+
+/// The pipelined core's extra pipeline registers: what trades cycles of latency for a shorter
+/// clock period (every choice bit-exact with the same golden model; only the latency changes).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Pipelining {
+    /// The angle recoding in front of the ROM in pipeline stages of this many angle steps each
+    /// (0: all R steps in the ROM's cycle): ceil(R / K) cycles more of latency, one chain of K
+    /// residual adders per cycle, and a registered ROM address.
     pub front_steps: u32,
-    /// The pipelined core registers the ROM's output before stage 0 (a block RAM's read
-    /// register): one cycle more, the RAM's clock-to-output apart from stage 1's logic.
+    /// Register the ROM's output before stage 0 (a block RAM's read register): one cycle
+    /// more, the RAM's clock-to-output apart from stage 1's logic.
     pub rom_register: bool,
+    /// Pipeline stages per iteration, 1 or 2. With 2 the shifts and the first adder levels of
+    /// an iteration take one cycle and its last adder level the next (N - R cycles more).
+    pub iteration_stages: u32,
+}
+
+impl Default for Pipelining {
+    fn default() -> Pipelining {
+        Pipelining { front_steps: 0, rom_register: false, iteration_stages: 1 }
+    }
+}
+
+impl Pipelining {
+    /// What a package's default name gets appended: `_fs<K>` for the front-end stages, `_rr`
+    /// for the ROM read register, `_is2` for two stages per iteration.
+    pub fn suffix(&self) -> String {
+        let fs = if self.front_steps > 0 { format!("_fs{}", self.front_steps) } else { String::new() };
+        let is = if self.iteration_stages > 1 { format!("_is{}", self.iteration_stages) } else { String::new() };
+        fs + if self.rom_register { "_rr" } else { "" } + &is
+    }
+
+    /// Whether any extra register is asked for.
+    pub fn is_default(&self) -> bool {
+        *self == Pipelining::default()
+    }
 }
 
 #[derive(Serialize)]
@@ -161,7 +197,7 @@ struct Stage {
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), front_steps: 0, rom_register: false }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), pipe: Pipelining::default() }
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -172,43 +208,31 @@ impl CordicRtl {
         CordicRtl { resolve, ..self }
     }
 
-    /// With the front end in stages of `front_steps` angle steps (pipelined core only:
-    /// [`CordicRtl::check`] says so).
-    pub fn with_front_steps(self, front_steps: u32) -> CordicRtl {
-        CordicRtl { front_steps, ..self }
-    }
-
-    /// With the ROM read register (pipelined core only).
-    pub fn with_rom_register(self, rom_register: bool) -> CordicRtl {
-        CordicRtl { rom_register, ..self }
+    /// With extra pipeline registers (pipelined core only: [`CordicRtl::check`] says so).
+    pub fn with_pipelining(self, pipe: Pipelining) -> CordicRtl {
+        CordicRtl { pipe, ..self }
     }
 
     /// Pipeline stages of the front end: ceil(R / K), 0 without --front-steps.
     pub fn front_stages(&self) -> u32 {
-        if self.front_steps == 0 { 0 } else { self.core.config().rom_iterations.div_ceil(self.front_steps) }
+        if self.pipe.front_steps == 0 { 0 } else { self.core.config().rom_iterations.div_ceil(self.pipe.front_steps) }
     }
 
     /// The choices that do not go together, as an error naming the flag.
     pub fn check(&self) -> Result<()> {
-        anyhow::ensure!(
-            !(self.rom_register && self.arch != Arch::Pipelined),
-            "invalid parameter `rom-register`: the pipelined core's option (the iterative core reads its ROM in the cycle of the start)"
-        );
-        if self.front_steps > 0 {
-            anyhow::ensure!(
-                self.arch == Arch::Pipelined,
-                "invalid parameter `front-steps`: the pipelined core's option (the iterative core reads its ROM in the cycle of the start)"
-            );
+        let p = &self.pipe;
+        let only = "the pipelined core's option (the iterative core reads its ROM in the cycle of the start and runs every iteration through one stage)";
+        if p.front_steps > 0 {
+            anyhow::ensure!(self.arch == Arch::Pipelined, "invalid parameter `front-steps`: {only}");
             anyhow::ensure!(self.core.config().rom_iterations > 0, "invalid parameter `front-steps`: with R = 0 there is no angle recoding in front of the ROM to pipeline");
         }
+        anyhow::ensure!(
+            (1..=2).contains(&p.iteration_stages),
+            "invalid parameter `iteration-stages`: {} (1 or 2 pipeline stages per iteration)",
+            p.iteration_stages
+        );
+        anyhow::ensure!(!(p.iteration_stages > 1 && self.arch != Arch::Pipelined), "invalid parameter `iteration-stages`: {only}");
         Ok(())
-    }
-
-    /// What a package's default name gets appended for the front-end stages (`_fs<K>`) and
-    /// the ROM read register (`_rr`).
-    pub fn front_suffix(front_steps: u32, rom_register: bool) -> String {
-        let fs = if front_steps > 0 { format!("_fs{front_steps}") } else { String::new() };
-        fs + if rom_register { "_rr" } else { "" }
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -243,24 +267,26 @@ impl CordicRtl {
         Ok(vec![rom, GeneratedFile { path: format!("{module}.v"), contents: text }])
     }
 
-    /// Pipelined latency in cycles: the ROM stage, N - R iteration stages, the output stage.
+    /// Pipelined latency in cycles: the front-end stages, the ROM stage, the ROM read register,
+    /// N - R iterations of one or two stages each, the output stage.
     /// The iterative core's latency at its most iterations is the same number.
     pub fn latency(&self) -> u32 {
         let c = self.core.config();
-        c.iterations - c.rom_iterations + 2 + self.front_stages() + self.rom_register as u32
+        (c.iterations - c.rom_iterations) * self.pipe.iteration_stages + 2 + self.front_stages() + self.pipe.rom_register as u32
     }
 
     /// The iterative core's cycles from a start to its result at `iters` (clamped to R..N as
-    /// the RTL does): the load, one per iteration R..iters-1, the resolve.
+    /// the RTL does): the load (and the ROM read register's cycle), one per iteration
+    /// R..iters-1, the resolve.
     pub fn iterative_latency(&self, iters: u32) -> u32 {
         self.iterative_interval(iters) + 1
     }
 
     /// The iterative core's cycles between starts of back-to-back vectors at `iters`: its
-    /// latency less the resolve cycle, in which the next vector loads.
+    /// latency less the resolve cycle, in which the next vector starts.
     pub fn iterative_interval(&self, iters: u32) -> u32 {
         let c = self.core.config();
-        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1
+        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_register as u32
     }
 
     /// Bits of the shift-amount ports (hold 2(N-1)).
@@ -286,13 +312,16 @@ impl CordicRtl {
             Arch::Pipelined => {
                 d.push(("latency", format!("{} cycles", self.latency())));
                 d.push(("resolve", self.resolve.name().to_string()));
-                d.push(("front-steps", self.front_steps.to_string()));
-                d.push(("rom-register", self.rom_register.to_string()));
+                d.push(("front-steps", self.pipe.front_steps.to_string()));
+                d.push(("rom-register", self.pipe.rom_register.to_string()));
+                d.push(("iteration-stages", self.pipe.iteration_stages.to_string()));
             }
             Arch::Iterative => {
                 let r = core.config().rom_iterations;
-                d.push(("latency", format!("iters - {r} + 2 cycles")));
-                d.push(("cycles per vector", format!("iters - {r} + 1")));
+                let rr = self.pipe.rom_register as u32;
+                d.push(("latency", format!("iters - {r} + {} cycles", 2 + rr)));
+                d.push(("cycles per vector", format!("iters - {r} + {}", 1 + rr)));
+                d.push(("rom-register", self.pipe.rom_register.to_string()));
             }
         }
         let bounds: Vec<String> =
@@ -312,12 +341,19 @@ impl CordicRtl {
         if self.core.config().adder == AdderStyle::Redundant {
             v.push("csnorm");
         }
-        v.extend(["add4", "add2", "shr", "angle"]);
+        let split = self.pipe.iteration_stages > 1;
+        if split {
+            v.extend(["add4a", "add4b"]);
+        } else {
+            v.push("add4");
+        }
+        v.extend(["add2", "shr", "angle"]);
         // With --front-steps the top module holds the staged recoding itself.
         if self.front_stages() == 0 {
             v.push("front");
         }
-        v.extend(["rom", "rotate"]);
+        v.push("rom");
+        v.extend(if split { &["rota", "rotb"][..] } else { &["rotate"][..] });
         if self.arch == Arch::Iterative {
             v.push("atan");
         }
@@ -374,7 +410,7 @@ impl CordicRtl {
             valid_in: String,
             steps: Vec<Step>,
         }
-        let fk = self.front_steps;
+        let fk = self.pipe.front_steps;
         let fstages: Vec<FrontStage> = if fk == 0 || self.arch != Arch::Pipelined {
             Vec::new()
         } else {
@@ -395,7 +431,8 @@ impl CordicRtl {
         };
         ctx.insert("fstages", &fstages);
         ctx.insert("fk", &fk);
-        ctx.insert("rom_reg", &(self.rom_register && self.arch == Arch::Pipelined));
+        ctx.insert("rom_reg", &self.pipe.rom_register);
+        ctx.insert("rr", &(self.pipe.rom_register as u32));
         ctx.insert("parts", &if redundant { vec!["_s", "_c"] } else { vec![""] });
         ctx.insert("words", &WORD_NAMES);
         let parts: &[&str] = if redundant { &["_s", "_c"] } else { &[""] };
@@ -426,6 +463,32 @@ impl CordicRtl {
             Sum { word: "v", terms: vec![t("y1", "~p_neg"), t("u1", "t_neg"), t("x2", "~tp_neg")] },
             Sum { word: "w", terms: vec![t("z1", "p_neg")] },
         ];
+        // --iteration-stages 2: the ports between the two halves of an iteration (x, y, u, v as
+        // add4a's partial results, z and w finished), and the slots in which a vector that
+        // does not run the stage carries its x, y, z (--resolve output).
+        let split = self.pipe.iteration_stages > 1 && self.arch == Arch::Pipelined;
+        let hparts: Vec<&str> = if redundant { vec!["_p0_s", "_p0_c", "_p1_s", "_p1_c"] } else { vec!["_p0", "_p1"] };
+        let mut h_ports = Vec::new();
+        let mut h_carry = std::collections::BTreeMap::new();
+        let mut s_carry = std::collections::BTreeMap::new();
+        for sum in &sums {
+            let four = sum.terms.len() == 3;
+            for hp in if four { &hparts } else { parts } {
+                h_ports.push(format!("{}_h{hp}", sum.word));
+            }
+            if ["x", "y", "z"].contains(&sum.word) {
+                for p in parts {
+                    let slot = format!("{}_h{}{p}", sum.word, if four { "_p0" } else { "" });
+                    h_carry.insert(slot.clone(), format!("{}{p}", sum.word));
+                    s_carry.insert(format!("{}{p}", sum.word), slot);
+                }
+            }
+        }
+        ctx.insert("split", &split);
+        ctx.insert("hparts", &hparts);
+        ctx.insert("h_ports", &h_ports);
+        ctx.insert("h_carry", &h_carry);
+        ctx.insert("s_carry", &s_carry);
         ctx.insert("sums", &sums);
         #[derive(Serialize)]
         struct Step {
@@ -502,14 +565,17 @@ impl CordicRtl {
                     true,
                 ));
                 for k in 1..=(c.iterations - c.rom_iterations) {
-                    let ps: Vec<String> = ["u_rot_", "u_at_", "u_ap_", "u_cg_v", "u_cg_a"]
+                    let ps: Vec<String> = ["u_rot_", "u_rota_", "u_rotb_", "u_at_", "u_ap_", "u_cg_v", "u_cg_a", "u_cg_hd", "u_cg_ha", "u_cg_hr"]
                         .iter()
                         .map(|p| format!("{p}{k}."))
-                        .chain(["s", "o", "n"].iter().map(|p| format!("{p}{k}_")))
+                        .chain(["s", "o", "n", "h", "pa"].iter().map(|p| format!("{p}{k}_")))
                         .chain(["fi", "q"].iter().map(|p| format!("{p}{k}_")))
                         .chain(["u_fx_", "u_cg_r"].iter().map(|p| format!("{p}{k}{}", if *p == "u_fx_" { "_" } else { "." })))
                         .chain(
-                            ["run_", "cont_", "ev_", "ea_", "ex_", "er_", "fin_", "t_neg_", "p_neg_", "rt_next_", "rp_next_", "gclk_v", "gclk_a", "gclk_r"]
+                            [
+                                "run_", "cont_", "ev_", "ea_", "ex_", "er_", "fin_", "t_neg_", "p_neg_", "rt_next_", "rp_next_", "gclk_v", "gclk_a", "gclk_r",
+                                "ehd_", "ehr_", "evb_", "eab_", "exb_", "erb_", "gclk_hd", "gclk_ha", "gclk_hr",
+                            ]
                                 .iter()
                                 .map(|p| format!("{p}{k}")),
                         )
@@ -520,7 +586,7 @@ impl CordicRtl {
                 groups.push(g("finish and output".into(), &["u_fin_", "q_", "f_", "x", "y", "z", "out_valid", "eo", "u_cg_o.", "gclk_o"], false));
             }
             Arch::Iterative => {
-                groups.push(g("ROM".into(), &["u_rom.", "rom_"], true));
+                groups.push(g("ROM".into(), &["u_rom.", "rom_", "romr_", "rq_", "pend", "take", "erq", "u_cgrq.", "gclkrq", "l_start", "l_iters", "l_rt", "l_rp"], true));
                 groups.push(g(
                     "iteration stage".into(),
                     &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "last", "has_iter", "running", "u_cg_s.", "gclk_s", "es"],
@@ -580,19 +646,20 @@ impl Emitter for CordicRtl {
             "arch": self.arch.name(),
             "clock_gating": self.gating.name(),
             "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
-            "front_steps": self.front_steps,
-            "rom_register": self.rom_register,
+            "front_steps": self.pipe.front_steps,
+            "rom_register": self.pipe.rom_register,
+            "iteration_stages": self.pipe.iteration_stages,
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,
             "ports": ports,
             "latency": match self.arch {
                 Arch::Pipelined => json!(self.latency()),
-                Arch::Iterative => json!(format!("iters - {} + 2", c.rom_iterations)),
+                Arch::Iterative => json!(format!("iters - {} + {}", c.rom_iterations, 2 + self.pipe.rom_register as u32)),
             },
             "cycles_per_vector": match self.arch {
                 Arch::Pipelined => "1".to_string(),
-                Arch::Iterative => format!("iters - {} + 1", c.rom_iterations),
+                Arch::Iterative => format!("iters - {} + {}", c.rom_iterations, 1 + self.pipe.rom_register as u32),
             },
             "rom": {
                 "entries": rom.entries().len(),

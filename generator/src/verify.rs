@@ -18,7 +18,7 @@ use testbench::vectors::texture as vec_texture;
 use testbench::vectors::vinterp as vec_vinterp;
 
 use crate::cascade_rtl::CascadeRtl;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating, Pipelining, Resolve};
 use crate::package::{package_with_testbench, write_package};
 use crate::presets::{preset_cascade_packages, preset_packages, preset_texture_packages, preset_vinterp_packages};
 use crate::texture_rtl::TextureRtl;
@@ -283,14 +283,28 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             let ro = CordicRtl { name: format!("{}{}", ro.name, Resolve::Output.name_suffix()), ..ro };
             out.push((Job::Cordic(ro, VectorPlan { exhaustive, ..random(1_000_000) }), true));
         }
-        if rtl.arch == Arch::Pipelined && rtl.gating == Gating::None {
-            // The same preset with its angle recoding in stages of one and two steps, and with
-            // two steps and the ROM read register.
-            for (k, rr) in [(1, false), (2, false), (2, true)] {
-                let fs = rtl.clone().with_front_steps(k).with_rom_register(rr);
-                let fs = CordicRtl { name: format!("{}{}", fs.name, CordicRtl::front_suffix(k, rr)), ..fs };
-                out.push((Job::Cordic(fs, VectorPlan { exhaustive, ..random(1_000_000) }), false));
+        if rtl.arch == Arch::Pipelined {
+            // The same preset with its angle recoding in stages of one and two steps, with two
+            // steps and the ROM read register, and with two stages per iteration (every
+            // register of the fastest pipeline; and alone, resolved at the output); gated: the
+            // fastest pipeline.
+            let variants: &[(u32, bool, u32, Resolve)] = if rtl.gating == Gating::None {
+                &[(1, false, 1, Resolve::Early), (2, false, 1, Resolve::Early), (2, true, 1, Resolve::Early), (1, true, 2, Resolve::Early), (0, false, 2, Resolve::Output)]
+            } else {
+                &[(1, true, 2, Resolve::Early)]
+            };
+            for &(front_steps, rom_register, iteration_stages, resolve) in variants {
+                let pipe = Pipelining { front_steps, rom_register, iteration_stages };
+                let v = rtl.clone().with_pipelining(pipe).with_resolve(resolve);
+                let name = format!("{}{}{}", rtl.name.strip_suffix(rtl.gating.name_suffix()).unwrap_or(&rtl.name), resolve.name_suffix(), pipe.suffix()) + rtl.gating.name_suffix();
+                out.push((Job::Cordic(CordicRtl { name, ..v }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
             }
+        }
+        if rtl.arch == Arch::Iterative && rtl.gating == Gating::None {
+            // The iterative preset with its ROM read register (the ROM in block RAM).
+            let pipe = Pipelining { rom_register: true, ..Pipelining::default() };
+            let name = format!("{}{}", rtl.name, pipe.suffix());
+            out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_pipelining(pipe) }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
         }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
@@ -474,7 +488,7 @@ mod tests {
                 r.check().unwrap();
             }
         }
-        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr"] {
+        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr", "cordic_paper_pipelined_fs1_rr_is2", "cordic_accurate_pipelined_ro_is2", "cordic_paper_pipelined_fs1_rr_is2_cg", "cordic_paper_iterative_rr"] {
             assert!(names.contains(&want), "{want} is not in the matrix");
         }
         let cascades = jobs.iter().filter(|(j, _)| matches!(j, Job::Cascade(..))).count();

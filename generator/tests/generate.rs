@@ -88,17 +88,20 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("`resolve`"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!bad.exists());
-    // --front-steps: the pipelined core's, and only with a ROM to recode for.
+    // --front-steps: the pipelined core's, and only with a ROM to recode for;
+    // --iteration-stages: the pipelined core's, 1 or 2.
     for (args, what) in [
         (vec!["--arch", "iterative", "--front-steps", "1"], "pipelined core"),
         (vec!["--rom-iterations", "0", "--front-steps", "1"], "R = 0"),
-        (vec!["--arch", "iterative", "--rom-register"], "pipelined core"),
+        (vec!["--arch", "iterative", "--iteration-stages", "2"], "pipelined core"),
+        (vec!["--iteration-stages", "3"], "3 (1 or 2"),
+        (vec!["--iteration-stages", "0"], "0 (1 or 2"),
     ] {
         let mut all = vec!["generate", "cordic", "--width", "8", "--out", bad.to_str().unwrap()];
         all.extend(args.iter().copied());
         let o = run(&all, None);
         let err = String::from_utf8_lossy(&o.stderr);
-        let flag = if args.contains(&"--rom-register") { "`rom-register`" } else { "`front-steps`" };
+        let flag = if args.contains(&"--iteration-stages") { "`iteration-stages`" } else { "`front-steps`" };
         assert!(!o.status.success() && err.contains(flag) && err.contains(what), "{all:?}: {err}");
         assert!(!bad.exists());
     }

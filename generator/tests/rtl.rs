@@ -343,3 +343,43 @@ fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     assert_eq!(params["latency"].as_u64(), Some((c.iterations - c.rom_iterations + 2 + c.rom_iterations) as u64));
 }
+
+#[test]
+fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_iterations() {
+    // --iteration-stages 2: the redundant paper core with every extra register (front end in
+    // one-step stages, ROM read register; Yosys checks it for latches), the compressor core
+    // resolved at the output, the tree core gated at N = R + 2 (a next-to-last and a last
+    // stage) and the redundant core at N = R + 1 resolved at the output, both over every input.
+    let out = verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--count", "20000"], "rtl-is2");
+    assert!(out.contains("_fs1_rr_is2: "), "{out}");
+    verify(&["cordic", "--preset", "accurate", "--arch", "pipelined", "--resolve", "output", "--iteration-stages", "2", "--count", "10000", "--no-synth"], "rtl-is2-acc-ro");
+    verify(
+        &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--iteration-stages", "2", "--clock-gating", "latch", "--exhaustive", "--no-synth"],
+        "rtl-is2-tree-cg",
+    );
+    verify(
+        &["cordic", "--width", "5", "--iterations", "3", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "7", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--exhaustive", "--no-synth"],
+        "rtl-is2-n3-ro",
+    );
+    // The latency the testbench checked: one cycle more per iteration after the ROM, plus the
+    // front-end stages and the ROM read register.
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-is2/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1_rr_is2/pkg/params.json")).unwrap()).unwrap();
+    let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
+    let after_rom = (c.iterations - c.rom_iterations) as u64;
+    assert_eq!(params["latency"].as_u64(), Some(2 * after_rom + 2 + c.rom_iterations as u64 + 1));
+    assert_eq!(params["iteration_stages"].as_u64(), Some(2));
+}
+
+
+#[test]
+fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not() {
+    // The testbench checks every result's cycles from its start (iters - R + 3) and the start
+    // interval (iters - R + 2) at every iters value; Yosys checks the latch-free core.
+    let out = verify(&["cordic", "--preset", "accurate", "--arch", "iterative", "--rom-register", "--count", "10000"], "rtl-it-rr");
+    assert!(out.contains("_rr: "), "{out}");
+    verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--clock-gating", "latch", "--exhaustive", "--no-synth"], "rtl-it-rr-cg");
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-rr/cordic_w16_n18_r4_compressor_iterative_666150_rr/pkg/params.json")).unwrap()).unwrap();
+    let r = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).rom_iterations;
+    assert_eq!(params["latency"], format!("iters - {r} + 3"));
+    assert_eq!(params["cycles_per_vector"], format!("iters - {r} + 2"));
+}

@@ -38,8 +38,11 @@ module cordic2d_cascade_accurate_finish (
     wire [26:0] t = ve + { 18'd0, 1'b1, 8'd0 };
     /* verilator lint_on UNUSEDSIGNAL */
     wire [17:0] q = t[26:9];
-    wire over  = $signed(q) > $signed(18'h7fff);
-    wire under = $signed(q) < $signed(18'h38000);
+    // In range [-2^15, 2^15 - 1] exactly when bits 17..15 are all equal (q has
+    // at least two bits above the result's sign: the state's integer bits): the comparisons with
+    // 18'h7fff and 18'h38000 as bit tests (a few LUTs, no carry chain).
+    wire over  = ~q[17] &  (|q[16:15]);
+    wire under =  q[17] & ~(&q[16:15]);
     assign y = over ? 16'h7fff : under ? 16'h8000 : q[15:0];
 endmodule
 `default_nettype wire

@@ -38,8 +38,11 @@ module cordic2d_cascade_paper_finish (
     wire [15:0] t = ve + { 12'd0, 1'b1, 3'd0 };
     /* verilator lint_on UNUSEDSIGNAL */
     wire [11:0] q = t[15:4];
-    wire over  = $signed(q) > $signed(12'h1ff);
-    wire under = $signed(q) < $signed(12'he00);
+    // In range [-2^9, 2^9 - 1] exactly when bits 11..9 are all equal (q has
+    // at least two bits above the result's sign: the state's integer bits): the comparisons with
+    // 12'h1ff and 12'he00 as bit tests (a few LUTs, no carry chain).
+    wire over  = ~q[11] &  (|q[10:9]);
+    wire under =  q[11] & ~(&q[10:9]);
     assign y = over ? 10'h1ff : under ? 10'h200 : q[9:0];
 endmodule
 `default_nettype wire

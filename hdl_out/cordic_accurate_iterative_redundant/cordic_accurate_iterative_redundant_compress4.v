@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = iters - 4 + 2 cycles
 //   cycles per vector  = iters - 4 + 1
+//   rom-register       = false
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = iters - 4 + 2 cycles
 //   cycles per vector  = iters - 4 + 1
+//   rom-register       = false
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none
@@ -46,8 +47,11 @@ module cordic_accurate_iterative_redundant_finish (
     wire [29:0] t = ve + { 19'd0, 1'b1, 10'd0 };
     /* verilator lint_on UNUSEDSIGNAL */
     wire [18:0] q = t[29:11];
-    wire over  = $signed(q) > $signed(19'h7fff);
-    wire under = $signed(q) < $signed(19'h78000);
+    // In range [-2^15, 2^15 - 1] exactly when bits 18..15 are all equal (q has
+    // at least two bits above the result's sign: the state's integer bits): the comparisons with
+    // 19'h7fff and 19'h78000 as bit tests (a few LUTs, no carry chain).
+    wire over  = ~q[18] &  (|q[17:15]);
+    wire under =  q[18] & ~(&q[17:15]);
     assign y = over ? 16'h7fff : under ? 16'h8000 : q[15:0];
 endmodule
 `default_nettype wire

@@ -26,6 +26,7 @@
 //   resolve            = early
 //   front-steps        = 0
 //   rom-register       = false
+//   iteration-stages   = 1
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
 //   latency            = iters - 5 + 2 cycles
 //   cycles per vector  = iters - 5 + 1
+//   rom-register       = false
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none
@@ -67,10 +68,15 @@ module cordic_paper_iterative (
     wire [14:0] rom_v;
     wire [14:0] rom_w;
     cordic_paper_iterative_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
+    reg        running;
+    // The vector the state loads: the one at the inputs.
+    wire l_start = start;
+    wire [3:0] l_iters = iters;
+    wire [15:0] l_rt = front_rt;
+    wire [15:0] l_rp = front_rp;
 
     // running: the state s holds a vector being iterated; fin: the final state f waits for
     // its resolve edge.
-    reg        running;
     reg        fin;
     reg [3:0] i;
     reg [3:0] it;
@@ -129,7 +135,7 @@ module cordic_paper_iterative (
         .w_c(s_w_c), .w_c_next(n_w_c));
     // A start runs iterations when iters > 5 (iteration 5 is then the first); the
     // iteration in progress is the last when the next one would reach iters or 10.
-    wire has_iter = iters > 4'd5;
+    wire has_iter = l_iters > 4'd5;
     wire [3:0] i1 = i + 4'd1;
     wire last = ~((i1 < it) && (i1 < 4'd10));
     // The finish sees only f, which changes once per vector.
@@ -147,11 +153,11 @@ module cordic_paper_iterative (
             done <= 1'b0;
         end else if (ce) begin
             done <= fin;
-            fin <= running ? last : (start & ~has_iter);
+            fin <= running ? last : (l_start & ~has_iter);
             if (running) begin
                 running <= ~last;
             end else begin
-                running <= start & has_iter;
+                running <= l_start & has_iter;
             end
         end
     end
@@ -159,15 +165,15 @@ module cordic_paper_iterative (
     // the last, so the rotate stage switches once per iteration and never on a finished
     // vector; f loads once per vector (from the last iteration, or from the ROM entry when
     // there is none); the outputs only in the resolve cycle; iters only on a start.
-    wire es = ce & (running ? ~last : (start & has_iter));
-    wire ef = ce & (running ? last : (start & ~has_iter));
+    wire es = ce & (running ? ~last : (l_start & has_iter));
+    wire ef = ce & (running ? last : (l_start & ~has_iter));
     wire eo = ce & fin;
     always @(posedge clk) begin
         if (es && !running) begin
             i <= 4'd5;
-            it <= iters;
-            rt <= front_rt;
-            rp <= front_rp;
+            it <= l_iters;
+            rt <= l_rt;
+            rp <= l_rp;
             s_x_s <= { {1{rom_x[14]}}, rom_x };
             s_x_c <= 16'd0;
             s_y_s <= { {1{rom_y[14]}}, rom_y };

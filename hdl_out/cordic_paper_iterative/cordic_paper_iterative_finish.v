@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
 //   latency            = iters - 5 + 2 cycles
 //   cycles per vector  = iters - 5 + 1
+//   rom-register       = false
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none
@@ -46,8 +47,11 @@ module cordic_paper_iterative_finish (
     wire [16:0] t = ve + { 13'd0, 1'b1, 3'd0 };
     /* verilator lint_on UNUSEDSIGNAL */
     wire [12:0] q = t[16:4];
-    wire over  = $signed(q) > $signed(13'h1ff);
-    wire under = $signed(q) < $signed(13'h1e00);
+    // In range [-2^9, 2^9 - 1] exactly when bits 12..9 are all equal (q has
+    // at least two bits above the result's sign: the state's integer bits): the comparisons with
+    // 13'h1ff and 13'h1e00 as bit tests (a few LUTs, no carry chain).
+    wire over  = ~q[12] &  (|q[11:9]);
+    wire under =  q[12] & ~(&q[11:9]);
     assign y = over ? 10'h1ff : under ? 10'h200 : q[9:0];
 endmodule
 `default_nettype wire

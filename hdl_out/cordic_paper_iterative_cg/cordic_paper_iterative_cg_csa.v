@@ -24,6 +24,7 @@
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
 //   latency            = iters - 5 + 2 cycles
 //   cycles per vector  = iters - 5 + 1
+//   rom-register       = false
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

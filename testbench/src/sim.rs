@@ -150,6 +150,9 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
             defines.push(("AGR_ITERATIVE".into(), "1".into()));
             defines.push(("AGR_R".into(), num(&["config", "rom_iterations"])?.to_string()));
             defines.push(("AGR_N".into(), num(&["config", "iterations"])?.to_string()));
+            // The ROM read register's cycle, in the latency and in the interval.
+            let rr = params.get("rom_register").and_then(|v| v.as_bool()).context("params.json: no `rom_register` (true or false)")?;
+            defines.push(("AGR_RR".into(), (rr as u32).to_string()));
         }
         a => bail!("unknown arch `{a}`"),
     }

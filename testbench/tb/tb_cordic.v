@@ -6,15 +6,15 @@
 // {theta, phi, x, y, z} with AGR_NO_ITERS.
 // Pipelined core (default): one vector per enabled clock; checks every output in order and
 // its latency (AGR_LAT cycles). Iterative core (`define AGR_ITERATIVE): starts a vector whenever
-// busy is low; checks every result at done, in order, the cycles from its start (iters - R + 2,
-// iters clamped to R..N), and that a start follows the one before after iters - R + 1 enabled
-// cycles (the next vector loads in the resolve cycle). Both: pseudo-random clock-enable stalls (and input bubbles) unless
+// busy is low; checks every result at done, in order, the cycles from its start (iters - R + 2
+// + RR, iters clamped to R..N, RR = 1 with the ROM read register), and that a start follows the
+// one before after iters - R + 1 + RR enabled cycles (the next vector starts in the resolve cycle). Both: pseudo-random clock-enable stalls (and input bubbles) unless
 // +nostall; the first mismatches printed decoded (angles in radians, expected, got); ends
 // with `PASS <n> vectors`, or `FAIL ...` and a non-zero exit ($fatal). +trace dumps a VCD
 // (+trace_dut: of the design only, as the power flow reads it)
 // (+TRACE_FILE=<path>, default trace.vcd).
 // Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_DEPTH, and
-// AGR_LAT (pipelined) or AGR_ITERATIVE, AGR_R, AGR_N (iterative); AGR_NO_ITERS (the cascade,
+// AGR_LAT (pipelined) or AGR_ITERATIVE, AGR_R, AGR_N, AGR_RR (iterative); AGR_NO_ITERS (the cascade,
 // pipelined, AGR_IB unused).
 `timescale 1ns / 1ps
 `default_nettype none
@@ -32,6 +32,7 @@ module tb;
 `ifdef AGR_ITERATIVE
     localparam R = `AGR_R;
     localparam N = `AGR_N;
+    localparam RR = `AGR_RR;
 `else
     localparam LAT = `AGR_LAT;
 `endif
@@ -158,7 +159,7 @@ module tb;
                     gap = iters;
                     if (gap < R) gap = R;
                     if (gap > N) gap = N;
-                    gap = gap - R + 1;
+                    gap = gap - R + 1 + RR;
 `endif
                     sent = sent + 1;
                 end
@@ -168,7 +169,7 @@ module tb;
                     eff = e[3*W+IB-1:3*W];
                     if (eff < R) eff = R;
                     if (eff > N) eff = N;
-                    want = eff - R + 2;
+                    want = eff - R + 2 + RR;
 `else
                     want = LAT;
 `endif

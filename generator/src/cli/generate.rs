@@ -30,17 +30,8 @@ pub struct GenerateCordic {
     /// default name suffix `_ro`).
     #[arg(long)]
     pub resolve: Option<Resolve>,
-    /// Pipelined core: the angle recoding in front of the ROM in pipeline stages of K angle
-    /// steps each (one chain of K residual adders per cycle, a registered ROM address;
-    /// ceil(R / K) cycles more of latency; default name suffix `_fs<K>`). 0: all R steps in
-    /// the ROM's cycle.
-    #[arg(long, default_value_t = 0)]
-    pub front_steps: u32,
-    /// Pipelined core: register the ROM's output before stage 0 (a block RAM's read
-    /// register), so that the RAM's clock-to-output and stage 1's logic take a cycle each (one
-    /// cycle more of latency; default name suffix `_rr`).
-    #[arg(long)]
-    pub rom_register: bool,
+    #[command(flatten)]
+    pub pipe: super::PipelineArgs,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -97,8 +88,8 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
-    let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &CordicRtl::front_suffix(g.front_steps, g.rom_register), g.clock_gating.name_suffix()) } else { name };
-    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_front_steps(g.front_steps).with_rom_register(g.rom_register);
+    let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix()) } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining());
     rtl.check()?;
     write_one(&rtl, &g.out, g.force)
 }

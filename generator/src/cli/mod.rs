@@ -184,6 +184,35 @@ pub enum VectorsWhat {
 
 /// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
 /// a faithful (<= 1 ulp) result.
+/// The pipelined CORDIC's extra pipeline registers (`agr generate cordic`, `agr verify cordic`).
+#[derive(Args, Debug, Clone)]
+pub struct PipelineArgs {
+    /// Pipelined core: the angle recoding in front of the ROM in pipeline stages of K angle
+    /// steps each (one chain of K residual adders per cycle, a registered ROM address;
+    /// ceil(R / K) cycles more of latency; default name suffix `_fs<K>`). 0: all R steps in
+    /// the ROM's cycle.
+    #[arg(long, default_value_t = 0)]
+    pub front_steps: u32,
+    /// Register the ROM's output (a block RAM's read register, so the ROM maps to block RAM).
+    /// Pipelined core: before stage 0, so that the RAM's clock-to-output and stage 1's logic
+    /// take a cycle each. Iterative core: the ROM words are read one cycle after `start`.
+    /// Either way one cycle more of latency (the iterative core's interval too); default name
+    /// suffix `_rr`.
+    #[arg(long)]
+    pub rom_register: bool,
+    /// Pipelined core: pipeline stages per iteration, 1 or 2. With 2 an iteration's shifts and
+    /// first adder levels take one cycle and its last adder level the next: one carry chain
+    /// per cycle with the tree adder (N - R cycles more of latency; default name suffix `_is2`).
+    #[arg(long, default_value_t = 1)]
+    pub iteration_stages: u32,
+}
+
+impl PipelineArgs {
+    pub fn pipelining(&self) -> crate::cordic_rtl::Pipelining {
+        crate::cordic_rtl::Pipelining { front_steps: self.front_steps, rom_register: self.rom_register, iteration_stages: self.iteration_stages }
+    }
+}
+
 #[derive(Args, Debug, Clone, Default)]
 pub struct CordicArgs {
     /// Start from a preset (paper, accurate); other flags override its values.

@@ -11,7 +11,7 @@ use clap::{Args, Subcommand, ValueEnum};
 use testbench::sim::Simulator;
 
 use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
+use crate::cordic_rtl::{Arch, CordicRtl, Gating, Pipelining, Resolve};
 use crate::texture_rtl::TextureRtl;
 use crate::verify::{full_matrix, run_jobs, Job, VectorPlan, VerifyOptions};
 use crate::vinterp_rtl::VinterpRtl;
@@ -127,12 +127,8 @@ pub struct VerifyCordic {
     /// generate cordic --help`).
     #[arg(long)]
     pub resolve: Option<Resolve>,
-    /// Pipelined core: the front end in stages of K angle steps (see `agr generate cordic --help`).
-    #[arg(long, default_value_t = 0)]
-    pub front_steps: u32,
-    /// Pipelined core: the ROM read register (see `agr generate cordic --help`).
-    #[arg(long)]
-    pub rom_register: bool,
+    #[command(flatten)]
+    pub pipe: super::PipelineArgs,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = 100_000)]
     pub count: u64,
@@ -235,7 +231,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
             if v.arch == ArchChoice::Iterative {
                 super::generate::resolve_for(Arch::Iterative, v.resolve)?;
-                CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_front_steps(v.front_steps).with_rom_register(v.rom_register).check()?;
+                CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_pipelining(v.pipe.pipelining()).check()?;
             }
             let jobs = v
                 .arch
@@ -243,10 +239,11 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .into_iter()
                 .map(|arch| {
                     let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
-                    // --arch both: the front-end register applies to the pipelined core.
-                    let (fs, rr) = if arch == Arch::Pipelined { (v.front_steps, v.rom_register) } else { (0, false) };
-                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &CordicRtl::front_suffix(fs, rr) + v.clock_gating.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_front_steps(fs).with_rom_register(rr), plan), true)
+                    // --arch both: the front-end stages and the stages per iteration apply to
+                    // the pipelined core, the ROM read register to both.
+                    let pipe = if arch == Arch::Pipelined { v.pipe.pipelining() } else { Pipelining { rom_register: v.pipe.rom_register, ..Pipelining::default() } };
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix();
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe), plan), true)
                 })
                 .collect();
             run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
