@@ -158,3 +158,81 @@ fn a_16_bit_texture_renders_like_its_8_bit_original() {
     assert!(p > 45.0, "PSNR {p} dB");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// OpenGL-style Gouraud (`gouraud_specular = "vertex"`) on one triangle against an independent
+/// evaluation: each vertex's ambient + diffuse intensity and Blinn specular computed here from
+/// the scene's numbers, interpolated with screen-space barycentric weights of the pixel centre
+/// (the triangle faces the camera, so screen-linear is barycentric), the material colour
+/// applied to the first and the second added. The default (`"none"`) has no specular at all.
+#[test]
+fn vertex_specular_gouraud_equals_an_independent_per_vertex_evaluation() {
+    use glam::DVec3;
+    let dir = std::env::temp_dir().join(format!("agr-gl-gouraud-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let pos = [DVec3::new(-1.2, -0.9, 0.0), DVec3::new(1.3, -0.7, 0.0), DVec3::new(0.1, 1.1, 0.0)];
+    let nrm = [DVec3::new(-0.5, -0.3, 1.0).normalize(), DVec3::new(0.6, -0.2, 1.0).normalize(), DVec3::new(0.1, 0.7, 1.0).normalize()];
+    let mut obj = String::new();
+    for p in pos {
+        obj += &format!("v {:.17} {:.17} {:.17}\n", p.x, p.y, p.z);
+    }
+    for n in nrm {
+        obj += &format!("vn {:.17} {:.17} {:.17}\n", n.x, n.y, n.z);
+    }
+    obj += "f 1//1 2//2 3//3\n";
+    std::fs::write(dir.join("tri.obj"), obj).unwrap();
+    let (color, ka, kd, ks, s) = (DVec3::new(0.6, 0.5, 0.4), 0.1, 0.6, 0.5, 8.0);
+    let ld = DVec3::new(0.3, 0.2, 1.0);
+    let mk = |spec: &str| {
+        let text = format!(
+            "[camera]\nposition = [0, 0, 6]\nlook_at = [0, 0, 0]\nfov = 30\nviewport = [160, 120]\n\n[[light]]\nkind = \"directional\"\ndirection = [{}, {}, {}]\n\n[[object]]\nname = \"tri\"\nmesh = \"tri.obj\"\nshading = \"gouraud\"\n{spec}[object.material]\ncolor = [{}, {}, {}]\nka = {ka}\nkd = {kd}\nks = {ks}\nshininess = {s}\n",
+            ld.x, ld.y, ld.z, color.x, color.y, color.z
+        );
+        let scene = Scene::parse(&text, &dir.join("s.toml")).unwrap_or_else(|e| panic!("{e}"));
+        render_frame(&scene, 0, &RenderOptions::default())
+    };
+    let (gl, paper, default) = (mk("gouraud_specular = \"vertex\"\n"), mk("gouraud_specular = \"none\"\n"), mk(""));
+    assert_eq!(paper.linear, default.linear, "none is the default");
+    // Per vertex, independently: camera space is world shifted by -6 in z; V from the object's
+    // centre to the eye is +z; H = (L + V) / |L + V|; ambient intensity 1.
+    let l = ld.normalize();
+    let h = (l + DVec3::Z).normalize();
+    let diffuse: Vec<f64> = nrm.iter().map(|n| ka + kd * n.dot(l).max(0.0)).collect();
+    let specular: Vec<f64> = nrm.iter().map(|n| if n.dot(l) > 0.0 { ks * n.dot(h).max(0.0).powf(s) } else { 0.0 }).collect();
+    let tan = 15f64.to_radians().tan();
+    let screen: Vec<[f64; 2]> = pos.iter().map(|p| [(p.x / 6.0 / (tan * 160.0 / 120.0) + 1.0) * 80.0, (1.0 - p.y / 6.0 / tan) * 60.0]).collect();
+    let area = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+    let whole = area(screen[0], screen[1], screen[2]);
+    let (mut inside, mut worst_gl, mut worst_paper, mut max_spec) = (0, 0.0f64, 0.0f64, 0.0f64);
+    for y in 0..120 {
+        for x in 0..160 {
+            let q = [x as f64 + 0.5, y as f64 + 0.5];
+            let b = [area(q, screen[1], screen[2]) / whole, area(screen[0], q, screen[2]) / whole, area(screen[0], screen[1], q) / whole];
+            if b.iter().any(|&w| w < 0.02) {
+                continue; // outside, or near an edge where the fill rule decides
+            }
+            inside += 1;
+            let d: f64 = (0..3).map(|k| b[k] * diffuse[k]).sum();
+            let sp: f64 = (0..3).map(|k| b[k] * specular[k]).sum();
+            let i = y * 160 + x;
+            worst_gl = worst_gl.max((gl.linear[i] - (color * d + DVec3::splat(sp))).abs().max_element());
+            worst_paper = worst_paper.max((paper.linear[i] - color * d).abs().max_element());
+            max_spec = max_spec.max(sp);
+        }
+    }
+    assert!(inside > 1000, "{inside} pixels inside");
+    assert!(max_spec > 0.05, "the triangle has a visible highlight ({max_spec})");
+    // The DDA's per-pixel additions round; 1e-7 is far below a level (1/255).
+    assert!(worst_gl < 1e-7, "vertex specular: worst {worst_gl}");
+    assert!(worst_paper < 1e-7, "no specular: worst {worst_paper}");
+    let (cg, cp) = (&gl.objects[0].counters, &paper.objects[0].counters);
+    assert_eq!(cg.specular_evaluations, 3, "one specular evaluation per vertex and light");
+    assert_eq!(cp.specular_evaluations, 0);
+    assert!(gl.objects[0].stages.contains(&"specular") && !paper.objects[0].stages.contains(&"specular"));
+    // The DDA adds once per attribute per pixel and twice per attribute (and x) per scanline
+    // step: 12 attributes without the specular colour, 15 with it.
+    assert_eq!(cg.dda.pixels, cp.dda.pixels);
+    let lines = (cp.dda.additions - 12 * cp.dda.pixels) / 26;
+    assert_eq!(cp.dda.additions, 12 * cp.dda.pixels + 26 * lines);
+    assert_eq!(cg.dda.additions, 15 * cg.dda.pixels + 32 * lines, "three more attributes");
+    std::fs::remove_dir_all(dir).unwrap();
+}

@@ -14,7 +14,9 @@
 //!
 //! - flat: one evaluation per triangle, face normal at the centroid;
 //! - Gouraud: Eq. 1 without the specular term at each vertex, the light intensity
-//!   interpolated (the material colour and texture applied per pixel);
+//!   interpolated (the material colour and texture applied per pixel); with
+//!   `gouraud_specular = "vertex"` (OpenGL's model) the specular term too, per vertex,
+//!   interpolated as a second colour and added after the material colour and texture;
 //! - Phong: per pixel with the normal from f64 linear interpolation + normalization, f64
 //!   slerp across each span, or the bit-accurate CORDIC vector interpolator over each span;
 //! - Fast Phong: Phong with (N.H)^s replaced by Eq. 11. The paper prints Eq. 11 as
@@ -34,7 +36,7 @@ use serde::Serialize;
 use crate::cordic::CordicInput;
 use crate::raster::{scan_triangle_rows, DdaCounters, ScreenVertex};
 use crate::render::{look_at, slerp, Frame};
-use crate::scene::{Light, NormalMode, Object, Scene, ShadingMode};
+use crate::scene::{GouraudSpecular, Light, NormalMode, Object, Scene, ShadingMode};
 use crate::texture::{Filter, FilterCounters, FilterUnit, Footprint, Lod, Sampler};
 
 /// Camera-space near plane.
@@ -194,10 +196,12 @@ struct CamVertex {
     uv: [f64; 2],
     /// Gouraud light intensity (rgb).
     light: DVec3,
+    /// Gouraud specular colour (rgb; zero unless `gouraud_specular = "vertex"`).
+    spec: DVec3,
 }
 
 fn lerp_v(a: &CamVertex, b: &CamVertex, t: f64) -> CamVertex {
-    CamVertex { p: a.p.lerp(b.p, t), n: a.n.lerp(b.n, t), uv: [a.uv[0] + (b.uv[0] - a.uv[0]) * t, a.uv[1] + (b.uv[1] - a.uv[1]) * t], light: a.light.lerp(b.light, t) }
+    CamVertex { p: a.p.lerp(b.p, t), n: a.n.lerp(b.n, t), uv: [a.uv[0] + (b.uv[0] - a.uv[0]) * t, a.uv[1] + (b.uv[1] - a.uv[1]) * t], light: a.light.lerp(b.light, t), spec: a.spec.lerp(b.spec, t) }
 }
 
 /// Clip a triangle against z = -NEAR (Sutherland-Hodgman): 0, 3 or 4 vertices.
@@ -265,6 +269,33 @@ impl Shader<'_> {
         }
         i
     }
+
+    /// Eq. 1's specular term alone (the lights that face the surface), for OpenGL-style
+    /// Gouraud vertices; the lighting evaluation itself is counted by [`Shader::eval`].
+    fn specular(&self, n: DVec3, p: DVec3, ctr: &mut ObjectCounters) -> DVec3 {
+        let mut i = DVec3::ZERO;
+        if self.m.ks <= 0.0 {
+            return i;
+        }
+        for l in &self.lights {
+            let (lv, hv, lc) = match *l {
+                CamLight::Dir { l, h, color } => (l, h, color),
+                CamLight::Point { pos, color } => {
+                    let lv = (pos - p).normalize_or_zero();
+                    (lv, (lv + self.view_dir).normalize_or_zero(), color)
+                }
+            };
+            if n.dot(lv) <= 0.0 {
+                continue;
+            }
+            ctr.specular_evaluations += 1;
+            let t = n.dot(hv).max(0.0);
+            let s = self.m.shininess;
+            let power = if self.fast { t / (s - s * t + t) } else { t.powf(s) };
+            i += DVec3::splat(self.m.ks * power) * lc;
+        }
+        i
+    }
 }
 
 /// Draw one object at time t into colour and depth (bands in parallel).
@@ -294,6 +325,7 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     let tan = (cam.fov_deg.to_radians() / 2.0).tan();
     let aspect = w as f64 / h as f64;
     let gouraud = md.shading == ShadingMode::Gouraud;
+    let vertex_spec = gouraud && o.gouraud_specular == GouraudSpecular::Vertex;
     // Vertices in camera space; Gouraud intensities per vertex.
     let mut vctr = ObjectCounters::default();
     let verts: Vec<CamVertex> = (0..mesh.positions.len())
@@ -302,7 +334,8 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
             let n = nm.transform_vector3(mesh.normals[i]).normalize_or_zero();
             let uv = mesh.uvs.as_ref().map(|u| [u[i][0] * o.material.uv_scale[0], u[i][1] * o.material.uv_scale[1]]).unwrap_or([0.0, 0.0]);
             let light = if gouraud { shader.eval(n, p, DVec3::ONE, false, &mut vctr) } else { DVec3::ZERO };
-            CamVertex { p, n, uv, light }
+            let spec = if vertex_spec { shader.specular(n, p, &mut vctr) } else { DVec3::ZERO };
+            CamVertex { p, n, uv, light, spec }
         })
         .collect();
     ctr.add(&vctr);
@@ -317,7 +350,12 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
         let iw = 1.0 / -v.p.z;
         let x = (v.p.x * iw / (tan * aspect) + 1.0) * 0.5 * w as f64;
         let y = (1.0 - v.p.y * iw / tan) * 0.5 * h as f64;
-        ScreenVertex { x, y, attrs: vec![iw, v.n.x, v.n.y, v.n.z, v.uv[0] * iw, v.uv[1] * iw, v.light.x, v.light.y, v.light.z, v.p.x * iw, v.p.y * iw, v.p.z * iw] }
+        let mut attrs = vec![iw, v.n.x, v.n.y, v.n.z, v.uv[0] * iw, v.uv[1] * iw, v.light.x, v.light.y, v.light.z, v.p.x * iw, v.p.y * iw, v.p.z * iw];
+        // The specular colour is a DDA attribute only where it is used (its additions count).
+        if vertex_spec {
+            attrs.extend([v.spec.x, v.spec.y, v.spec.z]);
+        }
+        ScreenVertex { x, y, attrs }
     };
     let mut setups = Vec::new();
     for tri in &mesh.triangles {
@@ -475,6 +513,7 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
                 // The flat colour was evaluated with the material colour; a texture modulates it.
                 if tex.is_some() { f * base / o.material.color.max(DVec3::splat(1e-12)) } else { f }
             }
+            ShadingMode::Gouraud if a.len() > 12 => DVec3::new(a[6], a[7], a[8]) * base + DVec3::new(a[12], a[13], a[14]),
             ShadingMode::Gouraud => DVec3::new(a[6], a[7], a[8]) * base,
             _ => {
                 let n = match &span_normals {

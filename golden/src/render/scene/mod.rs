@@ -39,6 +39,9 @@
 //! velocity = [2, 0, 0]       # world units per second
 //! angular_velocity = [0, 90, 0]   # degrees per second
 //! shading = "phong"          # flat | gouraud | phong | fast-phong
+//! gouraud_specular = "none"  # none (default: the paper's Eq. 6, no specular at vertices) |
+//!                            # vertex (OpenGL's: Blinn specular per vertex, interpolated, added
+//!                            # after the texture as GL_SEPARATE_SPECULAR_COLOR does)
 //! normals = "cordic"         # linear | slerp | cordic (Phong)
 //! cordic = { preset = "paper", iters = 8 }
 //! cull_back = true
@@ -184,6 +187,20 @@ pub enum ShadingMode {
     FastPhong,
 }
 
+/// The specular term of a Gouraud object.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GouraudSpecular {
+    /// None: the paper's vertex model (Eq. 6) has no specular term, so a Gouraud object with
+    /// k_s > 0 loses its highlight.
+    #[default]
+    None,
+    /// OpenGL's fixed-function model: Eq. 1's specular term (Blinn's N.H) per vertex and light,
+    /// interpolated as a separate colour and added after the material colour and texture
+    /// (`GL_SEPARATE_SPECULAR_COLOR`), as the Phong pixels add it.
+    Vertex,
+}
+
 /// Where a Phong pixel's normal comes from.
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -230,6 +247,8 @@ pub struct Object {
     pub velocity: DVec3,
     pub angular_velocity: DVec3,
     pub shading: ShadingMode,
+    /// The specular term when the object is drawn Gouraud (its own mode or the controller's).
+    pub gouraud_specular: GouraudSpecular,
     pub normals: NormalMode,
     /// The CORDIC interpolator and its runtime iterations (Phong with `normals = "cordic"`).
     pub cordic: Option<(Arc<Interp>, u32)>,
@@ -427,6 +446,7 @@ impl Scene {
                 velocity: d3(o.velocity),
                 angular_velocity: d3(o.angular_velocity),
                 shading: o.shading,
+                gouraud_specular: o.gouraud_specular,
                 normals: o.normals,
                 cordic,
                 cull_back: o.cull_back,

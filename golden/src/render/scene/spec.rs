@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
-use super::{one, Animation, NormalMode, ShadingMode, UvMap, Viewing};
+use super::{one, Animation, GouraudSpecular, NormalMode, ShadingMode, UvMap, Viewing};
 use crate::cordic::Preset;
 use crate::texture::{Arith, Filter, Wrap};
 
@@ -179,6 +179,8 @@ pub(super) struct ObjectSpec {
     pub(super) angular_velocity: [f64; 3],
     #[serde(default = "phong")]
     pub(super) shading: ShadingMode,
+    #[serde(default)]
+    pub(super) gouraud_specular: GouraudSpecular,
     #[serde(default = "linear")]
     pub(super) normals: NormalMode,
     pub(super) cordic: Option<CordicSpec>,
