@@ -160,6 +160,36 @@ fn report_synth_reads_yosys_nextpnr_ice40_and_ecp5() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no packages"));
 }
 
+/// The iterative core reads its ROM combinationally, so Yosys builds it from LUTs; with
+/// `--rom-register` the read is registered and the ROM maps to ECP5 block RAM (DP16KD), all of
+/// it in the ROM's part, and the core needs fewer LUTs.
+#[test]
+fn iterative_rom_register_puts_the_rom_in_ecp5_block_ram() {
+    let d = scratch("report-synth-rr");
+    let mut got = Vec::new();
+    for rr in [false, true] {
+        let pkg = d.join(if rr { "rr" } else { "plain" });
+        let mut g = vec!["generate", "cordic", "--width", "8", "--rom-iterations", "4", "--adder", "tree", "--arch", "iterative", "--out", pkg.to_str().unwrap()];
+        if rr {
+            g.push("--rom-register");
+        }
+        let o = run(&g, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let work = d.join("work");
+        let v = json(&["report", "synth", "--package", pkg.to_str().unwrap(), "--build", work.to_str().unwrap(), "--no-pnr", "--format", "json"]);
+        let e = v[0]["synth"]["ecp5"].clone();
+        assert_eq!(e["outcome"].as_str(), Some("routed"), "{e}");
+        got.push(e);
+    }
+    let (plain, rr) = (&got[0], &got[1]);
+    assert_eq!(plain["bram"].as_u64(), Some(0), "{plain}");
+    let bram = rr["bram"].as_u64().unwrap();
+    assert!(bram > 0, "{rr}");
+    let parts = rr["parts"].as_array().unwrap();
+    assert_eq!(parts.iter().filter(|p| p["part"] == "ROM").map(|p| p["bram"].as_u64().unwrap()).sum::<u64>(), bram, "{rr}");
+    assert!(rr["lut4"].as_u64().unwrap() < plain["lut4"].as_u64().unwrap(), "{rr}\n{plain}");
+}
+
 /// `report accuracy --ecp5`: each row's core placed and routed on ECP5; its latency in ns is
 /// its pipelined latency over the achieved Fmax, and the (ns, error) Pareto front marks the
 /// more accurate of two modes of one core (same latency, less error).
