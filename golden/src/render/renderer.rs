@@ -240,18 +240,23 @@ struct Shader<'a> {
 }
 
 impl Shader<'_> {
+    /// A light's L, H and colour at camera-space point p.
+    fn towards(&self, l: &CamLight, p: DVec3) -> (DVec3, DVec3, DVec3) {
+        match *l {
+            CamLight::Dir { l, h, color } => (l, h, color),
+            CamLight::Point { pos, color } => {
+                let lv = (pos - p).normalize_or_zero();
+                (lv, (lv + self.view_dir).normalize_or_zero(), color)
+            }
+        }
+    }
+
     /// Eq. 1 with N.H; `spec` false for Gouraud's vertex intensities (which leave out the
     /// colour too: it is applied per pixel).
     fn eval(&self, n: DVec3, p: DVec3, color: DVec3, spec: bool, ctr: &mut ObjectCounters) -> DVec3 {
         let mut i = color * (self.m.ka * self.ambient);
         for l in &self.lights {
-            let (lv, hv, lc) = match *l {
-                CamLight::Dir { l, h, color } => (l, h, color),
-                CamLight::Point { pos, color } => {
-                    let lv = (pos - p).normalize_or_zero();
-                    (lv, (lv + self.view_dir).normalize_or_zero(), color)
-                }
-            };
+            let (lv, hv, lc) = self.towards(l, p);
             ctr.lighting_evaluations += 1;
             let nl = n.dot(lv);
             if nl <= 0.0 {
@@ -260,10 +265,7 @@ impl Shader<'_> {
             let mut c = color * (self.m.kd * nl);
             if spec && self.m.ks > 0.0 {
                 ctr.specular_evaluations += 1;
-                let t = n.dot(hv).max(0.0);
-                let s = self.m.shininess;
-                let power = if self.fast { t / (s - s * t + t) } else { t.powf(s) };
-                c += DVec3::splat(self.m.ks * power);
+                c += DVec3::splat(self.m.ks * self.power(n.dot(hv).max(0.0)));
             }
             i += c * lc;
         }
@@ -278,23 +280,20 @@ impl Shader<'_> {
             return i;
         }
         for l in &self.lights {
-            let (lv, hv, lc) = match *l {
-                CamLight::Dir { l, h, color } => (l, h, color),
-                CamLight::Point { pos, color } => {
-                    let lv = (pos - p).normalize_or_zero();
-                    (lv, (lv + self.view_dir).normalize_or_zero(), color)
-                }
-            };
+            let (lv, hv, lc) = self.towards(l, p);
             if n.dot(lv) <= 0.0 {
                 continue;
             }
             ctr.specular_evaluations += 1;
-            let t = n.dot(hv).max(0.0);
-            let s = self.m.shininess;
-            let power = if self.fast { t / (s - s * t + t) } else { t.powf(s) };
-            i += DVec3::splat(self.m.ks * power) * lc;
+            i += DVec3::splat(self.m.ks * self.power(n.dot(hv).max(0.0))) * lc;
         }
         i
+    }
+
+    /// The specular power of t = N.H: t^s, or Eq. 11 (Schlick's form) for Fast Phong.
+    fn power(&self, t: f64) -> f64 {
+        let s = self.m.shininess;
+        if self.fast { t / (s - s * t + t) } else { t.powf(s) }
     }
 }
 
