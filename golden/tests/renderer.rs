@@ -236,3 +236,29 @@ fn vertex_specular_gouraud_equals_an_independent_per_vertex_evaluation() {
     assert_eq!(cg.dda.additions, 15 * cg.dda.pixels + 32 * lines, "three more attributes");
     std::fs::remove_dir_all(dir).unwrap();
 }
+
+/// A sphere facing the camera, lit from the viewer, so its highlight sits where the normals
+/// point at the camera: the view-axis pole of the CORDIC normals' polar angles. With the poles
+/// moved to a perpendicular axis (`pole_axis = "x"` or `"y"`) the worst pixel against the f64
+/// normals falls well below the view-axis choice's, at the paper preset's 10 iterations.
+#[test]
+fn moving_the_pole_off_the_view_axis_removes_the_specks_in_the_highlight() {
+    let worst = |axis: &str| {
+        let s = scene(&format!(
+            "[camera]\nposition = [0, 0, 4]\nlook_at = [0, 0, 0]\nfov = 40\nviewport = [240, 180]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.05, 0.08, 1]\n\n[[object]]\nname = \"ball\"\nshape = \"sphere\"\nsegments = 24\nnormals = \"cordic\"\npole_axis = \"{axis}\"\ncordic = {{ preset = \"paper\", iters = 10 }}\n[object.material]\ncolor = [0.8, 0.6, 0.4]\nka = 0.1\nkd = 0.5\nks = 0.6\nshininess = 40\n"
+        ));
+        let r = render_frame(&s, 0, &RenderOptions::default());
+        let f = render_frame(&s, 0, &RenderOptions { reference: true, ..Default::default() });
+        let d: Vec<i32> = r.frame.rgb.iter().zip(&f.frame.rgb).map(|(a, b)| (0..3).map(|k| (a[k] as i32 - b[k] as i32).abs()).max().unwrap()).collect();
+        (*d.iter().max().unwrap(), d.iter().filter(|&&e| e > 8).count())
+    };
+    let (view, x, y) = (worst("view"), worst("x"), worst("y"));
+    eprintln!("worst pixel, pixels over 8 levels: view {view:?}, x {x:?}, y {y:?}");
+    // Measured: view (23, 171), x (12, 31), y (12, 28). The 10-bit normals alone leave about
+    // 12 levels in a highlight of power 40; the view-axis pole doubles that.
+    assert!(view.0 >= 18 && view.1 >= 100, "the view-axis pole shows in the highlight ({view:?})");
+    for (name, e) in [("x", x), ("y", y)] {
+        assert!(e.0 <= 14 && 3 * e.0 < 2 * view.0, "{name}: worst {e:?} against the view axis's {view:?}");
+        assert!(3 * e.1 < view.1, "{name}: pixels over 8 levels {e:?} against the view axis's {view:?}");
+    }
+}

@@ -18,7 +18,8 @@
 //!   `gouraud_specular = "vertex"` (OpenGL's model) the specular term too, per vertex,
 //!   interpolated as a second colour and added after the material colour and texture;
 //! - Phong: per pixel with the normal from f64 linear interpolation + normalization, f64
-//!   slerp across each span, or the bit-accurate CORDIC vector interpolator over each span;
+//!   slerp across each span, or the bit-accurate CORDIC vector interpolator over each span
+//!   (its polar angles' poles on the object's [`crate::scene::PoleAxis`]);
 //! - Fast Phong: Phong with (N.H)^s replaced by Eq. 11. The paper prints Eq. 11 as
 //!   ns / ((N.H) - (N.H) ns + ns), which is ns (not 1) at N.H = 1; the operation count it gives
 //!   (one multiplication, subtraction, addition and division) is that of Schlick's
@@ -453,7 +454,8 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
                     let k1 = (k0 + max).min(steps);
                     let (a, b) = (n_at(&span.at(k0)).normalize_or_zero(), n_at(&span.at(k1 - 1)).normalize_or_zero());
                     let core = interp.cordic();
-                    let vecs = interp.to_polar(a.to_array()).and_then(|pa| interp.to_polar(b.to_array()).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
+                    let axis = o.pole_axis;
+                    let vecs = interp.to_polar(axis.to_frame(a.to_array())).and_then(|pa| interp.to_polar(axis.to_frame(b.to_array())).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
                     match vecs {
                         Ok(s) => {
                             if let Some(tr) = trace.as_deref_mut() {
@@ -462,7 +464,7 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
                                     CordicInput { theta, phi, iters: *iters }
                                 }));
                             }
-                            out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::new(core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2]))));
+                            out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])]))));
                         }
                         Err(_) => out.extend((k0..k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
                     }

@@ -43,6 +43,8 @@
 //!                            # vertex (OpenGL's: Blinn specular per vertex, interpolated, added
 //!                            # after the texture as GL_SEPARATE_SPECULAR_COLOR does)
 //! normals = "cordic"         # linear | slerp | cordic (Phong)
+//! pole_axis = "view"         # cordic normals: the camera-space axis of the polar angles' poles:
+//!                            # view (z, default) | x | y (see `PoleAxis`)
 //! cordic = { preset = "paper", iters = 8 }
 //! cull_back = true
 //! [object.material]
@@ -201,6 +203,48 @@ pub enum GouraudSpecular {
     Vertex,
 }
 
+/// The camera-space axis the CORDIC vector interpolator's polar angles have their poles on.
+/// The hardware is the same for each: the axis is a relabelling of x, y, z (a cyclic one, so
+/// handedness is kept) before the polar conversion and after the rotation.
+///
+/// Linear interpolation of (theta, phi) between two normals near a pole goes around the pole
+/// instead of across it, so the normals there are the least accurate. Normals that face the
+/// viewer cluster around the view axis: `view` (the default, the first implementation's
+/// choice) puts the poles in the middle of every surface that faces the camera; `x` and `y`,
+/// perpendicular to the view direction, put them on the silhouette, where normals are
+/// perpendicular to the view.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PoleAxis {
+    /// The view axis (camera-space z).
+    #[default]
+    View,
+    /// Camera-space x (horizontal on screen): poles on the left and right silhouettes.
+    X,
+    /// Camera-space y (vertical on screen): poles on the top and bottom silhouettes.
+    Y,
+}
+
+impl PoleAxis {
+    /// Camera-space vector to the interpolator's frame (the pole axis becomes its z).
+    pub fn to_frame(self, v: [f64; 3]) -> [f64; 3] {
+        match self {
+            PoleAxis::View => v,
+            PoleAxis::X => [v[1], v[2], v[0]],
+            PoleAxis::Y => [v[2], v[0], v[1]],
+        }
+    }
+
+    /// The interpolator's frame back to camera space (the inverse of [`PoleAxis::to_frame`]).
+    pub fn from_frame(self, v: [f64; 3]) -> [f64; 3] {
+        match self {
+            PoleAxis::View => v,
+            PoleAxis::X => [v[2], v[0], v[1]],
+            PoleAxis::Y => [v[1], v[2], v[0]],
+        }
+    }
+}
+
 /// Where a Phong pixel's normal comes from.
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -250,6 +294,8 @@ pub struct Object {
     /// The specular term when the object is drawn Gouraud (its own mode or the controller's).
     pub gouraud_specular: GouraudSpecular,
     pub normals: NormalMode,
+    /// The axis of the CORDIC normals' poles.
+    pub pole_axis: PoleAxis,
     /// The CORDIC interpolator and its runtime iterations (Phong with `normals = "cordic"`).
     pub cordic: Option<(Arc<Interp>, u32)>,
     pub cull_back: bool,
@@ -448,6 +494,7 @@ impl Scene {
                 shading: o.shading,
                 gouraud_specular: o.gouraud_specular,
                 normals: o.normals,
+                pole_axis: o.pole_axis,
                 cordic,
                 cull_back: o.cull_back,
                 material: Material { color: d3(m.color), ka: m.ka, kd: m.kd, ks: m.ks, shininess: m.shininess, texture, uv_scale: m.uv_scale },

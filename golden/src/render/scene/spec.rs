@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
-use super::{one, Animation, GouraudSpecular, NormalMode, ShadingMode, UvMap, Viewing};
+use super::{one, Animation, GouraudSpecular, NormalMode, PoleAxis, ShadingMode, UvMap, Viewing};
 use crate::cordic::Preset;
 use crate::texture::{Arith, Filter, Wrap};
 
@@ -183,6 +183,8 @@ pub(super) struct ObjectSpec {
     pub(super) gouraud_specular: GouraudSpecular,
     #[serde(default = "linear")]
     pub(super) normals: NormalMode,
+    #[serde(default)]
+    pub(super) pole_axis: PoleAxis,
     pub(super) cordic: Option<CordicSpec>,
     #[serde(default)]
     pub(super) cull_back: bool,
