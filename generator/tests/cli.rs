@@ -177,6 +177,20 @@ fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(r["below_30_deg"].as_f64().unwrap() > 0.9);
+    assert_eq!(r["pole_axis"], "view");
+    // Per pole axis: one report each, the same edges; the markdown ends in a summary per axis.
+    let teapot = common::root().join("../shared/data/teapot.obj");
+    let o = run(&["report", "interp", "--preset", "paper", "--mesh", teapot.to_str().unwrap(), "--pole-axis", "view,x,y", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let all: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let all = all.as_array().unwrap();
+    assert_eq!(all.iter().map(|r| r["pole_axis"].as_str().unwrap()).collect::<Vec<_>>(), ["view", "x", "y"]);
+    assert!(all.iter().all(|r| r["edges"] == all[0]["edges"] && r["edges"].as_u64().unwrap() > 1000));
+    let o = run(&["report", "interp", "--preset", "paper", "--mesh", teapot.to_str().unwrap(), "--pole-axis", "x,y"], None);
+    let md = String::from_utf8_lossy(&o.stdout);
+    assert!(md.contains("poles on the x axis") && md.contains("poles on the y axis") && md.contains("| pole axis |"), "{md}");
+    let o = run(&["report", "interp", "--preset", "paper", "--mesh", teapot.to_str().unwrap(), "--pole-axis", "x,x"], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`pole-axis`"));
     let o = run(&["report", "interp", "--preset", "paper", "--mesh", "no/such.obj"], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("no/such.obj"));
 }

@@ -28,6 +28,8 @@ pub struct GammaBin {
 /// The whole report.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct GammaReport {
+    /// The axis of the polar angles' poles (the mesh's own axes; `view` is its z).
+    pub pole_axis: crate::scene::PoleAxis,
     pub edges: u64,
     /// Edges skipped because a vertex normal vanished.
     pub skipped: u64,
@@ -38,16 +40,18 @@ pub struct GammaReport {
     pub below_30_deg: f64,
 }
 
-/// Measure every edge of a mesh with spans of `steps` steps at `iters` CORDIC iterations.
-pub fn gamma_report(it: &Interp, mesh: &Mesh, steps: u32, iters: u32, bin_deg: f64) -> Result<GammaReport, crate::InputError> {
+/// Measure every edge of a mesh with spans of `steps` steps at `iters` CORDIC iterations, the
+/// polar angles' poles on `axis` of the mesh (the normals relabelled into the interpolator's
+/// frame first: a rotation, so every angle between vectors is the same in either frame).
+pub fn gamma_report(it: &Interp, mesh: &Mesh, steps: u32, iters: u32, bin_deg: f64, axis: crate::scene::PoleAxis) -> Result<GammaReport, crate::InputError> {
     let c = it.cordic();
-    let normals = mesh.vertex_normals();
+    let normals: Vec<Option<DVec3>> = mesh.vertex_normals().into_iter().map(|n| n.map(|n| DVec3::from_array(axis.to_frame(n.to_array())))).collect();
     let polars: Vec<Option<crate::interp::Polar>> = normals.iter().map(|n| n.and_then(|n| it.to_polar(n.to_array()).ok())).collect();
     let nbins = (180.0 / bin_deg).ceil() as usize;
     let mut bins: Vec<GammaBin> = (0..nbins)
         .map(|b| GammaBin { lo_deg: b as f64 * bin_deg, hi_deg: ((b + 1) as f64 * bin_deg).min(180.0), ..Default::default() })
         .collect();
-    let mut rep = GammaReport { steps, iters, ..Default::default() };
+    let mut rep = GammaReport { pole_axis: axis, steps, iters, ..Default::default() };
     let polar_f64 = |n: DVec3| (n.y.atan2(n.x), n.z.clamp(-1.0, 1.0).asin());
     for (a, b) in mesh.edges() {
         let (Some(na), Some(nb), Some(pa), Some(pb)) = (normals[a as usize], normals[b as usize], polars[a as usize], polars[b as usize]) else {
