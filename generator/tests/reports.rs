@@ -162,7 +162,8 @@ fn report_synth_reads_yosys_nextpnr_ice40_and_ecp5() {
 
 /// The iterative core reads its ROM combinationally, so Yosys builds it from LUTs; with
 /// `--rom-register` the read is registered and the ROM maps to ECP5 block RAM (DP16KD), all of
-/// it in the ROM's part, and the core needs fewer LUTs.
+/// it in the ROM's part, and the core needs fewer LUTs. (Yosys's ECP5 synthesis only: the
+/// utilisation is known before place and route.)
 #[test]
 fn iterative_rom_register_puts_the_rom_in_ecp5_block_ram() {
     let d = scratch("report-synth-rr");

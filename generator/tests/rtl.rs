@@ -347,11 +347,17 @@ fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every
 #[test]
 fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_iterations() {
     // --iteration-stages 2: the redundant paper core with every extra register (front end in
-    // one-step stages, ROM read register; Yosys checks it for latches), the compressor core
-    // resolved at the output, the tree core gated at N = R + 2 (a next-to-last and a last
-    // stage) and the redundant core at N = R + 1 resolved at the output, both over every input.
-    let out = verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--count", "20000"], "rtl-is2");
+    // one-step stages, ROM read register), the same at W = 6 over every input (Yosys checks it
+    // for latches), the compressor core resolved at the output, the tree core gated at
+    // N = R + 2 (a next-to-last and a last stage) and the redundant core at N = R + 1 resolved
+    // at the output, both over every input.
+    let out = verify(&["cordic", "--preset", "paper", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--count", "20000", "--no-synth"], "rtl-is2");
     assert!(out.contains("_fs1_rr_is2: "), "{out}");
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--adder", "redundant", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--exhaustive"],
+        "rtl-is2-small",
+    );
+    assert!(out.contains("yosys") && !out.contains("yosys skipped"), "{out}");
     verify(&["cordic", "--preset", "accurate", "--arch", "pipelined", "--resolve", "output", "--iteration-stages", "2", "--count", "10000", "--no-synth"], "rtl-is2-acc-ro");
     verify(
         &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--iteration-stages", "2", "--clock-gating", "latch", "--exhaustive", "--no-synth"],
@@ -374,9 +380,11 @@ fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_ite
 #[test]
 fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not() {
     // The testbench checks every result's cycles from its start (iters - R + 3) and the start
-    // interval (iters - R + 2) at every iters value; Yosys checks the latch-free core.
-    let out = verify(&["cordic", "--preset", "accurate", "--arch", "iterative", "--rom-register", "--count", "10000"], "rtl-it-rr");
+    // interval (iters - R + 2) at every iters value; Yosys checks the latch-free core at W = 6.
+    let out = verify(&["cordic", "--preset", "accurate", "--arch", "iterative", "--rom-register", "--count", "10000", "--no-synth"], "rtl-it-rr");
     assert!(out.contains("_rr: "), "{out}");
+    let out = verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--exhaustive"], "rtl-it-rr-small");
+    assert!(out.contains("yosys") && !out.contains("yosys skipped"), "{out}");
     verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--clock-gating", "latch", "--exhaustive", "--no-synth"], "rtl-it-rr-cg");
     let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-rr/cordic_w16_n18_r4_compressor_iterative_666150_rr/pkg/params.json")).unwrap()).unwrap();
     let r = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).rom_iterations;
