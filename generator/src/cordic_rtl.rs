@@ -157,11 +157,6 @@ impl Pipelining {
         let is = if self.iteration_stages > 1 { format!("_is{}", self.iteration_stages) } else { String::new() };
         fs + if self.rom_register { "_rr" } else { "" } + &is
     }
-
-    /// Whether any extra register is asked for.
-    pub fn is_default(&self) -> bool {
-        *self == Pipelining::default()
-    }
 }
 
 #[derive(Serialize)]
@@ -289,6 +284,19 @@ impl CordicRtl {
         iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_register as u32
     }
 
+    /// The iterative core's latency and interval as expressions of `iters` (`iters - R + k`),
+    /// for the header and params.json.
+    fn iterative_exprs(&self) -> (String, String) {
+        let r = self.core.config().rom_iterations;
+        (format!("iters - {r} + {}", self.iterative_latency(r)), format!("iters - {r} + {}", self.iterative_interval(r)))
+    }
+
+    /// Two pipeline stages per iteration (pipelined core; [`CordicRtl::check`] refuses it on
+    /// the iterative one).
+    fn split_iterations(&self) -> bool {
+        self.pipe.iteration_stages > 1 && self.arch == Arch::Pipelined
+    }
+
     /// Bits of the shift-amount ports (hold 2(N-1)).
     fn shift_bits(&self) -> u32 {
         bits_for(2 * (self.core.config().iterations as u64 - 1))
@@ -317,10 +325,9 @@ impl CordicRtl {
                 d.push(("iteration-stages", self.pipe.iteration_stages.to_string()));
             }
             Arch::Iterative => {
-                let r = core.config().rom_iterations;
-                let rr = self.pipe.rom_register as u32;
-                d.push(("latency", format!("iters - {r} + {} cycles", 2 + rr)));
-                d.push(("cycles per vector", format!("iters - {r} + {}", 1 + rr)));
+                let (latency, interval) = self.iterative_exprs();
+                d.push(("latency", format!("{latency} cycles")));
+                d.push(("cycles per vector", interval));
                 d.push(("rom-register", self.pipe.rom_register.to_string()));
             }
         }
@@ -341,7 +348,7 @@ impl CordicRtl {
         if self.core.config().adder == AdderStyle::Redundant {
             v.push("csnorm");
         }
-        let split = self.pipe.iteration_stages > 1;
+        let split = self.split_iterations();
         if split {
             v.extend(["add4a", "add4b"]);
         } else {
@@ -466,7 +473,7 @@ impl CordicRtl {
         // --iteration-stages 2: the ports between the two halves of an iteration (x, y, u, v as
         // add4a's partial results, z and w finished), and the slots in which a vector that
         // does not run the stage carries its x, y, z (--resolve output).
-        let split = self.pipe.iteration_stages > 1 && self.arch == Arch::Pipelined;
+        let split = self.split_iterations();
         let hparts: Vec<&str> = if redundant { vec!["_p0_s", "_p0_c", "_p1_s", "_p1_c"] } else { vec!["_p0", "_p1"] };
         let mut h_ports = Vec::new();
         let mut h_carry = std::collections::BTreeMap::new();
@@ -655,11 +662,11 @@ impl Emitter for CordicRtl {
             "ports": ports,
             "latency": match self.arch {
                 Arch::Pipelined => json!(self.latency()),
-                Arch::Iterative => json!(format!("iters - {} + {}", c.rom_iterations, 2 + self.pipe.rom_register as u32)),
+                Arch::Iterative => json!(self.iterative_exprs().0),
             },
             "cycles_per_vector": match self.arch {
                 Arch::Pipelined => "1".to_string(),
-                Arch::Iterative => format!("iters - {} + {}", c.rom_iterations, 1 + self.pipe.rom_register as u32),
+                Arch::Iterative => self.iterative_exprs().1,
             },
             "rom": {
                 "entries": rom.entries().len(),
