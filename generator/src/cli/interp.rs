@@ -92,48 +92,21 @@ pub struct ReportInterp {
     pub bin: f64,
     /// The axes of the polar angles' poles to measure, comma-separated: view (the mesh's z),
     /// x, y. With more than one, a table per axis and a summary (json: an array).
-    #[arg(long, value_enum, value_delimiter = ',', default_value = "view")]
-    pub pole_axis: Vec<PoleAxisArg>,
+    #[arg(long, value_delimiter = ',', default_value = "view")]
+    pub pole_axis: Vec<PoleAxis>,
     /// md | csv | json.
     #[arg(long, default_value = "md")]
     pub format: String,
 }
 
-/// `--pole-axis` values (golden::scene::PoleAxis).
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PoleAxisArg {
-    View,
-    X,
-    Y,
-}
-
-impl From<PoleAxisArg> for PoleAxis {
-    fn from(a: PoleAxisArg) -> PoleAxis {
-        match a {
-            PoleAxisArg::View => PoleAxis::View,
-            PoleAxisArg::X => PoleAxis::X,
-            PoleAxisArg::Y => PoleAxis::Y,
-        }
-    }
-}
-
-fn axis_name(a: PoleAxis) -> &'static str {
-    match a {
-        PoleAxis::View => "view",
-        PoleAxis::X => "x",
-        PoleAxis::Y => "y",
-    }
-}
-
 pub fn report(r: &ReportInterp) -> Result<ExitCode> {
     let (it, iters) = r.interp.interp()?;
     anyhow::ensure!(r.bin > 0.0 && r.bin <= 180.0, "invalid parameter `bin`: {} is not in (0, 180]", r.bin);
-    anyhow::ensure!(!r.format.is_empty() && ["md", "csv", "json"].contains(&r.format.as_str()), "invalid parameter `format`: `{}` is not one of md, csv, json", r.format);
+    anyhow::ensure!(["md", "csv", "json"].contains(&r.format.as_str()), "invalid parameter `format`: `{}` is not one of md, csv, json", r.format);
     let mesh = Mesh::load_obj(&r.mesh)?;
     let mut axes: Vec<PoleAxis> = Vec::new();
-    for a in &r.pole_axis {
-        let a = PoleAxis::from(*a);
-        anyhow::ensure!(!axes.contains(&a), "invalid parameter `pole-axis`: `{}` given twice", axis_name(a));
+    for &a in &r.pole_axis {
+        anyhow::ensure!(!axes.contains(&a), "invalid parameter `pole-axis`: `{a}` given twice");
         axes.push(a);
     }
     let reps = axes.iter().map(|&a| gamma_report(&it, &mesh, r.steps, iters, r.bin, a)).collect::<Result<Vec<_>, _>>()?;
@@ -144,7 +117,7 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
             println!("pole_axis,lo_deg,hi_deg,edges,fraction,cumulative,cordic_max_deg,cordic_mean_deg,polar_max_deg,nlerp_max_deg");
             for rep in &reps {
                 for b in &rep.bins {
-                    println!("{},{},{},{},{},{},{},{},{},{}", axis_name(rep.pole_axis), b.lo_deg, b.hi_deg, b.edges, b.fraction, b.cumulative, b.cordic_max_deg, b.cordic_mean_deg, b.polar_max_deg, b.nlerp_max_deg);
+                    println!("{},{},{},{},{},{},{},{},{},{}", rep.pole_axis, b.lo_deg, b.hi_deg, b.edges, b.fraction, b.cumulative, b.cordic_max_deg, b.cordic_mean_deg, b.polar_max_deg, b.nlerp_max_deg);
                 }
             }
         }
@@ -174,7 +147,7 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
                 for rep in &reps {
                     let max = |f: fn(&golden::render::gamma::GammaBin) -> f64| rep.bins.iter().map(f).fold(0.0f64, f64::max);
                     let mean = rep.bins.iter().map(|b| b.cordic_mean_deg * b.edges as f64).sum::<f64>() / rep.edges.max(1) as f64;
-                    println!("| {} | {} | {:.3} | {:.4} | {:.3} |", axis_name(rep.pole_axis), rep.edges, max(|b| b.cordic_max_deg), mean, max(|b| b.polar_max_deg));
+                    println!("| {} | {} | {:.3} | {:.4} | {:.3} |", rep.pole_axis, rep.edges, max(|b| b.cordic_max_deg), mean, max(|b| b.polar_max_deg));
                 }
             }
         }

@@ -225,6 +225,8 @@ pub enum PoleAxis {
     Y,
 }
 
+crate::str_enum!(PoleAxis { View = "view", X = "x", Y = "y" });
+
 impl PoleAxis {
     /// Camera-space vector to the interpolator's frame (the pole axis becomes its z).
     pub fn to_frame(self, v: [f64; 3]) -> [f64; 3] {
