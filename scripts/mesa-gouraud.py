@@ -15,7 +15,6 @@ apt-get when missing and running as root). Usage: scripts/mesa-gouraud.py [AGR] 
 """
 import math
 import os
-import shutil
 import subprocess
 import sys
 
@@ -92,8 +91,7 @@ def write_scene(work, verts, tris, spec):
 
 
 def agr_render(agr, scene, out):
-    if os.path.isdir(out):
-        shutil.rmtree(out)
+    # agr render re-renders into a folder it wrote before and refuses any other.
     subprocess.run([agr, "render", scene, "--out", out], check=True, stdout=subprocess.DEVNULL)
     pngs = sorted(p for p in os.listdir(out) if p.endswith(".png"))
     return np.asarray(Image.open(os.path.join(out, pngs[0])).convert("RGB"), dtype=np.int32)
