@@ -632,3 +632,68 @@ fn write_errors_name_the_file_and_leave_no_temporaries() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(o.status.code() == Some(2) && err.contains("writing standard output") && !err.contains("panicked"), "{err}");
 }
+
+/// `agr hvp calibrate` on a small scene (spheres with CORDIC normals and a specular highlight,
+/// one textured, near and far, still and moving): its rules make `agr render --adaptive`
+/// frames that meet the target it was given, while saving energy; a rules file agr did not
+/// write is never replaced, and a broken one is an error naming the file and line.
+#[test]
+fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
+    let d = scratch("calibrate");
+    let tex = root().join("../shared/data/brick.png");
+    let scene_text = format!(
+        "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nfov = 45\nviewport = [128, 96]\n\n[animation]\nframes = 3\nfps = 30\nsubframes = 2\n\n\
+         [[light]]\nkind = \"directional\"\ndirection = [0.3, 0.8, 0.5]\n\n\
+         [[object]]\nname = \"near\"\nshape = \"sphere\"\nposition = [-0.8, 0, -4.5]\nnormals = \"cordic\"\n[object.material]\nks = 0.5\nshininess = 20\n\n\
+         [[object]]\nname = \"far\"\nshape = \"sphere\"\nposition = [3, 1, -18]\nvelocity = [-20, 0, 0]\nnormals = \"cordic\"\n[object.material]\nks = 0.5\nshininess = 20\n\n\
+         [[object]]\nname = \"tex\"\nshape = \"sphere\"\nposition = [1.5, -1, -9]\nvelocity = [0, 6, 0]\nnormals = \"cordic\"\n[object.material]\nks = 0.2\ntexture = \"{}\"\n",
+        tex.display()
+    );
+    let scene = d.join("s.toml");
+    std::fs::write(&scene, scene_text).unwrap();
+    let rules = d.join("rules.toml");
+    let (s, r) = (scene.to_str().unwrap(), rules.to_str().unwrap());
+    let (min_psnr, min_ssim) = (32.0, 0.97);
+    let o = run(&["hvp", "calibrate", s, "--min-psnr", "32", "--min-ssim", "0.97", "--distances", "4,8,16", "--speeds", "0,4,16", "--out", r, "--json", d.join("cal.json").to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&rules).unwrap();
+    assert!(text.contains("[[map]]") && text.contains("objects = [\"near\", \"far\"]"), "the two plain spheres share a map: {text}");
+    // Every picked mode met the target at its cell's corners, by the measurements written.
+    let cal: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("cal.json")).unwrap()).unwrap();
+    let groups = cal["calibration"]["groups"].as_array().unwrap();
+    assert_eq!(groups.len(), 2);
+    let mut cheaper = 0;
+    for g in groups {
+        for row in g["cells"].as_array().unwrap() {
+            for c in row.as_array().unwrap() {
+                let m = &c["candidates"][c["chosen"].as_u64().unwrap() as usize];
+                assert!(c["met"].as_bool().unwrap() && m["meets"].as_bool().unwrap(), "{c}");
+                assert!(m["psnr_db"].as_f64().is_none_or(|p| p >= min_psnr) && m["ssim"].as_f64().unwrap() >= min_ssim, "{m}");
+                cheaper += (m["energy"].as_f64().unwrap() < m["energy_reference"].as_f64().unwrap()) as u32;
+            }
+        }
+    }
+    assert!(cheaper > 0, "some cell picks a cheaper mode than full quality");
+    let out = d.join("frames");
+    let o = run(&["render", s, "--adaptive", "--rules", r, "--out", out.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    for f in rep["frames"].as_array().unwrap() {
+        let psnr = f["psnr_db"].as_f64().unwrap_or(f64::INFINITY);
+        assert!(psnr >= min_psnr && f["ssim"].as_f64().unwrap() >= min_ssim, "frame {}: PSNR {psnr}, SSIM {}", f["frame"], f["ssim"]);
+        assert!(f["saved_pct"].as_f64().unwrap() > 0.0, "frame {} saves energy", f["frame"]);
+    }
+    // A file agr did not write is not replaced; a broken rules file names file, line and key.
+    let mine = d.join("mine.toml");
+    std::fs::write(&mine, "user data\n").unwrap();
+    let o = run(&["hvp", "calibrate", s, "--min-psnr", "32", "--distances", "4", "--speeds", "0", "--out", mine.to_str().unwrap()], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("agr did not write it"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "user data\n");
+    let broken = d.join("broken.toml");
+    std::fs::write(&broken, text.replacen("modes = [", "modes = [[\"phong@x\"], ", 1)).unwrap();
+    let o = run(&["render", s, "--adaptive", "--rules", broken.to_str().unwrap(), "--out", out.to_str().unwrap()], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("broken.toml:") && err.contains("map[0].modes") && err.contains("phong@x"), "{err}");
+    let o = run(&["hvp", "calibrate", s, "--out", r], None);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("give a target"));
+}

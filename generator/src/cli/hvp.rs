@@ -28,6 +28,10 @@ pub enum HvpCmd {
     },
     /// The modes the rules pick for an object.
     Decide(Decide),
+    /// Measure the controller's control maps on rendered frames: per object, distance and
+    /// screen speed, the cheapest mode whose PSNR / SSIM against the full-quality reference
+    /// meets a target; written as a rules file (`--rules` of render and report savings).
+    Calibrate(super::calibrate::Calibrate),
 }
 
 #[derive(Args, Debug)]
@@ -64,6 +68,7 @@ fn parse_force(s: &str) -> Result<(String, Force), String> {
 
 pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
     match cmd {
+        HvpCmd::Calibrate(c) => return super::calibrate::run(c),
         HvpCmd::Csf { rho, velocity, json } => {
             anyhow::ensure!(rho.is_finite() && *rho >= 0.0, "invalid parameter `rho`: {rho} must be a non-negative frequency");
             anyhow::ensure!(velocity.is_finite(), "invalid parameter `velocity`: {velocity} is not a number");
@@ -180,6 +185,8 @@ pub struct ReportSavings {
     pub scene: PathBuf,
     #[command(flatten)]
     pub energy: EnergyArgs,
+    #[command(flatten)]
+    pub rules: super::calibrate::RulesArg,
     /// Frames a..b (default all).
     #[arg(long, value_parser = super::render::parse_range)]
     pub frames: Option<(u32, u32)>,
@@ -190,6 +197,7 @@ pub struct ReportSavings {
 pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let mut scene = Scene::load(&a.scene)?;
     let loaded = a.energy.apply(&mut scene)?;
+    a.rules.apply(&mut scene)?;
     super::render::check_memory(&scene, &a.scene, false, true, None)?;
     let (f0, f1) = a.frames.unwrap_or((0, scene.animation.frames));
     anyhow::ensure!(f1 <= scene.animation.frames, "invalid parameter `frames`: past the scene's {} frames", scene.animation.frames);
@@ -200,10 +208,12 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     // trilinear samples (adaptive, reference).
     let mut acc = vec![(0.0f64, 0u64, 0u64, 0.0f64, 0.0f64, 0u64, 0u64, 0u64, 0u64, 0u64); n];
     let mut psnr = Vec::new();
+    let mut ssim = Vec::new();
     let mut cache = golden::adaptive::LightCache::default();
     for i in f0..f1 {
         let r = golden::adaptive::render_adaptive_cached(&scene, i, &mut cache);
         psnr.push(r.psnr_db);
+        ssim.push(r.ssim);
         for k in 0..n {
             let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);
             sources.add(&scene, k, ao);
@@ -230,6 +240,8 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let finite: Vec<f64> = psnr.iter().copied().filter(|p| p.is_finite()).collect();
     let mean_psnr = (!finite.is_empty()).then(|| finite.iter().sum::<f64>() / finite.len() as f64);
     let identical: Vec<bool> = psnr.iter().map(|p| !p.is_finite()).collect();
+    let min_ssim = ssim.iter().copied().fold(1.0f64, f64::min);
+    let min_psnr = finite.iter().copied().reduce(f64::min);
     let psnr_json: Vec<Option<f64>> = psnr.iter().map(|p| p.is_finite().then_some(*p)).collect();
     // Table 4: texture samples converted from trilinear to bilinear, and the DVS power model.
     let (bi, tri, ref_tri): (u64, u64, u64) = acc.iter().fold((0, 0, 0), |s, e| (s.0 + e.5, s.1 + e.6, s.2 + e.8 + e.7));
@@ -248,6 +260,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
                 "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr_json, "identical_to_reference": identical, "mean_psnr_db": mean_psnr,
+                "ssim": ssim, "min_ssim": min_ssim, "min_psnr_db": min_psnr,
                 "energy_model": {"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"},
                 "texture": {"conversion_pct": conv, "bilinear": bi, "trilinear": tri, "reference_trilinear": ref_tri,
                             "table_4_model_mw": {"reference": p_ref, "adaptive": p_ad, "saved_pct": pct(p_ad, p_ref)}},
@@ -266,8 +279,8 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                 print!("{}{}", t1.csv(), t4.csv());
             } else {
                 let quality = match mean_psnr {
-                    Some(p) if identical.iter().any(|&i| i) => format!("mean PSNR {p:.2} dB ({} frame(s) identical to the reference)", identical.iter().filter(|&&i| i).count()),
-                    Some(p) => format!("mean PSNR {p:.2} dB"),
+                    Some(p) if identical.iter().any(|&i| i) => format!("mean PSNR {p:.2} dB, lowest {:.2} dB ({} frame(s) identical to the reference), lowest SSIM {min_ssim:.4}", min_psnr.unwrap_or(p), identical.iter().filter(|&&i| i).count()),
+                    Some(p) => format!("mean PSNR {p:.2} dB, lowest {:.2} dB, lowest SSIM {min_ssim:.4}", min_psnr.unwrap_or(p)),
                     None => "every frame identical to the reference".to_string(),
                 };
                 println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, {quality}\n", a.scene.display(), f1 - f0, pct(ta, tr));

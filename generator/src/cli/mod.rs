@@ -11,6 +11,7 @@ mod generate;
 mod info;
 pub mod interp;
 mod plot;
+mod calibrate;
 mod hvp;
 mod render;
 mod report_accuracy;

@@ -46,6 +46,9 @@ pub struct Render {
     /// With --adaptive: the energy model's unit energies.
     #[command(flatten)]
     pub energy: super::hvp::EnergyArgs,
+    /// With --adaptive: the controller's rules.
+    #[command(flatten)]
+    pub rules: super::calibrate::RulesArg,
     /// Also record each frame's render time (`render_ms`) in report.json (left out by
     /// default, so that the same scene gives the same file).
     #[arg(long)]
@@ -137,6 +140,8 @@ pub fn run(a: &Render) -> Result<ExitCode> {
     let mut scene = Scene::load(&a.scene)?;
     anyhow::ensure!(a.adaptive || (a.energy.unit_energy.is_none() && a.energy.energy_model == super::hvp::EnergySource::Measured), "invalid parameter `energy-model` / `unit-energy`: the energy model runs with --adaptive only");
     let loaded = if a.adaptive { a.energy.apply(&mut scene)? } else { None };
+    anyhow::ensure!(a.adaptive || a.rules.rules.is_none(), "invalid parameter `rules`: the controller's rules apply with --adaptive only");
+    a.rules.apply(&mut scene)?;
     let total = scene.animation.frames;
     let (f0, f1) = a.frames.unwrap_or((0, total));
     anyhow::ensure!(f1 <= total, "invalid parameter `frames`: {f0}..{f1} goes past the scene's {total} frames");
@@ -187,7 +192,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             let (psnr, identical) = psnr_fields(Some(r.psnr_db));
             let f = json!({
                 "frame": i, "subframes": r.adaptive.subframes,
-                "psnr_db": psnr, "identical_to_reference": identical,
+                "psnr_db": psnr, "identical_to_reference": identical, "ssim": r.ssim,
                 "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
             });
             push(f, ms);
@@ -267,7 +272,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 "frame {}: {:.1}% energy saved, {}; {}",
                 f["frame"],
                 f["saved_pct"].as_f64().unwrap_or(0.0),
-                f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB")).unwrap_or_else(|| "identical to the reference".into()),
+                f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB, SSIM {:.4}", f["ssim"].as_f64().unwrap_or(1.0))).unwrap_or_else(|| "identical to the reference".into()),
                 modes.join("; ")
             );
             continue;

@@ -119,6 +119,124 @@ pub struct Rules {
     pub spread_lights: bool,
     /// Frames at which the scene changes (the accumulation starts over); frame 0 always does.
     pub scene_changes: Vec<u32>,
+    /// Calibrated control maps (section 5.3's map per object; written by `agr hvp
+    /// calibrate`): an object a map names takes its modes from the map instead of the four
+    /// rules above.
+    #[serde(rename = "map", skip_serializing_if = "Vec::is_empty")]
+    pub maps: Vec<ControlMap>,
+}
+
+/// The shading a control-map cell picks for a Phong object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum MapShading {
+    Gouraud,
+    Phong,
+    FastPhong,
+}
+
+str_enum!(MapShading { Gouraud = "gouraud", Phong = "phong", FastPhong = "fast-phong" });
+
+/// One cell's modes, written `SHADING[@ITERS][+bilinear]`: `phong@10`, `fast-phong@6+bilinear`,
+/// `gouraud` (the iterations of an object with CORDIC normals, the bilinear DVS filter of a
+/// textured one; without them the CORDIC runs its full iterations and the filter is
+/// trilinear).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(try_from = "String", into = "String")]
+pub struct Mode {
+    pub shading: MapShading,
+    pub iters: Option<u32>,
+    pub bilinear: bool,
+}
+
+impl std::fmt::Display for Mode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.shading)?;
+        if let Some(i) = self.iters {
+            write!(f, "@{i}")?;
+        }
+        if self.bilinear {
+            f.write_str("+bilinear")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::str::FromStr for Mode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Mode, String> {
+        let (rest, bilinear) = match s.strip_suffix("+bilinear") {
+            Some(r) => (r, true),
+            None => (s, false),
+        };
+        let (shading, iters) = match rest.split_once('@') {
+            Some((sh, it)) => (sh, Some(it.parse::<u32>().ok().filter(|&i| i > 0).ok_or_else(|| format!("`{s}`: `{it}` is not a number of iterations"))?)),
+            None => (rest, None),
+        };
+        let shading: MapShading = shading.parse().map_err(|e| format!("`{s}` is not SHADING[@ITERS][+bilinear]: {e}"))?;
+        Ok(Mode { shading, iters, bilinear })
+    }
+}
+
+impl TryFrom<String> for Mode {
+    type Error = String;
+    fn try_from(s: String) -> Result<Mode, String> {
+        s.parse()
+    }
+}
+
+impl From<Mode> for String {
+    fn from(m: Mode) -> String {
+        m.to_string()
+    }
+}
+
+impl Mode {
+    /// The decision this mode is (`full_iters` when it names no iterations).
+    pub fn decision(&self, full_iters: u32) -> Decision {
+        Decision { gouraud: self.shading == MapShading::Gouraud, fast_phong: self.shading == MapShading::FastPhong, cordic_iters: self.iters.unwrap_or(full_iters), bilinear: self.bilinear }
+    }
+}
+
+/// A calibrated control map: the modes of the objects it names by distance (rows) and screen
+/// speed (columns). An observation takes the cell of the largest grid distance and the largest
+/// grid speed at or below its own (a nearer or slower cell, where the error was measured as
+/// no smaller); one nearer than the first distance or slower than the first speed is outside
+/// the map and renders at full quality.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControlMap {
+    /// The objects (by name) the map is for.
+    pub objects: Vec<String>,
+    /// World units, increasing.
+    pub distances: Vec<f64>,
+    /// Pixels per frame, increasing.
+    pub speeds: Vec<f64>,
+    /// One row per distance, one mode per speed.
+    pub modes: Vec<Vec<Mode>>,
+}
+
+impl ControlMap {
+    fn validate(&self, k: usize) -> Result<(), ConfigError> {
+        let inc = |v: &[f64]| !v.is_empty() && v.iter().all(|x| x.is_finite() && *x >= 0.0) && v.windows(2).all(|w| w[1] > w[0]);
+        if self.objects.is_empty() {
+            return Err(ConfigError::new("map", format!("map {k}: `objects` must name at least one object")));
+        }
+        if !inc(&self.distances) || !inc(&self.speeds) {
+            return Err(ConfigError::new("map", format!("map {k}: `distances` and `speeds` must be non-negative, finite and increasing")));
+        }
+        if self.modes.len() != self.distances.len() || self.modes.iter().any(|r| r.len() != self.speeds.len()) {
+            return Err(ConfigError::new("map", format!("map {k}: `modes` needs {} rows (one per distance) of {} modes (one per speed)", self.distances.len(), self.speeds.len())));
+        }
+        Ok(())
+    }
+
+    /// The cell an observation falls in (row, column), or None outside the map.
+    pub fn cell(&self, distance: f64, speed_px: f64) -> Option<(usize, usize)> {
+        let r = self.distances.iter().rposition(|&d| d <= distance)?;
+        let c = self.speeds.iter().rposition(|&s| s <= speed_px)?;
+        Some((r, c))
+    }
 }
 
 impl Default for Rules {
@@ -134,6 +252,7 @@ impl Default for Rules {
             csf: CsfParams::default(),
             spread_lights: false,
             scene_changes: vec![0],
+            maps: Vec::new(),
         }
     }
 }
@@ -192,7 +311,50 @@ impl Rules {
         if !(self.bilinear_below_csf >= 0.0) || !(self.fast_phong_speed >= 0.0) {
             return Err(ConfigError::new("bilinear_below_csf", "thresholds must be non-negative"));
         }
+        for (k, m) in self.maps.iter().enumerate() {
+            m.validate(k)?;
+            if let Some(n) = m.objects.iter().find(|n| self.maps[..k].iter().any(|p| p.objects.contains(n))) {
+                return Err(ConfigError::new("map", format!("map {k}: object `{n}` is in an earlier map too")));
+            }
+        }
         Ok(())
+    }
+
+    /// The control map that names an object, if one does.
+    pub fn map_for(&self, name: &str) -> Option<&ControlMap> {
+        self.maps.iter().find(|m| m.objects.iter().any(|n| n == name))
+    }
+
+    /// [`Rules::decide`] for the object `name`: from its control map when one names it (full
+    /// quality outside the map), else from the rules; then the forcing.
+    pub fn decide_object(&self, name: &str, o: &Observation, f: &Overrides) -> Decision {
+        let Some(m) = self.map_for(name) else { return self.decide(o, f) };
+        let full_iters = self.cordic_iters[0].1;
+        let auto = match m.cell(o.distance, o.speed_px) {
+            Some((r, c)) => m.modes[r][c].decision(full_iters),
+            None => Decision { gouraud: false, fast_phong: false, cordic_iters: full_iters, bilinear: false },
+        };
+        self.force(auto, f)
+    }
+
+    /// A decision with the per-object forcing applied.
+    pub(crate) fn force(&self, auto: Decision, f: &Overrides) -> Decision {
+        let pick = |force: Force, auto: bool| match force {
+            Force::Auto => auto,
+            Force::On => true,
+            Force::Off => false,
+        };
+        let full_iters = self.cordic_iters[0].1;
+        Decision {
+            gouraud: pick(f.gouraud, auto.gouraud),
+            fast_phong: pick(f.fast_phong, auto.fast_phong),
+            cordic_iters: match f.cordic {
+                Force::Auto => auto.cordic_iters,
+                Force::On => self.cordic_iters.iter().map(|s| s.1).min().unwrap_or(full_iters),
+                Force::Off => full_iters,
+            },
+            bilinear: pick(f.bilinear, auto.bilinear),
+        }
     }
 
     /// The CORDIC iterations for a blur of `px` pixels.
@@ -200,26 +362,26 @@ impl Rules {
         self.cordic_iters.iter().rev().find(|(from, _)| px >= *from).map(|s| s.1).unwrap_or(self.cordic_iters[0].1)
     }
 
-    /// Apply the rules to an observation, with per-object forcing.
+    /// Apply the rules (not the control maps: [`Rules::decide_object`]) to an observation,
+    /// with per-object forcing.
     pub fn decide(&self, o: &Observation, f: &Overrides) -> Decision {
-        let pick = |force: Force, auto: bool| match force {
-            Force::Auto => auto,
-            Force::On => true,
-            Force::Off => false,
-        };
-        let full_iters = self.cordic_iters[0].1;
-        let iters = match f.cordic {
-            Force::Auto => self.iters_for_blur(o.speed_px),
-            Force::On => self.cordic_iters.iter().map(|s| s.1).min().unwrap_or(full_iters),
-            Force::Off => full_iters,
-        };
         let sensitivity = o.rho_cpd.map(|rho| csf(rho, o.velocity_deg_s, &self.csf));
-        Decision {
-            gouraud: pick(f.gouraud, o.speed_px >= self.gouraud_line.eval(o.distance)),
-            fast_phong: pick(f.fast_phong, o.speed_px >= self.fast_phong_speed && o.speed_px > 0.0),
-            cordic_iters: iters,
-            bilinear: pick(f.bilinear, sensitivity.is_some_and(|s| s < self.bilinear_below_csf)),
-        }
+        let auto = Decision {
+            gouraud: o.speed_px >= self.gouraud_line.eval(o.distance),
+            fast_phong: o.speed_px >= self.fast_phong_speed && o.speed_px > 0.0,
+            cordic_iters: self.iters_for_blur(o.speed_px),
+            bilinear: sensitivity.is_some_and(|s| s < self.bilinear_below_csf),
+        };
+        self.force(auto, f)
+    }
+
+    /// The CORDIC iterations the rules use (the distinct iterations of `cordic_iters`,
+    /// most first): the candidates a calibration tries.
+    pub fn iteration_modes(&self) -> Vec<u32> {
+        let mut v: Vec<u32> = self.cordic_iters.iter().map(|s| s.1).collect();
+        v.sort_unstable_by(|a, b| b.cmp(a));
+        v.dedup();
+        v
     }
 }
 
@@ -388,6 +550,41 @@ mod tests {
         let forced = Overrides { gouraud: Force::Off, bilinear: Force::Off, cordic: Force::Off, fast_phong: Force::On };
         assert_eq!(r.decide(&fast_far, &forced), Decision { gouraud: false, fast_phong: true, cordic_iters: 10, bilinear: false });
         assert_eq!(r.decide(&still, &Overrides { gouraud: Force::On, ..Default::default() }).gouraud, true);
+    }
+
+    #[test]
+    fn a_control_map_picks_the_nearer_slower_cell_and_full_quality_outside() {
+        let m = ControlMap {
+            objects: vec!["t".into()],
+            distances: vec![5.0, 20.0],
+            speeds: vec![0.0, 10.0],
+            modes: vec![vec!["phong@10".parse().unwrap(), "fast-phong@8".parse().unwrap()], vec!["phong@8+bilinear".parse().unwrap(), "gouraud+bilinear".parse().unwrap()]],
+        };
+        let r = Rules { maps: vec![m.clone()], ..Rules::default() };
+        r.validate().unwrap();
+        let obs = |distance: f64, speed_px: f64| Observation { speed_px, distance, velocity_deg_s: 0.0, rho_cpd: None };
+        let none = Overrides::default();
+        assert_eq!(m.cell(19.9, 9.9), Some((0, 0)));
+        assert_eq!(m.cell(20.0, 10.0), Some((1, 1)));
+        assert_eq!(m.cell(500.0, 500.0), Some((1, 1)));
+        assert_eq!((m.cell(4.9, 3.0), m.cell(30.0, -1.0)), (None, None));
+        let full = Decision { gouraud: false, fast_phong: false, cordic_iters: 10, bilinear: false };
+        assert_eq!(r.decide_object("t", &obs(4.0, 50.0), &none), full, "nearer than the map: full quality");
+        assert_eq!(r.decide_object("t", &obs(30.0, 12.0), &none), Decision { gouraud: true, fast_phong: false, cordic_iters: 10, bilinear: true });
+        assert_eq!(r.decide_object("t", &obs(6.0, 12.0), &none), Decision { gouraud: false, fast_phong: true, cordic_iters: 8, bilinear: false });
+        assert_eq!(r.decide_object("t", &obs(6.0, 12.0), &Overrides { cordic: Force::Off, ..none }).cordic_iters, 10);
+        // An object the map does not name follows the rules.
+        assert_eq!(r.decide_object("u", &obs(30.0, 12.0), &none), r.decide(&obs(30.0, 12.0), &none));
+        // The text form round-trips through TOML; bad maps name the key.
+        let text = toml::to_string(&r).unwrap();
+        assert_eq!(toml::from_str::<Rules>(&text).unwrap(), r, "{text}");
+        for bad in ["phong@x", "gourad", "phong@0", "phong+trilinear"] {
+            assert!(bad.parse::<Mode>().is_err(), "{bad}");
+        }
+        let short = Rules { maps: vec![ControlMap { modes: vec![vec![]], ..m.clone() }], ..Rules::default() };
+        assert!(short.validate().unwrap_err().message.starts_with("map 0: `modes` needs 2 rows"));
+        let twice = Rules { maps: vec![m.clone(), m], ..Rules::default() };
+        assert!(twice.validate().unwrap_err().message.contains("object `t` is in an earlier map"));
     }
 
     #[test]

@@ -85,34 +85,48 @@ pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
     Observation { speed_px, distance: now.length(), velocity_deg_s: degrees_per_second(speed_px, fps, ppd), rho_cpd }
 }
 
-/// The scene with every object in the modes the rules pick for frame `index`.
+/// Put an object in the modes of a decision: Gouraud replaces Phong (and Fast Phong); Fast
+/// Phong replaces the specular power of a Phong object with k_s > 0; CORDIC normals run the
+/// decision's iterations within their core's R..=N; a texture is filtered bilinearly in the
+/// DVS mode.
+pub fn apply(o: &mut Object, d: &Decision) {
+    let phong = matches!(o.shading, ShadingMode::Phong | ShadingMode::FastPhong);
+    if phong && d.gouraud {
+        o.shading = ShadingMode::Gouraud;
+    } else if o.shading == ShadingMode::Phong && d.fast_phong && o.material.ks > 0.0 {
+        o.shading = ShadingMode::FastPhong;
+    }
+    if let Some((interp, iters)) = &mut o.cordic {
+        let c = interp.cordic().config();
+        *iters = d.cordic_iters.clamp(c.rom_iterations, c.iterations);
+    }
+    if let Some((_, sampler)) = &mut o.material.texture {
+        if d.bilinear {
+            sampler.filter = Filter::Bilinear;
+        }
+    }
+}
+
+/// The CORDIC iterations an object runs at (CORDIC-normal Phong objects only).
+pub fn cordic_iters_of(o: &Object) -> Option<u32> {
+    (o.normals == NormalMode::Cordic && o.shading != ShadingMode::Gouraud).then(|| o.cordic.as_ref().map(|c| c.1)).flatten()
+}
+
+/// The scene with every object in the modes the rules (or its control map) pick for frame
+/// `index`.
 pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
     let mut out = scene.clone();
     let mut decisions = Vec::new();
     for o in out.objects.iter_mut() {
         let obs = observe(scene, o, index);
-        let d = scene.rules.decide(&obs, &o.overrides);
-        let phong = matches!(o.shading, ShadingMode::Phong | ShadingMode::FastPhong);
-        if phong && d.gouraud {
-            o.shading = ShadingMode::Gouraud;
-        } else if o.shading == ShadingMode::Phong && d.fast_phong && o.material.ks > 0.0 {
-            o.shading = ShadingMode::FastPhong;
-        }
-        if let Some((interp, iters)) = &mut o.cordic {
-            let c = interp.cordic().config();
-            *iters = d.cordic_iters.clamp(c.rom_iterations, c.iterations);
-        }
-        if let Some((_, sampler)) = &mut o.material.texture {
-            if d.bilinear {
-                sampler.filter = Filter::Bilinear;
-            }
-        }
+        let d = scene.rules.decide_object(&o.name, &obs, &o.overrides);
+        apply(o, &d);
         decisions.push(ObjectDecision {
             name: o.name.clone(),
             observation: obs,
             decision: d,
             shading: o.shading,
-            cordic_iters: (o.normals == NormalMode::Cordic && o.shading != ShadingMode::Gouraud).then(|| o.cordic.as_ref().map(|c| c.1)).flatten(),
+            cordic_iters: cordic_iters_of(o),
             filter: o.material.texture.as_ref().map(|t| t.1.filter),
         });
     }
@@ -143,6 +157,21 @@ pub fn work(r: &ObjectReport, o: &Object) -> Work {
     }
 }
 
+/// The energy model's inputs for an object's reference frame: the full-quality hardware
+/// normalizes a CORDIC-normal object's pixels at the core's full iterations (the reference
+/// image itself uses f64 normals).
+pub fn reference_work(r: &ObjectReport, o: &Object) -> Work {
+    let mut w = work(r, o);
+    if let (NormalMode::Cordic, Some((interp, _))) = (o.normals, &o.cordic) {
+        let c = interp.cordic().config();
+        w.normalizations = 0;
+        w.cordic_vectors = r.counters.fragments;
+        w.cordic_iterations = r.counters.fragments * c.iterations as u64;
+        w.cordic_config = Some((c.hash(), c.iterations));
+    }
+    w
+}
+
 /// One adaptive frame beside its reference (both rounded: their `linear` colours are dropped).
 #[derive(Clone, Debug)]
 pub struct AdaptiveFrame {
@@ -152,6 +181,8 @@ pub struct AdaptiveFrame {
     /// Per object: (adaptive, reference) energy.
     pub energy: Vec<(Energy, Energy)>,
     pub psnr_db: f64,
+    /// SSIM against the reference (see [`crate::render::frame`]).
+    pub ssim: f64,
 }
 
 impl AdaptiveFrame {
@@ -275,18 +306,10 @@ fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adapt
         .zip(&adaptive.objects)
         .zip(scene.objects.iter().zip(&reference.objects))
         .map(|((ao, ar), (ro, rr))| {
-            let mut reference = work(rr, ro);
-            // The full-quality hardware normalizes a CORDIC-normal object's pixels at the core's
-            // full iterations (the image itself uses f64 normals).
-            if let (NormalMode::Cordic, Some((interp, _))) = (ro.normals, &ro.cordic) {
-                reference.normalizations = 0;
-                reference.cordic_vectors = rr.counters.fragments;
-                reference.cordic_iterations = rr.counters.fragments * interp.cordic().config().iterations as u64;
-                reference.cordic_config = Some((interp.cordic().config().hash(), interp.cordic().config().iterations));
-            }
-            (scene.energy.energy(&work(ar, ao)), scene.energy.energy(&reference))
+            (scene.energy.energy(&work(ar, ao)), scene.energy.energy(&reference_work(rr, ro)))
         })
         .collect();
     let psnr_db = adaptive.frame.psnr(&reference.frame);
-    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db }
+    let ssim = adaptive.frame.ssim(&reference.frame);
+    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db, ssim }
 }

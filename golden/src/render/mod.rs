@@ -6,6 +6,7 @@
 //! - [`raster`]: the paper's DDA scan conversion;
 //! - [`renderer`]: the frame loop, shading through the bit-accurate units, operation counters
 //!   and unit traces;
+//! - [`calibrate`]: the control maps of the adaptive controller measured on rendered frames;
 //! - [`adaptive`]: the perception-driven adaptive renderer (the HVP rules of
 //!   [`crate::perception`] choose each object's modes per frame);
 //! - [`frame`]: the RGB8 frame with its PSNR, PNG output, the camera's view matrix, spherical
@@ -17,6 +18,7 @@
 //! units never use it.
 
 pub mod adaptive;
+pub mod calibrate;
 pub mod frame;
 pub mod gamma;
 pub mod memory;

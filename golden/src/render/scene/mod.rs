@@ -68,6 +68,11 @@
 //! bilinear_below_csf = 50
 //! cordic_iters = [[0, 10], [10, 8], [30, 6]]
 //! gouraud_line = { points = [[5, 40], [10, 20], [20, 10], [40, 5], [80, 2.5]] }
+//! [[hvp.map]]                # optional: a calibrated control map (`agr hvp calibrate` writes
+//! objects = ["teapot"]       # them; golden::hvp::ControlMap) replaces the four rules above
+//! distances = [5, 20]        # for the objects it names
+//! speeds = [0, 10]
+//! modes = [["phong@10", "fast-phong@8"], ["phong@8+bilinear", "gouraud+bilinear"]]
 //!
 //! [energy]                   # optional: the cost model (golden::hvp::EnergyModel)
 //! units = { add = 1, mul = 1.5, div = 4 }
@@ -504,6 +509,11 @@ impl Scene {
             });
         }
         spec.hvp.validate().map_err(|e| err(format!("hvp.{}", e.param), e.message))?;
+        for (k, m) in spec.hvp.maps.iter().enumerate() {
+            if let Some(n) = m.objects.iter().find(|n| !objects.iter().any(|o: &Object| &o.name == *n)) {
+                return Err(err("hvp.map".into(), format!("map {k} is for object `{n}`, which the scene does not have")));
+            }
+        }
         spec.energy.units.validate().map_err(|e| err(format!("energy.units.{}", e.param), e.message))?;
         Ok(Scene {
             file: path.to_path_buf(),
@@ -562,6 +572,17 @@ mod tests {
         let e = Scene::parse(&BASE.replace("fov = 45", "fov = 45\nup = [0, 0, 1]"), Path::new("s.toml")).unwrap_err();
         assert_eq!(e.line, Some(5), "{e}");
         assert!(Scene::parse(&BASE.replace("fov = 45", "fov = 45\nup = [1, 1, 0]"), Path::new("s.toml")).is_ok());
+    }
+
+    #[test]
+    fn a_control_map_in_the_scene_names_its_objects() {
+        let map = "\n[[hvp.map]]\nobjects = [\"a\"]\ndistances = [1]\nspeeds = [0]\nmodes = [[\"gouraud\"]]\n";
+        let s = Scene::parse(&format!("{BASE}{map}"), Path::new("s.toml")).unwrap();
+        assert_eq!(s.rules.map_for("a").unwrap().modes[0][0].to_string(), "gouraud");
+        let e = Scene::parse(&format!("{BASE}{}", map.replace("[\"a\"]", "[\"z\"]")), Path::new("s.toml")).unwrap_err();
+        assert!(e.key == "hvp.map" && e.message.contains("`z`"), "{e}");
+        let e = Scene::parse(&format!("{BASE}{}", map.replace("gouraud", "gouraud@")), Path::new("s.toml")).unwrap_err();
+        assert!(e.key.starts_with("hvp.map") && e.line == Some(25), "{e:?}");
     }
 
     #[test]

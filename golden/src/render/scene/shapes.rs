@@ -6,7 +6,7 @@ use glam::DVec3;
 use super::UvMap;
 
 /// Triangles with per-vertex normals and (optionally) texture coordinates, object space.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct MeshData {
     pub positions: Vec<DVec3>,
     pub normals: Vec<DVec3>,

@@ -1,0 +1,221 @@
+//! `agr hvp calibrate SCENE --out RULES.toml`: measure the perception controller's control
+//! maps on rendered frames ([`golden::calibrate`]) and write them as the rules the controller
+//! loads (`agr render --adaptive --rules RULES.toml`, `agr report savings --rules`), with a
+//! table, optionally a plot of each map and every measurement as JSON. And `--rules FILE`,
+//! which loads such a file into a scene.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use golden::calibrate::{calibrate, cell_count, Calibration, Grid, Target};
+use golden::hvp::Rules;
+use golden::scene::Scene;
+
+use super::plot::{draw_maps, MapPanel};
+use super::table::{given, progress, Table};
+
+/// The first line of a rules file agr writes.
+const HEADER: &str = "# Rules of agr's perception controller, written by `agr hvp calibrate`";
+
+#[derive(Args, Debug)]
+pub struct Calibrate {
+    /// The scene (TOML): its objects, camera, light, motion blur and energy model.
+    pub scene: PathBuf,
+    /// The rules file to write (TOML; a file agr wrote before is replaced).
+    #[arg(long, value_name = "RULES.toml")]
+    pub out: PathBuf,
+    /// Target: PSNR against the full-quality reference over the object's region, dB.
+    #[arg(long, value_name = "DB")]
+    pub min_psnr: Option<f64>,
+    /// Target: SSIM against the full-quality reference over the object's region.
+    #[arg(long, value_name = "S")]
+    pub min_ssim: Option<f64>,
+    /// The map's distances, world units (default: Table 1's 5, 10, 20, 40, 80).
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub distances: Option<Vec<f64>>,
+    /// The map's screen speeds, pixels per frame (default: 0, 2.5, 5, 10, 20, 40).
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub speeds: Option<Vec<f64>>,
+    /// Also draw each map (.png or .svg).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Also write every cell's measurements (each candidate's PSNR, SSIM and energy) as JSON.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    #[command(flatten)]
+    pub energy: super::hvp::EnergyArgs,
+}
+
+/// `--rules FILE` of `agr render --adaptive` and `agr report savings`.
+#[derive(Args, Debug, Clone)]
+pub struct RulesArg {
+    /// The controller's rules from a file (`agr hvp calibrate` writes one) instead of the
+    /// scene's [hvp] table.
+    #[arg(long, value_name = "RULES.toml")]
+    pub rules: Option<PathBuf>,
+}
+
+impl RulesArg {
+    /// Load the rules into the scene; an error names the file, the line and the key.
+    pub fn apply(&self, scene: &mut Scene) -> Result<()> {
+        if let Some(p) = &self.rules {
+            scene.rules = load_rules(p, scene)?;
+        }
+        Ok(())
+    }
+}
+
+/// Read a rules file: TOML of [`Rules`], validated, its maps naming objects of `scene`.
+pub fn load_rules(path: &Path, scene: &Scene) -> Result<Rules> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("invalid parameter `rules`: reading {}", path.display()))?;
+    let de = toml::Deserializer::new(&text);
+    let rules: Rules = serde_path_to_error::deserialize(de).map_err(|e| {
+        let key = e.path().to_string();
+        let inner = e.into_inner();
+        let line = inner.span().map(|s| format!(":{}", text[..s.start.min(text.len())].matches('\n').count() + 1)).unwrap_or_default();
+        anyhow::anyhow!("{}{line}: `{key}`: {}", path.display(), inner.message().trim())
+    })?;
+    rules.validate().map_err(|e| anyhow::anyhow!("{}: `{}`: {}", path.display(), e.param, e.message))?;
+    for (k, m) in rules.maps.iter().enumerate() {
+        if let Some(n) = m.objects.iter().find(|n| !scene.objects.iter().any(|o| &o.name == *n)) {
+            anyhow::bail!("{}: map {k} is for object `{n}`, which {} does not have", path.display(), scene.file.display());
+        }
+    }
+    Ok(rules)
+}
+
+/// A rules file agr may replace: missing, or one it wrote (its first line is [`HEADER`]).
+fn replaceable(path: &Path) -> Result<()> {
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
+        Ok(m) if !m.is_file() => anyhow::bail!("invalid parameter `out`: {} is not a regular file; agr replaces only rules files it wrote", path.display()),
+        Ok(_) => {
+            let text = std::fs::read_to_string(path).unwrap_or_default();
+            anyhow::ensure!(text.starts_with(HEADER), "invalid parameter `out`: {} exists and agr did not write it (its first line is not `{HEADER}`); give another file", path.display());
+            Ok(())
+        }
+    }
+}
+
+/// A cell as the table prints it: mode and energy against the full-quality frame.
+fn cell_text(c: &golden::calibrate::Cell) -> String {
+    let m = c.mode();
+    let pct = if m.energy_reference > 0.0 { format!(" ({:.0}%)", 100.0 * m.energy / m.energy_reference) } else { String::new() };
+    format!("{}{pct}{}", m.mode, if c.met() { "" } else { " NOT MET" })
+}
+
+fn tables(cal: &Calibration) -> String {
+    let mut out = String::new();
+    for g in &cal.groups {
+        let mut headers = vec!["distance \\ speed (px/frame)".to_string()];
+        headers.extend(cal.grid.speeds.iter().map(|s| given(*s)));
+        let h: Vec<&str> = headers.iter().map(|s| s.as_str()).collect();
+        let mut t = Table::new(&h);
+        for (d, row) in cal.grid.distances.iter().zip(&g.cells) {
+            let mut r = vec![given(*d)];
+            r.extend(row.iter().map(cell_text));
+            t.push(r);
+        }
+        out.push_str(&format!("\nObjects {} (mode picked, its energy as % of full quality):\n\n{}", g.objects.join(", "), t.md()));
+    }
+    out
+}
+
+fn plot(path: &Path, cal: &Calibration) -> Result<()> {
+    let mut legend: Vec<String> = Vec::new();
+    let panels: Vec<MapPanel> = cal
+        .groups
+        .iter()
+        .map(|g| {
+            // Columns by distance, rows by speed (Fig. 9's axes).
+            let cells = (0..cal.grid.speeds.len())
+                .map(|s| {
+                    (0..cal.grid.distances.len())
+                        .map(|d| {
+                            let c = &g.cells[d][s];
+                            let name = c.mode().mode.to_string();
+                            let k = legend.iter().position(|l| *l == name).unwrap_or_else(|| {
+                                legend.push(name.clone());
+                                legend.len() - 1
+                            });
+                            let m = c.mode();
+                            let pct = if m.energy_reference > 0.0 { format!("{:.0}%", 100.0 * m.energy / m.energy_reference) } else { "-".into() };
+                            (pct, k)
+                        })
+                        .collect()
+                })
+                .collect();
+            MapPanel {
+                title: format!("{} ({})", g.objects.join(", "), cal.target),
+                x_label: "distance (world units)".into(),
+                y_label: "screen speed (pixels / frame)".into(),
+                columns: cal.grid.distances.iter().map(|d| given(*d)).collect(),
+                rows: cal.grid.speeds.iter().map(|s| given(*s)).collect(),
+                cells,
+                legend: Vec::new(),
+            }
+        })
+        .collect();
+    let panels: Vec<MapPanel> = panels.into_iter().map(|p| MapPanel { legend: legend.clone(), ..p }).collect();
+    draw_maps(path, &panels)
+}
+
+pub fn run(a: &Calibrate) -> Result<ExitCode> {
+    let target = Target { min_psnr_db: a.min_psnr, min_ssim: a.min_ssim };
+    target.validate().map_err(anyhow::Error::msg)?;
+    let paper = Grid::paper();
+    let grid = Grid { distances: a.distances.clone().unwrap_or(paper.distances), speeds: a.speeds.clone().unwrap_or(paper.speeds) };
+    grid.validate().map_err(anyhow::Error::msg)?;
+    let mut scene = Scene::load(&a.scene)?;
+    anyhow::ensure!(!scene.objects.is_empty(), "invalid parameter `scene`: {} has no objects to calibrate", a.scene.display());
+    let loaded = a.energy.apply(&mut scene)?;
+    super::render::check_memory(&scene, &a.scene, false, false, None)?;
+    replaceable(&a.out)?;
+    let bar = progress(cell_count(&scene, &grid) as u64, "calibration cells");
+    let cal = calibrate(&scene, &grid, &target, &|| bar.inc(1));
+    bar.finish_and_clear();
+    println!("Calibration of {} for {target} (each object alone, centred, moving across the view; error over its screen region):", a.scene.display());
+    println!("Energy model: {}", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)"));
+    print!("{}", tables(&cal));
+    if let Some(j) = &a.json {
+        let v = serde_json::json!({"scene": a.scene.display().to_string(), "calibration": cal});
+        testbench::files::write_atomic(j, serde_json::to_string_pretty(&v)?.as_bytes())?;
+        println!("\nwrote {}", j.display());
+    }
+    if let Some(p) = &a.plot {
+        plot(p, &cal)?;
+        println!("wrote {}", p.display());
+    }
+    let unmet = cal.unmet();
+    if !unmet.is_empty() {
+        let (g, r, c) = unmet[0];
+        let cell = &cal.groups[g].cells[r][c];
+        let best = cell.candidates.iter().max_by(|a, b| a.psnr_db.total_cmp(&b.psnr_db)).unwrap();
+        anyhow::bail!(
+            "no mode meets {target} in {} cell(s) (first: {} at distance {}, {} px/frame: the best, {}, gives PSNR {:.2} dB, SSIM {:.4}); no rules written",
+            unmet.len(),
+            cal.groups[g].objects.join(", "),
+            given(cell.distance),
+            given(cell.speed_px),
+            best.mode,
+            best.psnr_db,
+            best.ssim
+        );
+    }
+    let rules = cal.rules(&scene.rules);
+    let body = toml::to_string(&rules).context("writing the rules as TOML")?;
+    let text = format!(
+        "{HEADER} (agr {}).\n# scene: {}; target: {target}\n# distances {:?} world units, speeds {:?} pixels per frame; energy model: {}\n# Use: agr render SCENE --adaptive --rules THIS_FILE (or agr report savings SCENE --rules THIS_FILE).\n\n{body}",
+        env!("CARGO_PKG_VERSION"),
+        a.scene.display(),
+        grid.distances,
+        grid.speeds,
+        if loaded.is_some() { "measured unit energies" } else { "operation counts" }
+    );
+    testbench::files::write_atomic(&a.out, text.as_bytes())?;
+    println!("wrote {} ({} map(s))", a.out.display(), cal.groups.len());
+    Ok(ExitCode::SUCCESS)
+}
