@@ -133,19 +133,23 @@ fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Re
 where
     DB::ErrorType: 'static,
 {
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("plotting: {e:?}"))?;
+    let n = match fig {
+        Figure::Curves(p) => p.len(),
+        Figure::Maps(p) => p.len(),
+    };
+    let areas = root.split_evenly((1, n));
     match fig {
-        Figure::Curves(panels) => render_curves(root, panels),
-        Figure::Maps(panels) => render_maps(root, panels),
+        Figure::Curves(panels) => render_curves(&areas, panels),
+        Figure::Maps(panels) => render_maps(&areas, panels),
     }
 }
 
-fn render_maps<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[MapPanel]) -> Result<()>
+fn render_maps<DB: DrawingBackend>(areas: &[DrawingArea<DB, Shift>], panels: &[MapPanel]) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("plotting: {e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let areas = root.split_evenly((1, panels.len()));
     for (area, p) in areas.iter().zip(panels) {
         let (nc, nr) = (p.columns.len().max(1) as i32, p.rows.len().max(1) as i32);
         let (cols, rows) = (p.columns.clone(), p.rows.clone());
@@ -199,13 +203,11 @@ where
     Ok(())
 }
 
-fn render_curves<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<()>
+fn render_curves<DB: DrawingBackend>(areas: &[DrawingArea<DB, Shift>], panels: &[Panel]) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("plotting: {e:?}");
-    root.fill(&WHITE).map_err(err)?;
-    let areas = root.split_evenly((1, panels.len()));
     for (area, p) in areas.iter().zip(panels) {
         let pts = p.series.iter().flat_map(|s| s.points.iter().copied());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
