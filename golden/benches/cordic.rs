@@ -1,5 +1,6 @@
 //! Golden vectors per second per core: the batch API (lane kernel) and the per-vector API, on
-//! the `accurate` preset (W = 16) and the `paper` preset (redundant adder, scalar path).
+//! the `accurate` preset (W = 16, resolved tree adder) and the `paper` preset (redundant
+//! carry-save adder): both batch through a lane kernel.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use golden::cordic::{Cordic, CordicInput, Preset};

@@ -55,6 +55,7 @@ fn exhaustive_small_width_every_rom_depth_adder_and_iters() {
             let core = Cordic::new(cfg(6, 6, 3, 8, rom, adder)).unwrap();
             let half = 1i64 << 7;
             let pm = core.phi_max_raw();
+            let mut every = Vec::new();
             for iters in rom..=6 {
                 let mut stats = ErrorStats::default();
                 for theta in -half..half {
@@ -62,9 +63,16 @@ fn exhaustive_small_width_every_rom_depth_adder_and_iters() {
                         let e = check(&core, theta, phi, iters);
                         stats.count += 1;
                         stats.max = stats.max.max(e);
+                        every.push(CordicInput { theta, phi, iters });
                     }
                 }
                 assert_eq!(stats.count, 256 * (2 * pm as u64 + 1));
+            }
+            // The batch API (the lane kernel of this adder style) on every input at once.
+            let mut out = Vec::new();
+            core.emulate_batch(&every, &mut out);
+            for (v, o) in every.iter().zip(&out) {
+                assert_eq!(*o, core.emulate(v.theta, v.phi, v.iters), "{adder:?} R={rom}: {v:?}");
             }
         }
     }
@@ -327,6 +335,22 @@ proptest! {
                 check(&core, theta, phi, iters);
             }
             prop_assert_eq!(core.emulate(theta, phi, n), core.emulate_without_rom(theta, phi, n));
+        }
+    }
+
+    /// The batch API (a lane kernel where the words fit 31 bits, padded remainders) equals the
+    /// per-vector model on the hard-case-aimed angles at every runtime iteration count.
+    #[test]
+    fn batch_equals_per_vector_at_hard_cases((c, angles) in case_strategy(), cut in 0usize..40) {
+        let core = Cordic::new(c).unwrap();
+        let (r, n) = (core.config().rom_iterations, core.config().iterations);
+        let inputs: Vec<CordicInput> = angles.iter().flat_map(|&(theta, phi)| (r..=n).map(move |iters| CordicInput { theta, phi, iters })).collect();
+        let inputs = &inputs[..inputs.len().saturating_sub(cut)];
+        let mut out = Vec::new();
+        core.emulate_batch(inputs, &mut out);
+        prop_assert_eq!(out.len(), inputs.len());
+        for (v, o) in inputs.iter().zip(&out) {
+            prop_assert_eq!(*o, core.emulate(v.theta, v.phi, v.iters), "{:?}", v);
         }
     }
 }

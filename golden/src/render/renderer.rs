@@ -458,13 +458,11 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
                     let vecs = interp.to_polar(axis.to_frame(a.to_array())).and_then(|pa| interp.to_polar(axis.to_frame(b.to_array())).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
                     match vecs {
                         Ok(s) => {
+                            let inputs = interp.span_inputs(&s, *iters);
                             if let Some(tr) = trace.as_deref_mut() {
-                                tr.cordic.extend((0..s.steps).map(|k| {
-                                    let (theta, phi) = interp.step_angles(&s, k);
-                                    CordicInput { theta, phi, iters: *iters }
-                                }));
+                                tr.cordic.extend_from_slice(&inputs);
                             }
-                            out.extend(interp.emulate_span(&s, *iters).iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])]))));
+                            out.extend(interp.emulate_inputs(&inputs).iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])]))));
                         }
                         Err(_) => out.extend((k0..k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
                     }

@@ -28,7 +28,7 @@ pub mod reference;
 
 use serde::{Deserialize, Serialize};
 
-use crate::cordic::{Cordic, CordicConfig};
+use crate::cordic::{Cordic, CordicConfig, CordicInput};
 use crate::error::{ConfigError, InputError};
 use crate::fixed::{sra, wrap};
 
@@ -205,14 +205,27 @@ impl Interp {
         (wrap(t, self.cfg.cordic.angle_bits), p.clamp(-pm, pm))
     }
 
-    /// Every step of a span through the CORDIC at `iters` iterations: raw (x, y, z).
-    pub fn emulate_span(&self, s: &Span, iters: u32) -> Vec<[i64; 3]> {
+    /// The CORDIC's inputs of every step of a span at `iters` iterations.
+    pub fn span_inputs(&self, s: &Span, iters: u32) -> Vec<CordicInput> {
         (0..s.steps)
             .map(|k| {
-                let (t, p) = self.step_angles(s, k);
-                self.cordic.emulate(t, p, iters)
+                let (theta, phi) = self.step_angles(s, k);
+                CordicInput { theta, phi, iters }
             })
             .collect()
+    }
+
+    /// Every step of a span through the CORDIC at `iters` iterations: raw (x, y, z), through
+    /// the batch API ([`Cordic::emulate_batch`], bit-identical to one vector at a time).
+    pub fn emulate_span(&self, s: &Span, iters: u32) -> Vec<[i64; 3]> {
+        self.emulate_inputs(&self.span_inputs(s, iters))
+    }
+
+    /// [`Cordic::emulate_batch`] of some inputs.
+    pub fn emulate_inputs(&self, inputs: &[CordicInput]) -> Vec<[i64; 3]> {
+        let mut out = Vec::with_capacity(inputs.len());
+        self.cordic.emulate_batch(inputs, &mut out);
+        out
     }
 
     /// The stated bound (radians) on the direction error of [`Interp::to_polar`]: the
