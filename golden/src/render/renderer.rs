@@ -406,6 +406,8 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     // Bands in parallel.
     let rows = BAND_ROWS as usize * w as usize;
     let tracing = trace.is_some();
+    // Slerp and CORDIC normals are computed per span ahead of the shading (band_normals).
+    let per_span_normals = matches!(md.shading, ShadingMode::Phong | ShadingMode::FastPhong) && (md.normals == NormalMode::Slerp || (md.normals == NormalMode::Cordic && o.cordic.is_some()));
     let mut bands: Vec<(ObjectCounters, UnitTrace)> = color
         .par_chunks_mut(rows)
         .zip(depth.par_chunks_mut(rows))
@@ -416,10 +418,25 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
             let mut dda = DdaCounters::default();
             let y_lo = b as u32 * BAND_ROWS;
             let y_hi = (y_lo + BAND_ROWS).min(h);
-            for s in &setups {
-                scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| {
-                    shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc, tracing.then_some(&mut bt));
-                });
+            // Two passes over the band's spans: first every span's normals (the CORDIC steps
+            // of all of them in one batch), then the shading, in the same order as one pass.
+            if !per_span_normals {
+                for s in &setups {
+                    scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| {
+                        shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc, None, tracing.then_some(&mut bt));
+                    });
+                }
+                bc.dda = dda;
+                return (bc, bt);
+            }
+            let mut spans = BandSpans::default();
+            for (t, s) in setups.iter().enumerate() {
+                scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| spans.push(t, span));
+            }
+            let normals = band_normals(md, &spans, &mut bc, tracing.then_some(&mut bt));
+            for (k, (t, span)) in spans.iter().enumerate() {
+                let s = &setups[t];
+                shade_span(md, &shader, s.flat, &s.grad, &span, y_lo, w, col, dep, &mut bc, normals.as_ref().map(|n| &n.values[n.ranges[k].clone()]), tracing.then_some(&mut bt));
             }
             bc.dda = dda;
             (bc, bt)
@@ -435,48 +452,121 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     }
 }
 
-#[allow(clippy::too_many_arguments)]
-fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]; 3], span: &crate::raster::Span, y_lo: u32, w: u32, col: &mut [DVec3], dep: &mut [f64], ctr: &mut ObjectCounters, mut trace: Option<&mut UnitTrace>) {
+/// The spans of a band, in scan order: (triangle, y, x0, count) and their attributes (start
+/// and step, one arena).
+#[derive(Default)]
+struct BandSpans {
+    spans: Vec<(usize, u32, u32, u32)>,
+    attrs: Vec<f64>,
+    n: usize,
+}
+
+impl BandSpans {
+    fn push(&mut self, triangle: usize, s: &crate::raster::Span) {
+        self.n = s.start.len();
+        self.spans.push((triangle, s.y, s.x0, s.count));
+        self.attrs.extend_from_slice(s.start);
+        self.attrs.extend_from_slice(s.step);
+    }
+
+    fn iter(&self) -> impl Iterator<Item = (usize, crate::raster::Span<'_>)> {
+        let n = self.n;
+        self.spans.iter().enumerate().map(move |(k, &(t, y, x0, count))| {
+            let a = &self.attrs[2 * n * k..2 * n * (k + 1)];
+            (t, crate::raster::Span { y, x0, count, start: &a[..n], step: &a[n..] })
+        })
+    }
+}
+
+/// Every span's per-pixel normals, one slice per span (`ranges`), for Phong with slerp or
+/// CORDIC normals (None otherwise: the shading normalizes the interpolated normal).
+struct BandNormals {
+    values: Vec<DVec3>,
+    ranges: Vec<std::ops::Range<usize>>,
+}
+
+/// A piece of a span's CORDIC normals: its steps from the batch, or f64 normals where the
+/// vector interpolator refused the piece.
+enum Piece {
+    Cordic(std::ops::Range<usize>),
+    Fallback(u32, u32),
+}
+
+fn band_normals(md: &Modes, spans: &BandSpans, ctr: &mut ObjectCounters, trace: Option<&mut UnitTrace>) -> Option<BandNormals> {
     let o = md.obj;
     let n_at = |a: &[f64]| DVec3::new(a[1], a[2], a[3]);
     let phong = matches!(md.shading, ShadingMode::Phong | ShadingMode::FastPhong);
-    let steps = span.count;
-    let span_normals: Option<Vec<DVec3>> = if phong && md.normals != NormalMode::Linear {
-        let (na, nb) = (n_at(&span.at(0)).normalize_or_zero(), n_at(&span.at(steps - 1)).normalize_or_zero());
-        match (md.normals, &o.cordic) {
-            (NormalMode::Slerp, _) => Some((0..steps).map(|k| slerp(na, nb, if steps == 1 { 0.0 } else { k as f64 / (steps - 1) as f64 })).collect()),
-            (NormalMode::Cordic, Some((interp, iters))) => {
-                // Spans longer than the step counter are cut into pieces.
-                let max = interp.max_steps();
-                let mut out = Vec::with_capacity(steps as usize);
+    if !phong || md.normals == NormalMode::Linear {
+        return None;
+    }
+    let mut values = Vec::new();
+    let mut ranges = Vec::with_capacity(spans.spans.len());
+    match (md.normals, &o.cordic) {
+        (NormalMode::Slerp, _) => {
+            for (_, span) in spans.iter() {
+                let steps = span.count;
+                let (na, nb) = (n_at(&span.at(0)).normalize_or_zero(), n_at(&span.at(steps - 1)).normalize_or_zero());
+                let from = values.len();
+                values.extend((0..steps).map(|k| slerp(na, nb, if steps == 1 { 0.0 } else { k as f64 / (steps - 1) as f64 })));
+                ranges.push(from..values.len());
+            }
+        }
+        (NormalMode::Cordic, Some((interp, iters))) => {
+            let core = interp.cordic();
+            let axis = o.pole_axis;
+            let max = interp.max_steps();
+            // Pass 1: each span cut into pieces no longer than the step counter, each piece's
+            // CORDIC inputs appended to one batch (in scan order: the trace's order).
+            let mut inputs: Vec<CordicInput> = Vec::new();
+            let mut pieces: Vec<Vec<Piece>> = Vec::with_capacity(spans.spans.len());
+            for (_, span) in spans.iter() {
+                let steps = span.count;
+                let mut p = Vec::new();
                 let mut k0 = 0;
                 while k0 < steps {
                     let k1 = (k0 + max).min(steps);
                     let (a, b) = (n_at(&span.at(k0)).normalize_or_zero(), n_at(&span.at(k1 - 1)).normalize_or_zero());
-                    let core = interp.cordic();
-                    let axis = o.pole_axis;
                     let vecs = interp.to_polar(axis.to_frame(a.to_array())).and_then(|pa| interp.to_polar(axis.to_frame(b.to_array())).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
                     match vecs {
                         Ok(s) => {
-                            let inputs = interp.span_inputs(&s, *iters);
-                            if let Some(tr) = trace.as_deref_mut() {
-                                tr.cordic.extend_from_slice(&inputs);
-                            }
-                            out.extend(interp.emulate_inputs(&inputs).iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])]))));
+                            let from = inputs.len();
+                            inputs.extend(interp.span_inputs(&s, *iters));
+                            p.push(Piece::Cordic(from..inputs.len()));
                         }
-                        Err(_) => out.extend((k0..k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
+                        Err(_) => p.push(Piece::Fallback(k0, k1)),
                     }
                     k0 = k1;
                 }
                 ctr.cordic_vectors += steps as u64;
                 ctr.cordic_iterations += steps as u64 * *iters as u64;
-                Some(out)
+                pieces.push(p);
             }
-            _ => None,
+            let results = interp.emulate_inputs(&inputs);
+            if let Some(tr) = trace {
+                tr.cordic.extend_from_slice(&inputs);
+            }
+            // Pass 2: the normals of every span, piece by piece.
+            for ((_, span), p) in spans.iter().zip(&pieces) {
+                let from = values.len();
+                for piece in p {
+                    match piece {
+                        Piece::Cordic(r) => values.extend(results[r.clone()].iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])])))),
+                        Piece::Fallback(k0, k1) => values.extend((*k0..*k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
+                    }
+                }
+                ranges.push(from..values.len());
+            }
         }
-    } else {
-        None
-    };
+        _ => return None,
+    }
+    Some(BandNormals { values, ranges })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]; 3], span: &crate::raster::Span, y_lo: u32, w: u32, col: &mut [DVec3], dep: &mut [f64], ctr: &mut ObjectCounters, span_normals: Option<&[DVec3]>, mut trace: Option<&mut UnitTrace>) {
+    let o = md.obj;
+    let n_at = |a: &[f64]| DVec3::new(a[1], a[2], a[3]);
+    let steps = span.count;
     let yl = (span.y - y_lo) as usize;
     let tex = o.material.texture.as_ref().zip(md.sampler.as_ref());
     ctr.fragments += steps as u64;
@@ -515,7 +605,7 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
             ShadingMode::Gouraud if a.len() > 12 => DVec3::new(a[6], a[7], a[8]) * base + DVec3::new(a[12], a[13], a[14]),
             ShadingMode::Gouraud => DVec3::new(a[6], a[7], a[8]) * base,
             _ => {
-                let n = match &span_normals {
+                let n = match span_normals {
                     Some(v) => v[(x - span.x0) as usize],
                     None => n_at(a).normalize_or_zero(),
                 };
