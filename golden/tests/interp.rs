@@ -225,8 +225,52 @@ fn polar_strategy() -> impl Strategy<Value = [f64; 3]> {
     ]
 }
 
+/// Widths whose words fit the i32 lanes (W = 4, the presets) and one that does not (W = 28,
+/// the scalar path), with every adder style's guard bits.
+fn polar_cores() -> Vec<Interp> {
+    let mut v = vec![interp(Preset::Paper), interp(Preset::Accurate)];
+    for w in [4, 28] {
+        let (cfg, _) = golden::cordic::CordicParams { width: Some(w), ..Default::default() }.resolve().unwrap();
+        v.push(Interp::new(InterpConfig::for_cordic(cfg, 12)).unwrap());
+    }
+    v
+}
+
+#[test]
+fn polar_batch_equals_one_at_a_time_at_named_cases() {
+    let mut normals: Vec<[f64; 3]> = vec![[0.0; 3], [f64::NAN, 0.0, 1.0], [f64::INFINITY, 0.0, 0.0], [1e-300, 0.0, 0.0], [1e300, 1e300, 1e300], [f64::MAX, f64::MAX, 0.0]];
+    for s in [1.0, -1.0] {
+        normals.extend([[s, 0.0, 0.0], [0.0, s, 0.0], [0.0, 0.0, s], [s, 1e-9, 0.0], [s, -1e-9, 0.5], [1e-9, 1e-9, s], [-0.6, s * 1e-12, 0.8]]);
+    }
+    for k in 0..1000 {
+        let t = k as f64 * 0.0137;
+        normals.push([t.cos() * (t * 0.7).cos(), t.sin() * (t * 0.7).cos(), (t * 0.7).sin()]);
+    }
+    for it in polar_cores() {
+        for len in [normals.len(), 1, 7, 8, 9] {
+            let mut out = Vec::new();
+            it.to_polar_batch(&normals[..len], &mut out);
+            assert_eq!(out.len(), len);
+            for (n, o) in normals.iter().zip(&out) {
+                assert_eq!(*o, it.to_polar(*n).ok(), "{n:?} at W = {}", it.cordic().config().width);
+            }
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(200))]
+    #[test]
+    fn polar_batch_equals_one_at_a_time(normals in proptest::collection::vec(polar_strategy(), 1..40)) {
+        for it in polar_cores() {
+            let mut out = Vec::new();
+            it.to_polar_batch(&normals, &mut out);
+            for (n, o) in normals.iter().zip(&out) {
+                prop_assert_eq!(*o, it.to_polar(*n).ok(), "{:?}", n);
+            }
+        }
+    }
+
     #[test]
     fn spans_are_unit_and_follow_the_polar_path(a in polar_strategy(), b in polar_strategy(), steps in prop_oneof![Just(1u32), Just(2u32), 3u32..64, Just(4095u32)], antipode: bool, paper: bool) {
         let it = interp(if paper { Preset::Paper } else { Preset::Accurate });

@@ -492,9 +492,15 @@ enum Piece {
     Fallback(u32, u32),
 }
 
+/// The interpolated (unnormalized) normal at pixel k of a span: attributes 1..=3 of
+/// [`crate::raster::Span::at`], without building the whole attribute vector.
+fn normal_at(span: &crate::raster::Span, k: u32) -> DVec3 {
+    let c = |j: usize| span.start[j] + span.step[j] * k as f64;
+    DVec3::new(c(1), c(2), c(3))
+}
+
 fn band_normals(md: &Modes, spans: &BandSpans, ctr: &mut ObjectCounters, trace: Option<&mut UnitTrace>) -> Option<BandNormals> {
     let o = md.obj;
-    let n_at = |a: &[f64]| DVec3::new(a[1], a[2], a[3]);
     let phong = matches!(md.shading, ShadingMode::Phong | ShadingMode::FastPhong);
     if !phong || md.normals == NormalMode::Linear {
         return None;
@@ -505,7 +511,7 @@ fn band_normals(md: &Modes, spans: &BandSpans, ctr: &mut ObjectCounters, trace: 
         (NormalMode::Slerp, _) => {
             for (_, span) in spans.iter() {
                 let steps = span.count;
-                let (na, nb) = (n_at(&span.at(0)).normalize_or_zero(), n_at(&span.at(steps - 1)).normalize_or_zero());
+                let (na, nb) = (normal_at(&span, 0).normalize_or_zero(), normal_at(&span, steps - 1).normalize_or_zero());
                 let from = values.len();
                 values.extend((0..steps).map(|k| slerp(na, nb, if steps == 1 { 0.0 } else { k as f64 / (steps - 1) as f64 })));
                 ranges.push(from..values.len());
@@ -515,31 +521,37 @@ fn band_normals(md: &Modes, spans: &BandSpans, ctr: &mut ObjectCounters, trace: 
             let core = interp.cordic();
             let axis = o.pole_axis;
             let max = interp.max_steps();
-            // Pass 1: each span cut into pieces no longer than the step counter, each piece's
-            // CORDIC inputs appended to one batch (in scan order: the trace's order).
-            let mut inputs: Vec<CordicInput> = Vec::new();
-            let mut pieces: Vec<Vec<Piece>> = Vec::with_capacity(spans.spans.len());
-            for (_, span) in spans.iter() {
+            // Pass 1: each span cut into pieces no longer than the step counter; the end
+            // normals of every piece through the vectoring in one batch; each piece's CORDIC
+            // inputs appended to one batch (in scan order: the trace's order).
+            let mut cuts: Vec<(usize, u32, u32)> = Vec::new();
+            let mut ends: Vec<[f64; 3]> = Vec::new();
+            for (k, (_, span)) in spans.iter().enumerate() {
                 let steps = span.count;
-                let mut p = Vec::new();
                 let mut k0 = 0;
                 while k0 < steps {
                     let k1 = (k0 + max).min(steps);
-                    let (a, b) = (n_at(&span.at(k0)).normalize_or_zero(), n_at(&span.at(k1 - 1)).normalize_or_zero());
-                    let vecs = interp.to_polar(axis.to_frame(a.to_array())).and_then(|pa| interp.to_polar(axis.to_frame(b.to_array())).map(|pb| (pa, pb))).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0));
-                    match vecs {
-                        Ok(s) => {
-                            let from = inputs.len();
-                            inputs.extend(interp.span_inputs(&s, *iters));
-                            p.push(Piece::Cordic(from..inputs.len()));
-                        }
-                        Err(_) => p.push(Piece::Fallback(k0, k1)),
-                    }
+                    cuts.push((k, k0, k1));
+                    ends.push(axis.to_frame(normal_at(&span, k0).normalize_or_zero().to_array()));
+                    ends.push(axis.to_frame(normal_at(&span, k1 - 1).normalize_or_zero().to_array()));
                     k0 = k1;
                 }
                 ctr.cordic_vectors += steps as u64;
                 ctr.cordic_iterations += steps as u64 * *iters as u64;
-                pieces.push(p);
+            }
+            let mut polar = Vec::new();
+            interp.to_polar_batch(&ends, &mut polar);
+            let mut inputs: Vec<CordicInput> = Vec::new();
+            let mut pieces: Vec<Vec<Piece>> = (0..spans.spans.len()).map(|_| Vec::new()).collect();
+            for (j, &(k, k0, k1)) in cuts.iter().enumerate() {
+                match polar[2 * j].zip(polar[2 * j + 1]).and_then(|(pa, pb)| interp.setup(pa, pb, k1 - k0).ok()) {
+                    Some(s) => {
+                        let from = inputs.len();
+                        inputs.extend(interp.span_inputs(&s, *iters));
+                        pieces[k].push(Piece::Cordic(from..inputs.len()));
+                    }
+                    None => pieces[k].push(Piece::Fallback(k0, k1)),
+                }
             }
             let results = interp.emulate_inputs(&inputs);
             if let Some(tr) = trace {
@@ -551,7 +563,7 @@ fn band_normals(md: &Modes, spans: &BandSpans, ctr: &mut ObjectCounters, trace: 
                 for piece in p {
                     match piece {
                         Piece::Cordic(r) => values.extend(results[r.clone()].iter().map(|v| DVec3::from_array(axis.from_frame([core.output_value(v[0]), core.output_value(v[1]), core.output_value(v[2])])))),
-                        Piece::Fallback(k0, k1) => values.extend((*k0..*k1).map(|k| n_at(&span.at(k)).normalize_or_zero())),
+                        Piece::Fallback(k0, k1) => values.extend((*k0..*k1).map(|k| normal_at(&span, k).normalize_or_zero())),
                     }
                 }
                 ranges.push(from..values.len());

@@ -78,6 +78,9 @@ pub struct Polar {
     pub azimuth_defined: bool,
 }
 
+/// Normals per lane group of [`Interp::to_polar_batch`].
+pub const POLAR_LANES: usize = 8;
+
 /// One DDA span as the hardware takes it: start angles, per-step increments (with D extra
 /// fraction bits), step count.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -165,6 +168,101 @@ impl Interp {
         let pm = self.cordic.phi_max_raw();
         let phi = round_angle(acc).clamp(-pm, pm);
         Ok(Polar { theta, phi, azimuth_defined })
+    }
+
+    /// [`Interp::to_polar`] of many normals: `out[k]` is `to_polar(n[k]).ok()`. Where the
+    /// words fit 31 bits (the vectored x, y, radius and z: F + 3 bits; the angle
+    /// accumulators: the residual width), the two vectoring passes run in i32 lanes of
+    /// [`POLAR_LANES`], branch-free (each rotation's direction is a sign mask), with an AVX2
+    /// copy chosen at run time; the quantization to F bits and the gain multiplication of z
+    /// are the scalar model's, per lane. Bit-identical to the scalar model (tests).
+    pub fn to_polar_batch(&self, n: &[[f64; 3]], out: &mut Vec<Option<Polar>>) {
+        out.clear();
+        if self.cordic.frac_bits() + 3 > 31 || self.cordic.residual_bits() > 31 {
+            out.extend(n.iter().map(|v| self.to_polar(*v).ok()));
+            return;
+        }
+        out.resize(n.len(), None);
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx2") {
+                // SAFETY: the CPU supports AVX2, checked just above.
+                unsafe { self.polar_avx2(n, out) };
+                return;
+            }
+        }
+        self.polar_lanes(n, out);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn polar_avx2(&self, n: &[[f64; 3]], out: &mut [Option<Polar>]) {
+        self.polar_lanes(n, out)
+    }
+
+    #[inline(always)]
+    fn polar_lanes(&self, n: &[[f64; 3]], out: &mut [Option<Polar>]) {
+        const L: usize = POLAR_LANES;
+        let f = self.cordic.frac_bits();
+        let c = &self.cfg.cordic;
+        let ga = c.angle_guard_bits;
+        let res_pi = 1i32 << (self.cordic.residual_bits() - 1);
+        let alpha = self.cordic.alpha();
+        let pm = self.cordic.phi_max_raw();
+        for (chunk, o) in n.chunks(L).zip(out.chunks_mut(L)) {
+            let (mut x, mut y, mut zz, mut acc) = ([0i32; L], [0i32; L], [0i32; L], [0i32; L]);
+            let mut ok = [false; L];
+            for (l, v) in chunk.iter().enumerate() {
+                if v.iter().any(|e| !e.is_finite()) {
+                    continue;
+                }
+                let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                if !(len > 0.0) || !len.is_finite() {
+                    continue;
+                }
+                ok[l] = true;
+                let q = |e: f64| (e / len * (1u64 << f) as f64).round() as i64;
+                let (qx, qy, qz) = (q(v[0]), q(v[1]), q(v[2]));
+                let neg = qx < 0;
+                x[l] = (if neg { -qx } else { qx }) as i32;
+                y[l] = (if neg { -qy } else { qy }) as i32;
+                acc[l] = if neg { res_pi } else { 0 };
+                zz[l] = sra(qz * self.gain, f) as i32;
+            }
+            let defined: [bool; L] = std::array::from_fn(|l| x[l] != 0 || y[l] != 0);
+            // Azimuth: rotate (x, y) onto the x axis; then elevation: (r, z) onto the r axis.
+            for (i, &a) in alpha.iter().enumerate() {
+                let (k, a) = ((i as u32).min(31), a as i32);
+                for l in 0..L {
+                    let m = !(y[l] >> 31); // -1 where y >= 0: x + y >> i, y - x >> i, acc + a
+                    let (sx, sy) = (x[l] >> k, y[l] >> k);
+                    x[l] = x[l].wrapping_add(sy ^ !m).wrapping_sub(!m);
+                    y[l] = y[l].wrapping_sub(sx ^ !m).wrapping_add(!m);
+                    acc[l] = acc[l].wrapping_add(a ^ !m).wrapping_sub(!m);
+                }
+            }
+            let theta_acc = acc;
+            let mut acc = [0i32; L];
+            let mut r = x;
+            for (i, &a) in alpha.iter().enumerate() {
+                let (k, a) = ((i as u32).min(31), a as i32);
+                for l in 0..L {
+                    let m = !(zz[l] >> 31); // -1 where z >= 0
+                    let (sr, sz) = (r[l] >> k, zz[l] >> k);
+                    r[l] = r[l].wrapping_add(sz ^ !m).wrapping_sub(!m);
+                    zz[l] = zz[l].wrapping_sub(sr ^ !m).wrapping_add(!m);
+                    acc[l] = acc[l].wrapping_add(a ^ !m).wrapping_sub(!m);
+                }
+            }
+            let round_angle = |v: i32| -> i64 { sra(v as i64 + (1i64 << ga >> 1), ga) };
+            for (l, o) in o.iter_mut().enumerate() {
+                *o = ok[l].then(|| Polar {
+                    theta: if defined[l] { wrap(round_angle(theta_acc[l]), c.angle_bits) } else { 0 },
+                    phi: round_angle(acc[l]).clamp(-pm, pm),
+                    azimuth_defined: defined[l],
+                });
+            }
+        }
     }
 
     /// The span of `steps` steps from a to b (pole rule, shorter way round, increments).
