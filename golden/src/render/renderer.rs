@@ -163,7 +163,28 @@ pub struct RenderedFrame {
 
 /// Clamp and round linear colours to an RGB8 frame.
 pub fn to_frame(linear: &[DVec3], width: u32, height: u32) -> Frame {
-    Frame { width, height, rgb: linear.iter().map(|c| [0, 1, 2].map(|k| (c[k].clamp(0.0, 1.0) * 255.0).round() as u8)).collect() }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::is_x86_feature_detected!("sse4.1") {
+            // SAFETY: the CPU supports SSE4.1, checked just above.
+            return unsafe { to_frame_sse41(linear, width, height) };
+        }
+    }
+    to_frame_portable(linear, width, height)
+}
+
+/// [`to_frame`] compiled with SSE4.1, where `f64::round` (half away from zero, the same
+/// function) is an instruction sequence instead of a libm call.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "sse4.1")]
+unsafe fn to_frame_sse41(linear: &[DVec3], width: u32, height: u32) -> Frame {
+    to_frame_portable(linear, width, height)
+}
+
+#[inline(always)]
+fn to_frame_portable(linear: &[DVec3], width: u32, height: u32) -> Frame {
+    let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    Frame { width, height, rgb: linear.iter().map(|c| [q(c.x), q(c.y), q(c.z)]).collect() }
 }
 
 /// The modes an object is drawn with (its own, or the reference's).
