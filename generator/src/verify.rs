@@ -59,6 +59,9 @@ pub struct PackageReport {
     pub build_seconds: Vec<f64>,
     /// Vectors Icarus runs (all, or the capped subset).
     pub icarus_vectors: u64,
+    /// Wall time of the package's whole verification (generation, vectors, lint, synthesis,
+    /// builds, runs), seconds.
+    pub seconds: f64,
 }
 
 impl PackageReport {
@@ -234,7 +237,7 @@ pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> 
         (true, true) => "clean",
         (true, false) => "warnings",
     };
-    Ok(PackageReport { name, vectors: total, lint, lint_warnings, synth, runs, build_seconds, icarus_vectors })
+    Ok(PackageReport { name, vectors: total, lint, lint_warnings, synth, runs, build_seconds, icarus_vectors, seconds: 0.0 })
 }
 
 /// What `agr verify` prints for a package: a line with lint and synthesis, one per simulator
@@ -249,7 +252,7 @@ pub fn report_lines(r: &PackageReport) -> Vec<String> {
         Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
         None => "yosys skipped".into(),
     };
-    out.push(format!("{}: {} vectors; {lint}; {synth}", r.name, r.vectors));
+    out.push(format!("{}: {} vectors; {lint}; {synth}; {:.1} s", r.name, r.vectors, r.seconds));
     for w in r.lint_warnings.iter().take(10) {
         out.push(format!("    {w}"));
     }
@@ -406,7 +409,7 @@ pub fn lock_build(build: &Path) -> Result<std::fs::File> {
 }
 
 /// What a run of several packages found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
     /// Packages run (including those that could not be built or run).
     pub packages: usize,
@@ -415,6 +418,8 @@ pub struct Summary {
     pub mismatches: u64,
     /// Packages that failed or could not be run.
     pub failed: usize,
+    /// The slowest packages (at most five): name and wall seconds, slowest first.
+    pub slowest: Vec<(String, f64)>,
 }
 
 /// Verify `jobs`, `parallel` at a time (each `(job, synthesize)`), with a progress bar; `line`
@@ -434,7 +439,11 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
                 let Some((job, synth)) = jobs.get(k) else { break };
                 bar.set_message(job.name().to_string());
                 let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
-                let r = verify_package(job, &o).with_context(|| job.name().to_string());
+                let t = std::time::Instant::now();
+                let r = verify_package(job, &o).with_context(|| job.name().to_string()).map(|mut rep| {
+                    rep.seconds = t.elapsed().as_secs_f64();
+                    rep
+                });
                 match &r {
                     Ok(rep) => bar.suspend(|| report_lines(rep).iter().for_each(|l| line(l))),
                     Err(e) => bar.suspend(|| line(&format!("{}: ERROR {e:#}", job.name()))),
@@ -465,7 +474,10 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
     testbench::files::write_atomic(report, serde_json::to_string_pretty(&reports)?.as_bytes())?;
     let vectors: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.vectors).sum();
     let mismatches: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
-    Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed })
+    let mut slowest: Vec<(String, f64)> = reports.iter().map(|r| (r.name.clone(), r.seconds)).collect();
+    slowest.sort_by(|a, b| b.1.total_cmp(&a.1));
+    slowest.truncate(5);
+    Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed, slowest })
 }
 
 #[cfg(test)]

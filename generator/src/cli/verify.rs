@@ -211,6 +211,10 @@ fn run_all(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report
         s.failed,
         report.display()
     );
+    if s.packages > 1 && !s.slowest.is_empty() {
+        let list: Vec<String> = s.slowest.iter().map(|(n, t)| format!("{n} {t:.1} s")).collect();
+        println!("slowest: {}", list.join(", "));
+    }
     Ok(if s.failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
