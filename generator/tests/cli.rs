@@ -653,8 +653,8 @@ fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
     std::fs::write(&scene, scene_text).unwrap();
     let rules = d.join("rules.toml");
     let (s, r) = (scene.to_str().unwrap(), rules.to_str().unwrap());
-    let (min_psnr, min_ssim) = (32.0, 0.97);
-    let o = run(&["hvp", "calibrate", s, "--min-psnr", "32", "--min-ssim", "0.97", "--distances", "4,8,16", "--speeds", "0,4,16", "--out", r, "--json", d.join("cal.json").to_str().unwrap()], None);
+    let (min_psnr, min_ssim, min_visible) = (32.0, 0.97, 40.0);
+    let o = run(&["hvp", "calibrate", s, "--min-psnr", "32", "--min-ssim", "0.97", "--min-visible-psnr", "40", "--distances", "4,8,16", "--speeds", "0,4,16", "--out", r, "--json", d.join("cal.json").to_str().unwrap()], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = std::fs::read_to_string(&rules).unwrap();
     assert!(text.contains("[[map]]") && text.contains("objects = [\"near\", \"far\"]"), "the two plain spheres share a map: {text}");
@@ -669,6 +669,7 @@ fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
                 let m = &c["candidates"][c["chosen"].as_u64().unwrap() as usize];
                 assert!(c["met"].as_bool().unwrap() && m["meets"].as_bool().unwrap(), "{c}");
                 assert!(m["psnr_db"].as_f64().is_none_or(|p| p >= min_psnr) && m["ssim"].as_f64().unwrap() >= min_ssim, "{m}");
+                assert!(m["visible_psnr_db"].as_f64().is_none_or(|p| p >= min_visible), "{m}");
                 cheaper += (m["energy"].as_f64().unwrap() < m["energy_reference"].as_f64().unwrap()) as u32;
             }
         }
@@ -682,6 +683,12 @@ fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
         let psnr = f["psnr_db"].as_f64().unwrap_or(f64::INFINITY);
         assert!(psnr >= min_psnr && f["ssim"].as_f64().unwrap() >= min_ssim, "frame {}: PSNR {psnr}, SSIM {}", f["frame"], f["ssim"]);
         assert!(f["saved_pct"].as_f64().unwrap() > 0.0, "frame {} saves energy", f["frame"]);
+        // Per object (they do not overlap here), over its screen region at its own speed.
+        for o in f["objects"].as_array().unwrap() {
+            let q = &o["quality"];
+            assert!(q["region"].is_object(), "{q}");
+            assert!(q["visible_psnr_db"].as_f64().is_none_or(|p| p >= min_visible), "frame {}: {}", f["frame"], o["decision"]);
+        }
     }
     // A file agr did not write is not replaced; a broken rules file names file, line and key.
     let mine = d.join("mine.toml");

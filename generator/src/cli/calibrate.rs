@@ -32,6 +32,10 @@ pub struct Calibrate {
     /// Target: SSIM against the full-quality reference over the object's region.
     #[arg(long, value_name = "S")]
     pub min_ssim: Option<f64>,
+    /// Target: the visible PSNR (the error weighted by the controller's CSF at the object's
+    /// speed; golden::render::visible) over the object's region, dB.
+    #[arg(long, value_name = "DB")]
+    pub min_visible_psnr: Option<f64>,
     /// The map's distances, world units (default: Table 1's 5, 10, 20, 40, 80).
     #[arg(long, value_delimiter = ',', value_name = "LIST")]
     pub distances: Option<Vec<f64>>,
@@ -164,7 +168,7 @@ fn plot(path: &Path, cal: &Calibration) -> Result<()> {
 }
 
 pub fn run(a: &Calibrate) -> Result<ExitCode> {
-    let target = Target { min_psnr_db: a.min_psnr, min_ssim: a.min_ssim };
+    let target = Target { min_psnr_db: a.min_psnr, min_ssim: a.min_ssim, min_visible_psnr_db: a.min_visible_psnr };
     target.validate().map_err(anyhow::Error::msg)?;
     let paper = Grid::paper();
     let grid = Grid { distances: a.distances.clone().unwrap_or(paper.distances), speeds: a.speeds.clone().unwrap_or(paper.speeds) };
@@ -195,14 +199,15 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
         let cell = &cal.groups[g].cells[r][c];
         let best = cell.candidates.iter().max_by(|a, b| a.psnr_db.total_cmp(&b.psnr_db)).unwrap();
         anyhow::bail!(
-            "no mode meets {target} in {} cell(s) (first: {} at distance {}, {} px/frame: the best, {}, gives PSNR {:.2} dB, SSIM {:.4}); no rules written",
+            "no mode meets {target} in {} cell(s) (first: {} at distance {}, {} px/frame: the best, {}, gives PSNR {:.2} dB, SSIM {:.4}, visible PSNR {:.2} dB); no rules written",
             unmet.len(),
             cal.groups[g].objects.join(", "),
             given(cell.distance),
             given(cell.speed_px),
             best.mode,
             best.psnr_db,
-            best.ssim
+            best.ssim,
+            best.visible_psnr_db
         );
     }
     let rules = cal.rules(&scene.rules);

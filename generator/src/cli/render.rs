@@ -186,13 +186,17 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 .iter()
                 .zip(&r.adaptive.objects)
                 .zip(&r.energy)
-                .map(|((d, o), (e, re))| json!({"decision": d, "rendered": o, "energy": e, "energy_reference": re,
-                    "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 }}))
+                .zip(&r.quality)
+                .map(|(((d, o), (e, re)), q)| json!({"decision": d, "rendered": o, "energy": e, "energy_reference": re,
+                    "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 },
+                    "quality": {"region": q.region, "psnr_db": q.psnr_db.is_finite().then_some(q.psnr_db), "visible_psnr_db": q.visible_psnr_db.is_finite().then_some(q.visible_psnr_db)}}))
                 .collect();
+            let lowest_visible = r.quality.iter().map(|q| q.visible_psnr_db).fold(f64::INFINITY, f64::min);
             let (psnr, identical) = psnr_fields(Some(r.psnr_db));
             let f = json!({
                 "frame": i, "subframes": r.adaptive.subframes,
                 "psnr_db": psnr, "identical_to_reference": identical, "ssim": r.ssim,
+                "lowest_object_visible_psnr_db": lowest_visible.is_finite().then_some(lowest_visible),
                 "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
             });
             push(f, ms);
@@ -272,7 +276,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 "frame {}: {:.1}% energy saved, {}; {}",
                 f["frame"],
                 f["saved_pct"].as_f64().unwrap_or(0.0),
-                f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB, SSIM {:.4}", f["ssim"].as_f64().unwrap_or(1.0))).unwrap_or_else(|| "identical to the reference".into()),
+                f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB, SSIM {:.4}{}", f["ssim"].as_f64().unwrap_or(1.0), f["lowest_object_visible_psnr_db"].as_f64().map(|v| format!(", visible PSNR {v:.2} dB (lowest object)")).unwrap_or_default())).unwrap_or_else(|| "identical to the reference".into()),
                 modes.join("; ")
             );
             continue;

@@ -183,6 +183,57 @@ pub struct AdaptiveFrame {
     pub psnr_db: f64,
     /// SSIM against the reference (see [`crate::render::frame`]).
     pub ssim: f64,
+    /// Per object: its quality over its screen region.
+    pub quality: Vec<ObjectQuality>,
+}
+
+/// One object's quality in an adaptive frame, over its screen region ([`screen_rect`]; the
+/// pixels of other objects in it count too).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ObjectQuality {
+    /// None: the object is not on screen.
+    pub region: Option<crate::render::Rect>,
+    /// PSNR over the region (infinite, JSON null: equal to the reference there).
+    pub psnr_db: f64,
+    /// The visible PSNR over the region at the object's retinal velocity
+    /// ([`crate::render::visible`]).
+    pub visible_psnr_db: f64,
+}
+
+/// The screen rectangle an object can draw into in frame `index`: its bounding box's corners
+/// projected at every sub-frame time of the frame (one for a still object), grown by 2 pixels
+/// and clipped to the frame; the whole frame if a corner is behind the camera; None if the
+/// box is off screen.
+pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::render::Rect> {
+    let cam = &scene.camera;
+    let view = look_at(cam.position, cam.look_at, cam.up);
+    let (w, h) = (cam.width as f64, cam.height as f64);
+    let tan = (cam.fov_deg.to_radians() / 2.0).tan();
+    let fps = scene.animation.fps;
+    let t0 = index as f64 / fps;
+    let times: Vec<f64> = if o.moving() {
+        let (n, dt) = (scene.animation.subframes, scene.animation.shutter / fps);
+        (0..n).map(|s| t0 + dt * ((s as f64 + 0.5) / n as f64 - 0.5)).collect()
+    } else {
+        vec![t0]
+    };
+    let (lo, hi) = o.mesh.bounds();
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    for t in times {
+        let mv = view * o.model(t);
+        for k in 0..8 {
+            let c = DVec3::new(if k & 1 == 0 { lo.x } else { hi.x }, if k & 2 == 0 { lo.y } else { hi.y }, if k & 4 == 0 { lo.z } else { hi.z });
+            let p = mv.transform_point3(c);
+            if p.z > -1e-6 {
+                return Some(crate::render::Rect::full(cam.width, cam.height));
+            }
+            let (sx, sy) = ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h);
+            (x0, y0, x1, y1) = (x0.min(sx), y0.min(sy), x1.max(sx), y1.max(sy));
+        }
+    }
+    let clip = |v: f64, max: f64| v.clamp(0.0, max) as u32;
+    let r = crate::render::Rect { x0: clip((x0 - 2.0).floor(), w), y0: clip((y0 - 2.0).floor(), h), x1: clip((x1 + 2.0).ceil(), w), y1: clip((y1 + 2.0).ceil(), h) };
+    (!r.is_empty()).then_some(r)
 }
 
 impl AdaptiveFrame {
@@ -279,7 +330,7 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
     drop(sum);
     // The reference: every light, this frame.
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
-    compare(scene, &adapted, decisions, adaptive, reference)
+    compare(scene, index, &adapted, decisions, adaptive, reference)
 }
 
 /// Render frame `index` adaptively and as the full-quality reference (with `spread_lights`,
@@ -294,11 +345,11 @@ fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFr
     // The rounded frame is what is compared and kept (see `crate::render::memory`).
     adaptive.linear = Vec::new();
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
-    compare(scene, &adapted, decisions, adaptive, reference)
+    compare(scene, index, &adapted, decisions, adaptive, reference)
 }
 
 /// Weigh an adaptive frame (of the `adapted` scene) against the reference frame of `scene`.
-fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
+fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
     reference.linear = Vec::new();
     let energy = adapted
         .objects
@@ -311,5 +362,19 @@ fn compare(scene: &Scene, adapted: &Scene, decisions: Vec<ObjectDecision>, adapt
         .collect();
     let psnr_db = adaptive.frame.psnr(&reference.frame);
     let ssim = adaptive.frame.ssim(&reference.frame);
-    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db, ssim }
+    let ppd = scene.viewing.pixels_per_degree(scene.camera.width);
+    let quality = scene
+        .objects
+        .iter()
+        .zip(&decisions)
+        .map(|(o, d)| {
+            let region = screen_rect(scene, o, index);
+            let (psnr_db, visible_psnr_db) = match region {
+                Some(r) => (adaptive.frame.psnr_in(&reference.frame, r), crate::render::visible::visible_psnr(&adaptive.frame, &reference.frame, r, ppd, d.observation.velocity_deg_s, &scene.rules.csf)),
+                None => (f64::INFINITY, f64::INFINITY),
+            };
+            ObjectQuality { region, psnr_db, visible_psnr_db }
+        })
+        .collect();
+    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db, ssim, quality }
 }

@@ -13,7 +13,9 @@
 //! CORDIC normals, bilinear or trilinear for a texture; the object's forcing applied; modes
 //! that render the same object once). The error is measured over the object's screen region
 //! (the bounding box of the pixels any of those frames draws differently from the background,
-//! grown by SSIM's window radius), with PSNR and SSIM ([`crate::render::frame`]); measured over
+//! grown by SSIM's window radius), with PSNR and SSIM ([`crate::render::frame`]) and the visible
+//! PSNR at the cell's retinal velocity ([`crate::render::visible`]: the error weighted band by
+//! band with the controller's own CSF); measured over
 //! its own region, a cell's error bounds what the object adds to a frame of many objects.
 //!
 //! The controller looks an observation up in the cell of the grid point at or below it
@@ -28,7 +30,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::hvp::{ControlMap, Decision, MapShading, Mode, Rules};
+use crate::hvp::{degrees_per_second, ControlMap, Decision, MapShading, Mode, Rules};
+use crate::render::visible::visible_psnr;
 use crate::render::{Frame, Rect};
 use crate::renderer::{render_frame, to_frame, RenderOptions};
 use crate::scene::{Object, Scene};
@@ -67,15 +70,19 @@ impl Grid {
 pub struct Target {
     pub min_psnr_db: Option<f64>,
     pub min_ssim: Option<f64>,
+    /// The visible PSNR ([`crate::render::visible`]) at the cell's speed.
+    pub min_visible_psnr_db: Option<f64>,
 }
 
 impl Target {
     pub fn validate(&self) -> Result<(), String> {
-        if self.min_psnr_db.is_none() && self.min_ssim.is_none() {
-            return Err("invalid parameter `min-psnr` / `min-ssim`: give a target (at least one of them)".into());
+        if self.min_psnr_db.is_none() && self.min_ssim.is_none() && self.min_visible_psnr_db.is_none() {
+            return Err("invalid parameter `min-psnr` / `min-ssim` / `min-visible-psnr`: give a target (at least one of them)".into());
         }
-        if self.min_psnr_db.is_some_and(|p| !(p.is_finite() && p > 0.0)) {
-            return Err("invalid parameter `min-psnr`: must be a positive number of dB".into());
+        for (name, v) in [("min-psnr", self.min_psnr_db), ("min-visible-psnr", self.min_visible_psnr_db)] {
+            if v.is_some_and(|p| !(p.is_finite() && p > 0.0)) {
+                return Err(format!("invalid parameter `{name}`: must be a positive number of dB"));
+            }
         }
         if self.min_ssim.is_some_and(|s| !(s > 0.0 && s <= 1.0)) {
             return Err("invalid parameter `min-ssim`: must be in (0, 1]".into());
@@ -83,8 +90,8 @@ impl Target {
         Ok(())
     }
 
-    pub fn met(&self, psnr_db: f64, ssim: f64) -> bool {
-        self.min_psnr_db.is_none_or(|p| psnr_db >= p) && self.min_ssim.is_none_or(|s| ssim >= s)
+    pub fn met(&self, psnr_db: f64, ssim: f64, visible_psnr_db: f64) -> bool {
+        self.min_psnr_db.is_none_or(|p| psnr_db >= p) && self.min_ssim.is_none_or(|s| ssim >= s) && self.min_visible_psnr_db.is_none_or(|p| visible_psnr_db >= p)
     }
 }
 
@@ -97,6 +104,9 @@ impl std::fmt::Display for Target {
         if let Some(s) = self.min_ssim {
             parts.push(format!("SSIM >= {s}"));
         }
+        if let Some(p) = self.min_visible_psnr_db {
+            parts.push(format!("visible PSNR >= {p} dB"));
+        }
         f.write_str(&parts.join(" and "))
     }
 }
@@ -108,6 +118,8 @@ pub struct Measured {
     /// Over the object's region; infinite (JSON null) when equal to the reference.
     pub psnr_db: f64,
     pub ssim: f64,
+    /// The visible PSNR at the cell's retinal velocity ([`crate::render::visible`]).
+    pub visible_psnr_db: f64,
     /// The object's frame in this mode and at full quality, in adder units.
     pub energy: f64,
     pub energy_reference: f64,
@@ -311,14 +323,16 @@ pub fn calibrate_cell(scene: &Scene, o: &Object, distance: f64, speed_px: f64, t
     all.extend(rendered.iter().map(|r| &r.1));
     let (w, h) = (scene.camera.width, scene.camera.height);
     let region = region(&all, background).map(|r| r.grown(5, w, h));
+    let ppd = scene.viewing.pixels_per_degree(w);
+    let velocity = degrees_per_second(speed_px, scene.animation.fps, ppd);
     let candidates: Vec<Measured> = rendered
         .iter()
         .map(|(mode, f, energy)| {
-            let (psnr_db, ssim) = match region {
-                Some(r) => (f.psnr_in(&reference.frame, r), f.ssim_in(&reference.frame, r)),
-                None => (f64::INFINITY, 1.0),
+            let (psnr_db, ssim, visible_psnr_db) = match region {
+                Some(r) => (f.psnr_in(&reference.frame, r), f.ssim_in(&reference.frame, r), visible_psnr(f, &reference.frame, r, ppd, velocity, &scene.rules.csf)),
+                None => (f64::INFINITY, 1.0, f64::INFINITY),
             };
-            Measured { mode: *mode, psnr_db, ssim, energy: *energy, energy_reference, meets: target.met(psnr_db, ssim) }
+            Measured { mode: *mode, psnr_db, ssim, visible_psnr_db, energy: *energy, energy_reference, meets: target.met(psnr_db, ssim, visible_psnr_db) }
         })
         .collect();
     Cell { distance, speed_px, region, candidates, chosen: 0, met: false }

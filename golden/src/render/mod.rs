@@ -12,7 +12,8 @@
 //! - [`frame`]: the RGB8 frame with its PSNR, PNG output, the camera's view matrix, spherical
 //!   interpolation (its items are re-exported here);
 //! - [`gamma`]: the paper's Fig. 14 study of the interpolator over a mesh's edges;
-//! - [`memory`]: the bound on what a render holds per pixel.
+//! - [`memory`]: the bound on what a render holds per pixel;
+//! - [`visible`]: the error as the eye sees it (weighted band by band with the CSF).
 //!
 //! The renderer uses the units' public API ([`crate::units`]) and the perception models; the
 //! units never use it.
@@ -26,5 +27,6 @@ pub mod mesh;
 pub mod raster;
 pub mod renderer;
 pub mod scene;
+pub mod visible;
 
 pub use frame::*;
