@@ -53,8 +53,8 @@ fn check_span(it: &Interp, a: Polar, b: Polar, steps: u32) -> Vec<DVec3> {
 
 #[test]
 fn polar_conversion_is_within_its_bound_and_rejects_bad_normals() {
-    for p in [Preset::Paper, Preset::Accurate] {
-        let it = interp(p);
+    // The presets, the smallest width and a wide one (whose z times gain needs 128 bits).
+    for it in polar_cores() {
         let c = it.cordic();
         let bound = it.polar_bound();
         let mut named: Vec<[f64; 3]> = vec![
@@ -81,7 +81,7 @@ fn polar_conversion_is_within_its_bound_and_rejects_bad_normals() {
             assert!(pol.phi.abs() <= c.phi_max_raw());
             let back = from_polar(c.raw_to_radians(pol.theta), c.raw_to_radians(pol.phi));
             let e = angle_between(back, v.normalize());
-            assert!(e <= bound, "{p}: {n:?}: direction error {e} > bound {bound}");
+            assert!(e <= bound, "W = {}: {n:?}: direction error {e} > bound {bound}", c.config().width);
         }
         assert!(!it.to_polar([0.0, 0.0, 1.0]).unwrap().azimuth_defined);
         assert!(it.to_polar([0.0, 1e-3, 1.0]).unwrap().azimuth_defined);

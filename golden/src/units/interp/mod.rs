@@ -121,6 +121,13 @@ impl Interp {
         self.cfg.cordic.angle_bits + self.cfg.dda_frac_bits + 1
     }
 
+    /// z gain-matched to the vectored radius: (z gain) >> F, the product in 128 bits (z and
+    /// the gain have F + 1 bits each, so at wide widths the product needs more than 64).
+    #[inline(always)]
+    fn gain_z(&self, z: i64) -> i64 {
+        ((z as i128 * self.gain as i128) >> self.cordic.frac_bits()) as i64
+    }
+
     /// Cartesian to polar by vectoring CORDIC (see the module docs).
     pub fn to_polar(&self, n: [f64; 3]) -> Result<Polar, InputError> {
         if n.iter().any(|v| !v.is_finite()) {
@@ -155,7 +162,7 @@ impl Interp {
         let theta = if azimuth_defined { wrap(round_angle(acc), c.angle_bits) } else { 0 };
         // Elevation: (r, z) with z gain-matched to the radius.
         let mut r = x;
-        let mut zz = sra(z * self.gain, f);
+        let mut zz = self.gain_z(z);
         let mut acc = 0i64;
         for (i, &a) in alpha.iter().enumerate() {
             let i = i as u32;
@@ -227,7 +234,7 @@ impl Interp {
                 x[l] = (if neg { -qx } else { qx }) as i32;
                 y[l] = (if neg { -qy } else { qy }) as i32;
                 acc[l] = if neg { res_pi } else { 0 };
-                zz[l] = sra(qz * self.gain, f) as i32;
+                zz[l] = self.gain_z(qz) as i32;
             }
             let defined: [bool; L] = std::array::from_fn(|l| x[l] != 0 || y[l] != 0);
             // Azimuth: rotate (x, y) onto the x axis; then elevation: (r, z) onto the r axis.
