@@ -480,9 +480,48 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
     Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed, slowest })
 }
 
+/// The packages' wall seconds in an earlier report of `run_jobs` (name -> seconds); empty when
+/// the file is missing or not such a report (a first run, or one from before the times).
+pub fn previous_times(report: &Path) -> std::collections::HashMap<String, f64> {
+    let Ok(text) = std::fs::read_to_string(report) else { return Default::default() };
+    let Ok(serde_json::Value::Array(v)) = serde_json::from_str::<serde_json::Value>(&text) else { return Default::default() };
+    v.iter().filter_map(|r| Some((r.get("name")?.as_str()?.to_string(), r.get("seconds")?.as_f64()?))).collect()
+}
+
+/// Longest first (the packages an earlier run timed, by its times; those it did not, first of
+/// all, in their order), so that the last package to finish is a short one and the workers
+/// stay busy to the end.
+pub fn longest_first(jobs: &mut [(Job, bool)], previous: &std::collections::HashMap<String, f64>) {
+    jobs.sort_by(|a, b| {
+        let t = |j: &Job| previous.get(j.name()).copied().unwrap_or(f64::INFINITY);
+        t(&b.0).total_cmp(&t(&a.0))
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn jobs_run_longest_first_by_the_previous_times_unknown_ones_first() {
+        let mut jobs = full_matrix(Path::new("astronaut.png")).unwrap();
+        let names: Vec<String> = jobs.iter().map(|(j, _)| j.name().to_string()).collect();
+        // The first three timed 1, 30 and 5 s; the rest unknown.
+        let prev: std::collections::HashMap<String, f64> = [(names[0].clone(), 1.0), (names[1].clone(), 30.0), (names[2].clone(), 5.0)].into_iter().collect();
+        longest_first(&mut jobs, &prev);
+        let got: Vec<&str> = jobs.iter().map(|(j, _)| j.name()).collect();
+        let n = got.len();
+        assert_eq!(&got[n - 3..], &[names[1].as_str(), names[2].as_str(), names[0].as_str()]);
+        assert_eq!(got[..n - 3].iter().map(|s| s.to_string()).collect::<Vec<_>>(), names[3..].to_vec(), "unknown ones first, in their order");
+        let dir = std::env::temp_dir().join(format!("agr-prev-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("r.json");
+        std::fs::write(&f, r#"[{"name": "a", "seconds": 2.5}, {"name": "b"}]"#).unwrap();
+        assert_eq!(previous_times(&f).into_iter().collect::<Vec<_>>(), vec![("a".to_string(), 2.5)]);
+        std::fs::write(&f, "not json").unwrap();
+        assert!(previous_times(&f).is_empty() && previous_times(&dir.join("missing.json")).is_empty());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// The matrix of `verify --all` builds: every package has its own name (they share the
     /// build folder), every CORDIC choice is legal, and it holds the baselines and the staged

@@ -228,7 +228,10 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     j.1 = true;
                 }
             }
-            run_all(jobs, &opts, a.jobs, &a.build.join("verify-all.json"))
+            // Longest first, by the times of the last run's report (whose place this takes).
+            let report = a.build.join("verify-all.json");
+            crate::verify::longest_first(&mut jobs, &crate::verify::previous_times(&report));
+            run_all(jobs, &opts, a.jobs, &report)
         }
         (Some(VerifyWhat::Cordic(v)), false) => {
             let core = v.cfg.core()?;
