@@ -38,15 +38,20 @@ fn centre(o: &Object) -> DVec3 {
     (lo + hi) * 0.5
 }
 
-/// What the viewer can see of an object in frame `index`.
-pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
+/// The camera's view matrix and its projection of a camera-space point to pixel coordinates
+/// (x right, y down; None behind the camera).
+fn projection(scene: &Scene) -> (glam::DMat4, impl Fn(DVec3) -> Option<(f64, f64)>) {
     let cam = &scene.camera;
     let view = look_at(cam.position, cam.look_at, cam.up);
     let (w, h) = (cam.width as f64, cam.height as f64);
     let tan = (cam.fov_deg.to_radians() / 2.0).tan();
-    let project = |p: DVec3| -> Option<(f64, f64)> {
-        (p.z < -1e-6).then(|| ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h))
-    };
+    (view, move |p: DVec3| (p.z < -1e-6).then(|| ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h)))
+}
+
+/// What the viewer can see of an object in frame `index`.
+pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
+    let cam = &scene.camera;
+    let (view, project) = projection(scene);
     let fps = scene.animation.fps;
     let t = index as f64 / fps;
     let c = centre(o);
@@ -206,9 +211,8 @@ pub struct ObjectQuality {
 /// box is off screen.
 pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::render::Rect> {
     let cam = &scene.camera;
-    let view = look_at(cam.position, cam.look_at, cam.up);
+    let (view, project) = projection(scene);
     let (w, h) = (cam.width as f64, cam.height as f64);
-    let tan = (cam.fov_deg.to_radians() / 2.0).tan();
     let fps = scene.animation.fps;
     let t0 = index as f64 / fps;
     let times: Vec<f64> = if o.moving() {
@@ -223,11 +227,9 @@ pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::rende
         let mv = view * o.model(t);
         for k in 0..8 {
             let c = DVec3::new(if k & 1 == 0 { lo.x } else { hi.x }, if k & 2 == 0 { lo.y } else { hi.y }, if k & 4 == 0 { lo.z } else { hi.z });
-            let p = mv.transform_point3(c);
-            if p.z > -1e-6 {
+            let Some((sx, sy)) = project(mv.transform_point3(c)) else {
                 return Some(crate::render::Rect::full(cam.width, cam.height));
-            }
-            let (sx, sy) = ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h);
+            };
             (x0, y0, x1, y1) = (x0.min(sx), y0.min(sy), x1.max(sx), y1.max(sy));
         }
     }
