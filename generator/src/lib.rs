@@ -11,6 +11,7 @@ pub mod package;
 pub mod power;
 pub mod presets;
 pub mod progress;
+pub mod regression;
 pub mod texture_rtl;
 pub mod trace;
 pub mod unit_energy;

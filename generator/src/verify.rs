@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use golden::cordic::{AdderStyle, Cordic, CordicParams};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use testbench::package::Package;
 use testbench::sim::{self, RunResult, Simulator, SynthReport};
 use testbench::vectors::cascade as vec_cascade;
@@ -20,6 +20,7 @@ use testbench::vectors::vinterp as vec_vinterp;
 use crate::cascade_rtl::CascadeRtl;
 use crate::cordic_rtl::{Arch, CordicRtl, Gating, Pipelining, Resolve};
 use crate::package::{package_with_testbench, write_package};
+use crate::regression::{PackageError, Shard, VerifyReport};
 use crate::presets::{preset_cascade_packages, preset_packages, preset_texture_packages, preset_vinterp_packages};
 use crate::texture_rtl::TextureRtl;
 use crate::vinterp_rtl::VinterpRtl;
@@ -46,12 +47,12 @@ pub struct VerifyOptions {
 }
 
 /// The outcome for one package.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PackageReport {
     pub name: String,
     pub vectors: u64,
     /// `clean`, `warnings` or `skipped` (`--no-lint`).
-    pub lint: &'static str,
+    pub lint: String,
     pub lint_warnings: Vec<String>,
     pub synth: Option<SynthReport>,
     pub runs: Vec<RunResult>,
@@ -237,14 +238,14 @@ pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> 
         (true, true) => "clean",
         (true, false) => "warnings",
     };
-    Ok(PackageReport { name, vectors: total, lint, lint_warnings, synth, runs, build_seconds, icarus_vectors, seconds: 0.0 })
+    Ok(PackageReport { name, vectors: total, lint: lint.into(), lint_warnings, synth, runs, build_seconds, icarus_vectors, seconds: 0.0 })
 }
 
 /// What `agr verify` prints for a package: a line with lint and synthesis, one per simulator
 /// run, and the first lint warnings and simulator messages.
 pub fn report_lines(r: &PackageReport) -> Vec<String> {
     let mut out = Vec::new();
-    let lint = match r.lint {
+    let lint = match r.lint.as_str() {
         "warnings" => format!("lint: {} warnings", r.lint_warnings.len()),
         other => format!("lint {other}"),
     };
@@ -408,24 +409,11 @@ pub fn lock_build(build: &Path) -> Result<std::fs::File> {
     Ok(f)
 }
 
-/// What a run of several packages found.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Summary {
-    /// Packages run (including those that could not be built or run).
-    pub packages: usize,
-    /// Vectors checked over all simulators.
-    pub vectors: u64,
-    pub mismatches: u64,
-    /// Packages that failed or could not be run.
-    pub failed: usize,
-    /// The slowest packages (at most five): name and wall seconds, slowest first.
-    pub slowest: Vec<(String, f64)>,
-}
-
 /// Verify `jobs`, `parallel` at a time (each `(job, synthesize)`), with a progress bar; `line`
-/// gets each package's report lines as it finishes (or its error); the reports go to `report`
-/// (JSON).
-pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path, line: &(dyn Fn(&str) + Sync)) -> Result<Summary> {
+/// gets each package's report lines as it finishes (or its error). The report holds the
+/// packages in the order of `jobs` and the packages that could not be run, with `matrix` the
+/// names of the whole matrix `jobs` is (a shard of) and `shard` which shard.
+pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, matrix: Vec<String>, shard: Option<Shard>, line: &(dyn Fn(&str) + Sync)) -> Result<VerifyReport> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     let _lock = lock_build(&opts.build)?;
@@ -454,37 +442,29 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, r
         }
     });
     bar.finish_and_clear();
-    let mut reports = Vec::new();
-    let mut failed = 0usize;
-    let mut errors = 0usize;
-    for r in results.into_inner().unwrap().into_iter().flatten() {
+    let mut packages = Vec::new();
+    let mut errors = Vec::new();
+    for ((job, _), r) in jobs.iter().zip(results.into_inner().unwrap()) {
         match r {
-            Ok(rep) => {
-                if !rep.passed() {
-                    failed += 1;
-                }
-                reports.push(rep);
-            }
-            Err(_) => {
-                failed += 1;
-                errors += 1;
-            }
+            Some(Ok(rep)) => packages.push(rep),
+            Some(Err(e)) => errors.push(PackageError { name: job.name().to_string(), error: format!("{e:#}") }),
+            None => errors.push(PackageError { name: job.name().to_string(), error: "not run".into() }),
         }
     }
-    testbench::files::write_atomic(report, serde_json::to_string_pretty(&reports)?.as_bytes())?;
-    let vectors: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.vectors).sum();
-    let mismatches: u64 = reports.iter().flat_map(|r| r.runs.iter()).map(|r| r.mismatches).sum();
-    let mut slowest: Vec<(String, f64)> = reports.iter().map(|r| (r.name.clone(), r.seconds)).collect();
-    slowest.sort_by(|a, b| b.1.total_cmp(&a.1));
-    slowest.truncate(5);
-    Ok(Summary { packages: reports.len() + errors, vectors, mismatches, failed, slowest })
+    Ok(VerifyReport::new(matrix, shard, packages, errors))
 }
 
-/// The packages' wall seconds in an earlier report of `run_jobs` (name -> seconds); empty when
-/// the file is missing or not such a report (a first run, or one from before the times).
+/// The packages' wall seconds in an earlier report of `agr verify` (name -> seconds); empty
+/// when the file is missing or not such a report (a first run). Reads the reports of earlier
+/// agr versions too (a bare list of packages).
 pub fn previous_times(report: &Path) -> std::collections::HashMap<String, f64> {
     let Ok(text) = std::fs::read_to_string(report) else { return Default::default() };
-    let Ok(serde_json::Value::Array(v)) = serde_json::from_str::<serde_json::Value>(&text) else { return Default::default() };
+    let v = match serde_json::from_str::<serde_json::Value>(&text) {
+        Ok(serde_json::Value::Object(mut o)) => o.remove("packages").unwrap_or_default(),
+        Ok(v) => v,
+        Err(_) => return Default::default(),
+    };
+    let serde_json::Value::Array(v) = v else { return Default::default() };
     v.iter().filter_map(|r| Some((r.get("name")?.as_str()?.to_string(), r.get("seconds")?.as_f64()?))).collect()
 }
 
@@ -518,6 +498,8 @@ mod tests {
         let f = dir.join("r.json");
         std::fs::write(&f, r#"[{"name": "a", "seconds": 2.5}, {"name": "b"}]"#).unwrap();
         assert_eq!(previous_times(&f).into_iter().collect::<Vec<_>>(), vec![("a".to_string(), 2.5)]);
+        std::fs::write(&f, r#"{"packages": [{"name": "c", "seconds": 1.5}]}"#).unwrap();
+        assert_eq!(previous_times(&f).into_iter().collect::<Vec<_>>(), vec![("c".to_string(), 1.5)]);
         std::fs::write(&f, "not json").unwrap();
         assert!(previous_times(&f).is_empty() && previous_times(&dir.join("missing.json")).is_empty());
         std::fs::remove_dir_all(&dir).unwrap();

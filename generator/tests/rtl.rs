@@ -56,7 +56,7 @@ fn no_lint_says_lint_skipped_in_the_output_and_the_report() {
     assert!(out.contains("\n1 package, "), "one package, in the singular: {out}");
     let report = root().join("target/agr-tests/rtl-nolint/verify-report.json");
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(report).unwrap()).unwrap();
-    assert_eq!(v[0]["lint"], "skipped");
+    assert_eq!(v["packages"][0]["lint"], "skipped");
     // Linted, the same package says clean.
     let out = verify(&["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--arch", "pipelined", "--count", "200", "--no-synth"], "rtl-nolint");
     assert!(out.contains("lint clean"), "{out}");
@@ -390,4 +390,47 @@ fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not()
     let r = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).rom_iterations;
     assert_eq!(params["latency"], format!("iters - {r} + 3"));
     assert_eq!(params["cycles_per_vector"], format!("iters - {r} + 2"));
+}
+
+/// Regression output: `--all --shard K/M --list` splits the matrix into disjoint shards that
+/// cover it; a real run writes its JSON report and JUnit XML where told, and `agr verify merge`
+/// reads it back (and names a file that is not a report).
+#[test]
+fn shards_cover_the_matrix_and_reports_merge_into_junit() {
+    let list = |extra: &[&str]| {
+        let mut args = vec!["verify", "--all", "--list"];
+        args.extend_from_slice(extra);
+        let o = run(&args, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).lines().map(String::from).collect::<Vec<_>>()
+    };
+    let mut all = list(&[]);
+    assert!(all.len() > 100, "{}", all.len());
+    let mut shards: Vec<String> = (1..=3).flat_map(|k| list(&["--shard", &format!("{k}/3")])).collect();
+    all.sort();
+    shards.sort();
+    assert_eq!(shards, all, "the three shards are not the matrix, once each");
+
+    let b = root().join("target/agr-tests/rtl-junit");
+    let (report, junit) = (b.join("mine.json"), b.join("mine.xml"));
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--count", "200", "--no-synth", "--report", report.to_str().unwrap(), "--junit", junit.to_str().unwrap()],
+        "rtl-junit",
+    );
+    assert!(out.contains(&format!("report in {} and {}", report.display(), junit.display())), "{out}");
+    let x = std::fs::read_to_string(&junit).unwrap();
+    // Two packages (both architectures), each lint + verilator + icarus.
+    assert_eq!(x.matches("<testcase ").count(), 6, "{x}");
+    assert!(x.contains("failures=\"0\" errors=\"0\"") && x.contains("name=\"icarus\"") && x.contains("name=\"lint\""), "{x}");
+    let merged = b.join("merged.json");
+    let o = run(&["verify", "merge", report.to_str().unwrap(), "--out", merged.to_str().unwrap()], None);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success() && out.contains("2 packages, ") && out.contains(" 0 failed"), "{out}");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&merged).unwrap()).unwrap();
+    assert_eq!(v["packages"].as_array().unwrap().len(), 2);
+    let bad = b.join("bad.json");
+    std::fs::write(&bad, "{\n  \"generator\": 3\n}\n").unwrap();
+    let o = run(&["verify", "merge", bad.to_str().unwrap()], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains(&format!("{}:2:", bad.display())) && err.contains("not an agr verify report"), "{err}");
 }

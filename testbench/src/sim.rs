@@ -26,7 +26,7 @@ pub fn depth_of(core: &str) -> usize {
 }
 
 /// A simulator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Simulator {
     Verilator,
@@ -240,7 +240,7 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
 }
 
 /// The outcome of one simulation run.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct RunResult {
     pub sim: Simulator,
     pub passed: bool,

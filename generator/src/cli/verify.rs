@@ -13,6 +13,7 @@ use testbench::sim::Simulator;
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl, Gating, Pipelining, Resolve};
 use crate::texture_rtl::TextureRtl;
+use crate::regression::{Shard, VerifyReport};
 use crate::verify::{full_matrix, run_jobs, Job, VectorPlan, VerifyOptions};
 use crate::vinterp_rtl::VinterpRtl;
 
@@ -52,6 +53,28 @@ pub struct VerifyArgs {
     /// Packages verified at the same time.
     #[arg(long, default_value_t = 2, global = true)]
     pub jobs: usize,
+    /// With --all: run shard K of M of the matrix (K/M). The shards together run every
+    /// package once; each writes its own report (build/verify-all-K-of-M.json unless
+    /// --report), which `agr verify merge` combines.
+    #[arg(long, value_parser = super::vectors::parse_shard, requires = "all")]
+    pub shard: Option<(u64, u64)>,
+    /// With --shard: split the matrix by the package times of this earlier report (a merged
+    /// one, say) so that the shards take about the same time; without it the packages are
+    /// dealt round-robin. Every shard must be given the same file.
+    #[arg(long, requires = "shard")]
+    pub balance: Option<PathBuf>,
+    /// With --all: print the packages the run (or the shard) would verify, in the order it
+    /// would start them, and stop.
+    #[arg(long, requires = "all")]
+    pub list: bool,
+    /// Where the JSON report goes (default build/verify-all.json for --all,
+    /// build/verify-report.json for one core).
+    #[arg(long, global = true)]
+    pub report: Option<PathBuf>,
+    /// Also write the results as JUnit XML (one testcase per package and simulator, plus
+    /// lint and yosys), for GitHub, GitLab or Jenkins.
+    #[arg(long, global = true)]
+    pub junit: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -65,6 +88,19 @@ pub enum VerifyWhat {
     /// Verify one dual-bilinear texture filter (hard beats + beats from a real texture, in
     /// both modes with switches in mid-stream).
     Texture(VerifyTexture),
+    /// Combine the reports of the shards of one `agr verify --all --shard K/M` run into one
+    /// (every shard exactly once), print its summary and exit 1 when a package failed.
+    Merge(VerifyMerge),
+}
+
+#[derive(Args, Debug)]
+pub struct VerifyMerge {
+    /// The shards' JSON reports.
+    #[arg(required = true)]
+    pub reports: Vec<PathBuf>,
+    /// Write the merged JSON report here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -199,17 +235,26 @@ fn options(a: &VerifyArgs) -> VerifyOptions {
     VerifyOptions { sims: a.sim.sims(), build: a.build.clone(), lint: !a.no_lint, synth: !a.no_synth, nostall: a.nostall, icarus_max: (a.icarus_max > 0).then_some(a.icarus_max) }
 }
 
-/// Run `jobs` and print what they found; exit 1 when a package failed.
-fn run_all(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report: &Path) -> Result<ExitCode> {
-    let s = run_jobs(jobs, opts, parallel, report, &|l| println!("{l}"))?;
+/// Print a report's summary, write it (JSON to `json`, JUnit XML to `junit`) and say how it
+/// went: exit 1 when a package failed.
+fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result<ExitCode> {
+    if let Some(p) = json {
+        testbench::files::write_atomic(p, serde_json::to_string_pretty(r)?.as_bytes())?;
+    }
+    if let Some(p) = junit {
+        testbench::files::write_atomic(p, crate::regression::junit_xml(r).as_bytes())?;
+    }
+    let s = r.summary();
+    let shard = r.shard.map(|s| format!(" (shard {}/{} of a {}-package matrix)", s.index, s.count, r.matrix.len())).unwrap_or_default();
+    let written: Vec<String> = [json, junit].into_iter().flatten().map(|p| p.display().to_string()).collect();
     println!(
-        "{} package{}, {} vectors checked over all simulators, {} mismatches, {} failed; report in {}",
+        "{} package{}{shard}, {} vectors checked over all simulators, {} mismatches, {} failed{}",
         s.packages,
         if s.packages == 1 { "" } else { "s" },
         s.vectors,
         s.mismatches,
         s.failed,
-        report.display()
+        if written.is_empty() { String::new() } else { format!("; report in {}", written.join(" and ")) }
     );
     if s.packages > 1 && !s.slowest.is_empty() {
         let list: Vec<String> = s.slowest.iter().map(|(n, t)| format!("{n} {t:.1} s")).collect();
@@ -218,8 +263,22 @@ fn run_all(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, report
     Ok(if s.failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
+/// Run `jobs` (the whole matrix, or `shard` of `matrix`) and print what they found.
+fn run_all(jobs: Vec<(Job, bool)>, a: &VerifyArgs, matrix: Vec<String>, shard: Option<Shard>, default_report: PathBuf) -> Result<ExitCode> {
+    let r = run_jobs(jobs, &options(a), a.jobs, matrix, shard, &|l| println!("{l}"))?;
+    finish(&r, Some(a.report.as_deref().unwrap_or(&default_report)), a.junit.as_deref())
+}
+
+/// Every job's name, in order.
+fn names(jobs: &[(Job, bool)]) -> Vec<String> {
+    jobs.iter().map(|(j, _)| j.name().to_string()).collect()
+}
+
 pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
-    let opts = options(a);
+    let one = |jobs: Vec<(Job, bool)>| {
+        let matrix = names(&jobs);
+        run_all(jobs, a, matrix, None, a.build.join("verify-report.json"))
+    };
     match (&a.what, a.all) {
         (None, true) => {
             let mut jobs = full_matrix(&super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?)?;
@@ -228,10 +287,36 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     j.1 = true;
                 }
             }
+            let matrix = names(&jobs);
+            let shard = a.shard.map(|(index, count)| Shard { index, count });
+            if let Some(s) = shard {
+                let times = match &a.balance {
+                    Some(p) => {
+                        let t = VerifyReport::read(p)?.times();
+                        anyhow::ensure!(!t.is_empty(), "{}: the report holds no package times to balance the shards by", p.display());
+                        Some(t)
+                    }
+                    None => None,
+                };
+                let keep = crate::regression::select_shard(&matrix, s, times.as_ref());
+                jobs = keep.into_iter().map(|i| jobs[i].clone()).collect();
+            }
+            let report = match shard {
+                Some(s) => a.build.join(format!("verify-all-{}-of-{}.json", s.index, s.count)),
+                None => a.build.join("verify-all.json"),
+            };
             // Longest first, by the times of the last run's report (whose place this takes).
-            let report = a.build.join("verify-all.json");
-            crate::verify::longest_first(&mut jobs, &crate::verify::previous_times(&report));
-            run_all(jobs, &opts, a.jobs, &report)
+            crate::verify::longest_first(&mut jobs, &crate::verify::previous_times(a.report.as_deref().unwrap_or(&report)));
+            if a.list {
+                names(&jobs).iter().for_each(|n| println!("{n}"));
+                return Ok(ExitCode::SUCCESS);
+            }
+            run_all(jobs, a, matrix, shard, report)
+        }
+        (Some(VerifyWhat::Merge(m)), false) => {
+            let reports = m.reports.iter().map(|p| Ok((p.clone(), VerifyReport::read(p)?))).collect::<Result<Vec<_>>>()?;
+            let merged = crate::regression::merge(&reports)?;
+            finish(&merged, m.out.as_deref(), a.junit.as_deref())
         }
         (Some(VerifyWhat::Cordic(v)), false) => {
             let core = v.cfg.core()?;
@@ -253,13 +338,13 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe), plan), true)
                 })
                 .collect();
-            run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
+            one(jobs)
         }
         (Some(VerifyWhat::Cordic2dCascade(v)), false) => {
             let core = v.cfg.core()?;
             let name = crate::cascade_rtl::CascadeRtl::default_name(&core, v.cfg.plain_preset());
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
-            run_all(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name }, plan), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
+            one(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name }, plan), true)])
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;
@@ -274,7 +359,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     (Job::Vinterp(VinterpRtl { interp: interp.clone(), arch, name }, plan), true)
                 })
                 .collect();
-            run_all(jobs, &opts, a.jobs, &a.build.join("verify-report.json"))
+            one(jobs)
         }
         (Some(VerifyWhat::Texture(v)), false) => {
             let unit = v.unit.unit()?;
@@ -287,7 +372,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 None => super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?,
             };
             let plan = VectorPlan { count: v.beats, exhaustive: false, seed: v.seed, shard: v.shard };
-            run_all(vec![(Job::Texture(rtl, plan, tex), true)], &opts, a.jobs, &a.build.join("verify-report.json"))
+            one(vec![(Job::Texture(rtl, plan, tex), true)])
         }
         (Some(_), true) => anyhow::bail!("give either --all or a core to verify, not both"),
         (None, false) => anyhow::bail!("give a core to verify (agr verify cordic ...) or --all"),
