@@ -20,26 +20,7 @@ pub enum Arch {
     Iterative,
 }
 
-impl Arch {
-    pub const ALL: [Arch; 2] = [Arch::Pipelined, Arch::Iterative];
-    pub fn name(self) -> &'static str {
-        match self {
-            Arch::Pipelined => "pipelined",
-            Arch::Iterative => "iterative",
-        }
-    }
-}
-
-impl std::str::FromStr for Arch {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "pipelined" => Ok(Arch::Pipelined),
-            "iterative" => Ok(Arch::Iterative),
-            _ => Err(format!("`{s}` is not one of: pipelined, iterative")),
-        }
-    }
-}
+golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
 
 /// How registers with an enable are clocked.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]

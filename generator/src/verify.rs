@@ -335,7 +335,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             for adder in AdderStyle::ALL.iter().copied() {
                 let (cfg, _) = CordicParams { width: Some(w), rom_iterations: Some(r), adder: Some(adder), ..Default::default() }.resolve()?;
                 let core = Cordic::new(cfg)?;
-                for arch in Arch::ALL {
+                for &arch in Arch::ALL {
                     let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;
                     let name = CordicRtl::default_name(&core, arch, None);
                     out.push((Job::Cordic(CordicRtl::new(core.clone(), arch, name), VectorPlan { exhaustive, ..random(200_000) }), false));

@@ -704,3 +704,46 @@ fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
     let o = run(&["hvp", "calibrate", s, "--out", r], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("give a target"));
 }
+
+/// `--help` of every command: each flag that takes one of a set of names lists them (clap's
+/// possible values, from the types), no help text spells such a list by hand (`a | b`), and
+/// `agr verify cordic --help` puts the configuration, the vectors and the run options under
+/// headings of their own.
+#[test]
+fn help_lists_every_enum_flags_values_and_groups_config_apart_from_run_flags() {
+    use clap::CommandFactory;
+    let enums = ["adder", "rounding", "shift-rounding", "arch", "clock-gating", "resolve", "arith", "preset", "pole-axis", "format", "sim", "activity"];
+    let mut stack = vec![(String::from("agr"), generator::cli::Cli::command())];
+    let mut checked = 0;
+    while let Some((path, mut cmd)) = stack.pop() {
+        cmd.build();
+        for a in cmd.get_arguments() {
+            let Some(long) = a.get_long() else { continue };
+            let help = a.get_help().map(|h| h.to_string()).unwrap_or_default();
+            let listed = !a.get_possible_values().is_empty();
+            assert!(!regex_like_list(&help) || listed, "{path} --{long}: values typed by hand in `{help}`");
+            if enums.contains(&long) && a.get_action().takes_values() {
+                assert!(listed, "{path} --{long} lists no possible values");
+                checked += 1;
+            }
+        }
+        for s in cmd.get_subcommands() {
+            stack.push((format!("{path} {}", s.get_name()), s.clone()));
+        }
+    }
+    assert!(checked > 30, "{checked}");
+    let o = run(&["verify", "cordic", "--help"], None);
+    let h = String::from_utf8_lossy(&o.stdout).to_string();
+    let at = |s: &str| h.find(s).unwrap_or_else(|| panic!("{s} not in {h}"));
+    assert!(at("Configuration:") < at("--width") && at("--width") < at("Vectors:") && at("Vectors:") < at("--count"), "{h}");
+    for run_flag in ["--sim", "--build", "--no-synth", "--icarus-max"] {
+        assert!(at("Run options:") < at(run_flag), "{run_flag}: {h}");
+    }
+    assert!(at("--count") < at("Run options:"));
+}
+
+/// `a | b` or `a | b | c` with lower-case names: an enum's values written in a help text.
+fn regex_like_list(help: &str) -> bool {
+    let w: Vec<&str> = help.split_whitespace().collect();
+    w.windows(3).any(|t| t[1] == "|" && t[0].chars().all(|c| c.is_ascii_lowercase() || c == '-') && t[2].trim_end_matches([',', '.', ':']).chars().all(|c| c.is_ascii_lowercase() || c == '-'))
+}

@@ -428,6 +428,10 @@ fn shards_cover_the_matrix_and_reports_merge_into_junit() {
     assert!(o.status.success() && out.contains("2 packages, ") && out.contains(" 0 failed"), "{out}");
     let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&merged).unwrap()).unwrap();
     assert_eq!(v["packages"].as_array().unwrap().len(), 2);
+    // `--junit -`: the XML alone on standard output, the summary on standard error.
+    let o = run(&["verify", "merge", report.to_str().unwrap(), "--junit", "-"], None);
+    let (out, err) = (String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(o.status.success() && out.starts_with("<?xml") && out.ends_with("</testsuites>\n") && err.contains("2 packages, "), "{out}\n{err}");
     let bad = b.join("bad.json");
     std::fs::write(&bad, "{\n  \"generator\": 3\n}\n").unwrap();
     let o = run(&["verify", "merge", bad.to_str().unwrap()], None);

@@ -33,6 +33,9 @@ macro_rules! str_enum {
                 f.write_str(self.name())
             }
         }
+        impl $crate::StrEnum for $t {
+            const NAMES: &'static [&'static str] = &[$($s),*];
+        }
         impl std::str::FromStr for $t {
             type Err = String;
             fn from_str(s: &str) -> Result<Self, String> {
@@ -43,6 +46,12 @@ macro_rules! str_enum {
             }
         }
     };
+}
+
+/// A fieldless enum named by [`str_enum!`]: its names, in declaration order (what a command
+/// line lists as its possible values).
+pub trait StrEnum: std::str::FromStr + Copy + Send + Sync + 'static {
+    const NAMES: &'static [&'static str];
 }
 
 pub mod error;

@@ -178,20 +178,25 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
     let loaded = a.energy.apply(&mut scene)?;
     super::render::check_memory(&scene, &a.scene, false, false, None)?;
     replaceable(&a.out)?;
+    // `-` is standard output: then the tables and notes go to standard error.
+    let dash = |p: &Path| p.as_os_str() == "-";
+    anyhow::ensure!(!(dash(&a.out) && a.json.as_deref().is_some_and(dash)), "invalid parameters `out` and `json`: only one of them can be standard output (-)");
+    let piped = dash(&a.out) || a.json.as_deref().is_some_and(dash);
+    let say = |s: &str| if piped { eprint!("{s}") } else { print!("{s}") };
     let bar = progress(cell_count(&scene, &grid) as u64, "calibration cells");
     let cal = calibrate(&scene, &grid, &target, &|| bar.inc(1));
     bar.finish_and_clear();
-    println!("Calibration of {} for {target} (each object alone, centred, moving across the view; error over its screen region):", a.scene.display());
-    println!("Energy model: {}", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)"));
-    print!("{}", tables(&cal));
+    say(&format!("Calibration of {} for {target} (each object alone, centred, moving across the view; error over its screen region):\n", a.scene.display()));
+    say(&format!("Energy model: {}\n", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)")));
+    say(&tables(&cal));
     if let Some(j) = &a.json {
         let v = serde_json::json!({"scene": a.scene.display().to_string(), "calibration": cal});
         testbench::files::write_atomic(j, serde_json::to_string_pretty(&v)?.as_bytes())?;
-        println!("\nwrote {}", j.display());
+        say(&format!("\nwrote {}\n", j.display()));
     }
     if let Some(p) = &a.plot {
         plot(p, &cal)?;
-        println!("wrote {}", p.display());
+        say(&format!("wrote {}\n", p.display()));
     }
     let unmet = cal.unmet();
     if !unmet.is_empty() {
@@ -221,6 +226,6 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
         if loaded.is_some() { "measured unit energies" } else { "operation counts" }
     );
     testbench::files::write_atomic(&a.out, text.as_bytes())?;
-    println!("wrote {} ({} map(s))", a.out.display(), cal.groups.len());
+    say(&format!("wrote {} ({} map(s))\n", if dash(&a.out) { "the rules to standard output".into() } else { a.out.display().to_string() }, cal.groups.len()));
     Ok(ExitCode::SUCCESS)
 }

@@ -17,18 +17,18 @@ use crate::presets::all_presets;
 pub struct GenerateCordic {
     #[command(flatten)]
     pub cfg: CordicArgs,
-    /// pipelined | iterative.
-    #[arg(long, default_value = "pipelined")]
+    /// Architecture: one stage per iteration (one vector per clock) or one stage reused.
+    #[arg(value_parser = super::named::<Arch>(), long, default_value = "pipelined")]
     pub arch: Arch,
-    /// none | latch: clock the registers with an enable through a latch-based clock gate
+    /// Clock gating: `latch` clocks the registers with an enable through a latch-based clock gate
     /// (ASIC targets; `none` puts a multiplexer in front of each flip-flop).
-    #[arg(long, default_value = "none")]
+    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
-    /// early | output (pipelined core): resolve a vector that runs fewer than N iterations in
-    /// the first stage it does not run and carry the W-bit result on (default: the lower modes
-    /// switch far less), or carry its state to the output stage (`output`: a smaller core,
+    /// Pipelined core: `early` resolves a vector that runs fewer than N iterations in the
+    /// first stage it does not run and carries the W-bit result on (default: the lower modes
+    /// switch far less); `output` carries its state to the output stage (a smaller core,
     /// default name suffix `_ro`).
-    #[arg(long)]
+    #[arg(value_parser = super::named::<Resolve>(), long)]
     pub resolve: Option<Resolve>,
     #[command(flatten)]
     pub pipe: super::PipelineArgs,
@@ -174,8 +174,8 @@ pub fn all(out: &Path, synth: bool, force: bool) -> Result<ExitCode> {
 pub struct GenerateVinterp {
     #[command(flatten)]
     pub interp: super::interp::InterpArgs,
-    /// The CORDIC behind the DDA: pipelined | iterative.
-    #[arg(long, default_value = "pipelined")]
+    /// The architecture of the CORDIC behind the DDA.
+    #[arg(value_parser = super::named::<Arch>(), long, default_value = "pipelined")]
     pub arch: Arch,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
@@ -207,10 +207,10 @@ pub struct GenerateTexture {
     /// clk_core cycles the DVS controller waits after raising the supply.
     #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
-    /// none | latch: clock the bilinear units' registers through latch-based clock gates, so
+    /// Clock gating: `latch` clocks the bilinear units' registers through latch-based clock gates, so
     /// that a skipped or merged-away MAC's registers get no clock (ASIC targets; paper
     /// arithmetic).
-    #[arg(long, default_value = "none")]
+    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]

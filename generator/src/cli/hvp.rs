@@ -50,18 +50,21 @@ pub struct Decide {
     /// Pixels per degree of visual angle (default: 640 pixels on 0.4 m seen from 0.6 m).
     #[arg(long)]
     pub ppd: Option<f64>,
-    /// Force a rule: gouraud, fast-phong, cordic, bilinear = auto | on | off (repeatable,
-    /// e.g. --force gouraud=off).
-    #[arg(long, value_parser = parse_force)]
+    #[arg(long, value_parser = parse_force, value_name = "RULE=MODE", help = force_help())]
     pub force: Vec<(String, Force)>,
     #[arg(long)]
     pub json: bool,
 }
 
+/// The help of `--force`, naming the rules and the modes from their types.
+fn force_help() -> String {
+    format!("Force a rule (repeatable, e.g. --force gouraud=off) [rules: {}] [modes: {}]", Overrides::names().join(", "), <Force as golden::StrEnum>::NAMES.join(", "))
+}
+
 fn parse_force(s: &str) -> Result<(String, Force), String> {
-    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}` is not RULE=auto|on|off"))?;
-    if !["gouraud", "fast-phong", "cordic", "bilinear"].contains(&k) {
-        return Err(format!("`{k}` is not one of gouraud, fast-phong, cordic, bilinear"));
+    let (k, v) = s.split_once('=').ok_or_else(|| format!("`{s}` is not RULE=MODE"))?;
+    if !Overrides::names().contains(&k) {
+        return Err(format!("`{k}` is not one of {}", Overrides::names().join(", ")));
     }
     Ok((k.to_string(), v.parse()?))
 }
@@ -87,11 +90,10 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             let obs = Observation { speed_px: d.speed, distance: d.distance, velocity_deg_s: degrees_per_second(d.speed, d.fps, ppd), rho_cpd: d.rho };
             let mut f = Overrides::default();
             for (k, v) in &d.force {
-                match k.as_str() {
-                    "gouraud" => f.gouraud = *v,
-                    "fast-phong" => f.fast_phong = *v,
-                    "cordic" => f.cordic = *v,
-                    _ => f.bilinear = *v,
+                for (name, slot) in f.by_name() {
+                    if name == k {
+                        *slot = *v;
+                    }
                 }
             }
             let dec = rules.decide(&obs, &f);

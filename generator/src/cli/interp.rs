@@ -19,6 +19,7 @@ use super::CordicArgs;
 
 /// An interpolator's parameters: the CORDIC's plus the DDA's.
 #[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Configuration")]
 pub struct InterpArgs {
     #[command(flatten)]
     pub cordic: CordicArgs,
@@ -92,17 +93,15 @@ pub struct ReportInterp {
     pub bin: f64,
     /// The axes of the polar angles' poles to measure, comma-separated: view (the mesh's z),
     /// x, y. With more than one, a table per axis and a summary (json: an array).
-    #[arg(long, value_delimiter = ',', default_value = "view")]
+    #[arg(value_parser = super::named::<PoleAxis>(), long, value_delimiter = ',', default_value = "view")]
     pub pole_axis: Vec<PoleAxis>,
-    /// md | csv | json.
-    #[arg(long, default_value = "md")]
-    pub format: String,
+    #[arg(long, value_enum, default_value = "md")]
+    pub format: super::table::Format,
 }
 
 pub fn report(r: &ReportInterp) -> Result<ExitCode> {
     let (it, iters) = r.interp.interp()?;
     anyhow::ensure!(r.bin > 0.0 && r.bin <= 180.0, "invalid parameter `bin`: {} is not in (0, 180]", r.bin);
-    anyhow::ensure!(["md", "csv", "json"].contains(&r.format.as_str()), "invalid parameter `format`: `{}` is not one of md, csv, json", r.format);
     let mesh = Mesh::load_obj(&r.mesh)?;
     let mut axes: Vec<PoleAxis> = Vec::new();
     for &a in &r.pole_axis {
@@ -110,10 +109,10 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
         axes.push(a);
     }
     let reps = axes.iter().map(|&a| gamma_report(&it, &mesh, r.steps, iters, r.bin, a)).collect::<Result<Vec<_>, _>>()?;
-    match r.format.as_str() {
-        "json" if reps.len() == 1 => println!("{}", serde_json::to_string_pretty(&reps[0])?),
-        "json" => println!("{}", serde_json::to_string_pretty(&reps)?),
-        "csv" => {
+    match r.format {
+        super::table::Format::Json if reps.len() == 1 => println!("{}", serde_json::to_string_pretty(&reps[0])?),
+        super::table::Format::Json => println!("{}", serde_json::to_string_pretty(&reps)?),
+        super::table::Format::Csv => {
             println!("pole_axis,lo_deg,hi_deg,edges,fraction,cumulative,cordic_max_deg,cordic_mean_deg,polar_max_deg,nlerp_max_deg");
             for rep in &reps {
                 for b in &rep.bins {

@@ -26,6 +26,15 @@ pub mod texture;
 mod vectors;
 pub mod verify;
 
+/// The value parser of a flag whose values are a [`golden::StrEnum`]: `--help` lists the
+/// names (from the type, the one place they are written) and a wrong value is refused with
+/// them.
+pub fn named<T: golden::StrEnum>() -> impl clap::builder::TypedValueParser<Value = T> {
+    use clap::builder::TypedValueParser;
+    // The names are the type's own, so every one of them parses.
+    clap::builder::PossibleValuesParser::new(T::NAMES).map(|s| s.parse::<T>().unwrap_or_else(|_| unreachable!("`{s}` is one of the type's names")))
+}
+
 /// agr: power-aware graphics hardware (Euh, Chittamuru, Burleson 2004), generated and proven.
 #[derive(Parser, Debug)]
 #[command(name = "agr", version, about)]
@@ -187,6 +196,7 @@ pub enum VectorsWhat {
 /// a faithful (<= 1 ulp) result.
 /// The pipelined CORDIC's extra pipeline registers (`agr generate cordic`, `agr verify cordic`).
 #[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Configuration")]
 pub struct PipelineArgs {
     /// Pipelined core: the angle recoding in front of the ROM in pipeline stages of K angle
     /// steps each (one chain of K residual adders per cycle, a registered ROM address;
@@ -215,9 +225,10 @@ impl PipelineArgs {
 }
 
 #[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Configuration")]
 pub struct CordicArgs {
-    /// Start from a preset (paper, accurate); other flags override its values.
-    #[arg(long)]
+    /// Start from a preset; other flags override its values.
+    #[arg(value_parser = named::<Preset>(), long)]
     pub preset: Option<Preset>,
     /// W: output bits (Q1.(W-1)).
     #[arg(long)]
@@ -237,14 +248,14 @@ pub struct CordicArgs {
     /// R: iterations read from the first-iterations ROM.
     #[arg(long)]
     pub rom_iterations: Option<u32>,
-    /// tree | compressor | redundant.
-    #[arg(long)]
+    /// Adder style of the iterations: carry-propagate adders, a 4:2 compressor and one adder, or carry-save throughout.
+    #[arg(value_parser = named::<AdderStyle>(), long)]
     pub adder: Option<AdderStyle>,
-    /// Result rounding: truncate | half-up | half-even.
-    #[arg(long)]
+    /// Result rounding.
+    #[arg(value_parser = named::<Rounding>(), long)]
     pub rounding: Option<Rounding>,
-    /// Internal shift rounding: truncate | half-up.
-    #[arg(long)]
+    /// Internal shift rounding.
+    #[arg(value_parser = named::<ShiftRounding>(), long)]
     pub shift_rounding: Option<ShiftRounding>,
     /// Runtime iteration modes, comma-separated (each in R..=N).
     #[arg(long, value_delimiter = ',')]
@@ -285,10 +296,11 @@ impl CordicArgs {
 /// The configuration of a 2D-CORDIC cascade, as flags. Given only --width, the rest is derived
 /// for a faithful (<= 1 ulp) result, as for the 3D CORDIC.
 #[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Configuration")]
 pub struct CascadeArgs {
-    /// Start from a preset: paper (the 3D paper preset's W, N, G, A and rounding), accurate
-    /// (faithful at 16 bits); other flags override its values.
-    #[arg(long)]
+    /// Start from a preset: `paper` has the 3D paper preset's W, N, G, A and rounding,
+    /// `accurate` is faithful at 16 bits; other flags override its values.
+    #[arg(value_parser = named::<Preset>(), long)]
     pub preset: Option<Preset>,
     /// W: output bits (Q1.(W-1)).
     #[arg(long)]
@@ -305,11 +317,11 @@ pub struct CascadeArgs {
     /// Extra fraction bits of the angle residual path.
     #[arg(long)]
     pub angle_guard_bits: Option<u32>,
-    /// Result rounding: truncate | half-up | half-even.
-    #[arg(long)]
+    /// Result rounding.
+    #[arg(value_parser = named::<Rounding>(), long)]
     pub rounding: Option<Rounding>,
-    /// Internal shift rounding: truncate | half-up.
-    #[arg(long)]
+    /// Internal shift rounding.
+    #[arg(value_parser = named::<ShiftRounding>(), long)]
     pub shift_rounding: Option<ShiftRounding>,
 }
 

@@ -27,7 +27,7 @@ pub struct Render {
     /// Also render the full-quality reference and report each frame's PSNR against it.
     #[arg(long)]
     pub reference: bool,
-    /// With --reference: write reference | approximation | amplified difference sheets.
+    /// With --reference: write sheets of the reference, the approximation and the amplified difference side by side.
     #[arg(long)]
     pub sheet: bool,
     /// Render adaptively: the perception controller picks each object's modes per frame;

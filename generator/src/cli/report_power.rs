@@ -42,7 +42,7 @@ pub struct ReportPower {
     pub vectors: u64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// random | zero (theta = phi = 0 on every vector).
+    /// Input activity: random vectors, or zero (theta = phi = 0 on every vector).
     #[arg(long, value_enum, default_value = "random")]
     pub activity: ActivityArg,
     /// Measure the workloads of a scene instead of random vectors: a folder written by `agr

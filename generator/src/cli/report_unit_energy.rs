@@ -74,8 +74,11 @@ pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
             format!("{:.3} ({:.3} at DVS)", x.bilinear_pj / x.trilinear_pj, dvs * x.bilinear_pj / x.trilinear_pj),
         ]);
     }
-    println!("Unit energies on {} ({} vectors per CORDIC mode, {} beats per texture mode, seed {}); one adder unit = {:.3} pJ (the {} vector at full iterations / (N x {} additions))\n", u.liberty, u.vectors, u.beats, u.seed, u.adder_pj, u.cordic[0].package, u.additions_per_iteration);
-    print!("{}", t.md());
+    // With `--out -` the file is standard output: the table goes to standard error.
+    let piped = a.out.as_os_str() == "-";
+    let say = |s: &str| if piped { eprint!("{s}") } else { print!("{s}") };
+    say(&format!("Unit energies on {} ({} vectors per CORDIC mode, {} beats per texture mode, seed {}); one adder unit = {:.3} pJ (the {} vector at full iterations / (N x {} additions))\n\n", u.liberty, u.vectors, u.beats, u.seed, u.adder_pj, u.cordic[0].package, u.additions_per_iteration));
+    say(&t.md());
     eprintln!("agr: wrote {} in {:.0} s", a.out.display(), t0.elapsed().as_secs_f64());
     Ok(ExitCode::SUCCESS)
 }

@@ -15,12 +15,13 @@ use serde_json::json;
 /// A texture filter unit's parameters, as flags; unset ones come from the preset (default
 /// `paper`).
 #[derive(Args, Debug, Clone, Default, PartialEq)]
+#[command(next_help_heading = "Configuration")]
 pub struct TextureArgs {
-    /// Start from a preset (paper, paper-reduced, lerp8).
-    #[arg(long)]
+    /// Start from a preset.
+    #[arg(value_parser = super::named::<TexturePreset>(), long)]
     pub preset: Option<TexturePreset>,
-    /// paper | lerp8.
-    #[arg(long)]
+    /// Arithmetic: the paper's four weighted MACs, or three 8-bit lerps.
+    #[arg(value_parser = super::named::<Arith>(), long)]
     pub arith: Option<Arith>,
     /// B: bits per texel channel (1..=16).
     #[arg(long)]
@@ -113,9 +114,9 @@ pub struct EvalSampler {
     /// channel, as the file has them).
     #[arg(long)]
     pub texture: PathBuf,
-    #[arg(long, default_value = "trilinear")]
+    #[arg(value_parser = super::named::<Filter>(), long, default_value = "trilinear")]
     pub filter: Filter,
-    #[arg(long, default_value = "repeat")]
+    #[arg(value_parser = super::named::<Wrap>(), long, default_value = "repeat")]
     pub wrap: Wrap,
     /// The unit; its channels and texel width follow the texture unless --channels /
     /// --texel-bits are given, which convert the texture to them (a note on stderr says so).

@@ -27,31 +27,31 @@ pub struct VerifyArgs {
     #[arg(long)]
     pub all: bool,
     /// Simulators to run.
-    #[arg(long, value_enum, default_value = "both", global = true)]
+    #[arg(long, value_enum, default_value = "both", global = true, help_heading = "Run options")]
     pub sim: SimChoice,
     /// Build folder (packages, vectors, simulator builds; reused between runs).
-    #[arg(long, default_value = "build", global = true)]
+    #[arg(long, default_value = "build", global = true, help_heading = "Run options")]
     pub build: PathBuf,
     /// Skip the Yosys synthesis.
-    #[arg(long, global = true)]
+    #[arg(long, global = true, help_heading = "Run options")]
     pub no_synth: bool,
     /// Skip the Verilator lint.
-    #[arg(long, global = true)]
+    #[arg(long, global = true, help_heading = "Run options")]
     pub no_lint: bool,
     /// No clock-enable stalls or input bubbles in the testbench (for speed figures).
-    #[arg(long, global = true)]
+    #[arg(long, global = true, help_heading = "Run options")]
     pub nostall: bool,
     /// Icarus (an event-driven simulator, about a thousand times slower than Verilator here)
     /// checks at most this many vectors: the hard cases come first, then the random ones in
     /// order. 0 = all.
-    #[arg(long, default_value_t = 20_000, global = true)]
+    #[arg(long, default_value_t = 20_000, global = true, help_heading = "Run options")]
     pub icarus_max: u64,
     /// With --all: also synthesize every grid package (Yosys takes from seconds to about ten
     /// minutes per package here, so by default --all synthesizes the presets only).
     #[arg(long)]
     pub synth_all: bool,
     /// Packages verified at the same time.
-    #[arg(long, default_value_t = 2, global = true)]
+    #[arg(long, default_value_t = 2, global = true, help_heading = "Run options")]
     pub jobs: usize,
     /// With --all: run shard K of M of the matrix (K/M). The shards together run every
     /// package once; each writes its own report (build/verify-all-K-of-M.json unless
@@ -69,11 +69,11 @@ pub struct VerifyArgs {
     pub list: bool,
     /// Where the JSON report goes (default build/verify-all.json for --all,
     /// build/verify-report.json for one core).
-    #[arg(long, global = true)]
+    #[arg(long, global = true, help_heading = "Run options")]
     pub report: Option<PathBuf>,
     /// Also write the results as JUnit XML (one testcase per package and simulator, plus
     /// lint and yosys), for GitHub, GitLab or Jenkins.
-    #[arg(long, global = true)]
+    #[arg(long, global = true, help_heading = "Run options")]
     pub junit: Option<PathBuf>,
 }
 
@@ -108,24 +108,25 @@ pub struct VerifyTexture {
     #[command(flatten)]
     pub unit: super::texture::TextureArgs,
     /// Beats after the hard ones.
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 20_000)]
     pub beats: u64,
     /// The texture the beats sample (default ../shared/data/astronaut.png).
-    #[arg(long)]
+    #[arg(long, help_heading = "Vectors")]
     pub texture: Option<PathBuf>,
-    #[arg(long, default_value_t = 1)]
+    /// Seed of the random beats or spans.
+    #[arg(long, default_value_t = 1, help_heading = "Vectors")]
     pub seed: u64,
     /// Run shard K of M of the beats (K/M).
-    #[arg(long, value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
     pub shard: Option<(u64, u64)>,
     /// Bits of the pixel tags.
-    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
+    #[arg(long, help_heading = "Configuration", default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
     pub tag_bits: u32,
     /// clk_core cycles the DVS controller waits after raising the supply.
-    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
+    #[arg(long, help_heading = "Configuration", default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
-    /// none | latch (see `agr generate texture --help`).
-    #[arg(long, default_value = "none")]
+    /// Clock gating (see `agr generate texture --help`).
+    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
     pub clock_gating: Gating,
 }
 
@@ -137,15 +138,16 @@ pub struct VerifyVinterp {
     #[command(flatten)]
     pub interp: super::interp::InterpArgs,
     /// The CORDIC behind the DDA.
-    #[arg(long, value_enum, default_value = "both")]
+    #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
     /// Random spans after the hard ones.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 2000)]
     pub spans: u64,
-    #[arg(long, default_value_t = 1)]
+    /// Seed of the random beats or spans.
+    #[arg(long, default_value_t = 1, help_heading = "Vectors")]
     pub seed: u64,
     /// Run shard K of M of the spans (K/M).
-    #[arg(long, value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
     pub shard: Option<(u64, u64)>,
 }
 
@@ -154,28 +156,28 @@ pub struct VerifyCordic {
     #[command(flatten)]
     pub cfg: CordicArgs,
     /// Architecture(s).
-    #[arg(long, value_enum, default_value = "both")]
+    #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
-    /// none | latch (see `agr generate cordic --help`).
-    #[arg(long, default_value = "none")]
+    /// Clock gating (see `agr generate cordic --help`).
+    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
     pub clock_gating: Gating,
-    /// early | output: where the pipelined core resolves a vector that stops early (see `agr
+    /// Where the pipelined core resolves a vector that stops early (see `agr
     /// generate cordic --help`).
-    #[arg(long)]
+    #[arg(value_parser = super::named::<Resolve>(), long, help_heading = "Configuration")]
     pub resolve: Option<Resolve>,
     #[command(flatten)]
     pub pipe: super::PipelineArgs,
     /// Random vectors after the hard cases.
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
     pub count: u64,
     /// Every input instead of random ones.
-    #[arg(long)]
+    #[arg(long, help_heading = "Vectors")]
     pub exhaustive: bool,
     /// Seed of the random vectors.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 1)]
     pub seed: u64,
     /// Run shard K of M of the vectors (K/M).
-    #[arg(long, value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
     pub shard: Option<(u64, u64)>,
 }
 
@@ -184,16 +186,16 @@ pub struct VerifyCascade {
     #[command(flatten)]
     pub cfg: super::CascadeArgs,
     /// Random vectors after the hard cases.
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
     pub count: u64,
     /// Every input instead of random ones.
-    #[arg(long)]
+    #[arg(long, help_heading = "Vectors")]
     pub exhaustive: bool,
     /// Seed of the random vectors.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, help_heading = "Vectors", default_value_t = 1)]
     pub seed: u64,
     /// Run shard K of M of the vectors (K/M).
-    #[arg(long, value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
     pub shard: Option<(u64, u64)>,
 }
 
@@ -244,10 +246,13 @@ fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result
     if let Some(p) = junit {
         testbench::files::write_atomic(p, crate::regression::junit_xml(r).as_bytes())?;
     }
+    // A report on standard output (`-`) keeps it to itself: the summary goes to standard error.
+    let piped = [json, junit].into_iter().flatten().any(|p| p.as_os_str() == "-");
+    let say = |s: String| if piped { eprintln!("{s}") } else { println!("{s}") };
     let s = r.summary();
     let shard = r.shard.map(|s| format!(" (shard {}/{} of a {}-package matrix)", s.index, s.count, r.matrix.len())).unwrap_or_default();
-    let written: Vec<String> = [json, junit].into_iter().flatten().map(|p| p.display().to_string()).collect();
-    println!(
+    let written: Vec<String> = [json, junit].into_iter().flatten().map(|p| if p.as_os_str() == "-" { "standard output".into() } else { p.display().to_string() }).collect();
+    say(format!(
         "{} package{}{shard}, {} vectors checked over all simulators, {} mismatches, {} failed{}",
         s.packages,
         if s.packages == 1 { "" } else { "s" },
@@ -255,18 +260,21 @@ fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result
         s.mismatches,
         s.failed,
         if written.is_empty() { String::new() } else { format!("; report in {}", written.join(" and ")) }
-    );
+    ));
     if s.packages > 1 && !s.slowest.is_empty() {
         let list: Vec<String> = s.slowest.iter().map(|(n, t)| format!("{n} {t:.1} s")).collect();
-        println!("slowest: {}", list.join(", "));
+        say(format!("slowest: {}", list.join(", ")));
     }
     Ok(if s.failed == 0 { ExitCode::SUCCESS } else { ExitCode::from(1) })
 }
 
 /// Run `jobs` (the whole matrix, or `shard` of `matrix`) and print what they found.
 fn run_all(jobs: Vec<(Job, bool)>, a: &VerifyArgs, matrix: Vec<String>, shard: Option<Shard>, default_report: PathBuf) -> Result<ExitCode> {
-    let r = run_jobs(jobs, &options(a), a.jobs, matrix, shard, &|l| println!("{l}"))?;
-    finish(&r, Some(a.report.as_deref().unwrap_or(&default_report)), a.junit.as_deref())
+    let json = a.report.as_deref().unwrap_or(&default_report);
+    let piped = [Some(json), a.junit.as_deref()].into_iter().flatten().any(|p| p.as_os_str() == "-");
+    anyhow::ensure!(!(json.as_os_str() == "-" && a.junit.as_deref().is_some_and(|p| p.as_os_str() == "-")), "invalid parameters `report` and `junit`: only one of them can be standard output (-)");
+    let r = run_jobs(jobs, &options(a), a.jobs, matrix, shard, &|l| if piped { eprintln!("{l}") } else { println!("{l}") })?;
+    finish(&r, Some(json), a.junit.as_deref())
 }
 
 /// Every job's name, in order.

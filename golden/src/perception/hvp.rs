@@ -279,6 +279,18 @@ pub struct Overrides {
     pub bilinear: Force,
 }
 
+impl Overrides {
+    /// Each rule by its command-line name (`agr hvp decide --force NAME=MODE`).
+    pub fn by_name(&mut self) -> [(&'static str, &mut Force); 4] {
+        [("gouraud", &mut self.gouraud), ("fast-phong", &mut self.fast_phong), ("cordic", &mut self.cordic), ("bilinear", &mut self.bilinear)]
+    }
+
+    /// The rules' command-line names.
+    pub fn names() -> Vec<&'static str> {
+        Overrides::default().by_name().into_iter().map(|(n, _)| n).collect()
+    }
+}
+
 /// What the controller knows of an object in a frame.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Observation {
