@@ -23,6 +23,23 @@ pub trait Emitter {
     fn modules(&self) -> Result<Vec<GeneratedFile>>;
     /// `params.json`: every parameter and derived value a tool needs.
     fn params_json(&self) -> Result<serde_json::Value>;
+    /// The clock inputs, for the timing constraints (default: one clock, `clk`).
+    fn clocks(&self) -> Vec<Clock> {
+        vec![Clock { port: "clk", divide: 1, what: "the core's clock" }]
+    }
+    /// Outputs that carry a clock (constrained as clocks, not as data).
+    fn clock_outputs(&self) -> Vec<&'static str> {
+        Vec::new()
+    }
+}
+
+/// A clock input of a core: its port, its period in periods of the package's `--clock-mhz`
+/// clock, and what it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clock {
+    pub port: &'static str,
+    pub divide: u32,
+    pub what: &'static str,
 }
 
 /// The header of a generated Verilog file: generator version, module, every parameter and

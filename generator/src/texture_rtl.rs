@@ -179,6 +179,19 @@ impl Emitter for TextureRtl {
         Ok(files)
     }
 
+    /// clk_full at the package's clock, clk_half at half its rate (the bilinear mode's).
+    fn clocks(&self) -> Vec<crate::emit::Clock> {
+        use crate::emit::Clock;
+        vec![
+            Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock" },
+            Clock { port: "clk_half", divide: 2, what: "the bilinear mode's clock, at half the rate" },
+        ]
+    }
+
+    fn clock_outputs(&self) -> Vec<&'static str> {
+        vec!["clk_core"]
+    }
+
     fn params_json(&self) -> Result<serde_json::Value> {
         let c = self.unit.config();
         let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();

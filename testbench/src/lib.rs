@@ -10,6 +10,7 @@ pub mod files;
 pub mod package;
 pub mod power;
 pub mod sim;
+pub mod sta;
 pub mod vectors;
 
 /// The set-up the three testbenches share (reading the vector file, the VCD dump), spliced

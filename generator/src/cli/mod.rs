@@ -21,6 +21,7 @@ mod report_shading;
 mod report_unit_energy;
 mod report_rom;
 pub mod report_synth;
+mod report_timing;
 mod table;
 pub mod texture;
 mod vectors;
@@ -108,6 +109,10 @@ pub enum ReportWhat {
     /// Liberty library, the package's testbench on the netlist, switching activity), beside
     /// the paper's Table 3.
     Power(report_power::ReportPower),
+    /// Each package's timing constraints (its SDC) checked by OpenSTA on the package mapped
+    /// onto a Liberty library: per clock the worst setup slack and its path, and what the
+    /// constraints leave unclocked or unconstrained.
+    Timing(report_timing::ReportTiming),
     /// Measure the unit energies of the adaptive renderer's energy model (the paper's
     /// pipelined CORDIC per iterations, the paper's texture units per mode and reduction)
     /// with the power flow, and write them as data (generator/data/unit_energy.json).
@@ -428,6 +433,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Report { what: ReportWhat::Synth(r) } => report_synth::report(&r),
         Command::Report { what: ReportWhat::Compare(r) } => report_compare::report(&r),
         Command::Report { what: ReportWhat::Power(r) } => report_power::report(&r),
+        Command::Report { what: ReportWhat::Timing(r) } => report_timing::report(&r),
         Command::Report { what: ReportWhat::UnitEnergy(r) } => report_unit_energy::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),

@@ -102,12 +102,22 @@ pub fn latch_techmap(lib: &Library) -> Option<String> {
 
 /// Map `pkg` onto `liberty` with Yosys under `work` (cached by sources and library).
 pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<Mapped> {
+    map_for(pkg, liberty, lib, work, None)
+}
+
+/// [`map`], or with `delay_ps` ABC's delay-driven mapping for that target (buffering,
+/// gate sizing: `abc -D`) of the whole design at once (no power groups), the netlist static
+/// timing wants; it goes to its own folder (`<name>-gates-D<ps>`).
+pub fn map_for(pkg: &Package, liberty: &Path, lib: &Library, work: &Path, delay_ps: Option<u64>) -> Result<Mapped> {
     require_tool("yosys")?;
     let spec = PowerSpec::of(pkg)?;
     let liberty = std::fs::canonicalize(liberty).with_context(|| format!("liberty file {}", liberty.display()))?;
     let mut paths = pkg.module_paths();
     paths.push(liberty.clone());
-    let dir = work.join(format!("{}-gates", pkg.name));
+    let dir = work.join(match delay_ps {
+        None => format!("{}-gates", pkg.name),
+        Some(d) => format!("{}-gates-D{d}", pkg.name),
+    });
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let dir = std::fs::canonicalize(&dir)?;
     let m = Mapped {
@@ -119,8 +129,22 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
     };
     std::fs::write(&m.cells_v, cells::models(lib)?)?;
     let files: Vec<String> = pkg.module_paths().iter().map(|p| p.display().to_string()).collect();
-    let keep = if spec.keep.is_empty() { String::new() } else { format!("setattr -mod -set keep_hierarchy 1 {}\n", spec.keep.join(" ")) };
+    // The power groups keep their modules apart through mapping; a timing netlist is mapped
+    // flat, so that ABC buffers a net across module boundaries too.
+    let keep = if spec.keep.is_empty() || delay_ps.is_some() { String::new() } else { format!("setattr -mod -set keep_hierarchy 1 {}\n", spec.keep.join(" ")) };
     let lib_s = liberty.display();
+    // The delay-driven mapping buffers and sizes against a driver and a load (`-constr`):
+    // the library's smallest buffer drives every input, each output drives four of its inputs.
+    let delay = match delay_ps {
+        None => String::new(),
+        Some(d) => {
+            let buf = smallest_buffer(lib).context("the liberty has no buffer cell (one input, output = input) for the delay-driven mapping")?;
+            let load = 4.0 * buf.inputs().map(|p| p.cap_rise.max(p.cap_fall)).fold(0.0, f64::max);
+            let constr = dir.join("abc.constr");
+            std::fs::write(&constr, format!("set_driving_cell {}\nset_load {load}\n", buf.name))?;
+            format!(" -D {d} -constr {}", constr.display())
+        }
+    };
     let latches = match latch_techmap(lib) {
         Some(t) => {
             let p = dir.join("latch_map.v");
@@ -130,7 +154,7 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
         None => String::new(),
     };
     let script = format!(
-        "read_verilog {files}\nhierarchy -check -top {top}\n{keep}synth -flatten -top {top}\ndfflibmap -liberty {lib_s}\n{latches}abc -liberty {lib_s}\nopt_clean\nsetattr -mod -unset keep_hierarchy\nflatten\nopt_clean -purge\nsetundef -zero\ntee -q -o {stat} stat -liberty {lib_s}\nwrite_json {json}\nwrite_verilog -noattr -norename -noexpr {v}\n",
+        "read_verilog {files}\nhierarchy -check -top {top}\n{keep}synth -flatten -top {top}\ndfflibmap -liberty {lib_s}\n{latches}abc -liberty {lib_s}{delay}\nopt_clean\nsetattr -mod -unset keep_hierarchy\nflatten\nopt_clean -purge\nsetundef -zero\ntee -q -o {stat} stat -liberty {lib_s}\nwrite_json {json}\nwrite_verilog -noattr -norename -noexpr -simple-lhs {v}\n",
         files = files.join(" "),
         top = pkg.top,
         stat = dir.join("stat.txt").display(),
@@ -153,6 +177,19 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
     run(Command::new("yosys").arg("-q").arg("-s").arg(&script_path), "yosys (mapping onto the liberty)", &dir.join("yosys.log"))?;
     std::fs::write(dir.join("stamp"), &stamp)?;
     Ok(Mapped { seconds: t0.elapsed().as_secs_f64(), ..m })
+}
+
+/// The library's smallest non-inverting buffer: one input, one output whose function is the
+/// input.
+pub fn smallest_buffer(lib: &Library) -> Option<&liberty::Cell> {
+    lib.cells
+        .values()
+        .filter(|c| !c.is_sequential() && c.inputs().count() == 1 && c.outputs().count() == 1)
+        .filter(|c| {
+            let i = c.inputs().next().map(|p| p.name.as_str()).unwrap_or_default();
+            c.outputs().next().and_then(|o| o.function.as_deref()).map(|f| f.trim().trim_matches(|ch| ch == '(' || ch == ')').trim() == i).unwrap_or(false)
+        })
+        .min_by(|a, b| a.area.total_cmp(&b.area))
 }
 
 /// One measured gate-level run.
