@@ -14,6 +14,21 @@ const CORE_TEMPLATE: &str = include_str!("../templates/package/core.tera");
 /// The clock frequency a package's timing constraints name when `--clock-mhz` is not given.
 pub const DEFAULT_CLOCK_MHZ: f64 = 100.0;
 
+/// What a package is written with, beside its core: the clock of its constraints, and whether
+/// its .core is a FuseSoC generator's output (only the rtl and constraints filesets, in the
+/// default target) or a standalone package's (with the testbench, lint and sim targets).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PackageOptions {
+    pub clock_mhz: f64,
+    pub generated_core: bool,
+}
+
+impl Default for PackageOptions {
+    fn default() -> PackageOptions {
+        PackageOptions { clock_mhz: DEFAULT_CLOCK_MHZ, generated_core: false }
+    }
+}
+
 /// Check `--clock-mhz`: a frequency a clock can have (above 0, at most 10 GHz).
 pub fn check_clock_mhz(mhz: f64) -> Result<()> {
     anyhow::ensure!(mhz.is_finite() && mhz > 0.0 && mhz <= 10_000.0, "invalid parameter `clock-mhz`: {mhz} is not a clock frequency in MHz (0 < f <= 10000)");
@@ -113,14 +128,14 @@ pub fn sdc(e: &dyn Emitter, modules: &[GeneratedFile], clock_mhz: f64) -> Result
     Ok(t)
 }
 
-/// Every file of a package, in a fixed order, with its timing constraints at the default
-/// clock ([`DEFAULT_CLOCK_MHZ`]).
+/// Every file of a package, in a fixed order, with the default options ([`PackageOptions`]).
 pub fn package_files(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String)]) -> Result<Vec<GeneratedFile>> {
-    package_files_at(e, tb, defines, DEFAULT_CLOCK_MHZ)
+    package_files_at(e, tb, defines, &PackageOptions::default())
 }
 
-/// [`package_files`] with the constraints at `clock_mhz`.
-pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String)], clock_mhz: f64) -> Result<Vec<GeneratedFile>> {
+/// [`package_files`] with `opts`.
+pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String)], opts: &PackageOptions) -> Result<Vec<GeneratedFile>> {
+    let clock_mhz = opts.clock_mhz;
     let name = e.name();
     let modules = e.modules()?;
     let mut params = e.params_json()?;
@@ -145,7 +160,17 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     ctx.insert("generator", crate::emit::GENERATOR);
     ctx.insert("kind", &kind);
     ctx.insert("name", name);
-    ctx.insert("version", env!("CARGO_PKG_VERSION"));
+    // The core's version names the configuration: agr's version, then `.c` and 16 hex digits
+    // of SHA-256 of the package's params.json (FuseSoC allows alphanumerics, `.`, `-` and `_`
+    // in a version, and takes a `-` for the revision's).
+    let mut params_text = serde_json::to_string_pretty(&params)?;
+    params_text.push('\n');
+    let digest = {
+        use sha2::{Digest, Sha256};
+        Sha256::digest(params_text.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect::<String>()
+    };
+    ctx.insert("version", &format!("{}.c{digest}", env!("CARGO_PKG_VERSION")));
+    ctx.insert("generated", &opts.generated_core);
     ctx.insert("what", what);
     ctx.insert("modules", &modules.iter().map(|m| m.path.as_str()).collect::<Vec<_>>());
     ctx.insert("tb", tb.0);
@@ -154,24 +179,21 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     let t = crate::emit::templates(&[("core", CORE_TEMPLATE)])?;
     let core = crate::emit::render(&t, "core", &ctx)?;
     files.push(GeneratedFile { path: format!("{name}.core"), contents: core });
-    let mut params = serde_json::to_string_pretty(&params)?;
-    params.push('\n');
-    files.push(GeneratedFile { path: "params.json".into(), contents: params });
+    files.push(GeneratedFile { path: "params.json".into(), contents: params_text });
     files.push(GeneratedFile { path: format!("tb/{}", tb.0), contents: tb.1.to_string() });
     Ok(files)
 }
 
-/// Every file of a package with the testbench its `params.json` calls for (constraints at
-/// the default clock).
+/// Every file of a package with the testbench its `params.json` calls for (default options).
 pub fn package_with_testbench(e: &dyn Emitter) -> Result<Vec<GeneratedFile>> {
-    package_with_testbench_at(e, DEFAULT_CLOCK_MHZ)
+    package_with_testbench_at(e, &PackageOptions::default())
 }
 
-/// [`package_with_testbench`] with the constraints at `clock_mhz`.
-pub fn package_with_testbench_at(e: &dyn Emitter, clock_mhz: f64) -> Result<Vec<GeneratedFile>> {
+/// [`package_with_testbench`] with `opts`.
+pub fn package_with_testbench_at(e: &dyn Emitter, opts: &PackageOptions) -> Result<Vec<GeneratedFile>> {
     let tb = testbench::sim::testbench_for(&e.params_json()?)?;
     let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    package_files_at(e, (tb.file_name, tb.source), &defines, clock_mhz)
+    package_files_at(e, (tb.file_name, tb.source), &defines, opts)
 }
 
 /// Write files into `dir`, replacing it whole.

@@ -41,10 +41,28 @@ pub struct GenerateCordic {
     /// Replace the output folder whatever it holds.
     #[arg(long)]
     pub force: bool,
+    #[command(flatten)]
+    pub package: PackageArgs,
+}
+
+/// The package's own options, beside the core's configuration.
+#[derive(Args, Debug, Clone)]
+pub struct PackageArgs {
     /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
     /// unit: clk_full; clk_half at half of it).
     #[arg(long, default_value_t = crate::package::DEFAULT_CLOCK_MHZ)]
     pub clock_mhz: f64,
+    /// Write the .core as a FuseSoC generator's output: the rtl and constraints filesets in
+    /// the default target only (`agr generate fusesoc` sets it).
+    #[arg(long, hide = true)]
+    pub fusesoc_generated: bool,
+}
+
+impl PackageArgs {
+    pub fn options(&self) -> Result<crate::package::PackageOptions> {
+        crate::package::check_clock_mhz(self.clock_mhz)?;
+        Ok(crate::package::PackageOptions { clock_mhz: self.clock_mhz, generated_core: self.fusesoc_generated })
+    }
 }
 
 /// The reserved words of Verilog-2005 (IEEE 1364-2005, Annex B) and of SystemVerilog
@@ -95,7 +113,7 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix()) } else { name };
     let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining());
     rtl.check()?;
-    write_one(&rtl, &g.out, g.force, g.clock_mhz)
+    write_one(&rtl, &g.out, g.force, &g.package)
 }
 
 #[derive(Args, Debug)]
@@ -111,17 +129,15 @@ pub struct GenerateCascade {
     /// Replace the output folder whatever it holds.
     #[arg(long)]
     pub force: bool,
-    /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
-    /// unit: clk_full; clk_half at half of it).
-    #[arg(long, default_value_t = crate::package::DEFAULT_CLOCK_MHZ)]
-    pub clock_mhz: f64,
+    #[command(flatten)]
+    pub package: PackageArgs,
 }
 
 pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.name.clone().unwrap_or_else(|| crate::cascade_rtl::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
     check_name(&name)?;
-    write_one(&crate::cascade_rtl::CascadeRtl { core, name }, &g.out, g.force, g.clock_mhz)
+    write_one(&crate::cascade_rtl::CascadeRtl { core, name }, &g.out, g.force, &g.package)
 }
 
 /// `--resolve` is a choice of the pipelined core only.
@@ -136,10 +152,10 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
 }
 
 /// Write one package into `out` (replacing it when it may: [`check_out_dir`]) and say so.
-fn write_one(e: &dyn Emitter, out: &Path, force: bool, clock_mhz: f64) -> Result<ExitCode> {
-    crate::package::check_clock_mhz(clock_mhz)?;
+fn write_one(e: &dyn Emitter, out: &Path, force: bool, package: &PackageArgs) -> Result<ExitCode> {
+    let opts = package.options()?;
     check_out_dir(out, force)?;
-    let files = crate::package::package_with_testbench_at(e, clock_mhz)?;
+    let files = crate::package::package_with_testbench_at(e, &opts)?;
     write_package(out, &files).with_context(|| format!("writing package {}", out.display()))?;
     println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
     Ok(ExitCode::SUCCESS)
@@ -195,10 +211,8 @@ pub struct GenerateVinterp {
     /// Replace the output folder whatever it holds.
     #[arg(long)]
     pub force: bool,
-    /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
-    /// unit: clk_full; clk_half at half of it).
-    #[arg(long, default_value_t = crate::package::DEFAULT_CLOCK_MHZ)]
-    pub clock_mhz: f64,
+    #[command(flatten)]
+    pub package: PackageArgs,
 }
 
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
@@ -207,7 +221,7 @@ pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset));
     check_name(&name)?;
     let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
-    write_one(&rtl, &g.out, g.force, g.clock_mhz)
+    write_one(&rtl, &g.out, g.force, &g.package)
 }
 
 #[derive(Args, Debug)]
@@ -234,10 +248,8 @@ pub struct GenerateTexture {
     /// Replace the output folder whatever it holds.
     #[arg(long)]
     pub force: bool,
-    /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
-    /// unit: clk_full; clk_half at half of it).
-    #[arg(long, default_value_t = crate::package::DEFAULT_CLOCK_MHZ)]
-    pub clock_mhz: f64,
+    #[command(flatten)]
+    pub package: PackageArgs,
 }
 
 pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
@@ -247,5 +259,5 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
     let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating };
     rtl.validate()?;
-    write_one(&rtl, &g.out, g.force, g.clock_mhz)
+    write_one(&rtl, &g.out, g.force, &g.package)
 }

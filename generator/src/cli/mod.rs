@@ -7,6 +7,7 @@ use golden::cordic::{AdderStyle, CordicParams, Preset, Rounding, ShiftRounding};
 
 mod error;
 mod eval;
+mod fusesoc;
 mod generate;
 mod info;
 pub mod interp;
@@ -173,6 +174,14 @@ pub enum GenerateWhat {
     Vinterp(generate::GenerateVinterp),
     /// One dual-bilinear texture filter package.
     Texture(generate::GenerateTexture),
+    /// Run as a FuseSoC generator: read FuseSoC's generator input (GAPI 1.0; its parameters
+    /// are this command's flags, `core: cordic|cordic2d-cascade|vinterp|texture` choosing the
+    /// subcommand) and write the package into `package/` of the current folder with a
+    /// generated core's .core (see fusesoc/agr.core).
+    Fusesoc {
+        /// The generator input file FuseSoC passes.
+        input: std::path::PathBuf,
+    },
     /// The preset packages (what hdl_out/ holds).
     All {
         /// Output folder.
@@ -444,6 +453,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Vectors { what: VectorsWhat::Cordic2dCascade(v) } => vectors::cascade(&v),
         Command::Generate { what: GenerateWhat::All { out, synth, force } } => generate::all(&out, synth, force),
         Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
+        Command::Generate { what: GenerateWhat::Fusesoc { input } } => fusesoc::run(&input),
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
         Command::Render(r) => render::run(&r),
