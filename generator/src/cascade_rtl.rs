@@ -31,6 +31,8 @@ const CORE: &str = "2D-CORDIC cascade";
 pub struct CascadeRtl {
     pub core: Cascade,
     pub name: String,
+    /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
+    pub interface: crate::axis_rtl::Interface,
 }
 
 #[derive(Serialize)]
@@ -69,6 +71,20 @@ struct AzStage {
 }
 
 impl CascadeRtl {
+    /// A package with the core's own ports.
+    pub fn new(core: Cascade, name: String) -> CascadeRtl {
+        CascadeRtl { core, name, interface: Default::default() }
+    }
+
+    /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
+    fn axis_core(&self) -> Option<(CascadeRtl, crate::axis_rtl::AxisCore)> {
+        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
+            let inner = CascadeRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+            let c = self.core.config();
+            (inner, crate::axis_rtl::AxisCore { arch: crate::cordic_rtl::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into() })
+        })
+    }
+
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
     pub fn default_name(core: &Cascade, preset: Option<Preset>) -> String {
         let c = core.config();
@@ -260,6 +276,11 @@ impl Emitter for CascadeRtl {
     }
 
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        if let Some((inner, spec)) = self.axis_core() {
+            let mut files = inner.modules()?;
+            files.push(crate::axis_rtl::wrapper(&self.name, &inner.name, &spec, CORE, &self.core.config().parameters())?);
+            return Ok(files);
+        }
         let t = templates(TEMPLATES)?;
         let params = self.core.config().parameters();
         let derived = self.derived();
@@ -300,7 +321,17 @@ impl Emitter for CascadeRtl {
         Ok(files)
     }
 
+    fn clocks(&self) -> Vec<crate::emit::Clock> {
+        match self.interface {
+            crate::axis_rtl::Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],
+            crate::axis_rtl::Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock" }],
+        }
+    }
+
     fn params_json(&self) -> Result<serde_json::Value> {
+        if let Some((inner, spec)) = self.axis_core() {
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, &spec));
+        }
         let core = &self.core;
         let c = core.config();
         Ok(json!({

@@ -106,6 +106,8 @@ pub struct CordicRtl {
     pub resolve: Resolve,
     /// The pipelined core's extra pipeline registers (none by default).
     pub pipe: Pipelining,
+    /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
+    pub interface: crate::axis_rtl::Interface,
 }
 
 /// The pipelined core's extra pipeline registers: what trades cycles of latency for a shorter
@@ -173,7 +175,29 @@ struct Stage {
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), pipe: Pipelining::default() }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), pipe: Pipelining::default(), interface: Default::default() }
+    }
+
+    /// With the ports of `interface` (`axis`: the core becomes `<name>_core` inside an
+    /// AXI4-Stream wrapper named `<name>`).
+    pub fn with_interface(self, interface: crate::axis_rtl::Interface) -> CordicRtl {
+        CordicRtl { interface, ..self }
+    }
+
+    /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
+    fn axis_core(&self) -> Option<(CordicRtl, crate::axis_rtl::AxisCore)> {
+        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
+            let inner = CordicRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+            let c = self.core.config();
+            let spec = crate::axis_rtl::AxisCore {
+                arch: self.arch,
+                a: c.angle_bits,
+                ib: self.core.iters_bits(),
+                w: c.width,
+                interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
+            };
+            (inner, spec)
+        })
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -593,6 +617,11 @@ impl Emitter for CordicRtl {
     }
 
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        if let Some((inner, spec)) = self.axis_core() {
+            let mut files = inner.modules()?;
+            files.push(crate::axis_rtl::wrapper(&self.name, &inner.name, &spec, "3D CORDIC", &self.core.config().parameters())?);
+            return Ok(files);
+        }
         let t = templates(TEMPLATES)?;
         let mut ctx = self.context();
         let params = self.core.config().parameters();
@@ -609,7 +638,17 @@ impl Emitter for CordicRtl {
         Ok(files)
     }
 
+    fn clocks(&self) -> Vec<crate::emit::Clock> {
+        match self.interface {
+            crate::axis_rtl::Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],
+            crate::axis_rtl::Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock" }],
+        }
+    }
+
     fn params_json(&self) -> Result<serde_json::Value> {
+        if let Some((inner, spec)) = self.axis_core() {
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, &spec));
+        }
         let core = &self.core;
         let c = core.config();
         let rom = core.rom();

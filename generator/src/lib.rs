@@ -2,6 +2,7 @@
 //! writing, and the command line. `main.rs` only calls [`cli::run`].
 
 pub mod accuracy;
+pub mod axis_rtl;
 pub mod cascade_rtl;
 pub mod cli;
 pub mod cordic_rtl;

@@ -83,7 +83,7 @@ pub fn preset_cascade_packages() -> Vec<crate::cascade_rtl::CascadeRtl> {
         .map(|p| {
             let core = Cascade::preset(p);
             let name = CascadeRtl::default_name(&core, Some(p));
-            CascadeRtl { core, name }
+            CascadeRtl::new(core, name)
         })
         .collect()
 }

@@ -310,10 +310,19 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             let name = format!("{}{}", rtl.name, pipe.suffix());
             out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_pipelining(pipe) }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
         }
+        if rtl.gating == Gating::None {
+            // Behind the AXI4-Stream wrapper (random valid and ready on both streams).
+            let axis = crate::axis_rtl::Interface::Axis;
+            let name = format!("{}{}", rtl.name, axis.name_suffix());
+            out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_interface(axis) }, random(200_000)), false));
+        }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
     for rtl in preset_cascade_packages() {
         let exhaustive = vec_cascade::exhaustive_count(&rtl.core) <= 1 << 26;
+        let axis = crate::axis_rtl::Interface::Axis;
+        let name = format!("{}{}", rtl.name, axis.name_suffix());
+        out.push((Job::Cascade(CascadeRtl { name, interface: axis, ..rtl.clone() }, random(200_000)), false));
         out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
     for rtl in cascade_grid()? {
@@ -356,7 +365,7 @@ pub fn cascade_grid() -> Result<Vec<CascadeRtl>> {
         let (cfg, _) = p.resolve()?;
         let core = Cascade::new(cfg)?;
         let name = CascadeRtl::default_name(&core, None);
-        out.push(CascadeRtl { core, name });
+        out.push(CascadeRtl::new(core, name));
         Ok(())
     };
     for w in [4u32, 8, 12, 16, 24, 28] {
@@ -521,11 +530,11 @@ mod tests {
                 r.check().unwrap();
             }
         }
-        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr", "cordic_paper_pipelined_fs1_rr_is2", "cordic_accurate_pipelined_ro_is2", "cordic_paper_pipelined_fs1_rr_is2_cg", "cordic_paper_iterative_rr"] {
+        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr", "cordic_paper_pipelined_fs1_rr_is2", "cordic_accurate_pipelined_ro_is2", "cordic_paper_pipelined_fs1_rr_is2_cg", "cordic_paper_iterative_rr", "cordic_paper_pipelined_axis", "cordic_accurate_iterative_redundant_axis", "cordic2d_cascade_paper_axis"] {
             assert!(names.contains(&want), "{want} is not in the matrix");
         }
         let cascades = jobs.iter().filter(|(j, _)| matches!(j, Job::Cascade(..))).count();
-        assert_eq!(cascades, 2 + cascade_grid().unwrap().len());
+        assert_eq!(cascades, 2 * 2 + cascade_grid().unwrap().len());
         // The widest and the narrowest cascade, and a one-iteration one.
         let widths: Vec<u32> = cascade_grid().unwrap().iter().map(|c| c.core.config().width).collect();
         assert!(widths.contains(&4) && widths.contains(&32));

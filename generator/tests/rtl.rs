@@ -438,3 +438,29 @@ fn shards_cover_the_matrix_and_reports_merge_into_junit() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && err.contains(&format!("{}:2:", bad.display())) && err.contains("not an agr verify report"), "{err}");
 }
+
+/// The AXI4-Stream wrappers (`--interface axis`), both CORDIC architectures and the cascade:
+/// random valid and ready on both streams (order, count, values, the streams' protocol),
+/// then every beat valid and ready (the pipelined wrappers take one beat per clock, each
+/// result the core's latency plus one after its input); Yosys maps the wrapper latch-free.
+#[test]
+fn axis_wrappers_keep_order_and_rate_under_backpressure() {
+    let w6 = ["--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "2", "--adder", "tree", "--interface", "axis", "--count", "4000"];
+    let out = verify(&[&["cordic"][..], &w6].concat(), "rtl-axis");
+    assert!(out.contains("_pipelined_") && out.contains("_iterative_") && out.contains("yosys:"), "{out}");
+    let out = verify(&[&["cordic"][..], &w6, &["--nostall", "--no-synth"]].concat(), "rtl-axis");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    let out = verify(&["cordic2d-cascade", "--width", "8", "--interface", "axis", "--count", "3000", "--no-synth"], "rtl-axis-cascade");
+    assert!(out.contains("cordic2d_cascade_w8") && out.contains("_axis"), "{out}");
+    // The package says how the streams are packed: byte-aligned fields, x lowest.
+    let dir = root().join("target/agr-tests/rtl-axis-cascade");
+    let pkg = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).find(|p| p.file_name().unwrap().to_string_lossy().ends_with("_axis")).unwrap();
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(pkg.join("pkg/params.json")).unwrap()).unwrap();
+    let l = &p["interface"];
+    let a = p["config"]["angle_bits"].as_u64().unwrap();
+    assert_eq!(l["s_axis_tdata_bits"].as_u64(), Some(2 * a.div_ceil(8) * 8), "{l}");
+    assert_eq!((l["m_axis_tdata_bits"].as_u64(), l["s_axis_tuser_bits"].as_u64()), (Some(24), Some(0)), "{l}");
+    let names: Vec<(&str, u64)> = l["m_axis_tdata"].as_array().unwrap().iter().map(|f| (f["name"].as_str().unwrap(), f["lsb"].as_u64().unwrap())).collect();
+    assert_eq!(names, vec![("x", 0), ("y", 8), ("z", 16)]);
+    assert_eq!(p["top"], pkg.file_name().unwrap().to_string_lossy().as_ref());
+}

@@ -96,6 +96,9 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         v.as_u64().with_context(|| format!("params.json: `{}` is not a number", path.join(".")))
     };
     let s = |k: &str| params.get(k).and_then(|v| v.as_str()).with_context(|| format!("params.json: no `{k}`"));
+    if params.pointer("/interface/kind").and_then(|v| v.as_str()) == Some("axis") {
+        return axis_testbench(params);
+    }
     match s("core")? {
         "cordic" => {}
         "vinterp" => {
@@ -157,6 +160,34 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
         a => bail!("unknown arch `{a}`"),
     }
     Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC.as_str(), defines, depth: DEPTH })
+}
+
+/// The testbench of an AXI4-Stream wrapper (`params.json` `interface`): the field widths
+/// from its layout, the latency of the core plus the skid register.
+fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
+    let num = |p: &str| params.pointer(p).and_then(|v| v.as_u64()).with_context(|| format!("params.json: no number at `{p}`"));
+    let top = params.get("top").and_then(|v| v.as_str()).context("params.json: no `top`")?;
+    let mut defines = vec![
+        ("AGR_DUT".to_string(), top.to_string()),
+        ("AGR_A".into(), num("/interface/s_axis_tdata/0/bits")?.to_string()),
+        ("AGR_AB".into(), (num("/interface/s_axis_tdata_bits")? / 2).to_string()),
+        ("AGR_W".into(), num("/interface/m_axis_tdata/0/bits")?.to_string()),
+        ("AGR_WB".into(), (num("/interface/m_axis_tdata_bits")? / 3).to_string()),
+        ("AGR_DEPTH".into(), DEPTH.to_string()),
+    ];
+    match num("/interface/s_axis_tuser_bits")? {
+        0 => defines.push(("AGR_NO_ITERS".into(), "1".into())),
+        ib => defines.push(("AGR_IB".into(), ib.to_string())),
+    }
+    let extra = num("/interface/extra_latency")?;
+    match params.get("arch").and_then(|v| v.as_str()) {
+        Some("iterative") => {
+            defines.push(("AGR_ITERATIVE".into(), "1".into()));
+            defines.push(("AGR_LAT".into(), extra.to_string()));
+        }
+        _ => defines.push(("AGR_LAT".into(), (num("/latency")? + extra).to_string())),
+    }
+    Ok(Testbench { file_name: "tb_axis.v", source: crate::TB_AXIS.as_str(), defines, depth: DEPTH })
 }
 
 fn testbench(pkg: &Package) -> Result<(&'static str, Vec<(String, String)>)> {

@@ -32,6 +32,11 @@ pub struct GenerateCordic {
     pub resolve: Option<Resolve>,
     #[command(flatten)]
     pub pipe: super::PipelineArgs,
+    /// Ports: `ce`, the core's own (a global clock enable; in_valid / out_valid or start /
+    /// busy / done), or `axis`, AXI4-Stream valid / ready with a skid buffer (the core inside
+    /// as `<name>_core`; default name suffix `_axis`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
+    pub interface: crate::axis_rtl::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -110,8 +115,8 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
-    let name = if g.name.is_none() { format!("{name}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix()) } else { name };
-    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining());
+    let name = if g.name.is_none() { format!("{name}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining()).with_interface(g.interface);
     rtl.check()?;
     write_one(&rtl, &g.out, g.force, &g.package)
 }
@@ -120,6 +125,9 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
 pub struct GenerateCascade {
     #[command(flatten)]
     pub cfg: super::CascadeArgs,
+    /// Ports: `ce` (the core's own) or `axis` (AXI4-Stream; see `agr generate cordic --help`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
+    pub interface: crate::axis_rtl::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -137,7 +145,8 @@ pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.name.clone().unwrap_or_else(|| crate::cascade_rtl::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
     check_name(&name)?;
-    write_one(&crate::cascade_rtl::CascadeRtl { core, name }, &g.out, g.force, &g.package)
+    let name = if g.name.is_none() { name + g.interface.name_suffix() } else { name };
+    write_one(&crate::cascade_rtl::CascadeRtl { core, name, interface: g.interface }, &g.out, g.force, &g.package)
 }
 
 /// `--resolve` is a choice of the pipelined core only.

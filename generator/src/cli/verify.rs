@@ -167,6 +167,9 @@ pub struct VerifyCordic {
     pub resolve: Option<Resolve>,
     #[command(flatten)]
     pub pipe: super::PipelineArgs,
+    /// Ports: ce | axis (see `agr generate cordic --help`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::axis_rtl::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
     pub count: u64,
@@ -185,6 +188,9 @@ pub struct VerifyCordic {
 pub struct VerifyCascade {
     #[command(flatten)]
     pub cfg: super::CascadeArgs,
+    /// Ports: ce | axis (see `agr generate cordic --help`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::axis_rtl::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
     pub count: u64,
@@ -342,8 +348,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     // --arch both: the front-end stages and the stages per iteration apply to
                     // the pipelined core, the ROM read register to both.
                     let pipe = if arch == Arch::Pipelined { v.pipe.pipelining() } else { Pipelining { rom_register: v.pipe.rom_register, ..Pipelining::default() } };
-                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe), plan), true)
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix();
+                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface), plan), true)
                 })
                 .collect();
             one(jobs)
@@ -352,7 +358,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let core = v.cfg.core()?;
             let name = crate::cascade_rtl::CascadeRtl::default_name(&core, v.cfg.plain_preset());
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
-            one(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name }, plan), true)])
+            one(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name: name + v.interface.name_suffix(), interface: v.interface }, plan), true)])
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;

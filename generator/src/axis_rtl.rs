@@ -1,0 +1,135 @@
+//! The AXI4-Stream interface of a package (`--interface axis`): a wrapper module around the
+//! core (`templates/axis/axis.v.tera`) with valid/ready on both streams and a two-entry skid
+//! buffer, so that a pipelined core keeps one vector per clock under backpressure. The core
+//! keeps its own modules under the name `<name>_core`; the wrapper is the package's top,
+//! `<name>`. The field layout of the streams is [`layout`], written into `params.json`
+//! (`interface`) for the testbench and the user.
+
+use anyhow::Result;
+use serde_json::json;
+
+use crate::cordic_rtl::Arch;
+use crate::emit::{render, templates, verilog_header, GeneratedFile, VERILOG_FOOTER};
+
+/// A package's ports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum Interface {
+    /// The core's own: a global clock enable, in_valid / out_valid or start / busy / done.
+    #[default]
+    Ce,
+    /// AXI4-Stream valid / ready on the input and the output stream, a skid buffer between.
+    Axis,
+}
+
+golden::str_enum!(Interface { Ce = "ce", Axis = "axis" });
+
+impl Interface {
+    /// The suffix of default package names (none for the clock-enable interface).
+    pub fn name_suffix(self) -> &'static str {
+        match self {
+            Interface::Ce => "",
+            Interface::Axis => "_axis",
+        }
+    }
+}
+
+const TEMPLATE: &str = include_str!("../templates/axis/axis.v.tera");
+
+/// What the wrapper needs of a core with the 3D rotation's ports (theta, phi, [iters] in; x,
+/// y, z out).
+#[derive(Clone, Debug)]
+pub struct AxisCore {
+    /// pipelined (in_valid / out_valid) or iterative (start / busy / done).
+    pub arch: Arch,
+    /// Angle bits.
+    pub a: u32,
+    /// Bits of iters (0: the core has no iters port).
+    pub ib: u32,
+    /// Output bits.
+    pub w: u32,
+    /// The core's cycles per vector (iterative), for the header.
+    pub interval: String,
+}
+
+/// Bits rounded up to whole bytes.
+pub fn bytes(bits: u32) -> u32 {
+    bits.div_ceil(8) * 8
+}
+
+/// The streams' fields: `s_axis_tdata` holds theta then phi, `m_axis_tdata` x, y, z, each
+/// sign-extended to whole bytes; `s_axis_tuser` holds iters.
+pub fn layout(c: &AxisCore) -> serde_json::Value {
+    let (ab, wb) = (bytes(c.a), bytes(c.w));
+    let field = |name: &str, lsb: u32, bits: u32| json!({"name": name, "lsb": lsb, "bits": bits, "signed": true});
+    json!({
+        "kind": "axis",
+        "s_axis_tdata_bits": 2 * ab,
+        "s_axis_tdata": [field("theta", 0, c.a), field("phi", ab, c.a)],
+        "s_axis_tuser_bits": c.ib,
+        "s_axis_tuser": if c.ib > 0 { json!([{"name": "iters", "lsb": 0, "bits": c.ib, "signed": false}]) } else { json!([]) },
+        "m_axis_tdata_bits": 3 * wb,
+        "m_axis_tdata": [field("x", 0, c.w), field("y", wb, c.w), field("z", 2 * wb, c.w)],
+        "skid_entries": 2,
+        "extra_latency": 1,
+    })
+}
+
+/// The wrapper module `outer` around the core's top `inner`; `params` are the core's, listed in
+/// the header.
+pub fn wrapper(outer: &str, inner: &str, c: &AxisCore, what: &str, params: &[(&str, String)]) -> Result<GeneratedFile> {
+    let (ab, wb) = (bytes(c.a), bytes(c.w));
+    let mut ctx = tera::Context::new();
+    ctx.insert("m", outer);
+    ctx.insert("core", inner);
+    ctx.insert("arch", c.arch.name());
+    ctx.insert("a", &c.a);
+    ctx.insert("ab", &ab);
+    ctx.insert("ib", &c.ib);
+    ctx.insert("w", &c.w);
+    ctx.insert("wb", &wb);
+    ctx.insert("sb", &(2 * ab));
+    ctx.insert("mb", &(3 * wb));
+    ctx.insert("interval", &c.interval);
+    let ext = |f: &str, bits: u32, to: u32| if to > bits { format!("{f} ({bits} bits, sign-extended to {to})") } else { format!("{f} ({bits} bits)") };
+    ctx.insert("pad_note_s", &format!("{}, {}", ext("phi", c.a, ab), ext("theta", c.a, ab)));
+    ctx.insert("pad_note_m", &format!("{}, {}, {}", ext("z", c.w, wb), ext("y", c.w, wb), ext("x", c.w, wb)));
+    let mut p: Vec<(&str, String)> = params.to_vec();
+    p.push(("interface", "axis".into()));
+    let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
+    ctx.insert("header", &verilog_header(outer, what, &p, &derived));
+    ctx.insert("footer", VERILOG_FOOTER);
+    let t = templates(&[("axis", TEMPLATE)])?;
+    let mut text = render(&t, "axis", &ctx)?;
+    text.push('\n');
+    Ok(GeneratedFile { path: format!("{outer}.v"), contents: text })
+}
+
+/// The package's params.json with the wrapper as its top: the core's, renamed, its ports the
+/// streams', the wrapper's module last, the interface's layout, the power groups under the
+/// core's instance.
+pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, c: &AxisCore) -> serde_json::Value {
+    v["name"] = json!(outer);
+    v["top"] = json!(outer);
+    v["core_top"] = json!(inner);
+    v["interface"] = layout(c);
+    let l = &v["interface"];
+    v["ports"] = json!({
+        "inputs": {"aclk": 1, "aresetn": 1, "s_axis_tvalid": 1, "s_axis_tdata": l["s_axis_tdata_bits"], "s_axis_tuser": l["s_axis_tuser_bits"], "m_axis_tready": 1},
+        "outputs": {"s_axis_tready": 1, "m_axis_tvalid": 1, "m_axis_tdata": l["m_axis_tdata_bits"]},
+    });
+    if let Some(m) = v["modules"].as_array_mut() {
+        m.push(json!(format!("{outer}.v")));
+    }
+    if let Some(groups) = v.pointer_mut("/power/groups").and_then(|g| g.as_array_mut()) {
+        for g in groups {
+            if let Some(ps) = g.get_mut("prefixes").and_then(|p| p.as_array_mut()) {
+                for p in ps {
+                    if let Some(s) = p.as_str() {
+                        *p = json!(format!("u_core.{s}"));
+                    }
+                }
+            }
+        }
+    }
+    v
+}

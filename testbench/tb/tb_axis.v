@@ -1,0 +1,199 @@
+// Self-checking testbench of agr's AXI4-Stream wrappers (`--interface axis`) of the 3D CORDIC
+// (both architectures) and of the 2D-CORDIC cascade (`define AGR_NO_ITERS).
+//
+// Vectors: as tb_cordic.v ($readmemh of +VECTORS=<path>; word 0 the count, then {theta, phi,
+// iters, x, y, z} per word, or {theta, phi, x, y, z} with AGR_NO_ITERS). The input stream
+// carries theta and phi in s_axis_tdata (each sign-extended to AB bits) and iters in
+// s_axis_tuser; every output beat must be the next vector's {x, y, z} (each sign-extended to
+// WB bits in m_axis_tdata), in order, and exactly count of them.
+// Unless +nostall, s_axis_tvalid and m_axis_tready are pseudo-random (and independent); the
+// protocol is checked on both sides: a master's TVALID stays high and its TDATA still until
+// the handshake (the testbench's own input beats obey the same rule). With +nostall (valid and
+// ready always high) the pipelined wrapper must take a beat on every clock and give the k-th
+// result AGR_LAT clocks after the k-th input (the core's latency and the skid register).
+// Ends with `PASS <n> vectors`, or `FAIL ...` and a non-zero exit ($fatal). +trace dumps a VCD.
+// Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_AB, AGR_IB, AGR_W, AGR_WB,
+// AGR_DEPTH, AGR_LAT; AGR_ITERATIVE (start/busy/done core: no full-rate check); AGR_NO_ITERS.
+`timescale 1ns / 1ps
+`default_nettype none
+module tb;
+    localparam A = `AGR_A;
+    localparam AB = `AGR_AB;
+`ifdef AGR_NO_ITERS
+    localparam IB = 0;
+`else
+    localparam IB = `AGR_IB;
+`endif
+    localparam W = `AGR_W;
+    localparam WB = `AGR_WB;
+    localparam DEPTH = `AGR_DEPTH;
+    localparam LAT = `AGR_LAT;
+    localparam VW = 2 * A + IB + 3 * W;
+
+    reg [VW-1:0] mem [0:DEPTH];
+    reg clk;
+    reg aresetn;
+    reg s_valid;
+    wire s_ready;
+    reg [2*AB-1:0] s_data;
+`ifndef AGR_NO_ITERS
+    reg [IB-1:0] s_user;
+`endif
+    wire m_valid;
+    reg m_ready;
+    wire [3*WB-1:0] m_data;
+
+`ifdef AGR_NO_ITERS
+    `AGR_DUT dut (.aclk(clk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
+                  .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+`else
+    `AGR_DUT dut (.aclk(clk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
+                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+`endif
+
+    reg [2047:0] path;
+    reg [2047:0] trace_file;
+    integer count, sent, got, errors, cycles, limit, not_ready;
+    integer tin [0:DEPTH-1];
+    reg stall;
+    reg [31:0] lfsr;
+    reg [VW-1:0] e;
+    reg [3*WB-1:0] want;
+    reg last_m_wait;
+    reg [3*WB-1:0] last_m_data;
+    reg s_ready_at_edge, m_valid_at_edge;
+    reg [3*WB-1:0] m_data_at_edge;
+
+    // @agr-common (testbench/tb/tb_common.vh)
+
+    // Sign-extend a W-bit field to WB bits, an A-bit one to AB bits.
+    function [WB-1:0] sx_w(input [W-1:0] v);
+        sx_w = {{(WB - W){v[W-1]}}, v};
+    endfunction
+    function [AB-1:0] sx_a(input [A-1:0] v);
+        sx_a = {{(AB - A){v[A-1]}}, v};
+    endfunction
+
+    // Present vector k on the input stream.
+    task present(input integer k);
+        begin
+            e = mem[k + 1];
+            s_data = {sx_a(e[VW-A-1:VW-2*A]), sx_a(e[VW-1:VW-A])};
+`ifndef AGR_NO_ITERS
+            s_user = e[3*W+IB-1:3*W];
+`endif
+        end
+    endtask
+
+    initial begin
+        clk = 1'b0;
+        aresetn = 1'b0;
+        s_valid = 1'b0;
+        m_ready = 1'b0;
+        s_data = {2*AB{1'b0}};
+`ifndef AGR_NO_ITERS
+        s_user = {IB{1'b0}};
+`endif
+        sent = 0;
+        got = 0;
+        errors = 0;
+        cycles = 0;
+        not_ready = 0;
+        last_m_wait = 1'b0;
+        lfsr = 32'h1;
+        agr_read_vectors;
+        stall = !$test$plusargs("nostall");
+        limit = 16 * (count + LAT) * (LAT + 2) + 100;
+        agr_trace;
+        repeat (3) @(posedge clk);
+        #1 aresetn = 1'b1;
+        #1;
+        if (s_ready !== 1'b1 || m_valid !== 1'b0) begin
+            $display("FAIL after reset: s_axis_tready %b (expected 1), m_axis_tvalid %b (expected 0)", s_ready, m_valid);
+            $fatal(1);
+        end
+    end
+
+    always #5 clk = ~clk;
+
+    // The falling edge looks at what the rising edge before took and gave, then sets the
+    // inputs for the next one.
+    always @(negedge clk) begin
+        if (aresetn) begin
+            cycles = cycles + 1;
+            // What the last rising edge did (the handshakes were decided before it).
+            if (sent < count && s_valid && s_ready_at_edge) begin
+                tin[sent] = cycles;
+                sent = sent + 1;
+            end
+            if (m_valid_at_edge && m_ready) begin
+                e = mem[got + 1];
+                want = {sx_w(e[W-1:0]), sx_w(e[2*W-1:W]), sx_w(e[3*W-1:2*W])};
+                if (m_data_at_edge !== want) begin
+                    errors = errors + 1;
+                    if (errors <= 10)
+                        $display("MISMATCH vector %0d: theta=%0d phi=%0d expected tdata %h got %h",
+                            got, $signed(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), want, m_data_at_edge);
+                end
+                if (!stall && cycles - tin[got] != LAT) begin
+`ifndef AGR_ITERATIVE
+                    errors = errors + 1;
+                    if (errors <= 10)
+                        $display("MISMATCH vector %0d left %0d clocks after it entered (expected %0d)", got, cycles - tin[got], LAT);
+`endif
+                end
+                got = got + 1;
+            end
+            // The protocol: a beat waiting for ready stays valid with the same data.
+            if (last_m_wait && (m_valid !== 1'b1 || m_data !== last_m_data)) begin
+                errors = errors + 1;
+                if (errors <= 10)
+                    $display("MISMATCH m_axis_tvalid fell or m_axis_tdata changed before the handshake (output %0d)", got);
+            end
+            if (got == count) begin
+                if (errors == 0) begin
+                    $display("PASS %0d vectors", count);
+                    $finish;
+                end else begin
+                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
+                    $fatal(1);
+                end
+            end
+            if (cycles > limit) begin
+                $display("FAIL timeout: %0d of %0d results after %0d cycles (%0d sent)", got, count, cycles, sent);
+                $fatal(1);
+            end
+            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            // The input: a beat that was not taken stays (valid and data); a new one is
+            // offered at random.
+            if (sent < count) begin
+                if (!s_valid || s_ready_at_edge) begin
+                    present(sent);
+                    s_valid = stall ? (lfsr[2:0] != 3'd0) : 1'b1;
+                end
+            end else begin
+                s_valid = 1'b0;
+            end
+            m_ready = stall ? (lfsr[12:10] != 3'd0 && lfsr[20:19] != 2'd0) : 1'b1;
+            // Full rate: with nothing stalled the pipelined wrapper is ready on every clock.
+`ifndef AGR_ITERATIVE
+            if (!stall && sent < count && !s_ready) begin
+                not_ready = not_ready + 1;
+                errors = errors + 1;
+                if (not_ready <= 3)
+                    $display("MISMATCH s_axis_tready low at clock %0d with the output stream ready", cycles);
+            end
+`endif
+        end
+    end
+
+    // The handshake signals as the rising edge saw them.
+    always @(posedge clk) begin
+        s_ready_at_edge <= s_ready;
+        m_valid_at_edge <= m_valid;
+        m_data_at_edge <= m_data;
+        last_m_wait <= m_valid && !m_ready && aresetn;
+        last_m_data <= m_data;
+    end
+endmodule
+`default_nettype wire
