@@ -330,10 +330,22 @@ fn render_writes_every_example_scene_and_its_report() {
         for obj in f["objects"].as_array().unwrap() {
             assert!(obj["counters"]["pixels_shaded"].as_u64().unwrap() > 0, "{}: {} drew nothing", s.display(), obj["name"]);
         }
-        for name in ["frame_0000.png", "reference_0000.png", "sheet_0000.png"] {
+        for name in ["frame_0000.png", "reference_0000.png"] {
             let img = image::open(out.join(name)).unwrap();
             assert_eq!(img.height(), 480);
         }
+        // The sheet: the three panels unchanged between a label strip and the difference's
+        // colour scale; the labels and the scale are drawn (dark pixels on the white strips).
+        let frame = image::open(out.join("frame_0000.png")).unwrap().to_rgb8();
+        let sheet = image::open(out.join("sheet_0000.png")).unwrap().to_rgb8();
+        let (w, top) = (frame.width(), generator::cli::SHEET_LABEL_PX);
+        assert_eq!((sheet.width(), sheet.height()), (3 * w, 480 + top + generator::cli::SHEET_SCALE_PX), "{s:?}");
+        assert!((0..frame.height()).step_by(7).all(|y| (0..w).step_by(5).all(|x| sheet.get_pixel(w + x, y + top) == frame.get_pixel(x, y))), "{s:?}: the approximation panel is not the frame");
+        let dark = |x0: u32, x1: u32, y0: u32, y1: u32| (y0..y1).flat_map(|y| (x0..x1).map(move |x| (x, y))).filter(|&(x, y)| sheet.get_pixel(x, y)[0] < 100).count();
+        for k in 0..3 {
+            assert!(dark(k * w, k * w + w / 2, 0, top) > 20, "{s:?}: panel {k} has no label");
+        }
+        assert!(dark(2 * w, 3 * w, 480 + top, sheet.height()) > 100, "{s:?}: no colour scale");
     }
     // Bad input: the error names the file, line and key.
     let d = scratch("render-bad");

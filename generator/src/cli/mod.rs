@@ -12,6 +12,7 @@ mod generate;
 mod info;
 pub mod interp;
 mod plot;
+pub use plot::{SHEET_LABEL_PX, SHEET_SCALE_PX};
 mod calibrate;
 mod hvp;
 mod render;

@@ -221,13 +221,44 @@ where
             (x0, x1, y0, y1) = (0.0, 1.0, 0.0, 1.0);
         }
         let padx = ((x1 - x0) * 0.05).max(0.5);
+        let (xlo, xhi) = (x0 - padx, x1 + padx);
+        let (ylo, yhi) = if p.log_y { (y0.max(1e-6) / 1.5, y1.max(1e-6) * 1.5) } else { let pady = ((y1 - y0) * 0.08).max(1e-9); (y0 - pady, y1 + pady) };
+        // Whole-number x values (cycles, iterations) get whole-number ticks only.
+        let whole = p.series.iter().flat_map(|s| s.points.iter()).all(|&(x, _)| x == x.round());
+        let x_ticks = if whole { ((xhi.floor() - xlo.ceil()) as usize + 1).clamp(2, 11) } else { 10 };
+        // Log axes: ticks at 1, 2 and 5 times the powers of ten (no minor lines, no two ticks
+        // that print alike).
+        let y_keys: Vec<f64> = if p.log_y {
+            let mut v = Vec::new();
+            let mut d = 10f64.powi(ylo.log10().floor() as i32);
+            while d <= yhi {
+                for m in [1.0, 2.0, 5.0] {
+                    if (ylo..=yhi).contains(&(m * d)) {
+                        v.push(m * d);
+                    }
+                }
+                d *= 10.0;
+            }
+            v
+        } else {
+            Vec::new()
+        };
+        let legend_at = legend_corner(p, (xlo, xhi), (ylo, yhi));
         let mut chart = ChartBuilder::on(area);
         chart.caption(&p.title, ("sans-serif", 20)).margin(12).x_label_area_size(40).y_label_area_size(60);
         let colors = [BLUE, RED, RGBColor(0, 140, 0), MAGENTA, RGBColor(0, 140, 160), BLACK];
         macro_rules! body {
             ($c:expr) => {{
                 let mut c = $c;
-                c.configure_mesh().x_desc(p.x_label.as_str()).y_desc(p.y_label.as_str()).draw().map_err(err)?;
+                c.configure_mesh()
+                    .x_desc(p.x_label.as_str())
+                    .y_desc(p.y_label.as_str())
+                    .max_light_lines(2)
+                    .x_labels(x_ticks)
+                    .x_label_formatter(&|v| if whole && *v != v.round() { String::new() } else { tick(*v) })
+                    .y_label_formatter(&|v| tick(*v))
+                    .draw()
+                    .map_err(err)?;
                 for (k, s) in p.series.iter().enumerate() {
                     let col = colors[k % colors.len()];
                     if s.markers_only {
@@ -243,16 +274,134 @@ where
                         c.draw_series(s.points.iter().map(|&(x, y)| Circle::new((x, y), 3, col.filled()))).map_err(err)?;
                     }
                 }
-                c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
+                c.configure_series_labels().position(legend_at).background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(err)?;
             }};
         }
         if p.log_y {
-            let (lo, hi) = (y0.max(1e-6) / 1.5, y1.max(1e-6) * 1.5);
-            body!(chart.build_cartesian_2d(x0 - padx..x1 + padx, (lo..hi).log_scale()).map_err(err)?);
+            body!(chart.build_cartesian_2d(xlo..xhi, (ylo..yhi).log_scale().with_key_points(y_keys)).map_err(err)?);
         } else {
-            let pady = ((y1 - y0) * 0.08).max(1e-9);
-            body!(chart.build_cartesian_2d(x0 - padx..x1 + padx, y0 - pady..y1 + pady).map_err(err)?);
+            body!(chart.build_cartesian_2d(xlo..xhi, ylo..yhi).map_err(err)?);
         }
     }
     Ok(())
+}
+
+/// A tick label: whole numbers without a fraction, others with at most three significant
+/// digits and no trailing zeros.
+fn tick(v: f64) -> String {
+    if v == v.round() && v.abs() < 1e9 {
+        return format!("{v:.0}");
+    }
+    let digits = (2 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.digits$}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+/// The corner of a panel where the legend covers the fewest data points: each corner's box
+/// (40% of the width, 8% of the height per series and 5% more) is counted, upper corners
+/// first on a tie.
+fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
+    let fy = |v: f64| if p.log_y { v.max(1e-12).log10() } else { v };
+    let (ylo, yhi) = (fy(y.0), fy(y.1));
+    let (bw, bh) = (0.4 * (x.1 - x.0), (0.08 * p.series.len() as f64 + 0.05) * (yhi - ylo));
+    let boxes = [
+        (SeriesLabelPosition::UpperRight, x.1 - bw, x.1, yhi - bh, yhi),
+        (SeriesLabelPosition::UpperLeft, x.0, x.0 + bw, yhi - bh, yhi),
+        (SeriesLabelPosition::LowerRight, x.1 - bw, x.1, ylo, ylo + bh),
+        (SeriesLabelPosition::LowerLeft, x.0, x.0 + bw, ylo, ylo + bh),
+    ];
+    // The curves between their points count too: sample each segment.
+    let mut pts = Vec::new();
+    for s in &p.series {
+        pts.extend(s.points.iter().map(|&(a, b)| (a, fy(b))));
+        if !s.markers_only {
+            for w in s.points.windows(2) {
+                for k in 1..8 {
+                    let t = k as f64 / 8.0;
+                    pts.push((w[0].0 + t * (w[1].0 - w[0].0), fy(w[0].1) + t * (fy(w[1].1) - fy(w[0].1))));
+                }
+            }
+        }
+    }
+    let covered = |b: &(SeriesLabelPosition, f64, f64, f64, f64)| pts.iter().filter(|&&(px, py)| px >= b.1 && px <= b.2 && py >= b.3 && py <= b.4).count();
+    let best = boxes.iter().min_by_key(|b| covered(b)).map(|b| b.0.clone());
+    best.unwrap_or(SeriesLabelPosition::UpperRight)
+}
+
+/// Height of the label strip over a sheet's panels and of the colour-scale strip under them.
+pub const SHEET_LABEL_PX: u32 = 18;
+pub const SHEET_SCALE_PX: u32 = 22;
+
+/// A reference / approximation / difference sheet (three panels side by side, as
+/// `golden::render::renderer::sheet` lays them out) with `labels` over the panels and, under
+/// the difference panel, the colour scale of the amplified difference: black where the frames
+/// agree, white from 255 / `gain` levels of difference up (per channel, 8-bit).
+pub fn labelled_sheet(sheet: &golden::render::Frame, labels: [&str; 3], gain: f64) -> Result<golden::render::Frame> {
+    register_font().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let (w, h) = (sheet.width, sheet.height);
+    let panel = w / 3;
+    let total = h + SHEET_LABEL_PX + SHEET_SCALE_PX;
+    let mut buf = vec![255u8; (w * total * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, total)).into_drawing_area();
+        let err = |e: plotters::drawing::DrawingAreaErrorKind<_>| anyhow::anyhow!("drawing the sheet: {e:?}");
+        root.fill(&WHITE).map_err(err)?;
+        let font = ("sans-serif", 12).into_font().color(&BLACK);
+        for (k, l) in labels.iter().enumerate() {
+            // Cut a label that does not fit its panel (about 6.5 px per character).
+            let fit = (panel as usize).saturating_sub(6) / 7;
+            let text: String = if l.chars().count() > fit { l.chars().take(fit.saturating_sub(1)).chain(std::iter::once('…')).collect() } else { l.to_string() };
+            root.draw(&Text::new(text, (k as i32 * panel as i32 + 3, 3), font.clone())).map_err(err)?;
+        }
+        // The scale: a grey ramp from 0 to 255 / gain levels over the difference panel.
+        let (x0, x1) = (2 * panel as i32 + 4, 3 * panel as i32 - 4);
+        let y0 = (SHEET_LABEL_PX + h) as i32 + 3;
+        let span = (x1 - x0).max(1);
+        for x in x0..x1 {
+            let v = (255 * (x - x0) / span) as u8;
+            root.draw(&Rectangle::new([(x, y0), (x + 1, y0 + 6)], RGBColor(v, v, v).filled())).map_err(err)?;
+        }
+        let small = ("sans-serif", 10).into_font().color(&BLACK);
+        root.draw(&Text::new("0".to_string(), (x0, y0 + 7), small.clone())).map_err(err)?;
+        let top = format!("{} levels (x{})", super::table::num(255.0 / gain, 1), super::table::given(gain));
+        let right = TextStyle::from(small).pos(Pos::new(HPos::Right, VPos::Top));
+        root.draw(&Text::new(top, (x1, y0 + 7), right)).map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    let mut rgb = Vec::with_capacity((w * total) as usize);
+    for p in buf.chunks_exact(3) {
+        rgb.push([p[0], p[1], p[2]]);
+    }
+    // The panels themselves, exactly as they were.
+    for y in 0..h {
+        for x in 0..w {
+            rgb[((y + SHEET_LABEL_PX) * w + x) as usize] = sheet.rgb[(y * w + x) as usize];
+        }
+    }
+    Ok(golden::render::Frame { width: w, height: total, rgb })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_print_whole_numbers_without_a_fraction_and_no_trailing_zeros() {
+        assert_eq!([1.0, 10.0, 2.5, 0.125, 0.5, 1234.0, 0.3333333].map(tick), ["1", "10", "2.5", "0.125", "0.5", "1234", "0.333"]);
+    }
+
+    fn curve(points: Vec<(f64, f64)>) -> Series {
+        Series { label: "c".into(), points, markers_only: false }
+    }
+
+    /// Curves that rise to the right (Fig. 5) leave the upper left corner free; falling ones
+    /// (error against cycles) the upper right; the legend goes there.
+    #[test]
+    fn the_legend_goes_to_the_emptiest_corner() {
+        let rising = Panel { title: String::new(), x_label: String::new(), y_label: String::new(), series: (1..5).map(|k| curve((0..30).map(|x| (x as f64, k as f64 * (x as f64).sqrt())).collect())).collect(), log_y: false };
+        assert!(matches!(legend_corner(&rising, (0.0, 29.0), (0.0, 22.0)), SeriesLabelPosition::UpperLeft));
+        let falling = Panel { series: vec![curve(vec![(1.0, 32.0), (2.0, 16.0), (4.0, 5.0), (6.0, 2.5)])], log_y: true, ..rising };
+        assert!(matches!(legend_corner(&falling, (0.5, 6.5), (0.4, 48.0)), SeriesLabelPosition::UpperRight | SeriesLabelPosition::LowerLeft));
+        assert!(!matches!(legend_corner(&falling, (0.5, 6.5), (0.4, 48.0)), SeriesLabelPosition::UpperLeft));
+    }
 }

@@ -115,6 +115,35 @@ fn png(frame: &golden::render::Frame, path: &std::path::Path) -> Result<()> {
     save_png(frame, path).with_context(|| format!("writing {}", path.display()))
 }
 
+/// What the objects of a frame ran, for a sheet's label: each distinct shading, CORDIC
+/// iterations and texture filter once (`phong, CORDIC 8 it., trilinear`).
+fn modes_label(objects: &[golden::renderer::ObjectReport]) -> String {
+    let mut seen: Vec<String> = Vec::new();
+    for o in objects {
+        let name = |v: serde_json::Value| v.as_str().map(str::to_string).unwrap_or_default();
+        let mut parts = vec![name(json!(o.shading))];
+        if let Some(i) = o.cordic_iters {
+            parts.push(format!("CORDIC {i} it."));
+        }
+        if let Some(f) = o.filter {
+            parts.push(name(json!(f)));
+        }
+        let l = parts.join(" ");
+        if !seen.contains(&l) {
+            seen.push(l);
+        }
+    }
+    if seen.is_empty() { "no objects".into() } else { seen.join(" / ") }
+}
+
+fn psnr_label(psnr: f64) -> String {
+    if psnr.is_finite() { format!("PSNR {psnr:.2} dB") } else { "identical".into() }
+}
+
+fn diff_label(gain: f64) -> String {
+    format!("|difference| x{}", super::table::given(gain))
+}
+
 /// A frame's PSNR against its reference as the reports give it: a number, or null with
 /// `identical_to_reference` true when the frames are equal (the PSNR is infinite).
 fn psnr_fields(psnr: Option<f64>) -> (serde_json::Value, serde_json::Value) {
@@ -177,10 +206,12 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png")))?;
             png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
-            if a.sheet {
-                png(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
-            }
             let (ea, er, saved) = r.totals();
+            if a.sheet {
+                let approx = format!("adaptive: {}, {}, {saved:.1}% energy saved", modes_label(&r.adaptive.objects), psnr_label(r.psnr_db));
+                let s = super::plot::labelled_sheet(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain)?;
+                png(&s, &a.out.join(format!("sheet_{i:04}.png")))?;
+            }
             let objects: Vec<serde_json::Value> = r
                 .decisions
                 .iter()
@@ -218,7 +249,9 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             png(&rr.frame, &a.out.join(format!("reference_{i:04}.png")))?;
             psnr = Some(r.frame.psnr(&rr.frame));
             if a.sheet {
-                png(&sheet(&rr.frame, &r.frame, a.gain), &a.out.join(format!("sheet_{i:04}.png")))?;
+                let approx = format!("{}, {}", modes_label(&r.objects), psnr_label(r.frame.psnr(&rr.frame)));
+                let s = super::plot::labelled_sheet(&sheet(&rr.frame, &r.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain)?;
+                png(&s, &a.out.join(format!("sheet_{i:04}.png")))?;
             }
         }
         let (psnr, identical) = psnr_fields(psnr);

@@ -110,7 +110,8 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
 /// timing wants; it goes to its own folder (`<name>-gates-D<ps>`).
 pub fn map_for(pkg: &Package, liberty: &Path, lib: &Library, work: &Path, delay_ps: Option<u64>) -> Result<Mapped> {
     require_tool("yosys")?;
-    let spec = PowerSpec::of(pkg)?;
+    // A timing netlist needs no power groups (and the interpolator's package has none).
+    let keep_modules = if delay_ps.is_some() { Vec::new() } else { PowerSpec::of(pkg)?.keep };
     let liberty = std::fs::canonicalize(liberty).with_context(|| format!("liberty file {}", liberty.display()))?;
     let mut paths = pkg.module_paths();
     paths.push(liberty.clone());
@@ -131,7 +132,7 @@ pub fn map_for(pkg: &Package, liberty: &Path, lib: &Library, work: &Path, delay_
     let files: Vec<String> = pkg.module_paths().iter().map(|p| p.display().to_string()).collect();
     // The power groups keep their modules apart through mapping; a timing netlist is mapped
     // flat, so that ABC buffers a net across module boundaries too.
-    let keep = if spec.keep.is_empty() || delay_ps.is_some() { String::new() } else { format!("setattr -mod -set keep_hierarchy 1 {}\n", spec.keep.join(" ")) };
+    let keep = if keep_modules.is_empty() { String::new() } else { format!("setattr -mod -set keep_hierarchy 1 {}\n", keep_modules.join(" ")) };
     let lib_s = liberty.display();
     // The delay-driven mapping buffers and sizes against a driver and a load (`-constr`):
     // the library's smallest buffer drives every input, each output drives four of its inputs.
