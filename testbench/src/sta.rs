@@ -52,9 +52,47 @@ pub struct StaReport {
     pub problems: Vec<String>,
     /// Registers more than one clock reaches (through a clock multiplexer).
     pub multi_clock_registers: u64,
+    /// Endpoints with no path because a constant drives them (a register whose input is
+    /// tied, which no constraint can time): not a gap in the constraints.
+    #[serde(default)]
+    pub constant_endpoints: Vec<String>,
 }
 
 impl StaReport {
+    /// Move the unconstrained endpoints that a constant drives (in `netlist`, the pin's
+    /// connection is a literal) out of the problems into `constant_endpoints`.
+    fn set_aside_constant_endpoints(&mut self, log: &str, netlist: &str) {
+        let mut lines = log.lines().skip_while(|l| !l.contains("agr: check_setup"));
+        let mut listed = Vec::new();
+        while let Some(l) = lines.next() {
+            if l.contains("unconstrained endpoint") {
+                for e in lines.by_ref() {
+                    let Some(name) = e.strip_prefix("  ") else { break };
+                    listed.push(name.trim().to_string());
+                }
+                break;
+            }
+        }
+        let constant = |endpoint: &str| -> bool {
+            let Some((inst, pin)) = endpoint.rsplit_once('/') else { return false };
+            // `\name  (` opens the instance in Yosys' escaped-identifier netlist.
+            let Some(at) = netlist.find(&format!("\\{inst} ")).or_else(|| netlist.find(&format!(" {inst} ("))) else { return false };
+            let block = &netlist[at..netlist[at..].find(");").map(|e| at + e).unwrap_or(netlist.len())];
+            block.lines().any(|l| {
+                let l = l.trim();
+                l.starts_with(&format!(".{pin}(")) && ["1'h0)", "1'h1)", "1'b0)", "1'b1)"].iter().any(|c| l.trim_end_matches(',').ends_with(c))
+            })
+        };
+        let (tied, open): (Vec<String>, Vec<String>) = listed.into_iter().partition(|e| constant(e));
+        if !tied.is_empty() {
+            self.problems.retain(|p| !p.contains("unconstrained endpoint"));
+            if !open.is_empty() {
+                self.problems.push(format!("{} unconstrained endpoint{}: {}", open.len(), if open.len() == 1 { "" } else { "s" }, open.join(", ")));
+            }
+            self.constant_endpoints = tied;
+        }
+    }
+
     /// The worst slack over every group.
     pub fn worst_slack_ns(&self) -> Option<f64> {
         self.groups.iter().map(|g| g.slack_ns).min_by(f64::total_cmp)
@@ -94,6 +132,8 @@ pub fn run(pkg: &Package, netlist_v: &Path, liberty: &Path, work: &Path) -> Resu
     let log = work.join(format!("{}-sta.log", pkg.name));
     let text = crate::sim::run_tool(Command::new(TOOL).arg("-no_splash").arg("-exit").arg(&script_path), "OpenSTA", &log)?;
     let mut r = parse(&text).with_context(|| format!("reading OpenSTA's report ({})", log.display()))?;
+    let netlist = std::fs::read_to_string(netlist_v).with_context(|| format!("reading {}", netlist_v.display()))?;
+    r.set_aside_constant_endpoints(&text, &netlist);
     r.tool = format!("OpenSTA {version}");
     r.liberty = liberty.display().to_string();
     r.sdc = sdc.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default();
@@ -150,7 +190,7 @@ pub fn parse(text: &str) -> Result<StaReport> {
         });
     }
     anyhow::ensure!(!clocks.is_empty(), "the constraints define no clock");
-    Ok(StaReport { tool: String::new(), liberty: String::new(), sdc: String::new(), clocks, groups, problems, multi_clock_registers: multi })
+    Ok(StaReport { tool: String::new(), liberty: String::new(), sdc: String::new(), clocks, groups, problems, multi_clock_registers: multi, constant_endpoints: Vec::new() })
 }
 
 #[cfg(test)]
@@ -171,6 +211,14 @@ mod tests {
         assert_eq!(r.multi_clock_registers, 12);
         assert!(!r.met());
         assert!(parse("Error: c.sdc, 1 unknown command\nagr: end\n").unwrap_err().to_string().contains("unknown command"));
+        // Endpoints a constant drives are set aside; the others stay a problem.
+        let mut r2 = r.clone();
+        let log2 = "agr: check_setup\nWarning: There are 2 unconstrained endpoints.\n  $auto$ff.cc:1:slice$5/D\n  $auto$ff.cc:1:slice$6/D\nagr: clocks\n";
+        let net = "  DFFPOSX1 \\$auto$ff.cc:1:slice$5  (\n    .CLK(clk),\n    .D(1'h1),\n    .Q(q)\n  );\n  DFFPOSX1 \\$auto$ff.cc:1:slice$6  (\n    .CLK(clk),\n    .D(n1),\n    .Q(q2)\n  );\n";
+        r2.problems = vec!["There are 2 unconstrained endpoints.".into()];
+        r2.set_aside_constant_endpoints(log2, net);
+        assert_eq!(r2.constant_endpoints, vec!["$auto$ff.cc:1:slice$5/D".to_string()]);
+        assert_eq!(r2.problems, vec!["1 unconstrained endpoint: $auto$ff.cc:1:slice$6/D".to_string()]);
         assert!(parse("agr: check_setup\n").is_err());
     }
 }

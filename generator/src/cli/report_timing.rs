@@ -95,8 +95,13 @@ pub fn report(r: &ReportTiming) -> Result<ExitCode> {
             for (p, s) in &rows {
                 let findings = if s.problems.is_empty() { "none".to_string() } else { s.problems.join("; ") };
                 let findings = if s.multi_clock_registers > 0 { format!("{findings} ({} registers reached by both clocks, through the clock multiplexer)", s.multi_clock_registers) } else { findings };
+                let findings = if s.constant_endpoints.is_empty() { findings } else { format!("{findings} ({} register inputs tied to a constant, untimed)", s.constant_endpoints.len()) };
                 for g in &s.groups {
-                    let group = if g.group == "**async_default**" { "asynchronous reset (recovery)".to_string() } else { g.group.clone() };
+                    let group = match g.group.as_str() {
+                        "**async_default**" => "asynchronous reset (recovery)".to_string(),
+                        "**clock_gating_default**" => "clock gating check".to_string(),
+                        other => other.to_string(),
+                    };
                     t.push2(
                         vec![
                             p.name.clone(),
