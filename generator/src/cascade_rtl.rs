@@ -321,6 +321,26 @@ impl Emitter for CascadeRtl {
         Ok(files)
     }
 
+    fn pipeline(&self) -> crate::emit::Pipeline {
+        let n = self.core.config().iterations;
+        let mut stages = vec![("in".to_string(), "the input edge: coarse rotation of the azimuth, (c0, 0) into the elevation core".to_string())];
+        for i in 0..n {
+            stages.push((format!("el {i}"), format!("elevation core, iteration {i}")));
+        }
+        for i in 0..n {
+            stages.push((format!("az {i}"), format!("azimuth core, iteration {i}; z scaled by K digit by digit beside it")));
+        }
+        if self.latency() as usize > stages.len() {
+            stages.push(("out".into(), "resolve, round, saturate".into()));
+        }
+        let mut latency = self.latency();
+        if self.interface == crate::axis_rtl::Interface::Axis {
+            stages.push(("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid)".into()));
+            latency += 1;
+        }
+        crate::emit::Pipeline { stages, repeat: None, latency: latency.to_string(), interval: "1".into() }
+    }
+
     fn clocks(&self) -> Vec<crate::emit::Clock> {
         match self.interface {
             crate::axis_rtl::Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],

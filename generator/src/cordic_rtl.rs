@@ -638,6 +638,56 @@ impl Emitter for CordicRtl {
         Ok(files)
     }
 
+    fn pipeline(&self) -> crate::emit::Pipeline {
+        let c = self.core.config();
+        let (r, n) = (c.rom_iterations, c.iterations);
+        let st = |l: String, w: String| (l, w);
+        let mut stages = Vec::new();
+        let k = self.pipe.front_steps;
+        for f in 0..self.front_stages() {
+            let (a, b) = (f * k, ((f + 1) * k).min(r));
+            stages.push(st(format!("rec {a}-{}", b - 1), format!("angle recoding, steps {a}..{}: one chain of residual adders, registered", b - 1)));
+        }
+        stages.push(st("ROM".into(), format!("the input edge: the ROM address from the recoded angles, the entry of iterations 0..{r}")));
+        if self.pipe.rom_register {
+            stages.push(st("ROM reg".into(), "the ROM's read register (block RAM)".into()));
+        }
+        let interval;
+        let mut repeat = None;
+        match self.arch {
+            Arch::Pipelined => {
+                for i in r..n {
+                    if self.split_iterations() {
+                        stages.push(st(format!("it {i}a"), format!("iteration {i}: shifts and the first adder levels")));
+                        stages.push(st(format!("it {i}b"), format!("iteration {i}: the last adder level")));
+                    } else {
+                        stages.push(st(format!("it {i}"), format!("iteration {i}: shifts, the 3D rotation's additions, the angle residuals")));
+                    }
+                }
+                stages.push(st("out".into(), "the output stage: resolve, round, saturate".into()));
+                interval = "1".to_string();
+            }
+            Arch::Iterative => {
+                repeat = Some((stages.len(), format!("iters - {r}")));
+                stages.push(st(format!("it {r}.."), "the iteration stage, reused: barrel shifters, additions, residuals; one iteration per cycle".into()));
+                stages.push(st("out".into(), "resolve, round, saturate (the next vector starts here)".into()));
+                interval = self.iterative_exprs().1;
+            }
+        }
+        let mut latency = match self.arch {
+            Arch::Pipelined => self.latency().to_string(),
+            Arch::Iterative => self.iterative_exprs().0,
+        };
+        if self.interface == crate::axis_rtl::Interface::Axis {
+            stages.push(st("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid)".into()));
+            latency = match self.arch {
+                Arch::Pipelined => (self.latency() + 1).to_string(),
+                Arch::Iterative => format!("{latency} + 1"),
+            };
+        }
+        crate::emit::Pipeline { stages, repeat, latency, interval }
+    }
+
     fn clocks(&self) -> Vec<crate::emit::Clock> {
         match self.interface {
             crate::axis_rtl::Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],

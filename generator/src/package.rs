@@ -156,6 +156,7 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     let f_list: String = modules.iter().map(|m| format!("{}\n", m.path)).collect();
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
+    files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::emit::pipeline_svg(name, &e.pipeline()) });
     let mut ctx = tera::Context::new();
     ctx.insert("generator", crate::emit::GENERATOR);
     ctx.insert("kind", &kind);

@@ -179,6 +179,18 @@ impl Emitter for TextureRtl {
         Ok(files)
     }
 
+    fn pipeline(&self) -> crate::emit::Pipeline {
+        let st = |l: &str, w: &str| (l.to_string(), w.to_string());
+        let stages = vec![
+            st("in", "input registers of both bilinear units (held while in_valid is low)"),
+            st("weights", "the four weights; equal-texel merging and the weight threshold; operand registers"),
+            st("MACs", "the four products per channel"),
+            st("sum", "the sum of the multiplying lanes, rounded half up"),
+            st("blend/out", "trilinear: the level blend; the mode multiplexer; output registers"),
+        ];
+        crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1 (2 pixels per clk_half cycle in bilinear mode)".into() }
+    }
+
     /// clk_full at the package's clock, clk_half at half its rate (the bilinear mode's).
     fn clocks(&self) -> Vec<crate::emit::Clock> {
         use crate::emit::Clock;

@@ -62,6 +62,15 @@ impl VinterpRtl {
 }
 
 impl Emitter for VinterpRtl {
+    /// The DDA issues a step each cycle the CORDIC takes one; the CORDIC's pipeline follows.
+    fn pipeline(&self) -> crate::emit::Pipeline {
+        let mut p = self.cordic().pipeline();
+        if let Some(first) = p.stages.first_mut() {
+            first.1 = format!("the DDA issues the step's theta and phi; {}", first.1);
+        }
+        p
+    }
+
     fn name(&self) -> &str {
         &self.name
     }

@@ -194,3 +194,49 @@ fn generate_writes_only_into_a_missing_or_empty_folder_or_its_own_package() {
     let hidden: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).filter(|n| n.starts_with('.')).collect();
     assert!(hidden.is_empty(), "{hidden:?}");
 }
+
+/// The pipeline picture of a package: one box per clock cycle from the input edge to the
+/// result, so as many as the latency the testbench checks (every pipelining option, behind the
+/// AXI4-Stream wrapper too), a loop on the iterative core's reused stage; well-formed SVG.
+#[test]
+fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
+    use generator::axis_rtl::Interface;
+    use generator::cordic_rtl::{Arch, CordicRtl, Pipelining};
+    use generator::emit::{pipeline_svg, Emitter};
+    let core = golden::cordic::Cordic::new(golden::cordic::CordicParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
+    let count_rects = |svg: &str| {
+        let mut r = quick_xml::Reader::from_str(svg);
+        let mut n = 0;
+        loop {
+            match r.read_event().unwrap() {
+                quick_xml::events::Event::Empty(e) | quick_xml::events::Event::Start(e) if e.name().0 == "rect" => n += 1,
+                quick_xml::events::Event::Eof => break,
+                _ => {}
+            }
+        }
+        n - 1 // the background
+    };
+    for (pipe, interface) in [
+        (Pipelining::default(), Interface::Ce),
+        (Pipelining { front_steps: 2, rom_register: true, iteration_stages: 1 }, Interface::Ce),
+        (Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2 }, Interface::Axis),
+    ] {
+        let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, "p".into()).with_pipelining(pipe).with_interface(interface);
+        let p = rtl.pipeline();
+        let lat = rtl.params_json().unwrap()["latency"].as_u64().unwrap() + (interface == Interface::Axis) as u64;
+        assert_eq!(p.stages.len() as u64, lat, "{pipe:?} {interface:?}");
+        assert_eq!(p.latency, lat.to_string());
+        assert_eq!(count_rects(&pipeline_svg("p", &p)), p.stages.len());
+    }
+    for c in generator::presets::preset_cascade_packages() {
+        assert_eq!(c.pipeline().stages.len() as u64, c.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", c.name);
+    }
+    for t in generator::presets::preset_texture_packages() {
+        assert_eq!(t.pipeline().stages.len() as u64, t.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", t.name);
+    }
+    let it = CordicRtl::new(core, Arch::Iterative, "i".into());
+    let p = it.pipeline();
+    assert!(p.repeat.is_some() && p.latency.starts_with("iters - 5 + "), "{p:?}");
+    let svg = pipeline_svg("i", &p);
+    assert!(svg.contains("runs iters - 5 times") && svg.contains("<path"), "{svg}");
+}
