@@ -150,19 +150,7 @@ module tb;
                 if (errors <= 10)
                     $display("MISMATCH m_axis_tvalid fell or m_axis_tdata changed before the handshake (output %0d)", got);
             end
-            if (got == count) begin
-                if (errors == 0) begin
-                    $display("PASS %0d vectors", count);
-                    $finish;
-                end else begin
-                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
-                    $fatal(1);
-                end
-            end
-            if (cycles > limit) begin
-                $display("FAIL timeout: %0d of %0d results after %0d cycles (%0d sent)", got, count, cycles, sent);
-                $fatal(1);
-            end
+            agr_end(got, count, errors, cycles, limit);
             lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
             // The input: a beat that was not taken stays (valid and data); a new one is
             // offered at random.

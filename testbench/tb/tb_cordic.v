@@ -193,19 +193,7 @@ module tb;
                     got = got + 1;
                 end
             end
-            if (got == count) begin
-                if (errors == 0) begin
-                    $display("PASS %0d vectors", count);
-                    $finish;
-                end else begin
-                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
-                    $fatal(1);
-                end
-            end
-            if (cycles > limit) begin
-                $display("FAIL timeout: %0d of %0d results after %0d cycles", got, count, cycles);
-                $fatal(1);
-            end
+            agr_end(got, count, errors, cycles, limit);
             lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
             ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
 `ifdef AGR_ITERATIVE

@@ -109,6 +109,25 @@ module tb;
             end
         end
     endtask
+    // The end of a run: PASS when all `count_n` results came and none mismatched, else FAIL
+    // (a non-zero exit); a run past `limit_n` cycles is a FAIL too.
+    task agr_end(input integer got_n, input integer count_n, input integer errors_n, input integer cycles_n, input integer limit_n);
+        begin
+            if (got_n == count_n) begin
+                if (errors_n == 0) begin
+                    $display("PASS %0d vectors", count_n);
+                    $finish;
+                end else begin
+                    $display("FAIL %0d mismatches in %0d vectors", errors_n, count_n);
+                    $fatal(1);
+                end
+            end
+            if (cycles_n > limit_n) begin
+                $display("FAIL timeout: %0d of %0d results after %0d cycles", got_n, count_n, cycles_n);
+                $fatal(1);
+            end
+        end
+    endtask
     // ---- end of the shared set-up
 
     initial begin
@@ -223,19 +242,7 @@ module tb;
                     got = got + 1;
                 end
             end
-            if (got == count) begin
-                if (errors == 0) begin
-                    $display("PASS %0d vectors", count);
-                    $finish;
-                end else begin
-                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
-                    $fatal(1);
-                end
-            end
-            if (cycles > limit) begin
-                $display("FAIL timeout: %0d of %0d results after %0d cycles", got, count, cycles);
-                $fatal(1);
-            end
+            agr_end(got, count, errors, cycles, limit);
             lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
             ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
 `ifdef AGR_ITERATIVE
