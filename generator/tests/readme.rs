@@ -18,8 +18,11 @@ const SMALLER: &[(&str, &str, &str)] = &[
     ("agr verify cordic --preset paper --count 100000", "--count 100000", "--count 2000"),
     // A 1/4 shard is 18.9 M vectors (minutes); 1/256 is the same sweep's 295 k.
     ("agr verify cordic --width 6 --exhaustive", "--shard 1/4", "--shard 1/256"),
-    ("agr verify vinterp --preset accurate", "--spans 300", "--spans 20"),
-    ("agr verify texture --preset lerp8", "--beats 20000", "--beats 500"),
+    // Yosys takes over two minutes on each of these two presets; the Yosys path of `agr
+    // verify` runs in tests/rtl.rs (vinterp_small_accurate_core_with_yosys,
+    // texture_smallest_widths_with_reductions_and_yosys).
+    ("agr verify vinterp --preset accurate", "--spans 300", "--spans 20 --no-synth"),
+    ("agr verify texture --preset lerp8", "--beats 20000", "--beats 500 --no-synth"),
     ("agr report texture --random-fractions", "1000000", "20000"),
     ("agr report power --package", "--vectors 200", "--vectors 4"),
 ];
