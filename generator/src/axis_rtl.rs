@@ -31,6 +31,14 @@ impl Interface {
             Interface::Axis => "_axis",
         }
     }
+
+    /// The clock of a single-clock core with these ports (`clk`, or the wrapper's `aclk`).
+    pub fn clocks(self) -> Vec<crate::emit::Clock> {
+        match self {
+            Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],
+            Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock" }],
+        }
+    }
 }
 
 const TEMPLATE: &str = include_str!("../templates/axis/axis.v.tera");

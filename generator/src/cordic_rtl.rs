@@ -689,10 +689,7 @@ impl Emitter for CordicRtl {
     }
 
     fn clocks(&self) -> Vec<crate::emit::Clock> {
-        match self.interface {
-            crate::axis_rtl::Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],
-            crate::axis_rtl::Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock" }],
-        }
+        self.interface.clocks()
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {

@@ -25,7 +25,7 @@ pub trait Emitter {
     fn params_json(&self) -> Result<serde_json::Value>;
     /// The clock inputs, for the timing constraints (default: one clock, `clk`).
     fn clocks(&self) -> Vec<Clock> {
-        vec![Clock { port: "clk", divide: 1, what: "the core's clock" }]
+        crate::axis_rtl::Interface::Ce.clocks()
     }
     /// Outputs that carry a clock (constrained as clocks, not as data).
     fn clock_outputs(&self) -> Vec<&'static str> {

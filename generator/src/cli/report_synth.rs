@@ -145,22 +145,24 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: bool, ecp5: O
     Ok(rep)
 }
 
-fn package_dirs(a: &ReportSynth) -> Result<Vec<PathBuf>> {
-    if !a.package.is_empty() {
-        return Ok(a.package.clone());
+/// The package folders a report covers: `packages` when given, else every folder of `dir`
+/// with a params.json, in name order.
+pub(crate) fn package_dirs(dir: &Path, packages: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    if !packages.is_empty() {
+        return Ok(packages.to_vec());
     }
-    let mut v: Vec<PathBuf> = std::fs::read_dir(&a.dir)
-        .with_context(|| format!("reading {}", a.dir.display()))?
+    let mut v: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.join("params.json").is_file())
         .collect();
     v.sort();
-    anyhow::ensure!(!v.is_empty(), "{}: no packages (folders with params.json)", a.dir.display());
+    anyhow::ensure!(!v.is_empty(), "{}: no packages (folders with params.json)", dir.display());
     Ok(v)
 }
 
 pub fn report(a: &ReportSynth) -> Result<ExitCode> {
-    let dirs = package_dirs(a)?;
+    let dirs = package_dirs(&a.dir, &a.package)?;
     let pnr = !a.no_pnr && sim::has_tool("nextpnr-ice40");
     let ecp5 = (!a.no_ecp5 && testbench::ecp5::nextpnr().is_some()).then_some(&a.ecp5);
     testbench::ecp5::device(&a.ecp5.ecp5_device)?;

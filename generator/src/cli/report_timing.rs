@@ -39,21 +39,6 @@ pub struct ReportTiming {
     pub format: Format,
 }
 
-/// The packages a report covers: the flags, or every package folder of `dir`.
-fn packages(r: &ReportTiming) -> Result<Vec<Package>> {
-    if !r.packages.is_empty() {
-        return r.packages.iter().map(|p| Package::open(p)).collect();
-    }
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&r.dir)
-        .with_context(|| format!("reading {}", r.dir.display()))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("params.json").is_file())
-        .collect();
-    dirs.sort();
-    anyhow::ensure!(!dirs.is_empty(), "invalid parameter `dir`: {} holds no packages", r.dir.display());
-    dirs.iter().map(|p| Package::open(p)).collect()
-}
-
 /// The fastest clock of a package's `params.json` (`timing.clock_mhz`), as ABC's delay
 /// target in ps.
 fn delay_target_ps(pkg: &Package) -> Result<u64> {
@@ -72,7 +57,7 @@ pub fn time_package(pkg: &Package, liberty: &std::path::Path, lib: &Library, bui
 pub fn report(r: &ReportTiming) -> Result<ExitCode> {
     let liberty = super::report_power::liberty(&r.liberty)?;
     let lib = Library::read(&liberty)?;
-    let pkgs = packages(r)?;
+    let pkgs = super::report_synth::package_dirs(&r.dir, &r.packages)?.iter().map(|p| Package::open(p)).collect::<Result<Vec<_>>>()?;
     let bar = super::table::progress(pkgs.len() as u64, "packages");
     let mut rows = Vec::new();
     for p in &pkgs {
