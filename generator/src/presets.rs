@@ -56,8 +56,8 @@ pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
         .collect()
 }
 
-/// Step-counter bits of the vector-interpolator presets (spans of up to 4095 steps).
-pub const VINTERP_PRESET_STEP_BITS: u32 = 12;
+/// Step-counter bits of the vector-interpolator presets.
+pub const VINTERP_PRESET_STEP_BITS: u32 = golden::interp::DEFAULT_STEP_BITS;
 
 
 /// The texture-filter presets: the paper's unit without and with the MAC reductions, and

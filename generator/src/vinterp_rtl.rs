@@ -108,7 +108,7 @@ impl Emitter for VinterpRtl {
         ctx.insert("load_t", &format!("{{ theta0{zeros} }}"));
         ctx.insert("load_p", &format!("{{ phi0[{}], phi0{zeros} }}", a - 1));
         let derived = vec![
-            ("increment bits", format!("dtheta {}, dphi {}", a + d, a + d + 1)),
+            ("increment bits", format!("dtheta {}, dphi {}", it.dtheta_bits(), it.dphi_bits())),
             ("latency", format!("{} cycles", self.latency())),
             ("polar bound", format!("{:.3e} rad", it.polar_bound())),
         ];
@@ -138,8 +138,8 @@ impl Emitter for VinterpRtl {
             "config": c,
             "derived": {
                 "iters_bits": it.cordic().iters_bits(),
-                "dtheta_bits": c.cordic.angle_bits + c.dda_frac_bits,
-                "dphi_bits": c.cordic.angle_bits + c.dda_frac_bits + 1,
+                "dtheta_bits": it.dtheta_bits(),
+                "dphi_bits": it.dphi_bits(),
                 "max_steps": it.max_steps(),
                 "polar_bound_rad": it.polar_bound(),
             },

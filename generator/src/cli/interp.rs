@@ -24,7 +24,7 @@ pub struct InterpArgs {
     #[command(flatten)]
     pub cordic: CordicArgs,
     /// S: bits of the step counter (spans of up to 2^S - 1 steps).
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = golden::interp::DEFAULT_STEP_BITS)]
     pub step_bits: u32,
     /// D: extra fraction bits of the DDA increments (default S + 2).
     #[arg(long)]
@@ -37,11 +37,7 @@ pub struct InterpArgs {
 impl InterpArgs {
     pub fn interp(&self) -> Result<(Interp, u32)> {
         let core = self.cordic.core()?;
-        let mut cfg = InterpConfig::for_cordic(core.config().clone(), self.step_bits);
-        if let Some(d) = self.dda_frac_bits {
-            cfg.dda_frac_bits = d;
-        }
-        let it = Interp::new(cfg)?;
+        let it = Interp::new(InterpConfig::with_dda(core.config().clone(), self.step_bits, self.dda_frac_bits))?;
         let iters = self.iters.unwrap_or(core.config().iterations);
         core.check_input(0, 0, iters)?;
         Ok((it, iters))

@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use golden::texture::stats::{plane_footprints, random_footprints, reduction_row, uniform_weight_cdf, PlaneView, ReductionRow, ERROR_LEVELS};
-use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, Lod, Sampler, Texture, TexturePreset, Wrap};
+use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, Lod, Sampler, Texture, TextureParams, TexturePreset, Wrap};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -44,38 +44,12 @@ pub struct TextureArgs {
 impl TextureArgs {
     /// The validated configuration.
     pub fn config(&self) -> Result<FilterConfig> {
-        let mut c = FilterConfig::preset(self.preset.unwrap_or(TexturePreset::Paper));
-        if let Some(a) = self.arith {
-            c.arith = a;
-            if a == Arith::Lerp8 && self.preset.is_none() {
-                c.weight_threshold = 0;
-                c.merge_msbs = 0;
-            }
-        }
-        if let Some(b) = self.texel_bits {
-            c.texel_bits = b;
-            c.merge_msbs = c.merge_msbs.min(b);
-        }
-        if let Some(ch) = self.channels {
-            c.channels = ch;
-        }
-        if let Some(f) = self.frac_bits {
-            let k = c.threshold();
-            c.frac_bits = f;
-            if f <= golden::texture::config::MAX_FRAC_BITS {
-                c.weight_threshold = FilterConfig::threshold_raw(k, f);
-            }
-        }
-        if let Some(k) = self.k {
-            anyhow::ensure!((0.0..=1.0).contains(&k), "invalid parameter `k`: {k} is outside [0, 1]");
-            anyhow::ensure!(c.frac_bits <= golden::texture::config::MAX_FRAC_BITS, "invalid parameter `frac-bits`: {} is outside 1..=12", c.frac_bits);
-            c.weight_threshold = FilterConfig::threshold_raw(k, c.frac_bits);
-        }
-        if let Some(n) = self.msbs {
-            c.merge_msbs = n;
-        }
-        c.validate()?;
-        Ok(c)
+        Ok(self.params().resolve()?)
+    }
+
+    /// The flags as golden's parameters.
+    pub fn params(&self) -> TextureParams {
+        TextureParams { preset: self.preset, arith: self.arith, texel_bits: self.texel_bits, channels: self.channels, frac_bits: self.frac_bits, k: self.k, msbs: self.msbs }
     }
 
     pub fn unit(&self) -> Result<FilterUnit> {

@@ -58,7 +58,20 @@ impl InterpConfig {
     pub fn for_cordic(cordic: CordicConfig, step_bits: u32) -> InterpConfig {
         InterpConfig { cordic, dda_frac_bits: step_bits + 2, step_bits }
     }
+
+    /// [`InterpConfig::for_cordic`] with D given when it is `Some` (the command line's and
+    /// the Python module's parameters).
+    pub fn with_dda(cordic: CordicConfig, step_bits: u32, dda_frac_bits: Option<u32>) -> InterpConfig {
+        let mut c = InterpConfig::for_cordic(cordic, step_bits);
+        if let Some(d) = dda_frac_bits {
+            c.dda_frac_bits = d;
+        }
+        c
+    }
 }
+
+/// S of the interpolator presets and the command line's default: spans of up to 4095 steps.
+pub const DEFAULT_STEP_BITS: u32 = 12;
 
 /// A validated interpolator.
 #[derive(Clone, Debug)]
@@ -116,8 +129,14 @@ impl Interp {
     pub fn max_steps(&self) -> u32 {
         (1u32 << self.cfg.step_bits) - 1
     }
-    /// Bits of an increment: the A-bit angle difference with D fraction bits, signed.
-    pub fn increment_bits(&self) -> u32 {
+    /// Bits of the azimuth increment, signed: the wrapped A-bit difference (in [-pi, pi))
+    /// with D fraction bits (its accumulator wraps as the angle does).
+    pub fn dtheta_bits(&self) -> u32 {
+        self.cfg.cordic.angle_bits + self.cfg.dda_frac_bits
+    }
+
+    /// Bits of the elevation increment, signed: a difference in [-pi, pi] with D fraction bits.
+    pub fn dphi_bits(&self) -> u32 {
         self.cfg.cordic.angle_bits + self.cfg.dda_frac_bits + 1
     }
 
@@ -298,6 +317,31 @@ impl Interp {
             (if num < 0 { -q } else { q }) as i64
         };
         Ok(Span { theta0: ta, phi0: a.phi, dtheta: inc(dt), dphi: inc(dp), steps })
+    }
+
+    /// Check a span against the hardware's ports: theta0 an A-bit binary angle, phi0 in
+    /// [-pi/2, pi/2], the increments signed numbers of [`Interp::dtheta_bits`] and
+    /// [`Interp::dphi_bits`] bits, steps in 1..=2^S - 1. The error names the field.
+    pub fn check_span(&self, s: &Span) -> Result<(), InputError> {
+        let a = self.cfg.cordic.angle_bits;
+        let half = 1i64 << (a - 1);
+        if !(-half..half).contains(&s.theta0) {
+            return Err(InputError::new("theta0", format!("{} is outside {}..={}", s.theta0, -half, half - 1)));
+        }
+        let pm = self.cordic.phi_max_raw();
+        if !(-pm..=pm).contains(&s.phi0) {
+            return Err(InputError::new("phi0", format!("{} is outside {}..={pm} (-pi/2..=pi/2)", s.phi0, -pm)));
+        }
+        for (name, v, ib) in [("dtheta", s.dtheta, self.dtheta_bits()), ("dphi", s.dphi, self.dphi_bits())] {
+            let lim = 1i64 << (ib - 1);
+            if !(-lim..lim).contains(&v) {
+                return Err(InputError::new(name, format!("{v} does not fit in {ib} signed bits")));
+            }
+        }
+        if s.steps == 0 || s.steps > self.max_steps() {
+            return Err(InputError::new("steps", format!("{} is outside 1..={}", s.steps, self.max_steps())));
+        }
+        Ok(())
     }
 
     /// The angles of step k of a span (raw), as the DDA produces them.

@@ -67,6 +67,66 @@ pub struct FilterConfig {
     pub merge_msbs: u32,
 }
 
+/// A texture filter's parameters as a user gives them (command line, Python): unset ones
+/// come from the preset (default `paper`). [`TextureParams::resolve`] applies them in order
+/// and validates the outcome.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct TextureParams {
+    pub preset: Option<TexturePreset>,
+    pub arith: Option<Arith>,
+    pub texel_bits: Option<u32>,
+    pub channels: Option<u32>,
+    pub frac_bits: Option<u32>,
+    /// Weight threshold k in [0, 1] (stored as round(k 2^2F)).
+    pub k: Option<f64>,
+    pub msbs: Option<u32>,
+}
+
+impl TextureParams {
+    /// The validated configuration: the preset, then `arith` (lerp8 without a preset drops
+    /// the preset's MAC reductions), the widths (a changed F keeps the real threshold k),
+    /// `k` and `msbs`.
+    pub fn resolve(&self) -> Result<FilterConfig, ConfigError> {
+        let mut c = FilterConfig::preset(self.preset.unwrap_or(TexturePreset::Paper));
+        if let Some(a) = self.arith {
+            c.arith = a;
+            if a == Arith::Lerp8 && self.preset.is_none() {
+                c.weight_threshold = 0;
+                c.merge_msbs = 0;
+            }
+        }
+        if let Some(b) = self.texel_bits {
+            c.texel_bits = b;
+            c.merge_msbs = c.merge_msbs.min(b);
+        }
+        if let Some(ch) = self.channels {
+            c.channels = ch;
+        }
+        if let Some(f) = self.frac_bits {
+            let k = c.threshold();
+            c.frac_bits = f;
+            if f <= MAX_FRAC_BITS {
+                c.weight_threshold = FilterConfig::threshold_raw(k, f);
+            }
+        }
+        if let Some(k) = self.k {
+            if !(0.0..=1.0).contains(&k) {
+                return Err(ConfigError::new("k", format!("{k} is outside [0, 1]")));
+            }
+            if !(MIN_FRAC_BITS..=MAX_FRAC_BITS).contains(&c.frac_bits) {
+                return Err(ConfigError::new("frac-bits", format!("{} is outside {MIN_FRAC_BITS}..={MAX_FRAC_BITS}", c.frac_bits)));
+            }
+            c.weight_threshold = FilterConfig::threshold_raw(k, c.frac_bits);
+        }
+        if let Some(n) = self.msbs {
+            c.merge_msbs = n;
+        }
+        c.validate()?;
+        Ok(c)
+    }
+}
+
 impl FilterConfig {
     /// The configuration of a preset.
     pub fn preset(p: TexturePreset) -> FilterConfig {

@@ -163,6 +163,32 @@ impl FilterUnit {
         MacPlan { rep, weight, active }
     }
 
+    /// Check a quad against the configuration: every used channel of every texel in
+    /// 0..=2^B - 1, unused channels 0, xf and yf in 0..2^F. The error names the field.
+    pub fn check_quad(&self, q: &Quad) -> Result<(), crate::InputError> {
+        let max = self.texel_max();
+        for (i, t) in q.texels.iter().enumerate() {
+            for (ch, &v) in t.iter().enumerate() {
+                if ch >= self.cfg.channels as usize && v != 0 {
+                    return Err(crate::InputError::new("texels", format!("texel {i} channel {ch} is {v}, but the unit has {} channels", self.cfg.channels)));
+                }
+                if v > max {
+                    return Err(crate::InputError::new("texels", format!("texel {i} channel {ch} is {v}, above {max} (B = {})", self.cfg.texel_bits)));
+                }
+            }
+        }
+        self.check_frac("xf", q.xf)?;
+        self.check_frac("yf", q.yf)
+    }
+
+    /// Check a raw F-bit fraction (xf, yf, the LOD fraction): 0..2^F.
+    pub fn check_frac(&self, name: &'static str, v: u32) -> Result<(), crate::InputError> {
+        if v >= self.one() {
+            return Err(crate::InputError::new(name, format!("{v} is outside 0..{} (F = {})", self.one(), self.cfg.frac_bits)));
+        }
+        Ok(())
+    }
+
     /// One bilinear sample, bit-exact (paper arithmetic with its reductions, or lerp8).
     pub fn bilinear(&self, q: &Quad, ctr: &mut FilterCounters) -> Texel {
         let c = self.cfg.channels as usize;

@@ -11,6 +11,6 @@ pub mod sampler;
 pub mod stats;
 
 pub use cases::Beat;
-pub use config::{Arith, FilterConfig, TexturePreset};
+pub use config::{Arith, FilterConfig, TextureParams, TexturePreset};
 pub use filter::{FilterCounters, FilterUnit, MacPlan, Quad, Texel};
 pub use sampler::{Filter, Footprint, Lod, Sampler, Texture, TextureError, Wrap};

@@ -1,0 +1,151 @@
+"""Tests of the agr_golden module (pytest): the bindings keep the golden model's meaning.
+
+Batch and one-at-a-time agree; the error bound holds against the f64 reference on the hard
+cases; configurations from keywords, dicts and packages are the same; errors are the module's
+ConfigError / InputError naming the parameter; the interpolator's vectors are the CORDIC's at
+the DDA's angles; the texture filter's batches equal its single samples and its counters count.
+The cross-check against agr's own command line is in generator/tests/python.rs."""
+
+import math
+import random
+
+import numpy as np
+import pytest
+
+import agr_golden as agr
+
+
+@pytest.fixture(params=["paper", "accurate"])
+def core(request):
+    return agr.Cordic(preset=request.param)
+
+
+def test_batch_equals_single(core):
+    r = random.Random(7)
+    half = 1 << (core.angle_bits - 1)
+    n = 500
+    t = np.array([r.randrange(-half, half) for _ in range(n)], dtype=np.int64)
+    p = np.array([r.randint(-core.phi_max, core.phi_max) for _ in range(n)], dtype=np.int64)
+    it = np.array([r.randint(core.rom_iterations, core.iterations) for _ in range(n)], dtype=np.int64)
+    out = core.eval_batch(t, p, it)
+    assert out.shape == (n, 3) and out.dtype == np.int64
+    for k in range(n):
+        assert tuple(out[k]) == core.eval(int(t[k]), int(p[k]), int(it[k]))
+    # One iteration count for all is the same as that count per vector.
+    k = core.modes[0]
+    assert (core.eval_batch(t, p, k) == core.eval_batch(t, p, np.full(n, k, dtype=np.int64))).all()
+
+
+def test_bound_holds_on_the_hard_cases(core):
+    worst = {}
+    for name, t, p, it in core.hard_cases():
+        e = core.error_ulps(core.eval(t, p, it), t, p)
+        worst[it] = max(worst.get(it, 0.0), e)
+    assert set(worst) == set(range(core.rom_iterations, core.iterations + 1))
+    for it, e in worst.items():
+        assert e <= core.bound(it)["ulps"], f"iters {it}: {e} ulps above the bound"
+
+
+def test_saturates_at_plus_minus_one(core):
+    top = (1 << (core.width - 1)) - 1
+    # The poles: z is +-1 exactly, saturated to the largest code, never wrapped.
+    assert core.eval(0, core.phi_max)[2] == top
+    assert core.eval(0, -core.phi_max)[2] == -top - 1 or core.eval(0, -core.phi_max)[2] == -top
+    assert core.eval(0, 0)[0] == top
+
+
+def test_reference_is_the_unit_vector(core):
+    x, y, z = core.reference(core.theta_to_raw(0.5), core.phi_to_raw(-0.25))
+    th, ph = core.raw_to_radians(core.theta_to_raw(0.5)), core.raw_to_radians(core.phi_to_raw(-0.25))
+    assert math.isclose(x, math.cos(ph) * math.cos(th)) and math.isclose(y, math.cos(ph) * math.sin(th)) and math.isclose(z, math.sin(ph))
+
+
+def test_configurations_agree():
+    a = agr.Cordic(preset="paper")
+    b = agr.Cordic.from_config(a.config)
+    assert a.config == b.config and a.config_hash == b.config_hash
+    c = agr.Cordic(preset="paper", rom_iterations=4)
+    assert c.rom_iterations == 4 and c.config_hash != a.config_hash
+    w = agr.Cordic(width=12)
+    assert w.width == 12 and w.bound()["faithful"]
+    assert dict(a.parameters)["width"] == "10"
+
+
+def test_errors_name_the_parameter():
+    with pytest.raises(agr.ConfigError, match="`width`"):
+        agr.Cordic(width=99)
+    with pytest.raises(agr.ConfigError, match="`adder`"):
+        agr.Cordic(preset="paper", adder="ripple")
+    with pytest.raises(agr.ConfigError, match="preset or a width"):
+        agr.Cordic()
+    c = agr.Cordic(preset="paper")
+    with pytest.raises(agr.InputError, match="`phi`"):
+        c.eval(0, c.phi_max + 1)
+    with pytest.raises(agr.InputError, match="vector 2"):
+        c.eval_batch(np.zeros(3, dtype=np.int64), np.array([0, 0, 5000], dtype=np.int64))
+    with pytest.raises(agr.InputError, match="`iters`"):
+        c.bound(99)
+    assert issubclass(agr.ConfigError, ValueError) and issubclass(agr.InputError, ValueError)
+
+
+def test_interp_vectors_are_the_cordic_at_the_dda_angles():
+    it = agr.Interp(preset="paper")
+    c = it.cordic
+    for a, b, steps in [((1, 0, 0), (0, 1, 0), 7), ((0.3, 0.3, 0.9), (0.3, 0.3, 0.9), 5), ((1, 0, 0), (-1, 0, 0), 9), ((0, 0, 1), (0.5, -0.5, 0.2), 4), ((0, 1, 0), (1, 0, 0), 1)]:
+        span = it.setup(it.to_polar(a), it.to_polar(b), steps)
+        assert span[4] == steps
+        for iters in c.modes:
+            out = it.span(span, iters)
+            assert out.shape == (steps, 3)
+            for k in range(steps):
+                assert tuple(out[k]) == c.eval(*it.step_angles(span, k), iters)
+    # Identical endpoints: no increment, every vector the same.
+    s = it.setup(it.to_polar((0.3, 0.3, 0.9)), it.to_polar((0.3, 0.3, 0.9)), 5)
+    assert s[2] == 0 and s[3] == 0
+    with pytest.raises(agr.InputError, match="`steps`"):
+        it.setup(it.to_polar((1, 0, 0)), it.to_polar((0, 1, 0)), it.max_steps + 1)
+    with pytest.raises(agr.InputError, match="`dtheta`"):
+        it.span((0, 0, 1 << it.dtheta_bits, 0, 3))
+    with pytest.raises(agr.InputError, match="`normal`"):
+        it.to_polar((float("nan"), 0, 1))
+
+
+@pytest.mark.parametrize("preset", ["paper", "paper-reduced", "lerp8"])
+def test_texture_batches_equal_single_samples(preset):
+    f = agr.TextureFilter(preset=preset)
+    r = random.Random(3)
+    n = 200
+    m, top = f.texel_max, f.one - 1
+    ta = np.array([[[r.randint(0, m) for _ in range(4)] for _ in range(4)] for _ in range(n)], dtype=np.int64)
+    tb = np.array([[[r.randint(0, m) for _ in range(4)] for _ in range(4)] for _ in range(n)], dtype=np.int64)
+    xa, ya, xb, yb, lf = (np.array([r.choice([0, top, r.randint(0, top)]) for _ in range(n)], dtype=np.int64) for _ in range(5))
+    bil = f.bilinear_batch(ta, xa, ya)
+    tri = f.trilinear_batch(ta, xa, ya, tb, xb, yb, lf)
+    assert bil.shape == (n, 4) and tri.shape == (n, 4)
+    g = agr.TextureFilter(preset=preset)
+    for k in range(n):
+        assert list(bil[k]) == g.bilinear(ta[k].tolist(), int(xa[k]), int(ya[k]))
+        assert list(tri[k]) == g.trilinear(ta[k].tolist(), int(xa[k]), int(ya[k]), tb[k].tolist(), int(xb[k]), int(yb[k]), int(lf[k]))
+    # Weight 1 on one texel returns it (xf = yf = 0 selects T0 without reductions).
+    q = [[r.randint(0, m) for _ in range(4)] for _ in range(4)]
+    if preset != "paper-reduced":
+        assert g.bilinear(q, 0, 0) == q[0]
+    cnt = g.counters
+    assert cnt["bilinear_samples"] == n + (preset != "paper-reduced") and cnt["trilinear_samples"] == n
+    assert cnt["bilinear_units"] == 3 * n + (preset != "paper-reduced")
+    g.reset_counters()
+    assert g.counters["bilinear_units"] == 0
+
+
+def test_texture_errors_name_the_field():
+    f = agr.TextureFilter(preset="paper")
+    q = [[0] * 4 for _ in range(4)]
+    with pytest.raises(agr.InputError, match="`xf`"):
+        f.bilinear(q, f.one, 0)
+    q[1][2] = f.texel_max + 1
+    with pytest.raises(agr.InputError, match="`texels`"):
+        f.bilinear(q, 0, 0)
+    with pytest.raises(agr.ConfigError, match="`k`"):
+        agr.TextureFilter(k=2.0)
+    with pytest.raises(agr.ConfigError, match="`arith`"):
+        agr.TextureFilter(arith="lerp8", msbs=3)
