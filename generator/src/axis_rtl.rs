@@ -115,16 +115,20 @@ pub fn wrapper(outer: &str, inner: &str, c: &AxisCore, what: &str, params: &[(&s
 /// The package's params.json with the wrapper as its top: the core's, renamed, its ports the
 /// streams', the wrapper's module last, the interface's layout, the power groups under the
 /// core's instance.
-pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, c: &AxisCore) -> serde_json::Value {
+pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: serde_json::Value) -> serde_json::Value {
     v["name"] = json!(outer);
     v["top"] = json!(outer);
     v["core_top"] = json!(inner);
-    v["interface"] = layout(c);
+    v["interface"] = layout;
     let l = &v["interface"];
-    v["ports"] = json!({
+    let mut ports = json!({
         "inputs": {"aclk": 1, "aresetn": 1, "s_axis_tvalid": 1, "s_axis_tdata": l["s_axis_tdata_bits"], "s_axis_tuser": l["s_axis_tuser_bits"], "m_axis_tready": 1},
         "outputs": {"s_axis_tready": 1, "m_axis_tvalid": 1, "m_axis_tdata": l["m_axis_tdata_bits"]},
     });
+    if l.get("m_axis_tlast").is_some() {
+        ports["outputs"]["m_axis_tlast"] = json!(1);
+    }
+    v["ports"] = ports;
     if let Some(m) = v["modules"].as_array_mut() {
         m.push(json!(format!("{outer}.v")));
     }
@@ -140,4 +144,106 @@ pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, c: &AxisC
         }
     }
     v
+}
+
+const VINTERP_TEMPLATE: &str = include_str!("../templates/axis/axis_vinterp.v.tera");
+
+/// What the wrapper needs of a vector interpolator (start, theta0, phi0, dtheta, dphi, steps,
+/// iters in; busy, out_valid, x, y, z out).
+#[derive(Clone, Debug)]
+pub struct AxisVinterp {
+    /// The CORDIC's architecture (pipelined or iterative), for the header.
+    pub arch: Arch,
+    /// Angle bits.
+    pub a: u32,
+    /// Bits of the increments.
+    pub dtheta_bits: u32,
+    pub dphi_bits: u32,
+    /// Bits of the step count.
+    pub s: u32,
+    /// Bits of iters.
+    pub ib: u32,
+    /// Output bits.
+    pub w: u32,
+    /// Cycles from a step's issue to its vector (bounds the spans in flight).
+    pub latency: u32,
+}
+
+impl AxisVinterp {
+    /// The input fields (name, bits, signed) in s_axis_tdata order, low first.
+    fn inputs(&self) -> [(&'static str, u32, bool); 5] {
+        [("theta0", self.a, true), ("phi0", self.a, true), ("dtheta", self.dtheta_bits, true), ("dphi", self.dphi_bits, true), ("steps", self.s, false)]
+    }
+
+    /// Each input field's lsb, and the width of s_axis_tdata.
+    fn offsets(&self) -> (Vec<u32>, u32) {
+        let mut at = 0;
+        let mut lsbs = Vec::new();
+        for (_, bits, _) in self.inputs() {
+            lsbs.push(at);
+            at += bytes(bits);
+        }
+        (lsbs, at)
+    }
+
+    /// Entries of the step-count FIFO: a power of two above the spans that can be in flight
+    /// (one per step in the core, at most `latency`, and the one being issued).
+    pub fn fifo_entries(&self) -> u32 {
+        (self.latency + 2).next_power_of_two()
+    }
+}
+
+/// The vector interpolator's streams: `s_axis_tdata` holds theta0, phi0, dtheta, dphi, steps
+/// (each in whole bytes), `s_axis_tuser` iters, `m_axis_tdata` x, y, z, `m_axis_tlast` the
+/// last vector of a span.
+pub fn vinterp_layout(c: &AxisVinterp) -> serde_json::Value {
+    let (lsbs, sb) = c.offsets();
+    let wb = bytes(c.w);
+    let field = |name: &str, lsb: u32, bits: u32, signed: bool| json!({"name": name, "lsb": lsb, "bits": bits, "signed": signed});
+    let s: Vec<_> = c.inputs().iter().zip(&lsbs).map(|((n, b, sg), &l)| field(n, l, *b, *sg)).collect();
+    json!({
+        "kind": "axis",
+        "s_axis_tdata_bits": sb,
+        "s_axis_tdata": s,
+        "s_axis_tuser_bits": c.ib,
+        "s_axis_tuser": [{"name": "iters", "lsb": 0, "bits": c.ib, "signed": false}],
+        "m_axis_tdata_bits": 3 * wb,
+        "m_axis_tdata": [field("x", 0, c.w, true), field("y", wb, c.w, true), field("z", 2 * wb, c.w, true)],
+        "m_axis_tlast": "the last vector of its span",
+        "span_fifo_entries": c.fifo_entries(),
+        "skid_entries": 2,
+        "extra_latency": 1,
+    })
+}
+
+/// The interpolator's wrapper module `outer` around its top `inner`.
+pub fn vinterp_wrapper(outer: &str, inner: &str, c: &AxisVinterp, params: &[(&str, String)]) -> Result<GeneratedFile> {
+    let (lsbs, sb) = c.offsets();
+    let wb = bytes(c.w);
+    let qd = c.fifo_entries();
+    let mut ctx = tera::Context::new();
+    ctx.insert("m", outer);
+    ctx.insert("core", inner);
+    ctx.insert("arch", c.arch.name());
+    for (k, v) in [("a", c.a), ("dtb", c.dtheta_bits), ("dpb", c.dphi_bits), ("s", c.s), ("ib", c.ib), ("w", c.w), ("wb", wb), ("sb", sb), ("mb", 3 * wb), ("qd", qd), ("qb", qd.trailing_zeros())] {
+        ctx.insert(k, &v);
+    }
+    for (k, l) in ["th_lsb", "ph_lsb", "dt_lsb", "dp_lsb", "st_lsb"].iter().zip(&lsbs) {
+        ctx.insert(*k, l);
+    }
+    let ext = |(f, bits, signed): (&str, u32, bool)| {
+        let to = bytes(bits);
+        if to > bits { format!("{f} ({bits} bits, {}-extended to {to})", if signed { "sign" } else { "zero" }) } else { format!("{f} ({bits} bits)") }
+    };
+    ctx.insert("pad_note_s", &c.inputs().iter().rev().map(|&f| ext(f)).collect::<Vec<_>>().join(", "));
+    ctx.insert("pad_note_m", &[("z", c.w, true), ("y", c.w, true), ("x", c.w, true)].map(ext).join(", "));
+    let mut p: Vec<(&str, String)> = params.to_vec();
+    p.push(("interface", "axis".into()));
+    let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", sb.to_string()), ("m_axis_tdata bits", (3 * wb).to_string()), ("span FIFO entries", qd.to_string())];
+    ctx.insert("header", &verilog_header(outer, "vector interpolator", &p, &derived));
+    ctx.insert("footer", VERILOG_FOOTER);
+    let t = templates(&[("axis_vinterp", VINTERP_TEMPLATE)])?;
+    let mut text = render(&t, "axis_vinterp", &ctx)?;
+    text.push('\n');
+    Ok(GeneratedFile { path: format!("{outer}.v"), contents: text })
 }

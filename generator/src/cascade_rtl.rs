@@ -347,7 +347,7 @@ impl Emitter for CascadeRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, &spec));
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec)));
         }
         let core = &self.core;
         let c = core.config();

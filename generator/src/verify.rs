@@ -330,6 +330,10 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(200_000) }), false));
     }
     for rtl in preset_vinterp_packages() {
+        // Behind the AXI4-Stream wrapper (a span per input beat, m_axis_tlast on its last vector).
+        let axis = crate::axis_rtl::Interface::Axis;
+        let name = format!("{}{}", rtl.name, axis.name_suffix());
+        out.push((Job::Vinterp(VinterpRtl { name, interface: axis, ..rtl.clone() }, random(500)), false));
         out.push((Job::Vinterp(rtl, random(2000)), true));
     }
     let tex = tex.to_path_buf();

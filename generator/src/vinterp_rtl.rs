@@ -17,6 +17,8 @@ pub struct VinterpRtl {
     /// The CORDIC behind the DDA.
     pub arch: Arch,
     pub name: String,
+    /// The ports: the core's own, or an AXI4-Stream wrapper (the core inside as `<name>_core`).
+    pub interface: crate::axis_rtl::Interface,
 }
 
 impl VinterpRtl {
@@ -52,6 +54,26 @@ impl VinterpRtl {
         }
     }
 
+    /// The interpolator inside the AXI4-Stream wrapper, and what the wrapper needs of it.
+    fn axis_core(&self) -> Option<(VinterpRtl, crate::axis_rtl::AxisVinterp)> {
+        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
+            let inner = VinterpRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+            let it = &self.interp;
+            let c = it.config();
+            let spec = crate::axis_rtl::AxisVinterp {
+                arch: self.arch,
+                a: c.cordic.angle_bits,
+                dtheta_bits: it.dtheta_bits(),
+                dphi_bits: it.dphi_bits(),
+                s: c.step_bits,
+                ib: it.cordic().iters_bits(),
+                w: c.cordic.width,
+                latency: self.latency(),
+            };
+            (inner, spec)
+        })
+    }
+
     fn parameters(&self) -> Vec<(&'static str, String)> {
         let c = self.interp.config();
         let mut p = c.cordic.parameters();
@@ -68,7 +90,18 @@ impl Emitter for VinterpRtl {
         if let Some(first) = p.stages.first_mut() {
             first.1 = format!("the DDA issues the step's theta and phi; {}", first.1);
         }
+        if self.interface == crate::axis_rtl::Interface::Axis {
+            p.stages.push(("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid, m_axis_tlast)".into()));
+            p.latency = match self.arch {
+                Arch::Pipelined => (self.latency() + 1).to_string(),
+                Arch::Iterative => format!("{} + 1", p.latency),
+            };
+        }
         p
+    }
+
+    fn clocks(&self) -> Vec<crate::emit::Clock> {
+        self.interface.clocks()
     }
 
     fn name(&self) -> &str {
@@ -76,6 +109,11 @@ impl Emitter for VinterpRtl {
     }
 
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
+        if let Some((inner, spec)) = self.axis_core() {
+            let mut files = inner.modules()?;
+            files.push(crate::axis_rtl::vinterp_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
+            return Ok(files);
+        }
         let mut files = self.cordic().modules()?;
         let it = &self.interp;
         let core = it.cordic();
@@ -121,6 +159,9 @@ impl Emitter for VinterpRtl {
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {
+        if let Some((inner, spec)) = self.axis_core() {
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::vinterp_layout(&spec)));
+        }
         let it = &self.interp;
         let c = it.config();
         let mut cordic = self.cordic().params_json()?;

@@ -464,3 +464,40 @@ fn axis_wrappers_keep_order_and_rate_under_backpressure() {
     assert_eq!(names, vec![("x", 0), ("y", 8), ("z", 16)]);
     assert_eq!(p["top"], pkg.file_name().unwrap().to_string_lossy().as_ref());
 }
+
+/// The vector interpolator's AXI4-Stream wrapper, both CORDIC architectures: a span per input
+/// beat, random valid and ready on both streams, every vector in order with m_axis_tlast on
+/// exactly each span's last (hard spans: one step, the longest, identical and antipodal
+/// endpoints), then every beat valid and ready; Yosys maps the wrapper latch-free; params.json
+/// gives the byte-aligned input fields and the m_axis_tlast port.
+#[test]
+fn vinterp_axis_wrapper_marks_span_ends_under_backpressure() {
+    let small = ["--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "2", "--adder", "tree", "--step-bits", "6", "--interface", "axis", "--spans", "150"];
+    let out = verify(&[&["vinterp"][..], &small].concat(), "rtl-axis-vinterp");
+    assert!(out.contains("_axis:") && out.contains("_iterative_") && out.contains("yosys:"), "{out}");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    let out = verify(&[&["vinterp"][..], &small, &["--nostall", "--no-synth"]].concat(), "rtl-axis-vinterp");
+    assert_eq!(out.matches("icarus    PASS").count(), 2, "{out}");
+    let dir = root().join("target/agr-tests/rtl-axis-vinterp");
+    let pkg = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.path()).find(|p| {
+        let n = p.file_name().unwrap().to_string_lossy().into_owned();
+        n.contains("_iterative_") && n.ends_with("_axis")
+    });
+    let pkg = pkg.expect("the iterative wrapper's build folder");
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(pkg.join("pkg/params.json")).unwrap()).unwrap();
+    let l = &p["interface"];
+    let fields: Vec<(&str, u64, u64)> = l["s_axis_tdata"].as_array().unwrap().iter().map(|f| (f["name"].as_str().unwrap(), f["lsb"].as_u64().unwrap(), f["bits"].as_u64().unwrap())).collect();
+    let names: Vec<&str> = fields.iter().map(|f| f.0).collect();
+    assert_eq!(names, ["theta0", "phi0", "dtheta", "dphi", "steps"]);
+    // Each field starts where the one before ends, rounded up to a byte.
+    let mut at = 0;
+    for &(name, lsb, bits) in &fields {
+        assert_eq!(lsb, at, "{name}: {l}");
+        at += bits.div_ceil(8) * 8;
+    }
+    assert_eq!(l["s_axis_tdata_bits"].as_u64(), Some(at), "{l}");
+    assert_eq!((fields[2].2, fields[3].2), (p["derived"]["dtheta_bits"].as_u64().unwrap(), p["derived"]["dphi_bits"].as_u64().unwrap()));
+    assert_eq!(p["ports"]["outputs"]["m_axis_tlast"], 1, "{}", p["ports"]);
+    assert!(l["span_fifo_entries"].as_u64().unwrap().is_power_of_two());
+    assert_eq!(p["top"], pkg.file_name().unwrap().to_string_lossy().as_ref());
+}

@@ -25,12 +25,13 @@ use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1, PyReadonlyArray3};
 use pyo3::create_exception;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 
-use golden::cordic::{AdderStyle, CordicConfig, CordicInput, CordicParams, Preset, Rounding, ShiftRounding};
+use golden::cordic::{CordicConfig, CordicInput, CordicParams};
 use golden::interp::{InterpConfig, Polar, Span};
-use golden::texture::{Arith, FilterCounters, FilterUnit, Quad, TextureParams, TexturePreset};
+use golden::texture::{FilterCounters, FilterUnit, Quad, TextureParams};
 
 create_exception!(agr_golden, ConfigError, PyValueError, "A configuration agr does not accept; the message names the parameter.");
 create_exception!(agr_golden, InputError, PyValueError, "An input the core does not accept; the message names the field.");
@@ -41,11 +42,6 @@ fn config_err(e: golden::ConfigError) -> PyErr {
 
 fn input_err(e: golden::InputError) -> PyErr {
     InputError::new_err(e.to_string())
-}
-
-/// A named value (`"paper"`, `"half-up"`, ...) by the command line's names.
-fn named<T: golden::StrEnum<Err = String>>(param: &str, v: Option<&str>) -> PyResult<Option<T>> {
-    v.map(|s| s.parse::<T>().map_err(|e| ConfigError::new_err(format!("invalid parameter `{param}`: {e}")))).transpose()
 }
 
 /// A Rust value as the Python value of its JSON (dicts, lists, numbers, strings).
@@ -74,37 +70,36 @@ fn package_config<T: DeserializeOwned>(dir: &Path, cores: &[&str]) -> PyResult<T
     serde_json::from_value(config.clone()).map_err(|e| ConfigError::new_err(format!("{}: `config`: {e}", path.display())))
 }
 
-/// The command line's CORDIC flags as golden's parameters.
-#[allow(clippy::too_many_arguments)]
-fn cordic_params(
-    preset: Option<&str>,
-    width: Option<u32>,
-    iterations: Option<u32>,
-    guard_bits: Option<u32>,
-    angle_bits: Option<u32>,
-    angle_guard_bits: Option<u32>,
-    rom_iterations: Option<u32>,
-    adder: Option<&str>,
-    rounding: Option<&str>,
-    shift_rounding: Option<&str>,
-    modes: Option<Vec<u32>>,
-    force_large_rom: bool,
-) -> PyResult<CordicConfig> {
-    let p = CordicParams {
-        preset: named::<Preset>("preset", preset)?,
-        width,
-        iterations,
-        guard_bits,
-        angle_bits,
-        angle_guard_bits,
-        rom_iterations,
-        adder: named::<AdderStyle>("adder", adder)?,
-        rounding: named::<Rounding>("rounding", rounding)?,
-        shift_rounding: named::<ShiftRounding>("shift-rounding", shift_rounding)?,
-        modes,
-        force_large_rom,
-    };
-    if p == CordicParams::default() {
+/// Keyword arguments as a configuration's parameters (`CordicParams`, `TextureParams`): the
+/// command line's flag names with `_` for `-`, deserialized by the parameters' own serde
+/// definition (an unknown keyword or a value of the wrong type is an error naming it).
+fn params_of<T: DeserializeOwned>(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<T> {
+    let json = py.import("json")?;
+    let mut map = serde_json::Map::new();
+    if let Some(p) = preset {
+        map.insert("preset".into(), serde_json::Value::String(p.into()));
+    }
+    for (k, v) in kwargs.into_iter().flat_map(|d| d.iter()) {
+        let key: String = k.extract()?;
+        let text: String = json.call_method1("dumps", (v,))?.extract()?;
+        let value = serde_json::from_str(&text).map_err(|e| ConfigError::new_err(format!("invalid parameter `{key}`: {e}")))?;
+        map.insert(key.replace('_', "-"), value);
+    }
+    serde_path_to_error::deserialize(serde_json::Value::Object(map)).map_err(|e| {
+        let at = e.path().to_string();
+        let mut msg = e.into_inner().to_string();
+        if msg.starts_with("unknown field") {
+            // The fields as Python spells them.
+            msg = msg.replace('-', "_");
+        }
+        ConfigError::new_err(if at == "." { format!("invalid parameters: {msg}") } else { format!("invalid parameter `{}`: {msg}", at.replace('-', "_")) })
+    })
+}
+
+/// A CORDIC configuration from `agr generate cordic`'s flags as keywords.
+fn cordic_config(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<CordicConfig> {
+    let p: CordicParams = params_of(py, preset, kwargs)?;
+    if p.preset.is_none() && p.width.is_none() {
         return Err(ConfigError::new_err("give a preset or a width (as `agr` needs --preset or --width)"));
     }
     Ok(p.resolve().map_err(config_err)?.0)
@@ -142,24 +137,13 @@ enum Iters<'py> {
 
 #[pymethods]
 impl Cordic {
+    /// `Cordic(preset=None, **flags)`: `agr generate cordic`'s configuration flags as
+    /// keywords (`width`, `iterations`, `guard_bits`, `angle_bits`, `angle_guard_bits`,
+    /// `rom_iterations`, `adder`, `rounding`, `shift_rounding`, `modes`, `force_large_rom`).
     #[new]
-    #[pyo3(signature = (preset=None, *, width=None, iterations=None, guard_bits=None, angle_bits=None, angle_guard_bits=None, rom_iterations=None, adder=None, rounding=None, shift_rounding=None, modes=None, force_large_rom=false))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        preset: Option<&str>,
-        width: Option<u32>,
-        iterations: Option<u32>,
-        guard_bits: Option<u32>,
-        angle_bits: Option<u32>,
-        angle_guard_bits: Option<u32>,
-        rom_iterations: Option<u32>,
-        adder: Option<&str>,
-        rounding: Option<&str>,
-        shift_rounding: Option<&str>,
-        modes: Option<Vec<u32>>,
-        force_large_rom: bool,
-    ) -> PyResult<Self> {
-        Cordic::from_cfg(cordic_params(preset, width, iterations, guard_bits, angle_bits, angle_guard_bits, rom_iterations, adder, rounding, shift_rounding, modes, force_large_rom)?)
+    #[pyo3(signature = (preset=None, **flags))]
+    fn new(py: Python<'_>, preset: Option<&str>, flags: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Cordic::from_cfg(cordic_config(py, preset, flags)?)
     }
 
     /// The core of a package `agr generate cordic` wrote (its params.json), or the CORDIC
@@ -365,27 +349,12 @@ impl Interp {
 
 #[pymethods]
 impl Interp {
+    /// `Interp(preset=None, step_bits=12, dda_frac_bits=None, **flags)`: the CORDIC's flags as
+    /// for `Cordic`, and the DDA's.
     #[new]
-    #[pyo3(signature = (preset=None, *, width=None, iterations=None, guard_bits=None, angle_bits=None, angle_guard_bits=None, rom_iterations=None, adder=None, rounding=None, shift_rounding=None, modes=None, force_large_rom=false, step_bits=golden::interp::DEFAULT_STEP_BITS, dda_frac_bits=None))]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        preset: Option<&str>,
-        width: Option<u32>,
-        iterations: Option<u32>,
-        guard_bits: Option<u32>,
-        angle_bits: Option<u32>,
-        angle_guard_bits: Option<u32>,
-        rom_iterations: Option<u32>,
-        adder: Option<&str>,
-        rounding: Option<&str>,
-        shift_rounding: Option<&str>,
-        modes: Option<Vec<u32>>,
-        force_large_rom: bool,
-        step_bits: u32,
-        dda_frac_bits: Option<u32>,
-    ) -> PyResult<Self> {
-        let cordic = cordic_params(preset, width, iterations, guard_bits, angle_bits, angle_guard_bits, rom_iterations, adder, rounding, shift_rounding, modes, force_large_rom)?;
-        Interp::from_cfg(InterpConfig::with_dda(cordic, step_bits, dda_frac_bits))
+    #[pyo3(signature = (preset=None, step_bits=golden::interp::DEFAULT_STEP_BITS, dda_frac_bits=None, **flags))]
+    fn new(py: Python<'_>, preset: Option<&str>, step_bits: u32, dda_frac_bits: Option<u32>, flags: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Interp::from_cfg(InterpConfig::with_dda(cordic_config(py, preset, flags)?, step_bits, dda_frac_bits))
     }
 
     /// The interpolator of a package `agr generate vinterp` wrote (its params.json).
@@ -539,10 +508,12 @@ fn texels_out(py: Python<'_>, out: Vec<[u16; 4]>) -> Bound<'_, PyArray2<i64>> {
 
 #[pymethods]
 impl TextureFilter {
+    /// `TextureFilter(preset=None, **flags)`: `agr generate texture`'s configuration flags as
+    /// keywords (`arith`, `texel_bits`, `channels`, `frac_bits`, `k`, `msbs`).
     #[new]
-    #[pyo3(signature = (preset=None, *, arith=None, texel_bits=None, channels=None, frac_bits=None, k=None, msbs=None))]
-    fn new(preset: Option<&str>, arith: Option<&str>, texel_bits: Option<u32>, channels: Option<u32>, frac_bits: Option<u32>, k: Option<f64>, msbs: Option<u32>) -> PyResult<Self> {
-        let p = TextureParams { preset: named::<TexturePreset>("preset", preset)?, arith: named::<Arith>("arith", arith)?, texel_bits, channels, frac_bits, k, msbs };
+    #[pyo3(signature = (preset=None, **flags))]
+    fn new(py: Python<'_>, preset: Option<&str>, flags: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        let p: TextureParams = params_of(py, preset, flags)?;
         TextureFilter::from_cfg(p.resolve().map_err(config_err)?)
     }
 

@@ -78,6 +78,10 @@ def test_errors_name_the_parameter():
         agr.Cordic(preset="paper", adder="ripple")
     with pytest.raises(agr.ConfigError, match="preset or a width"):
         agr.Cordic()
+    with pytest.raises(agr.ConfigError, match="unknown field `widht`, expected one of .*`guard_bits`"):
+        agr.Cordic(widht=12)
+    with pytest.raises(agr.ConfigError, match="`width`: invalid type"):
+        agr.Cordic(width="12")
     c = agr.Cordic(preset="paper")
     with pytest.raises(agr.InputError, match="`phi`"):
         c.eval(0, c.phi_max + 1)

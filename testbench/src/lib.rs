@@ -26,8 +26,11 @@ fn spliced(source: &str) -> String {
 
 /// The self-checking testbench of the CORDIC cores (both architectures).
 pub static TB_CORDIC: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_cordic.v")));
-/// The self-checking testbench of the vector interpolator.
+/// The self-checking testbench of the AXI4-Stream wrappers of the CORDIC and the cascade.
 pub static TB_AXIS: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis.v")));
+/// The self-checking testbench of the vector interpolator's AXI4-Stream wrapper.
+pub static TB_AXIS_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis_vinterp.v")));
+/// The self-checking testbench of the vector interpolator.
 pub static TB_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_vinterp.v")));
 /// The self-checking testbench of the dual bilinear texture filter.
 pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_texture.v")));
@@ -36,7 +39,7 @@ pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(||
 mod tests {
     #[test]
     fn every_testbench_holds_the_shared_set_up_once_and_no_marker() {
-        for tb in [&*super::TB_CORDIC, &*super::TB_AXIS, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
+        for tb in [&*super::TB_CORDIC, &*super::TB_AXIS, &*super::TB_AXIS_VINTERP, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
             assert_eq!(tb.matches(super::TB_COMMON).count(), 1);
             assert!(!tb.contains("@agr-common"));
             // The shared tasks are called, and their code is not repeated beside them.

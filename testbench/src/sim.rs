@@ -167,6 +167,28 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
 fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
     let num = |p: &str| params.pointer(p).and_then(|v| v.as_u64()).with_context(|| format!("params.json: no number at `{p}`"));
     let top = params.get("top").and_then(|v| v.as_str()).context("params.json: no `top`")?;
+    if params.get("core").and_then(|v| v.as_str()) == Some("vinterp") {
+        // The input fields in order: theta0, phi0, dtheta, dphi, steps.
+        let f = |k: usize, what: &str| num(&format!("/interface/s_axis_tdata/{k}/{what}"));
+        let defines = vec![
+            ("AGR_DUT".to_string(), top.to_string()),
+            ("AGR_A".into(), f(0, "bits")?.to_string()),
+            ("AGR_DTB".into(), f(2, "bits")?.to_string()),
+            ("AGR_DPB".into(), f(3, "bits")?.to_string()),
+            ("AGR_S".into(), f(4, "bits")?.to_string()),
+            ("AGR_PH_L".into(), f(1, "lsb")?.to_string()),
+            ("AGR_DT_L".into(), f(2, "lsb")?.to_string()),
+            ("AGR_DP_L".into(), f(3, "lsb")?.to_string()),
+            ("AGR_ST_L".into(), f(4, "lsb")?.to_string()),
+            ("AGR_SB".into(), num("/interface/s_axis_tdata_bits")?.to_string()),
+            ("AGR_IB".into(), num("/interface/s_axis_tuser_bits")?.to_string()),
+            ("AGR_W".into(), num("/interface/m_axis_tdata/0/bits")?.to_string()),
+            ("AGR_WB".into(), (num("/interface/m_axis_tdata_bits")? / 3).to_string()),
+            ("AGR_LAT".into(), (num("/latency")? + num("/interface/extra_latency")?).to_string()),
+            ("AGR_DEPTH".into(), DEPTH.to_string()),
+        ];
+        return Ok(Testbench { file_name: "tb_axis_vinterp.v", source: crate::TB_AXIS_VINTERP.as_str(), defines, depth: DEPTH });
+    }
     let mut defines = vec![
         ("AGR_DUT".to_string(), top.to_string()),
         ("AGR_A".into(), num("/interface/s_axis_tdata/0/bits")?.to_string()),

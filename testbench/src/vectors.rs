@@ -417,12 +417,12 @@ pub mod vinterp {
     /// The field layout.
     pub fn layout(it: &Interp) -> Layout {
         let c = &it.config().cordic;
-        let (a, d, s) = (c.angle_bits, it.config().dda_frac_bits, it.config().step_bits);
+        let (a, s) = (c.angle_bits, it.config().step_bits);
         let w = c.width;
         let f = |n: &str, b: u32| (n.to_string(), b);
         Layout {
             fields: vec![
-                f("theta0", a), f("phi0", a), f("dtheta", a + d), f("dphi", a + d + 1), f("steps", s),
+                f("theta0", a), f("phi0", a), f("dtheta", it.dtheta_bits()), f("dphi", it.dphi_bits()), f("steps", s),
                 f("iters", it.cordic().iters_bits()), f("k", s), f("x", w), f("y", w), f("z", w),
             ],
         }

@@ -211,6 +211,11 @@ pub struct GenerateVinterp {
     /// The architecture of the CORDIC behind the DDA.
     #[arg(value_parser = super::named::<Arch>(), long, default_value = "pipelined")]
     pub arch: Arch,
+    /// Ports: `ce`, the interpolator's own (start / busy, out_valid), or `axis`: AXI4-Stream,
+    /// a span per input beat, a vector per output beat with m_axis_tlast on a span's last,
+    /// a skid buffer (the interpolator inside as `<name>_core`; default name suffix `_axis`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
+    pub interface: crate::axis_rtl::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -227,9 +232,9 @@ pub struct GenerateVinterp {
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
     let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
-    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset));
+    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
     check_name(&name)?;
-    let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name };
+    let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };
     write_one(&rtl, &g.out, g.force, &g.package)
 }
 

@@ -140,6 +140,9 @@ pub struct VerifyVinterp {
     /// The CORDIC behind the DDA.
     #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
+    /// Ports: ce | axis (see `agr generate vinterp --help`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::axis_rtl::Interface,
     /// Random spans after the hard ones.
     #[arg(long, help_heading = "Vectors", default_value_t = 2000)]
     pub spans: u64,
@@ -369,8 +372,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .archs()
                 .into_iter()
                 .map(|arch| {
-                    let name = VinterpRtl::default_name(&interp, arch, preset);
-                    (Job::Vinterp(VinterpRtl { interp: interp.clone(), arch, name }, plan), true)
+                    let name = VinterpRtl::default_name(&interp, arch, preset) + v.interface.name_suffix();
+                    (Job::Vinterp(VinterpRtl { interp: interp.clone(), arch, name, interface: v.interface }, plan), true)
                 })
                 .collect();
             one(jobs)

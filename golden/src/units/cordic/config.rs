@@ -144,6 +144,7 @@ pub struct CordicParams {
     pub rounding: Option<Rounding>,
     pub shift_rounding: Option<ShiftRounding>,
     pub modes: Option<Vec<u32>>,
+    #[serde(default)]
     pub force_large_rom: bool,
 }
 
