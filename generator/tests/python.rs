@@ -4,8 +4,8 @@
 //! tests; the module against agr's own command line on the same inputs (the bindings convert
 //! nothing differently); the cocotb testbench of each core on packages agr generates (CORDIC
 //! pipelined and iterative at several widths, the interpolator, the texture unit with and
-//! without the MAC reductions); and a package whose RTL was broken on purpose fails its
-//! testbench. maturin, numpy, cocotb and pytest come from agr's tools environment
+//! without the MAC reductions, a CORDIC and an interpolator behind their AXI4-Stream
+//! wrappers); and a package whose RTL was broken on purpose fails its testbench. maturin, numpy, cocotb and pytest come from agr's tools environment
 //! (scripts/install-python, which scripts/test runs).
 
 mod common;
@@ -183,6 +183,9 @@ fn cocotb_testbench_of_each_core_passes() {
         generate(&dir, "vinterp", "py_vinterp_paper", &["--preset", "paper"]),
         generate(&dir, "texture", "py_tex_reduced", &["--preset", "paper-reduced"]),
         generate(&dir, "texture", "py_tex_lerp8_c3", &["--preset", "lerp8", "--channels", "3", "--texel-bits", "6"]),
+        // Behind the AXI4-Stream wrappers: test_axis.py.
+        generate(&dir, "cordic", "py_axis_iter", &["--preset", "paper", "--arch", "iterative", "--interface", "axis"]),
+        generate(&dir, "vinterp", "py_axis_vinterp", &["--preset", "paper", "--interface", "axis"]),
     ];
     for pkg in &packages {
         let (passed, text) = cocotb(pkg, 150);

@@ -4,7 +4,8 @@
     python3 python/cocotb_tb/run.py PACKAGE_DIR [--vectors N] [--seed S] [--build-dir DIR] [--waves]
 
 The package's params.json says which core it is (cordic, vinterp, texture) and so which
-testbench of this folder runs (test_<core>.py); its .f file lists the Verilog sources. The
+testbench of this folder runs (test_<core>.py, or test_axis.py for a CORDIC or interpolator
+behind its AXI4-Stream wrapper); its .f file lists the Verilog sources. The
 testbench checks the RTL against the agr_golden module (pip install ./python) built from the
 same params.json. Exits 0 when every cocotb test passed, 1 otherwise (2 for bad arguments)."""
 
@@ -15,6 +16,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 TESTBENCHES = {"cordic": "test_cordic", "vinterp": "test_vinterp", "texture": "test_texture"}
+# The cores whose AXI4-Stream wrapper (`--interface axis`) test_axis.py drives.
+AXIS = ("cordic", "vinterp")
 
 
 def main() -> int:
@@ -37,9 +40,12 @@ def main() -> int:
         print(f"run.py: {pj}:{e.lineno}: {e.msg}", file=sys.stderr)
         return 2
     core, top = params.get("core"), params.get("top")
-    if core not in TESTBENCHES:
-        print(f"run.py: {pj}: core `{core}` has no cocotb testbench (there are: {', '.join(TESTBENCHES)})", file=sys.stderr)
+    axis = params.get("interface", {}).get("kind") == "axis"
+    if core not in TESTBENCHES or (axis and core not in AXIS):
+        kind = f"`{core}` core behind AXI4-Stream" if axis else f"`{core}` core"
+        print(f"run.py: {pj}: a {kind} has no cocotb testbench (there are: {', '.join(TESTBENCHES)}, and {', '.join(AXIS)} behind AXI4-Stream)", file=sys.stderr)
         return 2
+    module = "test_axis" if axis else TESTBENCHES[core]
     flist = pkg / f"{params['name']}.f"
     try:
         sources = [pkg / line.strip() for line in flist.read_text().splitlines() if line.strip()]
@@ -57,7 +63,7 @@ def main() -> int:
     env = {"AGR_PACKAGE": str(pkg), "AGR_SEED": str(a.seed), "PYTHONDONTWRITEBYTECODE": "1"}
     if a.vectors is not None:
         env["AGR_VECTORS"] = str(a.vectors)
-    results = runner.test(hdl_toplevel=top, test_module=TESTBENCHES[core], test_dir=HERE, build_dir=build, extra_env=env, waves=a.waves, results_xml=str(build / "results.xml"))
+    results = runner.test(hdl_toplevel=top, test_module=module, test_dir=HERE, build_dir=build, extra_env=env, waves=a.waves, results_xml=str(build / "results.xml"))
     tests, failed = get_results(Path(results))
     print(f"run.py: {params['name']}: {tests} cocotb test(s), {failed} failed (results: {results})")
     return 0 if tests > 0 and failed == 0 else 1
