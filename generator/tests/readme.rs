@@ -15,7 +15,13 @@ use common::{root, scratch};
 
 /// Substitutions that keep a command's path but shrink its work: (command prefix, from, to).
 const SMALLER: &[(&str, &str, &str)] = &[
-    ("agr verify cordic --preset paper --count 100000", "--count 100000", "--count 2000"),
+    // Yosys on the paper presets' two ROM cores is a minute of this command; the Yosys path of
+    // `agr verify cordic` runs in tests/rtl.rs (axis_wrappers_keep_order_and_rate_under_backpressure).
+    ("agr verify cordic --preset paper --count 100000", "--count 100000", "--count 2000 --no-synth"),
+    // Every input is 8.4 M vectors (over a minute); 1/16 of the same sweep.
+    ("agr verify cordic2d-cascade --preset paper --exhaustive", "--exhaustive", "--exhaustive --shard 1/16"),
+    // Icarus simulates this core at about 450 vectors/s: 2000 instead of 20000.
+    ("agr verify cordic --preset paper --arch pipelined --interface axis", "--count 20000", "--count 2000"),
     // A 1/4 shard is 18.9 M vectors (minutes); 1/256 is the same sweep's 295 k.
     ("agr verify cordic --width 6 --exhaustive", "--shard 1/4", "--shard 1/256"),
     // Yosys takes over two minutes on each of these two presets; the Yosys path of `agr
