@@ -98,16 +98,34 @@ pub fn wrapper(outer: &str, inner: &str, c: &AxisCore, what: &str, params: &[(&s
     ctx.insert("sb", &(2 * ab));
     ctx.insert("mb", &(3 * wb));
     ctx.insert("interval", &c.interval);
-    let ext = |f: &str, bits: u32, to: u32| if to > bits { format!("{f} ({bits} bits, sign-extended to {to})") } else { format!("{f} ({bits} bits)") };
-    ctx.insert("pad_note_s", &format!("{}, {}", ext("phi", c.a, ab), ext("theta", c.a, ab)));
-    ctx.insert("pad_note_m", &format!("{}, {}, {}", ext("z", c.w, wb), ext("y", c.w, wb), ext("x", c.w, wb)));
+    ctx.insert("pad_note_s", &pad_notes(&[("phi", c.a, true), ("theta", c.a, true)]));
+    ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
+    let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
+    render_wrapper(("axis", TEMPLATE), ctx, outer, what, params, &derived)
+}
+
+/// The output fields, most significant first.
+const XYZ_MSB_FIRST: [&str; 3] = ["z", "y", "x"];
+
+/// The header's note on how stream fields (name, bits, signed), most significant first, are
+/// padded to whole bytes.
+fn pad_notes(fields: &[(&str, u32, bool)]) -> String {
+    let note = |&(f, bits, signed): &(&str, u32, bool)| {
+        let to = bytes(bits);
+        if to > bits { format!("{f} ({bits} bits, {}-extended to {to})", if signed { "sign" } else { "zero" }) } else { format!("{f} ({bits} bits)") }
+    };
+    fields.iter().map(note).collect::<Vec<_>>().join(", ")
+}
+
+/// A wrapper module from its template and context: the header lists the core's `params` and
+/// the interface, and `derived`.
+fn render_wrapper(template: (&str, &str), mut ctx: tera::Context, outer: &str, what: &str, params: &[(&str, String)], derived: &[(&str, String)]) -> Result<GeneratedFile> {
     let mut p: Vec<(&str, String)> = params.to_vec();
     p.push(("interface", "axis".into()));
-    let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
-    ctx.insert("header", &verilog_header(outer, what, &p, &derived));
+    ctx.insert("header", &verilog_header(outer, what, &p, derived));
     ctx.insert("footer", VERILOG_FOOTER);
-    let t = templates(&[("axis", TEMPLATE)])?;
-    let mut text = render(&t, "axis", &ctx)?;
+    let t = templates(&[template])?;
+    let mut text = render(&t, template.0, &ctx)?;
     text.push('\n');
     Ok(GeneratedFile { path: format!("{outer}.v"), contents: text })
 }
@@ -231,19 +249,10 @@ pub fn vinterp_wrapper(outer: &str, inner: &str, c: &AxisVinterp, params: &[(&st
     for (k, l) in ["th_lsb", "ph_lsb", "dt_lsb", "dp_lsb", "st_lsb"].iter().zip(&lsbs) {
         ctx.insert(*k, l);
     }
-    let ext = |(f, bits, signed): (&str, u32, bool)| {
-        let to = bytes(bits);
-        if to > bits { format!("{f} ({bits} bits, {}-extended to {to})", if signed { "sign" } else { "zero" }) } else { format!("{f} ({bits} bits)") }
-    };
-    ctx.insert("pad_note_s", &c.inputs().iter().rev().map(|&f| ext(f)).collect::<Vec<_>>().join(", "));
-    ctx.insert("pad_note_m", &[("z", c.w, true), ("y", c.w, true), ("x", c.w, true)].map(ext).join(", "));
-    let mut p: Vec<(&str, String)> = params.to_vec();
-    p.push(("interface", "axis".into()));
+    let mut inputs = c.inputs();
+    inputs.reverse();
+    ctx.insert("pad_note_s", &pad_notes(&inputs));
+    ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
     let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", sb.to_string()), ("m_axis_tdata bits", (3 * wb).to_string()), ("span FIFO entries", qd.to_string())];
-    ctx.insert("header", &verilog_header(outer, "vector interpolator", &p, &derived));
-    ctx.insert("footer", VERILOG_FOOTER);
-    let t = templates(&[("axis_vinterp", VINTERP_TEMPLATE)])?;
-    let mut text = render(&t, "axis_vinterp", &ctx)?;
-    text.push('\n');
-    Ok(GeneratedFile { path: format!("{outer}.v"), contents: text })
+    render_wrapper(("axis_vinterp", VINTERP_TEMPLATE), ctx, outer, "vector interpolator", params, &derived)
 }

@@ -333,12 +333,11 @@ impl Emitter for CascadeRtl {
         if self.latency() as usize > stages.len() {
             stages.push(("out".into(), "resolve, round, saturate".into()));
         }
-        let mut latency = self.latency();
+        let p = crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() };
         if self.interface == crate::axis_rtl::Interface::Axis {
-            stages.push(("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid)".into()));
-            latency += 1;
+            return p.behind_skid("m_axis_tvalid");
         }
-        crate::emit::Pipeline { stages, repeat: None, latency: latency.to_string(), interval: "1".into() }
+        p
     }
 
     fn clocks(&self) -> Vec<crate::emit::Clock> {

@@ -674,18 +674,15 @@ impl Emitter for CordicRtl {
                 interval = self.iterative_exprs().1;
             }
         }
-        let mut latency = match self.arch {
+        let latency = match self.arch {
             Arch::Pipelined => self.latency().to_string(),
             Arch::Iterative => self.iterative_exprs().0,
         };
+        let p = crate::emit::Pipeline { stages, repeat, latency, interval };
         if self.interface == crate::axis_rtl::Interface::Axis {
-            stages.push(st("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid)".into()));
-            latency = match self.arch {
-                Arch::Pipelined => (self.latency() + 1).to_string(),
-                Arch::Iterative => format!("{latency} + 1"),
-            };
+            return p.behind_skid("m_axis_tvalid");
         }
-        crate::emit::Pipeline { stages, repeat, latency, interval }
+        p
     }
 
     fn clocks(&self) -> Vec<crate::emit::Clock> {

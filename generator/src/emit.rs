@@ -127,6 +127,19 @@ pub struct Pipeline {
     pub interval: String,
 }
 
+impl Pipeline {
+    /// The same pipeline behind an AXI4-Stream wrapper: its skid buffer (driving `outputs`) as
+    /// the last stage, one cycle more of latency (a number, or a formula in iters).
+    pub fn behind_skid(mut self, outputs: &str) -> Pipeline {
+        self.stages.push(("skid".into(), format!("the AXI4-Stream skid buffer ({outputs})")));
+        self.latency = match self.latency.parse::<u32>() {
+            Ok(n) => (n + 1).to_string(),
+            Err(_) => format!("{} + 1", self.latency),
+        };
+        self
+    }
+}
+
 /// The pipeline picture: a box per clock cycle with its label, the repeated stage's loop,
 /// and a caption with the latency and the interval. Deterministic (no timestamps).
 pub fn pipeline_svg(name: &str, p: &Pipeline) -> String {

@@ -91,11 +91,7 @@ impl Emitter for VinterpRtl {
             first.1 = format!("the DDA issues the step's theta and phi; {}", first.1);
         }
         if self.interface == crate::axis_rtl::Interface::Axis {
-            p.stages.push(("skid".into(), "the AXI4-Stream skid buffer (m_axis_tvalid, m_axis_tlast)".into()));
-            p.latency = match self.arch {
-                Arch::Pipelined => (self.latency() + 1).to_string(),
-                Arch::Iterative => format!("{} + 1", p.latency),
-            };
+            return p.behind_skid("m_axis_tvalid, m_axis_tlast");
         }
         p
     }
