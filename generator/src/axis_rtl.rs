@@ -35,8 +35,8 @@ impl Interface {
     /// The clock of a single-clock core with these ports (`clk`, or the wrapper's `aclk`).
     pub fn clocks(self) -> Vec<crate::emit::Clock> {
         match self {
-            Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock" }],
-            Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock" }],
+            Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock", mux: None }],
+            Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock", mux: None }],
         }
     }
 }
@@ -145,6 +145,9 @@ pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: s
     });
     if l.get("m_axis_tlast").is_some() {
         ports["outputs"]["m_axis_tlast"] = json!(1);
+    }
+    if let Some(b) = l.get("m_axis_tuser_bits") {
+        ports["outputs"]["m_axis_tuser"] = b.clone();
     }
     v["ports"] = ports;
     if let Some(m) = v["modules"].as_array_mut() {
@@ -255,4 +258,125 @@ pub fn vinterp_wrapper(outer: &str, inner: &str, c: &AxisVinterp, params: &[(&st
     ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
     let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", sb.to_string()), ("m_axis_tdata bits", (3 * wb).to_string()), ("span FIFO entries", qd.to_string())];
     render_wrapper(("axis_vinterp", VINTERP_TEMPLATE), ctx, outer, "vector interpolator", params, &derived)
+}
+
+const TEXTURE_TEMPLATE: &str = include_str!("../templates/axis/axis_texture.v.tera");
+const FIFO_TEMPLATE: &str = include_str!("../templates/axis/afifo.v.tera");
+
+/// What the wrapper needs of a dual bilinear texture filter (its `dual.v.tera` ports).
+#[derive(Clone, Debug)]
+pub struct AxisTexture {
+    /// Bits of a texel channel, channels, bits of a fraction.
+    pub b: u32,
+    pub c: u32,
+    pub f: u32,
+    /// Bits of a tag.
+    pub tw: u32,
+    /// clk_core cycles from an accepted beat to its pixels (bounds the beats in flight).
+    pub latency: u32,
+}
+
+impl AxisTexture {
+    /// Bits of a quad of texels (four texels of c channels).
+    fn quad_bits(&self) -> u32 {
+        4 * self.c * self.b
+    }
+
+    /// The input fields (name, bits) in s_axis_tdata order, low first.
+    fn inputs(&self) -> [(&'static str, u32); 7] {
+        let (q, f) = (self.quad_bits(), self.f);
+        [("texels_a", q), ("xf_a", f), ("yf_a", f), ("texels_b", q), ("xf_b", f), ("yf_b", f), ("lod_frac", f)]
+    }
+
+    /// Each input field's lsb, and the width of s_axis_tdata.
+    fn offsets(&self) -> (Vec<u32>, u32) {
+        let mut at = 0;
+        let mut lsbs = Vec::new();
+        for (_, bits) in self.inputs() {
+            lsbs.push(at);
+            at += bytes(bits);
+        }
+        (lsbs, at)
+    }
+
+    /// Entries of the input FIFO (aclk to clk_core): enough to cover the pointers' two-flop
+    /// crossing at one beat per cycle.
+    pub fn in_entries(&self) -> u32 {
+        8
+    }
+
+    /// Entries of the output FIFO: a power of two that holds the beats in flight in the filter
+    /// (`latency`), the credit's view of the reads (up to three clk_core cycles late) and
+    /// the output stage, so that the filter keeps one beat per cycle under a ready consumer.
+    pub fn out_entries(&self) -> u32 {
+        (self.latency + 8).next_power_of_two()
+    }
+
+    /// Bits of s_axis_tuser and m_axis_tuser: mode, pair (or b_valid), tag_a, tag_b.
+    fn user_bits(&self) -> u32 {
+        2 + 2 * self.tw
+    }
+}
+
+/// The texture filter's streams: `s_axis_tdata` holds texels_a, xf_a, yf_a, texels_b, xf_b,
+/// yf_b, lod_frac (each zero-extended to whole bytes), `s_axis_tuser` {tag_b, tag_a, pair,
+/// mode}; `m_axis_tdata` texel_a, texel_b, `m_axis_tuser` {tag_b, tag_a, b_valid, mode}.
+pub fn texture_layout(c: &AxisTexture) -> serde_json::Value {
+    let (lsbs, sb) = c.offsets();
+    let cbb = bytes(c.c * c.b);
+    let field = |name: &str, lsb: u32, bits: u32| json!({"name": name, "lsb": lsb, "bits": bits, "signed": false});
+    let s: Vec<_> = c.inputs().iter().zip(&lsbs).map(|((n, b), &l)| field(n, l, *b)).collect();
+    let user = |second: &str| json!([field("mode", 0, 1), field(second, 1, 1), field("tag_a", 2, c.tw), field("tag_b", 2 + c.tw, c.tw)]);
+    json!({
+        "kind": "axis",
+        "clocks": {"streams": "aclk", "core": "clk_core (clk_full or clk_half, as the mode selects)"},
+        "s_axis_tdata_bits": sb,
+        "s_axis_tdata": s,
+        "s_axis_tuser_bits": c.user_bits(),
+        "s_axis_tuser": user("pair"),
+        "m_axis_tdata_bits": 2 * cbb,
+        "m_axis_tdata": [field("texel_a", 0, c.c * c.b), field("texel_b", cbb, c.c * c.b)],
+        "m_axis_tuser_bits": c.user_bits(),
+        "m_axis_tuser": user("b_valid"),
+        "in_fifo_entries": c.in_entries(),
+        "out_fifo_entries": c.out_entries(),
+    })
+}
+
+/// The texture filter's wrapper module `outer` around its top `inner`, and the asynchronous
+/// FIFO module it instantiates twice (`<outer>_afifo`), FIFO first.
+pub fn texture_wrapper(outer: &str, inner: &str, c: &AxisTexture, params: &[(&str, String)]) -> Result<Vec<GeneratedFile>> {
+    let (lsbs, sb) = c.offsets();
+    let cb = c.c * c.b;
+    let cbb = bytes(cb);
+    let fifo = format!("{outer}_afifo");
+    let (ie, oe) = (c.in_entries(), c.out_entries());
+    let used: u32 = c.inputs().iter().map(|(_, b)| b).sum();
+    let mut ctx = tera::Context::new();
+    ctx.insert("m", outer);
+    ctx.insert("core", inner);
+    ctx.insert("fifo", &fifo);
+    for (k, v) in [("b", c.b), ("f", c.f), ("qw", c.quad_bits()), ("cb", cb), ("cbb", cbb), ("tw", c.tw), ("sb", sb), ("mb", 2 * cbb), ("ub", c.user_bits()), ("ie", ie), ("oe", oe), ("ia", ie.trailing_zeros()), ("oa", oe.trailing_zeros())] {
+        ctx.insert(k, &v);
+    }
+    for (k, l) in ["qa_l", "xa_l", "ya_l", "qb_l", "xb_l", "yb_l", "lf_l"].iter().zip(&lsbs) {
+        ctx.insert(*k, l);
+    }
+    ctx.insert("pad", &(used < sb));
+    let mut inputs: Vec<(&str, u32, bool)> = c.inputs().iter().map(|&(n, b)| (n, b, false)).collect();
+    inputs.reverse();
+    ctx.insert("pad_note_s", &pad_notes(&inputs));
+    ctx.insert("pad_note_m", &pad_notes(&[("texel_b", cb, false), ("texel_a", cb, false)]));
+    let derived = vec![
+        ("core module", inner.to_string()),
+        ("s_axis_tdata bits", sb.to_string()),
+        ("m_axis_tdata bits", (2 * cbb).to_string()),
+        ("tuser bits", c.user_bits().to_string()),
+        ("FIFO entries", format!("{ie} in, {oe} out")),
+    ];
+    let mut fctx = tera::Context::new();
+    fctx.insert("m", &fifo);
+    let fifo_file = render_wrapper(("afifo", FIFO_TEMPLATE), fctx, &fifo, "texture filter", params, &derived)?;
+    let top = render_wrapper(("axis_texture", TEXTURE_TEMPLATE), ctx, outer, "texture filter", params, &derived)?;
+    Ok(vec![fifo_file, top])
 }

@@ -36,12 +36,14 @@ pub trait Emitter {
 }
 
 /// A clock input of a core: its port, its period in periods of the package's `--clock-mhz`
-/// clock, and what it is.
+/// clock, what it is, and the instance of the clock multiplexer it reaches the registers
+/// through, if it does (the texture filter's clk_full and clk_half).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Clock {
     pub port: &'static str,
     pub divide: u32,
     pub what: &'static str,
+    pub mux: Option<&'static str>,
 }
 
 /// The header of a generated Verilog file: generator version, module, every parameter and

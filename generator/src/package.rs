@@ -90,20 +90,30 @@ pub fn sdc(e: &dyn Emitter, modules: &[GeneratedFile], clock_mhz: f64) -> Result
     if !clock_outputs.is_empty() {
         lines.push(format!("# {} forwards the clock the multiplexer selects: a generated clock per source.", clock_outputs.join(", ")));
     }
+    let muxed: Vec<&crate::emit::Clock> = clocks.iter().filter(|c| c.mux.is_some()).collect();
     for out in &clock_outputs {
-        for c in &clocks {
+        for c in &muxed {
             lines.push(format!("create_generated_clock -name {} -source [get_ports {}] -master_clock {} -divide_by 1 -add [get_ports {out}]", generated(c, out), c.port, c.port));
         }
     }
-    if clocks.len() > 1 {
-        let names = clocks.iter().map(|c| c.port).collect::<Vec<_>>().join(" and ");
+    if let (true, Some(mux)) = (muxed.len() > 1, muxed.first().and_then(|c| c.mux)) {
+        let names = muxed.iter().map(|c| c.port).collect::<Vec<_>>().join(" and ");
         lines.extend([
-            format!("# {names} reach the core's registers through the glitch-free clock multiplexer (u_mux), one"),
+            format!("# {names} reach the core's registers through the glitch-free clock multiplexer ({mux}), one"),
             "# at a time; static timing carries each through it. The clocks are unrelated: no path".to_string(),
             "# between them is timed, which also cuts the paths into the multiplexer's synchronizers".to_string(),
             "# (each samples the other clock's enable through two flip-flops).".to_string(),
         ]);
-        let group = |c: &crate::emit::Clock| std::iter::once(c.port.to_string()).chain(clock_outputs.iter().map(|o| generated(c, o))).collect::<Vec<_>>().join(" ");
+    }
+    if clocks.len() > 1 {
+        for c in clocks.iter().filter(|c| c.mux.is_none()) {
+            lines.push(format!("# {}, {}, is unrelated to the other clocks: no path to or from it is timed (it", c.port, c.what));
+            lines.push("# meets them only in asynchronous FIFOs, whose Gray-coded pointers cross through two flip-flops).".to_string());
+        }
+        let group = |c: &crate::emit::Clock| {
+            let gen = clock_outputs.iter().filter(|_| c.mux.is_some()).map(|o| generated(c, o));
+            std::iter::once(c.port.to_string()).chain(gen).collect::<Vec<_>>().join(" ")
+        };
         lines.push(format!("set_clock_groups -asynchronous {}", clocks.iter().map(|c| format!("-group {{{}}}", group(c))).collect::<Vec<_>>().join(" ")));
     }
     let data = |input: bool| {

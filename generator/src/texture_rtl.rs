@@ -39,6 +39,8 @@ pub struct TextureRtl {
     pub settle_cycles: u32,
     /// Clock gating of the bilinear units' registers (paper arithmetic).
     pub gating: Gating,
+    /// The filter's own ports, or an AXI4-Stream wrapper around them.
+    pub interface: crate::axis_rtl::Interface,
 }
 
 impl TextureRtl {
@@ -64,7 +66,7 @@ impl TextureRtl {
 
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
-        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None }
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::axis_rtl::Interface::Ce }
     }
 
     /// Check the emitter's own parameters.
@@ -97,6 +99,17 @@ impl TextureRtl {
     /// Cycles from an accepted beat to its pixels: the unit's stages and the output stage.
     pub fn latency(&self) -> u32 {
         BILINEAR_LATENCY + 1
+    }
+
+    /// Behind the AXI4-Stream wrapper: the filter itself (named `<name>_core`, its own ports)
+    /// and what the wrapper needs of it.
+    fn axis_core(&self) -> Option<(TextureRtl, crate::axis_rtl::AxisTexture)> {
+        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
+            let inner = TextureRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+            let c = self.unit.config();
+            let spec = crate::axis_rtl::AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency() };
+            (inner, spec)
+        })
     }
 
     fn parameters(&self) -> Vec<(&'static str, String)> {
@@ -160,6 +173,11 @@ impl Emitter for TextureRtl {
 
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
         self.validate()?;
+        if let Some((inner, spec)) = self.axis_core() {
+            let mut files = inner.modules()?;
+            files.extend(crate::axis_rtl::texture_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
+            return Ok(files);
+        }
         let t = templates(TEMPLATES)?;
         let bil = match self.unit.config().arith {
             golden::texture::Arith::Paper => "bilinear_paper",
@@ -188,23 +206,54 @@ impl Emitter for TextureRtl {
             st("sum", "the sum of the multiplying lanes, rounded half up"),
             st("blend/out", "trilinear: the level blend; the mode multiplexer; output registers"),
         ];
-        crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1 (2 pixels per clk_half cycle in bilinear mode)".into() }
+        let interval = "1 (2 pixels per clk_half cycle in bilinear mode)".to_string();
+        if let Some((_, spec)) = self.axis_core() {
+            let mut all = vec![st("in FIFO", &format!("the {}-entry asynchronous FIFO, aclk to clk_core (Gray pointers, two flip-flops)", spec.in_entries()))];
+            all.extend(stages);
+            all.push(st("out FIFO", &format!("the {}-entry asynchronous FIFO, clk_core to aclk, under the credit count", spec.out_entries())));
+            let latency = format!("{} clk_core + the two FIFO crossings", self.latency());
+            return crate::emit::Pipeline { stages: all, repeat: None, latency, interval };
+        }
+        crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval }
     }
 
     /// clk_full at the package's clock, clk_half at half its rate (the bilinear mode's).
     fn clocks(&self) -> Vec<crate::emit::Clock> {
         use crate::emit::Clock;
-        vec![
-            Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock" },
-            Clock { port: "clk_half", divide: 2, what: "the bilinear mode's clock, at half the rate" },
-        ]
+        let axis = self.interface == crate::axis_rtl::Interface::Axis;
+        let mux = Some(if axis { "u_core.u_mux" } else { "u_mux" });
+        let mut clocks = vec![
+            Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock", mux },
+            Clock { port: "clk_half", divide: 2, what: "the bilinear mode's clock, at half the rate", mux },
+        ];
+        if axis {
+            clocks.insert(0, Clock { port: "aclk", divide: 1, what: "the streams' clock", mux: None });
+        }
+        clocks
     }
 
+    /// clk_core, the filter's own port (inside the AXI4-Stream wrapper).
     fn clock_outputs(&self) -> Vec<&'static str> {
-        vec!["clk_core"]
+        match self.interface {
+            crate::axis_rtl::Interface::Ce => vec!["clk_core"],
+            crate::axis_rtl::Interface::Axis => Vec::new(),
+        }
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {
+        if let Some((inner, spec)) = self.axis_core() {
+            let mut v = crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::texture_layout(&spec));
+            // The wrapper's two modules (the FIFO, then the top); the filter's clocks in, its
+            // mode and supply select out.
+            v["modules"] = json!(self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>());
+            for clk in ["clk_full", "clk_half"] {
+                v["ports"]["inputs"][clk] = json!(1);
+            }
+            for out in ["mode", "vdd_sel"] {
+                v["ports"]["outputs"][out] = json!(1);
+            }
+            return Ok(v);
+        }
         let c = self.unit.config();
         let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
         Ok(json!({

@@ -338,6 +338,11 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
     }
     let tex = tex.to_path_buf();
     for rtl in preset_texture_packages() {
+        // Behind the AXI4-Stream wrapper (aclk unrelated to the filter's clocks, random valid
+        // and ready).
+        let axis = crate::axis_rtl::Interface::Axis;
+        let name = format!("{}{}", rtl.name, axis.name_suffix());
+        out.push((Job::Texture(TextureRtl { name, interface: axis, ..rtl.clone() }, random(20_000), tex.clone()), false));
         out.push((Job::Texture(rtl, random(50_000), tex.clone()), true));
     }
     for rtl in texture_grid()? {

@@ -197,6 +197,80 @@ fn texture_testbench_reports_a_corrupted_pixel() {
     }
 }
 
+/// The texture filter behind its AXI4-Stream wrapper (aclk unrelated to clk_full / clk_half,
+/// an asynchronous FIFO each way): odd widths (padded fields) with stalls, bubbles and Yosys;
+/// the paper preset with every beat valid and ready; the same package with aclk slower than
+/// clk_half (25 ns) and faster than clk_full (3.1 ns) on both simulators; a corrupted pixel is
+/// caught and named; params.json gives the byte-aligned fields, the filter's clocks among the
+/// ports and the asynchronous FIFO among the modules.
+#[test]
+fn texture_axis_wrapper_crosses_clocks_under_backpressure() {
+    use golden::texture::{FilterConfig, FilterUnit, Texture, TexturePreset};
+    use testbench::package::Package;
+    use testbench::sim::{self, Simulator};
+    use testbench::vectors::texture as vt;
+    let tex = texture_data();
+    let odd = ["texture", "--arith", "lerp8", "--texel-bits", "6", "--channels", "3", "--frac-bits", "5", "--tag-bits", "5", "--interface", "axis", "--beats", "2000", "--texture", &tex];
+    let out = verify(&odd, "rtl-tex-axis");
+    assert!(out.contains("texture_lerp8_b6_c3_f5_k0_n0_axis:") && out.contains("yosys:"), "{out}");
+    let out = verify(&["texture", "--preset", "paper", "--interface", "axis", "--beats", "2000", "--texture", &tex, "--nostall", "--no-synth"], "rtl-tex-axis");
+    assert!(out.contains("texture_paper_axis:"), "{out}");
+
+    let base = root().join("target").join("agr-tests").join("rtl-tex-axis");
+    let p: serde_json::Value = serde_json::from_slice(&std::fs::read(base.join("texture_lerp8_b6_c3_f5_k0_n0_axis/pkg/params.json")).unwrap()).unwrap();
+    let l = &p["interface"];
+    let fields: Vec<(&str, u64, u64)> = l["s_axis_tdata"].as_array().unwrap().iter().map(|f| (f["name"].as_str().unwrap(), f["lsb"].as_u64().unwrap(), f["bits"].as_u64().unwrap())).collect();
+    let names: Vec<&str> = fields.iter().map(|f| f.0).collect();
+    assert_eq!(names, ["texels_a", "xf_a", "yf_a", "texels_b", "xf_b", "yf_b", "lod_frac"]);
+    let mut at = 0;
+    for &(name, lsb, bits) in &fields {
+        assert_eq!(lsb, at, "{name}: {l}");
+        assert_eq!(bits, if name.starts_with("texels") { 4 * 3 * 6 } else { 5 }, "{name}");
+        at += bits.div_ceil(8) * 8;
+    }
+    assert_eq!(l["s_axis_tdata_bits"].as_u64(), Some(at), "{l}");
+    assert_eq!(l["m_axis_tdata_bits"].as_u64(), Some(2 * 24), "{l}");
+    assert_eq!((l["s_axis_tuser_bits"].as_u64(), l["m_axis_tuser_bits"].as_u64()), (Some(12), Some(12)), "{l}");
+    for k in ["in_fifo_entries", "out_fifo_entries"] {
+        assert!(l[k].as_u64().unwrap().is_power_of_two(), "{k}: {l}");
+    }
+    // The output FIFO holds every beat in flight in the filter, and more.
+    assert!(l["out_fifo_entries"].as_u64().unwrap() > p["latency"].as_u64().unwrap(), "{l}");
+    for clk in ["aclk", "clk_full", "clk_half"] {
+        assert_eq!(p["ports"]["inputs"][clk], 1, "{}", p["ports"]);
+    }
+    assert_eq!(p["ports"]["outputs"]["m_axis_tuser"], 12, "{}", p["ports"]);
+    let modules: Vec<&str> = p["modules"].as_array().unwrap().iter().map(|m| m.as_str().unwrap()).collect();
+    assert_eq!(&modules[modules.len() - 2..], ["texture_lerp8_b6_c3_f5_k0_n0_axis_afifo.v", "texture_lerp8_b6_c3_f5_k0_n0_axis.v"]);
+
+    // The paper package at other aclk periods, and with a corrupted pixel.
+    let pkg = Package::open(&base.join("texture_paper_axis/pkg")).unwrap();
+    let unit = FilterUnit::new(FilterConfig::preset(TexturePreset::Paper)).unwrap();
+    let t = Texture::load(std::path::Path::new(&tex)).unwrap();
+    let beats = vt::beats(&unit, &t, 400, 9).unwrap();
+    let mut file = vt::file(&unit, &beats, 9);
+    let good = base.join("good.hex");
+    file.write(&good).unwrap();
+    let k = file.vectors.len() - 7;
+    let fields = file.vectors[k].len();
+    let lane = if file.vectors[k][0] == 1 && file.vectors[k][1] == 1 { fields - 1 } else { fields - 2 };
+    file.vectors[k][lane] ^= 1 << 3;
+    let bad = base.join("bad.hex");
+    file.write(&bad).unwrap();
+    for s in Simulator::ALL {
+        let built = sim::build(&pkg, s, &base).unwrap();
+        for aclk in ["+aclk_ps=25000", "+aclk_ps=3100"] {
+            let r = sim::run(&built, &good, &[aclk]).unwrap();
+            assert!(r.passed && r.mismatches == 0, "{} {aclk}: {:?}", s.name(), r.messages);
+            assert_eq!(r.vectors, file.vectors.len() as u64, "{} {aclk}", s.name());
+        }
+        let r = sim::run(&built, &bad, &[]).unwrap();
+        assert!(!r.passed, "{}: passed a corrupted pixel", s.name());
+        assert_eq!(r.mismatches, 1, "{:?}", r.messages);
+        assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH beat {k} "))), "{:?}", r.messages);
+    }
+}
+
 /// `--clock-gating latch`: both CORDIC architectures and a texture unit with both reductions,
 /// bit-exact on both simulators with stalls and bubbles, lint-clean, and Yosys finds no latch
 /// outside the clock gates.

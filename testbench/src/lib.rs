@@ -31,6 +31,8 @@ pub static TB_AXIS: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| sp
 /// The self-checking testbench of the vector interpolator's AXI4-Stream wrapper.
 pub static TB_AXIS_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis_vinterp.v")));
 /// The self-checking testbench of the vector interpolator.
+/// The testbench of the texture filter's AXI4-Stream wrapper.
+pub static TB_AXIS_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis_texture.v")));
 pub static TB_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_vinterp.v")));
 /// The self-checking testbench of the dual bilinear texture filter.
 pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_texture.v")));
@@ -39,7 +41,7 @@ pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(||
 mod tests {
     #[test]
     fn every_testbench_holds_the_shared_set_up_once_and_no_marker() {
-        for tb in [&*super::TB_CORDIC, &*super::TB_AXIS, &*super::TB_AXIS_VINTERP, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
+        for tb in [&*super::TB_CORDIC, &*super::TB_AXIS, &*super::TB_AXIS_VINTERP, &*super::TB_AXIS_TEXTURE, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
             assert_eq!(tb.matches(super::TB_COMMON).count(), 1);
             assert!(!tb.contains("@agr-common"));
             // The shared tasks are called, and their code is not repeated beside them.

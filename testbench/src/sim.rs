@@ -189,6 +189,25 @@ fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
         ];
         return Ok(Testbench { file_name: "tb_axis_vinterp.v", source: crate::TB_AXIS_VINTERP.as_str(), defines, depth: DEPTH });
     }
+    if params.get("core").and_then(|v| v.as_str()) == Some("texture") {
+        // The input fields in order: texels_a, xf_a, yf_a, texels_b, xf_b, yf_b, lod_frac.
+        let lsb = |k: usize| num(&format!("/interface/s_axis_tdata/{k}/lsb"));
+        let mut defines = vec![
+            ("AGR_DUT".to_string(), top.to_string()),
+            ("AGR_B".into(), num("/config/texel_bits")?.to_string()),
+            ("AGR_C".into(), num("/config/channels")?.to_string()),
+            ("AGR_F".into(), num("/config/frac_bits")?.to_string()),
+            ("AGR_TW".into(), num("/tag_bits")?.to_string()),
+            ("AGR_LAT".into(), num("/latency")?.to_string()),
+            ("AGR_SB".into(), num("/interface/s_axis_tdata_bits")?.to_string()),
+            ("AGR_CBB".into(), num("/interface/m_axis_tdata/1/lsb")?.to_string()),
+            ("AGR_DEPTH".into(), TEXTURE_DEPTH.to_string()),
+        ];
+        for (k, d) in ["AGR_XA_L", "AGR_YA_L", "AGR_QB_L", "AGR_XB_L", "AGR_YB_L", "AGR_LF_L"].iter().enumerate() {
+            defines.push((d.to_string(), lsb(k + 1)?.to_string()));
+        }
+        return Ok(Testbench { file_name: "tb_axis_texture.v", source: crate::TB_AXIS_TEXTURE.as_str(), defines, depth: TEXTURE_DEPTH });
+    }
     let mut defines = vec![
         ("AGR_DUT".to_string(), top.to_string()),
         ("AGR_A".into(), num("/interface/s_axis_tdata/0/bits")?.to_string()),

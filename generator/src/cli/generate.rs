@@ -253,6 +253,12 @@ pub struct GenerateTexture {
     /// arithmetic).
     #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
+    /// Ports: `ce`, the filter's own (in_valid / in_ready, mode_req, out_valid_a/b, clk_core
+    /// out), or `axis`: AXI4-Stream on aclk, a filter beat per input beat (mode, pair and tags
+    /// in s_axis_tuser), its pixels per output beat, an asynchronous FIFO each way to the
+    /// filter's clk_core (the filter inside as `<name>_core`; default name suffix `_axis`).
+    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
+    pub interface: crate::axis_rtl::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -270,8 +276,8 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
     let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
-    let name = if g.name.is_none() { format!("{name}{}", g.clock_gating.name_suffix()) } else { name };
-    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating };
+    let name = if g.name.is_none() { format!("{name}{}{}", g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
+    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface };
     rtl.validate()?;
     write_one(&rtl, &g.out, g.force, &g.package)
 }
