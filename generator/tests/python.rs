@@ -183,9 +183,10 @@ fn cocotb_testbench_of_each_core_passes() {
         generate(&dir, "vinterp", "py_vinterp_paper", &["--preset", "paper"]),
         generate(&dir, "texture", "py_tex_reduced", &["--preset", "paper-reduced"]),
         generate(&dir, "texture", "py_tex_lerp8_c3", &["--preset", "lerp8", "--channels", "3", "--texel-bits", "6"]),
-        // Behind the AXI4-Stream wrappers: test_axis.py.
+        // Behind the AXI4-Stream wrappers: test_axis.py, test_axis_texture.py.
         generate(&dir, "cordic", "py_axis_iter", &["--preset", "paper", "--arch", "iterative", "--interface", "axis"]),
         generate(&dir, "vinterp", "py_axis_vinterp", &["--preset", "paper", "--interface", "axis"]),
+        generate(&dir, "texture", "py_axis_tex_c3", &["--preset", "lerp8", "--channels", "3", "--texel-bits", "6", "--tag-bits", "5", "--interface", "axis"]),
     ];
     for pkg in &packages {
         let (passed, text) = cocotb(pkg, 150);

@@ -4,8 +4,9 @@
     python3 python/cocotb_tb/run.py PACKAGE_DIR [--vectors N] [--seed S] [--build-dir DIR] [--waves]
 
 The package's params.json says which core it is (cordic, vinterp, texture) and so which
-testbench of this folder runs (test_<core>.py, or test_axis.py for a CORDIC or interpolator
-behind its AXI4-Stream wrapper); its .f file lists the Verilog sources. The
+testbench of this folder runs (test_<core>.py, or for a core behind its AXI4-Stream wrapper
+test_axis.py, CORDIC or interpolator, or test_axis_texture.py); its .f file lists the Verilog
+sources. The
 testbench checks the RTL against the agr_golden module (pip install ./python) built from the
 same params.json. Exits 0 when every cocotb test passed, 1 otherwise (2 for bad arguments)."""
 
@@ -16,8 +17,8 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 TESTBENCHES = {"cordic": "test_cordic", "vinterp": "test_vinterp", "texture": "test_texture"}
-# The cores whose AXI4-Stream wrapper (`--interface axis`) test_axis.py drives.
-AXIS = ("cordic", "vinterp")
+# The testbenches of the cores behind their AXI4-Stream wrappers (`--interface axis`).
+AXIS = {"cordic": "test_axis", "vinterp": "test_axis", "texture": "test_axis_texture"}
 
 
 def main() -> int:
@@ -45,7 +46,7 @@ def main() -> int:
         kind = f"`{core}` core behind AXI4-Stream" if axis else f"`{core}` core"
         print(f"run.py: {pj}: a {kind} has no cocotb testbench (there are: {', '.join(TESTBENCHES)}, and {', '.join(AXIS)} behind AXI4-Stream)", file=sys.stderr)
         return 2
-    module = "test_axis" if axis else TESTBENCHES[core]
+    module = AXIS[core] if axis else TESTBENCHES[core]
     flist = pkg / f"{params['name']}.f"
     try:
         sources = [pkg / line.strip() for line in flist.read_text().splitlines() if line.strip()]
