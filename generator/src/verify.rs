@@ -116,16 +116,16 @@ impl Job {
         match self {
             Job::Cordic(rtl, plan) => {
                 let inputs = vec_cordic::sharded_inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
-                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::file(&rtl.core, v, plan.seed))
+                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::bin(&rtl.core, v))
             }
             Job::Cascade(rtl, plan) => {
                 let inputs = vec_cascade::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
-                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cascade::file(&rtl.core, v, plan.seed))
+                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cascade::bin(&rtl.core, v))
             }
             Job::Texture(rtl, plan, tex) => {
                 let texture = golden::texture::Texture::load(tex)?;
                 let beats = vec_texture::shard(vec_texture::beats(&rtl.unit, &texture, plan.count, plan.seed)?, plan.shard);
-                write_chunks(root, &beats, sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed))
+                write_chunks(root, &beats, sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed).render_bin())
             }
             Job::Vinterp(rtl, plan) => {
                 let mut chunks = Vec::new();
@@ -144,8 +144,8 @@ impl Job {
                 }
                 groups.push(start..spans.len());
                 for (k, g) in groups.into_iter().enumerate() {
-                    let p = root.join(format!("vectors-{k}.hex"));
-                    vec_vinterp::file(&rtl.interp, &spans[g], plan.seed).write(&p)?;
+                    let p = root.join(format!("vectors-{k}.bin"));
+                    vec_vinterp::file(&rtl.interp, &spans[g], plan.seed).write_bin(&p)?;
                     chunks.push(p);
                 }
                 match icarus_max {
@@ -159,9 +159,9 @@ impl Job {
                                 sub.push(*sp);
                             }
                         }
-                        let p = root.join("vectors-icarus.hex");
+                        let p = root.join("vectors-icarus.bin");
                         let f = vec_vinterp::file(&rtl.interp, &sub, plan.seed);
-                        f.write(&p)?;
+                        f.write_bin(&p)?;
                         Ok((total, chunks, vec![p], f.vectors.len() as u64))
                     }
                     _ => Ok((total, chunks.clone(), chunks, total)),
@@ -171,30 +171,75 @@ impl Job {
     }
 }
 
-/// Write one vector per item, in files of at most `depth` vectors (`vectors-K.hex`), and,
-/// when Icarus is capped below their number, the first `icarus_max` in `vectors-icarus.hex`.
+/// Write one vector per item, in binary files of at most `depth` vectors (`vectors-K.bin`,
+/// which the testbenches `$fread`), and, when Icarus is capped below their number, the first
+/// `icarus_max` in `vectors-icarus.bin`.
 /// Returns (vectors, the chunks, the files Icarus runs, the vectors Icarus checks).
-fn write_chunks<T>(root: &Path, items: &[T], depth: usize, icarus_max: Option<u64>, file: impl Fn(&[T]) -> testbench::vectors::VectorFile) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
-    let mut chunks = Vec::new();
-    for (k, chunk) in items.chunks(depth).enumerate() {
-        let p = root.join(format!("vectors-{k}.hex"));
-        file(chunk).write(&p)?;
-        chunks.push(p);
-    }
+fn write_chunks<T: Sync>(root: &Path, items: &[T], depth: usize, icarus_max: Option<u64>, bin: impl Fn(&[T]) -> Vec<u8> + Sync) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+    use rayon::prelude::*;
+    // The chunks are independent: packed on every core.
+    let chunks: Vec<PathBuf> = items
+        .par_chunks(depth)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let p = root.join(format!("vectors-{k}.bin"));
+            testbench::files::write_atomic(&p, &bin(chunk)).map(|_| p)
+        })
+        .collect::<Result<_>>()?;
     let total = items.len() as u64;
     match icarus_max {
         Some(m) if m < total => {
-            let p = root.join("vectors-icarus.hex");
-            file(&items[..m as usize]).write(&p)?;
+            let p = root.join("vectors-icarus.bin");
+            testbench::files::write_atomic(&p, &bin(&items[..m as usize]))?;
             Ok((total, chunks, vec![p], m))
         }
         _ => Ok((total, chunks.clone(), chunks, total)),
     }
 }
 
+/// Simulator processes that may run at once (a counting semaphore shared by the packages of
+/// one `agr verify`).
+#[derive(Debug)]
+pub struct Slots {
+    free: std::sync::Mutex<usize>,
+    freed: std::sync::Condvar,
+    count: usize,
+}
+
+/// A taken slot, given back when dropped.
+pub struct Slot<'a>(&'a Slots);
+
+impl Slots {
+    pub fn new(count: usize) -> Slots {
+        let count = count.max(1);
+        Slots { free: std::sync::Mutex::new(count), freed: std::sync::Condvar::new(), count }
+    }
+
+    pub fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Wait for a free slot and take it.
+    pub fn acquire(&self) -> Slot<'_> {
+        let mut free = self.free.lock().unwrap_or_else(|e| e.into_inner());
+        while *free == 0 {
+            free = self.freed.wait(free).unwrap_or_else(|e| e.into_inner());
+        }
+        *free -= 1;
+        Slot(self)
+    }
+}
+
+impl Drop for Slot<'_> {
+    fn drop(&mut self) {
+        *self.0.free.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+        self.0.freed.notify_one();
+    }
+}
+
 /// Verify one package: write it, lint, synthesize, simulate every chunk of vectors on every
-/// simulator.
-pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> {
+/// simulator, at most `slots` simulator processes at a time.
+pub fn verify_package(job: &Job, opts: &VerifyOptions, slots: &Slots) -> Result<PackageReport> {
     let name = job.name().to_string();
     let root = opts.build.join(&name);
     let pkg_dir = root.join("pkg");
@@ -209,30 +254,50 @@ pub fn verify_package(job: &Job, opts: &VerifyOptions) -> Result<PackageReport> 
         None
     };
     let (total, chunks, icarus_chunks, icarus_vectors) = job.write_vectors(&root, opts.icarus_max)?;
-    let mut runs = Vec::new();
-    let mut build_seconds = Vec::new();
     let extra: Vec<&str> = if opts.nostall { vec!["+nostall"] } else { vec![] };
+    let mut built = Vec::new();
+    let mut build_seconds = Vec::new();
     for &s in &opts.sims {
-        let built = sim::build(&pkg, s, &root).with_context(|| format!("{name}: building for {}", s.name()))?;
-        build_seconds.push(built.build_seconds);
-        let mut agg: Option<RunResult> = None;
-        let files = if s == Simulator::Icarus { &icarus_chunks } else { &chunks };
-        for c in files {
-            let r = sim::run(&built, c, &extra)?;
-            agg = Some(match agg {
-                None => r,
-                Some(mut a) => {
-                    a.passed &= r.passed;
-                    a.vectors += r.vectors;
-                    a.mismatches += r.mismatches;
-                    a.seconds += r.seconds;
-                    a.messages.extend(r.messages);
-                    a
-                }
+        let b = sim::build(&pkg, s, &root).with_context(|| format!("{name}: building for {}", s.name()))?;
+        build_seconds.push(b.build_seconds);
+        built.push(b);
+    }
+    // Every (simulator, vector file) run, over as many processes as `slots` allows (shared
+    // with the packages verified beside this one), so that a package of many files keeps the
+    // cores busy; results are combined in order.
+    let tasks: Vec<(usize, &Path)> = built
+        .iter()
+        .enumerate()
+        .flat_map(|(i, b)| if b.sim == Simulator::Icarus { &icarus_chunks } else { &chunks }.iter().map(move |c| (i, c.as_path())))
+        .collect();
+    let outcomes: Vec<std::sync::Mutex<Option<Result<RunResult>>>> = tasks.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    std::thread::scope(|sc| {
+        for _ in 0..slots.count().min(tasks.len()) {
+            sc.spawn(|| loop {
+                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+                let Some(&(i, file)) = tasks.get(k) else { break };
+                let _slot = slots.acquire();
+                *outcomes[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(sim::run(&built[i], file, &extra));
             });
         }
-        runs.extend(agg);
+    });
+    let mut runs: Vec<Option<RunResult>> = built.iter().map(|_| None).collect();
+    for (&(i, _), o) in tasks.iter().zip(outcomes) {
+        let r = o.into_inner().unwrap_or_else(|e| e.into_inner()).context("a simulator run did not happen")??;
+        runs[i] = Some(match runs[i].take() {
+            None => r,
+            Some(mut a) => {
+                a.passed &= r.passed;
+                a.vectors += r.vectors;
+                a.mismatches += r.mismatches;
+                a.seconds += r.seconds;
+                a.messages.extend(r.messages);
+                a
+            }
+        });
     }
+    let runs: Vec<RunResult> = runs.into_iter().flatten().collect();
     let lint = match (opts.lint, lint_warnings.is_empty()) {
         (false, _) => "skipped",
         (true, true) => "clean",
@@ -437,6 +502,7 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, m
     let _lock = lock_build(&opts.build)?;
     let bar = crate::progress::bar(jobs.len() as u64, 40, "");
     let next = AtomicUsize::new(0);
+    let slots = Slots::new(parallel);
     let results: Mutex<Vec<Option<Result<PackageReport>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
     std::thread::scope(|sc| {
         for _ in 0..parallel.max(1) {
@@ -446,7 +512,7 @@ pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, m
                 bar.set_message(job.name().to_string());
                 let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
                 let t = std::time::Instant::now();
-                let r = verify_package(job, &o).with_context(|| job.name().to_string()).map(|mut rep| {
+                let r = verify_package(job, &o, &slots).with_context(|| job.name().to_string()).map(|mut rep| {
                     rep.seconds = t.elapsed().as_secs_f64();
                     rep
                 });
@@ -499,6 +565,29 @@ pub fn longest_first(jobs: &mut [(Job, bool)], previous: &std::collections::Hash
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A third simulator run waits while two slots of two are taken, and goes once one is
+    /// given back.
+    #[test]
+    fn slots_hold_back_a_run_until_one_is_free() {
+        let slots = Slots::new(2);
+        let a = slots.acquire();
+        let b = slots.acquire();
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::scope(|sc| {
+            sc.spawn(|| {
+                let _c = slots.acquire();
+                tx.send(()).unwrap();
+            });
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            assert!(rx.try_recv().is_err(), "a third run started with both slots taken");
+            drop(a);
+            rx.recv().unwrap();
+        });
+        drop(b);
+        assert_eq!(*slots.free.lock().unwrap(), 2, "every slot given back");
+        assert_eq!(Slots::new(0).count(), 1, "at least one process");
+    }
 
     #[test]
     fn jobs_run_longest_first_by_the_previous_times_unknown_ones_first() {

@@ -12,6 +12,7 @@ pub mod power;
 pub mod sim;
 pub mod sta;
 pub mod vectors;
+pub mod verilator;
 
 /// The set-up the three testbenches share (reading the vector file, the VCD dump), spliced
 /// into each at its `// @agr-common` line so that a package's testbench stays one file.

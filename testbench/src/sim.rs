@@ -1,5 +1,6 @@
-//! The runners: build and run a package's testbench on Verilator 5 (`--binary`) or Icarus
-//! Verilog (`-g2005`), lint with `verilator --lint-only -Wall`, synthesize with Yosys.
+//! The runners: build and run a package's testbench on Verilator 5 (what `--binary` builds,
+//! with its runtime library compiled once: [`crate::verilator`]) or Icarus Verilog
+//! (`-g2005`), lint with `verilator --lint-only -Wall`, synthesize with Yosys.
 //!
 //! Builds are cached per package, simulator and source hash: a second run of the same sources
 //! does not rebuild.
@@ -64,7 +65,7 @@ pub fn require_tool(tool: &str) -> Result<()> {
     Ok(())
 }
 
-fn tool_version(tool: &str) -> String {
+pub(crate) fn tool_version(tool: &str) -> String {
     for flag in ["--version", "-V"] {
         if let Ok(o) = Command::new(tool).arg(flag).output() {
             let s = String::from_utf8_lossy(&o.stdout).lines().next().unwrap_or("").to_string();
@@ -286,15 +287,9 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
     let t0 = Instant::now();
     match sim {
         Simulator::Verilator => {
-            let mut c = Command::new("verilator");
-            c.args(["--binary", "-O3", "--x-assign", "fast", "--x-initial", "fast", "-Wno-fatal", "-j", "2", "--top-module", "tb", "-o", "sim"]);
-            c.args(["-MAKEFLAGS", "OPT_FAST=-O2 OPT_SLOW=-O1"]);
-            c.arg("--Mdir").arg(dir.join("obj"));
-            for (k, v) in &defs {
-                c.arg(format!("-D{k}={v}"));
-            }
-            c.args(pkg.module_paths()).arg(&tb_path);
-            run_tool(&mut c, "verilator build", &dir.join("build.log"))?;
+            let mut sources = pkg.module_paths();
+            sources.push(tb_path.clone());
+            crate::verilator::build(&dir, &sources, &defs)?;
         }
         Simulator::Icarus => {
             let mut c = Command::new("iverilog");
@@ -343,7 +338,9 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
             c
         }
     };
-    c.arg(format!("+VECTORS={}", vectors.display())).args(extra).current_dir(&built.dir);
+    // A binary vector file (VectorFile::write_bin) by its extension, else hex.
+    let plusarg = if vectors.extension().is_some_and(|e| e == "bin") { "VECTORS_BIN" } else { "VECTORS" };
+    c.arg(format!("+{plusarg}={}", vectors.display())).args(extra).current_dir(&built.dir);
     let t0 = Instant::now();
     let out = c.output().with_context(|| format!("running the {} simulation", built.sim.name()))?;
     let seconds = t0.elapsed().as_secs_f64();

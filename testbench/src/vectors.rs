@@ -10,6 +10,11 @@
 //!
 //! Each vector line is the concatenation of its fields as one hex number, so a testbench
 //! slices it with constant part-selects.
+//!
+//! The same words can be written in binary ([`VectorFile::render_bin`]: no header, the count
+//! word then the vectors, each word big-endian in whole bytes), which the testbenches read with
+//! `$fread` (`+VECTORS_BIN=<path>`) an order of magnitude faster than `$readmemh` parses hex;
+//! `agr verify` uses it for its own vector files.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -50,6 +55,45 @@ impl Layout {
             .collect()
     }
 
+    /// Bytes of one word in a binary vector file.
+    pub fn word_bytes(&self) -> usize {
+        self.bits().div_ceil(8) as usize
+    }
+
+    /// Append one vector as a big-endian word of [`Layout::word_bytes`] bytes (the bits of
+    /// [`Layout::pack_hex`]'s number).
+    pub fn pack_bytes(&self, values: &[i64], out: &mut Vec<u8>) {
+        assert_eq!(values.len(), self.fields.len());
+        let n = self.word_bytes();
+        let start = out.len();
+        out.resize(start + n, 0);
+        let word = &mut out[start..];
+        if self.bits() <= 128 {
+            // The fields, most significant first, into one number.
+            let mut acc: u128 = 0;
+            for ((_, w), &v) in self.fields.iter().zip(values) {
+                let mask = if *w >= 128 { u128::MAX } else { (1u128 << w) - 1 };
+                acc = (acc << (*w).min(127) << ((*w).saturating_sub(127))) | ((v as i128 as u128) & mask);
+            }
+            for (k, b) in word.iter_mut().rev().enumerate() {
+                *b = (acc >> (8 * k)) as u8;
+            }
+            return;
+        }
+        // Wider words: fields from the least significant (the last) up, bit by bit.
+        let mut at = 0usize;
+        for ((_, w), &v) in self.fields.iter().zip(values).rev() {
+            for k in 0..*w {
+                let bit = if k < 64 { (v >> k) & 1 == 1 } else { v < 0 };
+                if bit {
+                    let b = at + k as usize;
+                    word[n - 1 - b / 8] |= 1 << (b % 8);
+                }
+            }
+            at += *w as usize;
+        }
+    }
+
     /// Unpack one vector from hex digits; fields are sign-extended when `signed[i]`.
     pub fn unpack_hex(&self, hex: &str, signed: &[bool]) -> Option<Vec<i64>> {
         let total = self.bits() as usize;
@@ -80,6 +124,12 @@ impl Layout {
 
 /// The comment before the padding word at the end of a vector file.
 const PAD_COMMENT: &str = "the testbench memory's last word, so that $readmemh fills its whole range (not a vector)";
+
+/// The first word of a binary vector file: the count, big-endian in the layout's word bytes.
+fn count_word(layout: &Layout, count: usize, out: &mut Vec<u8>) {
+    let n = layout.word_bytes();
+    out.extend((0..n).rev().map(|k| if k < 16 { ((count as u128) >> (8 * k)) as u8 } else { 0 }));
+}
 
 /// A vector file in memory.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -123,6 +173,22 @@ impl VectorFile {
     /// Write the file atomically.
     pub fn write(&self, path: &Path) -> Result<()> {
         crate::files::write_atomic(path, self.render().as_bytes())
+    }
+
+    /// The binary form: the count word, then one word per vector, each big-endian in
+    /// [`Layout::word_bytes`] bytes (what `$fread` fills a memory of that width with).
+    pub fn render_bin(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity((self.vectors.len() + 1) * self.layout.word_bytes());
+        count_word(&self.layout, self.vectors.len(), &mut out);
+        for v in &self.vectors {
+            self.layout.pack_bytes(v, &mut out);
+        }
+        out
+    }
+
+    /// Write the binary form (a testbench reads it with `+VECTORS_BIN=<path>`).
+    pub fn write_bin(&self, path: &Path) -> Result<()> {
+        crate::files::write_atomic(path, &self.render_bin())
     }
 
     /// Read a vector file; errors name the file and line.
@@ -201,6 +267,47 @@ mod tests {
         }
         let e = cascade::inputs(&cas, cordic::MAX_VECTORS + 1, 7, false, None).unwrap_err();
         assert!(e.to_string().contains("`count`"), "{e}");
+    }
+
+    /// The binary word of a vector is the hex line's number, in bytes: for layouts of odd and
+    /// wide fields (over 64 bits: sign-filled), values of every sign.
+    #[test]
+    fn binary_words_are_the_hex_numbers() {
+        let layouts = [vec![1u32], vec![3, 5], vec![128], vec![100, 28], vec![12, 12, 4, 10, 10, 10], vec![7, 64, 60, 1], vec![70, 9], vec![128, 128, 8, 8, 2]];
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        for fields in layouts {
+            let layout = Layout { fields: fields.iter().enumerate().map(|(k, &b)| (format!("f{k}"), b)).collect() };
+            for _ in 0..200 {
+                let values: Vec<i64> = fields
+                    .iter()
+                    .map(|_| {
+                        x ^= x << 13;
+                        x ^= x >> 7;
+                        x ^= x << 17;
+                        x as i64
+                    })
+                    .collect();
+                let mut bytes = Vec::new();
+                layout.pack_bytes(&values, &mut bytes);
+                assert_eq!(bytes.len(), layout.bits().div_ceil(8) as usize);
+                let hex: String = bytes.iter().map(|b| format!("{b:02x}")).collect();
+                let want = layout.pack_hex(&values);
+                assert_eq!(&hex[hex.len() - want.len()..], want, "{fields:?} {values:?}");
+                assert!(hex[..hex.len() - want.len()].chars().all(|c| c == '0'));
+            }
+        }
+        // The CORDIC's and the cascade's direct packing: the file's binary form.
+        use golden::cordic::{Cordic, CordicParams, Preset};
+        let core = Cordic::new(CordicParams { preset: Some(Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
+        let ins = cordic::inputs(&core, 70_000, 3, false).unwrap();
+        assert_eq!(cordic::bin(&core, &ins), cordic::file(&core, &ins, 3).render_bin());
+        let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams { width: Some(8), ..Default::default() }.resolve().unwrap().0).unwrap();
+        let ins = cascade::inputs(&cas, 3000, 3, false, None).unwrap();
+        assert_eq!(cascade::bin(&cas, &ins), cascade::file(&cas, &ins, 3).render_bin());
+        // The file: the count word first, then the vectors.
+        let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 9)] };
+        let f = VectorFile { core: "cordic".into(), config_hash: "0".into(), seed: 1, layout, vectors: vec![vec![-1, 3], vec![5, -256]] };
+        assert_eq!(f.render_bin(), [0x00, 0x00, 0x02, 0x1f, 0xfe, 0x03, 0x00, 0x0b, 0x00]);
     }
 
     #[test]
@@ -342,6 +449,22 @@ pub mod cordic {
             .collect();
         VectorFile { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
     }
+
+    /// [`file`]'s binary form ([`VectorFile::render_bin`]), packed straight from the inputs
+    /// and the batch outputs (no per-vector rows: the exhaustive sweeps are tens of millions).
+    pub fn bin(core: &Cordic, inputs: &[CordicInput]) -> Vec<u8> {
+        let l = layout(core);
+        let mut out = Vec::with_capacity((inputs.len() + 1) * l.word_bytes());
+        super::count_word(&l, inputs.len(), &mut out);
+        let mut res = Vec::new();
+        for part in inputs.chunks(1 << 16) {
+            core.emulate_batch(part, &mut res);
+            for (i, o) in part.iter().zip(&res) {
+                l.pack_bytes(&[i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]], &mut out);
+            }
+        }
+        out
+    }
 }
 
 /// Golden vectors of a 2D-CORDIC cascade: its hard cases, then seeded random inputs (or every
@@ -402,6 +525,18 @@ pub mod cascade {
             })
             .collect();
         VectorFile { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
+    }
+
+    /// [`file`]'s binary form, packed straight from the inputs and outputs.
+    pub fn bin(core: &Cascade, inputs: &[(i64, i64)]) -> Vec<u8> {
+        let l = layout(core);
+        let mut out = Vec::with_capacity((inputs.len() + 1) * l.word_bytes());
+        super::count_word(&l, inputs.len(), &mut out);
+        for &(t, p) in inputs {
+            let o = core.emulate(t, p);
+            l.pack_bytes(&[t, p, o[0], o[1], o[2]], &mut out);
+        }
+        out
     }
 }
 

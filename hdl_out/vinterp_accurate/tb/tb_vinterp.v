@@ -59,16 +59,32 @@ module tb;
 
     // ---- The set-up every agr testbench shares (testbench/tb/tb_common.vh; agr splices it
     // into each testbench, so that a package's testbench stays one file). It uses the
-    // testbench's own `path`, `trace_file`, `mem`, `count` and `DEPTH`.
-    // The vectors: +VECTORS=<path> read into mem; word 0 holds the count (at most DEPTH).
+    // testbench's own `path`, `trace_file`, `mem`, `count`, `VW` and `DEPTH`.
+    // The vectors: +VECTORS=<path> (hex, $readmemh) or +VECTORS_BIN=<path> (the same words
+    // big-endian in whole bytes, $fread) read into mem; word 0 holds the count (at most DEPTH).
+    integer agr_fd, agr_bytes;
     task agr_read_vectors;
         begin
-            if (!$value$plusargs("VECTORS=%s", path)) begin
-                $display("FAIL no +VECTORS=<file> given");
+            if ($value$plusargs("VECTORS_BIN=%s", path)) begin
+                agr_fd = $fopen(path, "rb");
+                if (agr_fd == 0) begin
+                    $display("FAIL cannot open +VECTORS_BIN=%0s", path);
+                    $fatal(1);
+                end
+                agr_bytes = $fread(mem, agr_fd);
+                $fclose(agr_fd);
+                count = mem[0];
+                if (agr_bytes < (VW + 7) / 8 || (count <= DEPTH && agr_bytes < (count + 1) * ((VW + 7) / 8))) begin
+                    $display("FAIL %0s: %0d bytes, short of %0d words of %0d bytes", path, agr_bytes, count + 1, (VW + 7) / 8);
+                    $fatal(1);
+                end
+            end else if ($value$plusargs("VECTORS=%s", path)) begin
+                $readmemh(path, mem);
+                count = mem[0];
+            end else begin
+                $display("FAIL no +VECTORS=<file> or +VECTORS_BIN=<file> given");
                 $fatal(1);
             end
-            $readmemh(path, mem);
-            count = mem[0];
             if (count > DEPTH) begin
                 $display("FAIL %0d vectors, more than the depth %0d", count, DEPTH);
                 $fatal(1);
