@@ -85,10 +85,23 @@ async def axis_wrapper_matches_golden_model(dut):
     cocotb.log.info("%s: %d input beats, %d output beats expected", p["name"], len(beats), len(want))
 
     Clock(dut.aclk, 10, unit="ns").start()
+    side = "m_axis_tlast" if has_last else None
+    out = await stream(dut, r, layout, beats, len(want), side, reset_cycles=3)
+    got = [(unpack(layout["m_axis_tdata"], d), bool(x) if has_last else None) for d, x in out]
+    check("output beat", got, want, lambda k: "span's last" if want[k][1] else f"beat {k}")
+
+
+async def stream(dut, r, layout, beats, n_out: int, side, reset_cycles: int, idle_cycles: int = 40):
+    """Drive `beats` ((tdata values, tuser) each) into the slave stream and take the master
+    stream's beats, on aclk (already running), after holding aresetn low `reset_cycles`
+    clocks: TVALID rises at random and holds its beat until the handshake, TREADY is random
+    every clock. Returns (TDATA, the `side` port's value or None) per output beat, once every
+    input is in and `n_out` beats are out and nothing more came for `idle_cycles` clocks;
+    fails when the wrapper drops TVALID or changes a waiting beat before its handshake."""
     dut.s_axis_tvalid.value = 0
     dut.m_axis_tready.value = 0
     dut.aresetn.value = 0
-    for _ in range(3):
+    for _ in range(reset_cycles):
         await RisingEdge(dut.aclk)
     dut.aresetn.value = 1
 
@@ -98,18 +111,18 @@ async def axis_wrapper_matches_golden_model(dut):
     m_ready = False
     waiting = None
     idle = 0
-    for cycle in range(60 * (len(want) + 100)):
+    for cycle in range(80 * (n_out + 100)):
         await RisingEdge(dut.aclk)
         # The handshakes of this edge, from the values before it.
         if s_valid and int(dut.s_axis_tready.value):
             sent += 1
             s_valid = False
         m_valid = int(dut.m_axis_tvalid.value)
-        beat = (int(dut.m_axis_tdata.value), int(dut.m_axis_tlast.value) if has_last else None) if m_valid else None
+        beat = (int(dut.m_axis_tdata.value), int(getattr(dut, side).value) if side else None) if m_valid else None
         if waiting is not None:
-            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/TLAST before the handshake ({waiting} then {beat})"
+            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/{side} before the handshake ({waiting} then {beat})"
         if m_valid and m_ready:
-            got.append((unpack(layout["m_axis_tdata"], beat[0]), bool(beat[1]) if has_last else None))
+            got.append(beat)
             waiting = None
         else:
             waiting = beat
@@ -122,8 +135,8 @@ async def axis_wrapper_matches_golden_model(dut):
         dut.s_axis_tvalid.value = int(s_valid)
         m_ready = r.random() < 0.7
         dut.m_axis_tready.value = int(m_ready)
-        if sent == len(beats) and len(got) >= len(want):
+        if sent == len(beats) and len(got) >= n_out:
             idle += 1
-            if idle > 40:
+            if idle > idle_cycles:
                 break
-    check("output beat", got, want, lambda k: "span's last" if want[k][1] else f"beat {k}")
+    return got

@@ -14,11 +14,10 @@ b_valid, mode}; and the wrapper must hold a waiting beat until its handshake."""
 
 import cocotb
 from cocotb.clock import Clock
-from cocotb.triggers import RisingEdge
 
 import agr_golden
 from agr_tb import check, count, package, params, rng
-from test_axis import pack, unpack
+from test_axis import pack, stream, unpack
 from test_texture import hard_samples, pack_quad, random_quad, unpack_texel
 
 
@@ -71,44 +70,9 @@ async def axis_texture_wrapper_matches_golden_model(dut):
     Clock(dut.aclk, 7, unit="ns").start()
     Clock(dut.clk_full, 10, unit="ns").start()
     Clock(dut.clk_half, 20, unit="ns").start()
-    dut.s_axis_tvalid.value = 0
-    dut.m_axis_tready.value = 0
-    dut.aresetn.value = 0
-    for _ in range(8):
-        await RisingEdge(dut.aclk)
-    dut.aresetn.value = 1
-
+    out = await stream(dut, r, layout, beats, len(want), "m_axis_tuser", reset_cycles=8, idle_cycles=60)
     got = []
-    sent = 0
-    s_valid = False
-    m_ready = False
-    waiting = None
-    idle = 0
-    for cycle in range(80 * (len(want) + 100)):
-        await RisingEdge(dut.aclk)
-        if s_valid and int(dut.s_axis_tready.value):
-            sent += 1
-            s_valid = False
-        m_valid = int(dut.m_axis_tvalid.value)
-        beat = (int(dut.m_axis_tdata.value), int(dut.m_axis_tuser.value)) if m_valid else None
-        if waiting is not None:
-            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/TUSER before the handshake ({waiting} then {beat})"
-        if m_valid and m_ready:
-            ta, tb = unpack(layout["m_axis_tdata"], beat[0])
-            got.append((unpack_texel(ta, b, ch), unpack_texel(tb, b, ch), beat[1]))
-            waiting = None
-        else:
-            waiting = beat
-        if not s_valid and sent < len(beats) and r.random() < 0.8:
-            values, user = beats[sent]
-            dut.s_axis_tdata.value = pack(layout["s_axis_tdata"], values)
-            dut.s_axis_tuser.value = user
-            s_valid = True
-        dut.s_axis_tvalid.value = int(s_valid)
-        m_ready = r.random() < 0.7
-        dut.m_axis_tready.value = int(m_ready)
-        if sent == len(beats) and len(got) >= len(want):
-            idle += 1
-            if idle > 60:
-                break
+    for data, user in out:
+        ta, tb = unpack(layout["m_axis_tdata"], data)
+        got.append((unpack_texel(ta, b, ch), unpack_texel(tb, b, ch), user))
     check("output beat", got, [tuple(w) for w in want], lambda k: f"beat {k} ({'bilinear' if want[k][2] & 1 else 'trilinear'})")

@@ -18,11 +18,19 @@ pub mod verilator;
 /// into each at its `// @agr-common` line so that a package's testbench stays one file.
 pub const TB_COMMON: &str = include_str!("../tb/tb_common.vh");
 
-/// A testbench source with [`TB_COMMON`] spliced in at its marker line.
+/// The texture testbenches' vector word (its fields' offsets), spliced into both at their
+/// `// @agr-texture-word` line.
+pub const TB_TEXTURE_WORD: &str = include_str!("../tb/tb_texture_word.vh");
+
+const COMMON_MARKER: &str = "    // @agr-common (testbench/tb/tb_common.vh)\n";
+const TEXTURE_WORD_MARKER: &str = "    // @agr-texture-word (testbench/tb/tb_texture_word.vh)\n";
+
+/// A testbench source with [`TB_COMMON`] spliced in at its marker line (and
+/// [`TB_TEXTURE_WORD`] at its, if it has one).
 fn spliced(source: &str) -> String {
-    const MARKER: &str = "    // @agr-common (testbench/tb/tb_common.vh)\n";
-    assert_eq!(source.matches(MARKER).count(), 1, "a testbench has one splice marker");
-    source.replacen(MARKER, TB_COMMON, 1)
+    assert_eq!(source.matches(COMMON_MARKER).count(), 1, "a testbench has one splice marker");
+    assert!(source.matches(TEXTURE_WORD_MARKER).count() <= 1);
+    source.replacen(COMMON_MARKER, TB_COMMON, 1).replacen(TEXTURE_WORD_MARKER, TB_TEXTURE_WORD, 1)
 }
 
 /// The self-checking testbench of the CORDIC cores (both architectures).
@@ -31,9 +39,9 @@ pub static TB_CORDIC: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| 
 pub static TB_AXIS: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis.v")));
 /// The self-checking testbench of the vector interpolator's AXI4-Stream wrapper.
 pub static TB_AXIS_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis_vinterp.v")));
-/// The self-checking testbench of the vector interpolator.
 /// The testbench of the texture filter's AXI4-Stream wrapper.
 pub static TB_AXIS_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_axis_texture.v")));
+/// The self-checking testbench of the vector interpolator.
 pub static TB_VINTERP: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_vinterp.v")));
 /// The self-checking testbench of the dual bilinear texture filter.
 pub static TB_TEXTURE: std::sync::LazyLock<String> = std::sync::LazyLock::new(|| spliced(include_str!("../tb/tb_texture.v")));
@@ -48,6 +56,12 @@ mod tests {
             // The shared tasks are called, and their code is not repeated beside them.
             assert!(tb.contains("agr_read_vectors;\n") && tb.contains("agr_trace;\n"));
             assert_eq!(tb.matches("$readmemh(path").count(), 1);
+            assert!(!tb.contains("@agr-texture-word"));
         }
+        // Both texture testbenches read the one vector word, the others do not take it.
+        for tb in [&*super::TB_AXIS_TEXTURE, &*super::TB_TEXTURE] {
+            assert_eq!(tb.matches(super::TB_TEXTURE_WORD).count(), 1);
+        }
+        assert!(!super::TB_CORDIC.contains(super::TB_TEXTURE_WORD));
     }
 }

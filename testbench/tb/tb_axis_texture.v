@@ -34,22 +34,8 @@ module tb;
     localparam XB_L = `AGR_XB_L;
     localparam YB_L = `AGR_YB_L;
     localparam LF_L = `AGR_LF_L;
-    localparam CB = C * B;
-    localparam QW = 4 * CB;
     localparam UB = 2 + 2 * TW;
-    // The vector word, low field first (tb_texture.v's layout).
-    localparam EB0 = 0;
-    localparam EA0 = CB;
-    localparam QB0 = 2 * CB;
-    localparam YB0 = 6 * CB;
-    localparam XB0 = YB0 + F;
-    localparam QA0 = XB0 + F;
-    localparam YA0 = QA0 + QW;
-    localparam XA0 = YA0 + F;
-    localparam LF0 = XA0 + F;
-    localparam PR0 = LF0 + F;
-    localparam MD0 = PR0 + 1;
-    localparam VW = MD0 + 1;
+    // @agr-texture-word (testbench/tb/tb_texture_word.vh)
 
     reg [VW-1:0] mem [0:DEPTH];
     reg aclk;

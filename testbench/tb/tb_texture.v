@@ -22,20 +22,7 @@ module tb;
     localparam TW = `AGR_TW;
     localparam LAT = `AGR_LAT;
     localparam DEPTH = `AGR_DEPTH;
-    localparam CB = C * B;
-    localparam QW = 4 * CB;
-    localparam EB0 = 0;
-    localparam EA0 = CB;
-    localparam QB0 = 2 * CB;
-    localparam YB0 = 6 * CB;
-    localparam XB0 = YB0 + F;
-    localparam QA0 = XB0 + F;
-    localparam YA0 = QA0 + QW;
-    localparam XA0 = YA0 + F;
-    localparam LF0 = XA0 + F;
-    localparam PR0 = LF0 + F;
-    localparam MD0 = PR0 + 1;
-    localparam VW = MD0 + 1;
+    // @agr-texture-word (testbench/tb/tb_texture_word.vh)
     localparam real T_FULL = 10.0;
 
     reg [VW-1:0] mem [0:DEPTH];

@@ -22,6 +22,10 @@ module tb;
     localparam TW = `AGR_TW;
     localparam LAT = `AGR_LAT;
     localparam DEPTH = `AGR_DEPTH;
+    // ---- The texture vector word (testbench/tb/tb_texture_word.vh; agr splices it into both
+    // texture testbenches, the filter's and its AXI4-Stream wrapper's), low field first:
+    // expected_b, expected_a, texels_b, yf_b, xf_b, texels_a, yf_a, xf_a, lod_frac, pair,
+    // mode. It uses the testbench's B, C and F.
     localparam CB = C * B;
     localparam QW = 4 * CB;
     localparam EB0 = 0;
@@ -36,6 +40,7 @@ module tb;
     localparam PR0 = LF0 + F;
     localparam MD0 = PR0 + 1;
     localparam VW = MD0 + 1;
+    // ---- end of the texture vector word
     localparam real T_FULL = 10.0;
 
     reg [VW-1:0] mem [0:DEPTH];
