@@ -58,6 +58,19 @@ impl Span<'_> {
     }
 }
 
+/// The scanlines `first..end` a triangle's walk covers (its pixel centres' rows, before any
+/// clipping to a band or the frame), or None when it draws nothing (not finite, or no height).
+/// A band `y_lo..y_hi` gets pixels from it only where the two ranges meet.
+pub fn triangle_rows(v: [&ScreenVertex; 3]) -> Option<(i64, i64)> {
+    let mut p = v;
+    p.sort_by(|a, b| a.y.total_cmp(&b.y));
+    let [top, mid, bot] = p;
+    if !(bot.y > top.y) || [top, mid, bot].iter().any(|q| !q.x.is_finite() || !q.y.is_finite()) {
+        return None;
+    }
+    Some(((top.y - 0.5).ceil() as i64, (bot.y - 0.5).ceil() as i64))
+}
+
 /// Walk a triangle's edges; `span` is called for every scanline with pixels, top to bottom.
 pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut DdaCounters, span: impl FnMut(&Span)) {
     scan_triangle_rows(v, width, 0, height, ctr, span)
@@ -67,19 +80,17 @@ pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut D
 /// starts at the first of them, so every band produces exactly the pixels and attributes the
 /// whole-frame walk does there.
 pub fn scan_triangle_rows(v: [&ScreenVertex; 3], width: u32, y_lo: u32, y_hi: u32, ctr: &mut DdaCounters, mut span: impl FnMut(&Span)) {
+    let Some((first, end)) = triangle_rows(v) else { return };
     let mut p = v;
     p.sort_by(|a, b| a.y.total_cmp(&b.y));
     let [top, mid, bot] = p;
     let n = top.attrs.len();
-    if !(bot.y > top.y) || [top, mid, bot].iter().any(|q| !q.x.is_finite() || !q.y.is_finite()) {
-        return;
-    }
     // Long edge top -> bot; the middle vertex is left or right of it.
     let t = (mid.y - top.y) / (bot.y - top.y);
     let long_x = top.x + (bot.x - top.x) * t;
     let mid_left = mid.x < long_x;
-    let row_start = ((top.y - 0.5).ceil().max(y_lo as f64)) as i64;
-    let row_end = ((bot.y - 0.5).ceil().min(y_hi as f64)) as i64;
+    let row_start = first.max(y_lo as i64);
+    let row_end = end.min(y_hi as i64);
     if row_end <= row_start {
         return;
     }
@@ -139,6 +150,33 @@ mod tests {
 
     fn v(x: f64, y: f64, a: f64) -> ScreenVertex {
         ScreenVertex { x, y, attrs: vec![a] }
+    }
+
+    /// A band gets spans from a triangle only where `triangle_rows` says their rows meet:
+    /// triangles whose top and bottom sit on, just above and just below band edges (pixel
+    /// centres at y + 0.5), thin ones, ones past the frame, and degenerate or non-finite ones.
+    #[test]
+    fn triangle_rows_say_which_bands_a_triangle_draws_in() {
+        let ys = [-3.0, 0.0, 0.49, 0.5, 0.51, 7.5, 15.49, 15.5, 15.51, 16.0, 16.5, 31.5, 40.2, 47.5, 47.51, 60.0, f64::NAN];
+        let mut tested = 0u32;
+        for &y0 in &ys {
+            for &y1 in &ys {
+                let tri = [v(3.0, y0, 0.0), v(40.0, y1, 1.0), v(20.5, (y0 + y1) / 2.0 + 0.25, 2.0)];
+                let rows = triangle_rows([&tri[0], &tri[1], &tri[2]]);
+                for band in 0..3u32 {
+                    let (lo, hi) = (16 * band, (16 * band + 16).min(48));
+                    let mut n = 0;
+                    scan_triangle_rows([&tri[0], &tri[1], &tri[2]], 64, lo, hi, &mut DdaCounters::default(), |_| n += 1);
+                    let meet = rows.is_some_and(|(first, end)| first.max(lo as i64) < end.min(hi as i64));
+                    // Rows that meet can still hold no pixel (a sliver between pixel centres),
+                    // but rows that do not meet never give one.
+                    assert!(meet || n == 0, "y {y0}, {y1}: band {band} drew {n} spans outside {rows:?}");
+                    tested += n;
+                }
+            }
+        }
+        assert!(tested > 100, "the triangles drew {tested} spans in all");
+        assert_eq!(triangle_rows([&v(0.0, 1.0, 0.0), &v(5.0, 1.0, 0.0), &v(2.0, 1.0, 0.0)]), None, "no height");
     }
 
     #[test]

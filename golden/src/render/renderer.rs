@@ -424,6 +424,19 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
             setups.push(Setup { v: sv, flat: flat_color, grad });
         }
     }
+    // Each band's triangles, in order: those whose rows meet it (the others draw nothing there).
+    let n_bands = h.div_ceil(BAND_ROWS) as usize;
+    let mut in_band: Vec<Vec<usize>> = vec![Vec::new(); n_bands];
+    for (t, s) in setups.iter().enumerate() {
+        if let Some((first, end)) = crate::raster::triangle_rows([&s.v[0], &s.v[1], &s.v[2]]) {
+            let (first, end) = (first.max(0), end.min(h as i64));
+            if first < end {
+                for band in &mut in_band[(first / BAND_ROWS as i64) as usize..=((end - 1) / BAND_ROWS as i64) as usize] {
+                    band.push(t);
+                }
+            }
+        }
+    }
     // Bands in parallel.
     let rows = BAND_ROWS as usize * w as usize;
     let tracing = trace.is_some();
@@ -442,7 +455,7 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
             // Two passes over the band's spans: first every span's normals (the CORDIC steps
             // of all of them in one batch), then the shading, in the same order as one pass.
             if !per_span_normals {
-                for s in &setups {
+                for s in in_band[b].iter().map(|&t| &setups[t]) {
                     scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| {
                         shade_span(md, &shader, s.flat, &s.grad, span, y_lo, w, col, dep, &mut bc, None, tracing.then_some(&mut bt));
                     });
@@ -451,7 +464,8 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
                 return (bc, bt);
             }
             let mut spans = BandSpans::default();
-            for (t, s) in setups.iter().enumerate() {
+            for &t in &in_band[b] {
+                let s = &setups[t];
                 scan_triangle_rows([&s.v[0], &s.v[1], &s.v[2]], w, y_lo, y_hi, &mut dda, |span| spans.push(t, span));
             }
             let normals = band_normals(md, &spans, &mut bc, tracing.then_some(&mut bt));
