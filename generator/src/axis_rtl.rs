@@ -64,6 +64,20 @@ pub fn bytes(bits: u32) -> u32 {
     bits.div_ceil(8) * 8
 }
 
+/// The lsb of each of a stream's fields (their widths in order, low first), each starting at a
+/// whole byte, and the width of the stream.
+fn byte_offsets(widths: impl Iterator<Item = u32>) -> (Vec<u32>, u32) {
+    let mut at = 0;
+    let lsbs = widths
+        .map(|bits| {
+            let lsb = at;
+            at += bytes(bits);
+            lsb
+        })
+        .collect();
+    (lsbs, at)
+}
+
 /// The streams' fields: `s_axis_tdata` holds theta then phi, `m_axis_tdata` x, y, z, each
 /// sign-extended to whole bytes; `s_axis_tuser` holds iters.
 pub fn layout(c: &AxisCore) -> serde_json::Value {
@@ -198,13 +212,7 @@ impl AxisVinterp {
 
     /// Each input field's lsb, and the width of s_axis_tdata.
     fn offsets(&self) -> (Vec<u32>, u32) {
-        let mut at = 0;
-        let mut lsbs = Vec::new();
-        for (_, bits, _) in self.inputs() {
-            lsbs.push(at);
-            at += bytes(bits);
-        }
-        (lsbs, at)
+        byte_offsets(self.inputs().iter().map(|f| f.1))
     }
 
     /// Entries of the step-count FIFO: a power of two above the spans that can be in flight
@@ -290,13 +298,7 @@ impl AxisTexture {
 
     /// Each input field's lsb, and the width of s_axis_tdata.
     fn offsets(&self) -> (Vec<u32>, u32) {
-        let mut at = 0;
-        let mut lsbs = Vec::new();
-        for (_, bits) in self.inputs() {
-            lsbs.push(at);
-            at += bytes(bits);
-        }
-        (lsbs, at)
+        byte_offsets(self.inputs().iter().map(|f| f.1))
     }
 
     /// Entries of the input FIFO (aclk to clk_core): enough to cover the pointers' two-flop
@@ -343,13 +345,18 @@ pub fn texture_layout(c: &AxisTexture) -> serde_json::Value {
     })
 }
 
+/// The asynchronous FIFO module of the texture filter's wrapper `outer`.
+pub fn fifo_module(outer: &str) -> String {
+    format!("{outer}_afifo")
+}
+
 /// The texture filter's wrapper module `outer` around its top `inner`, and the asynchronous
-/// FIFO module it instantiates twice (`<outer>_afifo`), FIFO first.
+/// FIFO module it instantiates twice ([`fifo_module`]), FIFO first.
 pub fn texture_wrapper(outer: &str, inner: &str, c: &AxisTexture, params: &[(&str, String)]) -> Result<Vec<GeneratedFile>> {
     let (lsbs, sb) = c.offsets();
     let cb = c.c * c.b;
     let cbb = bytes(cb);
-    let fifo = format!("{outer}_afifo");
+    let fifo = fifo_module(outer);
     let (ie, oe) = (c.in_entries(), c.out_entries());
     let used: u32 = c.inputs().iter().map(|(_, b)| b).sum();
     let mut ctx = tera::Context::new();

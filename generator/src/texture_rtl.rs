@@ -243,9 +243,12 @@ impl Emitter for TextureRtl {
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
             let mut v = crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::texture_layout(&spec));
-            // The wrapper's two modules (the FIFO, then the top); the filter's clocks in, its
-            // mode and supply select out.
-            v["modules"] = json!(self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>());
+            // The wrapper's FIFO module before its top (wrap_params put the top last); the
+            // filter's clocks in, its mode and supply select out.
+            if let Some(m) = v["modules"].as_array_mut() {
+                let top = m.len().saturating_sub(1);
+                m.insert(top, json!(format!("{}.v", crate::axis_rtl::fifo_module(&self.name))));
+            }
             for clk in ["clk_full", "clk_half"] {
                 v["ports"]["inputs"][clk] = json!(1);
             }

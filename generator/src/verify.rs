@@ -197,6 +197,27 @@ fn write_chunks<T: Sync>(root: &Path, items: &[T], depth: usize, icarus_max: Opt
     }
 }
 
+/// `f` on every item, on `workers` threads that take the items in order; the results in the
+/// items' order.
+fn on_workers<T: Sync, R: Send>(items: &[T], workers: usize, f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let out: Vec<std::sync::Mutex<Option<R>>> = items.iter().map(|_| std::sync::Mutex::new(None)).collect();
+    std::thread::scope(|sc| {
+        for _ in 0..workers.max(1).min(items.len()) {
+            sc.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(item) = items.get(k) else { break };
+                let r = f(item);
+                *out[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(r);
+            });
+        }
+    });
+    // Every worker runs until the items are taken, and a worker's panic ends the scope above:
+    // each item has its result.
+    out.into_iter().map(|m| m.into_inner().unwrap_or_else(|e| e.into_inner()).expect("every item was run")).collect()
+}
+
 /// Simulator processes that may run at once (a counting semaphore shared by the packages of
 /// one `agr verify`).
 #[derive(Debug)]
@@ -270,21 +291,13 @@ pub fn verify_package(job: &Job, opts: &VerifyOptions, slots: &Slots) -> Result<
         .enumerate()
         .flat_map(|(i, b)| if b.sim == Simulator::Icarus { &icarus_chunks } else { &chunks }.iter().map(move |c| (i, c.as_path())))
         .collect();
-    let outcomes: Vec<std::sync::Mutex<Option<Result<RunResult>>>> = tasks.iter().map(|_| std::sync::Mutex::new(None)).collect();
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    std::thread::scope(|sc| {
-        for _ in 0..slots.count().min(tasks.len()) {
-            sc.spawn(|| loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                let Some(&(i, file)) = tasks.get(k) else { break };
-                let _slot = slots.acquire();
-                *outcomes[k].lock().unwrap_or_else(|e| e.into_inner()) = Some(sim::run(&built[i], file, &extra));
-            });
-        }
+    let outcomes = on_workers(&tasks, slots.count(), |&(i, file)| {
+        let _slot = slots.acquire();
+        sim::run(&built[i], file, &extra)
     });
     let mut runs: Vec<Option<RunResult>> = built.iter().map(|_| None).collect();
-    for (&(i, _), o) in tasks.iter().zip(outcomes) {
-        let r = o.into_inner().unwrap_or_else(|e| e.into_inner()).context("a simulator run did not happen")??;
+    for (&(i, _), r) in tasks.iter().zip(outcomes) {
+        let r = r?;
         runs[i] = Some(match runs[i].take() {
             None => r,
             Some(mut a) => {
@@ -497,42 +510,31 @@ pub fn lock_build(build: &Path) -> Result<std::fs::File> {
 /// packages in the order of `jobs` and the packages that could not be run, with `matrix` the
 /// names of the whole matrix `jobs` is (a shard of) and `shard` which shard.
 pub fn run_jobs(jobs: Vec<(Job, bool)>, opts: &VerifyOptions, parallel: usize, matrix: Vec<String>, shard: Option<Shard>, line: &(dyn Fn(&str) + Sync)) -> Result<VerifyReport> {
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    use std::sync::Mutex;
     let _lock = lock_build(&opts.build)?;
     let bar = crate::progress::bar(jobs.len() as u64, 40, "");
-    let next = AtomicUsize::new(0);
     let slots = Slots::new(parallel);
-    let results: Mutex<Vec<Option<Result<PackageReport>>>> = Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|sc| {
-        for _ in 0..parallel.max(1) {
-            sc.spawn(|| loop {
-                let k = next.fetch_add(1, Ordering::SeqCst);
-                let Some((job, synth)) = jobs.get(k) else { break };
-                bar.set_message(job.name().to_string());
-                let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
-                let t = std::time::Instant::now();
-                let r = verify_package(job, &o, &slots).with_context(|| job.name().to_string()).map(|mut rep| {
-                    rep.seconds = t.elapsed().as_secs_f64();
-                    rep
-                });
-                match &r {
-                    Ok(rep) => bar.suspend(|| report_lines(rep).iter().for_each(|l| line(l))),
-                    Err(e) => bar.suspend(|| line(&format!("{}: ERROR {e:#}", job.name()))),
-                }
-                results.lock().unwrap()[k] = Some(r);
-                bar.inc(1);
-            });
+    let results = on_workers(&jobs, parallel, |(job, synth)| {
+        bar.set_message(job.name().to_string());
+        let o = VerifyOptions { synth: opts.synth && *synth, ..opts.clone() };
+        let t = std::time::Instant::now();
+        let r = verify_package(job, &o, &slots).with_context(|| job.name().to_string()).map(|mut rep| {
+            rep.seconds = t.elapsed().as_secs_f64();
+            rep
+        });
+        match &r {
+            Ok(rep) => bar.suspend(|| report_lines(rep).iter().for_each(|l| line(l))),
+            Err(e) => bar.suspend(|| line(&format!("{}: ERROR {e:#}", job.name()))),
         }
+        bar.inc(1);
+        r
     });
     bar.finish_and_clear();
     let mut packages = Vec::new();
     let mut errors = Vec::new();
-    for ((job, _), r) in jobs.iter().zip(results.into_inner().unwrap()) {
+    for ((job, _), r) in jobs.iter().zip(results) {
         match r {
-            Some(Ok(rep)) => packages.push(rep),
-            Some(Err(e)) => errors.push(PackageError { name: job.name().to_string(), error: format!("{e:#}") }),
-            None => errors.push(PackageError { name: job.name().to_string(), error: "not run".into() }),
+            Ok(rep) => packages.push(rep),
+            Err(e) => errors.push(PackageError { name: job.name().to_string(), error: format!("{e:#}") }),
         }
     }
     Ok(VerifyReport::new(matrix, shard, packages, errors))
@@ -565,6 +567,21 @@ pub fn longest_first(jobs: &mut [(Job, bool)], previous: &std::collections::Hash
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every item runs once, its result in the item's place, whichever worker finished first.
+    #[test]
+    fn workers_give_each_result_in_its_items_place() {
+        let runs = std::sync::atomic::AtomicUsize::new(0);
+        let items: Vec<u64> = (0..40).collect();
+        let out = on_workers(&items, 3, |&k| {
+            runs.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+            std::thread::sleep(std::time::Duration::from_millis((k * 7) % 5));
+            k * k
+        });
+        assert_eq!(out, items.iter().map(|k| k * k).collect::<Vec<_>>());
+        assert_eq!(runs.into_inner(), 40);
+        assert!(on_workers(&[] as &[u64], 2, |&k| k).is_empty());
+    }
 
     /// A third simulator run waits while two slots of two are taken, and goes once one is
     /// given back.

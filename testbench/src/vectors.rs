@@ -64,16 +64,17 @@ impl Layout {
     /// [`Layout::pack_hex`]'s number).
     pub fn pack_bytes(&self, values: &[i64], out: &mut Vec<u8>) {
         assert_eq!(values.len(), self.fields.len());
-        let n = self.word_bytes();
+        let bits = self.bits();
+        let n = bits.div_ceil(8) as usize;
         let start = out.len();
         out.resize(start + n, 0);
         let word = &mut out[start..];
-        if self.bits() <= 128 {
-            // The fields, most significant first, into one number.
+        if bits <= 128 {
+            // The fields, most significant first, into one number (a 128-bit field is all of it).
             let mut acc: u128 = 0;
             for ((_, w), &v) in self.fields.iter().zip(values) {
-                let mask = if *w >= 128 { u128::MAX } else { (1u128 << w) - 1 };
-                acc = (acc << (*w).min(127) << ((*w).saturating_sub(127))) | ((v as i128 as u128) & mask);
+                let mask = u128::MAX.checked_shr(128 - w).unwrap_or(0);
+                acc = acc.checked_shl(*w).unwrap_or(0) | ((v as i128 as u128) & mask);
             }
             for (k, b) in word.iter_mut().rev().enumerate() {
                 *b = (acc >> (8 * k)) as u8;
@@ -445,7 +446,7 @@ pub mod cordic {
         let vectors = inputs
             .iter()
             .zip(&out)
-            .map(|(i, o)| vec![i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]])
+            .map(|(i, o)| row(i, o).to_vec())
             .collect();
         VectorFile { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
     }
@@ -460,10 +461,15 @@ pub mod cordic {
         for part in inputs.chunks(1 << 16) {
             core.emulate_batch(part, &mut res);
             for (i, o) in part.iter().zip(&res) {
-                l.pack_bytes(&[i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]], &mut out);
+                l.pack_bytes(&row(i, o), &mut out);
             }
         }
         out
+    }
+
+    /// One vector's fields in [`layout`]'s order: the input, then the expected output.
+    fn row(i: &CordicInput, o: &[i64; 3]) -> [i64; 6] {
+        [i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]]
     }
 }
 
@@ -519,10 +525,7 @@ pub mod cascade {
     pub fn file(core: &Cascade, inputs: &[(i64, i64)], seed: u64) -> VectorFile {
         let vectors = inputs
             .iter()
-            .map(|&(t, p)| {
-                let o = core.emulate(t, p);
-                vec![t, p, o[0], o[1], o[2]]
-            })
+            .map(|&(t, p)| row(t, p, &core.emulate(t, p)).to_vec())
             .collect();
         VectorFile { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
     }
@@ -533,10 +536,14 @@ pub mod cascade {
         let mut out = Vec::with_capacity((inputs.len() + 1) * l.word_bytes());
         super::count_word(&l, inputs.len(), &mut out);
         for &(t, p) in inputs {
-            let o = core.emulate(t, p);
-            l.pack_bytes(&[t, p, o[0], o[1], o[2]], &mut out);
+            l.pack_bytes(&row(t, p, &core.emulate(t, p)), &mut out);
         }
         out
+    }
+
+    /// One vector's fields in [`layout`]'s order: the angles, then the expected output.
+    fn row(theta: i64, phi: i64, o: &[i64; 3]) -> [i64; 5] {
+        [theta, phi, o[0], o[1], o[2]]
     }
 }
 

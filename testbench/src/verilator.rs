@@ -10,7 +10,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::Mutex;
+use std::sync::OnceLock;
 
 use anyhow::{Context, Result};
 use sha2::{Digest, Sha256};
@@ -83,13 +83,16 @@ fn cache_root() -> Option<PathBuf> {
     var("AGR_CACHE_DIR").or_else(|| var("XDG_CACHE_HOME").map(|d| d.join("agr"))).or_else(|| var("HOME").map(|h| h.join(".cache").join("agr")))
 }
 
-/// Only one thread of a process builds the runtime.
-static RUNTIME: Mutex<()> = Mutex::new(());
-
 /// The cached runtime's folder (its `obj` holds the objects and the make files they were
-/// built from), built on first use; None when there is no cache folder or the build failed
-/// (then each testbench compiles its own runtime, as before).
+/// built from), found or built once per process (other threads wait meanwhile); None when
+/// there is no cache folder or the build failed (then each testbench compiles its own
+/// runtime, as before).
 fn runtime() -> Option<PathBuf> {
+    static RUNTIME: OnceLock<Option<PathBuf>> = OnceLock::new();
+    RUNTIME.get_or_init(find_or_build_runtime).clone()
+}
+
+fn find_or_build_runtime() -> Option<PathBuf> {
     let root = cache_root()?;
     let mut h = Sha256::new();
     h.update(crate::sim::tool_version("verilator"));
@@ -100,10 +103,6 @@ fn runtime() -> Option<PathBuf> {
     let key: String = h.finalize().iter().take(8).map(|b| format!("{b:02x}")).collect();
     let dir = root.join(format!("verilator-runtime-{key}"));
     let done = |d: &Path| d.join("ok").is_file();
-    if done(&dir) {
-        return Some(dir);
-    }
-    let _guard = RUNTIME.lock().unwrap_or_else(|e| e.into_inner());
     if done(&dir) {
         return Some(dir);
     }
