@@ -79,6 +79,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("add4", include_str!("../templates/cordic/add4.v.tera")),
     ("add2", include_str!("../templates/cordic/add2.v.tera")),
     ("shr", include_str!("../templates/cordic/shr.v.tera")),
+    ("shri", include_str!("../templates/cordic/shri.v.tera")),
     ("angle", include_str!("../templates/cordic/angle.v.tera")),
     ("front", include_str!("../templates/cordic/front.v.tera")),
     ("rom", include_str!("../templates/cordic/rom.v.tera")),
@@ -158,6 +159,10 @@ struct Sum {
 struct Shift {
     word: &'static str,
     suffix: &'static str,
+    /// The shifter module (`shr`, or the iterative core's `shr1` / `shr2`), its amount port
+    /// and what drives it.
+    module: &'static str,
+    amount_port: &'static str,
     amount: &'static str,
 }
 
@@ -305,6 +310,12 @@ impl CordicRtl {
     /// Bits of the shift-amount ports (hold 2(N-1)).
     fn shift_bits(&self) -> u32 {
         bits_for(2 * (self.core.config().iterations as u64 - 1))
+    }
+
+    /// Bits of the iterative core's iteration count j = i - R (holds N - 1 - R; at least 1).
+    fn iteration_count_bits(&self) -> u32 {
+        let c = self.core.config();
+        bits_for(c.iterations.saturating_sub(c.rom_iterations + 1) as u64).max(1)
     }
 
     fn derived(&self) -> Vec<(&'static str, String)> {
@@ -460,11 +471,26 @@ impl CordicRtl {
         ctx.insert("min_hex", &format!("{:x}", 1u64 << (c.width - 1)));
         ctx.insert("latency", &self.latency());
         // Rotation datapath: the shifted operands and the sums, in the golden model's order.
+        // The iterative core shifts by k = R + j (j counts its iterations): the constant R is
+        // wiring, and a barrel shifter has only the levels of j.
+        let iter_arch = self.arch == Arch::Iterative;
+        let sh = |word, suffix, k: &'static str| {
+            if iter_arch {
+                Shift { word, suffix, module: if suffix == "1" { "shr1" } else { "shr2" }, amount_port: "j", amount: "j" }
+            } else {
+                Shift { word, suffix, module: "shr", amount_port: "k", amount: k }
+            }
+        };
         let shifts: Vec<Shift> = ["x", "y", "u", "v", "z", "w"]
             .into_iter()
-            .map(|w| Shift { word: w, suffix: "1", amount: "k" })
-            .chain(["x", "y", "u", "v"].into_iter().map(|w| Shift { word: w, suffix: "2", amount: "k2" }))
+            .map(|w| sh(w, "1", "k"))
+            .chain(["x", "y", "u", "v"].into_iter().map(|w| sh(w, "2", "k2")))
             .collect();
+        ctx.insert("iter_arch", &iter_arch);
+        let jb = self.iteration_count_bits();
+        ctx.insert("jb", &jb);
+        ctx.insert("jb1", &(jb - 1));
+        ctx.insert("j_max", &c.iterations.saturating_sub(r + 1));
         ctx.insert("shifts", &shifts);
         let t = |op: &str, neg: &'static str| Term { op: op.to_string(), neg };
         let sums = vec![
@@ -525,7 +551,6 @@ impl CordicRtl {
             .map(|&w| (w, if n == rw { format!("rom_{w}") } else { format!("{{ {{{}{{rom_{w}[{}]}}}}, rom_{w} }}", n - rw, rw - 1) }))
             .collect();
         ctx.insert("rom_ext", &rom_ext);
-        ctx.insert("k_of_i", &if kb == ib { "i".to_string() } else { format!("{{ {}'d0, i }}", kb - ib) });
         let count = c.iterations - r;
         let stages: Vec<Stage> = (0..count)
             .map(|j| Stage {
@@ -601,7 +626,7 @@ impl CordicRtl {
                 groups.push(g("ROM".into(), &["u_rom.", "rom_", "romr_", "rq_", "pend", "take", "erq", "u_cgrq.", "gclkrq", "l_start", "l_iters", "l_rt", "l_rp"], true));
                 groups.push(g(
                     "iteration stage".into(),
-                    &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "last", "has_iter", "running", "u_cg_s.", "gclk_s", "es"],
+                    &["u_rot.", "u_at.", "u_ap.", "u_atan.", "s_", "n_", "i", "j", "it", "rt", "rp", "alpha", "t_neg", "p_neg", "rt_next", "rp_next", "last", "has_iter", "running", "u_cg_s.", "gclk_s", "es"],
                     false,
                 ));
                 groups.push(g("final state, finish and output".into(), &["u_fin_", "f_", "fin", "ef", "u_cg_f.", "gclk_f", "q_", "x", "y", "z", "done", "eo", "u_cg_o.", "gclk_o"], false));
@@ -632,6 +657,18 @@ impl Emitter for CordicRtl {
             Ok(())
         };
         for m in self.module_names() {
+            if m == "shr" && self.arch == Arch::Iterative {
+                // Two shifters from one template: by R + j and by 2R + 2j.
+                let r = self.core.config().rom_iterations;
+                for (sfx, base, step) in [("1", r, 1), ("2", 2 * r, 2)] {
+                    ctx.insert("sfx", sfx);
+                    ctx.insert("base", &base);
+                    ctx.insert("step", &step);
+                    emit("shri", format!("{}_shr{sfx}", self.name), &mut ctx)?;
+                }
+                ctx.remove("sfx");
+                continue;
+            }
             emit(m, format!("{}_{m}", self.name), &mut ctx)?;
         }
         emit(self.arch.name(), self.name.clone(), &mut ctx)?;

@@ -71,6 +71,21 @@ fn width_8_rom_2_compressor_truncated() {
     );
 }
 
+/// The iterative core's shifters hold the constant R of k = R + j as wiring, and a rounded
+/// shift takes its rounding bit from the same barrel shifter: every input of small cores with
+/// R = 0 (no constant part, k = 0 in the first iteration) and R = 3, rounded and truncated
+/// shifts, the redundant and the tree adder, on both simulators.
+#[test]
+fn iterative_shifters_every_input_with_and_without_rom_rounded_and_truncated() {
+    for (r, sr, adder) in [("0", "half-up", "redundant"), ("0", "truncate", "tree"), ("3", "half-up", "tree"), ("3", "truncate", "redundant")] {
+        let out = verify(
+            &["cordic", "--width", "6", "--iterations", "7", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", r, "--shift-rounding", sr, "--adder", adder, "--arch", "iterative", "--exhaustive", "--no-synth"],
+            &format!("rtl-it-sh-{r}-{sr}"),
+        );
+        assert_eq!(out.matches("0 mismatches").count(), 3, "{out}");
+    }
+}
+
 #[test]
 fn width_12_rom_5_redundant_half_even_rounded_shifts_resolved_at_the_output() {
     verify(

@@ -3,7 +3,8 @@ cordic_paper_iterative_compress4.v
 cordic_paper_iterative_csnorm.v
 cordic_paper_iterative_add4.v
 cordic_paper_iterative_add2.v
-cordic_paper_iterative_shr.v
+cordic_paper_iterative_shr1.v
+cordic_paper_iterative_shr2.v
 cordic_paper_iterative_angle.v
 cordic_paper_iterative_front.v
 cordic_paper_iterative_rom.v

@@ -79,6 +79,8 @@ module cordic_paper_iterative (
     // its resolve edge.
     reg        fin;
     reg [3:0] i;
+    // j = i - 5, the rotate stage's shift amount (its shifters hold the constant 5).
+    reg [2:0] j;
     reg [3:0] it;
     reg [15:0] rt;
     reg [15:0] rp;
@@ -120,7 +122,7 @@ module cordic_paper_iterative (
     wire [15:0] rp_next;
     cordic_paper_iterative_angle u_at (.r(rt), .alpha(alpha), .sub(~rt[15]), .r_next(rt_next));
     cordic_paper_iterative_angle u_ap (.r(rp), .alpha(alpha), .sub(~rp[15]), .r_next(rp_next));
-    cordic_paper_iterative_rotate u_rot (.k({ 1'd0, i }), .t_neg(t_neg), .p_neg(p_neg),
+    cordic_paper_iterative_rotate u_rot (.j(j), .t_neg(t_neg), .p_neg(p_neg),
         .x_s(s_x_s), .x_s_next(n_x_s),
         .x_c(s_x_c), .x_c_next(n_x_c),
         .y_s(s_y_s), .y_s_next(n_y_s),
@@ -171,6 +173,7 @@ module cordic_paper_iterative (
     always @(posedge clk) begin
         if (es && !running) begin
             i <= 4'd5;
+            j <= 3'd0;
             it <= l_iters;
             rt <= l_rt;
             rp <= l_rp;
@@ -188,6 +191,7 @@ module cordic_paper_iterative (
             s_w_c <= 16'd0;
         end else if (es) begin
             i <= i1;
+            j <= j + 3'd1;
             rt <= rt_next;
             rp <= rp_next;
             s_x_s <= n_x_s;

@@ -33,9 +33,10 @@
 //   y' = y + p (v >> k) + t (x >> k) + tp (u >> 2k)     z' = z - p (w >> k)
 //   u' = u - p (x >> k) - t (v >> k) + tp (y >> 2k)
 //   v' = v - p (y >> k) + t (u >> k) - tp (x >> 2k)
+// The iterative core's stage: k = 5 + j (cordic_paper_iterative_shr1, cordic_paper_iterative_shr2 shift by k and 2k).
 // t_neg / p_neg: the decision is -1. Every word is a carry-save pair (_s, _c), normalized after each sum.
 module cordic_paper_iterative_rotate (
-    input  wire [4:0] k,
+    input  wire [2:0] j,
     input  wire        t_neg,
     input  wire        p_neg,
     input  wire [15:0] x_s,
@@ -64,48 +65,47 @@ module cordic_paper_iterative_rotate (
     output wire [15:0] w_c_next
 );
     wire tp_neg = t_neg ^ p_neg;
-    wire [4:0] k2 = k << 1;
     // Shifted operands.
     wire [15:0] x1_s;
-    cordic_paper_iterative_shr u_shr_x1_s (.a(x_s), .k(k), .y(x1_s));
+    cordic_paper_iterative_shr1 u_shr_x1_s (.a(x_s), .j(j), .y(x1_s));
     wire [15:0] x1_c;
-    cordic_paper_iterative_shr u_shr_x1_c (.a(x_c), .k(k), .y(x1_c));
+    cordic_paper_iterative_shr1 u_shr_x1_c (.a(x_c), .j(j), .y(x1_c));
     wire [15:0] y1_s;
-    cordic_paper_iterative_shr u_shr_y1_s (.a(y_s), .k(k), .y(y1_s));
+    cordic_paper_iterative_shr1 u_shr_y1_s (.a(y_s), .j(j), .y(y1_s));
     wire [15:0] y1_c;
-    cordic_paper_iterative_shr u_shr_y1_c (.a(y_c), .k(k), .y(y1_c));
+    cordic_paper_iterative_shr1 u_shr_y1_c (.a(y_c), .j(j), .y(y1_c));
     wire [15:0] u1_s;
-    cordic_paper_iterative_shr u_shr_u1_s (.a(u_s), .k(k), .y(u1_s));
+    cordic_paper_iterative_shr1 u_shr_u1_s (.a(u_s), .j(j), .y(u1_s));
     wire [15:0] u1_c;
-    cordic_paper_iterative_shr u_shr_u1_c (.a(u_c), .k(k), .y(u1_c));
+    cordic_paper_iterative_shr1 u_shr_u1_c (.a(u_c), .j(j), .y(u1_c));
     wire [15:0] v1_s;
-    cordic_paper_iterative_shr u_shr_v1_s (.a(v_s), .k(k), .y(v1_s));
+    cordic_paper_iterative_shr1 u_shr_v1_s (.a(v_s), .j(j), .y(v1_s));
     wire [15:0] v1_c;
-    cordic_paper_iterative_shr u_shr_v1_c (.a(v_c), .k(k), .y(v1_c));
+    cordic_paper_iterative_shr1 u_shr_v1_c (.a(v_c), .j(j), .y(v1_c));
     wire [15:0] z1_s;
-    cordic_paper_iterative_shr u_shr_z1_s (.a(z_s), .k(k), .y(z1_s));
+    cordic_paper_iterative_shr1 u_shr_z1_s (.a(z_s), .j(j), .y(z1_s));
     wire [15:0] z1_c;
-    cordic_paper_iterative_shr u_shr_z1_c (.a(z_c), .k(k), .y(z1_c));
+    cordic_paper_iterative_shr1 u_shr_z1_c (.a(z_c), .j(j), .y(z1_c));
     wire [15:0] w1_s;
-    cordic_paper_iterative_shr u_shr_w1_s (.a(w_s), .k(k), .y(w1_s));
+    cordic_paper_iterative_shr1 u_shr_w1_s (.a(w_s), .j(j), .y(w1_s));
     wire [15:0] w1_c;
-    cordic_paper_iterative_shr u_shr_w1_c (.a(w_c), .k(k), .y(w1_c));
+    cordic_paper_iterative_shr1 u_shr_w1_c (.a(w_c), .j(j), .y(w1_c));
     wire [15:0] x2_s;
-    cordic_paper_iterative_shr u_shr_x2_s (.a(x_s), .k(k2), .y(x2_s));
+    cordic_paper_iterative_shr2 u_shr_x2_s (.a(x_s), .j(j), .y(x2_s));
     wire [15:0] x2_c;
-    cordic_paper_iterative_shr u_shr_x2_c (.a(x_c), .k(k2), .y(x2_c));
+    cordic_paper_iterative_shr2 u_shr_x2_c (.a(x_c), .j(j), .y(x2_c));
     wire [15:0] y2_s;
-    cordic_paper_iterative_shr u_shr_y2_s (.a(y_s), .k(k2), .y(y2_s));
+    cordic_paper_iterative_shr2 u_shr_y2_s (.a(y_s), .j(j), .y(y2_s));
     wire [15:0] y2_c;
-    cordic_paper_iterative_shr u_shr_y2_c (.a(y_c), .k(k2), .y(y2_c));
+    cordic_paper_iterative_shr2 u_shr_y2_c (.a(y_c), .j(j), .y(y2_c));
     wire [15:0] u2_s;
-    cordic_paper_iterative_shr u_shr_u2_s (.a(u_s), .k(k2), .y(u2_s));
+    cordic_paper_iterative_shr2 u_shr_u2_s (.a(u_s), .j(j), .y(u2_s));
     wire [15:0] u2_c;
-    cordic_paper_iterative_shr u_shr_u2_c (.a(u_c), .k(k2), .y(u2_c));
+    cordic_paper_iterative_shr2 u_shr_u2_c (.a(u_c), .j(j), .y(u2_c));
     wire [15:0] v2_s;
-    cordic_paper_iterative_shr u_shr_v2_s (.a(v_s), .k(k2), .y(v2_s));
+    cordic_paper_iterative_shr2 u_shr_v2_s (.a(v_s), .j(j), .y(v2_s));
     wire [15:0] v2_c;
-    cordic_paper_iterative_shr u_shr_v2_c (.a(v_c), .k(k2), .y(v2_c));
+    cordic_paper_iterative_shr2 u_shr_v2_c (.a(v_c), .j(j), .y(v2_c));
     // The sums.
     wire [15:0] x_sum_s;
     wire [15:0] x_sum_c;

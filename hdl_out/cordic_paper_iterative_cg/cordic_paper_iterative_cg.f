@@ -4,7 +4,8 @@ cordic_paper_iterative_cg_compress4.v
 cordic_paper_iterative_cg_csnorm.v
 cordic_paper_iterative_cg_add4.v
 cordic_paper_iterative_cg_add2.v
-cordic_paper_iterative_cg_shr.v
+cordic_paper_iterative_cg_shr1.v
+cordic_paper_iterative_cg_shr2.v
 cordic_paper_iterative_cg_angle.v
 cordic_paper_iterative_cg_front.v
 cordic_paper_iterative_cg_rom.v
