@@ -312,10 +312,11 @@ impl CordicRtl {
         bits_for(2 * (self.core.config().iterations as u64 - 1))
     }
 
-    /// Bits of the iterative core's iteration count j = i - R (holds N - 1 - R; at least 1).
-    fn iteration_count_bits(&self) -> u32 {
+    /// The iterative core's last iteration count j = i - R: N - 1 - R (0 when the ROM holds
+    /// every iteration).
+    fn iteration_count_max(&self) -> u32 {
         let c = self.core.config();
-        bits_for(c.iterations.saturating_sub(c.rom_iterations + 1) as u64).max(1)
+        c.iterations.saturating_sub(c.rom_iterations + 1)
     }
 
     fn derived(&self) -> Vec<(&'static str, String)> {
@@ -487,10 +488,11 @@ impl CordicRtl {
             .chain(["x", "y", "u", "v"].into_iter().map(|w| sh(w, "2", "k2")))
             .collect();
         ctx.insert("iter_arch", &iter_arch);
-        let jb = self.iteration_count_bits();
+        let j_max = self.iteration_count_max();
+        let jb = bits_for(j_max as u64);
         ctx.insert("jb", &jb);
         ctx.insert("jb1", &(jb - 1));
-        ctx.insert("j_max", &c.iterations.saturating_sub(r + 1));
+        ctx.insert("j_max", &j_max);
         ctx.insert("shifts", &shifts);
         let t = |op: &str, neg: &'static str| Term { op: op.to_string(), neg };
         let sums = vec![
