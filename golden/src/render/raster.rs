@@ -62,13 +62,18 @@ impl Span<'_> {
 /// clipping to a band or the frame), or None when it draws nothing (not finite, or no height).
 /// A band `y_lo..y_hi` gets pixels from it only where the two ranges meet.
 pub fn triangle_rows(v: [&ScreenVertex; 3]) -> Option<(i64, i64)> {
+    sorted_rows(v).map(|(_, rows)| rows)
+}
+
+/// The vertices top to bottom and [`triangle_rows`]'s rows, or None when it draws nothing.
+fn sorted_rows(v: [&ScreenVertex; 3]) -> Option<([&ScreenVertex; 3], (i64, i64))> {
     let mut p = v;
     p.sort_by(|a, b| a.y.total_cmp(&b.y));
-    let [top, mid, bot] = p;
-    if !(bot.y > top.y) || [top, mid, bot].iter().any(|q| !q.x.is_finite() || !q.y.is_finite()) {
+    let [top, _, bot] = p;
+    if !(bot.y > top.y) || p.iter().any(|q| !q.x.is_finite() || !q.y.is_finite()) {
         return None;
     }
-    Some(((top.y - 0.5).ceil() as i64, (bot.y - 0.5).ceil() as i64))
+    Some((p, ((top.y - 0.5).ceil() as i64, (bot.y - 0.5).ceil() as i64)))
 }
 
 /// Walk a triangle's edges; `span` is called for every scanline with pixels, top to bottom.
@@ -80,10 +85,7 @@ pub fn scan_triangle(v: [&ScreenVertex; 3], width: u32, height: u32, ctr: &mut D
 /// starts at the first of them, so every band produces exactly the pixels and attributes the
 /// whole-frame walk does there.
 pub fn scan_triangle_rows(v: [&ScreenVertex; 3], width: u32, y_lo: u32, y_hi: u32, ctr: &mut DdaCounters, mut span: impl FnMut(&Span)) {
-    let Some((first, end)) = triangle_rows(v) else { return };
-    let mut p = v;
-    p.sort_by(|a, b| a.y.total_cmp(&b.y));
-    let [top, mid, bot] = p;
+    let Some(([top, mid, bot], (first, end))) = sorted_rows(v) else { return };
     let n = top.attrs.len();
     // Long edge top -> bot; the middle vertex is left or right of it.
     let t = (mid.y - top.y) / (bot.y - top.y);
