@@ -14,14 +14,81 @@ use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emit
 const TEMPLATES: &[(&str, &str)] = &[
     ("bilinear_paper", include_str!("../templates/texture/bilinear_paper.v.tera")),
     ("bilinear_lerp8", include_str!("../templates/texture/bilinear_lerp8.v.tera")),
+    ("bilinear_deep", include_str!("../templates/texture/bilinear_deep.v.tera")),
     ("blend", include_str!("../templates/texture/blend.v.tera")),
+    ("blend_deep", include_str!("../templates/texture/blend_deep.v.tera")),
+    ("mul", include_str!("../templates/texture/mul.v.tera")),
     ("clkmux", include_str!("../templates/texture/clkmux.v.tera")),
     ("dual", include_str!("../templates/texture/dual.v.tera")),
     ("icg", include_str!("../templates/cordic/icg.v.tera")),
 ];
 
-/// Pipeline stages of a bilinear unit.
+/// Pipeline stages of a bilinear unit (compact pipeline).
 pub const BILINEAR_LATENCY: u32 = 4;
+
+/// How deep the filter's pipeline is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum TexturePipeline {
+    /// Four stages per bilinear unit and a combinational blend; the multipliers are `*`
+    /// (DSP blocks on an FPGA).
+    #[default]
+    Compact,
+    /// One carry chain per stage: every multiplier a tree of two-input adders, one level per
+    /// clock (no DSP block on any path), the weights from one product, the sums and the blend
+    /// pipelined. Paper arithmetic, no clock gating.
+    Deep,
+}
+
+golden::str_enum!(TexturePipeline { Compact = "compact", Deep = "deep" });
+
+impl TexturePipeline {
+    /// What a package's default name gets appended: `_deep` for `deep`.
+    pub fn name_suffix(self) -> &'static str {
+        match self {
+            TexturePipeline::Compact => "",
+            TexturePipeline::Deep => "_deep",
+        }
+    }
+}
+
+/// Clock levels of a deep-pipeline multiplier whose first operand has `rows` bits (one partial
+/// product per bit, a two-input adder tree, one level per clock; a single row is registered once).
+pub fn tree_levels(rows: u32) -> u32 {
+    let mut n = rows.max(1);
+    let mut l = 0;
+    while n > 1 || l == 0 {
+        n = n.div_ceil(2);
+        l += 1;
+    }
+    l
+}
+
+/// The deep pipeline's stage numbers of a bilinear unit (paper arithmetic).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DeepStages {
+    /// Levels of the xf yf multiplier (F rows).
+    pub lw: u32,
+    /// Levels of a lane's T W multiplier (B rows).
+    pub lp: u32,
+    /// The stage of the four weights.
+    pub wf: u32,
+    /// The stage of the operand registers.
+    pub op: u32,
+    /// The unit's latency (its output register's stage).
+    pub lat: u32,
+    /// The blend's latency (operand registers, its product levels, the sum).
+    pub blend: u32,
+}
+
+impl DeepStages {
+    pub fn new(cfg: &FilterConfig) -> DeepStages {
+        let lw = tree_levels(cfg.frac_bits);
+        let lp = tree_levels(cfg.texel_bits);
+        let wf = 2 + lw;
+        let op = wf + 1 + if cfg.merge_msbs > 0 { 2 } else { 0 };
+        DeepStages { lw, lp, wf, op, lat: op + lp + 3, blend: 1 + tree_levels(cfg.texel_bits) + 1 }
+    }
+}
 
 /// Default tag width of the presets (pixel identifiers that travel with the pixels).
 pub const DEFAULT_TAG_BITS: u32 = 16;
@@ -41,6 +108,8 @@ pub struct TextureRtl {
     pub gating: Gating,
     /// The filter's own ports, or an AXI4-Stream wrapper around them.
     pub interface: crate::axis_rtl::Interface,
+    /// Compact (four stages a unit) or deep (one carry chain per stage).
+    pub pipeline: TexturePipeline,
 }
 
 impl TextureRtl {
@@ -66,7 +135,7 @@ impl TextureRtl {
 
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
-        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::axis_rtl::Interface::Ce }
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::axis_rtl::Interface::Ce, pipeline: TexturePipeline::Compact }
     }
 
     /// Check the emitter's own parameters.
@@ -77,6 +146,13 @@ impl TextureRtl {
             self.gating == Gating::None || self.unit.config().arith == golden::texture::Arith::Paper,
             "invalid parameter `clock-gating`: latch gating is generated for the paper arithmetic only (this unit is lerp8)"
         );
+        if self.pipeline == TexturePipeline::Deep {
+            anyhow::ensure!(
+                self.unit.config().arith == golden::texture::Arith::Paper,
+                "invalid parameter `pipeline`: the deep pipeline is generated for the paper arithmetic only (this unit is lerp8)"
+            );
+            anyhow::ensure!(self.gating == Gating::None, "invalid parameter `pipeline`: the deep pipeline is generated without clock gating (give `--clock-gating none`)");
+        }
         Ok(())
     }
 
@@ -96,9 +172,26 @@ impl TextureRtl {
         }
     }
 
-    /// Cycles from an accepted beat to its pixels: the unit's stages and the output stage.
+    /// Cycles of a bilinear unit.
+    pub fn bilinear_latency(&self) -> u32 {
+        match self.pipeline {
+            TexturePipeline::Compact => BILINEAR_LATENCY,
+            TexturePipeline::Deep => DeepStages::new(self.unit.config()).lat,
+        }
+    }
+
+    /// Cycles of the blend (0: combinational, in the output stage).
+    pub fn blend_latency(&self) -> u32 {
+        match self.pipeline {
+            TexturePipeline::Compact => 0,
+            TexturePipeline::Deep => DeepStages::new(self.unit.config()).blend,
+        }
+    }
+
+    /// Cycles from an accepted beat to its pixels: the unit's stages, the blend's and the output
+    /// stage.
     pub fn latency(&self) -> u32 {
-        BILINEAR_LATENCY + 1
+        self.bilinear_latency() + self.blend_latency() + 1
     }
 
     /// Behind the AXI4-Stream wrapper: the filter itself (named `<name>_core`, its own ports)
@@ -117,6 +210,7 @@ impl TextureRtl {
         p.push(("tag-bits", self.tag_bits.to_string()));
         p.push(("settle-cycles", self.settle_cycles.to_string()));
         p.push(("clock-gating", self.gating.name().to_string()));
+        p.push(("pipeline", self.pipeline.name().to_string()));
         p
     }
 
@@ -138,11 +232,9 @@ impl TextureRtl {
         ctx.insert("tw", &self.tag_bits);
         ctx.insert("one_f1", &format!("{}'d1", f + 1));
         ctx.insert("one_b1", &format!("{}'d1", b + 1));
-        let pb = match module {
-            "bilinear_paper" => b + 2 * f + 1,
-            _ => b + f + 1,
-        };
-        let half = if module == "bilinear_paper" { 1i64 << (2 * f - 1) } else { 1i64 << (f - 1) };
+        let unit_sum = module == "bilinear_paper" || module == "bilinear_deep";
+        let pb = if unit_sum { b + 2 * f + 1 } else { b + f + 1 };
+        let half = if unit_sum { 1i64 << (2 * f - 1) } else { 1i64 << (f - 1) };
         ctx.insert("half_pb", &hex_literal(half, pb));
         ctx.insert("half_lp", &hex_literal(1i64 << (f - 1), b + f + 2));
         let sb = bits_for(self.settle_cycles as u64);
@@ -152,17 +244,84 @@ impl TextureRtl {
         ctx.insert("minus_one", &hex_literal(-1, sb));
         ctx.insert("latency", &self.latency());
         ctx.insert("gated", &(self.gating == Gating::Latch));
-        let derived = vec![
+        let (lb, lbl) = (self.bilinear_latency(), self.blend_latency());
+        ctx.insert("lb", &lb);
+        ctx.insert("lbl", &lbl);
+        ctx.insert("sbn", &(lb + lbl));
+        let deep = lbl > 0;
+        ctx.insert("ova", if deep { "ra" } else { "va" });
+        ctx.insert("ovb", if deep { "rb" } else { "vb" });
+        ctx.insert("resa", if deep { "res_a" } else { "bil_a" });
+        ctx.insert("resb", if deep { "res_b" } else { "bil_b" });
+        if deep {
+            let d = DeepStages::new(c);
+            ctx.insert("lw", &d.lw);
+            ctx.insert("lp", &d.lp);
+            ctx.insert("wf", &d.wf);
+            ctx.insert("op", &d.op);
+            ctx.insert("lat", &d.lat);
+            ctx.insert("wb", &(2 * f + 1));
+            ctx.insert("one_wb", &format!("{}'d1", 2 * f + 1));
+        }
+        let mut derived = vec![
             ("weight bits", format!("{}", 2 * f + 1)),
-            ("bilinear latency", format!("{BILINEAR_LATENCY} cycles")),
+            ("bilinear latency", format!("{lb} cycles")),
+        ];
+        if deep {
+            derived.push(("blend latency", format!("{lbl} cycles")));
+        }
+        derived.extend([
             ("latency", format!("{} cycles", self.latency())),
             ("bilinear bound", format!("{:.4} texel units (no reductions)", self.unit.bilinear_bound())),
             ("trilinear bound", format!("{:.4} texel units (no reductions)", self.unit.trilinear_bound())),
-        ];
+        ]);
         let mname = if what.is_empty() { self.name.clone() } else { format!("{}_{what}", self.name) };
         ctx.insert("header", &verilog_header(&mname, "texture filter", &self.parameters(), &derived));
         ctx.insert("footer", VERILOG_FOOTER);
         ctx
+    }
+}
+
+impl TextureRtl {
+    /// The deep pipeline's multiplier modules, `<name>_mul<na>x<nb>`, one per shape: xf yf, a
+    /// lane's texel times its weight, and the blend's two products.
+    fn multipliers(&self, t: &tera::Tera) -> Result<Vec<GeneratedFile>> {
+        let c = self.unit.config();
+        let (b, f) = (c.texel_bits, c.frac_bits);
+        let mut shapes: Vec<(u32, u32)> = Vec::new();
+        for shape in [(f, f), (b, 2 * f + 1), (b, f + 1), (b, f)] {
+            if !shapes.contains(&shape) {
+                shapes.push(shape);
+            }
+        }
+        let mut files = Vec::new();
+        for (na, nb) in shapes {
+            let what = format!("mul{na}x{nb}");
+            let mut ctx = self.context("mul", &what);
+            // The adder tree: row k of level 0 is r<k>; each level adds pairs, an odd one passes.
+            let mut nodes: Vec<String> = (0..na).map(|k| format!("r{k}")).collect();
+            let mut levels = Vec::new();
+            while levels.is_empty() || nodes.len() > 1 {
+                let l = levels.len() + 1;
+                let level: Vec<serde_json::Value> = nodes
+                    .chunks(2)
+                    .enumerate()
+                    .map(|(i, pair)| json!({ "dst": format!("l{l}_{i}"), "a": pair[0], "b": pair.get(1).cloned().unwrap_or_default() }))
+                    .collect();
+                nodes = level.iter().map(|n| n["dst"].as_str().unwrap_or_default().to_string()).collect();
+                levels.push(level);
+            }
+            debug_assert_eq!(levels.len() as u32, tree_levels(na));
+            ctx.insert("mname", &format!("{}_{what}", self.name));
+            ctx.insert("na", &na);
+            ctx.insert("nb", &nb);
+            ctx.insert("levels", &levels);
+            ctx.insert("out", &nodes[0]);
+            let mut text = render(t, "mul", &ctx)?;
+            text.push('\n');
+            files.push(GeneratedFile { path: format!("{}_{what}.v", self.name), contents: text });
+        }
+        Ok(files)
     }
 }
 
@@ -179,12 +338,18 @@ impl Emitter for TextureRtl {
             return Ok(files);
         }
         let t = templates(TEMPLATES)?;
+        let deep = self.pipeline == TexturePipeline::Deep;
         let bil = match self.unit.config().arith {
+            _ if deep => "bilinear_deep",
             golden::texture::Arith::Paper => "bilinear_paper",
             golden::texture::Arith::Lerp8 => "bilinear_lerp8",
         };
         let mut files = Vec::new();
-        let mut parts = vec![(bil, "bilinear"), ("blend", "blend"), ("clkmux", "clkmux"), ("dual", "")];
+        if deep {
+            files.extend(self.multipliers(&t)?);
+        }
+        let blend = if deep { "blend_deep" } else { "blend" };
+        let mut parts = vec![(bil, "bilinear"), (blend, "blend"), ("clkmux", "clkmux"), ("dual", "")];
         if self.gating == Gating::Latch {
             parts.insert(0, ("icg", "icg"));
         }
@@ -199,13 +364,45 @@ impl Emitter for TextureRtl {
 
     fn pipeline(&self) -> crate::emit::Pipeline {
         let st = |l: &str, w: &str| (l.to_string(), w.to_string());
-        let stages = vec![
-            st("in", "input registers of both bilinear units (held while in_valid is low)"),
-            st("weights", "the four weights; equal-texel merging and the weight threshold; operand registers"),
-            st("MACs", "the four products per channel"),
-            st("sum", "the sum of the multiplying lanes, rounded half up"),
-            st("blend/out", "trilinear: the level blend; the mode multiplexer; output registers"),
-        ];
+        let stages = match self.pipeline {
+            TexturePipeline::Compact => vec![
+                st("in", "input registers of both bilinear units (held while in_valid is low)"),
+                st("weights", "the four weights; equal-texel merging and the weight threshold; operand registers"),
+                st("MACs", "the four products per channel"),
+                st("sum", "the sum of the multiplying lanes, rounded half up"),
+                st("blend/out", "trilinear: the level blend; the mode multiplexer; output registers"),
+            ],
+            TexturePipeline::Deep => {
+                let c = self.unit.config();
+                let d = DeepStages::new(c);
+                let mut v = vec![st("in", "input registers of both bilinear units (held while in_valid is low); 2^F - xf")];
+                for l in 1..=d.lw {
+                    let extra = if l == 1 { "; 2^F - xf - yf" } else { "" };
+                    v.push(st(&format!("xy {l}"), &format!("xf yf, adder level {l} of {}{extra}", d.lw)));
+                }
+                v.push(st("weights", "the four weights from xf yf (one adder each)"));
+                if c.merge_msbs > 0 {
+                    v.push(st("merge 1", "equal-texel merging: the first adders of the class weights"));
+                    v.push(st("merge 2", "equal-texel merging: the class weights"));
+                }
+                let k = if c.weight_threshold > 0 { "the weight threshold; " } else { "" };
+                v.push(st("operands", &format!("{k}operand registers of the lanes that multiply")));
+                for l in 1..=d.lp {
+                    v.push(st(&format!("MAC {l}"), &format!("the four products per channel, adder level {l} of {}", d.lp)));
+                }
+                v.push(st("sum 1", "the multiplying lanes summed in pairs"));
+                v.push(st("sum 2", "the sum of the four lanes"));
+                v.push(st("round", "the sum rounded half up: the bilinear result"));
+                v.push(st("blend in", "trilinear: the blend's operands and 2^F - lod_frac; bilinear: the results, delayed"));
+                for l in 1..=d.blend - 2 {
+                    v.push(st(&format!("blend {l}"), &format!("the blend's two products per channel, adder level {l} of {}", d.blend - 2)));
+                }
+                v.push(st("blend sum", "the blend's products summed"));
+                v.push(st("out", "trilinear: the blend rounded half up; the mode multiplexer; output registers"));
+                debug_assert_eq!(v.len() as u32, self.latency());
+                v
+            }
+        };
         let interval = "1 (2 pixels per clk_half cycle in bilinear mode)".to_string();
         if let Some((_, spec)) = self.axis_core() {
             let mut all = vec![st("in FIFO", &format!("the {}-entry asynchronous FIFO, aclk to clk_core (Gray pointers, two flip-flops)", spec.in_entries()))];
@@ -270,17 +467,55 @@ impl Emitter for TextureRtl {
             "tag_bits": self.tag_bits,
             "clock_gating": self.gating.name(),
             "settle_cycles": self.settle_cycles,
+            "pipeline": self.pipeline.name(),
             "latency": self.latency(),
             "derived": {
                 "weight_bits": 2 * c.frac_bits + 1,
                 "quad_bits": 4 * c.channels * c.texel_bits,
                 "texel_out_bits": c.channels * c.texel_bits,
-                "bilinear_latency": BILINEAR_LATENCY,
+                "bilinear_latency": self.bilinear_latency(),
+                "blend_latency": self.blend_latency(),
                 "bilinear_bound": self.unit.bilinear_bound(),
                 "trilinear_bound": self.unit.trilinear_bound(),
             },
             "modules": modules,
             "power": self.power_spec(),
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit::Emitter;
+    use golden::texture::Arith;
+
+    /// A tree of two-input adders over n rows has ceil(log2 n) levels; a single row is
+    /// registered once.
+    #[test]
+    fn tree_levels_are_the_ceiling_of_log2() {
+        assert_eq!(tree_levels(1), 1);
+        for n in 2..=64u32 {
+            assert_eq!(tree_levels(n), (n as f64).log2().ceil() as u32, "{n} rows");
+        }
+    }
+
+    /// Every deep package's stage list has one entry per cycle of its latency, and each
+    /// multiplier module has as many registered levels as its first operand needs.
+    #[test]
+    fn deep_stages_match_the_latency_and_the_multipliers() {
+        for (b, f, n) in [(1u32, 1u32, 0u32), (1, 1, 1), (4, 3, 2), (8, 8, 0), (8, 8, 4), (16, 12, 16)] {
+            let cfg = FilterConfig { arith: Arith::Paper, texel_bits: b, channels: 2, frac_bits: f, weight_threshold: 0, merge_msbs: n };
+            let mut rtl = TextureRtl::new(FilterUnit::new(cfg.clone()).unwrap(), "t".into());
+            rtl.pipeline = TexturePipeline::Deep;
+            assert_eq!(rtl.pipeline().stages.len() as u32, rtl.latency(), "b {b} f {f} n {n}");
+            let d = DeepStages::new(&cfg);
+            assert_eq!(rtl.latency(), d.lat + d.blend + 1);
+            for file in rtl.modules().unwrap().iter().filter(|m| m.path.starts_with("t_mul")) {
+                let na: u32 = file.path["t_mul".len()..].split('x').next().unwrap().parse().unwrap();
+                let levels = file.contents.lines().filter(|l| l.trim_start().starts_with("// Level ")).count() as u32;
+                assert_eq!(levels, tree_levels(na), "{}", file.path);
+            }
+        }
     }
 }

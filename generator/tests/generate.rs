@@ -43,7 +43,7 @@ fn generated_verilog_follows_the_rules() {
         let params: serde_json::Value = serde_json::from_slice(&files[&format!("{package}/params.json")]).unwrap();
         let expected: &[&str] = match params["core"].as_str().unwrap() {
             "cascade" => &["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits", "rounding", "shift-rounding"],
-            "texture" => &["arith", "texel-bits", "channels", "frac-bits", "k", "msbs", "tag-bits", "settle-cycles"],
+            "texture" => &["arith", "texel-bits", "channels", "frac-bits", "k", "msbs", "tag-bits", "settle-cycles", "clock-gating", "pipeline"],
             // The top lists the DDA's parameters too; the CORDIC inside lists its own.
             "vinterp" if stem == package => &["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits", "rom-iterations", "adder", "rounding", "shift-rounding", "modes", "step-bits", "dda-frac-bits"],
             _ => &["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits", "rom-iterations", "adder", "rounding", "shift-rounding", "modes"],

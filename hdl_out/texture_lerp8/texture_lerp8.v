@@ -10,6 +10,7 @@
 //   tag-bits         = 16
 //   settle-cycles    = 4
 //   clock-gating     = none
+//   pipeline         = compact
 // Derived:
 //   weight bits      = 17
 //   bilinear latency = 4 cycles

@@ -253,6 +253,13 @@ pub struct GenerateTexture {
     /// arithmetic).
     #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
+    /// Pipeline: `compact`, four stages a bilinear unit with `*` multipliers (DSP blocks on an
+    /// FPGA) and a combinational blend, or `deep`, one carry chain per stage: each multiplier a
+    /// tree of two-input adders one level per clock, the weights from one product, the sums and
+    /// the blend pipelined (more LUTs and cycles, a faster clock; paper arithmetic, no clock
+    /// gating; default name suffix `_deep`).
+    #[arg(value_parser = super::named::<crate::texture_rtl::TexturePipeline>(), long, default_value = "compact")]
+    pub pipeline: crate::texture_rtl::TexturePipeline,
     /// Ports: `ce`, the filter's own (in_valid / in_ready, mode_req, out_valid_a/b, clk_core
     /// out), or `axis`: AXI4-Stream on aclk, a filter beat per input beat (mode, pair and tags
     /// in s_axis_tuser), its pixels per output beat, an asynchronous FIFO each way to the
@@ -276,8 +283,8 @@ pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
     let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
-    let name = if g.name.is_none() { format!("{name}{}{}", g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
-    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface };
+    let name = if g.name.is_none() { format!("{name}{}{}{}", g.pipeline.name_suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
+    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface, pipeline: g.pipeline };
     rtl.validate()?;
     write_one(&rtl, &g.out, g.force, &g.package)
 }

@@ -128,6 +128,9 @@ pub struct VerifyTexture {
     /// Clock gating (see `agr generate texture --help`).
     #[arg(value_parser = super::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
     pub clock_gating: Gating,
+    /// Pipeline: compact | deep (see `agr generate texture --help`).
+    #[arg(value_parser = super::named::<crate::texture_rtl::TexturePipeline>(), long, default_value = "compact", help_heading = "Configuration")]
+    pub pipeline: crate::texture_rtl::TexturePipeline,
     /// Ports: ce | axis (see `agr generate texture --help`).
     #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::axis_rtl::Interface,
@@ -384,8 +387,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         (Some(VerifyWhat::Texture(v)), false) => {
             let unit = v.unit.unit()?;
             let name = TextureRtl::default_name(unit.config(), v.unit.plain_preset());
-            let name = name + v.clock_gating.name_suffix() + v.interface.name_suffix();
-            let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles, gating: v.clock_gating, interface: v.interface };
+            let name = name + v.pipeline.name_suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix();
+            let rtl = TextureRtl { unit, name, tag_bits: v.tag_bits, settle_cycles: v.settle_cycles, gating: v.clock_gating, interface: v.interface, pipeline: v.pipeline };
             rtl.validate()?;
             let tex = match &v.texture {
                 Some(p) => p.clone(),
