@@ -133,11 +133,11 @@ fn report_synth_reads_yosys_nextpnr_ice40_and_ecp5() {
     }
     assert!(parts.iter().any(|p| p["part"] == "iteration stage" && p["carry"].as_u64().unwrap() > 0), "{e}");
     assert!(parts.iter().any(|p| p["part"] == "input registers" && p["ff"].as_u64() == e["input_register_bits"].as_u64()), "{e}");
-    // The critical path is the clock's period at the achieved frequency, split into logic and
-    // routing, through named parts.
+    // The critical path is the clock's period at the achieved frequency, split into logic,
+    // routing and clock skew, through named parts.
     let cp = &e["critical_path"];
     let delay = cp["delay_ns"].as_f64().unwrap();
-    assert!((cp["logic_ns"].as_f64().unwrap() + cp["routing_ns"].as_f64().unwrap() - delay).abs() < 1e-9, "{cp}");
+    assert!((cp["logic_ns"].as_f64().unwrap() + cp["routing_ns"].as_f64().unwrap() + cp["skew_ns"].as_f64().unwrap() - delay).abs() < 1e-9, "{cp}");
     assert!(delay <= 1e3 / f5 + 1e-6 && delay > 0.5 * 1e3 / f5, "{cp} at {f5} MHz");
     assert!(!cp["through"].as_array().unwrap().is_empty() && cp["from"].as_str().is_some_and(|s| !s.is_empty()), "{cp}");
     let params: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(pkg.join("params.json")).unwrap()).unwrap();

@@ -105,13 +105,18 @@ impl PartUse {
 }
 
 /// nextpnr's critical path: where it starts and ends, what it goes through, and how its delay
-/// splits into logic and routing.
+/// splits into logic (clock-to-out, cells, setup), routing and clock skew.
 #[derive(Clone, Debug, Default, Serialize, Deserialize, PartialEq)]
 pub struct CriticalPath {
     pub clock: String,
     pub delay_ns: f64,
     pub logic_ns: f64,
     pub routing_ns: f64,
+    /// The clock skew nextpnr puts on the path (its `clk-skew` step: how much later the launch
+    /// flip-flop's clock arrives than the capture flip-flop's; negative helps). Nonzero on a
+    /// clock that logic drives, such as the texture unit's clk_core out of its multiplexer.
+    #[serde(default)]
+    pub skew_ns: f64,
     /// The start and end cells (flip-flops or block RAMs), names inside the core.
     pub from: String,
     pub to: String,
@@ -343,12 +348,16 @@ pub fn analyse(work: &Path, name: &str, top: &str, rules: &[GroupRule]) -> Resul
     let pick = paths.iter().find(|p| slowest.as_ref().is_some_and(|(c, _)| p["to"].as_str().is_some_and(|t| t.ends_with(c.as_str())))).or(paths.first());
     let Some(p) = pick else { return Ok((parts, None)) };
     let steps = p["path"].as_array().cloned().unwrap_or_default();
-    let (mut logic, mut routing, mut carry, mut luts) = (0.0, 0.0, 0u64, 0u64);
+    let (mut logic, mut routing, mut skew, mut carry, mut luts) = (0.0, 0.0, 0.0, 0u64, 0u64);
     let mut through: Vec<String> = Vec::new();
     let mut seen_cells = std::collections::BTreeSet::new();
     for s in &steps {
         let d = s["delay"].as_f64().unwrap_or(0.0);
-        if s["type"] == "routing" { routing += d } else { logic += d }
+        match s["type"].as_str() {
+            Some("routing") => routing += d,
+            Some("clk-skew") => skew += d,
+            _ => logic += d,
+        }
         for end in ["from", "to"] {
             let Some(cell) = s[end]["cell"].as_str() else { continue };
             if seen_cells.insert(cell.to_string()) {
@@ -379,9 +388,10 @@ pub fn analyse(work: &Path, name: &str, top: &str, rules: &[GroupRule]) -> Resul
     let last = steps.last().and_then(|s| s["to"]["cell"].as_str()).unwrap_or("");
     Ok((parts, Some(CriticalPath {
         clock: slowest.map(|s| s.0).unwrap_or_default(),
-        delay_ns: logic + routing,
+        delay_ns: logic + routing + skew,
         logic_ns: logic,
         routing_ns: routing,
+        skew_ns: skew,
         from: strip(first),
         to: strip(last),
         through,
@@ -412,6 +422,34 @@ mod tests {
         // Named after the input it reads, not a register of it.
         assert_eq!(part_of("r_start_L6MUX21_SD_Z_LUT4_Z", &rules), "other logic");
         assert_eq!(part_of("u_core.u_rom.data_DP16KD", &rules), "instance u_rom");
+    }
+
+    /// nextpnr's path steps split three ways: `clk-skew` is neither logic nor routing.
+    #[test]
+    fn the_critical_path_keeps_clock_skew_apart() {
+        let dir = std::env::temp_dir().join(format!("agr-ecp5-skew-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cells = serde_json::json!({ "modules": { "t_ecp5": { "cells": {
+            "u_core.a_TRELLIS_FF_Q": { "type": "TRELLIS_FF" },
+            "u_core.s_LUT4_Z": { "type": "LUT4" },
+            "u_core.b_TRELLIS_FF_Q": { "type": "TRELLIS_FF" } } } } });
+        std::fs::write(dir.join("t-ecp5.json"), cells.to_string()).unwrap();
+        let step = |ty: &str, d: f64, from: &str, to: &str| serde_json::json!({ "type": ty, "delay": d, "from": { "cell": from }, "to": { "cell": to } });
+        let report = serde_json::json!({
+            "fmax": { "clk_core": { "achieved": 128.6 } },
+            "critical_paths": [{ "from": "posedge clk_core", "to": "posedge clk_core", "path": [
+                step("clk-skew", 2.25, "u_core.a_TRELLIS_FF_Q", "u_core.b_TRELLIS_FF_Q"),
+                step("clk-to-q", 0.52, "u_core.a_TRELLIS_FF_Q", "u_core.a_TRELLIS_FF_Q"),
+                step("routing", 2.24, "u_core.a_TRELLIS_FF_Q", "u_core.s_LUT4_Z"),
+                step("logic", 0.24, "u_core.s_LUT4_Z", "u_core.s_LUT4_Z"),
+                step("routing", 1.0, "u_core.s_LUT4_Z", "u_core.b_TRELLIS_FF_Q"),
+                step("setup", 0.1, "u_core.b_TRELLIS_FF_Q", "u_core.b_TRELLIS_FF_Q") ] }] });
+        std::fs::write(dir.join("t-nextpnr-ecp5.json"), report.to_string()).unwrap();
+        let (_, cp) = analyse(&dir, "t", "t", &[]).unwrap();
+        let cp = cp.unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!((cp.skew_ns - 2.25).abs() < 1e-12 && (cp.routing_ns - 3.24).abs() < 1e-12 && (cp.logic_ns - 0.86).abs() < 1e-12, "{cp:?}");
+        assert!((cp.delay_ns - 6.35).abs() < 1e-12 && cp.luts == 1 && cp.clock == "clk_core", "{cp:?}");
     }
 
     #[test]

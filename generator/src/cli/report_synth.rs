@@ -278,8 +278,9 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                         }
                         print!("{}", pt.md());
                         if let Some(c) = &e.critical_path {
+                            let skew = if c.skew_ns != 0.0 { format!(", {:.2} clock skew", c.skew_ns) } else { String::new() };
                             println!(
-                                "\nCritical path ({}): {:.2} ns ({:.2} logic, {:.2} routing; {} carry cells, {} LUT4), {} -> {}, through {}.",
+                                "\nCritical path ({}): {:.2} ns ({:.2} logic, {:.2} routing{skew}; {} carry cells, {} LUT4), {} -> {}, through {}.",
                                 c.clock, c.delay_ns, c.logic_ns, c.routing_ns, c.carry_cells, c.luts, c.from, c.to, c.through.join(" -> ")
                             );
                         }
