@@ -191,6 +191,31 @@ fn iterative_rom_register_puts_the_rom_in_ecp5_block_ram() {
     assert!(rr["lut4"].as_u64().unwrap() < plain["lut4"].as_u64().unwrap(), "{rr}\n{plain}");
 }
 
+/// `--pipeline deep` takes the texture unit's multipliers out of the DSP blocks: the compact
+/// unit's products are MULT18X18D cells, the deep unit has none (its multipliers are carry
+/// chains), and both place and route with a clk_core frequency.
+#[test]
+fn deep_texture_pipeline_uses_no_dsp_block_on_ecp5() {
+    let d = scratch("report-synth-tex-deep");
+    let mut got = Vec::new();
+    for pipeline in ["compact", "deep"] {
+        let pkg = d.join(pipeline);
+        let o = run(&["generate", "texture", "--texel-bits", "4", "--channels", "1", "--frac-bits", "4", "--pipeline", pipeline, "--out", pkg.to_str().unwrap()], None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let work = d.join("work");
+        let v = json(&["report", "synth", "--package", pkg.to_str().unwrap(), "--build", work.to_str().unwrap(), "--no-pnr", "--format", "json"]);
+        let e = v[0]["synth"]["ecp5"].clone();
+        assert_eq!(e["outcome"].as_str(), Some("routed"), "{e}");
+        let f = e["clocks"]["clk_core"].as_f64().unwrap();
+        assert!(f > 20.0 && f < 1000.0, "{e}");
+        got.push(e);
+    }
+    let (compact, deep) = (&got[0], &got[1]);
+    assert!(compact["dsp"].as_u64().unwrap() > 0, "{compact}");
+    assert_eq!(deep["dsp"].as_u64(), Some(0), "{deep}");
+    assert!(deep["carry"].as_u64().unwrap() > compact["carry"].as_u64().unwrap(), "{deep}\n{compact}");
+}
+
 /// `report accuracy --ecp5`: each row's core placed and routed on ECP5; its latency in ns is
 /// its pipelined latency over the achieved Fmax, and the (ns, error) Pareto front marks the
 /// more accurate of two modes of one core (same latency, less error).
