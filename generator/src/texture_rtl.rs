@@ -15,6 +15,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("bilinear_paper", include_str!("../templates/texture/bilinear_paper.v.tera")),
     ("bilinear_lerp8", include_str!("../templates/texture/bilinear_lerp8.v.tera")),
     ("bilinear_deep", include_str!("../templates/texture/bilinear_deep.v.tera")),
+    ("bilinear_lerp8_deep", include_str!("../templates/texture/bilinear_lerp8_deep.v.tera")),
     ("blend", include_str!("../templates/texture/blend.v.tera")),
     ("blend_deep", include_str!("../templates/texture/blend_deep.v.tera")),
     ("mul", include_str!("../templates/texture/mul.v.tera")),
@@ -34,8 +35,8 @@ pub enum TexturePipeline {
     #[default]
     Compact,
     /// One carry chain per stage: every multiplier a tree of two-input adders, one level per
-    /// clock (no DSP block on any path), the weights from one product, the sums and the blend
-    /// pipelined. Paper arithmetic, no clock gating.
+    /// clock (no DSP block on any path), the paper arithmetic's weights from one product, the
+    /// sums and the blend pipelined. No clock gating.
     Deep,
 }
 
@@ -63,16 +64,16 @@ pub fn tree_levels(rows: u32) -> u32 {
     l
 }
 
-/// The deep pipeline's stage numbers of a bilinear unit (paper arithmetic).
+/// The deep pipeline's stage numbers of a bilinear unit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DeepStages {
-    /// Levels of the xf yf multiplier (F rows).
+    /// Levels of the xf yf multiplier (F rows); lerp8: of each fraction multiplier (F rows).
     pub lw: u32,
-    /// Levels of a lane's T W multiplier (B rows).
+    /// Levels of a lane's T W multiplier (B rows); lerp8: as `lw`.
     pub lp: u32,
-    /// The stage of the four weights.
+    /// The stage of the four weights (paper arithmetic; 0 for lerp8).
     pub wf: u32,
-    /// The stage of the operand registers.
+    /// The stage of the operand registers (paper arithmetic; 0 for lerp8).
     pub op: u32,
     /// The unit's latency (its output register's stage).
     pub lat: u32,
@@ -82,6 +83,13 @@ pub struct DeepStages {
 
 impl DeepStages {
     pub fn new(cfg: &FilterConfig) -> DeepStages {
+        if cfg.arith == golden::texture::Arith::Lerp8 {
+            // Inputs, differences, xf times them, rounded steps, top and bottom, their
+            // difference, yf times it, the rounded step, the result; the blend: operands, b - a,
+            // f times it, the rounded step.
+            let lf = tree_levels(cfg.frac_bits);
+            return DeepStages { lw: lf, lp: lf, wf: 0, op: 0, lat: 2 * lf + 7, blend: lf + 3 };
+        }
         let lw = tree_levels(cfg.frac_bits);
         let lp = tree_levels(cfg.texel_bits);
         let wf = 2 + lw;
@@ -147,10 +155,6 @@ impl TextureRtl {
             "invalid parameter `clock-gating`: latch gating is generated for the paper arithmetic only (this unit is lerp8)"
         );
         if self.pipeline == TexturePipeline::Deep {
-            anyhow::ensure!(
-                self.unit.config().arith == golden::texture::Arith::Paper,
-                "invalid parameter `pipeline`: the deep pipeline is generated for the paper arithmetic only (this unit is lerp8)"
-            );
             anyhow::ensure!(self.gating == Gating::None, "invalid parameter `pipeline`: the deep pipeline is generated without clock gating (give `--clock-gating none`)");
         }
         Ok(())
@@ -261,6 +265,8 @@ impl TextureRtl {
             ctx.insert("op", &d.op);
             ctx.insert("lat", &d.lat);
             ctx.insert("wb", &(2 * f + 1));
+            ctx.insert("lf", &d.lw);
+            ctx.insert("half_pw", &hex_literal(1i64 << (f - 1), b + f + 1));
             ctx.insert("one_wb", &format!("{}'d1", 2 * f + 1));
         }
         let mut derived = vec![
@@ -288,16 +294,20 @@ impl TextureRtl {
     fn multipliers(&self, t: &tera::Tera) -> Result<Vec<GeneratedFile>> {
         let c = self.unit.config();
         let (b, f) = (c.texel_bits, c.frac_bits);
+        // (rows, columns, signed columns)
+        let signed = c.arith == golden::texture::Arith::Lerp8;
+        let wanted: &[(u32, u32)] = if signed { &[(f, b + 1)] } else { &[(f, f), (b, 2 * f + 1), (b, f + 1), (b, f)] };
         let mut shapes: Vec<(u32, u32)> = Vec::new();
-        for shape in [(f, f), (b, 2 * f + 1), (b, f + 1), (b, f)] {
+        for &shape in wanted {
             if !shapes.contains(&shape) {
                 shapes.push(shape);
             }
         }
         let mut files = Vec::new();
         for (na, nb) in shapes {
-            let what = format!("mul{na}x{nb}");
+            let what = format!("mul{}{na}x{nb}", if signed { "s" } else { "" });
             let mut ctx = self.context("mul", &what);
+            ctx.insert("signed", &signed);
             // The adder tree: row k of level 0 is r<k>; each level adds pairs, an odd one passes.
             let mut nodes: Vec<String> = (0..na).map(|k| format!("r{k}")).collect();
             let mut levels = Vec::new();
@@ -339,10 +349,11 @@ impl Emitter for TextureRtl {
         }
         let t = templates(TEMPLATES)?;
         let deep = self.pipeline == TexturePipeline::Deep;
-        let bil = match self.unit.config().arith {
-            _ if deep => "bilinear_deep",
-            golden::texture::Arith::Paper => "bilinear_paper",
-            golden::texture::Arith::Lerp8 => "bilinear_lerp8",
+        let bil = match (self.unit.config().arith, deep) {
+            (golden::texture::Arith::Paper, true) => "bilinear_deep",
+            (golden::texture::Arith::Lerp8, true) => "bilinear_lerp8_deep",
+            (golden::texture::Arith::Paper, false) => "bilinear_paper",
+            (golden::texture::Arith::Lerp8, false) => "bilinear_lerp8",
         };
         let mut files = Vec::new();
         if deep {
@@ -372,6 +383,30 @@ impl Emitter for TextureRtl {
                 st("sum", "the sum of the multiplying lanes, rounded half up"),
                 st("blend/out", "trilinear: the level blend; the mode multiplexer; output registers"),
             ],
+            TexturePipeline::Deep if self.unit.config().arith == golden::texture::Arith::Lerp8 => {
+                let d = DeepStages::new(self.unit.config());
+                let mut v = vec![st("in", "input registers of both bilinear units (held while in_valid is low)"), st("diff", "the row differences T1 - T0, T3 - T2")];
+                for l in 1..=d.lw {
+                    v.push(st(&format!("xf {l}"), &format!("xf times the differences, adder level {l} of {}", d.lw)));
+                }
+                v.push(st("round", "the rounded steps"));
+                v.push(st("rows", "top and bottom"));
+                v.push(st("diff y", "bottom - top"));
+                for l in 1..=d.lw {
+                    v.push(st(&format!("yf {l}"), &format!("yf times it, adder level {l} of {}", d.lw)));
+                }
+                v.push(st("round y", "the rounded step"));
+                v.push(st("result", "top plus the step: the bilinear result"));
+                v.push(st("blend in", "trilinear: the blend's operands; bilinear: the results, delayed"));
+                v.push(st("blend diff", "b - a"));
+                for l in 1..=d.lw {
+                    v.push(st(&format!("blend {l}"), &format!("lod_frac times it, adder level {l} of {}", d.lw)));
+                }
+                v.push(st("blend round", "the rounded step"));
+                v.push(st("out", "trilinear: a plus the step; the mode multiplexer; output registers"));
+                debug_assert_eq!(v.len() as u32, self.latency());
+                v
+            }
             TexturePipeline::Deep => {
                 let c = self.unit.config();
                 let d = DeepStages::new(c);
@@ -504,15 +539,17 @@ mod tests {
     /// multiplier module has as many registered levels as its first operand needs.
     #[test]
     fn deep_stages_match_the_latency_and_the_multipliers() {
-        for (b, f, n) in [(1u32, 1u32, 0u32), (1, 1, 1), (4, 3, 2), (8, 8, 0), (8, 8, 4), (16, 12, 16)] {
-            let cfg = FilterConfig { arith: Arith::Paper, texel_bits: b, channels: 2, frac_bits: f, weight_threshold: 0, merge_msbs: n };
+        let paper = [(1u32, 1u32, 0u32), (1, 1, 1), (4, 3, 2), (8, 8, 0), (8, 8, 4), (16, 12, 16)].map(|(b, f, n)| (Arith::Paper, b, f, n));
+        let lerp8 = [(1u32, 1u32), (6, 5), (8, 8), (16, 12)].map(|(b, f)| (Arith::Lerp8, b, f, 0));
+        for (arith, b, f, n) in paper.into_iter().chain(lerp8) {
+            let cfg = FilterConfig { arith, texel_bits: b, channels: 2, frac_bits: f, weight_threshold: 0, merge_msbs: n };
             let mut rtl = TextureRtl::new(FilterUnit::new(cfg.clone()).unwrap(), "t".into());
             rtl.pipeline = TexturePipeline::Deep;
             assert_eq!(rtl.pipeline().stages.len() as u32, rtl.latency(), "b {b} f {f} n {n}");
             let d = DeepStages::new(&cfg);
             assert_eq!(rtl.latency(), d.lat + d.blend + 1);
             for file in rtl.modules().unwrap().iter().filter(|m| m.path.starts_with("t_mul")) {
-                let na: u32 = file.path["t_mul".len()..].split('x').next().unwrap().parse().unwrap();
+                let na: u32 = file.path["t_mul".len()..].trim_start_matches('s').split('x').next().unwrap().parse().unwrap();
                 let levels = file.contents.lines().filter(|l| l.trim_start().starts_with("// Level ")).count() as u32;
                 assert_eq!(levels, tree_levels(na), "{}", file.path);
             }

@@ -421,11 +421,9 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         let axis = crate::axis_rtl::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Texture(TextureRtl { name, interface: axis, ..rtl.clone() }, random(20_000), tex.clone()), false));
-        if rtl.unit.config().arith == golden::texture::Arith::Paper {
-            let deep = crate::texture_rtl::TexturePipeline::Deep;
-            let name = format!("{}{}", rtl.name, deep.name_suffix());
-            out.push((Job::Texture(TextureRtl { name, pipeline: deep, ..rtl.clone() }, random(20_000), tex.clone()), false));
-        }
+        let deep = crate::texture_rtl::TexturePipeline::Deep;
+        let name = format!("{}{}", rtl.name, deep.name_suffix());
+        out.push((Job::Texture(TextureRtl { name, pipeline: deep, ..rtl.clone() }, random(20_000), tex.clone()), false));
         out.push((Job::Texture(rtl, random(50_000), tex.clone()), true));
     }
     for rtl in texture_grid()? {
@@ -473,8 +471,8 @@ pub fn cascade_grid() -> Result<Vec<CascadeRtl>> {
 }
 
 /// The texture-filter grid of `verify --all`: the smallest and largest widths and some in
-/// between, each in the paper arithmetic without and with both reductions (compact and deep
-/// pipelines), and in lerp8.
+/// between, each in the paper arithmetic without and with both reductions, and in lerp8, each
+/// with the compact and the deep pipeline.
 pub fn texture_grid() -> Result<Vec<TextureRtl>> {
     use golden::texture::{Arith, FilterConfig, FilterUnit};
     let mut out = Vec::new();
@@ -485,10 +483,8 @@ pub fn texture_grid() -> Result<Vec<TextureRtl>> {
         for cfg in [plain, reduced, lerp] {
             let name = TextureRtl::default_name(&cfg, None);
             let rtl = TextureRtl::new(FilterUnit::new(cfg)?, name);
-            if rtl.unit.config().arith == Arith::Paper {
-                let deep = crate::texture_rtl::TexturePipeline::Deep;
-                out.push(TextureRtl { name: format!("{}{}", rtl.name, deep.name_suffix()), pipeline: deep, ..rtl.clone() });
-            }
+            let deep = crate::texture_rtl::TexturePipeline::Deep;
+            out.push(TextureRtl { name: format!("{}{}", rtl.name, deep.name_suffix()), pipeline: deep, ..rtl.clone() });
             out.push(rtl);
         }
     }

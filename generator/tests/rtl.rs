@@ -180,31 +180,30 @@ fn texture_largest_widths() {
 }
 
 /// `--pipeline deep` (every multiplier an adder tree, one carry chain per stage): the presets in
-/// both modes with switches, the smallest widths with both reductions (and Yosys: no latches),
-/// the largest with merging on every bit, and behind the AXI4-Stream wrapper, whose FIFOs are
-/// sized by the deeper latency.
+/// both modes with switches, the smallest widths with both reductions and in lerp8 (and Yosys:
+/// no latches), the largest with merging on every bit and in lerp8, and behind the AXI4-Stream
+/// wrapper, whose FIFOs are sized by the deeper latency.
 #[test]
 fn texture_deep_pipeline_presets_and_widths() {
     let tex = texture_data();
-    for preset in ["paper", "paper-reduced"] {
+    for preset in ["paper", "paper-reduced", "lerp8"] {
         let out = verify(&["texture", "--preset", preset, "--pipeline", "deep", "--beats", "4000", "--texture", &tex, "--no-synth"], &format!("rtl-tex-deep-{preset}"));
         assert!(out.contains("_deep:"), "{out}");
     }
     let out = verify(&["texture", "--texel-bits", "1", "--channels", "1", "--frac-bits", "1", "--k", "0.25", "--msbs", "1", "--pipeline", "deep", "--beats", "3000", "--texture", &tex], "rtl-tex-deep-min");
     assert!(out.contains("yosys:"), "{out}");
+    let out = verify(&["texture", "--arith", "lerp8", "--texel-bits", "1", "--channels", "2", "--frac-bits", "1", "--pipeline", "deep", "--beats", "3000", "--texture", &tex], "rtl-tex-deep-min-lerp");
+    assert!(out.contains("yosys:"), "{out}");
     verify(&["texture", "--texel-bits", "16", "--channels", "2", "--frac-bits", "12", "--k", "0.02", "--msbs", "16", "--pipeline", "deep", "--beats", "3000", "--texture", &tex, "--no-synth"], "rtl-tex-deep-max");
+    verify(&["texture", "--arith", "lerp8", "--texel-bits", "16", "--channels", "2", "--frac-bits", "12", "--pipeline", "deep", "--beats", "3000", "--texture", &tex, "--no-synth"], "rtl-tex-deep-max-lerp");
     let out = verify(&["texture", "--texel-bits", "6", "--channels", "3", "--frac-bits", "5", "--pipeline", "deep", "--interface", "axis", "--beats", "2000", "--texture", &tex, "--no-synth"], "rtl-tex-deep-axis");
     assert!(out.contains("texture_paper_b6_c3_f5_k0_n0_deep_axis:"), "{out}");
-    // What the deep pipeline is not generated for is refused, naming the parameter.
+    // Clock gating is not generated for the deep pipeline: refused, naming the parameter.
     let never = root().join("target/agr-tests/rtl-tex-deep-refused");
-    for bad in [&["--preset", "lerp8"][..], &["--preset", "paper", "--clock-gating", "latch"]] {
-        let mut a = vec!["generate", "texture", "--pipeline", "deep", "--out", never.to_str().unwrap()];
-        a.extend_from_slice(bad);
-        let o = run(&a, None);
-        assert!(!o.status.success());
-        assert!(String::from_utf8_lossy(&o.stderr).contains("invalid parameter `pipeline`"), "{}", String::from_utf8_lossy(&o.stderr));
-        assert!(!never.exists());
-    }
+    let o = run(&["generate", "texture", "--preset", "paper", "--clock-gating", "latch", "--pipeline", "deep", "--out", never.to_str().unwrap()], None);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("invalid parameter `pipeline`"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!never.exists());
 }
 
 /// The texture testbench catches a wrong pixel and names its beat, on both simulators.

@@ -255,8 +255,8 @@ pub struct GenerateTexture {
     pub clock_gating: Gating,
     /// Pipeline: `compact`, four stages a bilinear unit with `*` multipliers (DSP blocks on an
     /// FPGA) and a combinational blend, or `deep`, one carry chain per stage: each multiplier a
-    /// tree of two-input adders one level per clock, the weights from one product, the sums and
-    /// the blend pipelined (more LUTs and cycles, a faster clock; paper arithmetic, no clock
+    /// tree of two-input adders one level per clock, the paper arithmetic's weights from one
+    /// product, the sums and the blend pipelined (more LUTs and cycles, a faster clock; no clock
     /// gating; default name suffix `_deep`).
     #[arg(value_parser = super::named::<crate::texture_rtl::TexturePipeline>(), long, default_value = "compact")]
     pub pipeline: crate::texture_rtl::TexturePipeline,
