@@ -375,6 +375,12 @@ impl Emitter for TextureRtl {
 
     fn pipeline(&self) -> crate::emit::Pipeline {
         let st = |l: &str, w: &str| (l.to_string(), w.to_string());
+        // A multiplier's n adder levels, one stage each.
+        let tree = |v: &mut Vec<(String, String)>, label: &str, what: &str, n: u32| {
+            for l in 1..=n {
+                v.push((format!("{label} {l}"), format!("{what}, adder level {l} of {n}")));
+            }
+        };
         let stages = match self.pipeline {
             TexturePipeline::Compact => vec![
                 st("in", "input registers of both bilinear units (held while in_valid is low)"),
@@ -386,22 +392,16 @@ impl Emitter for TextureRtl {
             TexturePipeline::Deep if self.unit.config().arith == golden::texture::Arith::Lerp8 => {
                 let d = DeepStages::new(self.unit.config());
                 let mut v = vec![st("in", "input registers of both bilinear units (held while in_valid is low)"), st("diff", "the row differences T1 - T0, T3 - T2")];
-                for l in 1..=d.lw {
-                    v.push(st(&format!("xf {l}"), &format!("xf times the differences, adder level {l} of {}", d.lw)));
-                }
+                tree(&mut v, "xf", "xf times the differences", d.lw);
                 v.push(st("round", "the rounded steps"));
                 v.push(st("rows", "top and bottom"));
                 v.push(st("diff y", "bottom - top"));
-                for l in 1..=d.lw {
-                    v.push(st(&format!("yf {l}"), &format!("yf times it, adder level {l} of {}", d.lw)));
-                }
+                tree(&mut v, "yf", "yf times it", d.lw);
                 v.push(st("round y", "the rounded step"));
                 v.push(st("result", "top plus the step: the bilinear result"));
                 v.push(st("blend in", "trilinear: the blend's operands; bilinear: the results, delayed"));
                 v.push(st("blend diff", "b - a"));
-                for l in 1..=d.lw {
-                    v.push(st(&format!("blend {l}"), &format!("lod_frac times it, adder level {l} of {}", d.lw)));
-                }
+                tree(&mut v, "blend", "lod_frac times it", d.lw);
                 v.push(st("blend round", "the rounded step"));
                 v.push(st("out", "trilinear: a plus the step; the mode multiplexer; output registers"));
                 debug_assert_eq!(v.len() as u32, self.latency());
@@ -422,16 +422,12 @@ impl Emitter for TextureRtl {
                 }
                 let k = if c.weight_threshold > 0 { "the weight threshold; " } else { "" };
                 v.push(st("operands", &format!("{k}operand registers of the lanes that multiply")));
-                for l in 1..=d.lp {
-                    v.push(st(&format!("MAC {l}"), &format!("the four products per channel, adder level {l} of {}", d.lp)));
-                }
+                tree(&mut v, "MAC", "the four products per channel", d.lp);
                 v.push(st("sum 1", "the multiplying lanes summed in pairs"));
                 v.push(st("sum 2", "the sum of the four lanes"));
                 v.push(st("round", "the sum rounded half up: the bilinear result"));
                 v.push(st("blend in", "trilinear: the blend's operands and 2^F - lod_frac; bilinear: the results, delayed"));
-                for l in 1..=d.blend - 2 {
-                    v.push(st(&format!("blend {l}"), &format!("the blend's two products per channel, adder level {l} of {}", d.blend - 2)));
-                }
+                tree(&mut v, "blend", "the blend's two products per channel", d.blend - 2);
                 v.push(st("blend sum", "the blend's products summed"));
                 v.push(st("out", "trilinear: the blend rounded half up; the mode multiplexer; output registers"));
                 debug_assert_eq!(v.len() as u32, self.latency());
