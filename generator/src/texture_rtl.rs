@@ -77,7 +77,8 @@ pub struct DeepStages {
     pub op: u32,
     /// The unit's latency (its output register's stage).
     pub lat: u32,
-    /// The blend's latency (operand registers, its product levels, the sum).
+    /// The blend's latency (operand registers, its product levels and the sum; lerp8: operand
+    /// registers, b - a, the product levels, the rounded step).
     pub blend: u32,
 }
 
@@ -294,7 +295,7 @@ impl TextureRtl {
     fn multipliers(&self, t: &tera::Tera) -> Result<Vec<GeneratedFile>> {
         let c = self.unit.config();
         let (b, f) = (c.texel_bits, c.frac_bits);
-        // (rows, columns, signed columns)
+        // The shapes (rows, columns); lerp8's columns are two's complement.
         let signed = c.arith == golden::texture::Arith::Lerp8;
         let wanted: &[(u32, u32)] = if signed { &[(f, b + 1)] } else { &[(f, f), (b, 2 * f + 1), (b, f + 1), (b, f)] };
         let mut shapes: Vec<(u32, u32)> = Vec::new();
