@@ -492,6 +492,24 @@ fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_ite
     assert_eq!(params["iteration_stages"].as_u64(), Some(2));
 }
 
+#[test]
+fn paper_parameters_as_an_fpga_core_tree_adder_every_pipeline_register_resolved_at_the_output() {
+    // The fastest core of the paper's widths on ECP5 (README, ECP5): the tree adder, the
+    // angle recoding one step per stage, the ROM read register, two stages per iteration,
+    // resolved at the output. Its latency: one front stage per ROM iteration, the read
+    // register, stage 0, two cycles per iteration after the ROM, the output stage.
+    let out = verify(
+        &["cordic", "--preset", "paper", "--adder", "tree", "--arch", "pipelined", "--resolve", "output", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--count", "20000", "--no-synth"],
+        "rtl-paper-fpga",
+    );
+    assert!(out.contains("_tree_pipelined_") && out.contains("_ro_fs1_rr_is2: "), "{out}");
+    let dir = std::fs::read_dir(root().join("target/agr-tests/rtl-paper-fpga")).unwrap().filter_map(|e| e.ok()).find(|e| e.file_name().to_string_lossy().ends_with("_ro_fs1_rr_is2")).expect("the package folder");
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("pkg/params.json")).unwrap()).unwrap();
+    let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
+    assert_eq!(params["latency"].as_u64(), Some((c.rom_iterations + 1 + 1 + 2 * (c.iterations - c.rom_iterations) + 1) as u64));
+    assert_eq!(params["config"]["adder"].as_str(), Some("tree"), "{params}");
+}
+
 
 #[test]
 fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not() {
