@@ -125,21 +125,26 @@ pub struct Pipelining {
     /// Pipeline stages per iteration, 1 or 2. With 2 the shifts and the first adder levels of
     /// an iteration take one cycle and its last adder level the next (N - R cycles more).
     pub iteration_stages: u32,
+    /// With two stages per iteration: each stage's control bits (valid, run, continue) and
+    /// decision signs as one register per word they steer, so that no control net drives more
+    /// than one word's operands (FPGA routing; a few flip-flops more per stage, no cycle more).
+    pub control_copies: bool,
 }
 
 impl Default for Pipelining {
     fn default() -> Pipelining {
-        Pipelining { front_steps: 0, rom_register: false, iteration_stages: 1 }
+        Pipelining { front_steps: 0, rom_register: false, iteration_stages: 1, control_copies: false }
     }
 }
 
 impl Pipelining {
     /// What a package's default name gets appended: `_fs<K>` for the front-end stages, `_rr`
-    /// for the ROM read register, `_is2` for two stages per iteration.
+    /// for the ROM read register, `_is2` for two stages per iteration, `_cc` for the control
+    /// copies.
     pub fn suffix(&self) -> String {
         let fs = if self.front_steps > 0 { format!("_fs{}", self.front_steps) } else { String::new() };
         let is = if self.iteration_stages > 1 { format!("_is{}", self.iteration_stages) } else { String::new() };
-        fs + if self.rom_register { "_rr" } else { "" } + &is
+        fs + if self.rom_register { "_rr" } else { "" } + &is + if self.control_copies { "_cc" } else { "" }
     }
 }
 
@@ -237,6 +242,11 @@ impl CordicRtl {
             p.iteration_stages
         );
         anyhow::ensure!(!(p.iteration_stages > 1 && self.arch != Arch::Pipelined), "invalid parameter `iteration-stages`: {only}");
+        if p.control_copies {
+            anyhow::ensure!(self.arch == Arch::Pipelined && p.iteration_stages == 2, "invalid parameter `control-copies`: the pipelined core's option with --iteration-stages 2 (the registers between an iteration's halves carry the copies)");
+            anyhow::ensure!(self.gating == Gating::None, "invalid parameter `control-copies`: not with --clock-gating latch (a gated group has one enable, so its copies would share one clock gate)");
+            anyhow::ensure!(self.resolve == Resolve::Output, "invalid parameter `control-copies`: with --resolve output only (the early resolve's finishes and result registers have their own enables)");
+        }
         Ok(())
     }
 
@@ -340,6 +350,7 @@ impl CordicRtl {
                 d.push(("front-steps", self.pipe.front_steps.to_string()));
                 d.push(("rom-register", self.pipe.rom_register.to_string()));
                 d.push(("iteration-stages", self.pipe.iteration_stages.to_string()));
+                d.push(("control-copies", self.pipe.control_copies.to_string()));
             }
             Arch::Iterative => {
                 let (latency, interval) = self.iterative_exprs();
@@ -525,6 +536,9 @@ impl CordicRtl {
             }
         }
         ctx.insert("split", &split);
+        ctx.insert("copies", &(split && self.pipe.control_copies));
+        // The copies' groups: one per word, `a` for the residuals and iters.
+        ctx.insert("cgroups", &WORD_NAMES.iter().copied().chain(["a"]).collect::<Vec<_>>());
         ctx.insert("hparts", &hparts);
         ctx.insert("h_ports", &h_ports);
         ctx.insert("h_carry", &h_carry);
@@ -759,6 +773,7 @@ impl Emitter for CordicRtl {
             "front_steps": self.pipe.front_steps,
             "rom_register": self.pipe.rom_register,
             "iteration_stages": self.pipe.iteration_stages,
+            "control_copies": self.pipe.control_copies,
             "config": c,
             "config_hash": c.hash(),
             "derived": derived,

@@ -376,17 +376,17 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
                 &[(1, true, 2, Resolve::Early)]
             };
             for &(front_steps, rom_register, iteration_stages, resolve) in variants {
-                let pipe = Pipelining { front_steps, rom_register, iteration_stages };
+                let pipe = Pipelining { front_steps, rom_register, iteration_stages, control_copies: false };
                 let v = rtl.clone().with_pipelining(pipe).with_resolve(resolve);
                 let name = format!("{}{}{}", rtl.name.strip_suffix(rtl.gating.name_suffix()).unwrap_or(&rtl.name), resolve.name_suffix(), pipe.suffix()) + rtl.gating.name_suffix();
                 out.push((Job::Cordic(CordicRtl { name, ..v }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
             }
             if rtl.gating == Gating::None {
                 // The preset's widths and iterations as an FPGA core: the tree adder (carry
-                // chains), resolved at the output, every pipeline register (the fastest
-                // clock of these widths on ECP5; README, ECP5).
+                // chains), resolved at the output, every pipeline register and the control
+                // copies (the fastest clock of these widths on ECP5; README, ECP5).
                 let core = Cordic::new(golden::cordic::CordicConfig { adder: AdderStyle::Tree, ..rtl.core.config().clone() })?;
-                let pipe = Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2 };
+                let pipe = Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: true };
                 let name = format!("{}{}{}", CordicRtl::default_name(&core, rtl.arch, None), Resolve::Output.name_suffix(), pipe.suffix());
                 let v = CordicRtl::new(core, rtl.arch, name).with_pipelining(pipe).with_resolve(Resolve::Output);
                 out.push((Job::Cordic(v, VectorPlan { exhaustive, ..random(1_000_000) }), false));

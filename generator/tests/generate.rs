@@ -96,12 +96,23 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
         (vec!["--arch", "iterative", "--iteration-stages", "2"], "pipelined core"),
         (vec!["--iteration-stages", "3"], "3 (1 or 2"),
         (vec!["--iteration-stages", "0"], "0 (1 or 2"),
+        // --control-copies: two stages per iteration, no latch gating, resolved at the output.
+        (vec!["--resolve", "output", "--control-copies"], "--iteration-stages 2"),
+        (vec!["--arch", "iterative", "--control-copies"], "--iteration-stages 2"),
+        (vec!["--resolve", "output", "--iteration-stages", "2", "--clock-gating", "latch", "--control-copies"], "latch"),
+        (vec!["--iteration-stages", "2", "--control-copies"], "--resolve output"),
     ] {
         let mut all = vec!["generate", "cordic", "--width", "8", "--out", bad.to_str().unwrap()];
         all.extend(args.iter().copied());
         let o = run(&all, None);
         let err = String::from_utf8_lossy(&o.stderr);
-        let flag = if args.contains(&"--iteration-stages") { "`iteration-stages`" } else { "`front-steps`" };
+        let flag = if args.contains(&"--control-copies") {
+            "`control-copies`"
+        } else if args.contains(&"--iteration-stages") {
+            "`iteration-stages`"
+        } else {
+            "`front-steps`"
+        };
         assert!(!o.status.success() && err.contains(flag) && err.contains(what), "{all:?}: {err}");
         assert!(!bad.exists());
     }
@@ -218,8 +229,8 @@ fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
     };
     for (pipe, interface) in [
         (Pipelining::default(), Interface::Ce),
-        (Pipelining { front_steps: 2, rom_register: true, iteration_stages: 1 }, Interface::Ce),
-        (Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2 }, Interface::Axis),
+        (Pipelining { front_steps: 2, rom_register: true, iteration_stages: 1, control_copies: false }, Interface::Ce),
+        (Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: false }, Interface::Axis),
     ] {
         let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, "p".into()).with_pipelining(pipe).with_interface(interface);
         let p = rtl.pipeline();

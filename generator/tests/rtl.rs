@@ -495,19 +495,47 @@ fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_ite
 #[test]
 fn paper_parameters_as_an_fpga_core_tree_adder_every_pipeline_register_resolved_at_the_output() {
     // The fastest core of the paper's widths on ECP5 (README, ECP5): the tree adder, the
-    // angle recoding one step per stage, the ROM read register, two stages per iteration,
-    // resolved at the output. Its latency: one front stage per ROM iteration, the read
-    // register, stage 0, two cycles per iteration after the ROM, the output stage.
+    // angle recoding one step per stage, the ROM read register, two stages per iteration with
+    // the control copies, resolved at the output. Its latency: one front stage per ROM
+    // iteration, the read register, stage 0, two cycles per iteration after the ROM, the
+    // output stage (the copies add none).
     let out = verify(
-        &["cordic", "--preset", "paper", "--adder", "tree", "--arch", "pipelined", "--resolve", "output", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--count", "20000", "--no-synth"],
+        &["cordic", "--preset", "paper", "--adder", "tree", "--arch", "pipelined", "--resolve", "output", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--control-copies", "--count", "20000", "--no-synth"],
         "rtl-paper-fpga",
     );
-    assert!(out.contains("_tree_pipelined_") && out.contains("_ro_fs1_rr_is2: "), "{out}");
-    let dir = std::fs::read_dir(root().join("target/agr-tests/rtl-paper-fpga")).unwrap().filter_map(|e| e.ok()).find(|e| e.file_name().to_string_lossy().ends_with("_ro_fs1_rr_is2")).expect("the package folder");
+    assert!(out.contains("_tree_pipelined_") && out.contains("_ro_fs1_rr_is2_cc: "), "{out}");
+    let dir = std::fs::read_dir(root().join("target/agr-tests/rtl-paper-fpga")).unwrap().filter_map(|e| e.ok()).find(|e| e.file_name().to_string_lossy().ends_with("_ro_fs1_rr_is2_cc")).expect("the package folder");
     let params: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.path().join("pkg/params.json")).unwrap()).unwrap();
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     assert_eq!(params["latency"].as_u64(), Some((c.rom_iterations + 1 + 1 + 2 * (c.iterations - c.rom_iterations) + 1) as u64));
     assert_eq!(params["config"]["adder"].as_str(), Some("tree"), "{params}");
+    assert_eq!(params["control_copies"].as_bool(), Some(true), "{params}");
+}
+
+#[test]
+fn control_copies_every_adder_style_one_and_two_stages_after_the_rom() {
+    // --control-copies (one register per word for each control bit and decision sign): the
+    // tree core with one stage after the ROM (the copies' first and last stage at once) over
+    // every input with Yosys (its checks pass, the copies stay registers), two stages after
+    // the ROM with the front-end stages and the ROM read register, the redundant and the
+    // compressor cores (R = 0: the ROM-less front end).
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "3", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--exhaustive"],
+        "rtl-cc-n3",
+    );
+    assert!(out.contains("_ro_is2_cc: ") && out.contains("yosys") && !out.contains("yosys skipped"), "{out}");
+    verify(
+        &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--exhaustive", "--no-synth"],
+        "rtl-cc-fs1-rr",
+    );
+    verify(
+        &["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--adder", "redundant", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
+        "rtl-cc-redundant",
+    );
+    verify(
+        &["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "0", "--guard-bits", "2", "--angle-bits", "8", "--adder", "compressor", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
+        "rtl-cc-compressor",
+    );
 }
 
 

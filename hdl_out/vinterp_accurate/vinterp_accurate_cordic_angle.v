@@ -27,6 +27,7 @@
 //   front-steps        = 0
 //   rom-register       = false
 //   iteration-stages   = 1
+//   control-copies     = false
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none
