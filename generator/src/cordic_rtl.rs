@@ -84,6 +84,8 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("front", include_str!("../templates/cordic/front.v.tera")),
     ("rom", include_str!("../templates/cordic/rom.v.tera")),
     ("rom_reg", include_str!("../templates/cordic/rom_reg.v.tera")),
+    ("decision_ports", include_str!("../templates/cordic/decision_ports.v.tera")),
+    ("decision_tp", include_str!("../templates/cordic/decision_tp.v.tera")),
     ("rotate", include_str!("../templates/cordic/rotate.v.tera")),
     ("add4a", include_str!("../templates/cordic/add4a.v.tera")),
     ("add4b", include_str!("../templates/cordic/add4b.v.tera")),
@@ -125,9 +127,10 @@ pub struct Pipelining {
     /// Pipeline stages per iteration, 1 or 2. With 2 the shifts and the first adder levels of
     /// an iteration take one cycle and its last adder level the next (N - R cycles more).
     pub iteration_stages: u32,
-    /// With two stages per iteration: each stage's control bits (valid, run, continue) and
-    /// decision signs as one register per word they steer, so that no control net drives more
-    /// than one word's operands (FPGA routing; a few flip-flops more per stage, no cycle more).
+    /// Each stage's control bits (valid, live; run and continue between an iteration's two
+    /// halves) and decision signs as one register per word they steer, so that no control net
+    /// drives more than one word's operands (FPGA routing; a few flip-flops more per stage, no
+    /// cycle more).
     pub control_copies: bool,
 }
 
@@ -243,7 +246,7 @@ impl CordicRtl {
         );
         anyhow::ensure!(!(p.iteration_stages > 1 && self.arch != Arch::Pipelined), "invalid parameter `iteration-stages`: {only}");
         if p.control_copies {
-            anyhow::ensure!(self.arch == Arch::Pipelined && p.iteration_stages == 2, "invalid parameter `control-copies`: the pipelined core's option with --iteration-stages 2 (the registers between an iteration's halves carry the copies)");
+            anyhow::ensure!(self.arch == Arch::Pipelined, "invalid parameter `control-copies`: {only}");
             anyhow::ensure!(self.gating == Gating::None, "invalid parameter `control-copies`: not with --clock-gating latch (a gated group has one enable, so its copies would share one clock gate)");
             anyhow::ensure!(self.resolve == Resolve::Output, "invalid parameter `control-copies`: with --resolve output only (the early resolve's finishes and result registers have their own enables)");
         }

@@ -96,9 +96,8 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
         (vec!["--arch", "iterative", "--iteration-stages", "2"], "pipelined core"),
         (vec!["--iteration-stages", "3"], "3 (1 or 2"),
         (vec!["--iteration-stages", "0"], "0 (1 or 2"),
-        // --control-copies: two stages per iteration, no latch gating, resolved at the output.
-        (vec!["--resolve", "output", "--control-copies"], "--iteration-stages 2"),
-        (vec!["--arch", "iterative", "--control-copies"], "--iteration-stages 2"),
+        // --control-copies: the pipelined core's, no latch gating, resolved at the output.
+        (vec!["--arch", "iterative", "--control-copies"], "pipelined core"),
         (vec!["--resolve", "output", "--iteration-stages", "2", "--clock-gating", "latch", "--control-copies"], "latch"),
         (vec!["--iteration-stages", "2", "--control-copies"], "--resolve output"),
     ] {

@@ -513,12 +513,13 @@ fn paper_parameters_as_an_fpga_core_tree_adder_every_pipeline_register_resolved_
 }
 
 #[test]
-fn control_copies_every_adder_style_one_and_two_stages_after_the_rom() {
-    // --control-copies (one register per word for each control bit and decision sign): the
-    // tree core with one stage after the ROM (the copies' first and last stage at once) over
-    // every input with Yosys (its checks pass, the copies stay registers), two stages after
-    // the ROM with the front-end stages and the ROM read register, the redundant and the
-    // compressor cores (R = 0: the ROM-less front end).
+fn control_copies_every_adder_style_one_and_two_stages_per_iteration() {
+    // --control-copies (one register per word for each control bit and decision sign), with
+    // two stages per iteration: the tree core with one iteration after the ROM (the copies'
+    // first and last stage at once) over every input with Yosys (its checks pass), two after
+    // the ROM with the front-end stages and the ROM read register, the redundant core; with
+    // one stage per iteration: the compressor core (R = 0: the ROM-less front end) and the
+    // tree core with every other register.
     let out = verify(
         &["cordic", "--width", "6", "--iterations", "3", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--exhaustive"],
         "rtl-cc-n3",
@@ -533,9 +534,14 @@ fn control_copies_every_adder_style_one_and_two_stages_after_the_rom() {
         "rtl-cc-redundant",
     );
     verify(
-        &["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "0", "--guard-bits", "2", "--angle-bits", "8", "--adder", "compressor", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
-        "rtl-cc-compressor",
+        &["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "0", "--guard-bits", "2", "--angle-bits", "8", "--adder", "compressor", "--arch", "pipelined", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
+        "rtl-cc-compressor-is1",
     );
+    let out = verify(
+        &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--resolve", "output", "--control-copies", "--exhaustive", "--no-synth"],
+        "rtl-cc-fs1-rr-is1",
+    );
+    assert!(out.contains("_ro_fs1_rr_cc: "), "{out}");
 }
 
 

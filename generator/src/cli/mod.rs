@@ -231,10 +231,10 @@ pub struct PipelineArgs {
     /// per cycle with the tree adder (N - R cycles more of latency; default name suffix `_is2`).
     #[arg(long, default_value_t = 1)]
     pub iteration_stages: u32,
-    /// Pipelined core with --iteration-stages 2 and --resolve output: each stage's control
-    /// bits and decision signs as one register per word they steer, so that no control net
-    /// drives more than one word's operands (FPGA routing: a few flip-flops more per stage, no
-    /// cycle more; default name suffix `_cc`).
+    /// Pipelined core with --resolve output: each stage's control bits and decision signs as
+    /// one register per word they steer, so that no control net drives more than one word's
+    /// operands (FPGA routing: a few flip-flops more per stage, no cycle more; default name
+    /// suffix `_cc`).
     #[arg(long)]
     pub control_copies: bool,
 }
