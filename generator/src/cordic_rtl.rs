@@ -539,7 +539,7 @@ impl CordicRtl {
             }
         }
         ctx.insert("split", &split);
-        ctx.insert("copies", &(split && self.pipe.control_copies));
+        ctx.insert("copies", &(self.arch == Arch::Pipelined && self.pipe.control_copies));
         // The copies' groups: one per word, `a` for the residuals and iters.
         ctx.insert("cgroups", &WORD_NAMES.iter().copied().chain(["a"]).collect::<Vec<_>>());
         ctx.insert("hparts", &hparts);

@@ -512,6 +512,17 @@ fn paper_parameters_as_an_fpga_core_tree_adder_every_pipeline_register_resolved_
     assert_eq!(params["control_copies"].as_bool(), Some(true), "{params}");
 }
 
+/// The top module of the one package `agr verify` wrote under `build`: it holds the control
+/// copies, each a kept register of its own.
+fn assert_control_copies(build: &str) {
+    let dir = root().join("target/agr-tests").join(build);
+    let pkg = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).find(|e| e.file_name().to_string_lossy().ends_with("_cc")).expect("the package folder");
+    let name = pkg.file_name().to_string_lossy().to_string();
+    let top = std::fs::read_to_string(pkg.path().join("pkg").join(format!("{name}.v"))).unwrap();
+    let kept = top.lines().filter(|l| l.trim_start().starts_with("(* keep *) always @(posedge clk)")).count();
+    assert!(kept > 0 && top.contains("_live_x") && top.contains("_pn_x"), "{name}: {kept} kept registers");
+}
+
 #[test]
 fn control_copies_every_adder_style_one_and_two_stages_per_iteration() {
     // --control-copies (one register per word for each control bit and decision sign), with
@@ -524,23 +535,28 @@ fn control_copies_every_adder_style_one_and_two_stages_per_iteration() {
         &["cordic", "--width", "6", "--iterations", "3", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--exhaustive"],
         "rtl-cc-n3",
     );
+    assert_control_copies("rtl-cc-n3");
     assert!(out.contains("_ro_is2_cc: ") && out.contains("yosys") && !out.contains("yosys skipped"), "{out}");
     verify(
         &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--exhaustive", "--no-synth"],
         "rtl-cc-fs1-rr",
     );
+    assert_control_copies("rtl-cc-fs1-rr");
     verify(
         &["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--adder", "redundant", "--arch", "pipelined", "--iteration-stages", "2", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
         "rtl-cc-redundant",
     );
+    assert_control_copies("rtl-cc-redundant");
     verify(
         &["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "0", "--guard-bits", "2", "--angle-bits", "8", "--adder", "compressor", "--arch", "pipelined", "--resolve", "output", "--control-copies", "--count", "20000", "--no-synth"],
         "rtl-cc-compressor-is1",
     );
+    assert_control_copies("rtl-cc-compressor-is1");
     let out = verify(
         &["cordic", "--width", "6", "--iterations", "4", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--adder", "tree", "--arch", "pipelined", "--front-steps", "1", "--rom-register", "--resolve", "output", "--control-copies", "--exhaustive", "--no-synth"],
         "rtl-cc-fs1-rr-is1",
     );
+    assert_control_copies("rtl-cc-fs1-rr-is1");
     assert!(out.contains("_ro_fs1_rr_cc: "), "{out}");
 }
 
