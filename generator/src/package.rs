@@ -138,6 +138,37 @@ pub fn sdc(e: &dyn Emitter, modules: &[GeneratedFile], clock_mhz: f64) -> Result
     Ok(t)
 }
 
+/// The names of the modules `text` declares.
+fn declared_modules(text: &str) -> Vec<&str> {
+    text.lines()
+        .filter_map(|l| l.trim_start().strip_prefix("module "))
+        .filter_map(|r| r.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_')).next())
+        .filter(|n| !n.is_empty())
+        .collect()
+}
+
+/// The longest file name a file system takes (NAME_MAX on Linux and macOS).
+const NAME_MAX: usize = 255;
+
+/// A package's module names must be distinct (the testbench's among them: `--name tb` would
+/// make the package's own testbench unbuildable) and its file names short enough for a file
+/// system. Errors name the parameter `name`; nothing has been written yet.
+fn check_module_names(name: &str, modules: &[GeneratedFile], tb: (&str, &str)) -> Result<()> {
+    let mut seen: std::collections::BTreeMap<&str, &str> = std::collections::BTreeMap::new();
+    let sources = modules.iter().map(|m| (m.path.as_str(), m.contents.as_str())).chain(std::iter::once((tb.0, tb.1)));
+    for (path, text) in sources {
+        for m in declared_modules(text) {
+            if let Some(first) = seen.insert(m, path) {
+                let whose = if path == tb.0 || first == tb.0 { "the package's testbench" } else { "another module of the package" };
+                anyhow::bail!("invalid parameter `name`: `{name}` gives a module `{m}` that {whose} also declares ({first} and {path}); choose another name");
+            }
+        }
+    }
+    let longest = modules.iter().map(|m| m.path.len()).chain([format!("{name}.core").len(), format!("{name}.sdc").len()]).max().unwrap_or(0);
+    anyhow::ensure!(longest <= NAME_MAX, "invalid parameter `name`: `{name}` ({} characters) makes file names of {longest} bytes, over the {NAME_MAX} a file system takes", name.len());
+    Ok(())
+}
+
 /// Every file of a package, in a fixed order, with the default options ([`PackageOptions`]).
 pub fn package_files(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String)]) -> Result<Vec<GeneratedFile>> {
     package_files_at(e, tb, defines, &PackageOptions::default())
@@ -162,6 +193,7 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
         "texture" => "dual bilinear texture filter",
         _ => "core",
     };
+    check_module_names(name, &modules, tb)?;
     let mut files = modules.clone();
     let f_list: String = modules.iter().map(|m| format!("{}\n", m.path)).collect();
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
@@ -174,6 +206,13 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     // The core's version names the configuration: agr's version, then `.c` and 16 hex digits
     // of SHA-256 of the package's params.json (FuseSoC allows alphanumerics, `.`, `-` and `_`
     // in a version, and takes a `-` for the revision's).
+    // The package lists its own files: a later `agr generate` into the folder replaces those
+    // and keeps every other.
+    let mut listed: Vec<String> = files.iter().map(|f| f.path.clone()).collect();
+    listed.extend([format!("{name}.core"), "params.json".to_string(), format!("tb/{}", tb.0)]);
+    if let Some(o) = params.as_object_mut() {
+        o.insert("files".into(), serde_json::json!(listed));
+    }
     let mut params_text = serde_json::to_string_pretty(&params)?;
     params_text.push('\n');
     let digest = {
@@ -207,50 +246,94 @@ pub fn package_with_testbench_at(e: &dyn Emitter, opts: &PackageOptions) -> Resu
     package_files_at(e, (tb.file_name, tb.source), &defines, opts)
 }
 
-/// Write files into `dir`, replacing it whole.
-/// May a package be written into `dir`, replacing what it holds? Yes when `dir` does not
-/// exist, is an empty folder, or is a package agr wrote (a `params.json` whose `generator`
-/// is agr's, beside the `.core` of the package it names); anything else (a folder with other
-/// files, a file, a device) only with `force`. The error names the folder and the way out.
-pub fn check_out_dir(dir: &Path, force: bool) -> Result<()> {
-    if force {
-        return Ok(());
+/// Files agr writes into a package folder after generating it (`agr generate all --synth`).
+const ADDED_LATER: &[&str] = &["synth.json"];
+
+/// The files of the package agr wrote into `dir` before: the `files` list of its params.json;
+/// for a package whose params.json lists no files, its modules, its file list, constraints,
+/// .core, picture and params.json and the testbenches under `tb/`. None when `dir` holds no
+/// package agr wrote (its params.json does not name agr as the generator, or the `.core` of
+/// the package it names is missing).
+fn agr_files(dir: &Path) -> Option<std::collections::BTreeSet<String>> {
+    let text = std::fs::read_to_string(dir.join("params.json")).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let by_agr = v.get("generator").and_then(|g| g.as_str()).is_some_and(|g| g.starts_with("agr "));
+    let name = v.get("name").and_then(|n| n.as_str())?;
+    if !by_agr || !dir.join(format!("{name}.core")).is_file() {
+        return None;
     }
+    let strings = |key: &str| -> Vec<String> { v.get(key).and_then(|l| l.as_array()).map(|l| l.iter().filter_map(|f| f.as_str().map(str::to_string)).collect()).unwrap_or_default() };
+    let mut files: std::collections::BTreeSet<String> = ADDED_LATER.iter().map(|f| f.to_string()).collect();
+    if v.get("files").is_some() {
+        files.extend(strings("files"));
+    } else {
+        files.extend(strings("modules"));
+        files.extend(["params.json".to_string(), "pipeline.svg".into(), format!("{name}.f"), format!("{name}.sdc"), format!("{name}.core")]);
+        let tb = std::fs::read_dir(dir.join("tb")).into_iter().flatten().flatten().map(|e| e.file_name().to_string_lossy().to_string());
+        files.extend(tb.filter(|n| n.starts_with("tb") && n.ends_with(".v")).map(|n| format!("tb/{n}")));
+    }
+    Some(files)
+}
+
+/// Do the paths `a` and `b` of a folder's entries clash (the same, or one inside the other)?
+fn clash(a: &str, b: &str) -> bool {
+    a == b || a.strip_prefix(b).is_some_and(|r| r.starts_with('/')) || b.strip_prefix(a).is_some_and(|r| r.starts_with('/'))
+}
+
+/// The first few of `names`, for a message.
+fn some(names: &[String]) -> String {
+    let shown = names.iter().take(3).cloned().collect::<Vec<_>>().join(", ");
+    if names.len() > 3 {
+        format!("{shown} and {} more", names.len() - 3)
+    } else {
+        shown
+    }
+}
+
+/// May the package `files` be written into `dir`, and which of the entries there must it keep?
+/// agr replaces only what it wrote: `dir` may be missing, empty, or a package agr wrote; the
+/// entries in it that agr did not write (a user's notes, constraints, wrapper) are kept
+/// (returned) unless the new package writes the same path, which is refused. A folder holding
+/// no package of agr's, a file, a link or a device is refused too. `force` writes anyway: the
+/// refused folder's entries are kept all the same, only those the package writes are replaced,
+/// and a file, link or device in the place of the folder is replaced (a link's target is
+/// never touched). Every refusal names the folder, what is in the way, and `--force`.
+pub fn check_out_dir(dir: &Path, files: &[GeneratedFile], force: bool) -> Result<Vec<String>> {
     let meta = match std::fs::symlink_metadata(dir) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
         Err(e) => return Err(e).with_context(|| format!("reading {}", dir.display())),
         Ok(m) => m,
     };
-    let refuse = |what: &str| anyhow::anyhow!("invalid parameter `out`: {} {what}; agr writes a package only into a missing or empty folder or one it wrote before (give --force to replace it)", dir.display());
-    if meta.file_type().is_symlink() {
-        return Err(refuse("is a symbolic link"));
-    }
+    let refuse = |what: String| anyhow::anyhow!("invalid parameter `out`: {} {what}; agr replaces only what it wrote (give --force to write anyway)", dir.display());
     if !meta.is_dir() {
-        return Err(refuse("is not a folder"));
+        let what = if meta.file_type().is_symlink() { "is a symbolic link" } else { "is not a folder" };
+        return if force { Ok(Vec::new()) } else { Err(refuse(what.to_string())) };
     }
-    let mut entries = std::fs::read_dir(dir).with_context(|| format!("reading {}", dir.display()))?;
-    if entries.next().is_none() {
-        return Ok(());
+    let entries = testbench::files::list_tree(dir)?;
+    let ours = agr_files(dir);
+    if ours.is_none() && !entries.is_empty() && !force {
+        return Err(refuse(format!("holds files that are not a package agr wrote ({})", some(&entries))));
     }
-    if is_agr_package(dir) {
-        Ok(())
-    } else {
-        Err(refuse("holds files that are not a package agr wrote"))
+    let ours = ours.unwrap_or_default();
+    let theirs: Vec<String> = entries.into_iter().filter(|e| !ours.contains(e)).collect();
+    let (clashing, kept): (Vec<String>, Vec<String>) = theirs.into_iter().partition(|e| files.iter().any(|f| clash(e, &f.path)));
+    if !clashing.is_empty() && !force {
+        return Err(refuse(format!("holds {} that agr did not write and the new package writes", some(&clashing))));
     }
+    Ok(kept)
 }
 
-/// A folder agr wrote: its `params.json` names agr as the generator and the `.core` of the
-/// package it names is beside it.
-fn is_agr_package(dir: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(dir.join("params.json")) else { return false };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else { return false };
-    let by_agr = v.get("generator").and_then(|g| g.as_str()).is_some_and(|g| g.starts_with("agr "));
-    let core = v.get("name").and_then(|n| n.as_str()).map(|n| dir.join(format!("{n}.core")));
-    by_agr && core.is_some_and(|c| c.is_file())
+/// Write the package `files` into `dir` as [`check_out_dir`] allows (without `force`): the
+/// folder is built beside it and renamed into place, with the entries agr did not write
+/// carried over. Returns those entries.
+pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<Vec<String>> {
+    write_package_forced(dir, files, false)
 }
 
-pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<()> {
-    testbench::files::replace_dir(dir, |tmp| {
+/// [`write_package`] with [`check_out_dir`]'s `force`.
+pub fn write_package_forced(dir: &Path, files: &[GeneratedFile], force: bool) -> Result<Vec<String>> {
+    let keep = check_out_dir(dir, files, force)?;
+    testbench::files::replace_dir_keeping(dir, &keep, |tmp| {
         for f in files {
             let p = tmp.join(&f.path);
             if let Some(parent) = p.parent() {
@@ -259,5 +342,6 @@ pub fn write_package(dir: &Path, files: &[GeneratedFile]) -> Result<()> {
             std::fs::write(&p, &f.contents).with_context(|| format!("writing {}", dir.join(&f.path).display()))?;
         }
         Ok(())
-    })
+    })?;
+    Ok(keep)
 }

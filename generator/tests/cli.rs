@@ -173,13 +173,13 @@ fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("line 2"));
     let second: serde_json::Value = serde_json::from_str(out.lines().nth(1).unwrap()).unwrap();
     assert_eq!(second["line"], 2, "the bad span answers in its place");
-    let o = run(&["report", "interp", "--preset", "accurate", "--mesh", common::root().join("../shared/data/teapot.obj").to_str().unwrap(), "--format", "json"], None);
+    let o = run(&["report", "interp", "--preset", "accurate", "--mesh", common::root().join("data/teapot.obj").to_str().unwrap(), "--format", "json"], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(r["below_30_deg"].as_f64().unwrap() > 0.9);
     assert_eq!(r["pole_axis"], "view");
     // Per pole axis: one report each, the same edges; the markdown ends in a summary per axis.
-    let teapot = common::root().join("../shared/data/teapot.obj");
+    let teapot = common::root().join("data/teapot.obj");
     let o = run(&["report", "interp", "--preset", "paper", "--mesh", teapot.to_str().unwrap(), "--pole-axis", "view,x,y", "--format", "json"], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let all: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
@@ -195,13 +195,13 @@ fn eval_interp_streams_a_span_and_report_interp_runs_on_the_teapot() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("no/such.obj"));
 }
 
-fn shared(name: &str) -> String {
-    root().join("../shared/data").join(name).display().to_string()
+fn data(name: &str) -> String {
+    root().join("data").join(name).display().to_string()
 }
 
 #[test]
 fn eval_sampler_answers_rgba_and_names_bad_input() {
-    let brick = shared("brick.png");
+    let brick = data("brick.png");
     let input = "{\"s\": 0.3, \"t\": 0.7, \"lod\": 2.5}\n{\"s\": 0.25, \"t\": 0.5, \"ds_dx\": 0.004, \"dt_dx\": 0.0, \"ds_dy\": 0.0, \"dt_dy\": 0.004}\n{\"s\": 0.1}\n";
     let o = run(&["eval", "sampler", "--texture", &brick], Some(input));
     assert_eq!(o.status.code(), Some(1), "one bad line");
@@ -264,8 +264,8 @@ fn report_texture_json_counts_add_up_on_every_texture() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let sources = v.as_array().unwrap();
-    let pngs = std::fs::read_dir(root().join("../shared/data")).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "png")).count();
-    assert_eq!(sources.len(), pngs, "every texture in ../shared/data");
+    let pngs = std::fs::read_dir(root().join("data")).unwrap().filter(|e| e.as_ref().unwrap().path().extension().is_some_and(|x| x == "png")).count();
+    assert_eq!(sources.len(), pngs, "every texture in data/");
     for s in sources {
         let k = s["weight_threshold"].as_array().unwrap();
         let mut last = -1.0;
@@ -652,7 +652,7 @@ fn write_errors_name_the_file_and_leave_no_temporaries() {
 #[test]
 fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
     let d = scratch("calibrate");
-    let tex = root().join("../shared/data/brick.png");
+    let tex = root().join("data/brick.png");
     let scene_text = format!(
         "[camera]\nposition = [0, 0, 0]\nlook_at = [0, 0, -1]\nfov = 45\nviewport = [128, 96]\n\n[animation]\nframes = 3\nfps = 30\nsubframes = 2\n\n\
          [[light]]\nkind = \"directional\"\ndirection = [0.3, 0.8, 0.5]\n\n\

@@ -196,9 +196,11 @@ fn generate_writes_only_into_a_missing_or_empty_folder_or_its_own_package() {
     let empty = d.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
     assert!(gen(&empty, &[]).status.success());
-    // --force replaces the user's folder and the file as asked, leaving no hidden copies.
+    // --force writes the package into the user's folder, keeping what agr did not write, and
+    // replaces the file as asked, leaving no hidden copies.
     assert!(gen(&user, &["--force"]).status.success());
-    assert!(!user.join("todo.txt").exists() && user.join("params.json").is_file());
+    assert_eq!(std::fs::read_to_string(user.join("todo.txt")).unwrap(), "mine");
+    assert!(user.join("sub").is_dir() && user.join("params.json").is_file());
     assert!(gen(&file, &["--force"]).status.success());
     assert!(file.join("params.json").is_file());
     let hidden: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().to_string()).filter(|n| n.starts_with('.')).collect();

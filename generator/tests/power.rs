@@ -137,10 +137,15 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios_of_rand
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let modes = v[0]["power"]["modes"].as_array().unwrap();
     assert_eq!(modes.len(), 1, "the package's one configured mode");
-    assert_eq!(v[0]["paper_table_3_uj"][1][1].as_f64(), Some(1.21));
+    // The paper's Table 3 belongs beside the paper's core only, not beside a W = 6 one.
+    assert!(v[0]["paper_table_3_uj"].is_null(), "{}", v[0]["paper_table_3_uj"]);
     let md = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--vectors", "40", "--build", work.to_str().unwrap()], None);
     let s = String::from_utf8_lossy(&md.stdout);
     assert!(s.contains("ratio without front end and ROM") && s.contains("stage 1 (iteration 0)"), "{s}");
+    assert!(s.contains("40 random vectors") && s.contains("area (um^2"), "{s}");
+    let row = s.lines().find(|l| l.starts_with(&format!("| {} |", pkg.name))).unwrap_or_else(|| panic!("{s}"));
+    let paper_cell = row.split('|').map(str::trim).nth(9).unwrap();
+    assert_eq!(paper_cell, "-", "{row}");
     // A liberty that is not a file is named.
     let bad = run(&["report", "power", "--package", pkg.dir.to_str().unwrap(), "--liberty", "/nonexistent.lib"], None);
     assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("liberty"));

@@ -133,15 +133,14 @@ fn words(cmd: &str) -> Vec<String> {
     cmd.split_whitespace().map(str::to_string).collect()
 }
 
-/// The workspace's layout in `dir`: the inputs linked, hdl_out copied (a README command
-/// regenerates it), `../shared` linked beside it.
+/// The workspace's layout in `dir`: the inputs linked (the example data among them, and
+/// nothing beside the repository), hdl_out copied (a README command regenerates it).
 fn layout(dir: &Path) -> std::path::PathBuf {
     let main = dir.join("main");
     std::fs::create_dir_all(&main).unwrap();
-    for d in ["scenes", "generator", "golden", "testbench", "scripts"] {
+    for d in ["scenes", "data", "generator", "golden", "testbench", "scripts"] {
         std::os::unix::fs::symlink(root().join(d), main.join(d)).unwrap();
     }
-    std::os::unix::fs::symlink(root().join("../shared"), dir.join("shared")).unwrap();
     let copy = std::process::Command::new("cp").args(["-r"]).arg(root().join("hdl_out")).arg(main.join("hdl_out")).status().unwrap();
     assert!(copy.success());
     main

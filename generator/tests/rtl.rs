@@ -152,7 +152,7 @@ fn vinterp_small_accurate_core_with_yosys() {
 }
 
 fn texture_data() -> String {
-    root().join("../shared/data/astronaut.png").display().to_string()
+    root().join("data/astronaut.png").display().to_string()
 }
 
 #[test]

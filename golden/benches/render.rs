@@ -10,7 +10,7 @@ fn teapot(preset: &str, iters: u32) -> Scene {
     let text = format!(
         "[camera]\nposition = [0, 4, 9]\nlook_at = [0, 1.2, 0]\nfov = 40\nviewport = [640, 480]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.4, 0.7, 0.6]\n\n[[object]]\nname = \"teapot\"\nmesh = \"teapot.obj\"\nnormals = \"cordic\"\ncordic = {{ preset = \"{preset}\", iters = {iters} }}\n[object.material]\ncolor = [0.85, 0.55, 0.25]\nks = 0.5\nshininess = 30\n"
     );
-    Scene::parse(&text, &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/bench.toml")).expect("the bench scene is valid")
+    Scene::parse(&text, &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/bench.toml")).expect("the bench scene is valid")
 }
 
 fn bench(c: &mut Criterion) {

@@ -43,7 +43,7 @@ fn stages_a_scene_does_not_call_for_do_no_work() {
     let s = scene(concat!(
         "[[object]]\nname = \"plain\"\nshape = \"sphere\"\nposition = [-2, 0, 0]\nshading = \"gouraud\"\nnormals = \"linear\"\n[object.material]\nks = 0.6\n",
         "[[object]]\nname = \"matte\"\nshape = \"sphere\"\nposition = [0, 0, 0]\nnormals = \"cordic\"\n[object.material]\nks = 0\n",
-        "[[object]]\nname = \"mover\"\nshape = \"cube\"\nposition = [2, 0, 0]\nvelocity = [0, 3, 0]\n[object.material]\ntexture = \"../../shared/data/grass.png\"\n",
+        "[[object]]\nname = \"mover\"\nshape = \"cube\"\nposition = [2, 0, 0]\nvelocity = [0, 3, 0]\n[object.material]\ntexture = \"../data/grass.png\"\n",
     ));
     let r = render_frame(&s, 0, &RenderOptions::default());
     let [plain, matte, mover] = [&r.objects[0], &r.objects[1], &r.objects[2]];
@@ -85,7 +85,7 @@ fn stages_a_scene_does_not_call_for_do_no_work() {
 fn forcing_a_rule_changes_only_that_rule() {
     let obj = |force: &str| {
         scene(&format!(
-            "[[object]]\nname = \"t\"\nmesh = \"../../shared/data/teapot.obj\"\nvelocity = [150, 0, 0]\n[object.material]\nks = 0.5\nshininess = 64\n[object.adaptive]\n{force}\n"
+            "[[object]]\nname = \"t\"\nmesh = \"../data/teapot.obj\"\nvelocity = [150, 0, 0]\n[object.material]\nks = 0.5\nshininess = 64\n[object.adaptive]\n{force}\n"
         ))
     };
     let auto = render_adaptive(&obj(""), 0);

@@ -282,7 +282,7 @@ proptest! {
 
 #[test]
 fn teapot_gamma_statistics_match_the_papers_fig_14() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/teapot.obj");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/teapot.obj");
     let mesh = golden::mesh::Mesh::load_obj(&path).unwrap();
     let it = interp(Preset::Accurate);
     let n = it.cordic().config().iterations;

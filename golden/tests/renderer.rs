@@ -8,7 +8,7 @@ use golden::renderer::{render_frame, RenderOptions};
 use golden::scene::Scene;
 
 fn data() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data")
 }
 
 fn scene(text: &str) -> Scene {

@@ -1,6 +1,6 @@
 //! The texture filter against independent derivations of its two descriptions, its f64
 //! reference within the stated bounds, the MAC reductions' counters and exactness, the mip
-//! chain, addressing and LOD, and the real textures of ../shared/data.
+//! chain, addressing and LOD, and the real textures of the repository's data/ folder.
 
 use std::path::PathBuf;
 
@@ -10,7 +10,7 @@ use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, F
 use proptest::prelude::*;
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data").join(name)
 }
 
 fn cfg(arith: Arith, b: u32, c: u32, f: u32) -> FilterConfig {

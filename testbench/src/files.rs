@@ -11,14 +11,28 @@ use anyhow::{Context, Result};
 /// stays. Anything else that is not a folder (a device, a FIFO) and `-` (standard output) is
 /// written as a stream, never replaced. Every error names `path`.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
-    write_through(path, contents, 0)
+    write_atomic_with(path, &mut |w| Ok(w.write_all(contents)?))
 }
 
-fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
-    use std::io::Write;
+/// [`write_atomic`] of what `fill` writes (once) into the writer it is given, streamed through
+/// a buffer: the contents are never all in memory.
+pub fn write_atomic_with(path: &Path, fill: &mut dyn FnMut(&mut dyn Write) -> Result<()>) -> Result<()> {
+    write_through(path, fill, 0)
+}
+
+use std::io::Write;
+
+/// `fill` into `w` through a buffer, flushed.
+fn stream_into(w: impl Write, fill: &mut dyn FnMut(&mut dyn Write) -> Result<()>) -> Result<()> {
+    let mut b = std::io::BufWriter::with_capacity(1 << 20, w);
+    fill(&mut b)?;
+    b.flush()?;
+    Ok(())
+}
+
+fn write_through(path: &Path, fill: &mut dyn FnMut(&mut dyn Write) -> Result<()>, links: u32) -> Result<()> {
     if path.as_os_str() == "-" {
-        let mut out = std::io::stdout().lock();
-        return out.write_all(contents).and_then(|_| out.flush()).context("writing standard output");
+        return stream_into(std::io::stdout().lock(), fill).context("writing standard output");
     }
     let target = match std::fs::symlink_metadata(path) {
         Ok(m) if m.file_type().is_symlink() => {
@@ -27,13 +41,13 @@ fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
             let t = std::fs::read_link(path).with_context(|| format!("reading the link {}", path.display()))?;
             let base = path.parent().unwrap_or(Path::new("."));
             let t = if t.is_absolute() { t } else { base.join(t) };
-            return write_through(&t, contents, links + 1).with_context(|| format!("writing {} (a link to {})", path.display(), t.display()));
+            return write_through(&t, fill, links + 1).with_context(|| format!("writing {} (a link to {})", path.display(), t.display()));
         }
         Ok(m) if m.is_dir() => anyhow::bail!("{} is a folder, not a file", path.display()),
         Ok(m) if !m.is_file() => {
             // A device or a FIFO: write into it.
-            let mut f = std::fs::OpenOptions::new().write(true).open(path).with_context(|| format!("opening {}", path.display()))?;
-            return f.write_all(contents).and_then(|_| f.flush()).with_context(|| format!("writing {}", path.display()));
+            let f = std::fs::OpenOptions::new().write(true).open(path).with_context(|| format!("opening {}", path.display()))?;
+            return stream_into(f, fill).with_context(|| format!("writing {}", path.display()));
         }
         _ => path,
     };
@@ -41,7 +55,8 @@ fn write_through(path: &Path, contents: &[u8], links: u32) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating folder {}", dir.display()))?;
     let name = target.file_name().with_context(|| format!("{} is not a file path", target.display()))?;
     let tmp = dir.join(format!(".{}.tmp-{}", name.to_string_lossy(), std::process::id()));
-    if let Err(e) = std::fs::write(&tmp, contents) {
+    let written = std::fs::File::create(&tmp).map_err(anyhow::Error::from).and_then(|f| stream_into(f, fill));
+    if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
         return Err(e).with_context(|| format!("writing {} (through {})", target.display(), tmp.display()));
     }
@@ -70,6 +85,68 @@ fn remove_stale(parent: &Path, name: &str) {
 /// Replace the folder `dir` by a new one filled by `fill`, atomically from a reader's point of
 /// view: the new folder is built beside it and renamed into place.
 pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    replace_dir_keeping(dir, &[], fill)
+}
+
+/// The entries below `dir` (paths relative to it, `/`-separated, sorted): files, symbolic links
+/// (not followed), devices and FIFOs, and empty folders; a folder with entries is listed by
+/// them. `dir` itself must be a folder.
+pub fn list_tree(dir: &Path) -> Result<Vec<String>> {
+    fn walk(base: &Path, rel: &str, out: &mut Vec<String>) -> Result<()> {
+        let here = if rel.is_empty() { base.to_path_buf() } else { base.join(rel) };
+        let mut names: Vec<String> = Vec::new();
+        for e in std::fs::read_dir(&here).with_context(|| format!("reading {}", here.display()))? {
+            let e = e.with_context(|| format!("reading {}", here.display()))?;
+            names.push(e.file_name().to_string_lossy().to_string());
+        }
+        names.sort();
+        if names.is_empty() && !rel.is_empty() {
+            out.push(rel.to_string());
+        }
+        for n in names {
+            let r = if rel.is_empty() { n } else { format!("{rel}/{n}") };
+            let m = std::fs::symlink_metadata(base.join(&r)).with_context(|| format!("reading {}", base.join(&r).display()))?;
+            if m.is_dir() {
+                walk(base, &r, out)?;
+            } else {
+                out.push(r);
+            }
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    walk(dir, "", &mut out)?;
+    Ok(out)
+}
+
+/// Bring the entry `rel` of `from` into `to` without copying data and without touching the
+/// original: a file (or a FIFO, a device) as a hard link to it (a copy where the file system has
+/// no hard links), a symbolic link as the same link, an empty folder as an empty folder.
+fn carry_over(from: &Path, to: &Path, rel: &str) -> Result<()> {
+    let src = from.join(rel);
+    let dst = to.join(rel);
+    if let Some(p) = dst.parent() {
+        std::fs::create_dir_all(p).with_context(|| format!("creating {}", p.display()))?;
+    }
+    let m = std::fs::symlink_metadata(&src).with_context(|| format!("reading {}", src.display()))?;
+    if m.file_type().is_symlink() {
+        let t = std::fs::read_link(&src).with_context(|| format!("reading the link {}", src.display()))?;
+        std::os::unix::fs::symlink(&t, &dst).with_context(|| format!("keeping the link {}", src.display()))?;
+    } else if m.is_dir() {
+        std::fs::create_dir_all(&dst).with_context(|| format!("keeping the folder {}", src.display()))?;
+    } else if std::fs::hard_link(&src, &dst).is_err() {
+        anyhow::ensure!(m.is_file(), "{}: cannot keep it (no hard link possible, and it is no regular file)", src.display());
+        std::fs::copy(&src, &dst).with_context(|| format!("keeping {}", src.display()))?;
+    }
+    Ok(())
+}
+
+/// [`replace_dir`] that keeps the entries `keep` of the folder it replaces (paths as
+/// [`list_tree`] gives them): each is carried into the new folder before it is renamed into
+/// place ([`carry_over`]: a hard link, so that the original stays in the old folder until the
+/// new one is in place, and a run killed at any point loses nothing). `fill` must not write
+/// a path of `keep`.
+pub fn replace_dir_keeping(dir: &Path, keep: &[String], fill: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent).with_context(|| format!("creating folder {}", parent.display()))?;
     let name = dir.file_name().with_context(|| format!("{} is not a folder path", dir.display()))?.to_string_lossy().to_string();
@@ -78,7 +155,14 @@ pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result
     remove_stale(parent, &name);
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).with_context(|| format!("creating {}", tmp.display()))?;
-    if let Err(e) = fill(&tmp) {
+    let filled = fill(&tmp).and_then(|_| {
+        for k in keep {
+            anyhow::ensure!(std::fs::symlink_metadata(tmp.join(k)).is_err(), "{}: the new folder writes {k}, which is to be kept", dir.display());
+            carry_over(dir, &tmp, k)?;
+        }
+        Ok(())
+    });
+    if let Err(e) = filled {
         let _ = std::fs::remove_dir_all(&tmp);
         return Err(e);
     }
@@ -93,6 +177,25 @@ pub fn replace_dir(dir: &Path, fill: impl FnOnce(&Path) -> Result<()>) -> Result
         Err(_) => {}
     }
     Ok(())
+}
+
+/// The marker of a simulator build folder agr made (`<build>/<package>-<simulator>`).
+pub const BUILD_MARKER: &str = ".agr-build";
+
+/// Make `dir` an empty build folder of agr's: created when missing; emptied when agr made it
+/// (it holds [`BUILD_MARKER`], or the `stamp` of a finished build); refused, naming it, when it is anything else (a folder of the
+/// user's that happens to have the name, a file, a link). The marker is written first.
+pub fn clear_build_dir(dir: &Path) -> Result<()> {
+    match std::fs::symlink_metadata(dir) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e).with_context(|| format!("reading {}", dir.display())),
+        Ok(m) if m.is_dir() && (dir.join(BUILD_MARKER).is_file() || dir.join("stamp").is_file()) => std::fs::remove_dir_all(dir).with_context(|| format!("removing the build folder {}", dir.display()))?,
+        Ok(m) if m.is_dir() && std::fs::read_dir(dir).map(|mut d| d.next().is_none()).unwrap_or(false) => {}
+        Ok(_) => anyhow::bail!("invalid parameter `build`: {} is in the way of a build folder and agr did not make it (choose another --build folder, or move it)", dir.display()),
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let marker = dir.join(BUILD_MARKER);
+    std::fs::write(&marker, "agr builds here and clears this folder before each build\n").with_context(|| format!("writing {}", marker.display()))
 }
 
 #[cfg(test)]

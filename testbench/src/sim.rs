@@ -280,8 +280,7 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
     if std::fs::read_to_string(&stamp_file).map(|s| s == stamp).unwrap_or(false) {
         return Ok(Built { sim, dir, rebuilt: false, build_seconds: 0.0 });
     }
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    crate::files::clear_build_dir(&dir)?;
     let tb_path = dir.join("tb.v");
     std::fs::write(&tb_path, tb)?;
     let t0 = Instant::now();
@@ -346,6 +345,19 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
     let seconds = t0.elapsed().as_secs_f64();
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     let _ = std::fs::write(built.dir.join("run.log"), &text);
+    // A simulator killed by a signal (an interrupt, the out-of-memory killer) checked nothing:
+    // that is no test result, and it is said as what it is.
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(sig) = out.status.signal() {
+            anyhow::bail!(
+                "the {} simulation was killed by signal {sig} ({}) after {seconds:.1} s: nothing was checked (its output is in {})",
+                built.sim.name(),
+                signal_name(sig),
+                built.dir.join("run.log").display()
+            );
+        }
+    }
     let mut vectors_n = 0;
     let mut mismatches = 0;
     let mut pass_line = false;
@@ -369,9 +381,30 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
     }
     let passed = out.status.success() && pass_line;
     if !passed && messages.is_empty() {
-        messages.push(format!("no PASS line (exit {:?}); last output: {}", out.status.code(), text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+        let code = out.status.code().map(|c| format!("exit code {c}")).unwrap_or_else(|| "no exit code".into());
+        messages.push(format!("no PASS line ({code}); last output: {}", text.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
     }
     Ok(RunResult { sim: built.sim, passed, vectors: vectors_n, mismatches, seconds, exit_code: out.status.code(), messages })
+}
+
+/// The name of a Unix signal, for a message.
+fn signal_name(sig: i32) -> &'static str {
+    match sig {
+        1 => "SIGHUP",
+        2 => "SIGINT",
+        3 => "SIGQUIT",
+        4 => "SIGILL",
+        6 => "SIGABRT",
+        7 => "SIGBUS",
+        8 => "SIGFPE",
+        9 => "SIGKILL",
+        11 => "SIGSEGV",
+        13 => "SIGPIPE",
+        15 => "SIGTERM",
+        24 => "SIGXCPU",
+        25 => "SIGXFSZ",
+        _ => "a signal",
+    }
 }
 
 /// `verilator --lint-only -Wall` over every module of the package; returns the warnings (empty

@@ -16,7 +16,6 @@
 //! `$fread` (`+VECTORS_BIN=<path>`) an order of magnitude faster than `$readmemh` parses hex;
 //! `agr verify` uses it for its own vector files.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
@@ -132,6 +131,51 @@ fn count_word(layout: &Layout, count: usize, out: &mut Vec<u8>) {
     out.extend((0..n).rev().map(|k| if k < 16 { ((count as u128) >> (8 * k)) as u8 } else { 0 }));
 }
 
+/// How many vectors a streamed writer evaluates at a time.
+pub const BATCH: usize = 1 << 16;
+
+/// What a vector file's header names.
+#[derive(Clone, Debug)]
+pub struct Header {
+    pub core: String,
+    pub config_hash: String,
+    pub seed: u64,
+    pub layout: Layout,
+}
+
+/// Write a vector file's text of `count` vectors to `w`: the header, then each vector that
+/// `fill` hands to the `put` it is given, as a line. Fewer or more vectors than `count` is an
+/// error (the header has said how many).
+fn write_text(w: &mut dyn std::io::Write, head: &Header, count: u64, fill: impl FnOnce(&mut dyn FnMut(&[i64]) -> Result<()>) -> Result<()>) -> Result<()> {
+    let d = head.layout.digits();
+    writeln!(w, "// agr golden vectors: core={} config={} count={count} seed={}", head.core, head.config_hash, head.seed)?;
+    let fields: Vec<String> = head.layout.fields.iter().map(|(n, b)| format!("{n}[{b}]")).collect();
+    writeln!(w, "// fields (msb first): {}", fields.join(" "))?;
+    writeln!(w, "{count:0d$x}")?;
+    let mut written = 0u64;
+    fill(&mut |v| {
+        written += 1;
+        w.write_all(head.layout.pack_hex(v).as_bytes())?;
+        w.write_all(b"\n")?;
+        Ok(())
+    })?;
+    anyhow::ensure!(written == count, "{written} vectors produced where the header counts {count}");
+    // The testbench's memory is mem[0:depth]; a file that ends short of it makes Icarus warn
+    // "Not enough words" on every run, so a shorter file sets the last word (never a vector).
+    let depth = crate::sim::depth_of(&head.core);
+    if count < depth as u64 {
+        writeln!(w, "// {PAD_COMMENT}\n@{depth:x}\n{:0d$x}", 0)?;
+    }
+    Ok(())
+}
+
+/// [`write_text`] into `path`, atomically ([`crate::files::write_atomic_with`]) and streamed:
+/// memory stays bounded whatever the count.
+pub fn write_text_streamed(path: &Path, head: &Header, count: u64, fill: impl FnOnce(&mut dyn FnMut(&[i64]) -> Result<()>) -> Result<()>) -> Result<()> {
+    let mut fill = Some(fill);
+    crate::files::write_atomic_with(path, &mut |w| write_text(w, head, count, fill.take().context("the vectors are written once")?))
+}
+
 /// A vector file in memory.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct VectorFile {
@@ -145,30 +189,11 @@ pub struct VectorFile {
 impl VectorFile {
     /// The text of the file.
     pub fn render(&self) -> String {
-        let d = self.layout.digits();
-        let mut s = String::with_capacity((self.vectors.len() + 4) * (d + 1));
-        let _ = writeln!(
-            s,
-            "// agr golden vectors: core={} config={} count={} seed={}",
-            self.core,
-            self.config_hash,
-            self.vectors.len(),
-            self.seed
-        );
-        let fields: Vec<String> = self.layout.fields.iter().map(|(n, b)| format!("{n}[{b}]")).collect();
-        let _ = writeln!(s, "// fields (msb first): {}", fields.join(" "));
-        let _ = writeln!(s, "{:0d$x}", self.vectors.len(), d = d);
-        for v in &self.vectors {
-            s.push_str(&self.layout.pack_hex(v));
-            s.push('\n');
-        }
-        // The testbench's memory is mem[0:depth]; a file that ends short of it makes Icarus warn
-        // "Not enough words" on every run, so a shorter file sets the last word (never a vector).
-        let depth = crate::sim::depth_of(&self.core);
-        if self.vectors.len() < depth {
-            let _ = writeln!(s, "// {PAD_COMMENT}\n@{depth:x}\n{:0d$x}", 0, d = d);
-        }
-        s
+        let head = Header { core: self.core.clone(), config_hash: self.config_hash.clone(), seed: self.seed, layout: self.layout.clone() };
+        let mut text = Vec::with_capacity((self.vectors.len() + 4) * (self.layout.digits() + 1));
+        write_text(&mut text, &head, self.vectors.len() as u64, |put| self.vectors.iter().try_for_each(|v| put(v)))
+            .expect("writing into memory");
+        String::from_utf8(text).expect("the text is ASCII")
     }
 
     /// Write the file atomically.
@@ -334,26 +359,21 @@ mod tests {
     }
 }
 
-/// Shard `(k, m)` (every m-th item from the k-th, 1-based) of the hard cases followed by
-/// `more` items, which `fill` produces in order through the `keep` it is given, holding only
-/// the shard in memory. `exhaustive` says whether `more` is a whole sweep or a `count` of
-/// random items: more than [`cordic::MAX_VECTORS`] kept is an error naming that parameter.
-fn sharded<T>(hard: Vec<T>, more: u64, exhaustive: bool, shard: Option<(u64, u64)>, fill: impl FnOnce(&mut dyn FnMut(T))) -> Result<Vec<T>> {
-    let max = cordic::MAX_VECTORS;
+/// How many of `total` items shard `(k, m)` keeps (every m-th from the k-th, 1-based).
+fn shard_size(total: u64, shard: Option<(u64, u64)>) -> u64 {
     let (k, m) = shard.unwrap_or((1, 1));
-    let total = hard.len() as u64 + more;
-    let kept = total / m + u64::from(total % m >= k);
-    if kept > max {
-        if exhaustive {
-            bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {max} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(max));
-        }
-        bail!("invalid parameter `count`: {more} vectors, {kept} in this shard, over {max} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(max));
-    }
-    let mut v = Vec::with_capacity(kept as usize);
+    total / m + u64::from(total % m >= k)
+}
+
+/// Hand shard `(k, m)` (every m-th item from the k-th, 1-based) of the hard cases followed by
+/// the items `fill` produces in order through the `keep` it is given, to `sink`, one at a
+/// time: nothing is held.
+fn sharded_each<T>(hard: Vec<T>, shard: Option<(u64, u64)>, fill: impl FnOnce(&mut dyn FnMut(T)), sink: &mut dyn FnMut(T)) {
+    let (k, m) = shard.unwrap_or((1, 1));
     let mut index = 0u64;
     let mut keep = |x: T| {
         if index % m == k - 1 {
-            v.push(x);
+            sink(x);
         }
         index += 1;
     };
@@ -361,6 +381,30 @@ fn sharded<T>(hard: Vec<T>, more: u64, exhaustive: bool, shard: Option<(u64, u64
         keep(x);
     }
     fill(&mut keep);
+}
+
+/// How many vectors shard `shard` of `hard` hard cases and `more` others keeps; more than
+/// [`cordic::MAX_VECTORS`] is an error naming `count` or, when `exhaustive`, `exhaustive`.
+fn file_size(hard: u64, more: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
+    let max = cordic::MAX_VECTORS;
+    let total = hard + more;
+    let kept = shard_size(total, shard);
+    if kept > max {
+        if exhaustive {
+            bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {max} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(max));
+        }
+        bail!("invalid parameter `count`: {more} vectors, {kept} in this shard, over {max} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(max));
+    }
+    Ok(kept)
+}
+
+/// [`sharded_each`] into memory: `more` is how many items `fill` produces, `exhaustive` says
+/// whether they are a whole sweep or a `count` of random items: more than
+/// [`cordic::MAX_VECTORS`] kept is an error naming that parameter.
+fn sharded<T>(hard: Vec<T>, more: u64, exhaustive: bool, shard: Option<(u64, u64)>, fill: impl FnOnce(&mut dyn FnMut(T))) -> Result<Vec<T>> {
+    let kept = file_size(hard.len() as u64, more, exhaustive, shard)?;
+    let mut v = Vec::with_capacity(kept as usize);
+    sharded_each(hard, shard, fill, &mut |x| v.push(x));
     Ok(v)
 }
 
@@ -373,8 +417,9 @@ pub mod cordic {
     use golden::cordic::{cases, Cordic, CordicInput};
     use rand::{Rng, SeedableRng};
 
-    /// Most vectors one file holds (after sharding): the inputs are held in memory, 24 bytes
-    /// each, so 2^28 take 6.4 GB. A larger sweep is written in shards (`--shard K/M`).
+    /// Most vectors one file holds (after sharding): 2^28 are over 4 GB of hex (and, for the
+    /// callers that hold the inputs, 6.4 GB of memory). A larger sweep is written in shards
+    /// (`--shard K/M`).
     pub const MAX_VECTORS: u64 = 1 << 28;
 
     /// The field layout of a core's vectors.
@@ -405,12 +450,26 @@ pub mod cordic {
     /// memory for the shard only. More than [`MAX_VECTORS`] in the shard is an error naming
     /// `count` or `exhaustive`.
     pub fn sharded_inputs(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<CordicInput>> {
+        let (hard, more, fill) = source(core, count, seed, exhaustive);
+        super::sharded(hard, more, exhaustive, shard, fill)
+    }
+
+    /// The inputs of [`sharded_inputs`] one at a time to `sink`, none held; returns how many.
+    pub fn for_each_input(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut(CordicInput)) -> u64 {
+        let (hard, more, fill) = source(core, count, seed, exhaustive);
+        let n = super::shard_size(hard.len() as u64 + more, shard);
+        super::sharded_each(hard, shard, fill, sink);
+        n
+    }
+
+    /// The hard cases, how many inputs follow them, and what produces those.
+    fn source(core: &Cordic, count: u64, seed: u64, exhaustive: bool) -> (Vec<CordicInput>, u64, impl FnOnce(&mut dyn FnMut(CordicInput)) + '_) {
         let c = core.config();
         let hard: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
         let more = if exhaustive { exhaustive_count(core) } else { count };
         let half = 1i64 << (c.angle_bits - 1);
         let pm = core.phi_max_raw();
-        super::sharded(hard, more, exhaustive, shard, |keep| {
+        let fill = move |keep: &mut dyn FnMut(CordicInput)| {
             if exhaustive {
                 for iters in c.rom_iterations..=c.iterations {
                     for theta in -half..half {
@@ -428,7 +487,40 @@ pub mod cordic {
                     keep(CordicInput { theta, phi, iters });
                 }
             }
-        })
+        };
+        (hard, more, fill)
+    }
+
+    /// Write the vector file of [`sharded_inputs`] to `path` as [`file`] would, streamed: the
+    /// inputs are produced, evaluated and written a batch at a time, so memory stays bounded
+    /// whatever the count (at most [`MAX_VECTORS`] per file). Returns how many vectors it holds.
+    pub fn write_streamed(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, path: &std::path::Path) -> Result<u64> {
+        let (hard, more, _) = source(core, count, seed, exhaustive);
+        let n = super::file_size(hard.len() as u64, more, exhaustive, shard)?;
+        let head = super::Header { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core) };
+        super::write_text_streamed(path, &head, n, |put| {
+            let mut batch = Vec::with_capacity(super::BATCH);
+            let mut out = Vec::new();
+            let mut failed = Ok(());
+            let mut flush = |batch: &mut Vec<CordicInput>, put: &mut dyn FnMut(&[i64]) -> Result<()>| {
+                core.emulate_batch(batch, &mut out);
+                for (i, o) in batch.iter().zip(&out) {
+                    if failed.is_ok() {
+                        failed = put(&row(i, o));
+                    }
+                }
+                batch.clear();
+            };
+            for_each_input(core, count, seed, exhaustive, shard, &mut |x| {
+                batch.push(x);
+                if batch.len() == super::BATCH {
+                    flush(&mut batch, put);
+                }
+            });
+            flush(&mut batch, put);
+            failed
+        })?;
+        Ok(n)
     }
 
     /// Keep shard k of m (1-based).
@@ -499,11 +591,17 @@ pub mod cascade {
     /// Shard `(k, m)` (every m-th from the k-th, 1-based, counting the hard cases) of the hard
     /// cases then `count` random inputs, or the exhaustive sweep, as (theta, phi).
     pub fn inputs(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<(i64, i64)>> {
+        let (hard, more, fill) = source(core, count, seed, exhaustive);
+        super::sharded(hard, more, exhaustive, shard, fill)
+    }
+
+    /// The hard cases, how many inputs follow them, and what produces those.
+    fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<(i64, i64)>, u64, impl FnOnce(&mut dyn FnMut((i64, i64)))) {
         let hard: Vec<(i64, i64)> = core.hard_cases().into_iter().map(|(_, t, p)| (t, p)).collect();
         let more = if exhaustive { exhaustive_count(core) } else { count };
         let half = 1i64 << (core.config().angle_bits - 1);
         let pm = core.phi_max_raw();
-        super::sharded(hard, more, exhaustive, shard, |keep| {
+        let fill = move |keep: &mut dyn FnMut((i64, i64))| {
             if exhaustive {
                 for theta in -half..half {
                     for phi in -pm..=pm {
@@ -518,7 +616,26 @@ pub mod cascade {
                     keep((theta, phi));
                 }
             }
-        })
+        };
+        (hard, more, fill)
+    }
+
+    /// Write the vector file of [`inputs`] to `path` as [`file`] would, streamed: memory stays
+    /// bounded whatever the count. Returns how many vectors it holds.
+    pub fn write_streamed(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, path: &std::path::Path) -> Result<u64> {
+        let (hard, more, fill) = source(core, count, seed, exhaustive);
+        let n = super::file_size(hard.len() as u64, more, exhaustive, shard)?;
+        let head = super::Header { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core) };
+        super::write_text_streamed(path, &head, n, |put| {
+            let mut failed = Ok(());
+            super::sharded_each(hard, shard, fill, &mut |(t, p)| {
+                if failed.is_ok() {
+                    failed = put(&row(t, p, &core.emulate(t, p)));
+                }
+            });
+            failed
+        })?;
+        Ok(n)
     }
 
     /// The vector file of given inputs, expected outputs from the golden model.

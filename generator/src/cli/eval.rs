@@ -19,8 +19,7 @@ struct In {
 
 pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
     let core = args.core()?;
-    super::json_lines(|line| {
-        let v: In = serde_json::from_str(line)?;
+    super::json_lines(|v: In| {
         let iters = v.iters.unwrap_or(core.config().iterations);
         let t = core.theta_to_raw(v.theta)?;
         let p = core.phi_to_raw(v.phi)?;
@@ -43,8 +42,7 @@ struct InCascade {
 
 pub fn cascade(args: &super::CascadeArgs) -> Result<ExitCode> {
     let core = args.core()?;
-    super::json_lines(|line| {
-        let v: InCascade = serde_json::from_str(line)?;
+    super::json_lines(|v: InCascade| {
         let raw = core.eval(core.theta_to_raw(v.theta)?, core.phi_to_raw(v.phi)?)?;
         Ok(json!({
             "x": core.output_value(raw[0]),

@@ -10,7 +10,7 @@ use clap::Args;
 use super::CordicArgs;
 use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
 use crate::emit::Emitter;
-use crate::package::{check_out_dir, package_with_testbench, write_package};
+use crate::package::{check_out_dir, package_with_testbench, write_package_forced};
 use crate::presets::all_presets;
 
 #[derive(Args, Debug)]
@@ -160,14 +160,22 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
     }
 }
 
-/// Write one package into `out` (replacing it when it may: [`check_out_dir`]) and say so.
+/// Write one package into `out` (replacing what agr wrote there before, keeping the rest:
+/// [`check_out_dir`]) and say so.
 fn write_one(e: &dyn Emitter, out: &Path, force: bool, package: &PackageArgs) -> Result<ExitCode> {
     let opts = package.options()?;
-    check_out_dir(out, force)?;
     let files = crate::package::package_with_testbench_at(e, &opts)?;
-    write_package(out, &files).with_context(|| format!("writing package {}", out.display()))?;
+    let kept = write_package_forced(out, &files, force).with_context(|| format!("writing package {}", out.display()))?;
     println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
+    say_kept(out, &kept);
     Ok(ExitCode::SUCCESS)
+}
+
+/// Name the entries of a package folder that agr did not write and kept.
+fn say_kept(out: &Path, kept: &[String]) {
+    if !kept.is_empty() {
+        println!("kept {} file{} in {} that agr did not write: {}", kept.len(), if kept.len() == 1 { "" } else { "s" }, out.display(), kept.join(", "));
+    }
 }
 
 /// Only --preset given: the package gets the preset's short name.
@@ -176,24 +184,27 @@ pub fn is_plain_preset(a: &CordicArgs) -> bool {
     a.params() == p.params()
 }
 
-/// Write every preset package under `out` (one folder each, named after the package).
-pub fn write_all(out: &Path, force: bool) -> Result<Vec<String>> {
-    let presets = all_presets();
-    for e in &presets {
-        check_out_dir(&out.join(e.name()), force)?;
+/// Write every preset package under `out` (one folder each, named after the package); every
+/// folder is checked before any is written. Returns each package's name and the entries of
+/// its folder agr did not write and kept.
+pub fn write_all(out: &Path, force: bool) -> Result<Vec<(String, Vec<String>)>> {
+    let packages: Vec<(std::path::PathBuf, Vec<crate::emit::GeneratedFile>)> =
+        all_presets().iter().map(|e| Ok((out.join(e.name()), package_with_testbench(e.as_ref())?))).collect::<Result<_>>()?;
+    for (dir, files) in &packages {
+        check_out_dir(dir, files, force)?;
     }
     let mut names = Vec::new();
-    for e in presets {
-        let dir = out.join(e.name());
-        write_package(&dir, &package_with_testbench(e.as_ref())?).with_context(|| format!("writing package {}", dir.display()))?;
-        names.push(e.name().to_string());
+    for (dir, files) in packages {
+        let kept = write_package_forced(&dir, &files, force).with_context(|| format!("writing package {}", dir.display()))?;
+        names.push((dir.file_name().unwrap_or_default().to_string_lossy().to_string(), kept));
     }
     Ok(names)
 }
 
 pub fn all(out: &Path, synth: bool, force: bool) -> Result<ExitCode> {
-    for n in write_all(out, force)? {
+    for (n, kept) in write_all(out, force)? {
         println!("wrote {}", out.join(&n).display());
+        say_kept(&out.join(&n), &kept);
         if synth {
             let pkg = testbench::package::Package::open(&out.join(&n))?;
             let r = super::report_synth::synth_package(&pkg, &Path::new("build").join("generate-synth").join(&n), true, false, None)?;

@@ -269,16 +269,27 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             }))?);
         }
         f => {
-            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved"], &["object", "mean_distance", "pixels_per_triangle", "energy_saved_pct"]);
+            // Texture columns only for a scene that samples textures.
+            let textured = acc.iter().any(|e| e.5 + e.6 + e.7 + e.8 > 0);
+            let mut csv_head = vec!["object", "mean_distance", "pixels_per_triangle", "energy", "energy_reference", "energy_saved_pct"];
+            if textured {
+                csv_head.extend(["bilinear_samples", "trilinear_samples", "reference_bilinear_samples", "reference_trilinear_samples"]);
+            }
+            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved"], &csv_head);
             for (o, e) in scene.objects.iter().zip(&acc) {
                 let (d, ppt, saved) = (format!("{:.1}", e.0 / frames), format!("{:.1}", if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 }), format!("{:.1}", pct(e.3, e.4)));
-                t1.push2(vec![o.name.clone(), d.clone(), ppt.clone(), format!("{saved}%")], vec![o.name.clone(), d, ppt, saved]);
+                let mut csv_row = vec![o.name.clone(), d.clone(), ppt.clone(), format!("{}", e.3), format!("{}", e.4), saved.clone()];
+                if textured {
+                    csv_row.extend([e.5, e.6, e.7, e.8].map(|n| n.to_string()));
+                }
+                t1.push2(vec![o.name.clone(), d, ppt, format!("{saved}%")], csv_row);
             }
-            let mut t4 = Table::with_csv(&["converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"], &["run", "converted_pct", "bilinear_samples", "trilinear_samples", "power_table_4_mw", "saving_pct"]);
-            t4.push2(vec!["reference".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()], vec!["reference".into(), "0.0".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0.0".into()]);
-            t4.push2(vec![format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))], vec!["adaptive".into(), format!("{conv:.1}"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}", pct(p_ad, p_ref))]);
+            let mut t4 = Table::new(&["run", "converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
+            t4.push(vec!["reference".into(), "0".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
+            t4.push(vec!["adaptive".into(), format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))]);
             if f == Format::Csv {
-                print!("{}{}", t1.csv(), t4.csv());
+                // One table: the per-object figures (the texture totals are their sums).
+                print!("{}", t1.csv());
             } else {
                 let quality = match mean_psnr {
                     Some(p) if identical.iter().any(|&i| i) => format!("mean PSNR {p:.2} dB, lowest {:.2} dB ({} frame(s) identical to the reference), lowest SSIM {min_ssim:.4}", min_psnr.unwrap_or(p), identical.iter().filter(|&&i| i).count()),
@@ -294,8 +305,10 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                 println!("- DDA, lighting, specular: operation counts (adder {}, multiplier {}, divider {})\n", u.add, u.mul, u.div);
                 println!("Per object (like Table 1):\n");
                 print!("{}", t1.md());
-                println!("\nTexture filtering (like Table 4; P = N_bi a s + N_tri b with a = 3.91e-5 mW, b = 8.22e-5 mW, s = {dvs:.2} in DVS mode, the paper's fit):\n");
-                print!("{}", t4.md());
+                if textured {
+                    println!("\nTexture filtering (like Table 4; P = N_bi a s + N_tri b with a = 3.91e-5 mW, b = 8.22e-5 mW, s = {dvs:.2} in DVS mode, the paper's fit):\n");
+                    print!("{}", t4.md());
+                }
             }
         }
     }

@@ -55,8 +55,7 @@ struct In {
 pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
     let (it, iters) = args.interp()?;
     let c = it.cordic();
-    super::json_lines(|line| {
-        let v: In = serde_json::from_str(line)?;
+    super::json_lines(|v: In| {
         let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
         let span = it.setup(pa, pb, v.steps)?;
         let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
@@ -78,9 +77,10 @@ pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
 pub struct ReportInterp {
     #[command(flatten)]
     pub interp: InterpArgs,
-    /// The mesh (OBJ); vertex normals by area-weighted averaging.
-    #[arg(long, default_value = "../shared/data/teapot.obj")]
-    pub mesh: PathBuf,
+    /// The mesh (OBJ); vertex normals by area-weighted averaging (default: teapot.obj of agr's
+    /// data folder).
+    #[arg(long)]
+    pub mesh: Option<PathBuf>,
     /// Steps per edge span.
     #[arg(long, default_value_t = 16)]
     pub steps: u32,
@@ -98,7 +98,11 @@ pub struct ReportInterp {
 pub fn report(r: &ReportInterp) -> Result<ExitCode> {
     let (it, iters) = r.interp.interp()?;
     anyhow::ensure!(r.bin > 0.0 && r.bin <= 180.0, "invalid parameter `bin`: {} is not in (0, 180]", r.bin);
-    let mesh = Mesh::load_obj(&r.mesh)?;
+    let mesh_path = match &r.mesh {
+        Some(p) => p.clone(),
+        None => super::texture::data_file("teapot.obj", Some("mesh"))?,
+    };
+    let mesh = Mesh::load_obj(&mesh_path)?;
     let mut axes: Vec<PoleAxis> = Vec::new();
     for &a in &r.pole_axis {
         anyhow::ensure!(!axes.contains(&a), "invalid parameter `pole-axis`: `{a}` given twice");
@@ -123,7 +127,7 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
                 }
                 println!(
                     "{}: {} edges ({} skipped), spans of {} steps, CORDIC at {} iterations, poles on the {} axis; {:.1}% of gamma below 30 degrees",
-                    r.mesh.display(), rep.edges, rep.skipped, rep.steps, rep.iters, axis_label(rep.pole_axis), 100.0 * rep.below_30_deg
+                    mesh_path.display(), rep.edges, rep.skipped, rep.steps, rep.iters, axis_label(rep.pole_axis), 100.0 * rep.below_30_deg
                 );
                 println!();
                 println!("| gamma (deg) | edges | fraction | cumulative | CORDIC max dev (deg) | CORDIC mean dev | f64 polar max dev | nlerp max dev |");

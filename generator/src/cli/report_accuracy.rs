@@ -62,7 +62,7 @@ pub struct ReportAccuracy {
     /// Skip the teapot render.
     #[arg(long)]
     pub no_render: bool,
-    /// The mesh rendered (default ../shared/data/teapot.obj).
+    /// The mesh rendered (default: teapot.obj of agr's data folder).
     #[arg(long)]
     pub mesh: Option<PathBuf>,
     /// Render size.
@@ -96,7 +96,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
     } else {
         let path = match &a.mesh {
             Some(p) => p.clone(),
-            None => super::texture::data_file("teapot.obj")?,
+            None => super::texture::data_file("teapot.obj", Some("mesh"))?,
         };
         let scene = teapot_scene(&path, a.render_width, a.render_height)?;
         let reference = render_frame(&scene, 0, &RenderOptions { reference: true, ..Default::default() }).frame;

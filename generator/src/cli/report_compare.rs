@@ -87,13 +87,7 @@ pub struct Row {
 
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
-    testbench::ecp5::device(&a.ecp5.ecp5_device)?;
-    let ecp5 = if a.no_ecp5 {
-        None
-    } else {
-        testbench::ecp5::require()?;
-        Some(&a.ecp5)
-    };
+    let ecp5 = super::report_synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
     let liberty = if a.no_power { None } else { Some(super::report_power::liberty(&a.liberty)?) };
     let progress = super::report_power::stage_progress(Instant::now());
     let mut rows = Vec::new();
@@ -250,7 +244,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             println!(
                 "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over every input where there are at most 2^24 angle pairs, else the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
                 a.samples,
-                if a.no_ecp5 { " skipped".to_string() } else { format!(" {} (seed {}), behind input registers", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
+                if ecp5.is_none() { " skipped".to_string() } else { format!(" {} (seed {}), behind input registers", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
                 a.vectors,
                 liberty.as_ref().map(|l| format!(" on {}", l.display())).unwrap_or_else(|| " (skipped)".into())
             );

@@ -30,7 +30,7 @@ pub struct ReportPower {
     /// 2D-CORDIC cascade beside them, texture_paper and texture_paper_reduced).
     #[arg(long = "package")]
     pub packages: Vec<PathBuf>,
-    /// The texture the texture units' beats sample (default: astronaut.png of ../shared/data).
+    /// The texture the texture units' beats sample (default: astronaut.png of agr's data folder).
     #[arg(long)]
     pub texture: Option<PathBuf>,
     /// Liberty file of the standard cells (default: the OSU 0.18 um library; scripts/test and
@@ -64,6 +64,17 @@ pub struct ReportPower {
 pub enum ActivityArg {
     Random,
     Zero,
+}
+
+/// Is the package's core the paper's: the paper preset's CORDIC configuration (Table 3's
+/// core, any architecture), or a texture unit in the paper's arithmetic (Table 4's)?
+fn is_papers_core(pkg: &Package) -> bool {
+    let paper_cordic = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper).hash();
+    match pkg.core.as_str() {
+        "cordic" => pkg.params["config_hash"].as_str() == Some(paper_cordic.as_str()),
+        "texture" => pkg.params["config"]["arith"].as_str() == Some("paper"),
+        _ => false,
+    }
 }
 
 fn paper_ratio(iters: u32) -> Option<f64> {
@@ -110,7 +121,9 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
     let progress = stage_progress(t0);
-    let mut results: Vec<(PackagePower, f64)> = Vec::new();
+    // Each package's result, its seconds, and whether the paper's printed figures belong
+    // beside it (its core is the paper's).
+    let mut results: Vec<(PackagePower, f64, bool)> = Vec::new();
     for d in &dirs {
         let pkg = Package::open(d)?;
         let t = Instant::now();
@@ -120,7 +133,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             ("texture", None) => {
                 let tex = match &a.texture {
                     Some(t) => t.clone(),
-                    None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE)?,
+                    None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
                 };
                 texture_workloads(&pkg, &tex, a.vectors, a.seed, &work.join("vectors"))?
             }
@@ -128,14 +141,14 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             (_, None) => cordic_workloads(&pkg, a.vectors, a.seed, activity, &work.join("vectors"))?,
         };
         let r = measure(&pkg, &liberty, &work, &workloads, &progress)?;
-        results.push((r, t.elapsed().as_secs_f64()));
+        results.push((r, t.elapsed().as_secs_f64(), is_papers_core(&pkg)));
     }
     if tty {
         eprintln!();
     }
     match a.format {
         Format::Json => {
-            let v: Vec<_> = results.iter().map(|(r, s)| json!({"power": r, "seconds": s, "paper_table_3_uj": PAPER_TABLE_3})).collect();
+            let v: Vec<_> = results.iter().map(|(r, s, paper)| json!({"power": r, "seconds": s, "paper_table_3_uj": paper.then_some(PAPER_TABLE_3)})).collect();
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
         f => {
@@ -146,7 +159,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 "package", "clock_gating", "mode", "iters", "dvs", "vectors", "result", "pj_per_result", "ratio", "ratio_at_dvs", "pj_without_front_end", "ratio_without_front_end", "paper_ratio",
                 "clock_pj", "flop_internal_pj", "comb_internal_pj", "net_switching_pj", "leakage_pj", "macs_performed", "macs_total", "cycles", "toggles_per_result",
             ]);
-            for (r, _) in &results {
+            for (r, _, papers) in &results {
                 // CORDIC: against the full iterations; texture: against the trilinear mode.
                 let full = if r.unit == "pixel" { r.modes.iter().find(|m| !m.dvs) } else { r.full() };
                 let (full, full_nf) = full.map(|m| m.per_vector()).unwrap_or((0.0, 0.0));
@@ -155,6 +168,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                     let c = categories_per_vector(m);
                     // The paper's ratio (and, for the bilinear mode, at DVS).
                     let paper_value = match (m.iters, r.unit.as_str(), m.dvs) {
+                        _ if !papers => None,
                         (Some(i), _, _) => paper_ratio(i).map(|p| (p, None)),
                         (None, "pixel", true) => Some((PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1, Some(DVS_FACTOR * PAPER_TABLE_4_FIT.0 / PAPER_TABLE_4_FIT.1))),
                         (None, "pixel", false) => Some((1.0, None)),
@@ -206,8 +220,8 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             }
             // Texture reductions: a reduced unit against the unreduced one on the same beats.
             let mut red = Table::new(&["reduced package", "against", "mode", "MACs removed", "energy saved", "saved / removed", "pays (saves >= 2/3 of its MAC share)"]);
-            for (r, _) in results.iter().filter(|(r, _)| r.unit == "pixel") {
-                for (b, _) in results.iter().filter(|(b, _)| b.unit == "pixel" && b.package != r.package) {
+            for (r, ..) in results.iter().filter(|(r, ..)| r.unit == "pixel") {
+                for (b, ..) in results.iter().filter(|(b, ..)| b.unit == "pixel" && b.package != r.package) {
                     for (m, mb) in r.modes.iter().zip(&b.modes) {
                         let (Some((t, p)), Some((tb, pb))) = (m.macs, mb.macs) else { continue };
                         if t != tb || pb != tb || p == t || m.run.vectors != mb.run.vectors {
@@ -219,14 +233,14 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                     }
                 }
             }
-            let mut parts = Table::new(&["package", "part", "front end", "cells", "flip-flops and latches", "area"]);
+            let mut parts = Table::new(&["package", "part", "front end", "cells", "flip-flops and latches", "area (um^2, the library's unit)"]);
             let mut by_mode_headers = vec!["package".to_string(), "part".to_string()];
-            let max_modes = results.iter().map(|(r, _)| r.modes.len()).max().unwrap_or(0);
+            let max_modes = results.iter().map(|(r, ..)| r.modes.len()).max().unwrap_or(0);
             for k in 0..max_modes {
                 by_mode_headers.push(format!("mode {} pJ/vector", k + 1));
             }
             let mut by_mode = Table { headers: by_mode_headers, ..Default::default() };
-            for (r, _) in &results {
+            for (r, ..) in &results {
                 for (g, name) in r.groups.iter().enumerate() {
                     let (c, ff, area) = r.cells[g];
                     if c == 0 {
@@ -245,7 +259,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
             } else {
                 let what = match &a.trace {
                     Some(d) => format!("the scene trace {} (at most {} vectors per mode)", d.display(), a.vectors),
-                    None => format!("{} {:?} vectors per mode, seed {}", a.vectors, activity, a.seed),
+                    None => format!("{} {} vectors per mode, seed {}", a.vectors, match a.activity { ActivityArg::Random => "random", ActivityArg::Zero => "zero (theta = phi = 0)" }, a.seed),
                 };
                 println!(
                     "Gate-level energy per vector ({} on {}, {what}; zero-delay Icarus runs of the package's testbench that PASSed; no clock tree, no wire loads: compare ratios)\n",
@@ -260,7 +274,7 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
                 print!("{}", parts.md());
                 println!("\nEnergy per part and mode (modes in the order of the first table):\n");
                 print!("{}", by_mode.md());
-                for (r, s) in &results {
+                for (r, s, _) in &results {
                     println!("\n{}: mapped in {:.0} s, simulated in {:.0} s, {s:.0} s in all", r.package, r.map_seconds, r.modes.iter().map(|m| m.run.sim_seconds).sum::<f64>());
                 }
             }
@@ -268,12 +282,14 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
     }
     if let Some(path) = &a.plot {
         let mut series = Vec::new();
-        for (r, _) in &results {
+        for (r, ..) in &results {
             let full = r.full().map(|m| m.per_vector().1).unwrap_or(1.0);
             series.push(Series { label: format!("{} (no front end/ROM)", r.package), points: r.modes.iter().filter_map(|m| m.iters.map(|i| (i as f64, m.per_vector().1 / full))).collect(), markers_only: false });
         }
         series.retain(|s| !s.points.is_empty());
-        series.push(Series { label: "paper Table 3".into(), points: PAPER_TABLE_3.iter().map(|(i, e)| (*i as f64, e / PAPER_TABLE_3[0].1)).collect(), markers_only: true });
+        if results.iter().any(|(r, _, papers)| *papers && r.unit != "pixel") {
+            series.push(Series { label: "paper Table 3".into(), points: PAPER_TABLE_3.iter().map(|(i, e)| (*i as f64, e / PAPER_TABLE_3[0].1)).collect(), markers_only: true });
+        }
         draw(path, &[Panel { title: "CORDIC energy per vector against iterations".into(), x_label: "iterations".into(), y_label: "energy / energy at full iterations".into(), series, log_y: false }])?;
         eprintln!("agr: wrote {}", path.display());
     }

@@ -83,7 +83,9 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
             let dir = a.build.join(&name);
             let files = rtl.rom_probe()?;
             let paths = files.iter().map(|f| dir.join(&f.path)).collect::<Vec<_>>();
-            crate::package::write_package(&dir, &files)?;
+            for (f, p) in files.iter().zip(&paths) {
+                testbench::files::write_atomic(p, f.contents.as_bytes())?;
+            }
             Some(testbench::sim::synth_files(&name, &format!("{name}_rom_reg"), &paths, &dir.join("yosys"))?)
         } else {
             None

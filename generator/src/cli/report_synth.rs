@@ -59,6 +59,22 @@ pub struct Ecp5Args {
     pub pnr_seed: u64,
 }
 
+/// The ECP5 place and route a report runs: none with `--no-ecp5`, and none, with a note on
+/// stderr saying why, when nextpnr-ecp5 is not installed; the device is checked either way.
+pub fn ecp5_unless(no_ecp5: bool, args: &Ecp5Args) -> Result<Option<&Ecp5Args>> {
+    testbench::ecp5::device(&args.ecp5_device)?;
+    if no_ecp5 {
+        return Ok(None);
+    }
+    match testbench::ecp5::require() {
+        Ok(_) => Ok(Some(args)),
+        Err(e) => {
+            eprintln!("agr: ECP5 skipped: {e:#}");
+            Ok(None)
+        }
+    }
+}
+
 /// A package's latency (cycles from input to result) and cycles per vector at its full
 /// iterations, from params.json (an iterative core's are `iters - R + k`); the texture unit
 /// takes a beat per cycle.
@@ -164,11 +180,7 @@ pub(crate) fn package_dirs(dir: &Path, packages: &[PathBuf]) -> Result<Vec<PathB
 pub fn report(a: &ReportSynth) -> Result<ExitCode> {
     let dirs = package_dirs(&a.dir, &a.package)?;
     let pnr = !a.no_pnr && sim::has_tool("nextpnr-ice40");
-    let ecp5 = (!a.no_ecp5 && testbench::ecp5::nextpnr().is_some()).then_some(&a.ecp5);
-    testbench::ecp5::device(&a.ecp5.ecp5_device)?;
-    if !a.no_ecp5 && ecp5.is_none() {
-        eprintln!("agr: ECP5 skipped: {}", testbench::ecp5::require().unwrap_err());
-    }
+    let ecp5 = ecp5_unless(a.no_ecp5, &a.ecp5)?;
     let bar = progress(dirs.len() as u64, "synthesis");
     let mut rows = Vec::new();
     for d in &dirs {

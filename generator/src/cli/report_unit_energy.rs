@@ -26,7 +26,7 @@ pub struct ReportUnitEnergy {
     pub beats: u64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// The texture the beats sample (default: astronaut.png of ../shared/data).
+    /// The texture the beats sample (default: astronaut.png of agr's data folder).
     #[arg(long)]
     pub texture: Option<PathBuf>,
     /// Liberty file (default: the OSU 0.18 um cells, or $AGR_LIBERTY).
@@ -41,7 +41,7 @@ pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
     let liberty = super::report_power::liberty(&a.liberty)?;
     let texture = match &a.texture {
         Some(t) => t.clone(),
-        None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE)?,
+        None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
     };
     let mut command = format!("agr report unit-energy --vectors {} --beats {} --seed {}", a.vectors, a.beats, a.seed);
     if a.texture.is_some() {

@@ -63,21 +63,33 @@ impl TextureArgs {
     }
 }
 
-/// The folder of the real test data, `../shared/data` from the project root (or from the
-/// current folder's parents), or `$AGR_DATA`.
+/// The folder of agr's example data (the meshes and textures of `data/` in the repository,
+/// with their provenance): `$AGR_DATA` when set; else the `data/` of the source tree agr was
+/// built from; else `share/agr/data` beside the folder of the agr binary (an installed copy).
+/// None when none of them is a folder.
 pub fn data_dir() -> Option<PathBuf> {
-    if let Ok(d) = std::env::var("AGR_DATA") {
+    if let Some(d) = std::env::var_os("AGR_DATA") {
         return Some(PathBuf::from(d));
     }
-    let cwd = std::env::current_dir().ok()?;
-    cwd.ancestors().map(|a| a.join("../shared/data")).find(|p| p.is_dir())
+    let built = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data");
+    if let Ok(built) = built.canonicalize() {
+        return Some(built);
+    }
+    let exe = std::env::current_exe().ok()?;
+    exe.parent()?.parent().map(|p| p.join("share/agr/data")).filter(|p| p.is_dir())
 }
 
-/// A file of the test data, with a clear error when it is not there.
-pub fn data_file(name: &str) -> Result<PathBuf> {
-    let dir = data_dir().with_context(|| format!("no texture given and the data folder ../shared/data (with {name}) was not found; pass --texture PNG or set AGR_DATA"))?;
+/// The example data file `name` ([`data_dir`]) that a command takes when its `flag` is not
+/// given (None: a command with no such flag); when it is missing, an error that names the flag
+/// to pass and where agr looked.
+pub fn data_file(name: &str, flag: Option<&str>) -> Result<PathBuf> {
+    let (given, pass) = match flag {
+        Some(f) => (format!("no --{f} given and "), format!("pass --{f}, or set")),
+        None => (String::new(), "set".to_string()),
+    };
+    let dir = data_dir().with_context(|| format!("{given}agr's data folder (with {name}) was not found: {pass} AGR_DATA to the repository's data/ folder"))?;
     let p = dir.join(name);
-    anyhow::ensure!(p.is_file(), "{} not found; pass --texture PNG", p.display());
+    anyhow::ensure!(p.is_file(), "{given}{} is not there: {pass} AGR_DATA to the repository's data/ folder", p.display());
     Ok(p)
 }
 
@@ -133,8 +145,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
         tex
     };
     let sampler = Sampler { unit, filter: a.filter, wrap: a.wrap };
-    super::json_lines(|line| {
-        let v: SampleIn = serde_json::from_str(line)?;
+    super::json_lines(|v: SampleIn| {
         let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
             (Some(l), None, None, None, None) => Lod::Explicit(l),
             (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },
@@ -169,8 +180,8 @@ use super::table::Table;
 /// `agr report texture`.
 #[derive(Args, Debug)]
 pub struct ReportTexture {
-    /// Textures to sample over the perspective plane (repeatable; default: every PNG in
-    /// ../shared/data).
+    /// Textures to sample over the perspective plane (repeatable; default: every PNG of agr's
+    /// data folder: $AGR_DATA, or the repository's data/).
     #[arg(long, conflicts_with = "random_fractions")]
     pub texture: Vec<PathBuf>,
     /// Instead of textures: this many uniformly random fractions (and texels).
@@ -241,7 +252,7 @@ pub fn report(a: &ReportTexture) -> Result<ExitCode> {
         sources.push(Source { name: format!("{n} random fractions"), samples: fps.len(), trilinear: 0, k_rows, n_rows });
     } else {
         let paths: Vec<PathBuf> = if a.texture.is_empty() {
-            let dir = data_dir().context("no --texture given and ../shared/data was not found")?;
+            let dir = data_dir().context("no --texture given and agr's data folder was not found: pass --texture (or --random-fractions), or set AGR_DATA to the repository's data/ folder")?;
             let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
                 .with_context(|| format!("reading {}", dir.display()))?
                 .filter_map(|e| e.ok().map(|e| e.path()))

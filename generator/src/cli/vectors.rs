@@ -65,19 +65,19 @@ pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
 
 pub fn cordic(v: &VectorsCordic) -> Result<ExitCode> {
     let core = v.cfg.core()?;
-    let inputs = vec_cordic::sharded_inputs(&core, v.count, v.seed, v.exhaustive, v.shard)?;
-    let file = vec_cordic::file(&core, &inputs, v.seed);
-    file.write(&v.out)?;
-    // With `--out -` the vectors are standard output: the note goes to stderr.
-    eprintln!("agr: wrote {} vectors to {}", file.vectors.len(), if v.out.as_os_str() == "-" { "standard output".into() } else { v.out.display().to_string() });
+    let n = vec_cordic::write_streamed(&core, v.count, v.seed, v.exhaustive, v.shard, &v.out)?;
+    say_written(n, &v.out);
     Ok(ExitCode::SUCCESS)
 }
 
 pub fn cascade(v: &VectorsCascade) -> Result<ExitCode> {
     let core = v.cfg.core()?;
-    let inputs = testbench::vectors::cascade::inputs(&core, v.count, v.seed, v.exhaustive, v.shard)?;
-    let file = testbench::vectors::cascade::file(&core, &inputs, v.seed);
-    file.write(&v.out)?;
-    eprintln!("agr: wrote {} vectors to {}", file.vectors.len(), if v.out.as_os_str() == "-" { "standard output".into() } else { v.out.display().to_string() });
+    let n = testbench::vectors::cascade::write_streamed(&core, v.count, v.seed, v.exhaustive, v.shard, &v.out)?;
+    say_written(n, &v.out);
     Ok(ExitCode::SUCCESS)
+}
+
+/// With `--out -` the vectors are standard output: the note goes to stderr.
+fn say_written(n: u64, out: &std::path::Path) {
+    eprintln!("agr: wrote {n} vectors to {}", if out.as_os_str() == "-" { "standard output".into() } else { out.display().to_string() });
 }

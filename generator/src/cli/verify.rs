@@ -110,7 +110,7 @@ pub struct VerifyTexture {
     /// Beats after the hard ones.
     #[arg(long, help_heading = "Vectors", default_value_t = 20_000)]
     pub beats: u64,
-    /// The texture the beats sample (default ../shared/data/astronaut.png).
+    /// The texture the beats sample (default: astronaut.png of agr's data folder).
     #[arg(long, help_heading = "Vectors")]
     pub texture: Option<PathBuf>,
     /// Seed of the random beats or spans.
@@ -304,7 +304,12 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
     };
     match (&a.what, a.all) {
         (None, true) => {
-            let mut jobs = full_matrix(&super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?)?;
+            // The texture is read when its jobs run: listing them needs no data folder.
+            let tex = match super::texture::data_file(DEFAULT_VECTOR_TEXTURE, None) {
+                Err(_) if a.list => PathBuf::from(DEFAULT_VECTOR_TEXTURE),
+                t => t?,
+            };
+            let mut jobs = full_matrix(&tex)?;
             if a.synth_all {
                 for j in &mut jobs {
                     j.1 = true;
@@ -392,7 +397,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             rtl.validate()?;
             let tex = match &v.texture {
                 Some(p) => p.clone(),
-                None => super::texture::data_file(DEFAULT_VECTOR_TEXTURE)?,
+                None => super::texture::data_file(DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
             };
             let plan = VectorPlan { count: v.beats, exhaustive: false, seed: v.seed, shard: v.shard };
             one(vec![(Job::Texture(rtl, plan, tex), true)])

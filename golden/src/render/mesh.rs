@@ -169,7 +169,7 @@ mod tests {
     /// positions (f64 `==`) get the same normal.
     #[test]
     fn teapot_seams_have_one_normal() {
-        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/teapot.obj"))).unwrap();
+        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../data/teapot.obj"))).unwrap();
         let n = t.vertex_normals();
         let mut order: Vec<usize> = (0..t.positions.len()).collect();
         let k = |p: DVec3| [p.x, p.y, p.z];
@@ -203,7 +203,7 @@ mod obj_tests {
         let m = Mesh::load_obj(&p).unwrap();
         assert_eq!(m.normals.as_ref().unwrap(), &vec![DVec3::Z; 3]);
         assert_eq!(m.uvs.as_ref().unwrap()[2], [0.0, 0.0], "v = 1 is the top row, t = 0");
-        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data/teapot.obj"))).unwrap();
+        let t = Mesh::load_obj(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../data/teapot.obj"))).unwrap();
         assert!(t.normals.is_none() && t.uvs.is_none(), "the teapot has positions only");
         // A vertex that is not a finite number: an error naming the file and the vertex.
         for bad in ["nan", "inf", "-inf"] {

@@ -32,7 +32,7 @@
 //!
 //! [[object]]
 //! name = "teapot"
-//! mesh = "../../shared/data/teapot.obj"   # relative to the scene file; or shape = "sphere" | "cube" | "plane"
+//! mesh = "../data/teapot.obj"   # relative to the scene file; or shape = "sphere" | "cube" | "plane"
 //! position = [0, 0, 0]
 //! rotation = [0, 30, 0]      # degrees about x, y, z (applied z, y, x... see `Object::model`)
 //! scale = [1, 1, 1]
@@ -53,7 +53,7 @@
 //! kd = 0.7
 //! ks = 0.4
 //! shininess = 30
-//! texture = "../../shared/data/brick.png"
+//! texture = "../data/brick.png"
 //! wrap = "repeat"            # or clamp
 //! filter = "trilinear"       # or bilinear
 //! arith = "paper"            # or lerp8

@@ -271,17 +271,27 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
     }
     let a_max = super::MAX_ANGLE_BITS;
     let g_max = SEARCH_MAX_GUARD.min(super::MAX_STATE_BITS.saturating_sub(w + 3));
+    // The first reason a candidate could not be built: when none can, that is the error (a
+    // parameter out of range, a ROM too large), not "no faithful core".
+    let first_error: std::cell::RefCell<Option<ConfigError>> = std::cell::RefCell::new(None);
+    let built_any = std::cell::Cell::new(false);
     // A candidate configuration and its error bound at N.
     let candidate = |n: u32, g: u32, a: u32, ga: u32| -> Option<(super::ErrorBound, CordicConfig)> {
         let mut c = fill_defaults(p, n, g, a, Some(ga));
         c.width = w;
-        // The ROM depth is a hardware choice: keep it legal while searching N.
-        c.rom_iterations = c.rom_iterations.min(n);
+        // The searched N start at R, so a given R > N is the user's (and `Cordic::new` says so).
         c.modes.retain(|&m| m >= c.rom_iterations && m <= n);
         if c.modes.is_empty() {
             c.modes = vec![n];
         }
-        let core = super::Cordic::new(c.clone()).ok()?;
+        let core = match super::Cordic::new(c.clone()) {
+            Ok(core) => core,
+            Err(e) => {
+                first_error.borrow_mut().get_or_insert(e);
+                return None;
+            }
+        };
+        built_any.set(true);
         Some((core.bound(n), c))
     };
     let faithful = |n: u32, g: u32, a: u32, ga: u32| candidate(n, g, a, ga).filter(|(b, _)| b.faithful).map(|(_, c)| c);
@@ -319,19 +329,26 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
     }
     if let Some(n) = p.iterations {
         // No faithful core at this N: the guard and angle bits that minimise the error bound
-        // at N, each in turn the smallest value within 0.01 ulps of the minimum (more bits
-        // shave off ever less), said to be not faithful.
-        let at = |g: u32, a: u32, ga: u32| candidate(n, g, a, ga).map(|(b, c)| (b.ulps, c));
-        let best = |vals: &[u32], f: &dyn Fn(u32) -> Option<(f64, CordicConfig)>| -> Option<u32> {
-            let bounds: Vec<(u32, f64)> = vals.iter().filter_map(|&v| f(v).map(|(b, _)| (v, b))).collect();
-            let min = bounds.iter().map(|&(_, b)| b).fold(f64::INFINITY, f64::min);
-            bounds.iter().find(|&&(_, b)| b <= min + 0.01).map(|&(v, _)| v)
+        // for radian inputs (the one faithfulness is judged by) at N. The least bound is the
+        // one with every guard and angle bit at its search maximum; each parameter in turn
+        // takes the smallest value that keeps the bound within a third of 0.01 ulps more of
+        // it (more bits shave off ever less), so the result is within 0.01 ulps of it. Said
+        // to be not faithful.
+        let at = |g: u32, a: u32, ga: u32| candidate(n, g, a, ga).map(|(b, c)| (b.radians_ulps, c));
+        const TOLERANCE_ULPS: f64 = 0.01;
+        let least = at(gm, am, gam).map(|(b, _)| b);
+        let step = |vals: &[u32], k: f64, f: &dyn Fn(u32) -> Option<(f64, CordicConfig)>| -> Option<u32> {
+            let limit = least? + TOLERANCE_ULPS * k / 3.0;
+            vals.iter().copied().find(|&v| f(v).is_some_and(|(b, _)| b <= limit))
         };
-        if let Some(g) = best(&g_range(p.guard_bits), &|g| at(g, am, gam)) {
-            if let Some(a) = best(&a_range, &|a| at(g, a, gam)) {
-                if let Some(ga) = best(&ga_range, &|ga| at(g, a, ga)) {
+        if let Some(g) = step(&g_range(p.guard_bits), 1.0, &|g| at(g, am, gam)) {
+            if let Some(a) = step(&a_range, 2.0, &|a| at(g, a, gam)) {
+                if let Some(ga) = step(&ga_range, 3.0, &|ga| at(g, a, ga)) {
                     if let Some((ulps, cfg)) = at(g, a, ga) {
-                        let why = format!("smallest error bound at N = {n}: {ulps:.3} ulps; NOT faithful (no core within 1 ulp exists at width {w} with N = {n})");
+                        let binary = candidate(n, g, a, ga).map(|(b, _)| b.ulps).unwrap_or(ulps);
+                        let why = format!(
+                            "smallest error bound at N = {n} for radian inputs: {ulps:.3} ulps ({binary:.3} for binary-angle inputs); NOT faithful (no core within 1 ulp exists at width {w} with N = {n})"
+                        );
                         let mut derived = Vec::new();
                         for (param, given, value) in [("guard-bits", p.guard_bits, g), ("angle-bits", p.angle_bits, a), ("angle-guard-bits", p.angle_guard_bits, ga)] {
                             if given.is_none() {
@@ -342,6 +359,11 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
                     }
                 }
             }
+        }
+    }
+    if !built_any.get() {
+        if let Some(e) = first_error.into_inner() {
+            return Err(e);
         }
     }
     if p.rounding == Some(Rounding::Truncate) {

@@ -1,0 +1,37 @@
+//! A simulator killed by a signal is reported as killed, with nothing checked, never as a
+//! test that failed; one that exits without its PASS line says its exit code in words.
+
+use std::os::unix::fs::PermissionsExt;
+
+use testbench::sim::{run, Built, Simulator};
+
+fn fake_simulator(name: &str, script: &str) -> (Built, std::path::PathBuf) {
+    let d = std::env::temp_dir().join(format!("agr-killed-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(d.join("obj")).unwrap();
+    let sim = d.join("obj/sim");
+    std::fs::write(&sim, format!("#!/bin/sh\n{script}\n")).unwrap();
+    std::fs::set_permissions(&sim, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let vectors = d.join("v.hex");
+    std::fs::write(&vectors, "0\n").unwrap();
+    (Built { sim: Simulator::Verilator, dir: d, rebuilt: false, build_seconds: 0.0 }, vectors)
+}
+
+#[test]
+fn a_killed_simulator_is_said_to_be_killed() {
+    let (built, vectors) = fake_simulator("kill", "echo started; kill -9 $$");
+    let e = format!("{:#}", run(&built, &vectors, &[]).unwrap_err());
+    assert!(e.contains("killed by signal 9 (SIGKILL)") && e.contains("nothing was checked"), "{e}");
+    assert!(!e.contains("Some(") && !e.contains("None"), "{e}");
+    std::fs::remove_dir_all(&built.dir).unwrap();
+}
+
+#[test]
+fn a_simulator_that_ends_without_its_pass_line_names_its_exit_code() {
+    let (built, vectors) = fake_simulator("exit", "echo half way; exit 3");
+    let r = run(&built, &vectors, &[]).unwrap();
+    assert!(!r.passed);
+    let m = r.messages.join(" ");
+    assert!(m.contains("exit code 3") && m.contains("half way") && !m.contains("Some("), "{m}");
+    std::fs::remove_dir_all(&built.dir).unwrap();
+}
