@@ -115,12 +115,18 @@ impl Job {
     fn write_vectors(&self, root: &Path, icarus_max: Option<u64>) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
         match self {
             Job::Cordic(rtl, plan) => {
-                let inputs = vec_cordic::sharded_inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
-                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cordic::bin(&rtl.core, v))
+                let (core, p) = (&rtl.core, *plan);
+                vec_cordic::count(core, p.count, p.exhaustive, p.shard)?;
+                let produce = |sink: &mut dyn FnMut(golden::cordic::CordicInput)| {
+                    vec_cordic::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
+                };
+                write_chunks_streamed(root, produce, sim::DEPTH, icarus_max, |v| vec_cordic::bin(core, v))
             }
             Job::Cascade(rtl, plan) => {
-                let inputs = vec_cascade::inputs(&rtl.core, plan.count, plan.seed, plan.exhaustive, plan.shard)?;
-                write_chunks(root, &inputs, sim::DEPTH, icarus_max, |v| vec_cascade::bin(&rtl.core, v))
+                let (core, p) = (&rtl.core, *plan);
+                vec_cascade::count(core, p.count, p.exhaustive, p.shard)?;
+                let produce = |sink: &mut dyn FnMut((i64, i64))| vec_cascade::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
+                write_chunks_streamed(root, produce, sim::DEPTH, icarus_max, |v| vec_cascade::bin(core, v))
             }
             Job::Texture(rtl, plan, tex) => {
                 let texture = golden::texture::Texture::load(tex)?;
@@ -168,6 +174,62 @@ impl Job {
                 }
             }
         }
+    }
+}
+
+/// [`write_chunks`] of the items `produce` hands out one at a time, never all in memory: as
+/// many chunks as there are cores are filled, then packed and written at once, and so on; the
+/// first `icarus_max` items are kept aside for Icarus's file.
+fn write_chunks_streamed<T: Sync + Send + Clone>(
+    root: &Path,
+    produce: impl FnOnce(&mut dyn FnMut(T)),
+    depth: usize,
+    icarus_max: Option<u64>,
+    bin: impl Fn(&[T]) -> Vec<u8> + Sync,
+) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
+    use rayon::prelude::*;
+    let batch = depth * rayon::current_num_threads().max(1);
+    let mut pending: Vec<T> = Vec::with_capacity(batch.min(1 << 22));
+    let mut first: Vec<T> = Vec::new();
+    let (mut total, mut chunks, mut failed) = (0u64, Vec::new(), Ok(()));
+    let flush = |pending: &mut Vec<T>, chunks: &mut Vec<PathBuf>| -> Result<()> {
+        let base = chunks.len();
+        let written: Vec<PathBuf> = pending
+            .par_chunks(depth)
+            .enumerate()
+            .map(|(k, chunk)| {
+                let p = root.join(format!("vectors-{}.bin", base + k));
+                testbench::files::write_atomic(&p, &bin(chunk)).map(|_| p)
+            })
+            .collect::<Result<_>>()?;
+        chunks.extend(written);
+        pending.clear();
+        Ok(())
+    };
+    produce(&mut |x: T| {
+        if failed.is_err() {
+            return;
+        }
+        if icarus_max.is_some_and(|m| total < m) {
+            first.push(x.clone());
+        }
+        total += 1;
+        pending.push(x);
+        if pending.len() == batch {
+            failed = flush(&mut pending, &mut chunks);
+        }
+    });
+    failed?;
+    if !pending.is_empty() || chunks.is_empty() {
+        flush(&mut pending, &mut chunks)?;
+    }
+    match icarus_max {
+        Some(m) if m < total => {
+            let p = root.join("vectors-icarus.bin");
+            testbench::files::write_atomic(&p, &bin(&first))?;
+            Ok((total, chunks, vec![p], m))
+        }
+        _ => Ok((total, chunks.clone(), chunks, total)),
     }
 }
 

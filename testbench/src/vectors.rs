@@ -454,6 +454,13 @@ pub mod cordic {
         super::sharded(hard, more, exhaustive, shard, fill)
     }
 
+    /// How many vectors [`sharded_inputs`] gives; more than [`MAX_VECTORS`] is an error naming
+    /// `count` or `exhaustive`.
+    pub fn count(core: &Cordic, count: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
+        let more = if exhaustive { exhaustive_count(core) } else { count };
+        super::file_size(cases::hard_cases(core).len() as u64, more, exhaustive, shard)
+    }
+
     /// The inputs of [`sharded_inputs`] one at a time to `sink`, none held; returns how many.
     pub fn for_each_input(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut(CordicInput)) -> u64 {
         let (hard, more, fill) = source(core, count, seed, exhaustive);
@@ -618,6 +625,19 @@ pub mod cascade {
             }
         };
         (hard, more, fill)
+    }
+
+    /// How many vectors [`inputs`] gives; more than [`super::cordic::MAX_VECTORS`] is an error
+    /// naming `count` or `exhaustive`.
+    pub fn count(core: &Cascade, count: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
+        let more = if exhaustive { exhaustive_count(core) } else { count };
+        super::file_size(core.hard_cases().len() as u64, more, exhaustive, shard)
+    }
+
+    /// The inputs of [`inputs`] one at a time to `sink`, none held.
+    pub fn for_each_input(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut((i64, i64))) {
+        let (hard, _, fill) = source(core, count, seed, exhaustive);
+        super::sharded_each(hard, shard, fill, sink);
     }
 
     /// Write the vector file of [`inputs`] to `path` as [`file`] would, streamed: memory stays
