@@ -147,6 +147,25 @@ fn declared_modules(text: &str) -> Vec<&str> {
         .collect()
 }
 
+/// The package's file list `<name>.f`: the modules, leaves first, as paths relative to the
+/// package folder, after comment lines (`//`, which Verilator and Icarus skip) that say how to
+/// read the package from any folder.
+fn file_list(name: &str, modules: &[GeneratedFile]) -> String {
+    let mut t = format!(
+        "// {name}.f: the modules of {name}, leaves first, as paths relative to this file's folder.\n\
+         // Inside the package folder: verilator -f {name}.f, iverilog -c {name}.f.\n\
+         // From any folder (PKG is the package folder; each module is in the file of its name):\n\
+         //   verilator -F PKG/{name}.f            (-F reads the paths relative to the list)\n\
+         //   iverilog -y PKG PKG/{name}.v\n\
+         //   yosys -p 'read_verilog PKG/{name}.v; hierarchy -libdir PKG -top {name}'\n"
+    );
+    for m in modules {
+        t.push_str(&m.path);
+        t.push('\n');
+    }
+    t
+}
+
 /// The longest file name a file system takes (NAME_MAX on Linux and macOS).
 const NAME_MAX: usize = 255;
 
@@ -195,7 +214,7 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     };
     check_module_names(name, &modules, tb)?;
     let mut files = modules.clone();
-    let f_list: String = modules.iter().map(|m| format!("{}\n", m.path)).collect();
+    let f_list = file_list(name, &modules);
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
     files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::emit::pipeline_svg(name, &e.pipeline()) });

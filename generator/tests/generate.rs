@@ -74,7 +74,7 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     assert_eq!(params["rom"]["entries"], 32);
     // Every module in the .f list exists, top last.
     let f = String::from_utf8(t[&format!("{name}.f")].clone()).unwrap();
-    assert!(f.lines().all(|l| t.contains_key(l)));
+    assert!(f.lines().filter(|l| !l.starts_with("//")).all(|l| t.contains_key(l)));
     assert_eq!(f.lines().last().unwrap(), format!("{name}.v"));
     // R > N: a clear error naming the parameter, and nothing written.
     let bad = d.join("bad");
@@ -140,7 +140,7 @@ fn generate_cordic2d_cascade_writes_a_package_and_rejects_bad_parameters() {
     assert!(params["error_bound"][0]["faithful"].as_bool().unwrap());
     let name = params["name"].as_str().unwrap();
     let f = String::from_utf8(t[&format!("{name}.f")].clone()).unwrap();
-    assert!(f.lines().all(|l| t.contains_key(l)));
+    assert!(f.lines().filter(|l| !l.starts_with("//")).all(|l| t.contains_key(l)));
     assert_eq!(f.lines().last().unwrap(), format!("{name}.v"));
     // The testbench is the CORDIC's, told that the core has no iters port.
     let core = String::from_utf8(t[&format!("{name}.core")].clone()).unwrap();

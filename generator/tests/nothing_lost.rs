@@ -196,3 +196,40 @@ fn a_derivation_reports_the_first_real_reason() {
         }
     }
 }
+
+/// The invocations a package's file list names work as written, from another folder and from
+/// inside the package, on Verilator, Icarus and Yosys.
+#[test]
+fn a_file_list_reads_from_any_folder_as_it_says() {
+    let d = scratch("file-list");
+    let pkg = d.join("pkg");
+    assert!(run(&["generate", "cordic", "--preset", "paper", "--name", "fl", "--out", pkg.to_str().unwrap()], None).status.success());
+    let list = std::fs::read_to_string(pkg.join("fl.f")).unwrap();
+    let elsewhere = d.join("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let p = pkg.to_str().unwrap();
+    let mut commands = 0;
+    for line in list.lines().filter_map(|l| l.strip_prefix("//   ")) {
+        let cmd = line.split("  (").next().unwrap().trim().replace("PKG", p);
+        let words: Vec<String> = if let Some(script) = cmd.strip_prefix("yosys -p ") {
+            vec!["yosys".into(), "-q".into(), "-p".into(), script.trim_matches('\'').to_string()]
+        } else {
+            cmd.split_whitespace().map(str::to_string).collect()
+        };
+        let mut c = std::process::Command::new(&words[0]);
+        c.args(&words[1..]).current_dir(&elsewhere);
+        match words[0].as_str() {
+            "verilator" => c.args(["--lint-only", "-Wall", "--top-module", "fl"]),
+            "iverilog" => c.args(["-o", "/dev/null"]),
+            _ => &mut c,
+        };
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "`{cmd}`: {}{}", text(&o.stdout), text(&o.stderr));
+        commands += 1;
+    }
+    assert_eq!(commands, 3, "{list}");
+    for (tool, args) in [("verilator", vec!["--lint-only", "-Wall", "--top-module", "fl", "-f", "fl.f"]), ("iverilog", vec!["-c", "fl.f", "-o", "/dev/null"])] {
+        let o = std::process::Command::new(tool).args(&args).current_dir(&pkg).output().unwrap();
+        assert!(o.status.success(), "{tool}: {}", text(&o.stderr));
+    }
+}

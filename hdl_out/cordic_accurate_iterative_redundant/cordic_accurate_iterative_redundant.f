@@ -1,3 +1,9 @@
+// cordic_accurate_iterative_redundant.f: the modules of cordic_accurate_iterative_redundant, leaves first, as paths relative to this file's folder.
+// Inside the package folder: verilator -f cordic_accurate_iterative_redundant.f, iverilog -c cordic_accurate_iterative_redundant.f.
+// From any folder (PKG is the package folder; each module is in the file of its name):
+//   verilator -F PKG/cordic_accurate_iterative_redundant.f            (-F reads the paths relative to the list)
+//   iverilog -y PKG PKG/cordic_accurate_iterative_redundant.v
+//   yosys -p 'read_verilog PKG/cordic_accurate_iterative_redundant.v; hierarchy -libdir PKG -top cordic_accurate_iterative_redundant'
 cordic_accurate_iterative_redundant_csa.v
 cordic_accurate_iterative_redundant_compress4.v
 cordic_accurate_iterative_redundant_csnorm.v

@@ -49,7 +49,7 @@ def main() -> int:
     module = AXIS[core] if axis else TESTBENCHES[core]
     flist = pkg / f"{params['name']}.f"
     try:
-        sources = [pkg / line.strip() for line in flist.read_text().splitlines() if line.strip()]
+        sources = [pkg / line.strip() for line in flist.read_text().splitlines() if line.strip() and not line.startswith("//")]
     except OSError as e:
         print(f"run.py: {flist}: {e.strerror}", file=sys.stderr)
         return 2
