@@ -57,7 +57,13 @@ pub struct AxisCore {
     pub w: u32,
     /// The core's cycles per vector (iterative), for the header.
     pub interval: String,
+    /// The core's timing in each mode; the wrapper's is one cycle more (its skid register).
+    pub timing: crate::emit::Timing,
 }
+
+/// The cycles of latency the AXI4-Stream wrapper adds to its core (the skid buffer's output
+/// register).
+pub const EXTRA_LATENCY: u32 = 1;
 
 /// Bits rounded up to whole bytes.
 pub fn bytes(bits: u32) -> u32 {
@@ -92,7 +98,7 @@ pub fn layout(c: &AxisCore) -> serde_json::Value {
         "m_axis_tdata_bits": 3 * wb,
         "m_axis_tdata": [field("x", 0, c.w), field("y", wb, c.w), field("z", 2 * wb, c.w)],
         "skid_entries": 2,
-        "extra_latency": 1,
+        "extra_latency": EXTRA_LATENCY,
     })
 }
 
@@ -114,7 +120,8 @@ pub fn wrapper(outer: &str, inner: &str, c: &AxisCore, what: &str, params: &[(&s
     ctx.insert("interval", &c.interval);
     ctx.insert("pad_note_s", &pad_notes(&[("phi", c.a, true), ("theta", c.a, true)]));
     ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
-    let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
+    let mut derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
+    derived.extend(c.timing.delayed(EXTRA_LATENCY).header());
     render_wrapper(("axis", TEMPLATE), ctx, outer, what, params, &derived)
 }
 
@@ -147,7 +154,11 @@ fn render_wrapper(template: (&str, &str), mut ctx: tera::Context, outer: &str, w
 /// The package's params.json with the wrapper as its top: the core's, renamed, its ports the
 /// streams', the wrapper's module last, the interface's layout, the power groups under the
 /// core's instance.
-pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: serde_json::Value) -> serde_json::Value {
+pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: serde_json::Value, timing: Option<&crate::emit::Timing>) -> serde_json::Value {
+    // The wrapper's latency: the core's and its skid register, in every mode.
+    if let (Some(t), Some(o)) = (timing, v.as_object_mut()) {
+        o.extend(t.delayed(EXTRA_LATENCY).json());
+    }
     v["name"] = json!(outer);
     v["top"] = json!(outer);
     v["core_top"] = json!(inner);

@@ -81,7 +81,7 @@ impl CascadeRtl {
         (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
             let inner = CascadeRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
             let c = self.core.config();
-            (inner, crate::axis_rtl::AxisCore { arch: crate::cordic_rtl::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into() })
+            (inner, crate::axis_rtl::AxisCore { arch: crate::cordic_rtl::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing() })
         })
     }
 
@@ -97,6 +97,11 @@ impl CascadeRtl {
     /// Latency in cycles: N per core and the output stage.
     pub fn latency(&self) -> u32 {
         self.core.latency()
+    }
+
+    /// The core module's timing: one mode (its iterations), a vector per cycle.
+    pub fn timing(&self) -> crate::emit::Timing {
+        crate::emit::Timing { modes: vec![(self.core.config().iterations, self.latency(), 1)], formula: None }
     }
 
     /// z-scale digits per azimuth stage: the digits spread evenly, first stages first.
@@ -120,8 +125,9 @@ impl CascadeRtl {
         let c = &self.core;
         let b = c.bound();
         let digits: Vec<String> = c.digits().iter().map(|d| format!("{}2^{}", if d.neg { "-" } else { "+" }, d.exp as i64 - c.frac_bits() as i64)).collect();
-        vec![
-            ("arch", "pipelined".into()),
+        let mut d = vec![("arch", "pipelined".to_string())];
+        d.extend(self.timing().header());
+        d.extend([
             ("config-hash", c.config().hash()),
             ("frac-bits", c.frac_bits().to_string()),
             ("state-bits", c.state_bits().to_string()),
@@ -129,9 +135,9 @@ impl CascadeRtl {
             ("z-bits", format!("{} ({} z guard bits)", c.z_bits(), c.z_guard_bits())),
             ("prescale c0", format!("{} (x 2^-{})", c.c0(), c.frac_bits())),
             ("z scale K", format!("{} (x 2^-{}) = {}", c.z_scale(), c.frac_bits(), digits.join(" "))),
-            ("latency", format!("{} cycles", self.latency())),
             ("error bound (ulps)", format!("{:.3}", b.ulps)),
-        ]
+        ]);
+        d
     }
 
     fn context(&self) -> tera::Context {
@@ -346,11 +352,11 @@ impl Emitter for CascadeRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec)));
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec), Some(&spec.timing)));
         }
         let core = &self.core;
         let c = core.config();
-        Ok(json!({
+        let mut v = json!({
             "generator": GENERATOR,
             "core": "cascade",
             "name": self.name,
@@ -363,11 +369,13 @@ impl Emitter for CascadeRtl {
                 "inputs": {"clk": 1, "rst": 1, "ce": 1, "in_valid": 1, "theta": c.angle_bits, "phi": c.angle_bits},
                 "outputs": {"out_valid": 1, "x": c.width, "y": c.width, "z": c.width},
             },
-            "latency": self.latency(),
-            "cycles_per_vector": "1",
             "error_bound": [core.bound()],
             "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
             "power": self.power_spec(),
-        }))
+        });
+        if let Some(o) = v.as_object_mut() {
+            o.extend(self.timing().json());
+        }
+        Ok(v)
     }
 }

@@ -208,6 +208,7 @@ impl CordicRtl {
                 ib: self.core.iters_bits(),
                 w: c.width,
                 interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
+                timing: self.timing(),
             };
             (inner, spec)
         })
@@ -314,6 +315,21 @@ impl CordicRtl {
         (format!("iters - {r} + {}", self.iterative_latency(r)), format!("iters - {r} + {}", self.iterative_interval(r)))
     }
 
+    /// The core module's timing in each runtime mode (without an interface's registers).
+    pub fn timing(&self) -> crate::emit::Timing {
+        let c = self.core.config();
+        match self.arch {
+            Arch::Pipelined => crate::emit::Timing { modes: c.modes.iter().map(|&m| (m, self.latency(), 1)).collect(), formula: None },
+            Arch::Iterative => {
+                let r = c.rom_iterations;
+                crate::emit::Timing {
+                    modes: c.modes.iter().map(|&m| (m, self.iterative_latency(m), self.iterative_interval(m))).collect(),
+                    formula: Some((r, self.iterative_latency(r), self.iterative_interval(r))),
+                }
+            }
+        }
+    }
+
     /// Two pipeline stages per iteration (pipelined core; [`CordicRtl::check`] refuses it on
     /// the iterative one).
     fn split_iterations(&self) -> bool {
@@ -348,7 +364,7 @@ impl CordicRtl {
         ];
         match self.arch {
             Arch::Pipelined => {
-                d.push(("latency", format!("{} cycles", self.latency())));
+                d.extend(self.timing().header());
                 d.push(("resolve", self.resolve.name().to_string()));
                 d.push(("front-steps", self.pipe.front_steps.to_string()));
                 d.push(("rom-register", self.pipe.rom_register.to_string()));
@@ -356,9 +372,7 @@ impl CordicRtl {
                 d.push(("control-copies", self.pipe.control_copies.to_string()));
             }
             Arch::Iterative => {
-                let (latency, interval) = self.iterative_exprs();
-                d.push(("latency", format!("{latency} cycles")));
-                d.push(("cycles per vector", interval));
+                d.extend(self.timing().header());
                 d.push(("rom-register", self.pipe.rom_register.to_string()));
             }
         }
@@ -747,7 +761,7 @@ impl Emitter for CordicRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec)));
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec), Some(&spec.timing)));
         }
         let core = &self.core;
         let c = core.config();
@@ -765,7 +779,7 @@ impl Emitter for CordicRtl {
         };
         let mut derived = serde_json::to_value(core.derived_values())?;
         derived["shift_bits"] = json!(self.shift_bits());
-        Ok(json!({
+        let mut v = json!({
             "generator": GENERATOR,
             "core": "cordic",
             "name": self.name,
@@ -781,14 +795,6 @@ impl Emitter for CordicRtl {
             "config_hash": c.hash(),
             "derived": derived,
             "ports": ports,
-            "latency": match self.arch {
-                Arch::Pipelined => json!(self.latency()),
-                Arch::Iterative => json!(self.iterative_exprs().0),
-            },
-            "cycles_per_vector": match self.arch {
-                Arch::Pipelined => "1".to_string(),
-                Arch::Iterative => self.iterative_exprs().1,
-            },
             "rom": {
                 "entries": rom.entries().len(),
                 "words": 6,
@@ -799,6 +805,10 @@ impl Emitter for CordicRtl {
             "error_bound": bounds,
             "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
             "power": self.power_spec(),
-        }))
+        });
+        if let Some(o) = v.as_object_mut() {
+            o.extend(self.timing().json());
+        }
+        Ok(v)
     }
 }

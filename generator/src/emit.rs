@@ -179,3 +179,64 @@ pub fn pipeline_svg(name: &str, p: &Pipeline) -> String {
     s += "</svg>\n";
     s
 }
+
+/// A top module's timing in cycles for each of its runtime modes (iterations): the latency
+/// from an input to its result and the interval between inputs, integers, as params.json and
+/// the headers give them; an iterative core's also as a formula in `iters`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Timing {
+    /// (mode, latency, interval), in the order of the modes.
+    pub modes: Vec<(u32, u32, u32)>,
+    /// An iterative core's latency and interval as `iters - R + k`: (R, k latency, k interval).
+    pub formula: Option<(u32, u32, u32)>,
+}
+
+impl Timing {
+    /// The same timing behind `extra` cycles more of latency (an interface's registers).
+    pub fn delayed(&self, extra: u32) -> Timing {
+        Timing {
+            modes: self.modes.iter().map(|&(m, l, i)| (m, l + extra, i)).collect(),
+            formula: self.formula.map(|(r, l, i)| (r, l + extra, i)),
+        }
+    }
+
+    /// The mode with the most iterations: (latency, interval).
+    pub fn slowest(&self) -> (u32, u32) {
+        self.modes.iter().max_by_key(|m| m.0).map(|&(_, l, i)| (l, i)).unwrap_or((0, 1))
+    }
+
+    /// params.json's fields: `latency` and `cycles_per_vector` at the most iterations, both per
+    /// mode (keyed by the mode's iterations), and the formulas (null for a fixed latency).
+    pub fn json(&self) -> serde_json::Map<String, serde_json::Value> {
+        let (l, i) = self.slowest();
+        let per = |f: fn(&(u32, u32, u32)) -> u32| -> serde_json::Map<String, serde_json::Value> { self.modes.iter().map(|m| (m.0.to_string(), serde_json::json!(f(m)))).collect() };
+        let mut o = serde_json::Map::new();
+        o.insert("latency".into(), serde_json::json!(l));
+        o.insert("latency_per_mode".into(), serde_json::Value::Object(per(|m| m.1)));
+        o.insert("cycles_per_vector".into(), serde_json::json!(i));
+        o.insert("cycles_per_vector_per_mode".into(), serde_json::Value::Object(per(|m| m.2)));
+        let formula = |k: fn(&(u32, u32, u32)) -> u32| self.formula.map(|f| format!("iters - {} + {}", f.0, k(&f)));
+        o.insert("latency_formula".into(), serde_json::json!(formula(|f| f.1)));
+        o.insert("cycles_per_vector_formula".into(), serde_json::json!(formula(|f| f.2)));
+        o
+    }
+
+    /// The header's lines: the latency and the interval, per mode where they differ.
+    pub fn header(&self) -> Vec<(&'static str, String)> {
+        let line = |k: fn(&(u32, u32, u32)) -> u32| -> String {
+            let first = self.modes.first().map(k).unwrap_or(0);
+            if self.modes.iter().all(|m| k(m) == first) {
+                format!("{first} cycle{}{}", if first == 1 { "" } else { "s" }, if self.modes.len() > 1 { " in every mode" } else { "" })
+            } else {
+                let per: Vec<String> = self.modes.iter().map(|m| format!("{}: {}", m.0, k(m))).collect();
+                format!("{} cycles (iterations: cycles)", per.join(", "))
+            }
+        };
+        let mut v = vec![("latency", line(|m| m.1)), ("cycles per vector", line(|m| m.2))];
+        if let Some((r, l, i)) = self.formula {
+            v.push(("latency formula", format!("iters - {r} + {l} cycles")));
+            v.push(("cycles per vector formula", format!("iters - {r} + {i} cycles")));
+        }
+        v
+    }
+}

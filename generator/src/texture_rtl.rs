@@ -471,7 +471,7 @@ impl Emitter for TextureRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            let mut v = crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::texture_layout(&spec));
+            let mut v = crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::texture_layout(&spec), None);
             // The wrapper's FIFO module before its top (wrap_params put the top last); the
             // filter's clocks in, its mode and supply select out.
             if let Some(m) = v["modules"].as_array_mut() {

@@ -45,6 +45,11 @@ impl VinterpRtl {
         self.cordic().latency()
     }
 
+    /// The top module's timing per mode: its CORDIC's, a vector per step.
+    pub fn timing(&self) -> crate::emit::Timing {
+        self.cordic().timing()
+    }
+
     /// Cycles per vector at most: 1 (pipelined) or N - R + 1 (iterative: a step is issued in
     /// the CORDIC's resolve cycle).
     pub fn cycles_per_vector(&self) -> u32 {
@@ -156,7 +161,7 @@ impl Emitter for VinterpRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::vinterp_layout(&spec)));
+            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::vinterp_layout(&spec), Some(&inner.timing())));
         }
         let it = &self.interp;
         let c = it.config();
@@ -165,13 +170,12 @@ impl Emitter for VinterpRtl {
         if let Some(o) = cordic.as_object_mut() {
             o.remove("modules");
         }
-        Ok(json!({
+        let mut v = json!({
             "generator": GENERATOR,
             "core": "vinterp",
             "name": self.name,
             "top": self.name,
             "arch": self.arch.name(),
-            "cycles_per_vector": self.cycles_per_vector(),
             "config": c,
             "derived": {
                 "iters_bits": it.cordic().iters_bits(),
@@ -180,9 +184,12 @@ impl Emitter for VinterpRtl {
                 "max_steps": it.max_steps(),
                 "polar_bound_rad": it.polar_bound(),
             },
-            "latency": self.latency(),
             "cordic": cordic,
             "modules": modules,
-        }))
+        });
+        if let Some(o) = v.as_object_mut() {
+            o.extend(self.timing().json());
+        }
+        Ok(v)
     }
 }

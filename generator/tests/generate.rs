@@ -235,7 +235,7 @@ fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
     ] {
         let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, "p".into()).with_pipelining(pipe).with_interface(interface);
         let p = rtl.pipeline();
-        let lat = rtl.params_json().unwrap()["latency"].as_u64().unwrap() + (interface == Interface::Axis) as u64;
+        let lat = rtl.params_json().unwrap()["latency"].as_u64().unwrap();
         assert_eq!(p.stages.len() as u64, lat, "{pipe:?} {interface:?}");
         assert_eq!(p.latency, lat.to_string());
         assert_eq!(count_rects(&pipeline_svg("p", &p)), p.stages.len());

@@ -233,3 +233,52 @@ fn a_file_list_reads_from_any_folder_as_it_says() {
         assert!(o.status.success(), "{tool}: {}", text(&o.stderr));
     }
 }
+
+/// params.json gives the top module's latency and interval as integers, per runtime mode and at
+/// the slowest, and every module's header says the same; an AXI4-Stream wrapper counts its
+/// skid register, an iterative core has its formula beside the integers.
+#[test]
+fn latency_is_the_top_modules_in_integers_per_mode_in_params_and_headers() {
+    let d = scratch("latency");
+    for (args, axis) in [
+        (vec!["--preset", "paper"], false),
+        (vec!["--preset", "paper", "--interface", "axis"], true),
+        (vec!["--preset", "paper", "--arch", "iterative"], false),
+        (vec!["--preset", "paper", "--arch", "iterative", "--interface", "axis"], true),
+    ] {
+        let out = d.join(args.join("_").replace("--", ""));
+        let mut a = vec!["generate", "cordic", "--out", out.to_str().unwrap()];
+        a.extend_from_slice(&args);
+        assert!(run(&a, None).status.success());
+        let p: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("params.json")).unwrap()).unwrap();
+        let modes: Vec<u64> = p["config"]["modes"].as_array().unwrap().iter().map(|m| m.as_u64().unwrap()).collect();
+        let per: Vec<u64> = modes.iter().map(|m| p["latency_per_mode"][m.to_string()].as_u64().unwrap_or_else(|| panic!("{args:?}: {p}"))).collect();
+        let slowest = modes.iter().zip(&per).max_by_key(|(m, _)| **m).map(|(_, l)| *l).unwrap();
+        assert_eq!(p["latency"].as_u64(), Some(slowest), "{args:?}");
+        assert!(p["cycles_per_vector"].is_u64() && p["cycles_per_vector_per_mode"].is_object(), "{args:?}: {p}");
+        // The latency the pipeline picture draws for the top is the same number.
+        let svg = std::fs::read_to_string(out.join("pipeline.svg")).unwrap();
+        let stages = svg.matches("<rect").count() - 1;
+        if args.contains(&"iterative") {
+            assert_eq!(p["latency_formula"].as_str().map(|f| f.starts_with("iters - 5 + ")), Some(true), "{p}");
+        } else {
+            assert_eq!(stages as u64, slowest, "{args:?}");
+        }
+        // The top's header states the top's latency.
+        let top = std::fs::read_to_string(out.join(format!("{}.v", p["top"].as_str().unwrap()))).unwrap();
+        let line = top.lines().find(|l| l.starts_with("//   latency ")).unwrap_or_else(|| panic!("{args:?}: no latency line"));
+        if per.iter().all(|&l| l == per[0]) {
+            assert!(line.ends_with(&format!("= {} cycles in every mode", per[0])), "{line}");
+        } else {
+            for (m, l) in modes.iter().zip(&per) {
+                assert!(line.contains(&format!("{m}: {l}")), "{line}");
+            }
+        }
+        if axis {
+            let core = std::fs::read_to_string(out.join(format!("{}.v", p["core_top"].as_str().unwrap()))).unwrap();
+            let inner = core.lines().find(|l| l.starts_with("//   latency ")).unwrap();
+            let n = |l: &str| l.split('=').nth(1).unwrap().split_whitespace().find_map(|w| w.trim_end_matches(',').parse::<u64>().ok()).unwrap();
+            assert!(n(line) > n(inner) || line.contains(':'), "the wrapper's latency counts its skid register: {line} / {inner}");
+        }
+    }
+}

@@ -572,8 +572,17 @@ fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not()
     verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--clock-gating", "latch", "--exhaustive", "--no-synth"], "rtl-it-rr-cg");
     let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-rr/cordic_w16_n18_r4_compressor_iterative_666150_rr/pkg/params.json")).unwrap()).unwrap();
     let r = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).rom_iterations;
-    assert_eq!(params["latency"], format!("iters - {r} + 3"));
-    assert_eq!(params["cycles_per_vector"], format!("iters - {r} + 2"));
+    assert_eq!(params["latency_formula"], format!("iters - {r} + 3"));
+    assert_eq!(params["cycles_per_vector_formula"], format!("iters - {r} + 2"));
+    // The integers per mode are the formulas' values; the top-level ones are the slowest mode's.
+    let modes = params["config"]["modes"].as_array().unwrap();
+    for m in modes {
+        let i = m.as_u64().unwrap();
+        assert_eq!(params["latency_per_mode"][i.to_string()].as_u64(), Some(i - r as u64 + 3), "{params}");
+        assert_eq!(params["cycles_per_vector_per_mode"][i.to_string()].as_u64(), Some(i - r as u64 + 2), "{params}");
+    }
+    let n = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).iterations as u64;
+    assert_eq!((params["latency"].as_u64(), params["cycles_per_vector"].as_u64()), (Some(n - r as u64 + 3), Some(n - r as u64 + 2)));
 }
 
 /// Regression output: `--all --shard K/M --list` splits the matrix into disjoint shards that

@@ -10,6 +10,8 @@
 //   shift-rounding     = truncate
 // Derived:
 //   arch               = pipelined
+//   latency            = 37 cycles
+//   cycles per vector  = 1 cycle
 //   config-hash        = 4bc219d5f13b40e1
 //   frac-bits          = 24
 //   state-bits         = 26
@@ -17,7 +19,6 @@
 //   z-bits             = 30 (4 z guard bits)
 //   prescale c0        = 6186701 (x 2^-24)
 //   z scale K          = 27628053 (x 2^-24) = +2^1 -2^-1 +2^-3 +2^-5 -2^-7 -2^-9 +2^-12 +2^-15 +2^-20 +2^-22 +2^-24
-//   latency            = 37 cycles
 //   error bound (ulps) = 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -10,6 +10,8 @@
 //   shift-rounding     = truncate
 // Derived:
 //   arch               = pipelined
+//   latency            = 21 cycles
+//   cycles per vector  = 1 cycle
 //   config-hash        = d68746003e4ff0ba
 //   frac-bits          = 13
 //   state-bits         = 15
@@ -17,7 +19,6 @@
 //   z-bits             = 18 (3 z guard bits)
 //   prescale c0        = 3021 (x 2^-13)
 //   z scale K          = 13490 (x 2^-13) = +2^1 -2^-1 +2^-3 +2^-5 -2^-7 -2^-9 +2^-12
-//   latency            = 21 cycles
 //   error bound (ulps) = 4.217
 `timescale 1ns / 1ps
 `default_nettype none

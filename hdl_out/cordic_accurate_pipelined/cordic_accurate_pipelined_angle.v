@@ -23,6 +23,7 @@
 //   rom                = 512 entries x 6 words x 28 bits = 86016 bits
 //   prescale c2, c1    = 24746805, 40752055 (x 2^-26)
 //   latency            = 16 cycles
+//   cycles per vector  = 1 cycle
 //   resolve            = early
 //   front-steps        = 0
 //   rom-register       = false

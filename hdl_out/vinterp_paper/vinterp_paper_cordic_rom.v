@@ -22,7 +22,8 @@
 //   iters-bits         = 4
 //   rom                = 2048 entries x 6 words x 15 bits = 184320 bits
 //   prescale c2, c1    = 3021, 4975 (x 2^-13)
-//   latency            = 7 cycles
+//   latency            = 7 cycles in every mode
+//   cycles per vector  = 1 cycle in every mode
 //   resolve            = early
 //   front-steps        = 0
 //   rom-register       = false

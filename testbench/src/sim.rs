@@ -164,7 +164,7 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
 }
 
 /// The testbench of an AXI4-Stream wrapper (`params.json` `interface`): the field widths
-/// from its layout, the latency of the core plus the skid register.
+/// from its layout, the wrapper's latency (params.json's, which counts the skid register).
 fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
     let num = |p: &str| params.pointer(p).and_then(|v| v.as_u64()).with_context(|| format!("params.json: no number at `{p}`"));
     let top = params.get("top").and_then(|v| v.as_str()).context("params.json: no `top`")?;
@@ -185,7 +185,7 @@ fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
             ("AGR_IB".into(), num("/interface/s_axis_tuser_bits")?.to_string()),
             ("AGR_W".into(), num("/interface/m_axis_tdata/0/bits")?.to_string()),
             ("AGR_WB".into(), (num("/interface/m_axis_tdata_bits")? / 3).to_string()),
-            ("AGR_LAT".into(), (num("/latency")? + num("/interface/extra_latency")?).to_string()),
+            ("AGR_LAT".into(), num("/latency")?.to_string()),
             ("AGR_DEPTH".into(), DEPTH.to_string()),
         ];
         return Ok(Testbench { file_name: "tb_axis_vinterp.v", source: crate::TB_AXIS_VINTERP.as_str(), defines, depth: DEPTH });
@@ -227,7 +227,8 @@ fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
             defines.push(("AGR_ITERATIVE".into(), "1".into()));
             defines.push(("AGR_LAT".into(), extra.to_string()));
         }
-        _ => defines.push(("AGR_LAT".into(), (num("/latency")? + extra).to_string())),
+        // params.json's latency is the wrapper's (the core's and the skid register).
+        _ => defines.push(("AGR_LAT".into(), num("/latency")?.to_string())),
     }
     Ok(Testbench { file_name: "tb_axis.v", source: crate::TB_AXIS.as_str(), defines, depth: DEPTH })
 }
