@@ -221,6 +221,12 @@ pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &
     Ok(r)
 }
 
+/// Repetitions of [`ns_per_vector`]'s timed batch: the median of these is the figure.
+pub const NS_REPETITIONS: usize = 7;
+
+/// The golden model's time per vector at `iters` on this machine, one thread: the median of
+/// [`NS_REPETITIONS`] timed runs of the batch kernel over the same 200,000 inputs (after one
+/// warm-up run), so that a figure does not move with a single slow run.
 pub fn ns_per_vector(core: &Cordic, iters: u32, seed: u64) -> Result<f64> {
     let mut inputs = testbench::vectors::cordic::inputs(core, 200_000, seed, false)?;
     for i in &mut inputs {
@@ -228,11 +234,17 @@ pub fn ns_per_vector(core: &Cordic, iters: u32, seed: u64) -> Result<f64> {
     }
     let inputs: Vec<CordicInput> = inputs;
     let mut out = Vec::with_capacity(inputs.len());
-    core.emulate_batch(&inputs[..1000.min(inputs.len())], &mut out);
-    out.clear();
-    let t = Instant::now();
     core.emulate_batch(&inputs, &mut out);
-    Ok(t.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64)
+    let mut runs: Vec<f64> = (0..NS_REPETITIONS)
+        .map(|_| {
+            out.clear();
+            let t = Instant::now();
+            core.emulate_batch(&inputs, &mut out);
+            t.elapsed().as_secs_f64() * 1e9 / inputs.len() as f64
+        })
+        .collect();
+    runs.sort_by(f64::total_cmp);
+    Ok(runs[runs.len() / 2])
 }
 
 /// The report's teapot: Phong, one directional light, seen from the front-left and above,

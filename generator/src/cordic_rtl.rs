@@ -718,7 +718,7 @@ impl Emitter for CordicRtl {
             let (a, b) = (f * k, ((f + 1) * k).min(r));
             stages.push(st(format!("rec {a}-{}", b - 1), format!("angle recoding, steps {a}..{}: one chain of residual adders, registered", b - 1)));
         }
-        stages.push(st("ROM".into(), format!("the input edge: the ROM address from the recoded angles, the entry of iterations 0..{r}")));
+        stages.push(st("ROM".into(), format!("the input edge: the ROM address from the recoded angles, the entry of the first {r} iterations")));
         if self.pipe.rom_register {
             stages.push(st("ROM reg".into(), "the ROM's read register (block RAM)".into()));
         }

@@ -116,7 +116,7 @@ fn inline_commands(readme: &str) -> Vec<String> {
 /// some of its flags (`agr render --adaptive`); what it gives must be right, what it leaves out
 /// may be required.
 fn inline_parses(cmd: &str) -> Result<(), String> {
-    match generator::cli::Cli::try_parse_from(words(cmd)) {
+    match generator::cli::Cli::parse_args(words(cmd)) {
         Ok(_) => Ok(()),
         Err(e) => {
             let fragment = match e.kind() {
@@ -151,7 +151,7 @@ fn layout(dir: &Path) -> std::path::PathBuf {
 fn run_block(block: &[(usize, String, Option<String>)], main: &Path) -> Vec<String> {
     let mut failures = Vec::new();
     for (line, cmd, stdin) in block {
-        if PARSE_ONLY.contains(&cmd.as_str()) || generator::cli::Cli::try_parse_from(words(cmd)).is_err() {
+        if PARSE_ONLY.contains(&cmd.as_str()) || generator::cli::Cli::parse_args(words(cmd)).is_err() {
             continue;
         }
         let mut run = cmd.clone();
@@ -198,7 +198,7 @@ fn every_readme_command_runs_as_written() {
     let main = layout(&dir);
     let mut failures = Vec::new();
     for (line, cmd, _) in &cmds {
-        if let Err(e) = generator::cli::Cli::try_parse_from(words(cmd)) {
+        if let Err(e) = generator::cli::Cli::parse_args(words(cmd)) {
             failures.push(format!("README.md:{line}: `{cmd}` does not parse: {e}"));
         }
     }

@@ -12,7 +12,6 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::{Context, Result};
-use clap::Parser;
 
 /// The generator input FuseSoC writes.
 #[derive(Debug, serde::Deserialize)]
@@ -76,7 +75,7 @@ pub fn run(input: &Path) -> Result<ExitCode> {
     // FuseSoC runs the generator in the folder the generated core goes to.
     let out = std::env::current_dir()?.join("package");
     args.extend(["--out".to_string(), out.display().to_string(), "--fusesoc-generated".to_string()]);
-    let cli = super::Cli::try_parse_from(&args).map_err(|e| anyhow::anyhow!("{} (for {}): {}", input.display(), g.vlnv, e.render().to_string().lines().next().unwrap_or_default()))?;
+    let cli = super::Cli::parse_args(&args).map_err(|e| anyhow::anyhow!("{} (for {}): {}", input.display(), g.vlnv, e.render().to_string().lines().next().unwrap_or_default()))?;
     anyhow::ensure!(matches!(cli.command, super::Command::Generate { .. }), "{}: not a generate command", input.display());
     eprintln!("agr: FuseSoC generator for {}: {}", g.vlnv, args[1..].join(" "));
     super::dispatch(cli.command)

@@ -46,6 +46,28 @@ pub struct Cli {
     pub command: Command,
 }
 
+impl Cli {
+    /// The command line of every subcommand, where a value may be a negative number (so that
+    /// `--clock-mhz -5` is refused for what it is, not as an unknown flag `-5`).
+    pub fn checked_command() -> clap::Command {
+        fn negatives(cmd: clap::Command) -> clap::Command {
+            let subs: Vec<String> = cmd.get_subcommands().map(|s| s.get_name().to_string()).collect();
+            subs.iter().fold(cmd.allow_negative_numbers(true), |c, n| c.mut_subcommand(n, negatives))
+        }
+        negatives(<Cli as clap::CommandFactory>::command())
+    }
+
+    /// Parse `args` as agr does ([`Cli::checked_command`]).
+    pub fn parse_args<I, T>(args: I) -> Result<Cli, clap::Error>
+    where
+        I: IntoIterator<Item = T>,
+        T: Into<std::ffi::OsString> + Clone,
+    {
+        let m = Cli::checked_command().try_get_matches_from(args)?;
+        <Cli as clap::FromArgMatches>::from_arg_matches(&m)
+    }
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Evaluate a golden model on JSON lines from stdin.
@@ -461,7 +483,7 @@ pub fn json_lines_from<T: serde::de::DeserializeOwned>(
 
 /// Parse and run; errors go to stderr with a non-zero exit.
 pub fn run() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = Cli::parse_args(std::env::args_os()).unwrap_or_else(|e| e.exit());
     // `println!` panics when standard output cannot be written (a full disk, a closed file):
     // that is an error of the run, reported like any other, not a crash with a backtrace.
     const STDOUT_FAILED: &str = "failed printing to stdout";

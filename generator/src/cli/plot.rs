@@ -329,7 +329,36 @@ fn legend_corner(p: &Panel, x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition
 }
 
 /// Height of the label strip over a sheet's panels and of the colour-scale strip under them.
-pub const SHEET_LABEL_PX: u32 = 18;
+pub const SHEET_LABEL_PX: u32 = 4 + SHEET_LABEL_LINES * SHEET_LINE_PX;
+
+/// Lines of a sheet's panel label (a longer one wraps onto them).
+const SHEET_LABEL_LINES: u32 = 2;
+
+/// The height of one line of a label.
+const SHEET_LINE_PX: u32 = 14;
+
+/// `text` wrapped at spaces into lines of at most `fit` characters, at most `lines` of them
+/// (the last cut with an ellipsis if the text goes on).
+fn wrap(text: &str, fit: usize, lines: usize) -> Vec<String> {
+    let mut out: Vec<String> = vec![String::new()];
+    for word in text.split(' ') {
+        let cur = out.last_mut().expect("a line");
+        if cur.is_empty() || cur.chars().count() + 1 + word.chars().count() <= fit {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        } else {
+            out.push(word.to_string());
+        }
+    }
+    if out.len() > lines {
+        out.truncate(lines);
+        let last = out.last_mut().expect("a line");
+        last.push_str(" …");
+    }
+    out.into_iter().map(|l| if l.chars().count() > fit { l.chars().take(fit.saturating_sub(1)).chain(std::iter::once('…')).collect() } else { l }).collect()
+}
 pub const SHEET_SCALE_PX: u32 = 22;
 
 /// A reference / approximation / difference sheet (three panels side by side, as
@@ -348,10 +377,11 @@ pub fn labelled_sheet(sheet: &golden::render::Frame, labels: [&str; 3], gain: f6
         root.fill(&WHITE).map_err(err)?;
         let font = ("sans-serif", 12).into_font().color(&BLACK);
         for (k, l) in labels.iter().enumerate() {
-            // Cut a label that does not fit its panel (about 6.5 px per character).
+            // Wrap a label that does not fit its panel's width (about 6.5 px per character).
             let fit = (panel as usize).saturating_sub(6) / 7;
-            let text: String = if l.chars().count() > fit { l.chars().take(fit.saturating_sub(1)).chain(std::iter::once('…')).collect() } else { l.to_string() };
-            root.draw(&Text::new(text, (k as i32 * panel as i32 + 3, 3), font.clone())).map_err(err)?;
+            for (n, line) in wrap(l, fit, SHEET_LABEL_LINES as usize).into_iter().enumerate() {
+                root.draw(&Text::new(line, (k as i32 * panel as i32 + 3, 3 + n as i32 * SHEET_LINE_PX as i32), font.clone())).map_err(err)?;
+            }
         }
         // The scale: a grey ramp from 0 to 255 / gain levels over the difference panel.
         let (x0, x1) = (2 * panel as i32 + 4, 3 * panel as i32 - 4);
@@ -384,6 +414,17 @@ pub fn labelled_sheet(sheet: &golden::render::Frame, labels: [&str; 3], gain: f6
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_label_wraps_at_spaces_and_keeps_every_word_that_fits() {
+        let caption = "adaptive: gouraud, fast-phong, PSNR 37.50 dB, 24.2% energy saved";
+        let lines = wrap(caption, 40, 2);
+        assert_eq!(lines.join(" "), caption);
+        assert!(lines.iter().all(|l| l.chars().count() <= 40), "{lines:?}");
+        let long = wrap(&"word ".repeat(40), 20, 2);
+        assert_eq!(long.len(), 2);
+        assert!(long[1].ends_with('…'), "{long:?}");
+    }
 
     #[test]
     fn ticks_print_whole_numbers_without_a_fraction_and_no_trailing_zeros() {

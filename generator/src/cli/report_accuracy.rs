@@ -118,7 +118,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
         let mut panels = vec![Panel {
             title: "error against cycles per vector (iterative core)".into(),
             x_label: "cycles per vector".into(),
-            y_label: "max error (ulps)".into(),
+            y_label: "error (ulps)".into(),
             series: vec![
                 Series { label: "max error".into(), points: cyc.clone(), markers_only: false },
                 Series { label: "mean error".into(), points: rows.iter().map(|r| (r.iterative_cycles as f64, r.mean_ulps.max(1e-3))).collect(), markers_only: false },
@@ -133,7 +133,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             panels.push(Panel {
                 title: "error against iCE40 LUT4".into(),
                 x_label: "LUT4".into(),
-                y_label: "max error (ulps)".into(),
+                y_label: "error (ulps)".into(),
                 series: vec![
                     Series { label: "max error".into(), points: sorted, markers_only: false },
                     Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_luts).map(|r| (r.ice40_lut4().unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
@@ -147,7 +147,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
             panels.push(Panel {
                 title: "error against latency on ECP5".into(),
                 x_label: "latency (ns)".into(),
-                y_label: "max error (ulps)".into(),
+                y_label: "error (ulps)".into(),
                 series: vec![
                     Series { label: "max error".into(), points: pts, markers_only: true },
                     Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_ns).map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
@@ -168,8 +168,9 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
             serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
         }
         f => {
+            let ns_head = format!("golden ns/vector (median of {})", crate::accuracy::NS_REPETITIONS);
             let mut t = Table::with_csv(&[
-                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", "golden ns/vector", "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "teapot PSNR (dB)", "Pareto",
+                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", &ns_head, "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "teapot PSNR (dB)", "Pareto",
             ], &[
                 "row", "iters", "bound_ulps", "max_ulps", "mean_ulps", "rms_ulps", "vectors", "exhaustive", "pipelined_latency_cycles", "iterative_cycles", "golden_ns_per_vector",
                 "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "ecp5_total_lut4", "ecp5_fmax_mhz", "latency_ns", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts", "pareto_ns",
