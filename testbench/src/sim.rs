@@ -346,19 +346,6 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
     let seconds = t0.elapsed().as_secs_f64();
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     let _ = std::fs::write(built.dir.join("run.log"), &text);
-    // A simulator killed by a signal (an interrupt, the out-of-memory killer) checked nothing:
-    // that is no test result, and it is said as what it is.
-    {
-        use std::os::unix::process::ExitStatusExt;
-        if let Some(sig) = out.status.signal() {
-            anyhow::bail!(
-                "the {} simulation was killed by signal {sig} ({}) after {seconds:.1} s: nothing was checked (its output is in {})",
-                built.sim.name(),
-                signal_name(sig),
-                built.dir.join("run.log").display()
-            );
-        }
-    }
     let mut vectors_n = 0;
     let mut mismatches = 0;
     let mut pass_line = false;
@@ -378,6 +365,21 @@ pub fn run(built: &Built, vectors: &Path, extra: &[&str]) -> Result<RunResult> {
         } else if l.starts_with("WARNING") || l.starts_with("%Warning") {
             // A simulator's warning (a testbench runs without any).
             messages.push(l.to_string());
+        }
+    }
+    // A simulator killed by a signal (an interrupt, the out-of-memory killer) before the
+    // testbench said anything checked nothing: that is no test result, and it is said as what
+    // it is. (A failing testbench ends in `$stop`, which Verilator turns into SIGABRT after its
+    // FAIL line: that is a result.)
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let (Some(sig), false) = (out.status.signal(), pass_line || messages.iter().any(|m| m.starts_with("FAIL") || m.starts_with("MISMATCH"))) {
+            anyhow::bail!(
+                "the {} simulation was killed by signal {sig} ({}) after {seconds:.1} s: nothing was checked (its output is in {})",
+                built.sim.name(),
+                signal_name(sig),
+                built.dir.join("run.log").display()
+            );
         }
     }
     let passed = out.status.success() && pass_line;

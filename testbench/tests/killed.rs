@@ -35,3 +35,12 @@ fn a_simulator_that_ends_without_its_pass_line_names_its_exit_code() {
     assert!(m.contains("exit code 3") && m.contains("half way") && !m.contains("Some("), "{m}");
     std::fs::remove_dir_all(&built.dir).unwrap();
 }
+
+#[test]
+fn a_testbench_that_stops_after_its_fail_line_is_a_failure_not_a_kill() {
+    // Verilator turns the testbench's `$stop` into SIGABRT after the FAIL line.
+    let (built, vectors) = fake_simulator("stop", "echo 'MISMATCH vector 3: x'; echo 'FAIL 1 mismatches in 9 vectors'; kill -6 $$");
+    let r = run(&built, &vectors, &[]).unwrap();
+    assert!(!r.passed && r.mismatches == 1, "{r:?}");
+    std::fs::remove_dir_all(&built.dir).unwrap();
+}
