@@ -262,3 +262,41 @@ fn moving_the_pole_off_the_view_axis_removes_the_specks_in_the_highlight() {
         assert!(3 * e.1 < view.1, "{name}: pixels over 8 levels {e:?} against the view axis's {view:?}");
     }
 }
+
+/// A mirroring transform (one negative scale) with back-face culling culls the faces turned
+/// away, as the unmirrored object does: the same triangles culled, the same pixels drawn, the
+/// same image mirrored (the sphere and the light are symmetric in x).
+#[test]
+fn a_mirrored_object_with_back_face_culling_is_not_drawn_inside_out() {
+    let ball = |sx: f64| {
+        scene(&format!(
+            "{CAM}\n[[object]]\nname = \"ball\"\nshape = \"sphere\"\nsegments = 24\nscale = [{sx}, 1, 1]\ncull_back = true\n[object.material]\ncolor = [1, 1, 1]\nks = 0.4\nshininess = 16\n"
+        ))
+    };
+    let plain = render_frame(&ball(1.0), 0, &RenderOptions::default());
+    let mirrored = render_frame(&ball(-1.0), 0, &RenderOptions::default());
+    let (p, m) = (&plain.objects[0].counters, &mirrored.objects[0].counters);
+    assert!(p.culled > 0);
+    assert_eq!((m.culled, m.pixels_shaded), (p.culled, p.pixels_shaded), "mirrored: culled {} pixels {}, plain: culled {} pixels {}", m.culled, m.pixels_shaded, p.culled, p.pixels_shaded);
+    // The mirrored image is the plain one flipped left to right, to within a level.
+    let (w, h) = (plain.frame.width, plain.frame.height);
+    let mut worst = 0i32;
+    for y in 0..h {
+        for x in 0..w {
+            let a = plain.frame.rgb[(y * w + x) as usize];
+            let b = mirrored.frame.rgb[(y * w + (w - 1 - x)) as usize];
+            worst = worst.max((0..3).map(|k| (a[k] as i32 - b[k] as i32).abs()).max().unwrap());
+        }
+    }
+    assert!(worst <= 2, "the mirrored frame differs from the flipped plain one by {worst} levels");
+}
+
+#[test]
+fn two_objects_of_one_name_are_refused_naming_the_second() {
+    let text = format!("{CAM}\n[[object]]\nname = \"ball\"\nshape = \"sphere\"\n\n[[object]]\nname = \"ball\"\nshape = \"cube\"\n");
+    let e = Scene::parse(&text, &data().join("dup.toml")).unwrap_err().to_string();
+    assert!(e.contains("object[1].name") && e.contains("object[0]") && e.contains("dup.toml:"), "{e}");
+    let line: usize = e.split("dup.toml:").nth(1).unwrap().split(':').next().unwrap().parse().unwrap();
+    assert_eq!(text.lines().nth(line - 1).map(str::trim), Some("name = \"ball\""), "{e}");
+    assert!(line > text.find("[[object]]\nname = \"ball\"\nshape = \"cube\"").map(|k| text[..k].lines().count()).unwrap(), "{e}");
+}

@@ -328,6 +328,9 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     let model = o.model(t);
     let mv = view * model;
     let nm = mv.inverse().transpose();
+    // A mirroring transform (negative determinant: an odd number of negative scales) turns
+    // every triangle's winding around: its front faces wind clockwise on screen.
+    let mirrored = mv.determinant() < 0.0;
     let centre = mv.transform_point3(DVec3::ZERO);
     let view_dir = (-centre).normalize_or_zero();
     let lights: Vec<CamLight> = scene
@@ -383,6 +386,7 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
         ctr.triangles += 1;
         let [a, b, c] = tri.map(|i| verts[i as usize].clone());
         let face = (b.p - a.p).cross(c.p - a.p);
+        let face = if mirrored { -face } else { face };
         if o.cull_back && face.dot(a.p) >= 0.0 {
             ctr.culled += 1;
             continue;

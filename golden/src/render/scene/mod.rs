@@ -414,6 +414,10 @@ impl Scene {
         let mut objects = Vec::new();
         for (i, o) in spec.objects.iter().enumerate() {
             let key = |k: &str| format!("object[{i}].{k}");
+            // A name is how rules, control maps and reports find an object: one object each.
+            if let Some(first) = spec.objects[..i].iter().position(|p| p.name == o.name) {
+                return Err(err(key("name"), format!("`{}` is the name of object[{first}] already: every object needs a name of its own", o.name)));
+            }
             let n = o.segments.unwrap_or(16);
             let mut mesh = match (&o.mesh, o.shape) {
                 (Some(m), None) => {
