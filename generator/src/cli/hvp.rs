@@ -196,6 +196,58 @@ pub struct ReportSavings {
     pub format: Format,
 }
 
+/// One object's figures over the frames of a savings report.
+#[derive(Clone, Debug, Default)]
+struct ObjectTotals {
+    /// Sum of its distances from the viewer.
+    distance: f64,
+    pixels: u64,
+    /// Triangles drawn (not culled).
+    triangles: u64,
+    energy: f64,
+    energy_reference: f64,
+    /// Texture samples the controller converted: the reference's trilinear samples of the
+    /// frames in which it put a unit the scene filters trilinearly into its bilinear (DVS) mode.
+    converted: u64,
+    /// The adaptive run's bilinear samples in the DVS mode, and at the full supply (a
+    /// trilinear unit's magnified samples, which are bilinear in either mode).
+    bilinear_dvs: u64,
+    bilinear_full: u64,
+    trilinear: u64,
+    reference_bilinear: u64,
+    reference_trilinear: u64,
+}
+
+impl ObjectTotals {
+    fn add(&mut self, d: &golden::adaptive::ObjectDecision, ao: &golden::renderer::ObjectReport, ro: &golden::renderer::ObjectReport, ea: &golden::hvp::Energy, er: &golden::hvp::Energy, authored: Option<golden::texture::Filter>) {
+        use golden::texture::Filter;
+        let (af, rf) = (&ao.counters.filter, &ro.counters.filter);
+        self.distance += d.observation.distance;
+        self.pixels += ao.counters.pixels_shaded;
+        self.triangles += ao.counters.triangles - ao.counters.culled;
+        self.energy += ea.total;
+        self.energy_reference += er.total;
+        let dvs = ao.filter == Some(Filter::Bilinear);
+        if dvs {
+            self.bilinear_dvs += af.bilinear_samples;
+        } else {
+            self.bilinear_full += af.bilinear_samples;
+        }
+        if dvs && authored == Some(Filter::Trilinear) {
+            // What the reference filtered trilinearly there (its magnified samples are bilinear
+            // in either mode).
+            self.converted += rf.trilinear_samples;
+        }
+        self.trilinear += af.trilinear_samples;
+        self.reference_bilinear += rf.bilinear_samples;
+        self.reference_trilinear += rf.trilinear_samples;
+    }
+
+    fn pixels_per_triangle(&self) -> f64 {
+        if self.triangles > 0 { self.pixels as f64 / self.triangles as f64 } else { 0.0 }
+    }
+}
+
 pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let mut scene = Scene::load(&a.scene)?;
     let loaded = a.energy.apply(&mut scene)?;
@@ -206,9 +258,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let bar = progress((f1 - f0) as u64, "adaptive frames");
     let mut sources = SourcesUsed::default();
     let n = scene.objects.len();
-    // Per object: distance, pixels, triangles drawn, energy (adaptive, reference), bilinear /
-    // trilinear samples (adaptive, reference).
-    let mut acc = vec![(0.0f64, 0u64, 0u64, 0.0f64, 0.0f64, 0u64, 0u64, 0u64, 0u64, 0u64); n];
+    let mut acc = vec![ObjectTotals::default(); n];
     let mut psnr = Vec::new();
     let mut ssim = Vec::new();
     let mut cache = golden::adaptive::LightCache::default();
@@ -219,24 +269,15 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
         for k in 0..n {
             let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);
             sources.add(&scene, k, ao);
-            let e = &mut acc[k];
-            e.0 += d.observation.distance;
-            e.1 += ao.counters.pixels_shaded;
-            e.2 += ao.counters.triangles - ao.counters.culled;
-            e.3 += ea.total;
-            e.4 += er.total;
-            e.5 += ao.counters.filter.bilinear_samples;
-            e.6 += ao.counters.filter.trilinear_samples;
-            e.7 += ro.counters.filter.bilinear_samples;
-            e.8 += ro.counters.filter.trilinear_samples;
-            e.9 += ao.counters.subframes;
+            let authored = scene.objects[k].material.texture.as_ref().map(|t| t.1.filter);
+            acc[k].add(d, ao, ro, ea, er, authored);
         }
         bar.inc(1);
     }
     bar.finish_and_clear();
     let frames = (f1 - f0) as f64;
     let pct = |a: f64, r: f64| if r > 0.0 { let p = 100.0 * (1.0 - a / r); if p.abs() < 0.05 { 0.0 } else { p } } else { 0.0 };
-    let (ta, tr): (f64, f64) = acc.iter().fold((0.0, 0.0), |s, e| (s.0 + e.3, s.1 + e.4));
+    let (ta, tr): (f64, f64) = acc.iter().fold((0.0, 0.0), |s, e| (s.0 + e.energy, s.1 + e.energy_reference));
     // PSNR of frames equal to their reference is infinite: JSON null beside
     // `identical_to_reference`, and left out of the mean (which is null when every frame is).
     let finite: Vec<f64> = psnr.iter().copied().filter(|p| p.is_finite()).collect();
@@ -245,48 +286,54 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let min_ssim = ssim.iter().copied().fold(1.0f64, f64::min);
     let min_psnr = finite.iter().copied().reduce(f64::min);
     let psnr_json: Vec<Option<f64>> = psnr.iter().map(|p| p.is_finite().then_some(*p)).collect();
-    // Table 4: texture samples converted from trilinear to bilinear, and the DVS power model.
-    let (bi, tri, ref_tri): (u64, u64, u64) = acc.iter().fold((0, 0, 0), |s, e| (s.0 + e.5, s.1 + e.6, s.2 + e.8 + e.7));
-    let conv = if ref_tri > 0 { 100.0 * (ref_tri - tri.min(ref_tri)) as f64 / ref_tri as f64 } else { 0.0 };
-    let table4 = |nb: f64, nt: f64, s: f64| nb * 3.91e-5 * s + nt * 8.22e-5;
+    // Table 4: the texture samples the controller converted from trilinear to bilinear (only
+    // those: a magnified sample is bilinear in either mode), and the DVS power model, in which
+    // only the samples of a unit in its bilinear (DVS) mode run at the lower supply.
+    let sum = |f: fn(&ObjectTotals) -> u64| acc.iter().map(f).sum::<u64>();
+    let (converted, bi_dvs, bi_full, tri) = (sum(|e| e.converted), sum(|e| e.bilinear_dvs), sum(|e| e.bilinear_full), sum(|e| e.trilinear));
+    let (ref_bi, ref_tri) = (sum(|e| e.reference_bilinear), sum(|e| e.reference_trilinear));
+    let conv = if ref_tri > 0 { 100.0 * converted as f64 / ref_tri as f64 } else { 0.0 };
+    let table4 = |nb_dvs: f64, nb: f64, nt: f64, s: f64| nb_dvs * 3.91e-5 * s + nb * 3.91e-5 + nt * 8.22e-5;
     let dvs = scene.energy.dvs_factor;
-    let p_ref = table4(0.0, ref_tri as f64, 1.0);
-    let p_ad = table4(bi as f64, tri as f64, dvs);
+    let p_ref = table4(0.0, ref_bi as f64, ref_tri as f64, 1.0);
+    let p_ad = table4(bi_dvs as f64, bi_full as f64, tri as f64, dvs);
+    let bi = bi_dvs + bi_full;
     match a.format {
         Format::Json => {
             let objs: Vec<_> = scene.objects.iter().zip(&acc).map(|(o, e)| json!({
-                "name": o.name, "mean_distance": e.0 / frames, "pixels_per_triangle": if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 },
-                "energy": e.3, "energy_reference": e.4, "saved_pct": pct(e.3, e.4),
-                "bilinear_samples": e.5, "trilinear_samples": e.6, "reference_trilinear_samples": e.7 + e.8,
+                "name": o.name, "mean_distance": e.distance / frames, "pixels_per_triangle": e.pixels_per_triangle(),
+                "energy": e.energy, "energy_reference": e.energy_reference, "saved_pct": pct(e.energy, e.energy_reference),
+                "converted_samples": e.converted, "bilinear_dvs_samples": e.bilinear_dvs, "bilinear_full_supply_samples": e.bilinear_full, "trilinear_samples": e.trilinear,
+                "reference_bilinear_samples": e.reference_bilinear, "reference_trilinear_samples": e.reference_trilinear,
             })).collect();
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
                 "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr_json, "identical_to_reference": identical, "mean_psnr_db": mean_psnr,
                 "ssim": ssim, "min_ssim": min_ssim, "min_psnr_db": min_psnr,
                 "energy_model": {"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"},
-                "texture": {"conversion_pct": conv, "bilinear": bi, "trilinear": tri, "reference_trilinear": ref_tri,
+                "texture": {"conversion_pct": conv, "converted": converted, "bilinear": bi, "bilinear_dvs": bi_dvs, "trilinear": tri, "reference_bilinear": ref_bi, "reference_trilinear": ref_tri,
                             "table_4_model_mw": {"reference": p_ref, "adaptive": p_ad, "saved_pct": pct(p_ad, p_ref)}},
             }))?);
         }
         f => {
             // Texture columns only for a scene that samples textures.
-            let textured = acc.iter().any(|e| e.5 + e.6 + e.7 + e.8 > 0);
+            let textured = acc.iter().any(|e| e.bilinear_dvs + e.bilinear_full + e.trilinear + e.reference_bilinear + e.reference_trilinear > 0);
             let mut csv_head = vec!["object", "mean_distance", "pixels_per_triangle", "energy", "energy_reference", "energy_saved_pct"];
             if textured {
-                csv_head.extend(["bilinear_samples", "trilinear_samples", "reference_bilinear_samples", "reference_trilinear_samples"]);
+                csv_head.extend(["converted_samples", "bilinear_dvs_samples", "bilinear_full_supply_samples", "trilinear_samples", "reference_bilinear_samples", "reference_trilinear_samples"]);
             }
             let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved"], &csv_head);
             for (o, e) in scene.objects.iter().zip(&acc) {
-                let (d, ppt, saved) = (format!("{:.1}", e.0 / frames), format!("{:.1}", if e.2 > 0 { e.1 as f64 / e.2 as f64 } else { 0.0 }), format!("{:.1}", pct(e.3, e.4)));
-                let mut csv_row = vec![o.name.clone(), d.clone(), ppt.clone(), format!("{}", e.3), format!("{}", e.4), saved.clone()];
+                let (d, ppt, saved) = (format!("{:.1}", e.distance / frames), format!("{:.1}", e.pixels_per_triangle()), format!("{:.1}", pct(e.energy, e.energy_reference)));
+                let mut csv_row = vec![o.name.clone(), d.clone(), ppt.clone(), format!("{}", e.energy), format!("{}", e.energy_reference), saved.clone()];
                 if textured {
-                    csv_row.extend([e.5, e.6, e.7, e.8].map(|n| n.to_string()));
+                    csv_row.extend([e.converted, e.bilinear_dvs, e.bilinear_full, e.trilinear, e.reference_bilinear, e.reference_trilinear].map(|n| n.to_string()));
                 }
                 t1.push2(vec![o.name.clone(), d, ppt, format!("{saved}%")], csv_row);
             }
-            let mut t4 = Table::new(&["run", "converted", "bilinear samples", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
-            t4.push(vec!["reference".into(), "0".into(), "0".into(), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
-            t4.push(vec!["adaptive".into(), format!("{conv:.1}%"), bi.to_string(), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))]);
+            let mut t4 = Table::new(&["run", "converted", "bilinear samples (in DVS mode)", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
+            t4.push(vec!["reference".into(), "0".into(), format!("{ref_bi} (0)"), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
+            t4.push(vec!["adaptive".into(), format!("{conv:.1}%"), format!("{bi} ({bi_dvs})"), tri.to_string(), format!("{p_ad:.2}"), format!("{:.1}%", pct(p_ad, p_ref))]);
             if f == Format::Csv {
                 // One table: the per-object figures (the texture totals are their sums).
                 print!("{}", t1.csv());

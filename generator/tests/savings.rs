@@ -1,0 +1,67 @@
+//! Savings that are true: `agr report savings` counts as converted only the texture samples
+//! the controller moved from trilinear to bilinear, and charges the DVS supply only to a unit
+//! in its bilinear mode.
+
+mod common;
+
+use common::{run, scratch};
+
+/// A still plane whose brick texture is magnified (every sample bilinear in either mode),
+/// with the bilinear rule as given.
+fn plane(dir: &std::path::Path, bilinear: &str) -> std::path::PathBuf {
+    let p = dir.join(format!("plane_{bilinear}.toml"));
+    let brick = common::root().join("data/brick.png");
+    std::fs::write(
+        &p,
+        format!(
+            "[camera]\nposition = [0, 0, 1.2]\nlook_at = [0, 0, 0]\nfov = 40\nviewport = [160, 120]\n\n[[light]]\nkind = \"directional\"\ndirection = [0, 0, 1]\n\n\
+             [[object]]\nname = \"plane\"\nshape = \"plane\"\nrotation = [90, 0, 0]\n[object.material]\ntexture = \"{}\"\nfilter = \"trilinear\"\nuv_scale = [0.05, 0.05]\n[object.adaptive]\nbilinear = \"{bilinear}\"\n",
+            brick.display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn savings(scene: &std::path::Path) -> serde_json::Value {
+    let o = run(&["report", "savings", scene.to_str().unwrap(), "--frames", "0..1", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn magnified_samples_of_a_trilinear_unit_are_neither_converted_nor_at_the_dvs_supply() {
+    let d = scratch("savings-magnified");
+    let kept = savings(&plane(&d, "off"));
+    let t = &kept["texture"];
+    assert!(t["reference_bilinear"].as_u64().unwrap() > 1000, "the plane is magnified: {t}");
+    assert_eq!(t["reference_trilinear"].as_u64(), Some(0), "{t}");
+    assert_eq!((t["converted"].as_u64(), t["conversion_pct"].as_f64()), (Some(0), Some(0.0)), "the controller kept trilinear: {t}");
+    assert_eq!(t["bilinear_dvs"].as_u64(), Some(0), "{t}");
+    assert_eq!(t["table_4_model_mw"]["saved_pct"].as_f64(), Some(0.0), "{t}");
+    assert_eq!(kept["saved_pct"].as_f64(), Some(0.0), "{kept}");
+    // Put in the bilinear (DVS) mode, the same samples run at the lower supply, and none of
+    // them was converted (the reference filtered none trilinearly).
+    let dvs = savings(&plane(&d, "on"));
+    let t = &dvs["texture"];
+    assert_eq!(t["bilinear_dvs"], t["reference_bilinear"], "{t}");
+    assert_eq!(t["converted"].as_u64(), Some(0), "{t}");
+    assert!(t["table_4_model_mw"]["saved_pct"].as_f64().unwrap() > 50.0, "{t}");
+}
+
+#[test]
+fn converted_samples_are_the_references_trilinear_ones_where_the_controller_chose_bilinear() {
+    // The moving textured cubes: the controller puts them in the bilinear mode in some frames.
+    let o = run(&["report", "savings", common::root().join("scenes/cube_textured_moving.toml").to_str().unwrap(), "--frames", "0..2", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &v["texture"];
+    let (conv, ref_tri) = (t["converted"].as_u64().unwrap(), t["reference_trilinear"].as_u64().unwrap());
+    assert!(conv <= ref_tri, "{t}");
+    let pct = t["conversion_pct"].as_f64().unwrap();
+    assert!((pct - 100.0 * conv as f64 / ref_tri.max(1) as f64).abs() < 1e-9, "{t}");
+    for obj in v["objects"].as_array().unwrap() {
+        let c = obj["converted_samples"].as_u64().unwrap();
+        assert!(c == 0 || obj["bilinear_dvs_samples"].as_u64().unwrap() > 0, "{obj}");
+    }
+}
