@@ -380,7 +380,7 @@ fn hvp_commands_and_the_savings_report() {
     let o = run(&["render", root().join("scenes/teapot_adaptive.toml").to_str().unwrap(), "--adaptive", "--frames", "0..1", "--out", d.to_str().unwrap()], None);
     assert!(o.status.success());
     let out = String::from_utf8_lossy(&o.stdout);
-    assert!(out.contains("energy saved, PSNR") && out.contains("far-fast gouraud"), "{out}");
+    assert!(out.contains("energy saved by the controller (the scene's own modes: ") && out.contains("far-fast gouraud"), "{out}");
     let report: serde_json::Value = serde_json::from_slice(&std::fs::read(d.join("report.json")).unwrap()).unwrap();
     assert!(report["frames"][0]["saved_pct"].as_f64().unwrap() > 5.0);
 }

@@ -65,3 +65,47 @@ fn converted_samples_are_the_references_trilinear_ones_where_the_controller_chos
         assert!(c == 0 || obj["bilinear_dvs_samples"].as_u64().unwrap() > 0, "{obj}");
     }
 }
+
+/// The teapot of the data folder in a scene of one object, with `extra` object keys.
+fn teapot(dir: &std::path::Path, name: &str, extra: &str) -> std::path::PathBuf {
+    let p = dir.join(format!("{name}.toml"));
+    let mesh = common::root().join("data/teapot.obj");
+    std::fs::write(
+        &p,
+        format!(
+            "[camera]\nposition = [0, 3, 10]\nlook_at = [0, 1, 0]\nfov = 40\nviewport = [200, 150]\n\n[[light]]\nkind = \"directional\"\ndirection = [0.4, 0.7, 0.6]\n\n\
+             [[object]]\nname = \"{name}\"\nmesh = \"{}\"\n{extra}\n",
+            mesh.display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn the_controllers_saving_is_against_the_scenes_own_modes_and_never_negative() {
+    let d = scratch("savings-own-modes");
+    // Gouraud by the scene's choice, still: the controller changes nothing and saves nothing;
+    // what Gouraud saves against full quality is the scene's, said apart.
+    let v = savings(&teapot(&d, "gouraud", "shading = \"gouraud\"\n[object.material]\nks = 0.5\nshininess = 30"));
+    assert_eq!(v["saved_pct"].as_f64(), Some(0.0), "{v}");
+    assert!(v["own_modes_saved_pct"].as_f64().unwrap() != 0.0, "{v}");
+    assert!(v["mean_psnr_own_modes_db"].is_null(), "the controller changed nothing: {v}");
+    // Moving fast with a low exponent: Fast Phong would cost more than the exact power, so it
+    // is withheld, and the decision says why.
+    let v = savings(&teapot(&d, "shiny4", "velocity = [40, 0, 0]\n[object.material]\nks = 0.5\nshininess = 4"));
+    assert!(v["withheld"].as_array().unwrap().iter().any(|w| w.as_str().unwrap().contains("fast-phong")), "{v}");
+    assert!(v["saved_pct"].as_f64().unwrap() >= 0.0, "{v}");
+    // Every example scene: no object costs more than in its own modes, and where the
+    // controller converted nothing no conversion is counted.
+    for e in std::fs::read_dir(common::root().join("scenes")).unwrap() {
+        let p = e.unwrap().path();
+        let v = savings(&p);
+        for o in v["objects"].as_array().unwrap() {
+            assert!(o["saved_pct"].as_f64().unwrap() >= 0.0, "{}: {o}", p.display());
+            if o["bilinear_dvs_samples"].as_u64().unwrap_or(0) == 0 {
+                assert_eq!(o["converted_samples"].as_u64().unwrap_or(0), 0, "{}: {o}", p.display());
+            }
+        }
+    }
+}

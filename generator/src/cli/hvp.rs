@@ -205,6 +205,9 @@ struct ObjectTotals {
     /// Triangles drawn (not culled).
     triangles: u64,
     energy: f64,
+    /// In the scene's own modes: what the controller's saving is against.
+    energy_authored: f64,
+    /// At full quality: what the scene's own modes are weighed against.
     energy_reference: f64,
     /// Texture samples the controller converted: the reference's trilinear samples of the
     /// frames in which it put a unit the scene filters trilinearly into its bilinear (DVS) mode.
@@ -219,13 +222,15 @@ struct ObjectTotals {
 }
 
 impl ObjectTotals {
-    fn add(&mut self, d: &golden::adaptive::ObjectDecision, ao: &golden::renderer::ObjectReport, ro: &golden::renderer::ObjectReport, ea: &golden::hvp::Energy, er: &golden::hvp::Energy, authored: Option<golden::texture::Filter>) {
+    #[allow(clippy::too_many_arguments)]
+    fn add(&mut self, d: &golden::adaptive::ObjectDecision, ao: &golden::renderer::ObjectReport, ro: &golden::renderer::ObjectReport, ea: &golden::hvp::Energy, eo: &golden::hvp::Energy, er: &golden::hvp::Energy, authored: Option<golden::texture::Filter>) {
         use golden::texture::Filter;
         let (af, rf) = (&ao.counters.filter, &ro.counters.filter);
         self.distance += d.observation.distance;
         self.pixels += ao.counters.pixels_shaded;
         self.triangles += ao.counters.triangles - ao.counters.culled;
         self.energy += ea.total;
+        self.energy_authored += eo.total;
         self.energy_reference += er.total;
         let dvs = ao.filter == Some(Filter::Bilinear);
         if dvs {
@@ -259,6 +264,9 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let mut sources = SourcesUsed::default();
     let n = scene.objects.len();
     let mut acc = vec![ObjectTotals::default(); n];
+    // PSNR against the frame in the scene's own modes, and the changes the cost guard withheld.
+    let mut psnr_own = Vec::new();
+    let mut withheld = std::collections::BTreeSet::new();
     let mut psnr = Vec::new();
     let mut ssim = Vec::new();
     let mut cache = golden::adaptive::LightCache::default();
@@ -266,11 +274,15 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
         let r = golden::adaptive::render_adaptive_cached(&scene, i, &mut cache);
         psnr.push(r.psnr_db);
         ssim.push(r.ssim);
+        psnr_own.push(r.psnr_authored_db);
         for k in 0..n {
             let (d, ao, ro, (ea, er)) = (&r.decisions[k], &r.adaptive.objects[k], &r.reference.objects[k], &r.energy[k]);
             sources.add(&scene, k, ao);
             let authored = scene.objects[k].material.texture.as_ref().map(|t| t.1.filter);
-            acc[k].add(d, ao, ro, ea, er, authored);
+            acc[k].add(d, ao, ro, ea, &r.energy_authored[k], er, authored);
+            for w in &d.withheld {
+                withheld.insert(format!("{}: {w}", d.name));
+            }
         }
         bar.inc(1);
     }
@@ -278,6 +290,9 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
     let frames = (f1 - f0) as f64;
     let pct = |a: f64, r: f64| if r > 0.0 { let p = 100.0 * (1.0 - a / r); if p.abs() < 0.05 { 0.0 } else { p } } else { 0.0 };
     let (ta, tr): (f64, f64) = acc.iter().fold((0.0, 0.0), |s, e| (s.0 + e.energy, s.1 + e.energy_reference));
+    let to: f64 = acc.iter().map(|e| e.energy_authored).sum();
+    let own_finite: Vec<f64> = psnr_own.iter().copied().filter(|p| p.is_finite()).collect();
+    let mean_psnr_own = (!own_finite.is_empty()).then(|| own_finite.iter().sum::<f64>() / own_finite.len() as f64);
     // PSNR of frames equal to their reference is infinite: JSON null beside
     // `identical_to_reference`, and left out of the mean (which is null when every frame is).
     let finite: Vec<f64> = psnr.iter().copied().filter(|p| p.is_finite()).collect();
@@ -302,13 +317,17 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
         Format::Json => {
             let objs: Vec<_> = scene.objects.iter().zip(&acc).map(|(o, e)| json!({
                 "name": o.name, "mean_distance": e.distance / frames, "pixels_per_triangle": e.pixels_per_triangle(),
-                "energy": e.energy, "energy_reference": e.energy_reference, "saved_pct": pct(e.energy, e.energy_reference),
+                "energy": e.energy, "energy_own_modes": e.energy_authored, "energy_reference": e.energy_reference,
+                "saved_pct": pct(e.energy, e.energy_authored), "own_modes_saved_pct": pct(e.energy_authored, e.energy_reference), "saved_against_reference_pct": pct(e.energy, e.energy_reference),
                 "converted_samples": e.converted, "bilinear_dvs_samples": e.bilinear_dvs, "bilinear_full_supply_samples": e.bilinear_full, "trilinear_samples": e.trilinear,
                 "reference_bilinear_samples": e.reference_bilinear, "reference_trilinear_samples": e.reference_trilinear,
             })).collect();
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
-                "energy": ta, "energy_reference": tr, "saved_pct": pct(ta, tr), "psnr_db": psnr_json, "identical_to_reference": identical, "mean_psnr_db": mean_psnr,
+                "energy": ta, "energy_own_modes": to, "energy_reference": tr,
+                "saved_pct": pct(ta, to), "own_modes_saved_pct": pct(to, tr), "saved_against_reference_pct": pct(ta, tr),
+                "psnr_own_modes_db": psnr_own.iter().map(|p| p.is_finite().then_some(*p)).collect::<Vec<_>>(), "mean_psnr_own_modes_db": mean_psnr_own,
+                "withheld": withheld.iter().collect::<Vec<_>>(), "psnr_db": psnr_json, "identical_to_reference": identical, "mean_psnr_db": mean_psnr,
                 "ssim": ssim, "min_ssim": min_ssim, "min_psnr_db": min_psnr,
                 "energy_model": {"unit_energies": loaded, "sources": sources.lines(), "other_units": "operation counts"},
                 "texture": {"conversion_pct": conv, "converted": converted, "bilinear": bi, "bilinear_dvs": bi_dvs, "trilinear": tri, "reference_bilinear": ref_bi, "reference_trilinear": ref_tri,
@@ -318,18 +337,19 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
         f => {
             // Texture columns only for a scene that samples textures.
             let textured = acc.iter().any(|e| e.bilinear_dvs + e.bilinear_full + e.trilinear + e.reference_bilinear + e.reference_trilinear > 0);
-            let mut csv_head = vec!["object", "mean_distance", "pixels_per_triangle", "energy", "energy_reference", "energy_saved_pct"];
+            let mut csv_head = vec!["object", "mean_distance", "pixels_per_triangle", "energy", "energy_own_modes", "energy_reference", "energy_saved_pct", "own_modes_saved_pct"];
             if textured {
                 csv_head.extend(["converted_samples", "bilinear_dvs_samples", "bilinear_full_supply_samples", "trilinear_samples", "reference_bilinear_samples", "reference_trilinear_samples"]);
             }
-            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved"], &csv_head);
+            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved by the controller", "own modes against full quality"], &csv_head);
             for (o, e) in scene.objects.iter().zip(&acc) {
-                let (d, ppt, saved) = (format!("{:.1}", e.distance / frames), format!("{:.1}", e.pixels_per_triangle()), format!("{:.1}", pct(e.energy, e.energy_reference)));
-                let mut csv_row = vec![o.name.clone(), d.clone(), ppt.clone(), format!("{}", e.energy), format!("{}", e.energy_reference), saved.clone()];
+                let (d, ppt, saved) = (format!("{:.1}", e.distance / frames), format!("{:.1}", e.pixels_per_triangle()), format!("{:.1}", pct(e.energy, e.energy_authored)));
+                let own = format!("{:.1}", pct(e.energy_authored, e.energy_reference));
+                let mut csv_row = vec![o.name.clone(), d.clone(), ppt.clone(), format!("{}", e.energy), format!("{}", e.energy_authored), format!("{}", e.energy_reference), saved.clone(), own.clone()];
                 if textured {
                     csv_row.extend([e.converted, e.bilinear_dvs, e.bilinear_full, e.trilinear, e.reference_bilinear, e.reference_trilinear].map(|n| n.to_string()));
                 }
-                t1.push2(vec![o.name.clone(), d, ppt, format!("{saved}%")], csv_row);
+                t1.push2(vec![o.name.clone(), d, ppt, format!("{saved}%"), format!("{own}% saved")], csv_row);
             }
             let mut t4 = Table::new(&["run", "converted", "bilinear samples (in DVS mode)", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
             t4.push(vec!["reference".into(), "0".into(), format!("{ref_bi} (0)"), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);
@@ -343,7 +363,25 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                     Some(p) => format!("mean PSNR {p:.2} dB, lowest {:.2} dB, lowest SSIM {min_ssim:.4}", min_psnr.unwrap_or(p)),
                     None => "every frame identical to the reference".to_string(),
                 };
-                println!("Adaptive rendering of {} ({} frames): {:.1}% of the reference energy saved in total, {quality}\n", a.scene.display(), f1 - f0, pct(ta, tr));
+                let own_quality = match mean_psnr_own {
+                    Some(p) => format!("mean PSNR {p:.2} dB against the frames in the scene's own modes"),
+                    None => "every frame identical to the one in the scene's own modes".to_string(),
+                };
+                println!(
+                    "Adaptive rendering of {} ({} frames): the controller saved {:.1}% of the energy of the scene's own modes ({own_quality}); the scene's own modes save {:.1}% against full quality; in all {:.1}% of the full-quality energy saved, {quality}\n",
+                    a.scene.display(),
+                    f1 - f0,
+                    pct(ta, to),
+                    pct(to, tr),
+                    pct(ta, tr)
+                );
+                if !withheld.is_empty() {
+                    println!("Changes withheld because they would cost more:");
+                    for w in &withheld {
+                        println!("- {w}");
+                    }
+                    println!();
+                }
                 println!("Energy model: {}", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)"));
                 for l in sources.lines() {
                     println!("- {l}");

@@ -206,9 +206,13 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             let ms = t.elapsed().as_secs_f64() * 1e3;
             png(&r.adaptive.frame, &a.out.join(format!("frame_{i:04}.png")))?;
             png(&r.reference.frame, &a.out.join(format!("reference_{i:04}.png")))?;
-            let (ea, er, saved) = r.totals();
+            let (ea, er, saved_vs_reference) = r.totals();
+            // The controller's saving is against the scene's own modes; what those save
+            // against full quality is the scene's choice, said apart.
+            let (_, eo, saved) = r.controller_totals();
+            let own = if er.total > 0.0 { 100.0 * (1.0 - eo / er.total) } else { 0.0 };
             if a.sheet {
-                let approx = format!("adaptive: {}, {}, {saved:.1}% energy saved", modes_label(&r.adaptive.objects), psnr_label(r.psnr_db));
+                let approx = format!("adaptive: {}, {}, {saved:.1}% energy saved by the controller", modes_label(&r.adaptive.objects), psnr_label(r.psnr_db));
                 let s = super::plot::labelled_sheet(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain)?;
                 png(&s, &a.out.join(format!("sheet_{i:04}.png")))?;
             }
@@ -216,10 +220,11 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 .decisions
                 .iter()
                 .zip(&r.adaptive.objects)
-                .zip(&r.energy)
+                .zip(r.energy.iter().zip(&r.energy_authored))
                 .zip(&r.quality)
-                .map(|(((d, o), (e, re)), q)| json!({"decision": d, "rendered": o, "energy": e, "energy_reference": re,
-                    "saved_pct": if re.total > 0.0 { 100.0 * (1.0 - e.total / re.total) } else { 0.0 },
+                .map(|(((d, o), ((e, re), eo)), q)| json!({"decision": d, "rendered": o, "energy": e, "energy_own_modes": eo, "energy_reference": re,
+                    "saved_pct": if eo.total > 0.0 { 100.0 * (1.0 - e.total / eo.total) } else { 0.0 },
+                    "own_modes_saved_pct": if re.total > 0.0 { 100.0 * (1.0 - eo.total / re.total) } else { 0.0 },
                     "quality": {"region": q.region, "psnr_db": q.psnr_db.is_finite().then_some(q.psnr_db), "visible_psnr_db": q.visible_psnr_db.is_finite().then_some(q.visible_psnr_db)}}))
                 .collect();
             let lowest_visible = r.quality.iter().map(|q| q.visible_psnr_db).fold(f64::INFINITY, f64::min);
@@ -228,7 +233,8 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 "frame": i, "subframes": r.adaptive.subframes,
                 "psnr_db": psnr, "identical_to_reference": identical, "ssim": r.ssim,
                 "lowest_object_visible_psnr_db": lowest_visible.is_finite().then_some(lowest_visible),
-                "energy": ea, "energy_reference": er, "saved_pct": saved, "objects": objects,
+                "energy": ea, "energy_own_modes": eo, "energy_reference": er, "saved_pct": saved, "own_modes_saved_pct": own, "saved_against_reference_pct": saved_vs_reference,
+                "psnr_own_modes_db": r.psnr_authored_db.is_finite().then_some(r.psnr_authored_db), "objects": objects,
             });
             push(f, ms);
             bar.inc(1);
@@ -306,9 +312,10 @@ pub fn run(a: &Render) -> Result<ExitCode> {
                 })
                 .unwrap_or_default();
             println!(
-                "frame {}: {:.1}% energy saved, {}; {}",
+                "frame {}: {:.1}% energy saved by the controller (the scene's own modes: {:.1}% against full quality), {}; {}",
                 f["frame"],
                 f["saved_pct"].as_f64().unwrap_or(0.0),
+                f["own_modes_saved_pct"].as_f64().unwrap_or(0.0),
                 f["psnr_db"].as_f64().map(|p| format!("PSNR {p:.2} dB, SSIM {:.4}{}", f["ssim"].as_f64().unwrap_or(1.0), f["lowest_object_visible_psnr_db"].as_f64().map(|v| format!(", visible PSNR {v:.2} dB (lowest object)")).unwrap_or_default())).unwrap_or_else(|| "identical to the reference".into()),
                 modes.join("; ")
             );

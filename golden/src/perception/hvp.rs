@@ -508,11 +508,24 @@ impl EnergyModel {
     }
 
     /// Energy of some work.
+    /// One specular evaluation: Fast Phong's (Eq. 11: a multiplication, two additions and a
+    /// division) or the exact power's (by squaring: ceil(log2 n) multiplications).
+    pub fn specular_cost(&self, shininess: f64, fast_phong: bool) -> f64 {
+        let u = &self.units;
+        if fast_phong { u.mul + 2.0 * u.add + u.div } else { shininess.log2().ceil().max(1.0) * u.mul }
+    }
+
+    /// Does Fast Phong cost less than the exact power `shininess` (else the controller keeps
+    /// the exact power: at low exponents squaring is cheaper than Eq. 11's division)?
+    pub fn fast_phong_saves(&self, shininess: f64) -> bool {
+        self.specular_cost(shininess, true) < self.specular_cost(shininess, false)
+    }
+
     pub fn energy(&self, w: &Work) -> Energy {
         let u = &self.units;
         let dda = w.dda_additions as f64 * u.add;
         let lighting = w.lighting_evaluations as f64 * (4.0 * u.mul + 3.0 * u.add);
-        let per_spec = if w.fast_phong { u.mul + 2.0 * u.add + u.div } else { w.shininess.log2().ceil().max(1.0) * u.mul };
+        let per_spec = self.specular_cost(w.shininess, w.fast_phong);
         let specular = w.specular_evaluations as f64 * per_spec;
         let cordic = if let Ok((pj, adder_pj, _)) = self.cordic_measured(w) {
             w.cordic_vectors as f64 * pj / adder_pj * u.add

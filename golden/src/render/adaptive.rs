@@ -31,6 +31,9 @@ pub struct ObjectDecision {
     pub shading: ShadingMode,
     pub cordic_iters: Option<u32>,
     pub filter: Option<Filter>,
+    /// Changes the rules asked for that the energy model said would cost more than the
+    /// object's own modes, and were not made (each says why).
+    pub withheld: Vec<String>,
 }
 
 fn centre(o: &Object) -> DVec3 {
@@ -124,18 +127,66 @@ pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
     let mut decisions = Vec::new();
     for o in out.objects.iter_mut() {
         let obs = observe(scene, o, index);
-        let d = scene.rules.decide_object(&o.name, &obs, &o.overrides);
+        let mut d = scene.rules.decide_object(&o.name, &obs, &o.overrides);
+        let mut withheld = Vec::new();
+        // Fast Phong only where it is cheaper than the exact power it replaces.
+        if d.fast_phong && o.shading == ShadingMode::Phong && o.material.ks > 0.0 && !scene.energy.fast_phong_saves(o.material.shininess) {
+            d.fast_phong = false;
+            withheld.push(format!(
+                "fast-phong: {:.2} per specular evaluation against {:.2} for the exact power {}",
+                scene.energy.specular_cost(o.material.shininess, true),
+                scene.energy.specular_cost(o.material.shininess, false),
+                o.material.shininess
+            ));
+        }
         apply(o, &d);
-        decisions.push(ObjectDecision {
-            name: o.name.clone(),
-            observation: obs,
-            decision: d,
-            shading: o.shading,
-            cordic_iters: cordic_iters_of(o),
-            filter: o.material.texture.as_ref().map(|t| t.1.filter),
-        });
+        decisions.push(decision_of(o, obs, d, withheld));
     }
     (out, decisions)
+}
+
+fn decision_of(o: &Object, observation: Observation, decision: Decision, withheld: Vec<String>) -> ObjectDecision {
+    ObjectDecision {
+        name: o.name.clone(),
+        observation,
+        decision,
+        shading: o.shading,
+        cordic_iters: cordic_iters_of(o),
+        filter: o.material.texture.as_ref().map(|t| t.1.filter),
+        withheld,
+    }
+}
+
+/// The cost guard: an object whose adapted modes cost more, by the energy model on the
+/// frame just drawn, than its own modes in the `authored` frame goes back to its own modes
+/// (its decision says so). Returns whether any did (the adapted frame must then be drawn
+/// again).
+fn guard_costs(scene: &Scene, adapted: &mut Scene, decisions: &mut [ObjectDecision], adaptive: &RenderedFrame, authored: &RenderedFrame) -> bool {
+    let mut any = false;
+    for (k, d) in decisions.iter_mut().enumerate() {
+        let ea = scene.energy.energy(&work(&adaptive.objects[k], &adapted.objects[k])).total;
+        let eo = scene.energy.energy(&work(&authored.objects[k], &scene.objects[k])).total;
+        if ea > eo * (1.0 + 1e-12) {
+            adapted.objects[k] = scene.objects[k].clone();
+            let mut withheld = std::mem::take(&mut d.withheld);
+            withheld.push(format!("all: the adapted modes ({}) would cost {ea:.1} against {eo:.1} in the object's own modes", modes_label(d)));
+            *d = decision_of(&adapted.objects[k], d.observation.clone(), d.decision.clone(), withheld);
+            any = true;
+        }
+    }
+    any
+}
+
+/// The modes of a decision, for a message.
+fn modes_label(d: &ObjectDecision) -> String {
+    let mut v = vec![format!("{:?}", d.shading).to_lowercase()];
+    if let Some(i) = d.cordic_iters {
+        v.push(format!("CORDIC {i} iterations"));
+    }
+    if let Some(f) = d.filter {
+        v.push(format!("{f:?}").to_lowercase());
+    }
+    v.join(", ")
 }
 
 /// The energy model's inputs from one object's counters.
@@ -182,9 +233,16 @@ pub fn reference_work(r: &ObjectReport, o: &Object) -> Work {
 pub struct AdaptiveFrame {
     pub adaptive: RenderedFrame,
     pub reference: RenderedFrame,
+    /// The frame in the scene's own modes: what the controller's changes are weighed against.
+    pub authored: RenderedFrame,
     pub decisions: Vec<ObjectDecision>,
     /// Per object: (adaptive, reference) energy.
     pub energy: Vec<(Energy, Energy)>,
+    /// Per object: the energy in the scene's own modes.
+    pub energy_authored: Vec<Energy>,
+    /// PSNR of the adaptive frame against the one in the scene's own modes (infinite when the
+    /// controller changed nothing visible).
+    pub psnr_authored_db: f64,
     pub psnr_db: f64,
     /// SSIM against the reference (see [`crate::render::frame`]).
     pub ssim: f64,
@@ -239,6 +297,13 @@ pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::rende
 }
 
 impl AdaptiveFrame {
+    /// Total energy (adaptive, in the scene's own modes) and the percent the controller saved.
+    pub fn controller_totals(&self) -> (f64, f64, f64) {
+        let a: f64 = self.energy.iter().map(|e| e.0.total).sum();
+        let o: f64 = self.energy_authored.iter().map(|e| e.total).sum();
+        (a, o, if o > 0.0 { 100.0 * (1.0 - a / o) } else { 0.0 })
+    }
+
     /// Total energy (adaptive, reference) and the percent saved.
     pub fn totals(&self) -> (Energy, Energy, f64) {
         let (mut a, mut r) = (Energy::default(), Energy::default());
@@ -321,6 +386,7 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
         }
     }
     let (adapted, decisions, mut adaptive) = draw_light(scene, index, cache, &opts);
+    let authored = render_frame(scene, index, &RenderOptions::default());
     let (w, h) = (scene.camera.width, scene.camera.height);
     let mut sum = vec![DVec3::ZERO; (w * h) as usize];
     for c in cache.contributions.iter().flatten() {
@@ -332,7 +398,7 @@ pub fn render_adaptive_with(scene: &Scene, index: u32, cache: &mut LightCache, t
     drop(sum);
     // The reference: every light, this frame.
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
-    compare(scene, index, &adapted, decisions, adaptive, reference)
+    compare(scene, index, &adapted, decisions, adaptive, authored, reference)
 }
 
 /// Render frame `index` adaptively and as the full-quality reference (with `spread_lights`,
@@ -342,17 +408,25 @@ pub fn render_adaptive(scene: &Scene, index: u32) -> AdaptiveFrame {
 }
 
 fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFrame {
-    let (adapted, decisions) = adapt(scene, index);
+    let (mut adapted, mut decisions) = adapt(scene, index);
     let mut adaptive = render_frame(&adapted, index, opts);
-    // The rounded frame is what is compared and kept (see `crate::render::memory`).
+    let mut authored = render_frame(scene, index, &RenderOptions::default());
+    if guard_costs(scene, &mut adapted, &mut decisions, &adaptive, &authored) {
+        adaptive = render_frame(&adapted, index, opts);
+    }
+    // The rounded frames are what is compared and kept (see `crate::render::memory`).
     adaptive.linear = Vec::new();
+    authored.linear = Vec::new();
     let reference = render_frame(scene, index, &RenderOptions { reference: true, ..Default::default() });
-    compare(scene, index, &adapted, decisions, adaptive, reference)
+    compare(scene, index, &adapted, decisions, adaptive, authored, reference)
 }
 
 /// Weigh an adaptive frame (of the `adapted` scene) against the reference frame of `scene`.
-fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
+fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut authored: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
     reference.linear = Vec::new();
+    authored.linear = Vec::new();
+    let energy_authored = scene.objects.iter().zip(&authored.objects).map(|(o, r)| scene.energy.energy(&work(r, o))).collect();
+    let psnr_authored_db = adaptive.frame.psnr(&authored.frame);
     let energy = adapted
         .objects
         .iter()
@@ -378,5 +452,5 @@ fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDeci
             ObjectQuality { region, psnr_db, visible_psnr_db }
         })
         .collect();
-    AdaptiveFrame { adaptive, reference, decisions, energy, psnr_db, ssim, quality }
+    AdaptiveFrame { adaptive, reference, authored, decisions, energy, energy_authored, psnr_authored_db, psnr_db, ssim, quality }
 }
