@@ -126,3 +126,18 @@ fn lights_spread_over_frames_add_up_to_the_full_image() {
     let skipped: Vec<_> = [0, 2, 4].iter().map(|&k| golden::adaptive::render_adaptive_cached(&s, k, &mut cache)).collect();
     assert_eq!(skipped[2].adaptive.frame, frames[4].adaptive.frame, "frames 0, 2, 4");
 }
+
+/// A spinning object moves on screen as fast as its surface does: a teapot turning 1,080
+/// degrees per second in place is fast, not still, and a still one is still.
+#[test]
+fn a_spinning_object_is_seen_moving_at_its_surface_speed() {
+    let spin = |w: f64| scene(&format!("[[object]]\nname = \"t\"\nmesh = \"../data/teapot.obj\"\nangular_velocity = [0, {w}, 0]\n"));
+    let still = golden::adaptive::observe(&spin(0.0), &spin(0.0).objects[0], 0);
+    assert_eq!(still.speed_px, 0.0);
+    let s = spin(1080.0);
+    let o = golden::adaptive::observe(&s, &s.objects[0], 0);
+    // 18 degrees a frame: the surface of a teapot some 40 pixels wide sweeps several pixels a
+    // frame (its bounding-box centre, near the axis, hardly moves).
+    assert!(o.speed_px > 5.0, "{o:?}");
+    assert!(o.velocity_deg_s > 10.0, "{o:?}");
+}

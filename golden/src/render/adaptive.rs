@@ -3,9 +3,10 @@
 //! [`crate::hvp`] pick the cheapest modes, render those, and weigh the energy saved against a
 //! full-quality reference of the same frame.
 //!
-//! Observation: the object's centre (its mesh's bounding-box centre) projected at the frame
-//! time and one frame later gives the screen speed in pixels per frame, which the viewing
-//! geometry turns into degrees per second; the texture detail is the texel density of the
+//! Observation: the object's surface points (its vertices) projected at the frame time and
+//! one frame later give the screen speed in pixels per frame (their mean displacement, so a
+//! spinning object counts as moving), which the viewing geometry turns into degrees per
+//! second; the distance is its centre's (its mesh's bounding-box centre); the texture detail is the texel density of the
 //! object's front-facing triangles (texture-space area over screen area, in texels of level 0
 //! per pixel), brought to the mip level that density selects, as cycles per degree.
 //! Applying the decision: Gouraud replaces Phong (and Fast Phong); Fast Phong replaces the
@@ -51,6 +52,27 @@ fn projection(scene: &Scene) -> (glam::DMat4, impl Fn(DVec3) -> Option<(f64, f64
     (view, move |p: DVec3| (p.z < -1e-6).then(|| ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h)))
 }
 
+/// Most vertices [`surface_speed`] follows (evenly spaced through the mesh).
+const SPEED_SAMPLES: usize = 512;
+
+/// The object's screen speed in pixels per frame: the mean distance its surface points (its
+/// vertices, at most [`SPEED_SAMPLES`] of them) move on screen from `t` to `t + dt`, so that a
+/// spinning object moves as fast as its surface does, not as its centre; points behind the
+/// camera at either time are left out.
+fn surface_speed(o: &Object, view: &glam::DMat4, project: &impl Fn(DVec3) -> Option<(f64, f64)>, t: f64, dt: f64) -> f64 {
+    let (a, b) = (*view * o.model(t), *view * o.model(t + dt));
+    let p = &o.mesh.positions;
+    let step = p.len().div_ceil(SPEED_SAMPLES).max(1);
+    let (mut sum, mut n) = (0.0, 0usize);
+    for v in p.iter().step_by(step) {
+        if let (Some(x), Some(y)) = (project(a.transform_point3(*v)), project(b.transform_point3(*v))) {
+            sum += ((x.0 - y.0).powi(2) + (x.1 - y.1).powi(2)).sqrt();
+            n += 1;
+        }
+    }
+    if n > 0 { sum / n as f64 } else { 0.0 }
+}
+
 /// What the viewer can see of an object in frame `index`.
 pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
     let cam = &scene.camera;
@@ -59,11 +81,7 @@ pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
     let t = index as f64 / fps;
     let c = centre(o);
     let now = (view * o.model(t)).transform_point3(c);
-    let next = (view * o.model(t + 1.0 / fps)).transform_point3(c);
-    let speed_px = match (project(now), project(next)) {
-        (Some(a), Some(b)) => ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt(),
-        _ => 0.0,
-    };
+    let speed_px = surface_speed(o, &view, &project, t, 1.0 / fps);
     let ppd = scene.viewing.pixels_per_degree(cam.width);
     let rho_cpd = o.material.texture.as_ref().and_then(|(tex, _)| {
         let uvs = o.mesh.uvs.as_ref()?;
