@@ -399,7 +399,9 @@ mod tests {
         for (d, v) in [(5.0, 0.0), (12.0, 7.5)] {
             let one = cell_scene(&s, &s.objects[0], d, v);
             let obs = observe(&one, &one.objects[0], 0);
-            assert!((obs.distance - d).abs() < 1e-9 && (obs.speed_px - v).abs() < 1e-6, "{obs:?} at {d}, {v}");
+            // The speed is the surface's (the mean over the vertices), which perspective spreads
+            // about the centre's by a little.
+            assert!((obs.distance - d).abs() < 1e-9 && (obs.speed_px - v).abs() <= 0.01 * v, "{obs:?} at {d}, {v}");
         }
         assert_eq!(groups(&s), vec![vec![0, 1], vec![2]], "the two spheres look the same");
     }

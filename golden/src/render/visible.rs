@@ -10,11 +10,14 @@
 //! response 1 - cos^4(pi f) peaks at the level's Nyquist frequency; its centre frequency is taken
 //! as 0.375 cycles per sample, 0.375 / 2^k cycles per pixel of the frame (the residual: 0.375 /
 //! 2^K at level K), times the pixels per degree: rho_k in cycles per degree. Each band's mean
-//! square is weighted by (CSF(rho_k, v) / S)^2, v the retinal velocity of what the rectangle
+//! square is weighted by (C(rho_k, v) / S)^2, v the retinal velocity of what the rectangle
 //! shows and S the peak sensitivity of the still eye (the largest CSF(rho, 0) over rho, with the
-//! CSF's drift floor). The visible PSNR is 10 log10(255^2 / sum of weighted band mean squares):
-//! an error at the frequency the still eye sees best counts fully, one the eye cannot resolve
-//! at that velocity hardly at all.
+//! CSF's drift floor). C is the CSF made low-pass: at least S (1 - rho / rho_S), rho_S the
+//! frequency of the still eye's peak, because the CSF's fall towards 0 cycles per degree is a
+//! threshold property of gratings, and a change of brightness over a whole region (the
+//! residual band) is plainly visible, moving or not. The visible PSNR is 10 log10(255^2 / sum of weighted band mean squares): an
+//! error at the frequencies the still eye sees best, or a change of brightness, counts fully;
+//! one the eye cannot resolve at that velocity hardly at all.
 
 use crate::hvp::{csf, CsfParams};
 use crate::render::{Frame, Rect};
@@ -28,7 +31,23 @@ const BAND_CENTRE: f64 = 0.375;
 /// The peak sensitivity of the still eye: the largest CSF(rho, 0) over rho in 0.05..64 cycles
 /// per degree (a log grid of 2000 points; the CSF is smooth and single-peaked).
 pub fn still_peak(p: &CsfParams) -> f64 {
-    (0..2000).map(|i| csf(0.05 * (64.0f64 / 0.05).powf(i as f64 / 1999.0), 0.0, p)).fold(0.0, f64::max)
+    still_peak_at(p).1
+}
+
+/// The CSF made low-pass (see the module doc): the larger of CSF(rho, v) and the still eye's
+/// brightness sensitivity S (1 - rho / rho_S), which falls from S at 0 cycles per degree to 0 at
+/// the frequency rho_S of the still eye's peak, so that a change of brightness is seen in full
+/// at any velocity. The peak is found on the grid of [`still_peak`].
+pub fn low_pass_csf(rho: f64, v: f64, p: &CsfParams) -> f64 {
+    let (rho_s, s) = still_peak_at(p);
+    csf(rho, v, p).max(s * (1.0 - rho / rho_s).max(0.0))
+}
+
+/// The still eye's peak: its frequency (cycles per degree) and sensitivity, on the grid of
+/// [`still_peak`].
+fn still_peak_at(p: &CsfParams) -> (f64, f64) {
+    let grid = |i: usize| 0.05 * (64.0f64 / 0.05).powf(i as f64 / 1999.0);
+    (0..2000).map(|i| (grid(i), csf(grid(i), 0.0, p))).fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a })
 }
 
 /// A 2D array of samples, row-major.
@@ -114,7 +133,7 @@ pub fn visible_psnr(a: &Frame, reference: &Frame, r: Rect, pixels_per_degree: f6
     let mse: f64 = error_bands(a, reference, r)
         .iter()
         .map(|b| {
-            let wgt = csf(b.cycles_per_pixel * pixels_per_degree, velocity_deg_s, p) / peak;
+            let wgt = low_pass_csf(b.cycles_per_pixel * pixels_per_degree, velocity_deg_s, p) / peak;
             wgt * wgt * b.mean_square
         })
         .sum();
@@ -134,7 +153,25 @@ mod tests {
     }
 
     #[test]
-    fn a_uniform_error_is_all_residual_and_weighted_by_the_csf_there() {
+    fn a_change_of_brightness_is_seen_in_full_still_or_moving() {
+        let p = CsfParams::default();
+        // A region 40% darker: its visible PSNR is within a decibel of its plain PSNR (the
+        // residual band, at 0.2 cycles per degree, keeps over 90% of the still eye's peak
+        // sensitivity), and motion does not hide it.
+        let (a, b) = (flat(96, 64, 120), flat(96, 64, 200));
+        let r = Rect::full(96, 64);
+        let plain = a.psnr_in(&b, r);
+        let ppd = 16.757;
+        let still = visible_psnr(&a, &b, r, ppd, 0.0, &p);
+        assert!(still >= plain && still < plain + 1.0, "still {still} dB, plain {plain} dB");
+        for v in [2.0, 20.0] {
+            let moving = visible_psnr(&a, &b, r, ppd, v, &p);
+            assert!(moving < plain + 1.0, "at {v} deg/s: {moving} dB against plain {plain} dB");
+        }
+    }
+
+    #[test]
+    fn a_uniform_error_is_all_residual_and_weighted_by_the_low_pass_csf_there() {
         let p = CsfParams::default();
         let (a, b) = (flat(64, 48, 110), flat(64, 48, 100));
         let r = Rect::full(64, 48);
@@ -147,7 +184,7 @@ mod tests {
         assert!((bands[4].mean_square - 100.0).abs() < 1e-9 && bands[4].cycles_per_pixel == 0.375 / 16.0);
         let ppd = 16.757;
         for v in [0.0, 2.0, 20.0] {
-            let wgt = csf(0.375 / 16.0 * ppd, v, &p) / still_peak(&p);
+            let wgt = low_pass_csf(0.375 / 16.0 * ppd, v, &p) / still_peak(&p);
             let want = 10.0 * (65025.0 / (wgt * wgt * 100.0)).log10();
             assert!((visible_psnr(&a, &b, r, ppd, v, &p) - want).abs() < 1e-9);
         }
