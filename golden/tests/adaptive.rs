@@ -141,3 +141,22 @@ fn a_spinning_object_is_seen_moving_at_its_surface_speed() {
     assert!(o.speed_px > 5.0, "{o:?}");
     assert!(o.velocity_deg_s > 10.0, "{o:?}");
 }
+
+/// Each decision says why, rule by rule, with what was observed and the threshold, and says
+/// the same as the decision it explains.
+#[test]
+fn a_decision_names_the_rule_and_threshold_that_fired() {
+    let s = scene("[[object]]\nname = \"t\"\nmesh = \"../data/teapot.obj\"\nposition = [0, 0, -30]\nvelocity = [150, 0, 0]\n[object.material]\nks = 0.5\nshininess = 64\n");
+    let r = render_adaptive(&s, 0);
+    let d = &r.decisions[0];
+    let line = |rule: &str| d.why.iter().find(|l| l.starts_with(rule)).unwrap_or_else(|| panic!("no {rule} line: {:?}", d.why)).clone();
+    let g = line("gouraud: ");
+    assert!(g.contains(&format!("{:.1} px/frame", d.observation.speed_px)) && g.contains(&format!("at {:.1} units", d.observation.distance)), "{g}");
+    assert_eq!(g.contains(" >= "), d.decision.gouraud, "{g}: {:?}", d.decision);
+    assert_eq!(line("fast-phong: ").contains(" >= "), d.decision.fast_phong);
+    assert!(line("cordic: ").contains(&format!("{} iterations", d.decision.cordic_iters)));
+    assert_eq!(line("bilinear: "), "bilinear: no texture");
+    // A forced rule says so.
+    let f = scene("[[object]]\nname = \"t\"\nshape = \"sphere\"\n[object.adaptive]\ngouraud = \"on\"\n");
+    assert!(render_adaptive(&f, 0).decisions[0].why.contains(&"gouraud: forced on".to_string()));
+}

@@ -369,6 +369,41 @@ impl Rules {
         }
     }
 
+    /// Why [`Rules::decide_object`] decides as it does for `name`: one line per rule, naming
+    /// what was observed and the threshold it was held against (or the control map's cell, or
+    /// the forcing), e.g. `gouraud: 9.6 px/frame >= 3.6 at 55.0 units`.
+    pub fn explain(&self, name: &str, o: &Observation, f: &Overrides) -> Vec<String> {
+        let forced = |rule: &str, force: Force| match force {
+            Force::Auto => None,
+            Force::On => Some(format!("{rule}: forced on")),
+            Force::Off => Some(format!("{rule}: forced off")),
+        };
+        let cmp = |a: f64, b: f64| if a >= b { ">=" } else { "<" };
+        let mut v = Vec::new();
+        if let Some((k, m)) = self.maps.iter().enumerate().find(|(_, m)| m.objects.iter().any(|n| n == name)) {
+            v.push(match m.cell(o.distance, o.speed_px) {
+                Some((r, c)) => format!("control map {k}: cell at {} units and {} px/frame (observed {:.1} units, {:.1} px/frame): {}", m.distances[r], m.speeds[c], o.distance, o.speed_px, m.modes[r][c]),
+                None => format!("control map {k}: {:.1} units, {:.1} px/frame is outside the map: full quality", o.distance, o.speed_px),
+            });
+        } else {
+            let line = self.gouraud_line.eval(o.distance);
+            v.push(forced("gouraud", f.gouraud).unwrap_or_else(|| format!("gouraud: {:.1} px/frame {} {line:.1} at {:.1} units", o.speed_px, cmp(o.speed_px, line), o.distance)));
+            v.push(forced("fast-phong", f.fast_phong).unwrap_or_else(|| format!("fast-phong: {:.1} px/frame {} {:.1}", o.speed_px, cmp(o.speed_px, self.fast_phong_speed), self.fast_phong_speed)));
+            v.push(match f.cordic {
+                Force::Auto => format!("cordic: {} iterations for a blur of {:.1} px/frame", self.iters_for_blur(o.speed_px), o.speed_px),
+                force => forced("cordic", force).unwrap_or_default(),
+            });
+            v.push(forced("bilinear", f.bilinear).unwrap_or_else(|| match o.rho_cpd {
+                Some(rho) => {
+                    let s = csf(rho, o.velocity_deg_s, &self.csf);
+                    format!("bilinear: CSF {s:.1} at {rho:.1} cycles/degree and {:.1} degrees/s {} {:.1}", o.velocity_deg_s, if s < self.bilinear_below_csf { "<" } else { ">=" }, self.bilinear_below_csf)
+                }
+                None => "bilinear: no texture".to_string(),
+            }));
+        }
+        v
+    }
+
     /// The CORDIC iterations for a blur of `px` pixels.
     pub fn iters_for_blur(&self, px: f64) -> u32 {
         self.cordic_iters.iter().rev().find(|(from, _)| px >= *from).map(|s| s.1).unwrap_or(self.cordic_iters[0].1)

@@ -35,6 +35,9 @@ pub struct ObjectDecision {
     /// Changes the rules asked for that the energy model said would cost more than the
     /// object's own modes, and were not made (each says why).
     pub withheld: Vec<String>,
+    /// Why the rules decided as they did: each rule, what it observed and its threshold
+    /// ([`crate::hvp::Rules::explain`]).
+    pub why: Vec<String>,
 }
 
 fn centre(o: &Object) -> DVec3 {
@@ -146,6 +149,7 @@ pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
     for o in out.objects.iter_mut() {
         let obs = observe(scene, o, index);
         let mut d = scene.rules.decide_object(&o.name, &obs, &o.overrides);
+        let why = scene.rules.explain(&o.name, &obs, &o.overrides);
         let mut withheld = Vec::new();
         // Fast Phong only where it is cheaper than the exact power it replaces.
         if d.fast_phong && o.shading == ShadingMode::Phong && o.material.ks > 0.0 && !scene.energy.fast_phong_saves(o.material.shininess) {
@@ -158,12 +162,12 @@ pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
             ));
         }
         apply(o, &d);
-        decisions.push(decision_of(o, obs, d, withheld));
+        decisions.push(decision_of(o, obs, d, withheld, why));
     }
     (out, decisions)
 }
 
-fn decision_of(o: &Object, observation: Observation, decision: Decision, withheld: Vec<String>) -> ObjectDecision {
+fn decision_of(o: &Object, observation: Observation, decision: Decision, withheld: Vec<String>, why: Vec<String>) -> ObjectDecision {
     ObjectDecision {
         name: o.name.clone(),
         observation,
@@ -172,6 +176,7 @@ fn decision_of(o: &Object, observation: Observation, decision: Decision, withhel
         cordic_iters: cordic_iters_of(o),
         filter: o.material.texture.as_ref().map(|t| t.1.filter),
         withheld,
+        why,
     }
 }
 
@@ -188,7 +193,8 @@ fn guard_costs(scene: &Scene, adapted: &mut Scene, decisions: &mut [ObjectDecisi
             adapted.objects[k] = scene.objects[k].clone();
             let mut withheld = std::mem::take(&mut d.withheld);
             withheld.push(format!("all: the adapted modes ({}) would cost {ea:.1} against {eo:.1} in the object's own modes", modes_label(d)));
-            *d = decision_of(&adapted.objects[k], d.observation.clone(), d.decision.clone(), withheld);
+            let why = std::mem::take(&mut d.why);
+            *d = decision_of(&adapted.objects[k], d.observation.clone(), d.decision.clone(), withheld, why);
             any = true;
         }
     }
