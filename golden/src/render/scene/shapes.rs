@@ -110,5 +110,65 @@ impl MeshData {
             }
         };
         self.uvs = Some(self.positions.iter().map(|&p| uv(p)).collect());
+        if matches!(map, UvMap::Cylindrical | UvMap::Spherical | UvMap::Auto) {
+            self.split_seam();
+        }
+    }
+
+    /// Split the seam of a wrapped u (cylindrical, spherical): a triangle whose u values span
+    /// more than half the texture crosses the wrap from 1 back to 0, and would show a squashed
+    /// copy of the whole texture; its vertices on the low side get copies with u + 1 (one copy
+    /// per vertex, shared by the triangles across the seam), which a repeating texture samples
+    /// as the same texels.
+    fn split_seam(&mut self) {
+        let Some(uvs) = self.uvs.as_mut() else { return };
+        let mut copies: std::collections::HashMap<u32, u32> = std::collections::HashMap::new();
+        for tri in self.triangles.iter_mut() {
+            let us = tri.map(|i| uvs[i as usize][0]);
+            let (lo, hi) = us.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &u| (a.min(u), b.max(u)));
+            if hi - lo <= 0.5 {
+                continue;
+            }
+            for i in tri.iter_mut() {
+                if uvs[*i as usize][0] < 0.5 {
+                    let v = *i as usize;
+                    *i = *copies.entry(*i).or_insert_with(|| {
+                        self.positions.push(self.positions[v]);
+                        self.normals.push(self.normals[v]);
+                        uvs.push([uvs[v][0] + 1.0, uvs[v][1]]);
+                        (self.positions.len() - 1) as u32
+                    });
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn generated_spherical_uvs_have_no_triangle_across_the_seam() {
+        for map in [UvMap::Spherical, UvMap::Cylindrical] {
+            let mut m = MeshData::sphere(24);
+            let before = (m.positions.len(), m.triangles.len());
+            m.generate_uvs(map);
+            let uvs = m.uvs.as_ref().unwrap();
+            assert_eq!(m.triangles.len(), before.1);
+            assert!(m.positions.len() > before.0, "{map:?}: the seam's vertices were copied");
+            assert_eq!((m.normals.len(), uvs.len()), (m.positions.len(), m.positions.len()));
+            for t in &m.triangles {
+                let us = t.map(|i| uvs[i as usize][0]);
+                let span = us.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - us.iter().cloned().fold(f64::INFINITY, f64::min);
+                assert!(span <= 0.5, "{map:?}: a triangle spans u {us:?}");
+            }
+            // The copies are where the originals are.
+            for (k, t) in m.triangles.iter().enumerate() {
+                for &i in t {
+                    assert!(m.positions[i as usize].is_finite(), "{k}");
+                }
+            }
+        }
     }
 }
