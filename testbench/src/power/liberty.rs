@@ -55,7 +55,8 @@ fn tokenize(text: &str) -> Result<Vec<(Tok, usize)>> {
                 line += 1;
                 i += 1;
             }
-            c if c.is_whitespace() => i += 1,
+            // ASCII white space only: a byte of a multi-byte character (0x85, 0xA0) is none.
+            c if c.is_ascii_whitespace() => i += 1,
             '\\' => i += 1, // line continuation
             '/' if b.get(i + 1) == Some(&b'*') => {
                 let end = text[i + 2..].find("*/").with_context(|| format!("line {line}: comment never closed"))?;
@@ -80,7 +81,7 @@ fn tokenize(text: &str) -> Result<Vec<(Tok, usize)>> {
             }
             _ => {
                 let start = i;
-                while i < b.len() && !(b[i] as char).is_whitespace() && !b"(){}:;,\"".contains(&b[i]) {
+                while i < b.len() && !b[i].is_ascii_whitespace() && !b"(){}:;,\"".contains(&b[i]) {
                     i += 1;
                 }
                 out.push((Tok::Word(text[start..i].to_string()), line));
@@ -377,7 +378,12 @@ impl Library {
         Library::parse(&text, &path.display().to_string())
     }
 
+    /// Parse a Liberty file's `text`; every error names `file`.
     pub fn parse(text: &str, file: &str) -> Result<Library> {
+        Library::parse_named(text, file).map_err(|e| if format!("{e:#}").contains(file) { e } else { e.context(file.to_string()) })
+    }
+
+    fn parse_named(text: &str, file: &str) -> Result<Library> {
         let groups = parse(text, file)?;
         let lib = groups.iter().find(|g| g.kind == "library").with_context(|| format!("{file}: no `library` group"))?;
         let at = |line: usize| format!("{file}:{line}");

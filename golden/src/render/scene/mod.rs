@@ -100,6 +100,9 @@ use spec::*;
 /// second) and angular velocity (degrees per second) components.
 pub const MAX_COORD: f64 = 1e9;
 
+/// Most segments a built-in shape takes (a sphere of 1,024 has half a million vertices).
+pub const MAX_SEGMENTS: u32 = 1024;
+
 /// A scene that cannot be used: file, line (when known), key, what is wrong.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{file}{}: {}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if key.is_empty() { String::new() } else { format!("`{key}`: ") })]
@@ -417,6 +420,9 @@ impl Scene {
             // A name is how rules, control maps and reports find an object: one object each.
             if let Some(first) = spec.objects[..i].iter().position(|p| p.name == o.name) {
                 return Err(err(key("name"), format!("`{}` is the name of object[{first}] already: every object needs a name of its own", o.name)));
+            }
+            if let Some(sg) = o.segments.filter(|&sg| sg == 0 || sg > MAX_SEGMENTS) {
+                return Err(err(key("segments"), format!("{sg} is outside 1..={MAX_SEGMENTS}")));
             }
             let n = o.segments.unwrap_or(16);
             let mut mesh = match (&o.mesh, o.shape) {
