@@ -210,7 +210,10 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             // The controller's saving is against the scene's own modes; what those save
             // against full quality is the scene's choice, said apart.
             let (_, eo, saved) = r.controller_totals();
-            let own = if er.total > 0.0 { 100.0 * (1.0 - eo / er.total) } else { 0.0 };
+            // A saving within rounding of nothing prints as 0.0%, never -0.0%.
+            let zero = |p: f64| if p.abs() < 0.05 { 0.0 } else { p };
+            let own = zero(if er.total > 0.0 { 100.0 * (1.0 - eo / er.total) } else { 0.0 });
+            let saved = zero(saved);
             if a.sheet {
                 let approx = format!("adaptive: {}, {}, {saved:.1}% energy saved by the controller", modes_label(&r.adaptive.objects), psnr_label(r.psnr_db));
                 let s = super::plot::labelled_sheet(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain)?;
