@@ -282,3 +282,18 @@ fn latency_is_the_top_modules_in_integers_per_mode_in_params_and_headers() {
         }
     }
 }
+
+/// A second verify into the same build folder says that it replaced the report there.
+#[test]
+fn a_verify_that_replaces_a_report_says_so() {
+    let b = scratch("verify-twice");
+    let run_once = || {
+        let o = run(&["verify", "cordic", "--width", "4", "--count", "10", "--no-synth", "--no-lint", "--sim", "icarus", "--build", b.to_str().unwrap()], None);
+        assert!(o.status.success(), "{}", text(&o.stderr));
+        text(&o.stdout)
+    };
+    let first = run_once();
+    assert!(first.contains("report in ") && !first.contains("replacing"), "{first}");
+    let second = run_once();
+    assert!(second.contains("(replacing the report that was there)"), "{second}");
+}

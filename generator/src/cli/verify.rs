@@ -255,6 +255,9 @@ fn options(a: &VerifyArgs) -> VerifyOptions {
 /// Print a report's summary, write it (JSON to `json`, JUnit XML to `junit`) and say how it
 /// went: exit 1 when a package failed.
 fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result<ExitCode> {
+    // A report file already there (an earlier run's, or that of a run into the same build
+    // folder that finished while this one waited or ran) is replaced, and the summary says so.
+    let replaced: Vec<bool> = [json, junit].into_iter().flatten().map(|p| p.as_os_str() != "-" && p.exists()).collect();
     if let Some(p) = json {
         testbench::files::write_atomic(p, serde_json::to_string_pretty(r)?.as_bytes())?;
     }
@@ -266,7 +269,12 @@ fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result
     let say = |s: String| if piped { eprintln!("{s}") } else { println!("{s}") };
     let s = r.summary();
     let shard = r.shard.map(|s| format!(" (shard {}/{} of a {}-package matrix)", s.index, s.count, r.matrix.len())).unwrap_or_default();
-    let written: Vec<String> = [json, junit].into_iter().flatten().map(|p| if p.as_os_str() == "-" { "standard output".into() } else { p.display().to_string() }).collect();
+    let written: Vec<String> = [json, junit]
+        .into_iter()
+        .flatten()
+        .zip(&replaced)
+        .map(|(p, &old)| if p.as_os_str() == "-" { "standard output".into() } else if old { format!("{} (replacing the report that was there)", p.display()) } else { p.display().to_string() })
+        .collect();
     say(format!(
         "{} package{}{shard}, {} vectors checked over all simulators, {} mismatches, {} failed{}",
         s.packages,
