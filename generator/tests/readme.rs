@@ -10,7 +10,6 @@ mod common;
 use std::path::Path;
 use std::time::Instant;
 
-use clap::Parser;
 use common::{root, scratch};
 
 /// Substitutions that keep a command's path but shrink its work: (command prefix, from, to).
