@@ -120,18 +120,18 @@ impl Job {
                 let produce = |sink: &mut dyn FnMut(golden::cordic::CordicInput)| {
                     vec_cordic::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
                 };
-                write_chunks_streamed(root, produce, sim::DEPTH, icarus_max, |v| vec_cordic::bin(core, v))
+                write_chunks(root, produce, sim::DEPTH, icarus_max, |v| vec_cordic::bin(core, v))
             }
             Job::Cascade(rtl, plan) => {
                 let (core, p) = (&rtl.core, *plan);
                 vec_cascade::count(core, p.count, p.exhaustive, p.shard)?;
                 let produce = |sink: &mut dyn FnMut((i64, i64))| vec_cascade::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
-                write_chunks_streamed(root, produce, sim::DEPTH, icarus_max, |v| vec_cascade::bin(core, v))
+                write_chunks(root, produce, sim::DEPTH, icarus_max, |v| vec_cascade::bin(core, v))
             }
             Job::Texture(rtl, plan, tex) => {
                 let texture = golden::texture::Texture::load(tex)?;
                 let beats = vec_texture::shard(vec_texture::beats(&rtl.unit, &texture, plan.count, plan.seed)?, plan.shard);
-                write_chunks(root, &beats, sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed).render_bin())
+                write_chunks(root, |sink| beats.into_iter().for_each(sink), sim::TEXTURE_DEPTH, icarus_max, |v| vec_texture::file(&rtl.unit, v, plan.seed).render_bin())
             }
             Job::Vinterp(rtl, plan) => {
                 let mut chunks = Vec::new();
@@ -177,10 +177,12 @@ impl Job {
     }
 }
 
-/// [`write_chunks`] of the items `produce` hands out one at a time, never all in memory: as
-/// many chunks as there are cores are filled, then packed and written at once, and so on; the
-/// first `icarus_max` items are kept aside for Icarus's file.
-fn write_chunks_streamed<T: Sync + Send + Clone>(
+/// Write one vector per item that `produce` hands out, in binary files of at most `depth`
+/// vectors (`vectors-K.bin`, which the testbenches `$fread`), and, when Icarus is capped below
+/// their number, the first `icarus_max` in `vectors-icarus.bin`. The items are never all in
+/// memory: as many chunks as there are cores are filled, then packed and written at once, and
+/// so on. Returns (vectors, the chunks, the files Icarus runs, the vectors Icarus checks).
+fn write_chunks<T: Sync + Send + Clone>(
     root: &Path,
     produce: impl FnOnce(&mut dyn FnMut(T)),
     depth: usize,
@@ -233,31 +235,6 @@ fn write_chunks_streamed<T: Sync + Send + Clone>(
     }
 }
 
-/// Write one vector per item, in binary files of at most `depth` vectors (`vectors-K.bin`,
-/// which the testbenches `$fread`), and, when Icarus is capped below their number, the first
-/// `icarus_max` in `vectors-icarus.bin`.
-/// Returns (vectors, the chunks, the files Icarus runs, the vectors Icarus checks).
-fn write_chunks<T: Sync>(root: &Path, items: &[T], depth: usize, icarus_max: Option<u64>, bin: impl Fn(&[T]) -> Vec<u8> + Sync) -> Result<(u64, Vec<PathBuf>, Vec<PathBuf>, u64)> {
-    use rayon::prelude::*;
-    // The chunks are independent: packed on every core.
-    let chunks: Vec<PathBuf> = items
-        .par_chunks(depth)
-        .enumerate()
-        .map(|(k, chunk)| {
-            let p = root.join(format!("vectors-{k}.bin"));
-            testbench::files::write_atomic(&p, &bin(chunk)).map(|_| p)
-        })
-        .collect::<Result<_>>()?;
-    let total = items.len() as u64;
-    match icarus_max {
-        Some(m) if m < total => {
-            let p = root.join("vectors-icarus.bin");
-            testbench::files::write_atomic(&p, &bin(&items[..m as usize]))?;
-            Ok((total, chunks, vec![p], m))
-        }
-        _ => Ok((total, chunks.clone(), chunks, total)),
-    }
-}
 
 /// `f` on every item, on `workers` threads that take the items in order; the results in the
 /// items' order.

@@ -457,16 +457,14 @@ pub mod cordic {
     /// How many vectors [`sharded_inputs`] gives; more than [`MAX_VECTORS`] is an error naming
     /// `count` or `exhaustive`.
     pub fn count(core: &Cordic, count: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
-        let more = if exhaustive { exhaustive_count(core) } else { count };
-        super::file_size(cases::hard_cases(core).len() as u64, more, exhaustive, shard)
+        let (hard, more, _) = source(core, count, 0, exhaustive);
+        super::file_size(hard.len() as u64, more, exhaustive, shard)
     }
 
-    /// The inputs of [`sharded_inputs`] one at a time to `sink`, none held; returns how many.
-    pub fn for_each_input(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut(CordicInput)) -> u64 {
-        let (hard, more, fill) = source(core, count, seed, exhaustive);
-        let n = super::shard_size(hard.len() as u64 + more, shard);
+    /// The inputs of [`sharded_inputs`] one at a time to `sink`, none held.
+    pub fn for_each_input(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut(CordicInput)) {
+        let (hard, _, fill) = source(core, count, seed, exhaustive);
         super::sharded_each(hard, shard, fill, sink);
-        n
     }
 
     /// The hard cases, how many inputs follow them, and what produces those.
@@ -502,8 +500,7 @@ pub mod cordic {
     /// inputs are produced, evaluated and written a batch at a time, so memory stays bounded
     /// whatever the count (at most [`MAX_VECTORS`] per file). Returns how many vectors it holds.
     pub fn write_streamed(core: &Cordic, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, path: &std::path::Path) -> Result<u64> {
-        let (hard, more, _) = source(core, count, seed, exhaustive);
-        let n = super::file_size(hard.len() as u64, more, exhaustive, shard)?;
+        let n = self::count(core, count, exhaustive, shard)?;
         let head = super::Header { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core) };
         super::write_text_streamed(path, &head, n, |put| {
             let mut batch = Vec::with_capacity(super::BATCH);
@@ -630,8 +627,8 @@ pub mod cascade {
     /// How many vectors [`inputs`] gives; more than [`super::cordic::MAX_VECTORS`] is an error
     /// naming `count` or `exhaustive`.
     pub fn count(core: &Cascade, count: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
-        let more = if exhaustive { exhaustive_count(core) } else { count };
-        super::file_size(core.hard_cases().len() as u64, more, exhaustive, shard)
+        let (hard, more, _) = source(core, count, 0, exhaustive);
+        super::file_size(hard.len() as u64, more, exhaustive, shard)
     }
 
     /// The inputs of [`inputs`] one at a time to `sink`, none held.
