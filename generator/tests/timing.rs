@@ -73,6 +73,15 @@ fn constraints_cover_the_design_and_the_slack_follows_the_clock() {
         for g in r["timing"]["groups"].as_array().unwrap() {
             let (slack, req, arr) = (g["slack_ns"].as_f64().unwrap(), g["required_ns"].as_f64().unwrap(), g["arrival_ns"].as_f64().unwrap());
             assert!((slack - (req - arr)).abs() < 0.0015, "{g}");
+            // Each end is a port or an RTL register, never a name Yosys made up; where the
+            // report renamed a flip-flop, its cell name is kept beside it.
+            for (end, cell) in [("from", "from_cell"), ("to", "to_cell")] {
+                let name = g[end].as_str().unwrap();
+                assert!(!name.starts_with('$'), "{end} is a cell name: {g}");
+                if let Some(c) = g[cell].as_str() {
+                    assert!(c.starts_with('$') && c != name, "{g}");
+                }
+            }
         }
     }
     let clk = |r: &serde_json::Value, name: &str| r["timing"]["groups"].as_array().unwrap().iter().find(|g| g["group"] == name).unwrap_or_else(|| panic!("{name} in {r}")).clone();

@@ -31,8 +31,15 @@ pub struct GroupTiming {
     pub slack_ns: f64,
     pub arrival_ns: f64,
     pub required_ns: f64,
+    /// The path's start: the RTL register (`u_ap.r[14]`) or input port.
     pub from: String,
+    /// Its end: the RTL register or output port.
     pub to: String,
+    /// The flip-flop cell's netlist name where `from` names the register it holds.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_cell: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to_cell: Option<String>,
 }
 
 /// What OpenSTA found for one package.
@@ -75,9 +82,7 @@ impl StaReport {
         }
         let constant = |endpoint: &str| -> bool {
             let Some((inst, pin)) = endpoint.rsplit_once('/') else { return false };
-            // `\name  (` opens the instance in Yosys' escaped-identifier netlist.
-            let Some(at) = netlist.find(&format!("\\{inst} ")).or_else(|| netlist.find(&format!(" {inst} ("))) else { return false };
-            let block = &netlist[at..netlist[at..].find(");").map(|e| at + e).unwrap_or(netlist.len())];
+            let Some(block) = instance_block(netlist, inst) else { return false };
             block.lines().any(|l| {
                 let l = l.trim();
                 l.starts_with(&format!(".{pin}(")) && ["1'h0)", "1'h1)", "1'b0)", "1'b1)"].iter().any(|c| l.trim_end_matches(',').ends_with(c))
@@ -93,6 +98,40 @@ impl StaReport {
         }
     }
 
+    /// Name each path's ends and each listed endpoint by the RTL register the flip-flop holds
+    /// (the net its `Q` drives, e.g. `u_ap.r[14]`) instead of the cell name Yosys gave it
+    /// (`$auto$ff.cc:266:slice$3667`); the cell's own name stays in `from_cell` / `to_cell`.
+    /// A port, or a cell whose output net kept no RTL name, keeps its name.
+    fn name_registers(&mut self, netlist: &str) {
+        for g in &mut self.groups {
+            if let Some(r) = register_of(netlist, &g.from) {
+                g.from_cell = Some(std::mem::replace(&mut g.from, r));
+            }
+            if let Some(r) = register_of(netlist, &g.to) {
+                g.to_cell = Some(std::mem::replace(&mut g.to, r));
+            }
+        }
+        let rename = |endpoint: &str| -> String {
+            match endpoint.rsplit_once('/') {
+                Some((inst, pin)) => match register_of(netlist, inst) {
+                    Some(r) => format!("{r} ({inst}/{pin})"),
+                    None => endpoint.to_string(),
+                },
+                None => endpoint.to_string(),
+            }
+        };
+        for e in &mut self.constant_endpoints {
+            *e = rename(e);
+        }
+        for p in &mut self.problems {
+            if let Some((head, list)) = p.split_once(": ") {
+                if head.contains("unconstrained endpoint") {
+                    *p = format!("{head}: {}", list.split(", ").map(rename).collect::<Vec<_>>().join(", "));
+                }
+            }
+        }
+    }
+
     /// The worst slack over every group.
     pub fn worst_slack_ns(&self) -> Option<f64> {
         self.groups.iter().map(|g| g.slack_ns).min_by(f64::total_cmp)
@@ -102,6 +141,26 @@ impl StaReport {
     pub fn met(&self) -> bool {
         self.problems.is_empty() && self.groups.iter().all(|g| g.slack_ns >= 0.0)
     }
+}
+
+/// The text of instance `inst` in Yosys' structural netlist, from its name to its `);`.
+fn instance_block<'a>(netlist: &'a str, inst: &str) -> Option<&'a str> {
+    // `\name  (` opens an escaped-identifier instance, ` name (` a plain one.
+    let at = netlist.find(&format!("\\{inst} ")).or_else(|| netlist.find(&format!(" {inst} (")))?;
+    Some(&netlist[at..netlist[at..].find(");").map(|e| at + e).unwrap_or(netlist.len())])
+}
+
+/// The RTL register that flip-flop instance `inst` holds: the net its `Q` pin drives, without
+/// Verilog's escape (`\u_ap.r [14]` reads `u_ap.r[14]`). None for a port or a name Yosys made
+/// up (`$...`, `_123_`).
+fn register_of(netlist: &str, inst: &str) -> Option<String> {
+    if !inst.starts_with('$') {
+        return None;
+    }
+    let block = instance_block(netlist, inst)?;
+    let q = block.lines().find_map(|l| l.trim().strip_prefix(".Q(").map(|r| r.trim_end_matches(',').trim_end_matches(')').trim()))?;
+    let name: String = q.trim_start_matches('\\').split_whitespace().collect();
+    (!name.is_empty() && !name.starts_with('$') && !name.starts_with('_') && !name.contains('\'')).then_some(name)
 }
 
 /// The package's constraints file (`params.json` `timing.sdc`).
@@ -134,6 +193,7 @@ pub fn run(pkg: &Package, netlist_v: &Path, liberty: &Path, work: &Path) -> Resu
     let mut r = parse(&text).with_context(|| format!("reading OpenSTA's report ({})", log.display()))?;
     let netlist = std::fs::read_to_string(netlist_v).with_context(|| format!("reading {}", netlist_v.display()))?;
     r.set_aside_constant_endpoints(&text, &netlist);
+    r.name_registers(&netlist);
     r.tool = format!("OpenSTA {version}");
     r.liberty = liberty.display().to_string();
     r.sdc = sdc.file_name().map(|f| f.to_string_lossy().to_string()).unwrap_or_default();
@@ -187,6 +247,8 @@ pub fn parse(text: &str) -> Result<StaReport> {
             required_ns: value_of("data required time").context("a path without its required time")?,
             from,
             to,
+            from_cell: None,
+            to_cell: None,
         });
     }
     anyhow::ensure!(!clocks.is_empty(), "the constraints define no clock");
@@ -220,5 +282,14 @@ mod tests {
         assert_eq!(r2.constant_endpoints, vec!["$auto$ff.cc:1:slice$5/D".to_string()]);
         assert_eq!(r2.problems, vec!["1 unconstrained endpoint: $auto$ff.cc:1:slice$6/D".to_string()]);
         assert!(parse("agr: check_setup\n").is_err());
+        // Path ends and endpoints read as the registers the cells hold.
+        let mut r3 = r.clone();
+        let net3 = "  DFFPOSX1 \\$auto$ff.cc:266:slice$2146  (\n    .CLK(clk),\n    .D(n1),\n    .Q(\\u_ap.r [14])\n  );\n  DFFPOSX1 \\$auto$ff.cc:266:slice$2058  (\n    .CLK(clk),\n    .D(n2),\n    .Q(_07_)\n  );\n";
+        r3.problems = vec!["1 unconstrained endpoint: $auto$ff.cc:266:slice$2146/D".into()];
+        r3.name_registers(net3);
+        let g3 = &r3.groups[0];
+        assert_eq!((g3.from.as_str(), g3.from_cell.as_deref()), ("u_ap.r[14]", Some("$auto$ff.cc:266:slice$2146")));
+        assert_eq!((g3.to.as_str(), g3.to_cell.as_deref()), ("$auto$ff.cc:266:slice$2058", None), "a made-up output net keeps the cell name");
+        assert_eq!(r3.problems, vec!["1 unconstrained endpoint: u_ap.r[14] ($auto$ff.cc:266:slice$2146/D)".to_string()]);
     }
 }

@@ -75,7 +75,7 @@ pub fn report(r: &ReportTiming) -> Result<ExitCode> {
         f => {
             let mut t = Table::with_csv(
                 &["package", "path group", "period (ns)", "worst setup slack (ns)", "met", "worst path", "findings"],
-                &["package", "group", "period_ns", "slack_ns", "met", "arrival_ns", "required_ns", "from", "to", "problems", "multi_clock_registers"],
+                &["package", "group", "period_ns", "slack_ns", "met", "arrival_ns", "required_ns", "from", "to", "from_cell", "to_cell", "problems", "multi_clock_registers"],
             );
             for (p, s) in &rows {
                 let findings = if s.problems.is_empty() { "none".to_string() } else { s.problems.join("; ") };
@@ -107,6 +107,8 @@ pub fn report(r: &ReportTiming) -> Result<ExitCode> {
                             format!("{}", g.required_ns),
                             g.from.clone(),
                             g.to.clone(),
+                            g.from_cell.clone().unwrap_or_default(),
+                            g.to_cell.clone().unwrap_or_default(),
                             s.problems.len().to_string(),
                             s.multi_clock_registers.to_string(),
                         ],
@@ -118,7 +120,7 @@ pub fn report(r: &ReportTiming) -> Result<ExitCode> {
             } else {
                 let first = &rows[0].1;
                 println!(
-                    "{} on {} with each package's own constraints (<name>.sdc, at the `--clock-mhz` it was generated for); Yosys `abc -D` (delay-driven mapping for the fastest clock); ideal clocks, no wire loads (pre-layout):\n",
+                    "{} on {} with each package's own constraints (<name>.sdc, at the `--clock-mhz` it was generated for); Yosys `abc -D` (delay-driven mapping for the fastest clock); ideal clocks, no wire loads (pre-layout); a path's ends are named by the RTL register each flip-flop holds:\n",
                     first.tool, first.liberty
                 );
                 print!("{}", t.md());
