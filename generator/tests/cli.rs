@@ -702,12 +702,25 @@ fn calibrated_rules_make_adaptive_frames_that_meet_the_target() {
             assert!(q["visible_psnr_db"].as_f64().is_none_or(|p| p >= min_visible), "frame {}: {}", f["frame"], o["decision"]);
         }
     }
-    // A file agr did not write is not replaced; a broken rules file names file, line and key.
-    let mine = d.join("mine.toml");
-    std::fs::write(&mine, "user data\n").unwrap();
-    let o = run(&["hvp", "calibrate", s, "--min-psnr", "32", "--distances", "4", "--speeds", "0", "--out", mine.to_str().unwrap()], None);
-    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("agr did not write it"), "{}", String::from_utf8_lossy(&o.stderr));
-    assert_eq!(std::fs::read_to_string(&mine).unwrap(), "user data\n");
+    // An output that is the command's own input is refused (here the scene, through a link),
+    // and nothing is written; a broken rules file names file, line and key.
+    let scene_copy = d.join("scene.toml");
+    std::fs::copy(s, &scene_copy).unwrap();
+    let before = std::fs::read(&scene_copy).unwrap();
+    let link = d.join("scene-link.toml");
+    let _ = std::fs::remove_file(&link);
+    std::os::unix::fs::symlink(&scene_copy, &link).unwrap();
+    for flag in ["--out", "--plot", "--measurements"] {
+        let mut args = vec!["hvp", "calibrate", scene_copy.to_str().unwrap(), "--min-psnr", "32", "--distances", "4", "--speeds", "0"];
+        if flag != "--out" {
+            args.extend_from_slice(&["--out", r]);
+        }
+        args.extend_from_slice(&[flag, link.to_str().unwrap()]);
+        let o = run(&args, None);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(&format!("`{}`", &flag[2..])) && err.contains("input `scene`"), "{flag}: {err}");
+        assert_eq!(std::fs::read(&scene_copy).unwrap(), before, "{flag}");
+    }
     let broken = d.join("broken.toml");
     std::fs::write(&broken, text.replacen("modes = [", "modes = [[\"phong@x\"], ", 1)).unwrap();
     let o = run(&["render", s, "--adaptive", "--rules", broken.to_str().unwrap(), "--out", out.to_str().unwrap()], None);

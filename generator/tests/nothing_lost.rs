@@ -297,3 +297,46 @@ fn a_verify_that_replaces_a_report_says_so() {
     let second = run_once();
     assert!(second.contains("(replacing the report that was there)"), "{second}");
 }
+
+/// One convention for machine-readable output: every command that prints a result takes
+/// `--format md|csv|json` on standard output; its CSV is one table (one header, every row as
+/// wide) and its JSON parses. `vectors` and `verify` draw the same number of random vectors
+/// when `--count` is not given.
+#[test]
+fn every_result_command_takes_the_same_format_flag() {
+    let commands: [&[&str]; 5] = [
+        &["cordic", "info", "--width", "8", "--iterations", "8"],
+        &["cordic", "error", "--width", "6", "--iterations", "6", "--samples", "1000"],
+        &["hvp", "csf", "--rho", "2", "--velocity", "4"],
+        &["hvp", "decide", "--speed", "5", "--distance", "20", "--rho", "4"],
+        &["report", "rom", "--width", "8", "--iterations", "8", "--no-synth"],
+    ];
+    for c in commands {
+        for f in ["md", "csv", "json"] {
+            let mut args = c.to_vec();
+            args.extend_from_slice(&["--format", f]);
+            let o = run(&args, None);
+            let out = text(&o.stdout);
+            assert!(o.status.success(), "{args:?}: {}", text(&o.stderr));
+            match f {
+                "json" => assert!(serde_json::from_str::<serde_json::Value>(&out).is_ok(), "{args:?}: {out}"),
+                "csv" => {
+                    let lines: Vec<&str> = out.lines().collect();
+                    assert!(lines.len() >= 2, "{args:?}: {out}");
+                    let width = lines[0].split(',').count();
+                    assert!(lines.iter().all(|l| l.split(',').count() == width), "{args:?}: not one table: {out}");
+                }
+                _ => assert!(!out.trim().is_empty() && serde_json::from_str::<serde_json::Value>(&out).is_err(), "{args:?}"),
+            }
+        }
+    }
+    let default_of = |args: &[&str]| -> String {
+        let h = text(&run(args, None).stdout);
+        let l = h.lines().skip_while(|l| !l.contains("--count")).take(4).collect::<Vec<_>>().join(" ");
+        l.split("[default: ").nth(1).and_then(|x| x.split(']').next()).unwrap_or_else(|| panic!("no --count default in {args:?}: {l}")).to_string()
+    };
+    let v = default_of(&["vectors", "cordic", "--help"]);
+    assert_eq!(v, default_of(&["verify", "cordic", "--help"]));
+    assert_eq!(v, default_of(&["vectors", "cordic2d-cascade", "--help"]));
+    assert_eq!(v, default_of(&["verify", "cordic2d-cascade", "--help"]));
+}

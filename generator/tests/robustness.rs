@@ -38,3 +38,58 @@ proptest! {
         }
     }
 }
+
+/// A scene with two objects for the rules files below to name.
+fn rules_scene() -> (std::path::PathBuf, golden::scene::Scene) {
+    let d = std::env::temp_dir().join(format!("agr-robust-rules-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    let scene = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/teapot_distances.toml");
+    (d, golden::scene::Scene::load(&scene).unwrap_or_else(|e| panic!("{e:#}")))
+}
+
+/// The rules `agr hvp calibrate` would write for the scene: the defaults and one map.
+fn valid_rules(scene: &golden::scene::Scene) -> String {
+    let mut r = golden::hvp::Rules::default();
+    r.maps.push(golden::hvp::ControlMap { objects: vec![scene.objects[0].name.clone()], distances: vec![5.0, 20.0], speeds: vec![0.0, 10.0], modes: vec![vec!["phong".parse().unwrap(); 2]; 2] });
+    toml::to_string(&r).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+
+    #[test]
+    fn a_rules_file_of_arbitrary_text_is_refused_naming_it(text in "\\PC{0,300}") {
+        let (d, scene) = rules_scene();
+        let f = d.join("arbitrary.toml");
+        std::fs::write(&f, &text).unwrap();
+        if let Err(e) = generator::cli::calibrate::load_rules(&f, &scene) {
+            prop_assert!(format!("{e:#}").contains("arbitrary.toml"), "{:#}", e);
+        }
+    }
+
+    #[test]
+    fn a_rules_file_with_one_value_broken_names_the_file_and_the_key(line in 0usize..64, value in prop_oneof![Just("-1"), Just("\"x\""), Just("[]"), Just("1e400"), Just("nan"), Just("{}"), Just("[[\"phong@x\"]]"), Just("true")]) {
+        let (d, scene) = rules_scene();
+        let text = valid_rules(&scene);
+        let lines: Vec<&str> = text.lines().collect();
+        let k = line % lines.len();
+        let Some((key, _)) = lines[k].split_once(" = ") else { return Ok(()) };
+        let mut broken: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+        broken[k] = format!("{key} = {value}");
+        let f = d.join("broken.toml");
+        std::fs::write(&f, broken.join("\n")).unwrap();
+        if let Err(e) = generator::cli::calibrate::load_rules(&f, &scene) {
+            let m = format!("{e:#}");
+            prop_assert!(m.contains("broken.toml") && (m.contains(key.trim()) || m.contains(&format!(":{}", k + 1))), "{}: {}", broken[k], m);
+        }
+    }
+}
+
+#[test]
+fn the_rules_the_mutations_start_from_are_valid() {
+    let (d, scene) = rules_scene();
+    let f = d.join("valid.toml");
+    std::fs::write(&f, valid_rules(&scene)).unwrap();
+    let r = generator::cli::calibrate::load_rules(&f, &scene).unwrap_or_else(|e| panic!("{e:#}"));
+    assert_eq!(r.maps.len(), 1);
+}

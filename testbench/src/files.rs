@@ -5,6 +5,34 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
+/// Refuse an output file (`flag`, at `out`) that is one of the command's own inputs (`inputs`:
+/// each flag or argument name and its path), whatever way the two paths spell it (through a
+/// link, `..`, or a hard link): writing it would replace what the command reads.
+pub fn refuse_input_as_output(flag: &str, out: &Path, inputs: &[(&str, &Path)]) -> Result<()> {
+    if out.as_os_str() == "-" {
+        return Ok(());
+    }
+    let Ok(o) = std::fs::metadata(out) else { return Ok(()) };
+    for (name, p) in inputs {
+        let Ok(i) = std::fs::metadata(p) else { continue };
+        if same_file(&o, &i) {
+            anyhow::bail!("invalid parameter `{flag}`: {} is the command's input `{name}` ({}); give another file", out.display(), p.display());
+        }
+    }
+    Ok(())
+}
+
+#[cfg(unix)]
+fn same_file(a: &std::fs::Metadata, b: &std::fs::Metadata) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    a.dev() == b.dev() && a.ino() == b.ino()
+}
+
+#[cfg(not(unix))]
+fn same_file(_: &std::fs::Metadata, _: &std::fs::Metadata) -> bool {
+    false
+}
+
 /// Write `contents` to `path`. A regular file (or a missing one) is replaced atomically: a
 /// temporary file in the same folder, then a rename over it (a failed write removes the
 /// temporary). A symbolic link is followed: its target is replaced the same way, the link

@@ -14,7 +14,7 @@ use golden::hvp::Rules;
 use golden::scene::Scene;
 
 use super::plot::{draw_maps, MapPanel};
-use super::table::{given, progress, Table};
+use super::table::{given, progress, Format, Table};
 
 /// The first line of a rules file agr writes.
 const HEADER: &str = "# Rules of agr's perception controller, written by `agr hvp calibrate`";
@@ -23,7 +23,7 @@ const HEADER: &str = "# Rules of agr's perception controller, written by `agr hv
 pub struct Calibrate {
     /// The scene (TOML): its objects, camera, light, motion blur and energy model.
     pub scene: PathBuf,
-    /// The rules file to write (TOML; a file agr wrote before is replaced).
+    /// The rules file to write (TOML; `-` is standard output).
     #[arg(long, value_name = "RULES.toml")]
     pub out: PathBuf,
     /// Target: PSNR against the full-quality reference over the object's region, dB.
@@ -45,9 +45,14 @@ pub struct Calibrate {
     /// Also draw each map (.png or .svg).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// Also write every cell's measurements (each candidate's PSNR, SSIM and energy) as JSON.
-    #[arg(long, value_name = "FILE")]
-    pub json: Option<PathBuf>,
+    /// Also write every cell's measurements (each candidate's PSNR, SSIM and energy) as a
+    /// JSON file (the same document `--format json` prints).
+    #[arg(long, alias = "json", value_name = "FILE")]
+    pub measurements: Option<PathBuf>,
+    /// Standard output as md (the maps as tables, to read), csv (one row per cell and
+    /// candidate mode) or json (every cell's measurements).
+    #[arg(long, value_enum, default_value = "md")]
+    pub format: Format,
     #[command(flatten)]
     pub energy: super::hvp::EnergyArgs,
 }
@@ -90,25 +95,39 @@ pub fn load_rules(path: &Path, scene: &Scene) -> Result<Rules> {
     Ok(rules)
 }
 
-/// A rules file agr may replace: missing, or one it wrote (its first line is [`HEADER`]).
-fn replaceable(path: &Path) -> Result<()> {
-    match std::fs::symlink_metadata(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
-        Err(e) => Err(e).with_context(|| format!("reading {}", path.display())),
-        Ok(m) if !m.is_file() => anyhow::bail!("invalid parameter `out`: {} is not a regular file; agr replaces only rules files it wrote", path.display()),
-        Ok(_) => {
-            let text = std::fs::read_to_string(path).unwrap_or_default();
-            anyhow::ensure!(text.starts_with(HEADER), "invalid parameter `out`: {} exists and agr did not write it (its first line is not `{HEADER}`); give another file", path.display());
-            Ok(())
-        }
-    }
-}
 
 /// A cell as the table prints it: mode and energy against the full-quality frame.
 fn cell_text(c: &golden::calibrate::Cell) -> String {
     let m = c.mode();
     let pct = if m.energy_reference > 0.0 { format!(" ({:.0}%)", 100.0 * m.energy / m.energy_reference) } else { String::new() };
     format!("{}{pct}{}", m.mode, if c.met() { "" } else { " NOT MET" })
+}
+
+/// Every cell's every candidate as one table.
+fn cells_csv(cal: &Calibration) -> String {
+    let mut t = Table::new(&["objects", "distance", "speed_px", "mode", "picked", "psnr_db", "ssim", "visible_psnr_db", "energy", "energy_reference", "meets"]);
+    for g in &cal.groups {
+        for row in &g.cells {
+            for c in row {
+                for (k, m) in c.candidates.iter().enumerate() {
+                    t.push(vec![
+                        g.objects.join(" "),
+                        c.distance.to_string(),
+                        c.speed_px.to_string(),
+                        m.mode.to_string(),
+                        (k == c.chosen).to_string(),
+                        m.psnr_db.to_string(),
+                        m.ssim.to_string(),
+                        m.visible_psnr_db.to_string(),
+                        m.energy.to_string(),
+                        m.energy_reference.to_string(),
+                        m.meets.to_string(),
+                    ]);
+                }
+            }
+        }
+    }
+    t.csv()
 }
 
 fn tables(cal: &Calibration) -> String {
@@ -177,11 +196,23 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
     anyhow::ensure!(!scene.objects.is_empty(), "invalid parameter `scene`: {} has no objects to calibrate", a.scene.display());
     let loaded = a.energy.apply(&mut scene)?;
     super::render::check_memory(&scene, &a.scene, false, false, None)?;
-    replaceable(&a.out)?;
+    let mut inputs: Vec<(&str, &Path)> = vec![("scene", &a.scene)];
+    if let Some(u) = &a.energy.unit_energy {
+        inputs.push(("unit-energy", u));
+    }
+    for (flag, out) in [("out", Some(&a.out)), ("plot", a.plot.as_ref()), ("measurements", a.measurements.as_ref())] {
+        if let Some(o) = out {
+            testbench::files::refuse_input_as_output(flag, o, &inputs)?;
+        }
+    }
     // `-` is standard output: then the tables and notes go to standard error.
     let dash = |p: &Path| p.as_os_str() == "-";
-    anyhow::ensure!(!(dash(&a.out) && a.json.as_deref().is_some_and(dash)), "invalid parameters `out` and `json`: only one of them can be standard output (-)");
-    let piped = dash(&a.out) || a.json.as_deref().is_some_and(dash);
+    let stdout_users = [dash(&a.out), a.measurements.as_deref().is_some_and(dash), a.format != Format::Md];
+    anyhow::ensure!(
+        stdout_users.iter().filter(|u| **u).count() <= 1,
+        "invalid parameters `out`, `measurements` and `format`: only one of them can use standard output (`-`, or a --format other than md)"
+    );
+    let piped = stdout_users.iter().any(|u| *u);
     let say = |s: &str| if piped { eprint!("{s}") } else { print!("{s}") };
     let bar = progress(cell_count(&scene, &grid) as u64, "calibration cells");
     let cal = calibrate(&scene, &grid, &target, &|| bar.inc(1));
@@ -189,9 +220,14 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
     say(&format!("Calibration of {} for {target} (each object alone, centred, moving across the view; error over its screen region):\n", a.scene.display()));
     say(&format!("Energy model: {}\n", loaded.as_deref().unwrap_or("operation counts only (--energy-model ops)")));
     say(&tables(&cal));
-    if let Some(j) = &a.json {
-        let v = serde_json::json!({"scene": a.scene.display().to_string(), "calibration": cal});
-        testbench::files::write_atomic(j, serde_json::to_string_pretty(&v)?.as_bytes())?;
+    let document = || -> Result<String> { Ok(serde_json::to_string_pretty(&serde_json::json!({"scene": a.scene.display().to_string(), "calibration": cal}))?) };
+    match a.format {
+        Format::Json => println!("{}", document()?),
+        Format::Csv => print!("{}", cells_csv(&cal)),
+        Format::Md => {}
+    }
+    if let Some(j) = &a.measurements {
+        testbench::files::write_atomic(j, document()?.as_bytes())?;
         say(&format!("\nwrote {}\n", j.display()));
     }
     if let Some(p) = &a.plot {

@@ -23,8 +23,8 @@ pub enum HvpCmd {
         /// Retinal velocity, degrees per second.
         #[arg(long)]
         velocity: f64,
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        format: super::table::FormatArg,
     },
     /// The modes the rules pick for an object.
     Decide(Decide),
@@ -52,8 +52,8 @@ pub struct Decide {
     pub ppd: Option<f64>,
     #[arg(long, value_parser = parse_force, value_name = "RULE=MODE", help = force_help())]
     pub force: Vec<(String, Force)>,
-    #[arg(long)]
-    pub json: bool,
+    #[command(flatten)]
+    pub format: super::table::FormatArg,
 }
 
 /// The help of `--force`, naming the rules and the modes from their types.
@@ -72,13 +72,18 @@ fn parse_force(s: &str) -> Result<(String, Force), String> {
 pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
     match cmd {
         HvpCmd::Calibrate(c) => return super::calibrate::run(c),
-        HvpCmd::Csf { rho, velocity, json } => {
+        HvpCmd::Csf { rho, velocity, format } => {
             anyhow::ensure!(rho.is_finite() && *rho >= 0.0, "invalid parameter `rho`: {rho} must be a non-negative frequency");
             anyhow::ensure!(velocity.is_finite(), "invalid parameter `velocity`: {velocity} is not a number");
             let p = CsfParams::default();
             let s = csf(*rho, *velocity, &p);
-            if *json {
-                println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": velocity.abs().max(p.drift), "csf": s}));
+            let retinal = velocity.abs().max(p.drift);
+            if format.get() == Format::Json {
+                println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": retinal, "csf": s}));
+            } else if format.get() == Format::Csv {
+                let mut t = Table::new(&["rho_cpd", "velocity_deg_s", "retinal_velocity_deg_s", "csf"]);
+                t.push(vec![rho.to_string(), velocity.to_string(), retinal.to_string(), s.to_string()]);
+                print!("{}", t.csv());
             } else {
                 println!("CSF({} cpd, {} deg/s) = {}", given(*rho), given(*velocity), num(s, 4));
             }
@@ -98,8 +103,20 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             }
             let dec = rules.decide(&obs, &f);
             let sens = d.rho.map(|r| csf(r, obs.velocity_deg_s, &rules.csf));
-            if d.json {
+            if d.format.get() == Format::Json {
                 println!("{}", json!({"observation": obs, "csf": sens, "decision": dec}));
+            } else if d.format.get() == Format::Csv {
+                let v = serde_json::to_value(&dec)?;
+                let mut cols = vec!["speed_px".to_string(), "distance".into(), "velocity_deg_s".into(), "rho_cpd".into(), "csf".into()];
+                let mut row = vec![obs.speed_px.to_string(), obs.distance.to_string(), obs.velocity_deg_s.to_string(), obs.rho_cpd.map(|r| r.to_string()).unwrap_or_default(), sens.map(|s| s.to_string()).unwrap_or_default()];
+                for (k, x) in v.as_object().into_iter().flatten().filter(|(_, x)| !x.is_object() && !x.is_array()) {
+                    cols.push(k.clone());
+                    row.push(x.as_str().map(str::to_string).unwrap_or_else(|| x.to_string()));
+                }
+                let c: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
+                let mut t = Table::new(&c);
+                t.push(row);
+                print!("{}", t.csv());
             } else {
                 println!("{} px/frame at {} fps = {} deg/s (at {:.2} px/deg), distance {}", num(d.speed, 2), given(d.fps), num(obs.velocity_deg_s, 2), ppd, given(d.distance));
                 if let Some(s) = sens {

@@ -8,13 +8,23 @@ use serde_json::json;
 
 use super::CordicArgs;
 
-pub fn cordic(args: &CordicArgs, as_json: bool) -> Result<ExitCode> {
+pub fn cordic(args: &CordicArgs, format: super::table::Format) -> Result<ExitCode> {
     let core = args.core()?;
     let c = core.config();
     let rom = core.rom();
     let packed = rom.packed();
     let modes: Vec<u32> = (c.rom_iterations..=c.iterations).collect();
-    if as_json {
+    if format == super::table::Format::Csv {
+        // The one table: each runtime mode's bounds and operation counts.
+        let mut t = super::table::Table::new(&["config_hash", "iters", "configured_mode", "bound_ulps", "radians_bound_ulps", "iterations_computed", "additions", "carry_propagate_adders", "carry_save_rows", "shifts"]);
+        for &m in &modes {
+            let (b, o) = (core.bound(m), core.op_counts(m));
+            t.push(vec![c.hash(), m.to_string(), c.modes.contains(&m).to_string(), b.ulps.to_string(), b.radians_ulps.to_string(), o.iterations_computed.to_string(), o.additions.to_string(), o.carry_propagate_adders.to_string(), o.carry_save_rows.to_string(), o.shifts.to_string()]);
+        }
+        print!("{}", t.csv());
+        return Ok(ExitCode::SUCCESS);
+    }
+    if format == super::table::Format::Json {
         let v = json!({
             "config": c,
             "config_hash": c.hash(),

@@ -13,7 +13,7 @@ mod info;
 pub mod interp;
 mod plot;
 pub use plot::{SHEET_LABEL_PX, SHEET_SCALE_PX};
-mod calibrate;
+pub mod calibrate;
 mod hvp;
 mod render;
 mod report_accuracy;
@@ -163,9 +163,8 @@ pub enum CordicCmd {
     Info {
         #[command(flatten)]
         cfg: CordicArgs,
-        /// Print JSON instead of text.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        format: table::FormatArg,
     },
     /// Measured error against the f64 reference per runtime mode, beside the bound (every
     /// input when there are at most 2^24 angle pairs, else hard cases + seeded samples).
@@ -180,9 +179,8 @@ pub enum CordicCmd {
         /// Every iters in R..=N, not only the configured modes.
         #[arg(long)]
         all_iters: bool,
-        /// Print JSON instead of a Markdown table.
-        #[arg(long)]
-        json: bool,
+        #[command(flatten)]
+        format: table::FormatArg,
     },
 }
 
@@ -531,8 +529,8 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Report { what: ReportWhat::UnitEnergy(r) } => report_unit_energy::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
         Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
-        Command::Cordic { what: CordicCmd::Info { cfg, json } } => info::cordic(&cfg, json),
-        Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, json } } => error::cordic(&cfg, samples, seed, all_iters, json),
+        Command::Cordic { what: CordicCmd::Info { cfg, format } } => info::cordic(&cfg, format.get()),
+        Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, format } } => error::cordic(&cfg, samples, seed, all_iters, format.get()),
         Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
         Command::Generate { what: GenerateWhat::Cordic2dCascade(g) } => generate::cascade(&g),
         Command::Vectors { what: VectorsWhat::Cordic2dCascade(v) } => vectors::cascade(&v),

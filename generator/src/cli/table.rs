@@ -1,6 +1,6 @@
 //! Report output shared by the `agr report` commands: Markdown (default), CSV, or JSON.
 
-use clap::ValueEnum;
+use clap::{Args, ValueEnum};
 
 /// Output format of a report.
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -8,6 +8,29 @@ pub enum Format {
     Md,
     Csv,
     Json,
+}
+
+/// `--format` of the commands that print one result rather than a report (`cordic info`,
+/// `cordic error`, `hvp csf`, `hvp decide`, `hvp calibrate`): the same three formats on
+/// standard output as every report.
+#[derive(Args, Clone, Copy, Debug)]
+pub struct FormatArg {
+    /// Standard output as md (text to read), csv (one table) or json.
+    #[arg(long, value_enum, default_value = "md")]
+    format: Format,
+    /// The same as `--format json` (the flag before `--format`).
+    #[arg(long, hide = true, conflicts_with = "format")]
+    json: bool,
+}
+
+impl FormatArg {
+    pub fn get(&self) -> Format {
+        if self.json {
+            Format::Json
+        } else {
+            self.format
+        }
+    }
 }
 
 /// A table: headers and rows of already formatted cells. Its CSV form holds plain numbers

@@ -9,12 +9,16 @@ use testbench::vectors::cordic as vec_cordic;
 
 use super::CordicArgs;
 
+/// Random vectors after the hard cases when `--count` is not given, for `agr vectors` and
+/// `agr verify` alike.
+pub const DEFAULT_COUNT: u64 = 100_000;
+
 #[derive(Args, Debug)]
 pub struct VectorsCordic {
     #[command(flatten)]
     pub cfg: CordicArgs,
     /// Random vectors after the hard cases.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = DEFAULT_COUNT)]
     pub count: u64,
     /// Seed of the random vectors.
     #[arg(long, default_value_t = 1)]
@@ -36,7 +40,7 @@ pub struct VectorsCascade {
     #[command(flatten)]
     pub cfg: super::CascadeArgs,
     /// Random vectors after the hard cases.
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = DEFAULT_COUNT)]
     pub count: u64,
     /// Seed of the random vectors.
     #[arg(long, default_value_t = 1)]

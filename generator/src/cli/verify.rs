@@ -180,7 +180,7 @@ pub struct VerifyCordic {
     #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::axis_rtl::Interface,
     /// Random vectors after the hard cases.
-    #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,
     /// Every input instead of random ones.
     #[arg(long, help_heading = "Vectors")]
@@ -201,7 +201,7 @@ pub struct VerifyCascade {
     #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::axis_rtl::Interface,
     /// Random vectors after the hard cases.
-    #[arg(long, help_heading = "Vectors", default_value_t = 100_000)]
+    #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,
     /// Every input instead of random ones.
     #[arg(long, help_heading = "Vectors")]

@@ -320,8 +320,10 @@ impl Rules {
         if self.cordic_iters.is_empty() || self.cordic_iters.windows(2).any(|w| !(w[1].0 > w[0].0)) {
             return Err(ConfigError::new("cordic_iters", "give (blur, iters) steps with increasing blur"));
         }
-        if !(self.bilinear_below_csf >= 0.0) || !(self.fast_phong_speed >= 0.0) {
-            return Err(ConfigError::new("bilinear_below_csf", "thresholds must be non-negative"));
+        for (name, v) in [("bilinear_below_csf", self.bilinear_below_csf), ("fast_phong_speed", self.fast_phong_speed)] {
+            if !(v >= 0.0 && v.is_finite()) {
+                return Err(ConfigError::new(name, format!("{v} must be a non-negative, finite threshold")));
+            }
         }
         for (k, m) in self.maps.iter().enumerate() {
             m.validate(k)?;
