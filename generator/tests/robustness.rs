@@ -50,7 +50,7 @@ fn rules_scene() -> (std::path::PathBuf, golden::scene::Scene) {
 /// The rules `agr hvp calibrate` would write for the scene: the defaults and one map.
 fn valid_rules(scene: &golden::scene::Scene) -> String {
     let mut r = golden::hvp::Rules::default();
-    r.maps.push(golden::hvp::ControlMap { objects: vec![scene.objects[0].name.clone()], distances: vec![5.0, 20.0], speeds: vec![0.0, 10.0], modes: vec![vec!["phong".parse().unwrap(); 2]; 2] });
+    r.maps.push(golden::hvp::ControlMap { objects: vec![scene.objects[0].name.clone()], distances: vec![5.0, 20.0], speeds: vec![0.0, 10.0], modes: vec![vec!["phong".parse().unwrap(); 2]; 2], energy_pct: vec![vec![100.0, 60.0]; 2] });
     toml::to_string(&r).unwrap()
 }
 

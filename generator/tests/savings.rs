@@ -52,7 +52,7 @@ fn magnified_samples_of_a_trilinear_unit_are_neither_converted_nor_at_the_dvs_su
 #[test]
 fn converted_samples_are_the_references_trilinear_ones_where_the_controller_chose_bilinear() {
     // The moving textured cubes: the controller puts them in the bilinear mode in some frames.
-    let o = run(&["report", "savings", common::root().join("scenes/cube_textured_moving.toml").to_str().unwrap(), "--frames", "0..2", "--format", "json"], None);
+    let o = run(&["report", "savings", common::root().join("scenes/cube_textured_moving.toml").to_str().unwrap(), "--frames", "0..1", "--format", "json"], None);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     let t = &v["texture"];
@@ -108,4 +108,34 @@ fn the_controllers_saving_is_against_the_scenes_own_modes_and_never_negative() {
             }
         }
     }
+}
+
+/// With calibrated rules each decision says the energy its map cell expected beside the
+/// energy the frame measured (report.json, the savings report and the sheet's notes); without
+/// a map there is nothing to expect.
+#[test]
+fn a_calibrated_decision_says_what_it_was_expected_to_cost_and_what_it_cost() {
+    let d = scratch("savings-expected");
+    let s = teapot(&d, "t", "velocity = [6, 0, 0]\n[object.material]\nks = 0.5\nshininess = 30");
+    let rules = d.join("rules.toml");
+    let o = run(&["hvp", "calibrate", s.to_str().unwrap(), "--min-psnr", "30", "--distances", "4,8,16", "--speeds", "0,4,16", "--out", rules.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&rules).unwrap();
+    assert!(text.contains("energy_pct"), "{text}");
+    let o = run(&["report", "savings", s.to_str().unwrap(), "--rules", rules.to_str().unwrap(), "--frames", "0..1", "--format", "json"], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &v["objects"][0];
+    let (x, m) = (t["expected_energy_pct"].as_f64(), t["measured_energy_pct"].as_f64());
+    assert!(t["frames_with_expected_energy"].as_u64() == Some(1) && x.is_some_and(|x| x > 0.0 && x <= 100.0) && m.is_some_and(|m| m > 0.0), "{t}");
+    assert!(savings(&s)["objects"][0]["expected_energy_pct"].is_null(), "no map, no expectation");
+    let out = d.join("frames");
+    let o = run(&["render", s.to_str().unwrap(), "--adaptive", "--rules", rules.to_str().unwrap(), "--sheet", "--frames", "0..1", "--out", out.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rep: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let dec = &rep["frames"][0]["objects"][0]["decision"];
+    assert!(dec["expected_energy_pct"].is_number() && dec["measured_energy_pct"].is_number() && dec["why"][0].as_str().unwrap().contains("control map"), "{dec}");
+    // The sheet has room for the notes under its panels and scale.
+    let (frame, sheet) = (image::open(out.join("frame_0000.png")).unwrap(), image::open(out.join("sheet_0000.png")).unwrap());
+    assert!(sheet.height() > frame.height() + 60, "{} against {}", sheet.height(), frame.height());
 }

@@ -160,3 +160,30 @@ fn a_decision_names_the_rule_and_threshold_that_fired() {
     let f = scene("[[object]]\nname = \"t\"\nshape = \"sphere\"\n[object.adaptive]\ngouraud = \"on\"\n");
     assert!(render_adaptive(&f, 0).decisions[0].why.contains(&"gouraud: forced on".to_string()));
 }
+
+/// A camera that travels is the world travelling the other way: a still teapot seen from a
+/// camera moving at v (directional light, so the lighting does not depend on where the
+/// camera is) is observed at the speed, and drawn with the motion blur, of the teapot moving
+/// at -v before a still camera.
+#[test]
+fn a_moving_camera_moves_every_object_on_screen_as_the_opposite_motion_would() {
+    let cam_scene = |v: &str, o: &str| with_camera_table(v, o);
+    fn with_camera_table(cam_v: &str, obj_v: &str) -> Scene {
+        let cam = CAM.replacen("viewport = [160, 120]\n", &format!("viewport = [160, 120]\nvelocity = {cam_v}\n"), 1);
+        let text = format!("{cam}\n[animation]\nframes = 2\nfps = 30\nsubframes = 4\n\n[[object]]\nname = \"t\"\nmesh = \"../data/teapot.obj\"\nvelocity = {obj_v}\n[object.material]\nks = 0.5\nshininess = 30\n");
+        Scene::parse(&text, &root().join("scenes/test.toml")).unwrap_or_else(|e| panic!("{e}"))
+    }
+    let (moving_camera, moving_object) = (cam_scene("[12, 0, 0]", "[0, 0, 0]"), cam_scene("[0, 0, 0]", "[-12, 0, 0]"));
+    let (a, b) = (golden::adaptive::observe(&moving_camera, &moving_camera.objects[0], 1), golden::adaptive::observe(&moving_object, &moving_object.objects[0], 1));
+    assert!(a.speed_px > 5.0, "{a:?}");
+    assert!((a.speed_px - b.speed_px).abs() < 1e-6 && (a.distance - b.distance).abs() < 1e-9, "{a:?} against {b:?}");
+    let (fa, fb) = (render_frame(&moving_camera, 1, &RenderOptions::default()), render_frame(&moving_object, 1, &RenderOptions::default()));
+    assert_eq!((fa.subframes, fb.subframes), (4, 4), "a still object before a moving camera is blurred too");
+    assert!(fa.frame.psnr(&fb.frame) > 50.0, "PSNR {}", fa.frame.psnr(&fb.frame));
+    let still = cam_scene("[0, 0, 0]", "[0, 0, 0]");
+    assert_eq!(golden::adaptive::observe(&still, &still.objects[0], 1).speed_px, 0.0);
+    // A camera velocity that is not a number is refused, naming the key.
+    let bad = CAM.replacen("viewport = [160, 120]\n", "viewport = [160, 120]\nvelocity = [1e300, 0, 0]\n", 1);
+    let e = Scene::parse(&format!("{bad}\n[[object]]\nname = \"t\"\nshape = \"cube\"\n"), &root().join("scenes/test.toml")).unwrap_err();
+    assert_eq!(e.key, "camera.velocity", "{e}");
+}

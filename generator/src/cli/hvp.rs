@@ -236,6 +236,11 @@ struct ObjectTotals {
     trilinear: u64,
     reference_bilinear: u64,
     reference_trilinear: u64,
+    /// Over the frames whose decision a calibrated map gave an expected energy: the sums of
+    /// that expected figure and of the measured one (% of full quality), and the frame count.
+    expected_pct: f64,
+    measured_pct: f64,
+    expected_frames: u32,
 }
 
 impl ObjectTotals {
@@ -244,6 +249,11 @@ impl ObjectTotals {
         use golden::texture::Filter;
         let (af, rf) = (&ao.counters.filter, &ro.counters.filter);
         self.distance += d.observation.distance;
+        if let (Some(x), Some(m)) = (d.expected_energy_pct, d.measured_energy_pct) {
+            self.expected_pct += x;
+            self.measured_pct += m;
+            self.expected_frames += 1;
+        }
         self.pixels += ao.counters.pixels_shaded;
         self.triangles += ao.counters.triangles - ao.counters.culled;
         self.energy += ea.total;
@@ -263,6 +273,12 @@ impl ObjectTotals {
         self.trilinear += af.trilinear_samples;
         self.reference_bilinear += rf.bilinear_samples;
         self.reference_trilinear += rf.trilinear_samples;
+    }
+
+    /// The mean expected and measured energy (% of full quality) over the frames a map gave
+    /// an expectation for.
+    fn expected_and_measured(&self) -> Option<(f64, f64)> {
+        (self.expected_frames > 0).then(|| (self.expected_pct / self.expected_frames as f64, self.measured_pct / self.expected_frames as f64))
     }
 
     fn pixels_per_triangle(&self) -> f64 {
@@ -338,6 +354,7 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                 "saved_pct": pct(e.energy, e.energy_authored), "own_modes_saved_pct": pct(e.energy_authored, e.energy_reference), "saved_against_reference_pct": pct(e.energy, e.energy_reference),
                 "converted_samples": e.converted, "bilinear_dvs_samples": e.bilinear_dvs, "bilinear_full_supply_samples": e.bilinear_full, "trilinear_samples": e.trilinear,
                 "reference_bilinear_samples": e.reference_bilinear, "reference_trilinear_samples": e.reference_trilinear,
+                "expected_energy_pct": e.expected_and_measured().map(|x| x.0), "measured_energy_pct": e.expected_and_measured().map(|x| x.1), "frames_with_expected_energy": e.expected_frames,
             })).collect();
             println!("{}", serde_json::to_string_pretty(&json!({
                 "scene": a.scene.display().to_string(), "frames": [f0, f1], "objects": objs,
@@ -358,7 +375,16 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
             if textured {
                 csv_head.extend(["converted_samples", "bilinear_dvs_samples", "bilinear_full_supply_samples", "trilinear_samples", "reference_bilinear_samples", "reference_trilinear_samples"]);
             }
-            let mut t1 = Table::with_csv(&["object", "mean distance", "pixels / triangle", "energy saved by the controller", "own modes against full quality"], &csv_head);
+            // Expected against measured energy only where a calibrated map gave an expectation.
+            let expecting = acc.iter().any(|e| e.expected_frames > 0);
+            if expecting {
+                csv_head.extend(["expected_energy_pct", "measured_energy_pct"]);
+            }
+            let mut md_head = vec!["object", "mean distance", "pixels / triangle", "energy saved by the controller", "own modes against full quality"];
+            if expecting {
+                md_head.push("energy expected / measured (% of full quality, calibrated frames)");
+            }
+            let mut t1 = Table::with_csv(&md_head, &csv_head);
             for (o, e) in scene.objects.iter().zip(&acc) {
                 let (d, ppt, saved) = (format!("{:.1}", e.distance / frames), format!("{:.1}", e.pixels_per_triangle()), format!("{:.1}", pct(e.energy, e.energy_authored)));
                 let own = format!("{:.1}", pct(e.energy_authored, e.energy_reference));
@@ -366,7 +392,13 @@ pub fn savings(a: &ReportSavings) -> Result<ExitCode> {
                 if textured {
                     csv_row.extend([e.converted, e.bilinear_dvs, e.bilinear_full, e.trilinear, e.reference_bilinear, e.reference_trilinear].map(|n| n.to_string()));
                 }
-                t1.push2(vec![o.name.clone(), d, ppt, format!("{saved}%"), format!("{own}% saved")], csv_row);
+                let mut md_row = vec![o.name.clone(), d, ppt, format!("{saved}%"), format!("{own}% saved")];
+                if expecting {
+                    let em = e.expected_and_measured();
+                    csv_row.extend([em.map(|x| x.0.to_string()).unwrap_or_default(), em.map(|x| x.1.to_string()).unwrap_or_default()]);
+                    md_row.push(em.map(|(x, m)| format!("{x:.1}% / {m:.1}% ({} frames)", e.expected_frames)).unwrap_or_else(|| "-".into()));
+                }
+                t1.push2(md_row, csv_row);
             }
             let mut t4 = Table::new(&["run", "converted", "bilinear samples (in DVS mode)", "trilinear samples", "power (Table 4 model, mW)", "saving"]);
             t4.push(vec!["reference".into(), "0".into(), format!("{ref_bi} (0)"), ref_tri.to_string(), format!("{p_ref:.2}"), "0%".into()]);

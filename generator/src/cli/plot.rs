@@ -366,10 +366,23 @@ pub const SHEET_SCALE_PX: u32 = 22;
 /// the difference panel, the colour scale of the amplified difference: black where the frames
 /// agree, white from 255 / `gain` levels of difference up (per channel, 8-bit).
 pub fn labelled_sheet(sheet: &golden::render::Frame, labels: [&str; 3], gain: f64) -> Result<golden::render::Frame> {
+    labelled_sheet_with_notes(sheet, labels, gain, &[])
+}
+
+/// Height of one line of a sheet's notes, pixels.
+const SHEET_NOTE_PX: u32 = 12;
+
+/// [`labelled_sheet`] with notes under the scale, the sheet's whole width each, wrapped (the
+/// adaptive sheet's: each object's decision and why).
+pub fn labelled_sheet_with_notes(sheet: &golden::render::Frame, labels: [&str; 3], gain: f64, notes: &[String]) -> Result<golden::render::Frame> {
     register_font().map_err(|e| anyhow::anyhow!("{e}"))?;
     let (w, h) = (sheet.width, sheet.height);
     let panel = w / 3;
-    let total = h + SHEET_LABEL_PX + SHEET_SCALE_PX;
+    // About 5.5 px per character at 10 px.
+    let note_fit = (w as usize).saturating_sub(6) / 6;
+    let note_lines: Vec<String> = notes.iter().flat_map(|n| wrap(n, note_fit, usize::MAX)).collect();
+    let notes_px = if note_lines.is_empty() { 0 } else { 4 + note_lines.len() as u32 * SHEET_NOTE_PX };
+    let total = h + SHEET_LABEL_PX + SHEET_SCALE_PX + notes_px;
     let mut buf = vec![255u8; (w * total * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, total)).into_drawing_area();
@@ -396,6 +409,11 @@ pub fn labelled_sheet(sheet: &golden::render::Frame, labels: [&str; 3], gain: f6
         let top = format!("{} levels (x{})", super::table::num(255.0 / gain, 1), super::table::given(gain));
         let right = TextStyle::from(small).pos(Pos::new(HPos::Right, VPos::Top));
         root.draw(&Text::new(top, (x1, y0 + 7), right)).map_err(err)?;
+        let note_font = ("sans-serif", 10).into_font().color(&BLACK);
+        let n0 = (SHEET_LABEL_PX + h + SHEET_SCALE_PX) as i32 + 2;
+        for (n, line) in note_lines.iter().enumerate() {
+            root.draw(&Text::new(line.clone(), (3, n0 + n as i32 * SHEET_NOTE_PX as i32), note_font.clone())).map_err(err)?;
+        }
         root.present().map_err(err)?;
     }
     let mut rgb = Vec::with_capacity((w * total) as usize);

@@ -96,7 +96,7 @@ pub(crate) fn check_memory(scene: &Scene, path: &std::path::Path, sheet: bool, a
         },
     };
     let spread = if adaptive && scene.rules.spread_lights && scene.lights.len() >= 2 { scene.lights.len() as u32 } else { 0 };
-    let m = golden::render::memory::RenderMemory { moving: scene.objects.iter().any(|o| o.moving()), spread_lights: spread, sheet };
+    let m = golden::render::memory::RenderMemory { moving: scene.objects.iter().any(|o| scene.in_motion(o)), spread_lights: spread, sheet };
     let (w, h) = (scene.camera.width, scene.camera.height);
     let need = m.bytes(w, h);
     let gb = |b: u64| b as f64 / (1u64 << 30) as f64;
@@ -134,6 +134,28 @@ fn modes_label(objects: &[golden::renderer::ObjectReport]) -> String {
         }
     }
     if seen.is_empty() { "no objects".into() } else { seen.join(" / ") }
+}
+
+/// One object's decision as the adaptive sheet notes it: the modes it ran in, why (each
+/// rule's observation and threshold), what was withheld, and the energy expected against the
+/// energy measured.
+fn decision_note(d: &golden::adaptive::ObjectDecision) -> String {
+    let name = |v: serde_json::Value| v.as_str().map(str::to_string).unwrap_or_default();
+    let mut modes = vec![name(json!(d.shading))];
+    if let Some(i) = d.cordic_iters {
+        modes.push(format!("CORDIC {i} it."));
+    }
+    if let Some(f) = d.filter {
+        modes.push(name(json!(f)));
+    }
+    let mut parts = vec![format!("{}: {}", d.name, modes.join(" ")), d.why.join("; ")];
+    parts.extend(d.withheld.iter().map(|w| format!("withheld {w}")));
+    match (d.expected_energy_pct, d.measured_energy_pct) {
+        (Some(x), Some(m)) => parts.push(format!("energy expected {x:.1}%, measured {m:.1}% of full quality")),
+        (None, Some(m)) => parts.push(format!("energy {m:.1}% of full quality")),
+        _ => {}
+    }
+    parts.join(" | ")
 }
 
 fn psnr_label(psnr: f64) -> String {
@@ -216,7 +238,8 @@ pub fn run(a: &Render) -> Result<ExitCode> {
             let saved = zero(saved);
             if a.sheet {
                 let approx = format!("adaptive: {}, {}, {saved:.1}% energy saved by the controller", modes_label(&r.adaptive.objects), psnr_label(r.psnr_db));
-                let s = super::plot::labelled_sheet(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain)?;
+                let notes: Vec<String> = r.decisions.iter().map(decision_note).collect();
+                let s = super::plot::labelled_sheet_with_notes(&sheet(&r.reference.frame, &r.adaptive.frame, a.gain), ["reference (full quality)", &approx, &diff_label(a.gain)], a.gain, &notes)?;
                 png(&s, &a.out.join(format!("sheet_{i:04}.png")))?;
             }
             let objects: Vec<serde_json::Value> = r

@@ -214,6 +214,10 @@ pub struct ControlMap {
     pub speeds: Vec<f64>,
     /// One row per distance, one mode per speed.
     pub modes: Vec<Vec<Mode>>,
+    /// The energy calibration measured for each cell's mode at the cell's point, % of full
+    /// quality (what the controller expects a decision to cost); empty in a hand-written map.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub energy_pct: Vec<Vec<f64>>,
 }
 
 impl ControlMap {
@@ -227,6 +231,11 @@ impl ControlMap {
         }
         if self.modes.len() != self.distances.len() || self.modes.iter().any(|r| r.len() != self.speeds.len()) {
             return Err(ConfigError::new("map", format!("map {k}: `modes` needs {} rows (one per distance) of {} modes (one per speed)", self.distances.len(), self.speeds.len())));
+        }
+        if !self.energy_pct.is_empty()
+            && (self.energy_pct.len() != self.distances.len() || self.energy_pct.iter().any(|r| r.len() != self.speeds.len() || r.iter().any(|e| !(e.is_finite() && *e >= 0.0))))
+        {
+            return Err(ConfigError::new("map", format!("map {k}: `energy_pct` needs {} rows of {} non-negative percentages, as `modes`", self.distances.len(), self.speeds.len())));
         }
         Ok(())
     }
@@ -349,6 +358,15 @@ impl Rules {
             None => Decision { gouraud: false, fast_phong: false, cordic_iters: full_iters, bilinear: false },
         };
         self.force(auto, f)
+    }
+
+    /// The energy, % of full quality, that the control map naming `name` expects of its
+    /// decision at `o` (calibration's measurement for the cell's mode); None without a map,
+    /// outside it, or for a map with no energies.
+    pub fn expected_energy_pct(&self, name: &str, o: &Observation) -> Option<f64> {
+        let m = self.map_for(name)?;
+        let (r, c) = m.cell(o.distance, o.speed_px)?;
+        m.energy_pct.get(r)?.get(c).copied()
     }
 
     /// A decision with the per-object forcing applied.
@@ -621,6 +639,7 @@ mod tests {
             distances: vec![5.0, 20.0],
             speeds: vec![0.0, 10.0],
             modes: vec![vec!["phong@10".parse().unwrap(), "fast-phong@8".parse().unwrap()], vec!["phong@8+bilinear".parse().unwrap(), "gouraud+bilinear".parse().unwrap()]],
+            energy_pct: Vec::new(),
         };
         let r = Rules { maps: vec![m.clone()], ..Rules::default() };
         r.validate().unwrap();

@@ -18,7 +18,6 @@ use glam::DVec3;
 use serde::Serialize;
 
 use crate::hvp::{degrees_per_second, texture_cycles_per_degree, Decision, Energy, Observation, Work};
-use crate::render::look_at;
 use crate::renderer::{render_frame, ObjectReport, RenderOptions, RenderedFrame};
 use crate::scene::{NormalMode, Object, Scene, ShadingMode};
 use crate::texture::Filter;
@@ -38,6 +37,12 @@ pub struct ObjectDecision {
     /// Why the rules decided as they did: each rule, what it observed and its threshold
     /// ([`crate::hvp::Rules::explain`]).
     pub why: Vec<String>,
+    /// The energy the control map expected of this decision, % of full quality (its cell's
+    /// calibrated figure; None without one, or when forcing or a withheld change made the
+    /// decision another than the map's).
+    pub expected_energy_pct: Option<f64>,
+    /// The energy the frame then measured for the object, % of its full-quality reference.
+    pub measured_energy_pct: Option<f64>,
 }
 
 fn centre(o: &Object) -> DVec3 {
@@ -47,9 +52,9 @@ fn centre(o: &Object) -> DVec3 {
 
 /// The camera's view matrix and its projection of a camera-space point to pixel coordinates
 /// (x right, y down; None behind the camera).
-fn projection(scene: &Scene) -> (glam::DMat4, impl Fn(DVec3) -> Option<(f64, f64)>) {
+fn projection(scene: &Scene, t: f64) -> (glam::DMat4, impl Fn(DVec3) -> Option<(f64, f64)>) {
     let cam = &scene.camera;
-    let view = look_at(cam.position, cam.look_at, cam.up);
+    let view = cam.view(t);
     let (w, h) = (cam.width as f64, cam.height as f64);
     let tan = (cam.fov_deg.to_radians() / 2.0).tan();
     (view, move |p: DVec3| (p.z < -1e-6).then(|| ((p.x / (-p.z * tan * w / h) + 1.0) * 0.5 * w, (1.0 - p.y / (-p.z * tan)) * 0.5 * h)))
@@ -59,11 +64,12 @@ fn projection(scene: &Scene) -> (glam::DMat4, impl Fn(DVec3) -> Option<(f64, f64
 const SPEED_SAMPLES: usize = 512;
 
 /// The object's screen speed in pixels per frame: the mean distance its surface points (its
-/// vertices, at most [`SPEED_SAMPLES`] of them) move on screen from `t` to `t + dt`, so that a
-/// spinning object moves as fast as its surface does, not as its centre; points behind the
-/// camera at either time are left out.
-fn surface_speed(o: &Object, view: &glam::DMat4, project: &impl Fn(DVec3) -> Option<(f64, f64)>, t: f64, dt: f64) -> f64 {
-    let (a, b) = (*view * o.model(t), *view * o.model(t + dt));
+/// vertices, at most [`SPEED_SAMPLES`] of them) move on screen from `t` to `t + dt` (the
+/// camera's views `view_t` and `view_dt` at those times), so that a spinning object moves as
+/// fast as its surface does, not as its centre, and a still object moves as the camera does;
+/// points behind the camera at either time are left out.
+fn surface_speed(o: &Object, view_t: &glam::DMat4, view_dt: &glam::DMat4, project: &impl Fn(DVec3) -> Option<(f64, f64)>, t: f64, dt: f64) -> f64 {
+    let (a, b) = (*view_t * o.model(t), *view_dt * o.model(t + dt));
     let p = &o.mesh.positions;
     let step = p.len().div_ceil(SPEED_SAMPLES).max(1);
     let (mut sum, mut n) = (0.0, 0usize);
@@ -79,12 +85,12 @@ fn surface_speed(o: &Object, view: &glam::DMat4, project: &impl Fn(DVec3) -> Opt
 /// What the viewer can see of an object in frame `index`.
 pub fn observe(scene: &Scene, o: &Object, index: u32) -> Observation {
     let cam = &scene.camera;
-    let (view, project) = projection(scene);
     let fps = scene.animation.fps;
     let t = index as f64 / fps;
+    let (view, project) = projection(scene, t);
     let c = centre(o);
     let now = (view * o.model(t)).transform_point3(c);
-    let speed_px = surface_speed(o, &view, &project, t, 1.0 / fps);
+    let speed_px = surface_speed(o, &view, &cam.view(t + 1.0 / fps), &project, t, 1.0 / fps);
     let ppd = scene.viewing.pixels_per_degree(cam.width);
     let rho_cpd = o.material.texture.as_ref().and_then(|(tex, _)| {
         let uvs = o.mesh.uvs.as_ref()?;
@@ -161,8 +167,11 @@ pub fn adapt(scene: &Scene, index: u32) -> (Scene, Vec<ObjectDecision>) {
                 o.material.shininess
             ));
         }
+        let expected = (withheld.is_empty() && o.overrides == crate::hvp::Overrides::default()).then(|| scene.rules.expected_energy_pct(&o.name, &obs)).flatten();
         apply(o, &d);
-        decisions.push(decision_of(o, obs, d, withheld, why));
+        let mut decision = decision_of(o, obs, d, withheld, why);
+        decision.expected_energy_pct = expected;
+        decisions.push(decision);
     }
     (out, decisions)
 }
@@ -177,6 +186,8 @@ fn decision_of(o: &Object, observation: Observation, decision: Decision, withhel
         filter: o.material.texture.as_ref().map(|t| t.1.filter),
         withheld,
         why,
+        expected_energy_pct: None,
+        measured_energy_pct: None,
     }
 }
 
@@ -293,11 +304,11 @@ pub struct ObjectQuality {
 /// box is off screen.
 pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::render::Rect> {
     let cam = &scene.camera;
-    let (view, project) = projection(scene);
+    let (_, project) = projection(scene, 0.0);
     let (w, h) = (cam.width as f64, cam.height as f64);
     let fps = scene.animation.fps;
     let t0 = index as f64 / fps;
-    let times: Vec<f64> = if o.moving() {
+    let times: Vec<f64> = if scene.in_motion(o) {
         let (n, dt) = (scene.animation.subframes, scene.animation.shutter / fps);
         (0..n).map(|s| t0 + dt * ((s as f64 + 0.5) / n as f64 - 0.5)).collect()
     } else {
@@ -306,7 +317,7 @@ pub fn screen_rect(scene: &Scene, o: &Object, index: u32) -> Option<crate::rende
     let (lo, hi) = o.mesh.bounds();
     let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
     for t in times {
-        let mv = view * o.model(t);
+        let mv = cam.view(t) * o.model(t);
         for k in 0..8 {
             let c = DVec3::new(if k & 1 == 0 { lo.x } else { hi.x }, if k & 2 == 0 { lo.y } else { hi.y }, if k & 4 == 0 { lo.z } else { hi.z });
             let Some((sx, sy)) = project(mv.transform_point3(c)) else {
@@ -446,7 +457,7 @@ fn adaptive_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> AdaptiveFr
 }
 
 /// Weigh an adaptive frame (of the `adapted` scene) against the reference frame of `scene`.
-fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut authored: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
+fn compare(scene: &Scene, index: u32, adapted: &Scene, mut decisions: Vec<ObjectDecision>, adaptive: RenderedFrame, mut authored: RenderedFrame, mut reference: RenderedFrame) -> AdaptiveFrame {
     reference.linear = Vec::new();
     authored.linear = Vec::new();
     let energy_authored = scene.objects.iter().zip(&authored.objects).map(|(o, r)| scene.energy.energy(&work(r, o))).collect();
@@ -459,7 +470,10 @@ fn compare(scene: &Scene, index: u32, adapted: &Scene, decisions: Vec<ObjectDeci
         .map(|((ao, ar), (ro, rr))| {
             (scene.energy.energy(&work(ar, ao)), scene.energy.energy(&reference_work(rr, ro)))
         })
-        .collect();
+        .collect::<Vec<(Energy, Energy)>>();
+    for (d, (a, r)) in decisions.iter_mut().zip(&energy) {
+        d.measured_energy_pct = (r.total > 0.0).then(|| 100.0 * a.total / r.total);
+    }
     let psnr_db = adaptive.frame.psnr(&reference.frame);
     let ssim = adaptive.frame.ssim(&reference.frame);
     let ppd = scene.viewing.pixels_per_degree(scene.camera.width);

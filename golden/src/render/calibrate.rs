@@ -164,7 +164,14 @@ pub struct GroupCalibration {
 impl GroupCalibration {
     /// The control map the controller loads.
     pub fn map(&self, grid: &Grid) -> ControlMap {
-        ControlMap { objects: self.objects.clone(), distances: grid.distances.clone(), speeds: grid.speeds.clone(), modes: self.cells.iter().map(|r| r.iter().map(|c| c.mode().mode).collect()).collect() }
+        let pct = |m: &Measured| if m.energy_reference > 0.0 { 100.0 * m.energy / m.energy_reference } else { 100.0 };
+        ControlMap {
+            objects: self.objects.clone(),
+            distances: grid.distances.clone(),
+            speeds: grid.speeds.clone(),
+            modes: self.cells.iter().map(|r| r.iter().map(|c| c.mode().mode).collect()).collect(),
+            energy_pct: self.cells.iter().map(|r| r.iter().map(|c| pct(c.mode())).collect()).collect(),
+        }
     }
 }
 
@@ -276,6 +283,8 @@ pub fn cell_scene(scene: &Scene, o: &Object, distance: f64, speed_px: f64) -> Sc
     let right = fwd.cross(cam.up).normalize();
     let mut one = scene.clone();
     one.rules.spread_lights = false;
+    // The cell's speed is the object's across a still camera.
+    one.camera.velocity = DVec3::ZERO;
     let mut obj = o.clone();
     obj.angular_velocity = DVec3::ZERO;
     obj.velocity = DVec3::ZERO;
@@ -415,5 +424,41 @@ mod tests {
         // The cube is Phong without a specular term or CORDIC normals: Phong or Gouraud only.
         let cube: Vec<String> = candidates(&s.rules, &s.objects[2]).iter().map(|m| m.0.to_string()).collect();
         assert_eq!(cube, ["phong", "gouraud"]);
+    }
+
+    /// What a calibration expects a cell's mode to cost is what the render then measures: the
+    /// object rendered adaptively at a cell's point, with the calibrated rules, costs the
+    /// percentage of full quality that calibration measured for the mode it runs in, and the
+    /// decision's expected figure (the map's) equals its measured one wherever the
+    /// observation falls in that same cell.
+    #[test]
+    fn a_cell_costs_in_the_render_what_calibration_measured_for_it() {
+        let s = Scene::parse(SCENE, Path::new("s.toml")).unwrap();
+        let grid = Grid { distances: vec![4.0, 8.0], speeds: vec![0.0, 6.0] };
+        let target = Target { min_psnr_db: Some(28.0), min_ssim: None, min_visible_psnr_db: None };
+        let cal = calibrate(&s, &grid, &target, &|| {});
+        let rules = cal.rules(&s.rules);
+        let pct = |m: &Measured| 100.0 * m.energy / m.energy_reference;
+        let (mut same_cell, mut cheaper) = (0, 0);
+        for (g, members) in groups(&s).iter().enumerate() {
+            let o = &s.objects[members[0]];
+            for (r, row) in cal.groups[g].cells.iter().enumerate() {
+                for (c, cell) in row.iter().enumerate() {
+                    let mut one = cell_scene(&s, o, cell.distance, cell.speed_px);
+                    one.rules = rules.clone();
+                    let f = crate::render::adaptive::render_adaptive(&one, 0);
+                    let d = &f.decisions[0];
+                    let measured = d.measured_energy_pct.expect("a measured energy");
+                    assert!(cell.candidates.iter().any(|m| (pct(m) - measured).abs() < 1e-9), "{}: {measured}% is none of the calibrated modes' {:?}", o.name, cell.candidates.iter().map(pct).collect::<Vec<_>>());
+                    if rules.map_for(&o.name).unwrap().cell(d.observation.distance, d.observation.speed_px) == Some((r, c)) {
+                        let expected = d.expected_energy_pct.expect("the map's figure");
+                        assert!((expected - measured).abs() < 1e-9 && (expected - pct(cell.mode())).abs() < 1e-9, "{}: expected {expected}%, measured {measured}%", o.name);
+                        same_cell += 1;
+                        cheaper += usize::from(measured < 100.0);
+                    }
+                }
+            }
+        }
+        assert!(same_cell >= 4 && cheaper >= 1, "{same_cell} cells observed in place, {cheaper} of them cheaper than full quality");
     }
 }

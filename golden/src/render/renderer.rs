@@ -36,7 +36,7 @@ use serde::Serialize;
 
 use crate::cordic::CordicInput;
 use crate::raster::{scan_triangle_rows, DdaCounters, ScreenVertex};
-use crate::render::{look_at, slerp, Frame};
+use crate::render::{slerp, Frame};
 use crate::scene::{GouraudSpecular, Light, NormalMode, Object, Scene, ShadingMode};
 use crate::texture::{Filter, FilterCounters, FilterUnit, Footprint, Lod, Sampler};
 
@@ -324,7 +324,7 @@ fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &m
     let o = md.obj;
     let cam = &scene.camera;
     let (w, h) = (cam.width, cam.height);
-    let view = look_at(cam.position, cam.look_at, cam.up);
+    let view = cam.view(t);
     let model = o.model(t);
     let mv = view * model;
     let nm = mv.inverse().transpose();
@@ -679,12 +679,12 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
     let mut base_col = vec![scene.background; n];
     let mut base_dep = vec![0.0f64; n];
     for (k, md) in all.iter().enumerate() {
-        if !md.obj.moving() {
+        if !scene.in_motion(md.obj) {
             draw_object(scene, md, t0, &mut base_col, &mut base_dep, &mut reports[k], traces.get_mut(k));
             reports[k].subframes = 1;
         }
     }
-    let moving = all.iter().any(|m| m.obj.moving());
+    let moving = all.iter().any(|m| scene.in_motion(m.obj));
     let subframes = if moving { scene.animation.subframes } else { 1 };
     let final_col = if moving {
         let mut acc = vec![DVec3::ZERO; n];
@@ -694,7 +694,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
             let mut col = base_col.clone();
             let mut dep = base_dep.clone();
             for (k, md) in all.iter().enumerate() {
-                if md.obj.moving() {
+                if scene.in_motion(md.obj) {
                     draw_object(scene, md, ts, &mut col, &mut dep, &mut reports[k], traces.get_mut(k));
                     reports[k].subframes += 1;
                 }
@@ -721,7 +721,7 @@ pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> Rendered
             cordic_config: cordic.map(|c| c.0.cordic().config().hash()),
             filter: m.sampler.as_ref().map(|s| s.filter),
             texture_config: m.sampler.as_ref().map(|s| s.unit.config().hash()),
-            moving: m.obj.moving(),
+            moving: scene.in_motion(m.obj),
             stages: stages(m.shading, &counters),
             counters,
         }

@@ -13,6 +13,8 @@
 //! up = [0, 1, 0]             # optional; not zero, not along the view direction
 //! fov = 45                   # vertical, degrees
 //! viewport = [640, 480]
+//! velocity = [0, 0, -2]      # optional, world units per second: the camera (position and
+//!                            # look_at together) moves, keeping its direction
 //!
 //! [viewing]                  # optional: turns pixels into degrees of visual angle
 //! distance_m = 0.6           # viewer to display
@@ -340,6 +342,25 @@ pub struct Camera {
     pub fov_deg: f64,
     pub width: u32,
     pub height: u32,
+    /// World units per second: position and look_at move together (the camera travels
+    /// without turning).
+    pub velocity: DVec3,
+}
+
+impl Camera {
+    /// The eye at time `t`, seconds.
+    pub fn eye(&self, t: f64) -> DVec3 {
+        self.position + self.velocity * t
+    }
+
+    /// The view matrix at time `t`.
+    pub fn view(&self, t: f64) -> DMat4 {
+        crate::render::look_at(self.eye(t), self.look_at + self.velocity * t, self.up)
+    }
+
+    pub fn moving(&self) -> bool {
+        self.velocity != DVec3::ZERO
+    }
 }
 
 /// A validated scene.
@@ -358,6 +379,12 @@ pub struct Scene {
 }
 
 impl Scene {
+    /// Whether `o` moves on screen: it moves, or the camera does (either way it is drawn
+    /// at every motion-blur sub-frame).
+    pub fn in_motion(&self, o: &Object) -> bool {
+        o.moving() || self.camera.moving()
+    }
+
     /// Read and validate a scene file.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
@@ -384,6 +411,9 @@ impl Scene {
         }
         if c.viewport.iter().any(|&v| v == 0 || v > 8192) {
             return Err(err("camera.viewport".into(), format!("{:?} must be 1..=8192 pixels each way", c.viewport)));
+        }
+        if c.velocity.iter().any(|v| !(v.is_finite() && v.abs() <= MAX_COORD)) {
+            return Err(err("camera.velocity".into(), format!("{:?} must be finite world units per second, each at most {MAX_COORD:e}", c.velocity)));
         }
         if d3(c.position) == d3(c.look_at) {
             return Err(err("camera.look_at".into(), "equals the camera position".into()));
@@ -527,7 +557,7 @@ impl Scene {
         spec.energy.units.validate().map_err(|e| err(format!("energy.units.{}", e.param), e.message))?;
         Ok(Scene {
             file: path.to_path_buf(),
-            camera: Camera { position: d3(c.position), look_at: d3(c.look_at), up: d3(c.up), fov_deg: c.fov, width: c.viewport[0], height: c.viewport[1] },
+            camera: Camera { position: d3(c.position), look_at: d3(c.look_at), up: d3(c.up), fov_deg: c.fov, width: c.viewport[0], height: c.viewport[1], velocity: d3(c.velocity) },
             viewing: spec.viewing,
             animation: spec.animation,
             background: d3(spec.background),

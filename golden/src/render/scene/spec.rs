@@ -46,6 +46,8 @@ pub(super) struct CameraSpec {
     pub(super) up: [f64; 3],
     pub(super) fov: f64,
     pub(super) viewport: [u32; 2],
+    #[serde(default)]
+    pub(super) velocity: [f64; 3],
 }
 
 fn up() -> [f64; 3] {
