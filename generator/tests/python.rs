@@ -1,5 +1,5 @@
 //! The Python golden module (`python/`, PyO3 + maturin) and its cocotb testbenches, with the
-//! real tools: README's Python lines run as written (the wheel built and installed by pip
+//! real tools: the manual's Python lines (docs/python.md) run as written (the wheel built and installed by pip
 //! through maturin, the module used, a cocotb testbench run on Icarus); the module's pytest
 //! tests; the module against agr's own command line on the same inputs (the bindings convert
 //! nothing differently); the cocotb testbench of each core on packages agr generates (CORDIC
@@ -27,7 +27,7 @@ fn venv() -> PathBuf {
 
 /// A shell command with the tools environment first on PATH (as if activated), in `dir`.
 /// The wheel builds with the quick `wheel` profile and the environment's own maturin (the
-/// README's `pip install ./python` builds the release profile, in an isolated build
+/// The manual's `pip install ./python` builds the release profile, in an isolated build
 /// environment); its cargo build goes to target/python (this test binary's cargo holds no
 /// lock there).
 fn shell(dir: &Path, line: &str) -> Output {
@@ -53,17 +53,17 @@ fn ok(o: &Output, what: &str) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-/// The shell lines of README's Python section (its first `sh` block).
+/// The shell lines of the manual's Python page (its first `sh` block).
 fn readme_lines() -> Vec<String> {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let at = readme.find("\n## Python golden model and cocotb").expect("README has the section `## Python golden model and cocotb`");
+    let readme = std::fs::read_to_string(root().join("docs/python.md")).unwrap();
+    let at = readme.find("# Python golden model and cocotb").expect("docs/python.md has the section `# Python golden model and cocotb`");
     let rest = &readme[at..];
     let start = rest.find("```sh\n").expect("the section has a sh block") + 6;
     let end = start + rest[start..].find("```").unwrap();
     rest[start..end].lines().map(|l| l.split(" # ").next().unwrap().trim().to_string()).filter(|l| !l.is_empty()).collect()
 }
 
-/// README's install line, once per test binary: the module is installed in the tools
+/// The manual's install line, once per test binary: the module is installed in the tools
 /// environment before any test uses it.
 fn installed() {
     static DONE: OnceLock<()> = OnceLock::new();

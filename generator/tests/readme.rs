@@ -1,5 +1,6 @@
-//! Every command of README.md runs as written: each line of its shell blocks that calls `agr`
-//! (or `cargo run ... --bin agr --`) runs in a copy of the workspace's layout and must exit 0;
+//! Every command of README.md and of every page of the manual (docs/*.md) runs as written: each
+//! line of their shell blocks that calls `agr` (or `cargo run ... --bin agr --`) runs in a copy
+//! of the workspace's layout and must exit 0;
 //! a few long ones run with smaller counts (each substitution listed below, with the reason),
 //! and the longest ones are parsed by agr's own command line only (listed below, with their
 //! time). Inline commands of the prose (`agr ...` in backticks with a flag and without
@@ -32,7 +33,7 @@ const SMALLER: &[(&str, &str, &str)] = &[
     ("agr report power --package", "--vectors 200", "--vectors 4"),
 ];
 
-/// Commands only parsed: each takes many minutes here (their time is in the README).
+/// Commands only parsed: each takes many minutes (their time is on their page).
 const PARSE_ONLY: &[&str] = &[
     "agr verify --all --icarus-max 2000",     // the whole matrix, about half an hour
     "agr report accuracy --plot build/accuracy.png", // N = 6..14 with Yosys, 25 minutes
@@ -145,9 +146,20 @@ fn layout(dir: &Path) -> std::path::PathBuf {
     main
 }
 
+/// README.md and the manual's pages (not the generated reference or the results): name, text.
+fn pages() -> Vec<(String, String)> {
+    let mut v = vec![("README.md".to_string(), std::fs::read_to_string(root().join("README.md")).unwrap())];
+    let mut docs: Vec<_> = std::fs::read_dir(root().join("docs")).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "md")).collect();
+    docs.sort();
+    for d in docs {
+        v.push((format!("docs/{}", d.file_name().unwrap().to_string_lossy()), std::fs::read_to_string(&d).unwrap()));
+    }
+    v
+}
+
 /// Run one shell block's commands in order in `main` (parse-only ones skipped, the listed
 /// substitutions applied); the failures.
-fn run_block(block: &[(usize, String, Option<String>)], main: &Path) -> Vec<String> {
+fn run_block(page: &str, block: &[(usize, String, Option<String>)], main: &Path) -> Vec<String> {
     let mut failures = Vec::new();
     for (line, cmd, stdin) in block {
         if PARSE_ONLY.contains(&cmd.as_str()) || generator::cli::Cli::parse_args(words(cmd)).is_err() {
@@ -169,13 +181,13 @@ fn run_block(block: &[(usize, String, Option<String>)], main: &Path) -> Vec<Stri
             drop(input);
             child.wait_with_output().unwrap()
         };
-        eprintln!("README.md:{line}: `{run}`: {:?} in {:.1} s", o.status.code(), t.elapsed().as_secs_f64());
+        eprintln!("{page}:{line}: `{run}`: {:?} in {:.1} s", o.status.code(), t.elapsed().as_secs_f64());
         if stdin.is_some() && o.stdout.is_empty() {
-            failures.push(format!("README.md:{line}: `{run}` answered nothing"));
+            failures.push(format!("{page}:{line}: `{run}` answered nothing"));
         }
         if !o.status.success() {
             let err = String::from_utf8_lossy(&o.stderr);
-            failures.push(format!("README.md:{line}: `{run}` failed ({:?}): {}", o.status, err.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
+            failures.push(format!("{page}:{line}: `{run}` failed ({:?}): {}", o.status, err.lines().rev().take(5).collect::<Vec<_>>().join(" | ")));
         }
     }
     failures
@@ -183,40 +195,43 @@ fn run_block(block: &[(usize, String, Option<String>)], main: &Path) -> Vec<Stri
 
 #[test]
 fn every_readme_command_runs_as_written() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let cmds = block_commands(&readme);
-    assert!(cmds.len() >= 30, "the README's shell blocks: {} agr commands", cmds.len());
-    // Every listed substitution and parse-only command is still in the README.
+    let pages = pages();
+    assert!(pages.len() >= 9, "README.md and the manual's pages: {}", pages.len());
+    let cmds: Vec<(String, usize, String, Option<String>)> = pages.iter().flat_map(|(p, text)| block_commands(text).into_iter().map(move |(l, c, i)| (p.clone(), l, c, i))).collect();
+    assert!(cmds.len() >= 30, "the shell blocks: {} agr commands", cmds.len());
+    // Every listed substitution and parse-only command is still on a page.
     for (prefix, from, _) in SMALLER {
-        assert!(cmds.iter().any(|(_, c, _)| c.starts_with(prefix) && c.contains(from)), "SMALLER lists `{prefix}` ... `{from}`, which the README no longer has");
+        assert!(cmds.iter().any(|(_, _, c, _)| c.starts_with(prefix) && c.contains(from)), "SMALLER lists `{prefix}` ... `{from}`, which no page has any more");
     }
     for p in PARSE_ONLY {
-        assert!(cmds.iter().any(|(_, c, _)| c == p), "PARSE_ONLY lists `{p}`, which the README no longer has");
+        assert!(cmds.iter().any(|(_, _, c, _)| c == p), "PARSE_ONLY lists `{p}`, which no page has any more");
     }
     let dir = scratch("readme");
     let main = layout(&dir);
     let mut failures = Vec::new();
-    for (line, cmd, _) in &cmds {
+    for (page, line, cmd, _) in &cmds {
         if let Err(e) = generator::cli::Cli::parse_args(words(cmd)) {
-            failures.push(format!("README.md:{line}: `{cmd}` does not parse: {e}"));
+            failures.push(format!("{page}:{line}: `{cmd}` does not parse: {e}"));
         }
     }
     // A block's commands run in order (one may use what the one before wrote). The blocks
     // that regenerate hdl_out run first, alone; the others then run on two threads (`agr
     // verify` runs that share the build folder wait for each other through its lock).
-    let mut blocks: Vec<Vec<(usize, String, Option<String>)>> = Vec::new();
-    let mut last = usize::MAX;
-    for (b, line, cmd, stdin) in block_commands_by_block(&readme) {
-        if b != last {
-            blocks.push(Vec::new());
-            last = b;
+    let mut blocks: Vec<(String, Vec<(usize, String, Option<String>)>)> = Vec::new();
+    for (page, text) in &pages {
+        let mut last = usize::MAX;
+        for (b, line, cmd, stdin) in block_commands_by_block(text) {
+            if b != last {
+                blocks.push((page.clone(), Vec::new()));
+                last = b;
+            }
+            blocks.last_mut().unwrap().1.push((line, cmd, stdin));
         }
-        blocks.last_mut().unwrap().push((line, cmd, stdin));
     }
-    let writes_hdl_out = |b: &Vec<(usize, String, Option<String>)>| b.iter().any(|(_, c, _)| c.contains("--out hdl_out"));
+    let writes_hdl_out = |b: &(String, Vec<(usize, String, Option<String>)>)| b.1.iter().any(|(_, c, _)| c.contains("--out hdl_out"));
     let (first, rest): (Vec<_>, Vec<_>) = blocks.into_iter().partition(writes_hdl_out);
-    for b in &first {
-        failures.extend(run_block(b, &main));
+    for (page, b) in &first {
+        failures.extend(run_block(page, b, &main));
     }
     let next = std::sync::atomic::AtomicUsize::new(0);
     let found = std::sync::Mutex::new(Vec::new());
@@ -224,19 +239,52 @@ fn every_readme_command_runs_as_written() {
         for _ in 0..2 {
             sc.spawn(|| loop {
                 let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                let Some(b) = rest.get(k) else { break };
-                let f = run_block(b, &main);
+                let Some((page, b)) = rest.get(k) else { break };
+                let f = run_block(page, b, &main);
                 found.lock().unwrap().extend(f);
             });
         }
     });
     failures.extend(found.into_inner().unwrap());
-    for cmd in inline_commands(&readme) {
-        if let Err(e) = inline_parses(&cmd) {
-            failures.push(format!("README.md prose: `{cmd}` does not parse: {e}"));
+    for (page, text) in &pages {
+        for cmd in inline_commands(text) {
+            if let Err(e) = inline_parses(&cmd) {
+                failures.push(format!("{page} prose: `{cmd}` does not parse: {e}"));
+            }
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// README.md and the manual speak of the product only: no issue numbers, no words of the
+/// work's history (stop, session, this machine), no commit hashes as narrative; the README
+/// stays a front door of at most 250 lines, and every page of docs/ is linked from the
+/// manual's index.
+#[test]
+fn the_readme_and_the_manual_speak_of_the_product() {
+    let pages = pages();
+    let hash = |w: &str| w.len() >= 7 && w.len() <= 12 && w.chars().all(|c| c.is_ascii_hexdigit()) && w.chars().any(|c| c.is_ascii_digit()) && w.chars().any(|c| c.is_ascii_lowercase());
+    let mut found = Vec::new();
+    for (page, text) in &pages {
+        for (k, line) in text.lines().enumerate() {
+            let l = line.to_lowercase();
+            let issue = l.split("issue ").skip(1).any(|rest| rest.starts_with(|c: char| c.is_ascii_digit()));
+            let words: Vec<&str> = l.split(|c: char| !c.is_ascii_alphanumeric()).collect();
+            let history = ["session", "sessions"].iter().any(|w| words.contains(w)) || l.contains("this stop") || l.contains("this machine") || l.contains("hand experiment");
+            let commit = l.contains("commit ") && line.split(|c: char| !c.is_ascii_alphanumeric()).any(hash);
+            if issue || history || commit {
+                found.push(format!("{page}:{}: {line}", k + 1));
+            }
+        }
+    }
+    assert!(found.is_empty(), "history in the product's text:\n{}", found.join("\n"));
+    let readme = &pages[0].1;
+    assert!(readme.lines().count() <= 250, "README.md has {} lines", readme.lines().count());
+    let index = std::fs::read_to_string(root().join("docs/README.md")).unwrap();
+    for (page, _) in &pages[1..] {
+        let name = page.trim_start_matches("docs/");
+        assert!(name == "README.md" || index.contains(&format!("]({name})")), "docs/README.md does not link {name}");
+    }
 }
 
 /// The extraction itself, on a small README.

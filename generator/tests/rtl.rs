@@ -494,7 +494,7 @@ fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_ite
 
 #[test]
 fn paper_parameters_as_an_fpga_core_tree_adder_every_pipeline_register_resolved_at_the_output() {
-    // The fastest core of the paper's widths on ECP5 (README, ECP5): the tree adder, the
+    // The fastest core of the paper's widths on ECP5 (the manual's reports page, ECP5): the tree adder, the
     // angle recoding one step per stage, the ROM read register, two stages per iteration with
     // the control copies, resolved at the output. Its latency: one front stage per ROM
     // iteration, the read register, stage 0, two cycles per iteration after the ROM, the

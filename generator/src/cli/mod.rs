@@ -15,6 +15,7 @@ mod plot;
 pub use plot::{SHEET_LABEL_PX, SHEET_SCALE_PX};
 pub mod calibrate;
 mod hvp;
+pub mod reference;
 mod render;
 mod report_accuracy;
 mod report_compare;
@@ -99,6 +100,9 @@ pub enum Command {
     },
     /// Render a scene (TOML) through the golden renderer: PNG frames and report.json.
     Render(render::Render),
+    /// Print the command reference of every command and flag in Markdown (docs/reference/cli.md).
+    #[command(hide = true)]
+    HelpMarkdown,
     /// Reports computed from the golden models.
     Report {
         #[command(subcommand)]
@@ -540,6 +544,10 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Vectors { what: VectorsWhat::Cordic(v) } => vectors::cordic(&v),
         Command::Verify(v) => verify::run(&v),
         Command::Render(r) => render::run(&r),
+        Command::HelpMarkdown => {
+            print!("{}", reference::markdown(&Cli::checked_command()));
+            Ok(ExitCode::SUCCESS)
+        }
         Command::Hvp { what } => hvp::run(&what),
         Command::Report { what: ReportWhat::Savings(r) } => hvp::savings(&r),
     }

@@ -38,13 +38,15 @@ pub use netlist::{GroupRule, Netlist};
 /// Where the liberty lies inside the Debian package `qflow-tech-osu018` (the OSU 0.18 um cells).
 pub const OSU018_LIB: &str = "usr/share/qflow/tech/osu018/osu018_stdcells.lib";
 
-/// Where the OSU 0.18 um liberty is on this machine: `$AGR_LIBERTY`, the qflow install, or the
-/// copy unpacked by `scripts/install-osu018` under `build/osu018/` of `dir` or a folder above it.
+/// Where the OSU 0.18 um liberty is: `$AGR_LIBERTY`, the qflow install, the copy unpacked by
+/// `scripts/install-osu018` under `build/osu018/` of `dir` or a folder above it, or that copy
+/// in the source tree agr was built from (so that agr run from any folder finds it).
 pub fn default_liberty(dir: &Path) -> Option<PathBuf> {
     if let Ok(p) = std::env::var("AGR_LIBERTY") {
         return Some(PathBuf::from(p));
     }
-    std::iter::once(PathBuf::from("/").join(OSU018_LIB)).chain(dir.ancestors().map(|d| d.join("build/osu018").join(OSU018_LIB))).find(|p| p.is_file())
+    let source_tree = Path::new(env!("CARGO_MANIFEST_DIR")).parent().map(|r| r.join("build/osu018").join(OSU018_LIB));
+    std::iter::once(PathBuf::from("/").join(OSU018_LIB)).chain(dir.ancestors().map(|d| d.join("build/osu018").join(OSU018_LIB))).chain(source_tree).find(|p| p.is_file())
 }
 
 /// The power section of a package's `params.json`: which modules stay apart through mapping,
