@@ -224,7 +224,7 @@ pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &
 /// Repetitions of [`ns_per_vector`]'s timed batch: the median of these is the figure.
 pub const NS_REPETITIONS: usize = 7;
 
-/// The golden model's time per vector at `iters` on this machine, one thread: the median of
+/// The golden model's time per vector at `iters` on the machine it runs on, one thread: the median of
 /// [`NS_REPETITIONS`] timed runs of the batch kernel over the same 200,000 inputs (after one
 /// warm-up run), so that a figure does not move with a single slow run.
 pub fn ns_per_vector(core: &Cordic, iters: u32, seed: u64) -> Result<f64> {

@@ -257,7 +257,7 @@ fn every_readme_command_runs_as_written() {
 }
 
 /// README.md and the manual speak of the product only: no issue numbers, no words of the
-/// work's history (stop, session, this machine), no commit hashes as narrative; the README
+/// work's history, no commit hashes as narrative; the README
 /// stays a front door of at most 250 lines, and every page of docs/ is linked from the
 /// manual's index.
 #[test]
@@ -298,5 +298,33 @@ fn readme_commands_are_extracted_from_shell_blocks_and_prose() {
     }
     for bad in ["agr render --adaptiv", "agr report accuracy --sweep nonsense", "agr cordic info --preset nope", "agr verify --all --icarus-max many"] {
         assert!(inline_parses(bad).is_err(), "{bad}");
+    }
+}
+
+/// Where a page of the manual copies a measured result (between `<!-- begin results/NAME.md
+/// -->` and `<!-- end results/NAME.md -->`), the copy is that file's text, so every figure
+/// there says what measured it; and every results file the index lists exists.
+#[test]
+fn the_manuals_copies_of_the_results_are_the_results() {
+    let mut copies = 0;
+    for (page, text) in pages() {
+        let mut rest = text.as_str();
+        while let Some(at) = rest.find("<!-- begin results/") {
+            let name = rest[at + 19..].split(" -->").next().unwrap().to_string();
+            let start = at + 19 + name.len() + 5;
+            let end_marker = format!("<!-- end results/{name} -->");
+            let end = rest.find(&end_marker).unwrap_or_else(|| panic!("{page}: results/{name} is not closed"));
+            let copy = rest[start..end].trim_matches('\n');
+            let file = std::fs::read_to_string(root().join("docs/results").join(&name)).unwrap_or_else(|_| panic!("{page} copies docs/results/{name}, which is missing"));
+            let body = file.split_once('\n').map(|x| x.1).unwrap_or("").trim_matches('\n');
+            assert!(copy == body, "{page}: the copy of results/{name} differs from the file: run scripts/results");
+            copies += 1;
+            rest = &rest[end + end_marker.len()..];
+        }
+    }
+    assert!(copies >= 3, "the manual copies {copies} results");
+    let index = std::fs::read_to_string(root().join("docs/results/README.md")).unwrap();
+    for link in index.split("](").skip(1).filter_map(|l| l.split(')').next()) {
+        assert!(root().join("docs/results").join(link).is_file(), "docs/results/README.md lists {link}, which is missing");
     }
 }

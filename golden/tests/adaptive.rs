@@ -187,3 +187,27 @@ fn a_moving_camera_moves_every_object_on_screen_as_the_opposite_motion_would() {
     let e = Scene::parse(&format!("{bad}\n[[object]]\nname = \"t\"\nshape = \"cube\"\n"), &root().join("scenes/test.toml")).unwrap_err();
     assert_eq!(e.key, "camera.velocity", "{e}");
 }
+
+/// The cost guard holds on both frame paths: a far, fast, dense teapot (Gouraud's lighting of
+/// every vertex costs more than Phong's of its few pixels) keeps its own Phong whether the
+/// frame is drawn whole or, with spread lights, one light at a time; the decision says why.
+#[test]
+fn a_mode_that_costs_more_is_withheld_with_spread_lights_too() {
+    let text = |spread: bool| {
+        format!(
+            "[camera]\nposition = [0, 1.5, 0]\nlook_at = [0, 1.5, -1]\nfov = 50\nviewport = [320, 240]\n\n[animation]\nframes = 2\nfps = 30\nsubframes = 2\n\n\
+             [[light]]\nkind = \"directional\"\ndirection = [0.3, 0.8, 0.5]\n\n[[light]]\nkind = \"directional\"\ndirection = [-0.5, 0.2, 0.8]\n\n\
+             [hvp]\nspread_lights = {spread}\n\n[[object]]\nname = \"d80\"\nmesh = \"../data/teapot.obj\"\nposition = [1, 3, -80]\nvelocity = [-40, 0, 0]\n[object.material]\nks = 0.5\nshininess = 30\n"
+        )
+    };
+    for spread in [false, true] {
+        let s = Scene::parse(&text(spread), &root().join("scenes/test.toml")).unwrap_or_else(|e| panic!("{e}"));
+        let frames = golden::adaptive::render_adaptive_frames(&s, 0..2);
+        for (i, f) in frames.iter().enumerate() {
+            let d = &f.decisions[0];
+            assert!(d.decision.gouraud, "spread {spread}, frame {i}: the rules ask for Gouraud here: {d:?}");
+            assert_eq!(d.shading, ShadingMode::Phong, "spread {spread}, frame {i}: {d:?}");
+            assert!(d.withheld.iter().any(|w| w.starts_with("all:")), "spread {spread}, frame {i}: {:?}", d.withheld);
+        }
+    }
+}

@@ -193,7 +193,8 @@ fn decision_of(o: &Object, observation: Observation, decision: Decision, withhel
 
 /// The cost guard: an object whose adapted modes cost more, by the energy model on the
 /// frame just drawn, than its own modes in the `authored` frame goes back to its own modes
-/// (its decision says so). Returns whether any did (the adapted frame must then be drawn
+/// (its decision says so). Both frame paths run it: the whole frame, and with spread lights
+/// each light's draw. Returns whether any did (the adapted frame must then be drawn
 /// again).
 fn guard_costs(scene: &Scene, adapted: &mut Scene, decisions: &mut [ObjectDecision], adaptive: &RenderedFrame, authored: &RenderedFrame) -> bool {
     let mut any = false;
@@ -392,8 +393,14 @@ fn draw_light(scene: &Scene, index: u32, cache: &mut LightCache, opts: &RenderOp
         one.ambient = 0.0;
         one.background = DVec3::ZERO;
     }
-    let (adapted, decisions) = adapt(&one, index);
+    let (mut adapted, mut decisions) = adapt(&one, index);
     let mut frame = render_frame(&adapted, index, opts);
+    // The cost guard, on this light's draw: an object whose adapted modes cost more than its
+    // own modes drawing the same light goes back to its own modes.
+    let own = render_frame(&one, index, &RenderOptions::default());
+    if guard_costs(&one, &mut adapted, &mut decisions, &frame, &own) {
+        frame = render_frame(&adapted, index, opts);
+    }
     cache.contributions[j] = Some(std::mem::take(&mut frame.linear));
     cache.last = Some(index);
     (adapted, decisions, frame)
