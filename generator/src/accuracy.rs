@@ -18,6 +18,7 @@ use golden::interp::{Interp, InterpConfig};
 use golden::render::Frame;
 use golden::renderer::{render_frame, RenderOptions};
 use golden::scene::{NormalMode, Scene};
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::cordic_rtl::{Arch, CordicRtl};
@@ -32,21 +33,32 @@ pub fn measure(core: &Cordic, iters: u32, samples: u64, seed: u64) -> (ErrorStat
     let c = core.config();
     let pm = core.phi_max_raw();
     let half = 1i64 << (c.angle_bits - 1);
-    let mut st = ErrorStats::default();
     let exhaustive = angle_pairs(c.angle_bits) <= EXHAUSTIVE_MAX;
-    if exhaustive {
-        for theta in -half..half {
-            for phi in -pm..=pm {
-                st.add(core, theta, phi, iters);
-            }
-        }
+    // Rows of azimuths (or chunks of the sampled inputs) through the batch kernels on every
+    // core; each row's statistics merged in row order, so the figures do not depend on the
+    // number of threads.
+    let rows: Vec<ErrorStats> = if exhaustive {
+        (-half..half).into_par_iter().map(|theta| batch_stats(core, (-pm..=pm).map(|phi| CordicInput { theta, phi, iters }).collect())).collect()
     } else {
         let inputs = testbench::vectors::cordic::inputs(core, samples, seed, false).unwrap_or_default();
-        for CordicInput { theta, phi, .. } in inputs {
-            st.add(core, theta, phi, iters);
-        }
+        inputs.par_chunks(4096).map(|chunk| batch_stats(core, chunk.iter().map(|v| CordicInput { iters, ..*v }).collect())).collect()
+    };
+    let mut st = ErrorStats::default();
+    for r in &rows {
+        st.merge(r);
     }
     (st, exhaustive)
+}
+
+/// The error statistics of `inputs`, run through [`Cordic::emulate_batch`].
+fn batch_stats(core: &Cordic, inputs: Vec<CordicInput>) -> ErrorStats {
+    let mut out = Vec::with_capacity(inputs.len());
+    core.emulate_batch(&inputs, &mut out);
+    let mut st = ErrorStats::default();
+    for (v, o) in inputs.iter().zip(out) {
+        st.add_result(core, v.theta, v.phi, o);
+    }
+    st
 }
 
 /// Legal (theta, phi) pairs of A-bit binary angles: every azimuth, every elevation in

@@ -38,6 +38,29 @@ fn eval_cordic_answers_each_line_in_order_and_names_bad_lines() {
     assert!(err.contains("line 4") && err.contains("phi"), "{err}");
 }
 
+/// Port words in, port words echoed: a line may give the angles as the core's port words
+/// (`theta_raw`, `phi_raw`), and every answer echoes the words it used, so that the answer to
+/// an angle in radians drives the RTL as it is and gives the same result back.
+#[test]
+fn eval_takes_and_echoes_the_port_words() {
+    let core = Cordic::preset(Preset::Paper);
+    for (cmd, iters) in [("cordic", true), ("cordic2d-cascade", false)] {
+        let o = run(&["eval", cmd, "--preset", "paper"], Some("{\"theta\": 0.3, \"phi\": -0.2}\n"));
+        let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let (t, p) = (a["theta_raw"].as_i64().unwrap(), a["phi_raw"].as_i64().unwrap());
+        assert_eq!((t, p), (core.theta_to_raw(0.3).unwrap(), core.phi_to_raw(-0.2).unwrap()), "{cmd}: {a}");
+        assert_eq!(iters, a["iters"].as_u64() == Some(10), "{cmd}: {a}");
+        // The echoed words, given back as words, answer the same.
+        let o = run(&["eval", cmd, "--preset", "paper"], Some(&format!("{{\"theta_raw\": {t}, \"phi_raw\": {p}}}\n{{\"theta\": 0.3, \"theta_raw\": {t}, \"phi\": 0}}\n{{\"phi_raw\": 0}}\n{{\"theta_raw\": 1000000000, \"phi_raw\": 0}}\n")));
+        let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(lines.len(), 4, "{cmd}");
+        assert_eq!((lines[0]["raw"].clone(), lines[0]["theta_raw"].as_i64()), (a["raw"].clone(), Some(t)), "{cmd}");
+        assert!(lines[1]["error"].as_str().unwrap().contains("give one of them"), "{cmd}: {}", lines[1]);
+        assert!(lines[2]["error"].as_str().unwrap().contains("`theta`"), "{cmd}: {}", lines[2]);
+        assert!(lines[3]["error"].is_string(), "{cmd}: a word out of the port's range: {}", lines[3]);
+    }
+}
+
 #[test]
 fn eval_cordic_accurate_is_within_one_ulp() {
     let mut input = String::new();

@@ -157,8 +157,12 @@ fn register_of(netlist: &str, inst: &str) -> Option<String> {
     if !inst.starts_with('$') {
         return None;
     }
-    let block = instance_block(netlist, inst)?;
-    let q = block.lines().find_map(|l| l.trim().strip_prefix(".Q(").map(|r| r.trim_end_matches(',').trim_end_matches(')').trim()))?;
+    // OpenSTA doubles the backslash inside a flattened name (`$flatten\\u_cg.$auto...`).
+    let inst = inst.replace("\\\\", "\\");
+    let block = instance_block(netlist, &inst)?;
+    // A flip-flop's or latch's Q, else a gate's Y (a clock gate's output).
+    let pin = |p: &str| block.lines().find_map(|l| l.trim().strip_prefix(p).map(|r| r.trim_end_matches(',').trim_end_matches(')').trim().to_string()));
+    let q = pin(".Q(").or_else(|| pin(".Y("))?;
     let name: String = q.trim_start_matches('\\').split_whitespace().collect();
     (!name.is_empty() && !name.starts_with('$') && !name.starts_with('_') && !name.contains('\'')).then_some(name)
 }
@@ -291,5 +295,10 @@ mod tests {
         assert_eq!((g3.from.as_str(), g3.from_cell.as_deref()), ("u_ap.r[14]", Some("$auto$ff.cc:266:slice$2146")));
         assert_eq!((g3.to.as_str(), g3.to_cell.as_deref()), ("$auto$ff.cc:266:slice$2058", None), "a made-up output net keeps the cell name");
         assert_eq!(r3.problems, vec!["1 unconstrained endpoint: u_ap.r[14] ($auto$ff.cc:266:slice$2146/D)".to_string()]);
+        // A clock gate inside a flattened instance: OpenSTA doubles its backslash; the latch is
+        // named by its Q, the AND gate by its Y.
+        let net4 = "  AND2X2 \\$flatten\\u_cg.$abc$1$auto$blifparse.cc:386:parse_blif$9  (\n    .A(clk),\n    .B(\\u_cg.en_l ),\n    .Y(\\u_cg.gclk )\n  );\n  LATCH \\$flatten\\u_cg.$auto$ff.cc:266:slice$8  (\n    .CLK(n1),\n    .D(\\u_cg.en ),\n    .Q(\\u_cg.en_l )\n  );\n";
+        assert_eq!(register_of(net4, "$flatten\\\\u_cg.$auto$ff.cc:266:slice$8").as_deref(), Some("u_cg.en_l"));
+        assert_eq!(register_of(net4, "$flatten\\\\u_cg.$abc$1$auto$blifparse.cc:386:parse_blif$9").as_deref(), Some("u_cg.gclk"));
     }
 }

@@ -1,5 +1,8 @@
 //! `agr eval cordic` and `agr eval cordic2d-cascade`: JSON lines in, one JSON line out per
-//! input, in order.
+//! input, in order. A line gives the angles in radians (`theta`, `phi`) or as the core's port
+//! words (`theta_raw`, `phi_raw`, two's complement integers); every answer echoes the port
+//! words it used (and `iters`), so that a testbench driving the RTL needs no rounding of its
+//! own.
 
 use std::process::ExitCode;
 
@@ -12,23 +15,38 @@ use super::CordicArgs;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct In {
-    theta: f64,
-    phi: f64,
+    theta: Option<f64>,
+    phi: Option<f64>,
+    theta_raw: Option<i64>,
+    phi_raw: Option<i64>,
     iters: Option<u32>,
+}
+
+/// One angle of a line: in radians or as its port word, exactly one of the two.
+fn angle(name: &str, radians: Option<f64>, raw: Option<i64>, to_raw: impl Fn(f64) -> Result<i64, golden::InputError>) -> Result<i64> {
+    match (radians, raw) {
+        (Some(r), None) => Ok(to_raw(r)?),
+        (None, Some(w)) => Ok(w),
+        (Some(_), Some(_)) => anyhow::bail!("fields `{name}` and `{name}_raw`: give one of them (radians, or the port word)"),
+        (None, None) => anyhow::bail!("missing field `{name}` (radians) or `{name}_raw` (the port word)"),
+    }
 }
 
 pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
     let core = args.core()?;
     super::json_lines(|v: In| {
         let iters = v.iters.unwrap_or(core.config().iterations);
-        let t = core.theta_to_raw(v.theta)?;
-        let p = core.phi_to_raw(v.phi)?;
+        let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
+        let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
         let raw = core.eval(t, p, iters)?;
         Ok(json!({
             "x": core.output_value(raw[0]),
             "y": core.output_value(raw[1]),
             "z": core.output_value(raw[2]),
             "raw": raw,
+            "theta_raw": t,
+            "phi_raw": p,
+            "iters": iters,
         }))
     })
 }
@@ -36,19 +54,25 @@ pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct InCascade {
-    theta: f64,
-    phi: f64,
+    theta: Option<f64>,
+    phi: Option<f64>,
+    theta_raw: Option<i64>,
+    phi_raw: Option<i64>,
 }
 
 pub fn cascade(args: &super::CascadeArgs) -> Result<ExitCode> {
     let core = args.core()?;
     super::json_lines(|v: InCascade| {
-        let raw = core.eval(core.theta_to_raw(v.theta)?, core.phi_to_raw(v.phi)?)?;
+        let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
+        let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
+        let raw = core.eval(t, p)?;
         Ok(json!({
             "x": core.output_value(raw[0]),
             "y": core.output_value(raw[1]),
             "z": core.output_value(raw[2]),
             "raw": raw,
+            "theta_raw": t,
+            "phi_raw": p,
         }))
     })
 }

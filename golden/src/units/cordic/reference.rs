@@ -32,7 +32,12 @@ pub struct ErrorStats {
 impl ErrorStats {
     /// Measure one raw input (binary angles) and add it.
     pub fn add(&mut self, core: &Cordic, theta: i64, phi: i64, iters: u32) -> f64 {
-        let out = core.emulate(theta, phi, iters);
+        self.add_result(core, theta, phi, core.emulate(theta, phi, iters))
+    }
+
+    /// Add the result `out` the core gave for one raw input (from [`Cordic::emulate`] or the
+    /// batch API, which give the same).
+    pub fn add_result(&mut self, core: &Cordic, theta: i64, phi: i64, out: [i64; 3]) -> f64 {
         let e = error_ulps(core, out, core.raw_to_radians(theta), core.raw_to_radians(phi));
         let norm = out.iter().map(|&v| core.output_value(v).powi(2)).sum::<f64>().sqrt();
         self.max_norm_dev = self.max_norm_dev.max((norm - 1.0).abs() / core.ulp());
