@@ -115,20 +115,25 @@ fn png(frame: &golden::render::Frame, path: &std::path::Path) -> Result<()> {
     save_png(frame, path).with_context(|| format!("writing {}", path.display()))
 }
 
+/// An object's modes as a sheet writes them: `phong CORDIC 8 it. trilinear`.
+fn modes_text(shading: golden::scene::ShadingMode, cordic_iters: Option<u32>, filter: Option<golden::texture::Filter>) -> String {
+    let name = |v: serde_json::Value| v.as_str().map(str::to_string).unwrap_or_default();
+    let mut parts = vec![name(json!(shading))];
+    if let Some(i) = cordic_iters {
+        parts.push(format!("CORDIC {i} it."));
+    }
+    if let Some(f) = filter {
+        parts.push(name(json!(f)));
+    }
+    parts.join(" ")
+}
+
 /// What the objects of a frame ran, for a sheet's label: each distinct shading, CORDIC
 /// iterations and texture filter once (`phong, CORDIC 8 it., trilinear`).
 fn modes_label(objects: &[golden::renderer::ObjectReport]) -> String {
     let mut seen: Vec<String> = Vec::new();
     for o in objects {
-        let name = |v: serde_json::Value| v.as_str().map(str::to_string).unwrap_or_default();
-        let mut parts = vec![name(json!(o.shading))];
-        if let Some(i) = o.cordic_iters {
-            parts.push(format!("CORDIC {i} it."));
-        }
-        if let Some(f) = o.filter {
-            parts.push(name(json!(f)));
-        }
-        let l = parts.join(" ");
+        let l = modes_text(o.shading, o.cordic_iters, o.filter);
         if !seen.contains(&l) {
             seen.push(l);
         }
@@ -140,15 +145,7 @@ fn modes_label(objects: &[golden::renderer::ObjectReport]) -> String {
 /// rule's observation and threshold), what was withheld, and the energy expected against the
 /// energy measured.
 fn decision_note(d: &golden::adaptive::ObjectDecision) -> String {
-    let name = |v: serde_json::Value| v.as_str().map(str::to_string).unwrap_or_default();
-    let mut modes = vec![name(json!(d.shading))];
-    if let Some(i) = d.cordic_iters {
-        modes.push(format!("CORDIC {i} it."));
-    }
-    if let Some(f) = d.filter {
-        modes.push(name(json!(f)));
-    }
-    let mut parts = vec![format!("{}: {}", d.name, modes.join(" ")), d.why.join("; ")];
+    let mut parts = vec![format!("{}: {}", d.name, modes_text(d.shading, d.cordic_iters, d.filter)), d.why.join("; ")];
     parts.extend(d.withheld.iter().map(|w| format!("withheld {w}")));
     match (d.expected_energy_pct, d.measured_energy_pct) {
         (Some(x), Some(m)) => parts.push(format!("energy expected {x:.1}%, measured {m:.1}% of full quality")),
