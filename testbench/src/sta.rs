@@ -143,8 +143,12 @@ impl StaReport {
     }
 }
 
-/// The text of instance `inst` in Yosys' structural netlist, from its name to its `);`.
+/// The text of instance `inst` (as OpenSTA prints it) in Yosys' structural netlist, from its
+/// name to its `);`.
 fn instance_block<'a>(netlist: &'a str, inst: &str) -> Option<&'a str> {
+    // OpenSTA doubles the backslash inside a flattened name (`$flatten\\u_cg.$auto...`); the
+    // netlist has it once.
+    let inst = inst.replace("\\\\", "\\");
     // `\name  (` opens an escaped-identifier instance, ` name (` a plain one.
     let at = netlist.find(&format!("\\{inst} ")).or_else(|| netlist.find(&format!(" {inst} (")))?;
     Some(&netlist[at..netlist[at..].find(");").map(|e| at + e).unwrap_or(netlist.len())])
@@ -157,9 +161,7 @@ fn register_of(netlist: &str, inst: &str) -> Option<String> {
     if !inst.starts_with('$') {
         return None;
     }
-    // OpenSTA doubles the backslash inside a flattened name (`$flatten\\u_cg.$auto...`).
-    let inst = inst.replace("\\\\", "\\");
-    let block = instance_block(netlist, &inst)?;
+    let block = instance_block(netlist, inst)?;
     // A flip-flop's or latch's Q, else a gate's Y (a clock gate's output).
     let pin = |p: &str| block.lines().find_map(|l| l.trim().strip_prefix(p).map(|r| r.trim_end_matches(',').trim_end_matches(')').trim().to_string()));
     let q = pin(".Q(").or_else(|| pin(".Y("))?;

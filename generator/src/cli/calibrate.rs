@@ -95,11 +95,10 @@ pub fn load_rules(path: &Path, scene: &Scene) -> Result<Rules> {
     Ok(rules)
 }
 
-
 /// A cell as the table prints it: mode and energy against the full-quality frame.
 fn cell_text(c: &golden::calibrate::Cell) -> String {
     let m = c.mode();
-    let pct = if m.energy_reference > 0.0 { format!(" ({:.0}%)", 100.0 * m.energy / m.energy_reference) } else { String::new() };
+    let pct = m.energy_pct().map(|p| format!(" ({p:.0}%)")).unwrap_or_default();
     format!("{}{pct}{}", m.mode, if c.met() { "" } else { " NOT MET" })
 }
 
@@ -165,7 +164,7 @@ fn plot(path: &Path, cal: &Calibration) -> Result<()> {
                                 legend.len() - 1
                             });
                             let m = c.mode();
-                            let pct = if m.energy_reference > 0.0 { format!("{:.0}%", 100.0 * m.energy / m.energy_reference) } else { "-".into() };
+                            let pct = m.energy_pct().map(|p| format!("{p:.0}%")).unwrap_or_else(|| "-".into());
                             (pct, k)
                         })
                         .collect()

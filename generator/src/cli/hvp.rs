@@ -78,14 +78,14 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             let p = CsfParams::default();
             let s = csf(*rho, *velocity, &p);
             let retinal = velocity.abs().max(p.drift);
-            if format.get() == Format::Json {
-                println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": retinal, "csf": s}));
-            } else if format.get() == Format::Csv {
-                let mut t = Table::new(&["rho_cpd", "velocity_deg_s", "retinal_velocity_deg_s", "csf"]);
-                t.push(vec![rho.to_string(), velocity.to_string(), retinal.to_string(), s.to_string()]);
-                print!("{}", t.csv());
-            } else {
-                println!("CSF({} cpd, {} deg/s) = {}", given(*rho), given(*velocity), num(s, 4));
+            match format.get() {
+                Format::Json => println!("{}", json!({"rho_cpd": rho, "velocity_deg_s": velocity, "retinal_velocity_deg_s": retinal, "csf": s})),
+                Format::Csv => {
+                    let mut t = Table::new(&["rho_cpd", "velocity_deg_s", "retinal_velocity_deg_s", "csf"]);
+                    t.push(vec![rho.to_string(), velocity.to_string(), retinal.to_string(), s.to_string()]);
+                    print!("{}", t.csv());
+                }
+                Format::Md => println!("CSF({} cpd, {} deg/s) = {}", given(*rho), given(*velocity), num(s, 4)),
             }
         }
         HvpCmd::Decide(d) => {
@@ -103,32 +103,34 @@ pub fn run(cmd: &HvpCmd) -> Result<ExitCode> {
             }
             let dec = rules.decide(&obs, &f);
             let sens = d.rho.map(|r| csf(r, obs.velocity_deg_s, &rules.csf));
-            if d.format.get() == Format::Json {
-                println!("{}", json!({"observation": obs, "csf": sens, "decision": dec}));
-            } else if d.format.get() == Format::Csv {
-                let v = serde_json::to_value(&dec)?;
-                let mut cols = vec!["speed_px".to_string(), "distance".into(), "velocity_deg_s".into(), "rho_cpd".into(), "csf".into()];
-                let mut row = vec![obs.speed_px.to_string(), obs.distance.to_string(), obs.velocity_deg_s.to_string(), obs.rho_cpd.map(|r| r.to_string()).unwrap_or_default(), sens.map(|s| s.to_string()).unwrap_or_default()];
-                for (k, x) in v.as_object().into_iter().flatten().filter(|(_, x)| !x.is_object() && !x.is_array()) {
-                    cols.push(k.clone());
-                    row.push(x.as_str().map(str::to_string).unwrap_or_else(|| x.to_string()));
+            match d.format.get() {
+                Format::Json => println!("{}", json!({"observation": obs, "csf": sens, "decision": dec})),
+                Format::Csv => {
+                    let v = serde_json::to_value(&dec)?;
+                    let mut cols = vec!["speed_px".to_string(), "distance".into(), "velocity_deg_s".into(), "rho_cpd".into(), "csf".into()];
+                    let mut row = vec![obs.speed_px.to_string(), obs.distance.to_string(), obs.velocity_deg_s.to_string(), obs.rho_cpd.map(|r| r.to_string()).unwrap_or_default(), sens.map(|s| s.to_string()).unwrap_or_default()];
+                    for (k, x) in v.as_object().into_iter().flatten().filter(|(_, x)| !x.is_object() && !x.is_array()) {
+                        cols.push(k.clone());
+                        row.push(x.as_str().map(str::to_string).unwrap_or_else(|| x.to_string()));
+                    }
+                    let c: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
+                    let mut t = Table::new(&c);
+                    t.push(row);
+                    print!("{}", t.csv());
                 }
-                let c: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
-                let mut t = Table::new(&c);
-                t.push(row);
-                print!("{}", t.csv());
-            } else {
-                println!("{} px/frame at {} fps = {} deg/s (at {:.2} px/deg), distance {}", num(d.speed, 2), given(d.fps), num(obs.velocity_deg_s, 2), ppd, given(d.distance));
-                if let Some(s) = sens {
-                    println!("texture: CSF = {} ({} the bilinear threshold {})", num(s, 2), if s < rules.bilinear_below_csf { "below" } else { "at or above" }, rules.bilinear_below_csf);
+                Format::Md => {
+                    println!("{} px/frame at {} fps = {} deg/s (at {:.2} px/deg), distance {}", num(d.speed, 2), given(d.fps), num(obs.velocity_deg_s, 2), ppd, given(d.distance));
+                    if let Some(s) = sens {
+                        println!("texture: CSF = {} ({} the bilinear threshold {})", num(s, 2), if s < rules.bilinear_below_csf { "below" } else { "at or above" }, rules.bilinear_below_csf);
+                    }
+                    println!(
+                        "shading: {}{}; CORDIC iterations: {}; texture filter: {}",
+                        if dec.gouraud { "gouraud" } else { "phong" },
+                        if !dec.gouraud && dec.fast_phong { " (fast phong)" } else { "" },
+                        dec.cordic_iters,
+                        if d.rho.is_none() { "-" } else if dec.bilinear { "bilinear (DVS)" } else { "trilinear" }
+                    );
                 }
-                println!(
-                    "shading: {}{}; CORDIC iterations: {}; texture filter: {}",
-                    if dec.gouraud { "gouraud" } else { "phong" },
-                    if !dec.gouraud && dec.fast_phong { " (fast phong)" } else { "" },
-                    dec.cordic_iters,
-                    if d.rho.is_none() { "-" } else if dec.bilinear { "bilinear (DVS)" } else { "trilinear" }
-                );
             }
         }
     }

@@ -142,6 +142,13 @@ pub fn apply(o: &mut Object, d: &Decision) {
     }
 }
 
+/// What [`apply`] can change of an object, as the renderer sees it: its shading, the CORDIC
+/// iterations it runs and its texture filter. Two objects alike but for their modes render
+/// alike when these are equal.
+pub fn modes_of(o: &Object) -> (ShadingMode, Option<u32>, Option<Filter>) {
+    (o.shading, cordic_iters_of(o), o.material.texture.as_ref().map(|t| t.1.filter))
+}
+
 /// The CORDIC iterations an object runs at (CORDIC-normal Phong objects only).
 pub fn cordic_iters_of(o: &Object) -> Option<u32> {
     (o.normals == NormalMode::Cordic && o.shading != ShadingMode::Gouraud).then(|| o.cordic.as_ref().map(|c| c.1)).flatten()
@@ -396,10 +403,14 @@ fn draw_light(scene: &Scene, index: u32, cache: &mut LightCache, opts: &RenderOp
     let (mut adapted, mut decisions) = adapt(&one, index);
     let mut frame = render_frame(&adapted, index, opts);
     // The cost guard, on this light's draw: an object whose adapted modes cost more than its
-    // own modes drawing the same light goes back to its own modes.
-    let own = render_frame(&one, index, &RenderOptions::default());
-    if guard_costs(&one, &mut adapted, &mut decisions, &frame, &own) {
-        frame = render_frame(&adapted, index, opts);
+    // own modes drawing the same light goes back to its own modes. Where every object runs in
+    // its own modes the two draws are the same, and there is nothing to weigh.
+    let changed = adapted.objects.iter().zip(&one.objects).any(|(a, o)| modes_of(a) != modes_of(o));
+    if changed {
+        let own = render_frame(&one, index, &RenderOptions::default());
+        if guard_costs(&one, &mut adapted, &mut decisions, &frame, &own) {
+            frame = render_frame(&adapted, index, opts);
+        }
     }
     cache.contributions[j] = Some(std::mem::take(&mut frame.linear));
     cache.last = Some(index);

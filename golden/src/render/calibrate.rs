@@ -36,7 +36,7 @@ use crate::render::{Frame, Rect};
 use crate::renderer::{render_frame, to_frame, RenderOptions};
 use crate::scene::{Object, Scene};
 
-use super::adaptive::{apply, cordic_iters_of, reference_work, work};
+use super::adaptive::{apply, cordic_iters_of, modes_of, reference_work, work};
 
 /// The grid of a calibration: rows by distance (world units), columns by screen speed
 /// (pixels per frame), both increasing.
@@ -126,6 +126,13 @@ pub struct Measured {
     pub meets: bool,
 }
 
+impl Measured {
+    /// The mode's energy, % of full quality (None when the full-quality frame costs nothing).
+    pub fn energy_pct(&self) -> Option<f64> {
+        (self.energy_reference > 0.0).then(|| 100.0 * self.energy / self.energy_reference)
+    }
+}
+
 /// One cell of a group's map.
 #[derive(Clone, Debug, Serialize)]
 pub struct Cell {
@@ -164,13 +171,12 @@ pub struct GroupCalibration {
 impl GroupCalibration {
     /// The control map the controller loads.
     pub fn map(&self, grid: &Grid) -> ControlMap {
-        let pct = |m: &Measured| if m.energy_reference > 0.0 { 100.0 * m.energy / m.energy_reference } else { 100.0 };
         ControlMap {
             objects: self.objects.clone(),
             distances: grid.distances.clone(),
             speeds: grid.speeds.clone(),
             modes: self.cells.iter().map(|r| r.iter().map(|c| c.mode().mode).collect()).collect(),
-            energy_pct: self.cells.iter().map(|r| r.iter().map(|c| pct(c.mode())).collect()).collect(),
+            energy_pct: self.cells.iter().map(|r| r.iter().map(|c| c.mode().energy_pct().unwrap_or(100.0)).collect()).collect(),
         }
     }
 }
@@ -263,8 +269,7 @@ pub fn candidates(rules: &Rules, o: &Object) -> Vec<(Mode, Decision, Object)> {
                     let d = rules.force(Decision { gouraud, fast_phong, cordic_iters: iters, bilinear }, &o.overrides);
                     let mut a = o.clone();
                     apply(&mut a, &d);
-                    let state = |x: &Object| (x.shading, cordic_iters_of(x), x.material.texture.as_ref().map(|t| t.1.filter));
-                    if out.iter().any(|(_, _, b)| state(b) == state(&a)) {
+                    if out.iter().any(|(_, _, b)| modes_of(b) == modes_of(&a)) {
                         continue;
                     }
                     out.push((mode_of(&a, &d), d, a));
@@ -438,7 +443,7 @@ mod tests {
         let target = Target { min_psnr_db: Some(28.0), min_ssim: None, min_visible_psnr_db: None };
         let cal = calibrate(&s, &grid, &target, &|| {});
         let rules = cal.rules(&s.rules);
-        let pct = |m: &Measured| 100.0 * m.energy / m.energy_reference;
+        let pct = |m: &Measured| m.energy_pct().expect("a full-quality frame that costs energy");
         let (mut same_cell, mut cheaper) = (0, 0);
         for (g, members) in groups(&s).iter().enumerate() {
             let o = &s.objects[members[0]];

@@ -39,7 +39,11 @@ pub fn still_peak(p: &CsfParams) -> f64 {
 /// the frequency rho_S of the still eye's peak, so that a change of brightness is seen in full
 /// at any velocity. The peak is found on the grid of [`still_peak`].
 pub fn low_pass_csf(rho: f64, v: f64, p: &CsfParams) -> f64 {
-    let (rho_s, s) = still_peak_at(p);
+    low_pass_at(rho, v, p, still_peak_at(p))
+}
+
+/// [`low_pass_csf`] with the still eye's peak (frequency, sensitivity) already found.
+fn low_pass_at(rho: f64, v: f64, p: &CsfParams, (rho_s, s): (f64, f64)) -> f64 {
     csf(rho, v, p).max(s * (1.0 - rho / rho_s).max(0.0))
 }
 
@@ -129,11 +133,12 @@ pub fn error_bands(a: &Frame, reference: &Frame, r: Rect) -> Vec<Band> {
 /// The visible PSNR (dB; infinite for no visible error) of `a` against `reference` over `r`,
 /// for content moving at `velocity_deg_s` seen at `pixels_per_degree`.
 pub fn visible_psnr(a: &Frame, reference: &Frame, r: Rect, pixels_per_degree: f64, velocity_deg_s: f64, p: &CsfParams) -> f64 {
-    let peak = still_peak(p);
+    // The still eye's peak, found once for every band.
+    let still = still_peak_at(p);
     let mse: f64 = error_bands(a, reference, r)
         .iter()
         .map(|b| {
-            let wgt = low_pass_csf(b.cycles_per_pixel * pixels_per_degree, velocity_deg_s, p) / peak;
+            let wgt = low_pass_at(b.cycles_per_pixel * pixels_per_degree, velocity_deg_s, p, still) / still.1;
             wgt * wgt * b.mean_square
         })
         .sum();
