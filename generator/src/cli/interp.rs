@@ -127,7 +127,7 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
                 }
                 println!(
                     "{}: {} edges ({} skipped), spans of {} steps, CORDIC at {} iterations, poles on the {} axis; {:.1}% of gamma below 30 degrees",
-                    mesh_path.display(), rep.edges, rep.skipped, rep.steps, rep.iters, axis_label(rep.pole_axis), 100.0 * rep.below_30_deg
+                    super::texture::shown(&mesh_path), rep.edges, rep.skipped, rep.steps, rep.iters, axis_label(rep.pole_axis), 100.0 * rep.below_30_deg
                 );
                 println!();
                 println!("| gamma (deg) | edges | fraction | cumulative | CORDIC max dev (deg) | CORDIC mean dev | f64 polar max dev | nlerp max dev |");

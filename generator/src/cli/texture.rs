@@ -93,6 +93,12 @@ pub fn data_file(name: &str, flag: Option<&str>) -> Result<PathBuf> {
     Ok(p)
 }
 
+/// A path as a report names it: relative to the working folder when it lies inside it (the
+/// example data found from the source tree print as `data/...`), else as it is.
+pub fn shown(p: &std::path::Path) -> String {
+    std::env::current_dir().ok().and_then(|cwd| p.strip_prefix(cwd).ok().map(|r| r.display().to_string())).unwrap_or_else(|| p.display().to_string())
+}
+
 /// `agr eval sampler`.
 #[derive(Args, Debug)]
 pub struct EvalSampler {
