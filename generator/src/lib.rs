@@ -1,20 +1,12 @@
-//! The `agr` generator: Verilog emitters for the golden cores (from `tera` templates), package
-//! writing, and the command line. `main.rs` only calls [`cli::run`].
+//! The `agr` generator, in three rooms that depend one way (cli -> measure -> rtl):
+//! - [`rtl`]: the Verilog emitters of the golden cores (from `tera` templates), the AXI4-Stream
+//!   wrappers, the presets and the package writer;
+//! - [`measure`]: the flows that prove and measure a package (verification on the simulators,
+//!   accuracy, gate-level energy, scene traces, unit energies);
+//! - [`cli`]: the command line, which parses flags and calls the two. `main.rs` only calls
+//!   [`cli::run`].
 
-pub mod accuracy;
-pub mod axis_rtl;
-pub mod cascade_rtl;
 pub mod cli;
-pub mod cordic_rtl;
-pub mod emit;
+pub mod measure;
 pub mod outdir;
-pub mod package;
-pub mod power;
-pub mod presets;
-pub mod progress;
-pub mod regression;
-pub mod texture_rtl;
-pub mod trace;
-pub mod unit_energy;
-pub mod verify;
-pub mod vinterp_rtl;
+pub mod rtl;

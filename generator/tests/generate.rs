@@ -212,9 +212,10 @@ fn generate_writes_only_into_a_missing_or_empty_folder_or_its_own_package() {
 /// AXI4-Stream wrapper too), a loop on the iterative core's reused stage; well-formed SVG.
 #[test]
 fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
-    use generator::axis_rtl::Interface;
-    use generator::cordic_rtl::{Arch, CordicRtl, Pipelining};
-    use generator::emit::{pipeline_svg, Emitter};
+    use generator::rtl::emit::Interface;
+    use generator::rtl::cordic::{CordicRtl, Pipelining};
+use generator::rtl::emit::Arch;
+    use generator::rtl::emit::{pipeline_svg, Emitter};
     let core = golden::cordic::Cordic::new(golden::cordic::CordicParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
     let count_rects = |svg: &str| {
         let mut r = quick_xml::Reader::from_str(svg);
@@ -240,10 +241,10 @@ fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
         assert_eq!(p.latency, lat.to_string());
         assert_eq!(count_rects(&pipeline_svg("p", &p)), p.stages.len());
     }
-    for c in generator::presets::preset_cascade_packages() {
+    for c in generator::rtl::presets::preset_cascade_packages() {
         assert_eq!(c.pipeline().stages.len() as u64, c.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", c.name);
     }
-    for t in generator::presets::preset_texture_packages() {
+    for t in generator::rtl::presets::preset_texture_packages() {
         assert_eq!(t.pipeline().stages.len() as u64, t.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", t.name);
     }
     let it = CordicRtl::new(core, Arch::Iterative, "i".into());

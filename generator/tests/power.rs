@@ -9,9 +9,10 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{root, run, scratch};
-use generator::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
-use generator::package::{package_with_testbench, write_package};
-use generator::power::{cordic_workloads, measure, Activity, PackagePower};
+use generator::rtl::cordic::{CordicRtl, Gating, Resolve};
+use generator::rtl::emit::Arch;
+use generator::rtl::package::{package_with_testbench, write_package};
+use generator::measure::energy::{cordic_workloads, measure, Activity, PackagePower};
 use golden::cordic::{Cordic, CordicParams};
 use testbench::package::Package;
 
@@ -162,8 +163,8 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios_of_rand
     let trace = dir.join("trace");
     let r = run(&["render", scene.to_str().unwrap(), "--out", dir.join("frames").to_str().unwrap(), "--trace", trace.to_str().unwrap()], None);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
-    let m = generator::trace::read_manifest(&trace).unwrap();
-    let hash = generator::power::package_core(&pkg).unwrap().config().hash();
+    let m = generator::measure::trace::read_manifest(&trace).unwrap();
+    let hash = generator::measure::energy::package_core(&pkg).unwrap().config().hash();
     let entries: Vec<(Option<u32>, u64, &str)> = m.entries.iter().map(|e| (e.iters, e.vectors, e.config_hash.as_str())).collect();
     assert_eq!(entries.len(), 2, "{entries:?}");
     assert!(entries.iter().all(|e| e.2 == hash && e.1 > 40), "{entries:?}");

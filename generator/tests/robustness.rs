@@ -18,7 +18,7 @@ proptest! {
 
     #[test]
     fn an_eval_line_of_arbitrary_bytes_is_answered_or_refused(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
-        if let Err(e) = generator::cli::parse_record::<In>(&bytes) {
+        if let Err(e) = generator::cli::json::parse_record::<In>(&bytes) {
             let m = format!("{e:#}");
             prop_assert!(!m.is_empty() && !m.contains("struct In") && !m.contains("line 1 column"), "{}", m);
         }
@@ -29,7 +29,7 @@ proptest! {
         let v = serde_json::json!({"theta": 0.5, "phi": 0.25, "iters": 8});
         let keys = ["theta", "phi", "iters"];
         let text = v.to_string().replace(&format!("\"{}\":{}", keys[field], v[keys[field]]), &format!("\"{}\":{value}", keys[field]));
-        match generator::cli::parse_record::<In>(text.as_bytes()) {
+        match generator::cli::json::parse_record::<In>(text.as_bytes()) {
             Ok(r) => prop_assert!(r.theta.is_finite() && r.phi.is_finite()),
             Err(e) => {
                 let m = format!("{e:#}");
@@ -62,7 +62,7 @@ proptest! {
         let (d, scene) = rules_scene();
         let f = d.join("arbitrary.toml");
         std::fs::write(&f, &text).unwrap();
-        if let Err(e) = generator::cli::calibrate::load_rules(&f, &scene) {
+        if let Err(e) = generator::cli::args::load_rules(&f, &scene) {
             prop_assert!(format!("{e:#}").contains("arbitrary.toml"), "{:#}", e);
         }
     }
@@ -78,7 +78,7 @@ proptest! {
         broken[k] = format!("{key} = {value}");
         let f = d.join("broken.toml");
         std::fs::write(&f, broken.join("\n")).unwrap();
-        if let Err(e) = generator::cli::calibrate::load_rules(&f, &scene) {
+        if let Err(e) = generator::cli::args::load_rules(&f, &scene) {
             let m = format!("{e:#}");
             prop_assert!(m.contains("broken.toml") && (m.contains(key.trim()) || m.contains(&format!(":{}", k + 1))), "{}: {}", broken[k], m);
         }
@@ -90,6 +90,6 @@ fn the_rules_the_mutations_start_from_are_valid() {
     let (d, scene) = rules_scene();
     let f = d.join("valid.toml");
     std::fs::write(&f, valid_rules(&scene)).unwrap();
-    let r = generator::cli::calibrate::load_rules(&f, &scene).unwrap_or_else(|e| panic!("{e:#}"));
+    let r = generator::cli::args::load_rules(&f, &scene).unwrap_or_else(|e| panic!("{e:#}"));
     assert_eq!(r.maps.len(), 1);
 }

@@ -9,8 +9,8 @@ use golden::unit_energy::UnitSource;
 
 #[test]
 fn the_committed_unit_energies_are_of_todays_unit_packages() {
-    let (u, _) = generator::unit_energy::load(None).unwrap();
-    let (cordic, textures) = generator::presets::unit_energy_packages();
+    let (u, _) = generator::measure::unit_energy::load(None).unwrap();
+    let (cordic, textures) = generator::rtl::presets::unit_energy_packages();
     assert_eq!(u.cordic.len(), 1);
     let c = &u.cordic[0];
     assert_eq!((c.package.as_str(), c.config_hash.as_str()), (cordic.name.as_str(), cordic.core.config().hash().as_str()), "regenerate generator/data/unit_energy.json (agr report unit-energy)");
@@ -27,7 +27,7 @@ fn the_committed_unit_energies_are_of_todays_unit_packages() {
 
 #[test]
 fn the_model_charges_the_measured_energies_and_falls_back_where_none_fits() {
-    let (u, _) = generator::unit_energy::load(None).unwrap();
+    let (u, _) = generator::measure::unit_energy::load(None).unwrap();
     let c = u.cordic[0].clone();
     let m = EnergyModel { measured: Some(u.clone()), ..Default::default() };
     let at = |iters: u32| Work { cordic_vectors: 100, cordic_iterations: 100 * iters as u64, cordic_config: Some((c.config_hash.clone(), iters)), ..Default::default() };

@@ -152,7 +152,7 @@ fn ports(top: &str, files: &str, work: &Path) -> Result<Vec<(String, bool, u64)>
     let json = work.join(format!("{top}-ports.json"));
     let mut c = Command::new("yosys");
     c.arg("-q").arg("-p").arg(format!("read_verilog {files}; hierarchy -top {top}; proc; write_json {}", json.display()));
-    crate::sim::run_tool(&mut c, "yosys (ports)", &work.join(format!("{top}-ports.log")))?;
+    crate::tools::run_tool(&mut c, "yosys (ports)", &work.join(format!("{top}-ports.log")))?;
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).with_context(|| format!("reading {}", json.display()))?)?;
     let m = v["modules"][top]["ports"].as_object().with_context(|| format!("{}: no ports of {top}", json.display()))?;
     let mut out: Vec<(String, bool, u64)> = m
@@ -205,7 +205,7 @@ pub fn wrapper(top: &str, ports: &[(String, bool, u64)]) -> Result<String> {
 /// a Yosys failure is an error.
 pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device_name: &str, seed: u64, rules: &[GroupRule]) -> Result<Ecp5Report> {
     let tool = require()?;
-    crate::sim::require_tool("yosys")?;
+    crate::tools::require_tool("yosys")?;
     let (dev, flag, package) = device(device_name)?;
     std::fs::create_dir_all(work).with_context(|| format!("creating {}", work.display()))?;
     let t0 = Instant::now();
@@ -218,7 +218,7 @@ pub fn place_route(name: &str, top: &str, paths: &[PathBuf], work: &Path, device
     let stat = work.join(format!("{name}-ecp5-stat.json"));
     let mut c = Command::new("yosys");
     c.arg("-q").arg("-p").arg(format!("read_verilog {files} {}; synth_ecp5 -top {top}_ecp5 -json {}; tee -q -o {} stat -json", wrap.display(), net.display(), stat.display()));
-    crate::sim::run_tool(&mut c, "yosys synth_ecp5", &work.join(format!("{name}-ecp5-yosys.log")))?;
+    crate::tools::run_tool(&mut c, "yosys synth_ecp5", &work.join(format!("{name}-ecp5-yosys.log")))?;
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&stat).with_context(|| format!("reading {}", stat.display()))?)?;
     let by = &v["design"]["num_cells_by_type"];
     let n = |k: &str| by[k].as_u64().unwrap_or(0);

@@ -11,6 +11,7 @@ pub mod package;
 pub mod power;
 pub mod sim;
 pub mod sta;
+pub mod tools;
 pub mod vectors;
 pub mod verilator;
 

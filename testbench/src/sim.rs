@@ -14,6 +14,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use crate::package::Package;
+use crate::tools::{require_tool, run_tool, tool_version};
 
 /// Vectors one testbench run holds at most (its `$readmemh` memory depth).
 pub const DEPTH: usize = 1 << 20;
@@ -50,32 +51,8 @@ impl Simulator {
     }
 }
 
-/// Whether a tool is on PATH.
-pub fn has_tool(tool: &str) -> bool {
-    require_tool(tool).is_ok()
-}
 
-/// Fail with a clear message when a tool is missing.
-pub fn require_tool(tool: &str) -> Result<()> {
-    let ok = Command::new(tool).arg("-V").output().map(|o| o.status.success() || !o.stdout.is_empty()).unwrap_or(false)
-        || Command::new(tool).arg("--version").output().map(|o| o.status.success()).unwrap_or(false);
-    if !ok {
-        bail!("`{tool}` was not found on PATH: install it (Debian: apt-get install -y verilator iverilog yosys, or run scripts/test)");
-    }
-    Ok(())
-}
 
-pub(crate) fn tool_version(tool: &str) -> String {
-    for flag in ["--version", "-V"] {
-        if let Ok(o) = Command::new(tool).arg(flag).output() {
-            let s = String::from_utf8_lossy(&o.stdout).lines().next().unwrap_or("").to_string();
-            if !s.is_empty() {
-                return s;
-            }
-        }
-    }
-    "unknown".into()
-}
 
 /// The testbench of a core: file name, source, and the defines it takes, from the package's
 /// `params.json` (one place decides them, for the runner and for the package's `.core` file).
@@ -248,17 +225,6 @@ pub struct Built {
     pub build_seconds: f64,
 }
 
-/// Run a tool, keep its output in `log`, and fail with its last lines when it fails.
-pub(crate) fn run_tool(cmd: &mut Command, what: &str, log: &Path) -> Result<String> {
-    let out = cmd.output().with_context(|| format!("starting {what}"))?;
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    let _ = std::fs::write(log, &text);
-    if !out.status.success() {
-        let tail: Vec<&str> = text.lines().rev().take(30).collect();
-        bail!("{what} failed ({}); log {}:\n{}", out.status, log.display(), tail.into_iter().rev().collect::<Vec<_>>().join("\n"));
-    }
-    Ok(text)
-}
 
 /// Build (or reuse) the testbench of `pkg` for `sim` under `build_root`.
 pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> {

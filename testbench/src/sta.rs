@@ -195,7 +195,7 @@ pub fn run(pkg: &Package, netlist_v: &Path, liberty: &Path, work: &Path) -> Resu
     let script_path = work.join(format!("{}-sta.tcl", pkg.name));
     std::fs::write(&script_path, &script).with_context(|| format!("writing {}", script_path.display()))?;
     let log = work.join(format!("{}-sta.log", pkg.name));
-    let text = crate::sim::run_tool(Command::new(TOOL).arg("-no_splash").arg("-exit").arg(&script_path), "OpenSTA", &log)?;
+    let text = crate::tools::run_tool(Command::new(TOOL).arg("-no_splash").arg("-exit").arg(&script_path), "OpenSTA", &log)?;
     let mut r = parse(&text).with_context(|| format!("reading OpenSTA's report ({})", log.display()))?;
     let netlist = std::fs::read_to_string(netlist_v).with_context(|| format!("reading {}", netlist_v.display()))?;
     r.set_aside_constant_endpoints(&text, &netlist);

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 use anyhow::{Context, Result};
 use sha2::{Digest, Sha256};
 
-use crate::sim::run_tool;
+use crate::tools::run_tool;
 
 /// Verilator's options for a testbench (the model's name is `Vtb`, the binary `sim`).
 const OPTIONS: &[&str] = &["--main", "--exe", "--timing", "-O3", "--x-assign", "fast", "--x-initial", "fast", "-Wno-fatal", "--top-module", "tb", "-o", "sim"];
@@ -95,7 +95,7 @@ fn runtime() -> Option<PathBuf> {
 fn find_or_build_runtime() -> Option<PathBuf> {
     let root = cache_root()?;
     let mut h = Sha256::new();
-    h.update(crate::sim::tool_version("verilator"));
+    h.update(crate::tools::tool_version("verilator"));
     for o in OPTIONS.iter().chain(MAKE_VARS) {
         h.update(o);
         h.update([0]);

@@ -10,7 +10,6 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use golden::calibrate::{calibrate, cell_count, Calibration, Grid, Target};
-use golden::hvp::Rules;
 use golden::scene::Scene;
 
 use super::plot::{draw_maps, MapPanel};
@@ -54,45 +53,7 @@ pub struct Calibrate {
     #[arg(long, value_enum, default_value = "md")]
     pub format: Format,
     #[command(flatten)]
-    pub energy: super::hvp::EnergyArgs,
-}
-
-/// `--rules FILE` of `agr render --adaptive` and `agr report savings`.
-#[derive(Args, Debug, Clone)]
-pub struct RulesArg {
-    /// The controller's rules from a file (`agr hvp calibrate` writes one) instead of the
-    /// scene's [hvp] table.
-    #[arg(long, value_name = "RULES.toml")]
-    pub rules: Option<PathBuf>,
-}
-
-impl RulesArg {
-    /// Load the rules into the scene; an error names the file, the line and the key.
-    pub fn apply(&self, scene: &mut Scene) -> Result<()> {
-        if let Some(p) = &self.rules {
-            scene.rules = load_rules(p, scene)?;
-        }
-        Ok(())
-    }
-}
-
-/// Read a rules file: TOML of [`Rules`], validated, its maps naming objects of `scene`.
-pub fn load_rules(path: &Path, scene: &Scene) -> Result<Rules> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("invalid parameter `rules`: reading {}", path.display()))?;
-    let de = toml::Deserializer::new(&text);
-    let rules: Rules = serde_path_to_error::deserialize(de).map_err(|e| {
-        let key = e.path().to_string();
-        let inner = e.into_inner();
-        let line = inner.span().map(|s| format!(":{}", text[..s.start.min(text.len())].matches('\n').count() + 1)).unwrap_or_default();
-        anyhow::anyhow!("{}{line}: `{key}`: {}", path.display(), inner.message().trim())
-    })?;
-    rules.validate().map_err(|e| anyhow::anyhow!("{}: `{}`: {}", path.display(), e.param, e.message))?;
-    for (k, m) in rules.maps.iter().enumerate() {
-        if let Some(n) = m.objects.iter().find(|n| !scene.objects.iter().any(|o| &o.name == *n)) {
-            anyhow::bail!("{}: map {k} is for object `{n}`, which {} does not have", path.display(), scene.file.display());
-        }
-    }
-    Ok(rules)
+    pub energy: super::args::EnergyArgs,
 }
 
 /// A cell as the table prints it: mode and energy against the full-quality frame.
@@ -194,7 +155,7 @@ pub fn run(a: &Calibrate) -> Result<ExitCode> {
     let mut scene = Scene::load(&a.scene)?;
     anyhow::ensure!(!scene.objects.is_empty(), "invalid parameter `scene`: {} has no objects to calibrate", a.scene.display());
     let loaded = a.energy.apply(&mut scene)?;
-    super::render::check_memory(&scene, &a.scene, false, false, None)?;
+    super::args::check_memory(&scene, &a.scene, false, false, None)?;
     let mut inputs: Vec<(&str, &Path)> = vec![("scene", &a.scene)];
     if let Some(u) = &a.energy.unit_energy {
         inputs.push(("unit-energy", u));

@@ -10,7 +10,7 @@ use anyhow::Result;
 use serde::Deserialize;
 use serde_json::json;
 
-use super::CordicArgs;
+use super::args::CordicArgs;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -34,7 +34,7 @@ fn angle(name: &str, radians: Option<f64>, raw: Option<i64>, to_raw: impl Fn(f64
 
 pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
     let core = args.core()?;
-    super::json_lines(|v: In| {
+    super::json::json_lines(|v: In| {
         let iters = v.iters.unwrap_or(core.config().iterations);
         let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
         let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
@@ -60,9 +60,9 @@ struct InCascade {
     phi_raw: Option<i64>,
 }
 
-pub fn cascade(args: &super::CascadeArgs) -> Result<ExitCode> {
+pub fn cascade(args: &super::args::CascadeArgs) -> Result<ExitCode> {
     let core = args.core()?;
-    super::json_lines(|v: InCascade| {
+    super::json::json_lines(|v: InCascade| {
         let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
         let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
         let raw = core.eval(t, p)?;

@@ -9,7 +9,6 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 use anyhow::{Context, Result};
 
@@ -65,7 +64,10 @@ fn command_line(file: &Path, g: &Gapi) -> Result<Vec<String>> {
     Ok(args)
 }
 
-pub fn run(input: &Path) -> Result<ExitCode> {
+/// The `agr generate` command line a FuseSoC generator input asks for (the input's own
+/// parameters as flags, the package into `package/` of the folder FuseSoC runs the generator
+/// in), and the core's VLNV; `agr generate fusesoc` parses and runs it.
+pub fn generate_args(input: &Path) -> Result<(Vec<String>, String)> {
     let text = std::fs::read_to_string(input).with_context(|| format!("reading {}", input.display()))?;
     let g: Gapi = serde_norway::from_str(&text).map_err(|e| match e.location() {
         Some(l) => anyhow::anyhow!("{}:{}:{}: not a FuseSoC generator input: {e}", input.display(), l.line(), l.column()),
@@ -75,10 +77,7 @@ pub fn run(input: &Path) -> Result<ExitCode> {
     // FuseSoC runs the generator in the folder the generated core goes to.
     let out = std::env::current_dir()?.join("package");
     args.extend(["--out".to_string(), out.display().to_string(), "--fusesoc-generated".to_string()]);
-    let cli = super::Cli::parse_args(&args).map_err(|e| anyhow::anyhow!("{} (for {}): {}", input.display(), g.vlnv, e.render().to_string().lines().next().unwrap_or_default()))?;
-    anyhow::ensure!(matches!(cli.command, super::Command::Generate { .. }), "{}: not a generate command", input.display());
-    eprintln!("agr: FuseSoC generator for {}: {}", g.vlnv, args[1..].join(" "));
-    super::dispatch(cli.command)
+    Ok((args, g.vlnv))
 }
 
 #[cfg(test)]

@@ -7,36 +7,37 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 
-use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating, Resolve};
-use crate::emit::Emitter;
-use crate::package::{check_out_dir, package_with_testbench, write_package_forced};
-use crate::presets::all_presets;
+use super::args::CordicArgs;
+use crate::rtl::cordic::{CordicRtl, Gating, Resolve};
+use crate::rtl::emit::Arch;
+use crate::rtl::emit::Emitter;
+use crate::rtl::package::{check_out_dir, package_with_testbench, write_package_forced};
+use crate::rtl::presets::all_presets;
 
 #[derive(Args, Debug)]
 pub struct GenerateCordic {
     #[command(flatten)]
     pub cfg: CordicArgs,
     /// Architecture: one stage per iteration (one vector per clock) or one stage reused.
-    #[arg(value_parser = super::named::<Arch>(), long, default_value = "pipelined")]
+    #[arg(value_parser = super::args::named::<Arch>(), long, default_value = "pipelined")]
     pub arch: Arch,
     /// Clock gating: `latch` clocks the registers with an enable through a latch-based clock gate
     /// (ASIC targets; `none` puts a multiplexer in front of each flip-flop).
-    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
+    #[arg(value_parser = super::args::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
     /// Pipelined core: `early` resolves a vector that runs fewer than N iterations in the
     /// first stage it does not run and carries the W-bit result on (default: the lower modes
     /// switch far less); `output` carries its state to the output stage (a smaller core,
     /// default name suffix `_ro`).
-    #[arg(value_parser = super::named::<Resolve>(), long)]
+    #[arg(value_parser = super::args::named::<Resolve>(), long)]
     pub resolve: Option<Resolve>,
     #[command(flatten)]
-    pub pipe: super::PipelineArgs,
+    pub pipe: super::args::PipelineArgs,
     /// Ports: `ce`, the core's own (a global clock enable; in_valid / out_valid or start /
     /// busy / done), or `axis`, AXI4-Stream valid / ready with a skid buffer (the core inside
     /// as `<name>_core`; default name suffix `_axis`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
+    pub interface: crate::rtl::emit::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -55,7 +56,7 @@ pub struct GenerateCordic {
 pub struct PackageArgs {
     /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
     /// unit: clk_full; clk_half at half of it).
-    #[arg(long, default_value_t = crate::package::DEFAULT_CLOCK_MHZ)]
+    #[arg(long, default_value_t = crate::rtl::package::DEFAULT_CLOCK_MHZ)]
     pub clock_mhz: f64,
     /// Write the .core as a FuseSoC generator's output: the rtl and constraints filesets in
     /// the default target only (`agr generate fusesoc` sets it).
@@ -64,9 +65,9 @@ pub struct PackageArgs {
 }
 
 impl PackageArgs {
-    pub fn options(&self) -> Result<crate::package::PackageOptions> {
-        crate::package::check_clock_mhz(self.clock_mhz)?;
-        Ok(crate::package::PackageOptions { clock_mhz: self.clock_mhz, generated_core: self.fusesoc_generated })
+    pub fn options(&self) -> Result<crate::rtl::package::PackageOptions> {
+        crate::rtl::package::check_clock_mhz(self.clock_mhz)?;
+        Ok(crate::rtl::package::PackageOptions { clock_mhz: self.clock_mhz, generated_core: self.fusesoc_generated })
     }
 }
 
@@ -124,10 +125,10 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
 #[derive(Args, Debug)]
 pub struct GenerateCascade {
     #[command(flatten)]
-    pub cfg: super::CascadeArgs,
+    pub cfg: super::args::CascadeArgs,
     /// Ports: `ce` (the core's own) or `axis` (AXI4-Stream; see `agr generate cordic --help`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
+    pub interface: crate::rtl::emit::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -143,10 +144,10 @@ pub struct GenerateCascade {
 
 pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
     let core = g.cfg.core()?;
-    let name = g.name.clone().unwrap_or_else(|| crate::cascade_rtl::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
+    let name = g.name.clone().unwrap_or_else(|| crate::rtl::cascade::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
     check_name(&name)?;
     let name = if g.name.is_none() { name + g.interface.name_suffix() } else { name };
-    write_one(&crate::cascade_rtl::CascadeRtl { core, name, interface: g.interface }, &g.out, g.force, &g.package)
+    write_one(&crate::rtl::cascade::CascadeRtl { core, name, interface: g.interface }, &g.out, g.force, &g.package)
 }
 
 /// `--resolve` is a choice of the pipelined core only.
@@ -164,7 +165,7 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
 /// [`check_out_dir`]) and say so.
 fn write_one(e: &dyn Emitter, out: &Path, force: bool, package: &PackageArgs) -> Result<ExitCode> {
     let opts = package.options()?;
-    let files = crate::package::package_with_testbench_at(e, &opts)?;
+    let files = crate::rtl::package::package_with_testbench_at(e, &opts)?;
     let kept = write_package_forced(out, &files, force).with_context(|| format!("writing package {}", out.display()))?;
     println!("wrote {} ({} files) to {}", e.name(), files.len(), out.display());
     say_kept(out, &kept);
@@ -189,7 +190,7 @@ pub fn is_plain_preset(a: &CordicArgs) -> bool {
 /// its folder agr did not write and kept.
 pub fn write_all(out: &Path, force: bool) -> Result<Vec<(String, Vec<String>)>> {
     let presets = all_presets();
-    let packages: Vec<(std::path::PathBuf, Vec<crate::emit::GeneratedFile>)> =
+    let packages: Vec<(std::path::PathBuf, Vec<crate::rtl::emit::GeneratedFile>)> =
         presets.iter().map(|e| Ok((out.join(e.name()), package_with_testbench(e.as_ref())?))).collect::<Result<_>>()?;
     for (dir, files) in &packages {
         check_out_dir(dir, files, force)?;
@@ -213,7 +214,7 @@ const README_HEADER: &str = "# The preset packages";
 
 /// The index of the preset packages: each one's core, architecture, parameters, interface and
 /// latency, from the same params.json the package holds.
-fn presets_readme(presets: &[Box<dyn crate::emit::Emitter>]) -> Result<String> {
+fn presets_readme(presets: &[Box<dyn crate::rtl::emit::Emitter>]) -> Result<String> {
     let mut t = format!(
         "{README_HEADER}\n\nGenerated by agr {}: `agr generate all --out hdl_out` writes every package below and this\nindex (do not edit; a test checks that the folder equals what that command writes). Each\npackage's files, params.json fields and vector format: docs/package-format.md.\n\n| package | core | architecture | parameters | interface | latency (cycles) |\n|---|---|---|---|---|---|\n",
         env!("CARGO_PKG_VERSION")
@@ -246,7 +247,7 @@ pub fn all(out: &Path, synth: bool, force: bool) -> Result<ExitCode> {
         say_kept(&out.join(&n), &kept);
         if synth {
             let pkg = testbench::package::Package::open(&out.join(&n))?;
-            let r = super::report_synth::synth_package(&pkg, &Path::new("build").join("generate-synth").join(&n), true, false, None)?;
+            let r = super::report::synth::synth_package(&pkg, &Path::new("build").join("generate-synth").join(&n), true, false, None)?;
             testbench::files::write_atomic(&out.join(&n).join("synth.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
             println!("  yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", r.generic_cells, r.ice40_lut4, r.ice40_carry, r.ice40_dff, r.ice40_bram);
         }
@@ -259,13 +260,13 @@ pub struct GenerateVinterp {
     #[command(flatten)]
     pub interp: super::interp::InterpArgs,
     /// The architecture of the CORDIC behind the DDA.
-    #[arg(value_parser = super::named::<Arch>(), long, default_value = "pipelined")]
+    #[arg(value_parser = super::args::named::<Arch>(), long, default_value = "pipelined")]
     pub arch: Arch,
     /// Ports: `ce`, the interpolator's own (start / busy, out_valid), or `axis`: AXI4-Stream,
     /// a span per input beat, a vector per output beat with m_axis_tlast on a span's last,
     /// a skid buffer (the interpolator inside as `<name>_core`; default name suffix `_axis`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
+    pub interface: crate::rtl::emit::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -281,10 +282,10 @@ pub struct GenerateVinterp {
 
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
-    let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
-    let name = g.name.clone().unwrap_or_else(|| crate::vinterp_rtl::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
+    let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::rtl::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
+    let name = g.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
     check_name(&name)?;
-    let rtl = crate::vinterp_rtl::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };
+    let rtl = crate::rtl::vinterp::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };
     write_one(&rtl, &g.out, g.force, &g.package)
 }
 
@@ -293,29 +294,29 @@ pub struct GenerateTexture {
     #[command(flatten)]
     pub unit: super::texture::TextureArgs,
     /// Bits of the pixel tags that travel with the pixels.
-    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
+    #[arg(long, default_value_t = crate::rtl::texture::DEFAULT_TAG_BITS)]
     pub tag_bits: u32,
     /// clk_core cycles the DVS controller waits after raising the supply.
-    #[arg(long, default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
+    #[arg(long, default_value_t = crate::rtl::texture::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
     /// Clock gating: `latch` clocks the bilinear units' registers through latch-based clock gates, so
     /// that a skipped or merged-away MAC's registers get no clock (ASIC targets; paper
     /// arithmetic).
-    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none")]
+    #[arg(value_parser = super::args::named::<Gating>(), long, default_value = "none")]
     pub clock_gating: Gating,
     /// Pipeline: `compact`, four stages a bilinear unit with `*` multipliers (DSP blocks on an
     /// FPGA) and a combinational blend, or `deep`, one carry chain per stage: each multiplier a
     /// tree of two-input adders one level per clock, the paper arithmetic's weights from one
     /// product, the sums and the blend pipelined (more LUTs and cycles, a faster clock; no clock
     /// gating; default name suffix `_deep`).
-    #[arg(value_parser = super::named::<crate::texture_rtl::TexturePipeline>(), long, default_value = "compact")]
-    pub pipeline: crate::texture_rtl::TexturePipeline,
+    #[arg(value_parser = super::args::named::<crate::rtl::texture::TexturePipeline>(), long, default_value = "compact")]
+    pub pipeline: crate::rtl::texture::TexturePipeline,
     /// Ports: `ce`, the filter's own (in_valid / in_ready, mode_req, out_valid_a/b, clk_core
     /// out), or `axis`: AXI4-Stream on aclk, a filter beat per input beat (mode, pair and tags
     /// in s_axis_tuser), its pixels per output beat, an asynchronous FIFO each way to the
     /// filter's clk_core (the filter inside as `<name>_core`; default name suffix `_axis`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
+    pub interface: crate::rtl::emit::Interface,
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -331,10 +332,10 @@ pub struct GenerateTexture {
 
 pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
-    let name = g.name.clone().unwrap_or_else(|| crate::texture_rtl::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
+    let name = g.name.clone().unwrap_or_else(|| crate::rtl::texture::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
     let name = if g.name.is_none() { format!("{name}{}{}{}", g.pipeline.name_suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
-    let rtl = crate::texture_rtl::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface, pipeline: g.pipeline };
+    let rtl = crate::rtl::texture::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface, pipeline: g.pipeline };
     rtl.validate()?;
     write_one(&rtl, &g.out, g.force, &g.package)
 }

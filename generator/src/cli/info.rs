@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use anyhow::Result;
 use serde_json::json;
 
-use super::CordicArgs;
+use super::args::CordicArgs;
 
 pub fn cordic(args: &CordicArgs, format: super::table::Format) -> Result<ExitCode> {
     let core = args.core()?;

@@ -15,7 +15,7 @@ use golden::scene::PoleAxis;
 use serde::Deserialize;
 use serde_json::json;
 
-use super::CordicArgs;
+use super::args::CordicArgs;
 
 /// An interpolator's parameters: the CORDIC's plus the DDA's.
 #[derive(Args, Debug, Clone)]
@@ -55,7 +55,7 @@ struct In {
 pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
     let (it, iters) = args.interp()?;
     let c = it.cordic();
-    super::json_lines(|v: In| {
+    super::json::json_lines(|v: In| {
         let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
         let span = it.setup(pa, pb, v.steps)?;
         let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
@@ -89,7 +89,7 @@ pub struct ReportInterp {
     pub bin: f64,
     /// The axes of the polar angles' poles to measure, comma-separated: view (the mesh's z),
     /// x, y. With more than one, a table per axis and a summary (json: an array).
-    #[arg(value_parser = super::named::<PoleAxis>(), long, value_delimiter = ',', default_value = "view")]
+    #[arg(value_parser = super::args::named::<PoleAxis>(), long, value_delimiter = ',', default_value = "view")]
     pub pole_axis: Vec<PoleAxis>,
     #[arg(long, value_enum, default_value = "md")]
     pub format: super::table::Format,

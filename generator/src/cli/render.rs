@@ -12,6 +12,7 @@ use golden::renderer::{render_frame, sheet, RenderOptions};
 use golden::scene::Scene;
 use serde_json::json;
 
+use super::args::{check_memory, parse_range, parse_size};
 use super::table::progress;
 
 #[derive(Args, Debug)]
@@ -45,10 +46,10 @@ pub struct Render {
     pub trace: Option<PathBuf>,
     /// With --adaptive: the energy model's unit energies.
     #[command(flatten)]
-    pub energy: super::hvp::EnergyArgs,
+    pub energy: super::args::EnergyArgs,
     /// With --adaptive: the controller's rules.
     #[command(flatten)]
-    pub rules: super::calibrate::RulesArg,
+    pub rules: super::args::RulesArg,
     /// Also record each frame's render time (`render_ms`) in report.json (left out by
     /// default, so that the same scene gives the same file).
     #[arg(long)]
@@ -59,55 +60,6 @@ pub struct Render {
     /// one with a sheet, plus 24 per light with spread lights).
     #[arg(long, value_parser = parse_size, value_name = "SIZE")]
     pub max_memory: Option<u64>,
-}
-
-/// A byte count: digits with an optional fraction and a K, M, G or T suffix (powers of 1024;
-/// `B` and `iB` accepted after it).
-pub(crate) fn parse_size(s: &str) -> Result<u64, String> {
-    let t = s.trim();
-    let body = t.trim_end_matches("iB").trim_end_matches('B');
-    let (num, mult) = match body.chars().last() {
-        Some(c @ ('K' | 'k' | 'M' | 'm' | 'G' | 'g' | 'T' | 't')) => (&body[..body.len() - 1], 1u64 << (10 * (1 + "KMGT".find(c.to_ascii_uppercase()).unwrap()))),
-        _ => (body, 1),
-    };
-    let v: f64 = num.trim().parse().map_err(|_| format!("`{s}` is not a size (bytes, or a number with K, M, G or T)"))?;
-    if !(v.is_finite() && v > 0.0) || v * mult as f64 >= u64::MAX as f64 {
-        return Err(format!("`{s}` is not a positive size"));
-    }
-    Ok((v * mult as f64) as u64)
-}
-
-/// The memory the system says is available (`MemAvailable` of /proc/meminfo), if it says.
-fn available_memory() -> Option<u64> {
-    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb * 1024)
-}
-
-/// Refuse a render whose pixel buffers exceed `max` (default: the available memory), with an
-/// error naming the scene's `camera.viewport` and the flag.
-pub(crate) fn check_memory(scene: &Scene, path: &std::path::Path, sheet: bool, adaptive: bool, max: Option<u64>) -> Result<()> {
-    let (limit, what) = match max {
-        Some(m) => (m, "--max-memory"),
-        None => match available_memory() {
-            Some(m) => (m, "the memory available (--max-memory to set it)"),
-            None => return Ok(()),
-        },
-    };
-    let spread = if adaptive && scene.rules.spread_lights && scene.lights.len() >= 2 { scene.lights.len() as u32 } else { 0 };
-    let m = golden::render::memory::RenderMemory { moving: scene.objects.iter().any(|o| scene.in_motion(o)), spread_lights: spread, sheet };
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    let need = m.bytes(w, h);
-    let gb = |b: u64| b as f64 / (1u64 << 30) as f64;
-    anyhow::ensure!(
-        need <= limit,
-        "invalid parameter `camera.viewport` in {}: {w} x {h} pixels need about {:.2} GiB ({} bytes per pixel{}{}{}), more than {what}, {:.2} GiB",
-        path.display(), gb(need), m.bytes_per_pixel(),
-        if m.moving { ", motion blur" } else { "" }, if sheet { ", sheet" } else { "" }, if spread > 0 { format!(", {spread} spread lights") } else { String::new() },
-        gb(limit)
-    );
-    Ok(())
 }
 
 /// Write a frame as PNG; an error names the file.
@@ -173,20 +125,11 @@ fn psnr_fields(psnr: Option<f64>) -> (serde_json::Value, serde_json::Value) {
     }
 }
 
-pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
-    let (a, b) = s.split_once("..").ok_or_else(|| format!("`{s}` is not a range a..b"))?;
-    let a: u32 = a.parse().map_err(|_| format!("`{a}` is not a frame number"))?;
-    let b: u32 = b.parse().map_err(|_| format!("`{b}` is not a frame number"))?;
-    if b <= a {
-        return Err(format!("`{s}` is empty"));
-    }
-    Ok((a, b))
-}
 
 pub fn run(a: &Render) -> Result<ExitCode> {
     anyhow::ensure!(a.gain.is_finite() && a.gain > 0.0, "invalid parameter `gain`: {} must be a positive number", a.gain);
     let mut scene = Scene::load(&a.scene)?;
-    anyhow::ensure!(a.adaptive || (a.energy.unit_energy.is_none() && a.energy.energy_model == super::hvp::EnergySource::Measured), "invalid parameter `energy-model` / `unit-energy`: the energy model runs with --adaptive only");
+    anyhow::ensure!(a.adaptive || (a.energy.unit_energy.is_none() && a.energy.energy_model == super::args::EnergySource::Measured), "invalid parameter `energy-model` / `unit-energy`: the energy model runs with --adaptive only");
     let loaded = if a.adaptive { a.energy.apply(&mut scene)? } else { None };
     anyhow::ensure!(a.adaptive || a.rules.rules.is_none(), "invalid parameter `rules`: the controller's rules apply with --adaptive only");
     a.rules.apply(&mut scene)?;
@@ -209,9 +152,9 @@ pub fn run(a: &Render) -> Result<ExitCode> {
         frames.push(f);
     };
     let mut cache = golden::adaptive::LightCache::default();
-    let mut recorder = crate::trace::Recorder::default();
+    let mut recorder = crate::measure::trace::Recorder::default();
     let tracing = a.trace.is_some();
-    let mut sources = super::hvp::SourcesUsed::default();
+    let mut sources = super::args::SourcesUsed::default();
     for i in f0..f1 {
         if a.adaptive {
             let t = std::time::Instant::now();
@@ -312,7 +255,7 @@ pub fn run(a: &Render) -> Result<ExitCode> {
         if m.entries.is_empty() {
             eprintln!("agr: trace: the frames sent nothing to a CORDIC or texture unit (no CORDIC-normal Phong object, no texture)");
         }
-        eprintln!("agr: wrote {}", dir.join(crate::trace::MANIFEST).display());
+        eprintln!("agr: wrote {}", dir.join(crate::measure::trace::MANIFEST).display());
     }
     for (f, ms) in frames.iter().zip(&times) {
         if a.adaptive {

@@ -128,7 +128,7 @@ fn extreme(v: f64) -> bool {
 }
 
 /// A progress bar on stderr for a sweep of `len` steps (plain lines when stderr is no
-/// terminal: `crate::progress`).
+/// terminal: `crate::measure::progress`).
 pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
-    crate::progress::bar(len, 30, what)
+    crate::measure::progress::bar(len, 30, what)
 }

@@ -18,10 +18,10 @@ use serde_json::json;
 #[command(next_help_heading = "Configuration")]
 pub struct TextureArgs {
     /// Start from a preset.
-    #[arg(value_parser = super::named::<TexturePreset>(), long)]
+    #[arg(value_parser = super::args::named::<TexturePreset>(), long)]
     pub preset: Option<TexturePreset>,
     /// Arithmetic: the paper's four weighted MACs, or three 8-bit lerps.
-    #[arg(value_parser = super::named::<Arith>(), long)]
+    #[arg(value_parser = super::args::named::<Arith>(), long)]
     pub arith: Option<Arith>,
     /// B: bits per texel channel (1..=16).
     #[arg(long)]
@@ -106,9 +106,9 @@ pub struct EvalSampler {
     /// channel, as the file has them).
     #[arg(long)]
     pub texture: PathBuf,
-    #[arg(value_parser = super::named::<Filter>(), long, default_value = "trilinear")]
+    #[arg(value_parser = super::args::named::<Filter>(), long, default_value = "trilinear")]
     pub filter: Filter,
-    #[arg(value_parser = super::named::<Wrap>(), long, default_value = "repeat")]
+    #[arg(value_parser = super::args::named::<Wrap>(), long, default_value = "repeat")]
     pub wrap: Wrap,
     /// The unit; its channels and texel width follow the texture unless --channels /
     /// --texel-bits are given, which convert the texture to them (a note on stderr says so).
@@ -151,7 +151,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
         tex
     };
     let sampler = Sampler { unit, filter: a.filter, wrap: a.wrap };
-    super::json_lines(|v: SampleIn| {
+    super::json::json_lines(|v: SampleIn| {
         let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
             (Some(l), None, None, None, None) => Lod::Explicit(l),
             (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },

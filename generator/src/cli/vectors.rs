@@ -7,7 +7,7 @@ use anyhow::Result;
 use clap::Args;
 use testbench::vectors::cordic as vec_cordic;
 
-use super::CordicArgs;
+use super::args::CordicArgs;
 
 /// Random vectors after the hard cases when `--count` is not given, for `agr vectors` and
 /// `agr verify` alike.
@@ -38,7 +38,7 @@ pub struct VectorsCordic {
 #[derive(Args, Debug)]
 pub struct VectorsCascade {
     #[command(flatten)]
-    pub cfg: super::CascadeArgs,
+    pub cfg: super::args::CascadeArgs,
     /// Random vectors after the hard cases.
     #[arg(long, default_value_t = DEFAULT_COUNT)]
     pub count: u64,

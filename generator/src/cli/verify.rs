@@ -1,7 +1,7 @@
 //! `agr verify`: generate a package, write golden vectors, lint it with Verilator, synthesize
 //! it with Yosys, build and run its self-checking testbench on Verilator and Icarus, and report
 //! vectors checked, mismatches and vectors per second. `--all` runs the full matrix. The flags
-//! are parsed here; the work is `crate::verify`'s.
+//! are parsed here; the work is `crate::measure::verify`'s.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -10,12 +10,13 @@ use anyhow::Result;
 use clap::{Args, Subcommand, ValueEnum};
 use testbench::sim::Simulator;
 
-use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl, Gating, Pipelining, Resolve};
-use crate::texture_rtl::TextureRtl;
-use crate::regression::{Shard, VerifyReport};
-use crate::verify::{full_matrix, run_jobs, Job, VectorPlan, VerifyOptions};
-use crate::vinterp_rtl::VinterpRtl;
+use super::args::CordicArgs;
+use crate::rtl::cordic::{CordicRtl, Gating, Pipelining, Resolve};
+use crate::rtl::emit::Arch;
+use crate::rtl::texture::TextureRtl;
+use crate::measure::verify::{Shard, VerifyReport};
+use crate::measure::verify::{full_matrix, run_jobs, Job, VectorPlan, VerifyOptions};
+use crate::rtl::vinterp::VinterpRtl;
 
 #[derive(Args, Debug)]
 #[command(args_conflicts_with_subcommands = false)]
@@ -120,20 +121,20 @@ pub struct VerifyTexture {
     #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
     pub shard: Option<(u64, u64)>,
     /// Bits of the pixel tags.
-    #[arg(long, help_heading = "Configuration", default_value_t = crate::texture_rtl::DEFAULT_TAG_BITS)]
+    #[arg(long, help_heading = "Configuration", default_value_t = crate::rtl::texture::DEFAULT_TAG_BITS)]
     pub tag_bits: u32,
     /// clk_core cycles the DVS controller waits after raising the supply.
-    #[arg(long, help_heading = "Configuration", default_value_t = crate::texture_rtl::DEFAULT_SETTLE_CYCLES)]
+    #[arg(long, help_heading = "Configuration", default_value_t = crate::rtl::texture::DEFAULT_SETTLE_CYCLES)]
     pub settle_cycles: u32,
     /// Clock gating (see `agr generate texture --help`).
-    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
+    #[arg(value_parser = super::args::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
     pub clock_gating: Gating,
     /// Pipeline: compact | deep (see `agr generate texture --help`).
-    #[arg(value_parser = super::named::<crate::texture_rtl::TexturePipeline>(), long, default_value = "compact", help_heading = "Configuration")]
-    pub pipeline: crate::texture_rtl::TexturePipeline,
+    #[arg(value_parser = super::args::named::<crate::rtl::texture::TexturePipeline>(), long, default_value = "compact", help_heading = "Configuration")]
+    pub pipeline: crate::rtl::texture::TexturePipeline,
     /// Ports: ce | axis (see `agr generate texture --help`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::emit::Interface,
 }
 
 /// The texture the texture-filter vectors sample when none is given.
@@ -147,8 +148,8 @@ pub struct VerifyVinterp {
     #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
     /// Ports: ce | axis (see `agr generate vinterp --help`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::emit::Interface,
     /// Random spans after the hard ones.
     #[arg(long, help_heading = "Vectors", default_value_t = 2000)]
     pub spans: u64,
@@ -168,17 +169,17 @@ pub struct VerifyCordic {
     #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
     /// Clock gating (see `agr generate cordic --help`).
-    #[arg(value_parser = super::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
+    #[arg(value_parser = super::args::named::<Gating>(), long, default_value = "none", help_heading = "Configuration")]
     pub clock_gating: Gating,
     /// Where the pipelined core resolves a vector that stops early (see `agr
     /// generate cordic --help`).
-    #[arg(value_parser = super::named::<Resolve>(), long, help_heading = "Configuration")]
+    #[arg(value_parser = super::args::named::<Resolve>(), long, help_heading = "Configuration")]
     pub resolve: Option<Resolve>,
     #[command(flatten)]
-    pub pipe: super::PipelineArgs,
+    pub pipe: super::args::PipelineArgs,
     /// Ports: ce | axis (see `agr generate cordic --help`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::emit::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,
@@ -196,10 +197,10 @@ pub struct VerifyCordic {
 #[derive(Args, Debug)]
 pub struct VerifyCascade {
     #[command(flatten)]
-    pub cfg: super::CascadeArgs,
+    pub cfg: super::args::CascadeArgs,
     /// Ports: ce | axis (see `agr generate cordic --help`).
-    #[arg(value_parser = super::named::<crate::axis_rtl::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::axis_rtl::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::emit::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,
@@ -262,7 +263,7 @@ fn finish(r: &VerifyReport, json: Option<&Path>, junit: Option<&Path>) -> Result
         testbench::files::write_atomic(p, serde_json::to_string_pretty(r)?.as_bytes())?;
     }
     if let Some(p) = junit {
-        testbench::files::write_atomic(p, crate::regression::junit_xml(r).as_bytes())?;
+        testbench::files::write_atomic(p, crate::measure::verify::junit_xml(r).as_bytes())?;
     }
     // A report on standard output (`-`) keeps it to itself: the summary goes to standard error.
     let piped = [json, junit].into_iter().flatten().any(|p| p.as_os_str() == "-");
@@ -334,7 +335,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     }
                     None => None,
                 };
-                let keep = crate::regression::select_shard(&matrix, s, times.as_ref());
+                let keep = crate::measure::verify::select_shard(&matrix, s, times.as_ref());
                 jobs = keep.into_iter().map(|i| jobs[i].clone()).collect();
             }
             let report = match shard {
@@ -342,7 +343,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 None => a.build.join("verify-all.json"),
             };
             // Longest first, by the times of the last run's report (whose place this takes).
-            crate::verify::longest_first(&mut jobs, &crate::verify::previous_times(a.report.as_deref().unwrap_or(&report)));
+            crate::measure::verify::longest_first(&mut jobs, &crate::measure::verify::previous_times(a.report.as_deref().unwrap_or(&report)));
             if a.list {
                 names(&jobs).iter().for_each(|n| println!("{n}"));
                 return Ok(ExitCode::SUCCESS);
@@ -351,7 +352,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         }
         (Some(VerifyWhat::Merge(m)), false) => {
             let reports = m.reports.iter().map(|p| Ok((p.clone(), VerifyReport::read(p)?))).collect::<Result<Vec<_>>>()?;
-            let merged = crate::regression::merge(&reports)?;
+            let merged = crate::measure::verify::merge(&reports)?;
             finish(&merged, m.out.as_deref(), a.junit.as_deref())
         }
         (Some(VerifyWhat::Cordic(v)), false) => {
@@ -378,9 +379,9 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         }
         (Some(VerifyWhat::Cordic2dCascade(v)), false) => {
             let core = v.cfg.core()?;
-            let name = crate::cascade_rtl::CascadeRtl::default_name(&core, v.cfg.plain_preset());
+            let name = crate::rtl::cascade::CascadeRtl::default_name(&core, v.cfg.plain_preset());
             let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
-            one(vec![(Job::Cascade(crate::cascade_rtl::CascadeRtl { core, name: name + v.interface.name_suffix(), interface: v.interface }, plan), true)])
+            one(vec![(Job::Cascade(crate::rtl::cascade::CascadeRtl { core, name: name + v.interface.name_suffix(), interface: v.interface }, plan), true)])
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;

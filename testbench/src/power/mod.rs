@@ -30,7 +30,8 @@ use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::package::Package;
-use crate::sim::{require_tool, run_tool as run, sources_hash, testbench_for};
+use crate::sim::{sources_hash, testbench_for};
+use crate::tools::{require_tool, run_tool as run};
 pub use energy::{Energy, CATEGORIES};
 pub use liberty::Library;
 pub use netlist::{GroupRule, Netlist};

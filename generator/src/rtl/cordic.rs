@@ -8,19 +8,7 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
-use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
-
-/// The two architectures.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Arch {
-    /// One stage per iteration after the ROM, one vector per clock.
-    Pipelined,
-    /// One stage reused, start/busy/done.
-    Iterative,
-}
-
-golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
+use crate::rtl::emit::{bits_for, Arch, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
 /// How registers with an enable are clocked.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]
@@ -72,29 +60,29 @@ impl Gating {
 }
 
 const TEMPLATES: &[(&str, &str)] = &[
-    ("icg", include_str!("../templates/cordic/icg.v.tera")),
-    ("csa", include_str!("../templates/cordic/csa.v.tera")),
-    ("compress4", include_str!("../templates/cordic/compress4.v.tera")),
-    ("csnorm", include_str!("../templates/cordic/csnorm.v.tera")),
-    ("add4", include_str!("../templates/cordic/add4.v.tera")),
-    ("add2", include_str!("../templates/cordic/add2.v.tera")),
-    ("shr", include_str!("../templates/cordic/shr.v.tera")),
-    ("shri", include_str!("../templates/cordic/shri.v.tera")),
-    ("angle", include_str!("../templates/cordic/angle.v.tera")),
-    ("front", include_str!("../templates/cordic/front.v.tera")),
-    ("rom", include_str!("../templates/cordic/rom.v.tera")),
-    ("rom_reg", include_str!("../templates/cordic/rom_reg.v.tera")),
-    ("decision_ports", include_str!("../templates/cordic/decision_ports.v.tera")),
-    ("decision_tp", include_str!("../templates/cordic/decision_tp.v.tera")),
-    ("rotate", include_str!("../templates/cordic/rotate.v.tera")),
-    ("add4a", include_str!("../templates/cordic/add4a.v.tera")),
-    ("add4b", include_str!("../templates/cordic/add4b.v.tera")),
-    ("rota", include_str!("../templates/cordic/rota.v.tera")),
-    ("rotb", include_str!("../templates/cordic/rotb.v.tera")),
-    ("atan", include_str!("../templates/cordic/atan.v.tera")),
-    ("finish", include_str!("../templates/cordic/finish.v.tera")),
-    ("pipelined", include_str!("../templates/cordic/pipelined.v.tera")),
-    ("iterative", include_str!("../templates/cordic/iterative.v.tera")),
+    ("icg", include_str!("../../templates/cordic/icg.v.tera")),
+    ("csa", include_str!("../../templates/cordic/csa.v.tera")),
+    ("compress4", include_str!("../../templates/cordic/compress4.v.tera")),
+    ("csnorm", include_str!("../../templates/cordic/csnorm.v.tera")),
+    ("add4", include_str!("../../templates/cordic/add4.v.tera")),
+    ("add2", include_str!("../../templates/cordic/add2.v.tera")),
+    ("shr", include_str!("../../templates/cordic/shr.v.tera")),
+    ("shri", include_str!("../../templates/cordic/shri.v.tera")),
+    ("angle", include_str!("../../templates/cordic/angle.v.tera")),
+    ("front", include_str!("../../templates/cordic/front.v.tera")),
+    ("rom", include_str!("../../templates/cordic/rom.v.tera")),
+    ("rom_reg", include_str!("../../templates/cordic/rom_reg.v.tera")),
+    ("decision_ports", include_str!("../../templates/cordic/decision_ports.v.tera")),
+    ("decision_tp", include_str!("../../templates/cordic/decision_tp.v.tera")),
+    ("rotate", include_str!("../../templates/cordic/rotate.v.tera")),
+    ("add4a", include_str!("../../templates/cordic/add4a.v.tera")),
+    ("add4b", include_str!("../../templates/cordic/add4b.v.tera")),
+    ("rota", include_str!("../../templates/cordic/rota.v.tera")),
+    ("rotb", include_str!("../../templates/cordic/rotb.v.tera")),
+    ("atan", include_str!("../../templates/cordic/atan.v.tera")),
+    ("finish", include_str!("../../templates/cordic/finish.v.tera")),
+    ("pipelined", include_str!("../../templates/cordic/pipelined.v.tera")),
+    ("iterative", include_str!("../../templates/cordic/iterative.v.tera")),
 ];
 
 /// A CORDIC package to emit: the core, the architecture, the name of the package and top module.
@@ -110,7 +98,7 @@ pub struct CordicRtl {
     /// The pipelined core's extra pipeline registers (none by default).
     pub pipe: Pipelining,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
-    pub interface: crate::axis_rtl::Interface,
+    pub interface: crate::rtl::emit::Interface,
 }
 
 /// The pipelined core's extra pipeline registers: what trades cycles of latency for a shorter
@@ -193,16 +181,16 @@ impl CordicRtl {
 
     /// With the ports of `interface` (`axis`: the core becomes `<name>_core` inside an
     /// AXI4-Stream wrapper named `<name>`).
-    pub fn with_interface(self, interface: crate::axis_rtl::Interface) -> CordicRtl {
+    pub fn with_interface(self, interface: crate::rtl::emit::Interface) -> CordicRtl {
         CordicRtl { interface, ..self }
     }
 
     /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(CordicRtl, crate::axis_rtl::AxisCore)> {
-        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
-            let inner = CordicRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+    fn axis_core(&self) -> Option<(CordicRtl, crate::rtl::axis::AxisCore)> {
+        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
+            let inner = CordicRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
             let c = self.core.config();
-            let spec = crate::axis_rtl::AxisCore {
+            let spec = crate::rtl::axis::AxisCore {
                 arch: self.arch,
                 a: c.angle_bits,
                 ib: self.core.iters_bits(),
@@ -316,13 +304,13 @@ impl CordicRtl {
     }
 
     /// The core module's timing in each runtime mode (without an interface's registers).
-    pub fn timing(&self) -> crate::emit::Timing {
+    pub fn timing(&self) -> crate::rtl::emit::Timing {
         let c = self.core.config();
         match self.arch {
-            Arch::Pipelined => crate::emit::Timing { modes: c.modes.iter().map(|&m| (m, self.latency(), 1)).collect(), formula: None },
+            Arch::Pipelined => crate::rtl::emit::Timing { modes: c.modes.iter().map(|&m| (m, self.latency(), 1)).collect(), formula: None },
             Arch::Iterative => {
                 let r = c.rom_iterations;
-                crate::emit::Timing {
+                crate::rtl::emit::Timing {
                     modes: c.modes.iter().map(|&m| (m, self.iterative_latency(m), self.iterative_interval(m))).collect(),
                     formula: Some((r, self.iterative_latency(r), self.iterative_interval(r))),
                 }
@@ -677,7 +665,7 @@ impl Emitter for CordicRtl {
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
         if let Some((inner, spec)) = self.axis_core() {
             let mut files = inner.modules()?;
-            files.push(crate::axis_rtl::wrapper(&self.name, &inner.name, &spec, "3D CORDIC", &self.core.config().parameters())?);
+            files.push(crate::rtl::axis::wrapper(&self.name, &inner.name, &spec, "3D CORDIC", &self.core.config().parameters())?);
             return Ok(files);
         }
         let t = templates(TEMPLATES)?;
@@ -686,7 +674,7 @@ impl Emitter for CordicRtl {
         let derived = self.derived();
         let mut files = Vec::new();
         let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
-            files.push(crate::emit::module_file(&t, tpl, &module, "3D CORDIC", &params, &derived, ctx)?);
+            files.push(crate::rtl::emit::module_file(&t, tpl, &module, "3D CORDIC", &params, &derived, ctx)?);
             Ok(())
         };
         for m in self.module_names() {
@@ -708,7 +696,7 @@ impl Emitter for CordicRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::emit::Pipeline {
+    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
         let c = self.core.config();
         let (r, n) = (c.rom_iterations, c.iterations);
         let st = |l: String, w: String| (l, w);
@@ -748,20 +736,20 @@ impl Emitter for CordicRtl {
             Arch::Pipelined => self.latency().to_string(),
             Arch::Iterative => self.iterative_exprs().0,
         };
-        let p = crate::emit::Pipeline { stages, repeat, latency, interval };
-        if self.interface == crate::axis_rtl::Interface::Axis {
+        let p = crate::rtl::emit::Pipeline { stages, repeat, latency, interval };
+        if self.interface == crate::rtl::emit::Interface::Axis {
             return p.behind_skid("m_axis_tvalid");
         }
         p
     }
 
-    fn clocks(&self) -> Vec<crate::emit::Clock> {
+    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
         self.interface.clocks()
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec), Some(&spec.timing)));
+            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::layout(&spec), Some(&spec.timing)));
         }
         let core = &self.core;
         let c = core.config();

@@ -9,8 +9,8 @@ use clap::Args;
 use golden::power::{min_side, shading_power, UnitCosts};
 use serde_json::json;
 
-use super::plot::{draw, Panel, Series};
-use super::table::{Format, Table};
+use crate::cli::plot::{draw, Panel, Series};
+use crate::cli::table::{Format, Table};
 
 #[derive(Args, Debug)]
 pub struct ReportShadingPower {

@@ -2,10 +2,11 @@
 
 use golden::cordic::{AdderStyle, Cordic, CordicConfig, Preset};
 
-use crate::cordic_rtl::{Arch, CordicRtl, Gating};
-use crate::vinterp_rtl::VinterpRtl;
+use crate::rtl::cordic::{CordicRtl, Gating};
+use crate::rtl::emit::Arch;
+use crate::rtl::vinterp::VinterpRtl;
 use golden::interp::{Interp, InterpConfig};
-use crate::emit::Emitter;
+use crate::rtl::emit::Emitter;
 
 /// The preset packages: paper pipelined and iterative (also with latch clock gating, the
 /// ASIC variants the power report measures), accurate pipelined, accurate iterative with the
@@ -51,7 +52,7 @@ pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
         .map(|(p, arch)| {
             let interp = Interp::new(InterpConfig::for_cordic(CordicConfig::preset(p), VINTERP_PRESET_STEP_BITS)).expect("presets are valid");
             let name = VinterpRtl::default_name(&interp, arch, Some(p));
-            VinterpRtl { interp, arch, name, interface: crate::axis_rtl::Interface::Ce }
+            VinterpRtl { interp, arch, name, interface: crate::rtl::emit::Interface::Ce }
         })
         .collect()
 }
@@ -62,21 +63,21 @@ pub const VINTERP_PRESET_STEP_BITS: u32 = golden::interp::DEFAULT_STEP_BITS;
 
 /// The texture-filter presets: the paper's unit without and with the MAC reductions, and
 /// lerp8.
-pub fn preset_texture_packages() -> Vec<crate::texture_rtl::TextureRtl> {
+pub fn preset_texture_packages() -> Vec<crate::rtl::texture::TextureRtl> {
     golden::texture::TexturePreset::ALL
         .iter()
         .map(|&p| {
             let cfg = golden::texture::FilterConfig::preset(p);
-            let name = crate::texture_rtl::TextureRtl::default_name(&cfg, Some(p));
-            crate::texture_rtl::TextureRtl::new(golden::texture::FilterUnit::new(cfg).expect("presets are valid"), name)
+            let name = crate::rtl::texture::TextureRtl::default_name(&cfg, Some(p));
+            crate::rtl::texture::TextureRtl::new(golden::texture::FilterUnit::new(cfg).expect("presets are valid"), name)
         })
         .collect()
 }
 
 /// The 2D-CORDIC cascade presets, the baseline beside the 3D CORDIC presets: the paper's
 /// widths and iterations, and faithful at 16 bits.
-pub fn preset_cascade_packages() -> Vec<crate::cascade_rtl::CascadeRtl> {
-    use crate::cascade_rtl::CascadeRtl;
+pub fn preset_cascade_packages() -> Vec<crate::rtl::cascade::CascadeRtl> {
+    use crate::rtl::cascade::CascadeRtl;
     use golden::cascade::Cascade;
     [Preset::Paper, Preset::Accurate]
         .into_iter()
@@ -103,9 +104,9 @@ pub fn all_presets() -> Vec<Box<dyn Emitter>> {
 /// paper's pipelined CORDIC (the anchor of the adder unit), and the paper's texture unit with
 /// four channels (the two presets) and with one channel (the scenes' grey textures), without
 /// reductions, with k = 0.05 alone, with N = 6 alone and with both.
-pub fn unit_energy_packages() -> (CordicRtl, Vec<crate::texture_rtl::TextureRtl>) {
+pub fn unit_energy_packages() -> (CordicRtl, Vec<crate::rtl::texture::TextureRtl>) {
     use golden::texture::{FilterConfig, FilterUnit, TexturePreset};
-    use crate::texture_rtl::TextureRtl;
+    use crate::rtl::texture::TextureRtl;
     let cordic = preset_packages().into_iter().next().expect("the paper pipelined preset comes first");
     let mut tex = preset_texture_packages();
     tex.retain(|t| t.unit.config().arith == golden::texture::Arith::Paper);

@@ -8,20 +8,20 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
-use crate::cordic_rtl::Gating;
-use crate::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::cordic::Gating;
+use crate::rtl::emit::{bits_for, hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
 const TEMPLATES: &[(&str, &str)] = &[
-    ("bilinear_paper", include_str!("../templates/texture/bilinear_paper.v.tera")),
-    ("bilinear_lerp8", include_str!("../templates/texture/bilinear_lerp8.v.tera")),
-    ("bilinear_deep", include_str!("../templates/texture/bilinear_deep.v.tera")),
-    ("bilinear_lerp8_deep", include_str!("../templates/texture/bilinear_lerp8_deep.v.tera")),
-    ("blend", include_str!("../templates/texture/blend.v.tera")),
-    ("blend_deep", include_str!("../templates/texture/blend_deep.v.tera")),
-    ("mul", include_str!("../templates/texture/mul.v.tera")),
-    ("clkmux", include_str!("../templates/texture/clkmux.v.tera")),
-    ("dual", include_str!("../templates/texture/dual.v.tera")),
-    ("icg", include_str!("../templates/cordic/icg.v.tera")),
+    ("bilinear_paper", include_str!("../../templates/texture/bilinear_paper.v.tera")),
+    ("bilinear_lerp8", include_str!("../../templates/texture/bilinear_lerp8.v.tera")),
+    ("bilinear_deep", include_str!("../../templates/texture/bilinear_deep.v.tera")),
+    ("bilinear_lerp8_deep", include_str!("../../templates/texture/bilinear_lerp8_deep.v.tera")),
+    ("blend", include_str!("../../templates/texture/blend.v.tera")),
+    ("blend_deep", include_str!("../../templates/texture/blend_deep.v.tera")),
+    ("mul", include_str!("../../templates/texture/mul.v.tera")),
+    ("clkmux", include_str!("../../templates/texture/clkmux.v.tera")),
+    ("dual", include_str!("../../templates/texture/dual.v.tera")),
+    ("icg", include_str!("../../templates/cordic/icg.v.tera")),
 ];
 
 /// Pipeline stages of a bilinear unit (compact pipeline).
@@ -116,7 +116,7 @@ pub struct TextureRtl {
     /// Clock gating of the bilinear units' registers (paper arithmetic).
     pub gating: Gating,
     /// The filter's own ports, or an AXI4-Stream wrapper around them.
-    pub interface: crate::axis_rtl::Interface,
+    pub interface: crate::rtl::emit::Interface,
     /// Compact (four stages a unit) or deep (one carry chain per stage).
     pub pipeline: TexturePipeline,
 }
@@ -144,7 +144,7 @@ impl TextureRtl {
 
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
-        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::axis_rtl::Interface::Ce, pipeline: TexturePipeline::Compact }
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::rtl::emit::Interface::Ce, pipeline: TexturePipeline::Compact }
     }
 
     /// Check the emitter's own parameters.
@@ -201,11 +201,11 @@ impl TextureRtl {
 
     /// Behind the AXI4-Stream wrapper: the filter itself (named `<name>_core`, its own ports)
     /// and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(TextureRtl, crate::axis_rtl::AxisTexture)> {
-        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
-            let inner = TextureRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+    fn axis_core(&self) -> Option<(TextureRtl, crate::rtl::axis::AxisTexture)> {
+        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
+            let inner = TextureRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
             let c = self.unit.config();
-            let spec = crate::axis_rtl::AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency() };
+            let spec = crate::rtl::axis::AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency() };
             (inner, spec)
         })
     }
@@ -345,7 +345,7 @@ impl Emitter for TextureRtl {
         self.validate()?;
         if let Some((inner, spec)) = self.axis_core() {
             let mut files = inner.modules()?;
-            files.extend(crate::axis_rtl::texture_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
+            files.extend(crate::rtl::axis::texture_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
             return Ok(files);
         }
         let t = templates(TEMPLATES)?;
@@ -374,7 +374,7 @@ impl Emitter for TextureRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::emit::Pipeline {
+    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
         let st = |l: &str, w: &str| (l.to_string(), w.to_string());
         // A multiplier's n adder levels, one stage each.
         let tree = |v: &mut Vec<(String, String)>, label: &str, what: &str, n: u32| {
@@ -441,15 +441,15 @@ impl Emitter for TextureRtl {
             all.extend(stages);
             all.push(st("out FIFO", &format!("the {}-entry asynchronous FIFO, clk_core to aclk, under the credit count", spec.out_entries())));
             let latency = format!("{} clk_core + the two FIFO crossings", self.latency());
-            return crate::emit::Pipeline { stages: all, repeat: None, latency, interval };
+            return crate::rtl::emit::Pipeline { stages: all, repeat: None, latency, interval };
         }
-        crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval }
+        crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval }
     }
 
     /// clk_full at the package's clock, clk_half at half its rate (the bilinear mode's).
-    fn clocks(&self) -> Vec<crate::emit::Clock> {
-        use crate::emit::Clock;
-        let axis = self.interface == crate::axis_rtl::Interface::Axis;
+    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
+        use crate::rtl::emit::Clock;
+        let axis = self.interface == crate::rtl::emit::Interface::Axis;
         let mux = Some(if axis { "u_core.u_mux" } else { "u_mux" });
         let mut clocks = vec![
             Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock", mux },
@@ -464,19 +464,19 @@ impl Emitter for TextureRtl {
     /// clk_core, the filter's own port (inside the AXI4-Stream wrapper).
     fn clock_outputs(&self) -> Vec<&'static str> {
         match self.interface {
-            crate::axis_rtl::Interface::Ce => vec!["clk_core"],
-            crate::axis_rtl::Interface::Axis => Vec::new(),
+            crate::rtl::emit::Interface::Ce => vec!["clk_core"],
+            crate::rtl::emit::Interface::Axis => Vec::new(),
         }
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            let mut v = crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::texture_layout(&spec), None);
+            let mut v = crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::texture_layout(&spec), None);
             // The wrapper's FIFO module before its top (wrap_params put the top last); the
             // filter's clocks in, its mode and supply select out.
             if let Some(m) = v["modules"].as_array_mut() {
                 let top = m.len().saturating_sub(1);
-                m.insert(top, json!(format!("{}.v", crate::axis_rtl::fifo_module(&self.name))));
+                m.insert(top, json!(format!("{}.v", crate::rtl::axis::fifo_module(&self.name))));
             }
             for clk in ["clk_full", "clk_half"] {
                 v["ports"]["inputs"][clk] = json!(1);
@@ -519,7 +519,7 @@ impl Emitter for TextureRtl {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::emit::Emitter;
+    use crate::rtl::emit::Emitter;
     use golden::texture::Arith;
 
     /// A tree of two-input adders over n rows has ceil(log2 n) levels; a single row is

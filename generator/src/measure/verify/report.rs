@@ -10,8 +10,8 @@ use anyhow::{Context, Result};
 use quick_xml::escape::escape;
 use serde::{Deserialize, Serialize};
 
-use crate::emit::GENERATOR;
-use crate::verify::PackageReport;
+use crate::rtl::emit::GENERATOR;
+use testbench::sim::{RunResult, Simulator, SynthReport};
 
 /// Shard `index` (1-based) of `count`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -250,6 +250,72 @@ pub fn junit_xml(r: &VerifyReport) -> String {
     }
     x += "  </testsuite>\n</testsuites>\n";
     x
+}
+
+/// The outcome for one package.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PackageReport {
+    pub name: String,
+    pub vectors: u64,
+    /// `clean`, `warnings` or `skipped` (`--no-lint`).
+    pub lint: String,
+    pub lint_warnings: Vec<String>,
+    pub synth: Option<SynthReport>,
+    pub runs: Vec<RunResult>,
+    /// Simulator build seconds (0 when reused), per run.
+    pub build_seconds: Vec<f64>,
+    /// Vectors Icarus runs (all, or the capped subset).
+    pub icarus_vectors: u64,
+    /// Wall time of the package's whole verification (generation, vectors, lint, synthesis,
+    /// builds, runs), seconds.
+    pub seconds: f64,
+}
+
+impl PackageReport {
+    /// Vectors a simulator should have checked.
+    pub fn expected(&self, sim: Simulator) -> u64 {
+        match sim {
+            Simulator::Icarus => self.icarus_vectors,
+            Simulator::Verilator => self.vectors,
+        }
+    }
+
+    pub fn passed(&self) -> bool {
+        self.lint_warnings.is_empty() && !self.runs.is_empty() && self.runs.iter().all(|r| r.passed && r.vectors == self.expected(r.sim))
+    }
+}
+
+/// What `agr verify` prints for a package: a line with lint and synthesis, one per simulator
+/// run, and the first lint warnings and simulator messages.
+pub fn report_lines(r: &PackageReport) -> Vec<String> {
+    let mut out = Vec::new();
+    let lint = match r.lint.as_str() {
+        "warnings" => format!("lint: {} warnings", r.lint_warnings.len()),
+        other => format!("lint {other}"),
+    };
+    let synth = match &r.synth {
+        Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
+        None => "yosys skipped".into(),
+    };
+    out.push(format!("{}: {} vectors; {lint}; {synth}; {:.1} s", r.name, r.vectors, r.seconds));
+    for w in r.lint_warnings.iter().take(10) {
+        out.push(format!("    {w}"));
+    }
+    for (run, b) in r.runs.iter().zip(&r.build_seconds) {
+        let build = if *b > 0.0 { format!("built in {b:.1} s") } else { "build reused".into() };
+        out.push(format!(
+            "  {:9} {} {} vectors checked, {} mismatches, {:.0} vectors/s ({build})",
+            run.sim.name(),
+            if run.passed { "PASS" } else { "FAIL" },
+            run.vectors,
+            run.mismatches,
+            run.vectors_per_second()
+        ));
+        for m in run.messages.iter().take(10) {
+            out.push(format!("    {m}"));
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! area (Yosys generic cells, iCE40 LUT4 / carry / DFF), and the quality a viewer sees (PSNR of
 //! a Phong-shaded teapot whose normals come through the CORDIC vector interpolator at that
 //! precision, against the f64-normal render of the same rasterizer). The flags are parsed
-//! and the rows printed and plotted here; the measuring is `crate::accuracy`'s.
+//! and the rows printed and plotted here; the measuring is `crate::measure::accuracy`'s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,11 +16,11 @@ use golden::cordic::CordicConfig;
 use golden::renderer::{render_frame, RenderOptions};
 use serde_json::json;
 
-use super::plot::{draw, Panel, Series};
-use super::table::{progress, Format, Table};
-use super::CordicArgs;
-use crate::accuracy::{sweep, sweep_rows, teapot_scene, AccuracyRow, Sweep, SweepOptions};
-use crate::cordic_rtl::Arch;
+use crate::cli::plot::{draw, Panel, Series};
+use crate::cli::table::{progress, Format, Table};
+use crate::cli::args::CordicArgs;
+use crate::measure::accuracy::{sweep, sweep_rows, teapot_scene, AccuracyRow, Sweep, SweepOptions};
+use crate::rtl::emit::Arch;
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum SynthArch {
@@ -58,7 +58,7 @@ pub struct ReportAccuracy {
     #[arg(long)]
     pub ecp5: bool,
     #[command(flatten)]
-    pub ecp5_args: super::report_synth::Ecp5Args,
+    pub ecp5_args: crate::cli::report::synth::Ecp5Args,
     /// Skip the teapot render.
     #[arg(long)]
     pub no_render: bool,
@@ -84,7 +84,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
     let base_args = if a.cfg.params() == CordicArgs::default().params() { CordicArgs { preset: Some(golden::cordic::Preset::Paper), ..a.cfg.clone() } } else { a.cfg.clone() };
     let base = base_args.core()?.config().clone();
     let rows_in = sweep_rows(&base, a.sweep, a.values.as_deref())?;
-    let synth = !a.no_synth && testbench::sim::has_tool("yosys");
+    let synth = !a.no_synth && testbench::tools::has_tool("yosys");
     let archs: Vec<Arch> = match a.synth_arch {
         SynthArch::Pipelined => vec![Arch::Pipelined],
         SynthArch::Iterative => vec![Arch::Iterative],
@@ -96,7 +96,7 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
     } else {
         let path = match &a.mesh {
             Some(p) => p.clone(),
-            None => super::texture::data_file("teapot.obj", Some("mesh"))?,
+            None => crate::cli::texture::data_file("teapot.obj", Some("mesh"))?,
         };
         let scene = teapot_scene(&path, a.render_width, a.render_height)?;
         let reference = render_frame(&scene, 0, &RenderOptions { reference: true, ..Default::default() }).frame;
@@ -168,7 +168,7 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
             serde_json::to_string_pretty(&v).unwrap_or_default() + "\n"
         }
         f => {
-            let ns_head = format!("golden ns/vector (median of {})", crate::accuracy::NS_REPETITIONS);
+            let ns_head = format!("golden ns/vector (median of {})", crate::measure::accuracy::NS_REPETITIONS);
             let mut t = Table::with_csv(&[
                 "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", &ns_head, "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "teapot PSNR (dB)", "Pareto",
             ], &[

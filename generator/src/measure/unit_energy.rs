@@ -1,6 +1,6 @@
 //! The measured unit energies of the adaptive renderer's energy model: measuring them (the
-//! packages of [`crate::presets::unit_energy_packages`] through the gate-level power flow of
-//! [`crate::power`]) and loading them (a file, or the committed `generator/data/unit_energy.json`
+//! packages of [`crate::rtl::presets::unit_energy_packages`] through the gate-level power flow of
+//! [`crate::measure::energy`]) and loading them (a file, or the committed `generator/data/unit_energy.json`
 //! built into agr).
 
 use std::path::Path;
@@ -10,12 +10,12 @@ use anyhow::{Context, Result};
 use golden::unit_energy::{CordicEnergy, TextureEnergy, UnitEnergies};
 use testbench::package::Package;
 
-use crate::emit::Emitter;
-use crate::package::{package_with_testbench, write_package};
-use crate::power::{cordic_workloads, measure, texture_workloads, Activity, PackagePower};
+use crate::rtl::emit::Emitter;
+use crate::rtl::package::{package_with_testbench, write_package};
+use crate::measure::energy::{cordic_workloads, measure, texture_workloads, Activity, PackagePower};
 
 /// The committed measurements (`agr report unit-energy --out generator/data/unit_energy.json`).
-pub const COMMITTED: &str = include_str!("../data/unit_energy.json");
+pub const COMMITTED: &str = include_str!("../../data/unit_energy.json");
 /// Where they live in the source tree, for messages.
 pub const COMMITTED_PATH: &str = "generator/data/unit_energy.json";
 
@@ -55,14 +55,14 @@ fn package(e: &dyn Emitter, dir: &Path) -> Result<Package> {
 pub fn measure_units(s: &Settings, progress: &dyn Fn(&str)) -> Result<(UnitEnergies, Vec<PackagePower>)> {
     anyhow::ensure!(s.vectors > 0, "invalid parameter `vectors`: 0");
     anyhow::ensure!(s.beats > 0, "invalid parameter `beats`: 0");
-    let (cordic, textures) = crate::presets::unit_energy_packages();
+    let (cordic, textures) = crate::rtl::presets::unit_energy_packages();
     let mut results = Vec::new();
     let pdir = s.build.join("packages");
     let cpkg = package(&cordic, &pdir.join(&cordic.name))?;
     let work = s.build.join(&cpkg.name);
     let wl = cordic_workloads(&cpkg, s.vectors, s.seed, Activity::Random, &work.join("vectors"))?;
     let p = measure(&cpkg, s.liberty, &work, &wl, progress)?;
-    let core = crate::power::package_core(&cpkg)?;
+    let core = crate::measure::energy::package_core(&cpkg)?;
     let mut per: Vec<(u32, f64)> = p.modes.iter().map(|m| (m.iters.expect("CORDIC workloads have iterations"), m.per_vector().0)).collect();
     per.sort_by_key(|m| m.0);
     let anchor = CordicEnergy { package: cpkg.name.clone(), config_hash: core.config().hash(), iterations: core.config().iterations, per_vector_pj: per };

@@ -1,5 +1,5 @@
 //! `agr report unit-energy --out FILE`: measure the unit energies the adaptive renderer's
-//! energy model uses (the work is [`crate::unit_energy::measure_units`]), write them as JSON,
+//! energy model uses (the work is [`crate::measure::unit_energy::measure_units`]), write them as JSON,
 //! and print what was measured.
 
 use std::io::IsTerminal;
@@ -10,8 +10,8 @@ use std::time::Instant;
 use anyhow::Result;
 use clap::Args;
 
-use super::table::Table;
-use crate::unit_energy::{measure_units, Settings};
+use crate::cli::table::Table;
+use crate::measure::unit_energy::{measure_units, Settings};
 
 #[derive(Args, Debug)]
 pub struct ReportUnitEnergy {
@@ -38,10 +38,10 @@ pub struct ReportUnitEnergy {
 }
 
 pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
-    let liberty = super::report_power::liberty(&a.liberty)?;
+    let liberty = crate::cli::report::power::liberty(&a.liberty)?;
     let texture = match &a.texture {
         Some(t) => t.clone(),
-        None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
+        None => crate::cli::texture::data_file(crate::cli::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
     };
     let mut command = format!("agr report unit-energy --vectors {} --beats {} --seed {}", a.vectors, a.beats, a.seed);
     if a.texture.is_some() {
@@ -49,7 +49,7 @@ pub fn report(a: &ReportUnitEnergy) -> Result<ExitCode> {
     }
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
-    let progress = super::report_power::stage_progress(t0);
+    let progress = crate::cli::report::power::stage_progress(t0);
     let settings = Settings { liberty: &liberty, texture: &texture, vectors: a.vectors, beats: a.beats, seed: a.seed, build: &a.build, command };
     let (u, _) = measure_units(&settings, &progress)?;
     if tty {

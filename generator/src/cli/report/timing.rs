@@ -14,7 +14,7 @@ use testbench::package::Package;
 use testbench::power::liberty::Library;
 use testbench::sta::StaReport;
 
-use super::table::{Format, Table};
+use crate::cli::table::{Format, Table};
 
 #[derive(Args, Debug)]
 pub struct ReportTiming {
@@ -55,10 +55,10 @@ pub fn time_package(pkg: &Package, liberty: &std::path::Path, lib: &Library, bui
 }
 
 pub fn report(r: &ReportTiming) -> Result<ExitCode> {
-    let liberty = super::report_power::liberty(&r.liberty)?;
+    let liberty = crate::cli::report::power::liberty(&r.liberty)?;
     let lib = Library::read(&liberty)?;
-    let pkgs = super::report_synth::package_dirs(&r.dir, &r.packages)?.iter().map(|p| Package::open(p)).collect::<Result<Vec<_>>>()?;
-    let bar = super::table::progress(pkgs.len() as u64, "packages");
+    let pkgs = crate::cli::report::synth::package_dirs(&r.dir, &r.packages)?.iter().map(|p| Package::open(p)).collect::<Result<Vec<_>>>()?;
+    let bar = crate::cli::table::progress(pkgs.len() as u64, "packages");
     let mut rows = Vec::new();
     for p in &pkgs {
         bar.set_message(p.name.clone());

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use testbench::package::Package;
 use testbench::vectors::{cordic as vc, texture as vt, VectorFile};
 
-use crate::power::Workload;
+use crate::measure::energy::Workload;
 
 /// One file of a trace.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -178,9 +178,9 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     let m = read_manifest(dir)?;
     // The texture unit decodes its lines back into beats (pixels and MAC counts).
     let (hash, signed, unit): (String, &[bool], Option<FilterUnit>) = match pkg.core.as_str() {
-        "cordic" => (crate::power::package_core(pkg)?.config().hash(), &vc::SIGNED, None),
+        "cordic" => (crate::measure::energy::package_core(pkg)?.config().hash(), &vc::SIGNED, None),
         "texture" => {
-            let u = crate::power::package_filter(pkg)?;
+            let u = crate::measure::energy::package_filter(pkg)?;
             (u.config().hash(), &vt::SIGNED, Some(u))
         }
         other => bail!("{}: the power workloads are defined for CORDIC and texture packages (this one is `{other}`)", pkg.dir.display()),

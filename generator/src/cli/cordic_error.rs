@@ -8,8 +8,8 @@ use anyhow::Result;
 use serde_json::json;
 
 use super::table::{Format, Table};
-use super::CordicArgs;
-use crate::accuracy::measure;
+use super::args::CordicArgs;
+use crate::measure::accuracy::measure;
 
 pub fn cordic(args: &CordicArgs, samples: u64, seed: u64, all_iters: bool, format: Format) -> Result<ExitCode> {
     let core = args.core()?;

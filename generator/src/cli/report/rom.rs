@@ -10,9 +10,10 @@ use clap::Args;
 use golden::cordic::{Cordic, CordicConfig};
 use serde_json::json;
 
-use super::table::{kbits, progress, Format, Table};
-use super::CordicArgs;
-use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::cli::table::{kbits, progress, Format, Table};
+use crate::cli::args::CordicArgs;
+use crate::rtl::cordic::CordicRtl;
+use crate::rtl::emit::Arch;
 
 #[derive(Args, Debug)]
 pub struct ReportRom {
@@ -68,7 +69,7 @@ pub fn report(a: &ReportRom) -> Result<ExitCode> {
     let max_r = a.max_r.unwrap_or(base.iterations.min(5));
     anyhow::ensure!(max_r <= base.iterations, "invalid parameter `max-r`: {max_r} is more than the iterations N = {}", base.iterations);
     let cores = rom_rows(&base, max_r)?;
-    let synth = !a.no_synth && testbench::sim::has_tool("yosys");
+    let synth = !a.no_synth && testbench::tools::has_tool("yosys");
     let bar = progress(cores.len() as u64, "ROM sweep");
     let none = cores[0].op_counts(base.iterations);
     let mut rows = Vec::new();

@@ -25,7 +25,7 @@ pub trait Emitter {
     fn params_json(&self) -> Result<serde_json::Value>;
     /// The clock inputs, for the timing constraints (default: one clock, `clk`).
     fn clocks(&self) -> Vec<Clock> {
-        crate::axis_rtl::Interface::Ce.clocks()
+        Interface::Ce.clocks()
     }
     /// Outputs that carry a clock (constrained as clocks, not as data).
     fn clock_outputs(&self) -> Vec<&'static str> {
@@ -238,5 +238,47 @@ impl Timing {
             v.push(("cycles per vector formula", format!("iters - {r} + {i} cycles")));
         }
         v
+    }
+}
+
+/// The two architectures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Arch {
+    /// One stage per iteration after the ROM, one vector per clock.
+    Pipelined,
+    /// One stage reused, start/busy/done.
+    Iterative,
+}
+
+golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
+
+/// A package's ports.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum Interface {
+    /// The core's own: a global clock enable, in_valid / out_valid or start / busy / done.
+    #[default]
+    Ce,
+    /// AXI4-Stream valid / ready on the input and the output stream, a skid buffer between.
+    Axis,
+}
+
+golden::str_enum!(Interface { Ce = "ce", Axis = "axis" });
+
+impl Interface {
+    /// The suffix of default package names (none for the clock-enable interface).
+    pub fn name_suffix(self) -> &'static str {
+        match self {
+            Interface::Ce => "",
+            Interface::Axis => "_axis",
+        }
+    }
+
+    /// The clock of a single-clock core with these ports (`clk`, or the wrapper's `aclk`).
+    pub fn clocks(self) -> Vec<Clock> {
+        match self {
+            Interface::Ce => vec![Clock { port: "clk", divide: 1, what: "the core's clock", mux: None }],
+            Interface::Axis => vec![Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock", mux: None }],
+        }
     }
 }

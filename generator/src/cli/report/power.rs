@@ -1,7 +1,7 @@
 //! `agr report power`: energy per vector of CORDIC packages in each runtime mode, from a
 //! gate-level simulation on a Liberty library (OSU 0.18 um by default) that PASSed bit-exactly;
 //! the breakdown by category and by part of the design; the mode ratios beside the paper's
-//! Table 3. The work is done by [`crate::power`].
+//! Table 3. The work is done by [`crate::measure::energy`].
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -14,9 +14,9 @@ use serde_json::json;
 use testbench::package::Package;
 use testbench::power::CATEGORIES;
 
-use super::plot::{draw, Panel, Series};
-use super::table::{Format, Table};
-use crate::power::{cascade_workloads, categories_per_vector, cordic_workloads, measure, texture_workloads, Activity, PackagePower, PAPER_TABLE_3};
+use crate::cli::plot::{draw, Panel, Series};
+use crate::cli::table::{Format, Table};
+use crate::measure::energy::{cascade_workloads, categories_per_vector, cordic_workloads, measure, texture_workloads, Activity, PackagePower, PAPER_TABLE_3};
 
 /// The paper's Table 4 fit (NOTES.md): energy of one bilinear and one trilinear computation,
 /// 1e-5 mW units, at the full supply; the DVS mode scales the bilinear one by (1.6 / 2.5)^2.
@@ -110,7 +110,7 @@ pub(crate) fn stage_progress(t0: Instant) -> impl Fn(&str) {
 pub fn report(a: &ReportPower) -> Result<ExitCode> {
     let liberty = liberty(&a.liberty)?;
     let dirs: Vec<PathBuf> = if a.packages.is_empty() {
-        crate::presets::POWER_PRESETS.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect()
+        crate::rtl::presets::POWER_PRESETS.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect()
     } else {
         a.packages.clone()
     };
@@ -129,11 +129,11 @@ pub fn report(a: &ReportPower) -> Result<ExitCode> {
         let t = Instant::now();
         let work = a.build.join(&pkg.name);
         let workloads = match (pkg.core.as_str(), &a.trace) {
-            (_, Some(dir)) => crate::trace::workloads(&pkg, dir, a.vectors, &work.join("trace"))?,
+            (_, Some(dir)) => crate::measure::trace::workloads(&pkg, dir, a.vectors, &work.join("trace"))?,
             ("texture", None) => {
                 let tex = match &a.texture {
                     Some(t) => t.clone(),
-                    None => super::texture::data_file(super::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
+                    None => crate::cli::texture::data_file(crate::cli::verify::DEFAULT_VECTOR_TEXTURE, Some("texture"))?,
                 };
                 texture_workloads(&pkg, &tex, a.vectors, a.seed, &work.join("vectors"))?
             }

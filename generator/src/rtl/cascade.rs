@@ -12,15 +12,15 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
-use crate::emit::{bits_for, hex_literal, templates, Emitter, GeneratedFile, GENERATOR};
+use crate::rtl::emit::{bits_for, hex_literal, templates, Emitter, GeneratedFile, GENERATOR};
 
 const TEMPLATES: &[(&str, &str)] = &[
-    ("add2", include_str!("../templates/cordic/add2.v.tera")),
-    ("shr", include_str!("../templates/cordic/shr.v.tera")),
-    ("angle", include_str!("../templates/cordic/angle.v.tera")),
-    ("finish", include_str!("../templates/cordic/finish.v.tera")),
-    ("iter", include_str!("../templates/cascade/iter.v.tera")),
-    ("cascade", include_str!("../templates/cascade/cascade.v.tera")),
+    ("add2", include_str!("../../templates/cordic/add2.v.tera")),
+    ("shr", include_str!("../../templates/cordic/shr.v.tera")),
+    ("angle", include_str!("../../templates/cordic/angle.v.tera")),
+    ("finish", include_str!("../../templates/cordic/finish.v.tera")),
+    ("iter", include_str!("../../templates/cascade/iter.v.tera")),
+    ("cascade", include_str!("../../templates/cascade/cascade.v.tera")),
 ];
 
 /// What the package's modules are called in reports.
@@ -32,7 +32,7 @@ pub struct CascadeRtl {
     pub core: Cascade,
     pub name: String,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
-    pub interface: crate::axis_rtl::Interface,
+    pub interface: crate::rtl::emit::Interface,
 }
 
 #[derive(Serialize)]
@@ -77,11 +77,11 @@ impl CascadeRtl {
     }
 
     /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(CascadeRtl, crate::axis_rtl::AxisCore)> {
-        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
-            let inner = CascadeRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+    fn axis_core(&self) -> Option<(CascadeRtl, crate::rtl::axis::AxisCore)> {
+        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
+            let inner = CascadeRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
             let c = self.core.config();
-            (inner, crate::axis_rtl::AxisCore { arch: crate::cordic_rtl::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing() })
+            (inner, crate::rtl::axis::AxisCore { arch: crate::rtl::emit::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing() })
         })
     }
 
@@ -100,8 +100,8 @@ impl CascadeRtl {
     }
 
     /// The core module's timing: one mode (its iterations), a vector per cycle.
-    pub fn timing(&self) -> crate::emit::Timing {
-        crate::emit::Timing { modes: vec![(self.core.config().iterations, self.latency(), 1)], formula: None }
+    pub fn timing(&self) -> crate::rtl::emit::Timing {
+        crate::rtl::emit::Timing { modes: vec![(self.core.config().iterations, self.latency(), 1)], formula: None }
     }
 
     /// z-scale digits per azimuth stage: the digits spread evenly, first stages first.
@@ -284,7 +284,7 @@ impl Emitter for CascadeRtl {
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
         if let Some((inner, spec)) = self.axis_core() {
             let mut files = inner.modules()?;
-            files.push(crate::axis_rtl::wrapper(&self.name, &inner.name, &spec, CORE, &self.core.config().parameters())?);
+            files.push(crate::rtl::axis::wrapper(&self.name, &inner.name, &spec, CORE, &self.core.config().parameters())?);
             return Ok(files);
         }
         let t = templates(TEMPLATES)?;
@@ -293,7 +293,7 @@ impl Emitter for CascadeRtl {
         let base = self.context();
         let mut files = Vec::new();
         let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
-            files.push(crate::emit::module_file(&t, tpl, &module, CORE, &params, &derived, ctx)?);
+            files.push(crate::rtl::emit::module_file(&t, tpl, &module, CORE, &params, &derived, ctx)?);
             Ok(())
         };
         let m = &self.name;
@@ -327,7 +327,7 @@ impl Emitter for CascadeRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::emit::Pipeline {
+    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
         let n = self.core.config().iterations;
         let mut stages = vec![("in".to_string(), "the input edge: coarse rotation of the azimuth, (c0, 0) into the elevation core".to_string())];
         for i in 0..n {
@@ -339,20 +339,20 @@ impl Emitter for CascadeRtl {
         if self.latency() as usize > stages.len() {
             stages.push(("out".into(), "resolve, round, saturate".into()));
         }
-        let p = crate::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() };
-        if self.interface == crate::axis_rtl::Interface::Axis {
+        let p = crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() };
+        if self.interface == crate::rtl::emit::Interface::Axis {
             return p.behind_skid("m_axis_tvalid");
         }
         p
     }
 
-    fn clocks(&self) -> Vec<crate::emit::Clock> {
+    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
         self.interface.clocks()
     }
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::layout(&spec), Some(&spec.timing)));
+            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::layout(&spec), Some(&spec.timing)));
         }
         let core = &self.core;
         let c = core.config();

@@ -5,10 +5,11 @@ use anyhow::Result;
 use golden::interp::Interp;
 use serde_json::json;
 
-use crate::cordic_rtl::{Arch, CordicRtl};
-use crate::emit::{hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::cordic::CordicRtl;
+use crate::rtl::emit::Arch;
+use crate::rtl::emit::{hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
 
-const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../templates/vinterp/vinterp.v.tera"))];
+const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../../templates/vinterp/vinterp.v.tera"))];
 
 /// A vector-interpolator package.
 #[derive(Clone, Debug)]
@@ -18,7 +19,7 @@ pub struct VinterpRtl {
     pub arch: Arch,
     pub name: String,
     /// The ports: the core's own, or an AXI4-Stream wrapper (the core inside as `<name>_core`).
-    pub interface: crate::axis_rtl::Interface,
+    pub interface: crate::rtl::emit::Interface,
 }
 
 impl VinterpRtl {
@@ -46,7 +47,7 @@ impl VinterpRtl {
     }
 
     /// The top module's timing per mode: its CORDIC's, a vector per step.
-    pub fn timing(&self) -> crate::emit::Timing {
+    pub fn timing(&self) -> crate::rtl::emit::Timing {
         self.cordic().timing()
     }
 
@@ -60,12 +61,12 @@ impl VinterpRtl {
     }
 
     /// The interpolator inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(VinterpRtl, crate::axis_rtl::AxisVinterp)> {
-        (self.interface == crate::axis_rtl::Interface::Axis).then(|| {
-            let inner = VinterpRtl { name: format!("{}_core", self.name), interface: crate::axis_rtl::Interface::Ce, ..self.clone() };
+    fn axis_core(&self) -> Option<(VinterpRtl, crate::rtl::axis::AxisVinterp)> {
+        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
+            let inner = VinterpRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
             let it = &self.interp;
             let c = it.config();
-            let spec = crate::axis_rtl::AxisVinterp {
+            let spec = crate::rtl::axis::AxisVinterp {
                 arch: self.arch,
                 a: c.cordic.angle_bits,
                 dtheta_bits: it.dtheta_bits(),
@@ -90,18 +91,18 @@ impl VinterpRtl {
 
 impl Emitter for VinterpRtl {
     /// The DDA issues a step each cycle the CORDIC takes one; the CORDIC's pipeline follows.
-    fn pipeline(&self) -> crate::emit::Pipeline {
+    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
         let mut p = self.cordic().pipeline();
         if let Some(first) = p.stages.first_mut() {
             first.1 = format!("the DDA issues the step's theta and phi; {}", first.1);
         }
-        if self.interface == crate::axis_rtl::Interface::Axis {
+        if self.interface == crate::rtl::emit::Interface::Axis {
             return p.behind_skid("m_axis_tvalid, m_axis_tlast");
         }
         p
     }
 
-    fn clocks(&self) -> Vec<crate::emit::Clock> {
+    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
         self.interface.clocks()
     }
 
@@ -112,7 +113,7 @@ impl Emitter for VinterpRtl {
     fn modules(&self) -> Result<Vec<GeneratedFile>> {
         if let Some((inner, spec)) = self.axis_core() {
             let mut files = inner.modules()?;
-            files.push(crate::axis_rtl::vinterp_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
+            files.push(crate::rtl::axis::vinterp_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
             return Ok(files);
         }
         let mut files = self.cordic().modules()?;
@@ -161,7 +162,7 @@ impl Emitter for VinterpRtl {
 
     fn params_json(&self) -> Result<serde_json::Value> {
         if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::axis_rtl::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::axis_rtl::vinterp_layout(&spec), Some(&inner.timing())));
+            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::vinterp_layout(&spec), Some(&inner.timing())));
         }
         let it = &self.interp;
         let c = it.config();

@@ -8,40 +8,9 @@
 use anyhow::Result;
 use serde_json::json;
 
-use crate::cordic_rtl::Arch;
-use crate::emit::{render, templates, verilog_header, GeneratedFile, VERILOG_FOOTER};
+use crate::rtl::emit::{render, Arch, templates, verilog_header, GeneratedFile, VERILOG_FOOTER};
 
-/// A package's ports.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub enum Interface {
-    /// The core's own: a global clock enable, in_valid / out_valid or start / busy / done.
-    #[default]
-    Ce,
-    /// AXI4-Stream valid / ready on the input and the output stream, a skid buffer between.
-    Axis,
-}
-
-golden::str_enum!(Interface { Ce = "ce", Axis = "axis" });
-
-impl Interface {
-    /// The suffix of default package names (none for the clock-enable interface).
-    pub fn name_suffix(self) -> &'static str {
-        match self {
-            Interface::Ce => "",
-            Interface::Axis => "_axis",
-        }
-    }
-
-    /// The clock of a single-clock core with these ports (`clk`, or the wrapper's `aclk`).
-    pub fn clocks(self) -> Vec<crate::emit::Clock> {
-        match self {
-            Interface::Ce => vec![crate::emit::Clock { port: "clk", divide: 1, what: "the core's clock", mux: None }],
-            Interface::Axis => vec![crate::emit::Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock", mux: None }],
-        }
-    }
-}
-
-const TEMPLATE: &str = include_str!("../templates/axis/axis.v.tera");
+const TEMPLATE: &str = include_str!("../../templates/axis/axis.v.tera");
 
 /// What the wrapper needs of a core with the 3D rotation's ports (theta, phi, [iters] in; x,
 /// y, z out).
@@ -58,7 +27,7 @@ pub struct AxisCore {
     /// The core's cycles per vector (iterative), for the header.
     pub interval: String,
     /// The core's timing in each mode; the wrapper's is one cycle more (its skid register).
-    pub timing: crate::emit::Timing,
+    pub timing: crate::rtl::emit::Timing,
 }
 
 /// The cycles of latency the AXI4-Stream wrapper adds to its core (the skid buffer's output
@@ -154,7 +123,7 @@ fn render_wrapper(template: (&str, &str), mut ctx: tera::Context, outer: &str, w
 /// The package's params.json with the wrapper as its top: the core's, renamed, its ports the
 /// streams', the wrapper's module last, the interface's layout, the power groups under the
 /// core's instance.
-pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: serde_json::Value, timing: Option<&crate::emit::Timing>) -> serde_json::Value {
+pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: serde_json::Value, timing: Option<&crate::rtl::emit::Timing>) -> serde_json::Value {
     // The wrapper's latency: the core's and its skid register, in every mode.
     if let (Some(t), Some(o)) = (timing, v.as_object_mut()) {
         o.extend(t.delayed(EXTRA_LATENCY).json());
@@ -192,7 +161,7 @@ pub fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, layout: s
     v
 }
 
-const VINTERP_TEMPLATE: &str = include_str!("../templates/axis/axis_vinterp.v.tera");
+const VINTERP_TEMPLATE: &str = include_str!("../../templates/axis/axis_vinterp.v.tera");
 
 /// What the wrapper needs of a vector interpolator (start, theta0, phi0, dtheta, dphi, steps,
 /// iters in; busy, out_valid, x, y, z out).
@@ -279,8 +248,8 @@ pub fn vinterp_wrapper(outer: &str, inner: &str, c: &AxisVinterp, params: &[(&st
     render_wrapper(("axis_vinterp", VINTERP_TEMPLATE), ctx, outer, "vector interpolator", params, &derived)
 }
 
-const TEXTURE_TEMPLATE: &str = include_str!("../templates/axis/axis_texture.v.tera");
-const FIFO_TEMPLATE: &str = include_str!("../templates/axis/afifo.v.tera");
+const TEXTURE_TEMPLATE: &str = include_str!("../../templates/axis/axis_texture.v.tera");
+const FIFO_TEMPLATE: &str = include_str!("../../templates/axis/afifo.v.tera");
 
 /// What the wrapper needs of a dual bilinear texture filter (its `dual.v.tera` ports).
 #[derive(Clone, Debug)]

@@ -21,7 +21,8 @@ use golden::scene::{NormalMode, Scene};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::cordic_rtl::{Arch, CordicRtl};
+use crate::rtl::cordic::CordicRtl;
+use crate::rtl::emit::Arch;
 
 /// Largest input space (per mode) measured exhaustively.
 pub const EXHAUSTIVE_MAX: u64 = 1 << 24;
@@ -187,7 +188,7 @@ fn emitted(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<(String
     use sha2::{Digest, Sha256};
     let name = CordicRtl::default_name(core, arch, None);
     let rtl = CordicRtl::new(core.clone(), arch, name.clone());
-    let files = crate::emit::Emitter::modules(&rtl)?;
+    let files = crate::rtl::emit::Emitter::modules(&rtl)?;
     let mut h = Sha256::new();
     for f in &files {
         h.update(f.contents.as_bytes());
@@ -197,7 +198,7 @@ fn emitted(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<(String
     let paths: Vec<PathBuf> = files.iter().map(|f| dir.join("rtl").join(&f.path)).collect();
     let written = std::fs::read_to_string(dir.join("rtl.stamp")).is_ok_and(|s| s == stamp) && paths.iter().all(|p| p.is_file());
     if !written {
-        crate::package::write_package(&dir.join("rtl"), &files)?;
+        crate::rtl::package::write_package(&dir.join("rtl"), &files)?;
         testbench::files::write_atomic(&dir.join("rtl.stamp"), stamp.as_bytes())?;
     }
     Ok((name, dir, stamp, paths))

@@ -3,8 +3,8 @@
 //! (behind input registers), latency in cycles and ns, throughput, and gate-level energy per
 //! vector on the OSU 0.18 um cells, per runtime mode; then the 3D core's ratios to the cascade
 //! of its width. What a user needs before choosing the paper's design. Synthesis and place and
-//! route are [`super::report_synth`]'s (cached by source hash under its build folder), energy is
-//! [`crate::power`]'s.
+//! route are [`crate::cli::report::synth`]'s (cached by source hash under its build folder), energy is
+//! [`crate::measure::energy`]'s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -14,9 +14,9 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use testbench::package::Package;
 
-use super::report_synth::{package_timing, synth_package, Ecp5Args};
-use super::table::{Format, Table};
-use crate::power::{cascade_workloads, cordic_workloads, measure, package_cascade, package_core, Activity};
+use crate::cli::report::synth::{package_timing, synth_package, Ecp5Args};
+use crate::cli::table::{Format, Table};
+use crate::measure::energy::{cascade_workloads, cordic_workloads, measure, package_cascade, package_core, Activity};
 
 /// The packages compared by default: the paper and accurate pipelined cores of hdl_out/ and
 /// the cascades of their widths.
@@ -87,9 +87,9 @@ pub struct Row {
 
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
-    let ecp5 = super::report_synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
-    let liberty = if a.no_power { None } else { Some(super::report_power::liberty(&a.liberty)?) };
-    let progress = super::report_power::stage_progress(Instant::now());
+    let ecp5 = crate::cli::report::synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
+    let liberty = if a.no_power { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
+    let progress = crate::cli::report::power::stage_progress(Instant::now());
     let mut rows = Vec::new();
     for d in &dirs {
         let pkg = Package::open(d)?;
@@ -125,7 +125,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             width = c.width;
             let pj = power.as_ref().and_then(|p| p.modes.first()).map(|m| m.per_vector().0);
             progress(&format!("{}: error against f64", pkg.name));
-            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, crate::accuracy::measure_cascade(&core, a.samples, a.seed), per_full, pj));
+            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, crate::measure::accuracy::measure_cascade(&core, a.samples, a.seed), per_full, pj));
         } else {
             let core = package_core(&pkg)?;
             let c = core.config();
@@ -137,7 +137,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 let pj = power.as_ref().and_then(|p| p.modes.iter().find(|x| x.iters == Some(m))).map(|x| x.per_vector().0);
                 // An iterative core takes fewer cycles per vector in a lower mode.
                 let per = if arch == "iterative" { (m - c.rom_iterations + 1) as u64 } else { per_full };
-                let (st, all) = crate::accuracy::measure(&core, m, a.samples, a.seed);
+                let (st, all) = crate::measure::accuracy::measure(&core, m, a.samples, a.seed);
                 modes.push((format!("{m} iterations"), m, core.bound(m).ulps, (st.max, all), per, pj));
             }
         }

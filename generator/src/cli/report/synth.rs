@@ -15,7 +15,7 @@ use clap::Args;
 use testbench::package::Package;
 use testbench::sim::{self, PnrReport, SynthReport};
 
-use super::table::{progress, Format, Table};
+use crate::cli::table::{progress, Format, Table};
 
 /// The largest iCE40 (HX8K): logic cells and block RAMs.
 pub const HX8K_LUTS: u64 = 7680;
@@ -179,7 +179,7 @@ pub(crate) fn package_dirs(dir: &Path, packages: &[PathBuf]) -> Result<Vec<PathB
 
 pub fn report(a: &ReportSynth) -> Result<ExitCode> {
     let dirs = package_dirs(&a.dir, &a.package)?;
-    let pnr = !a.no_pnr && sim::has_tool("nextpnr-ice40");
+    let pnr = !a.no_pnr && testbench::tools::has_tool("nextpnr-ice40");
     let ecp5 = ecp5_unless(a.no_ecp5, &a.ecp5)?;
     let bar = progress(dirs.len() as u64, "synthesis");
     let mut rows = Vec::new();

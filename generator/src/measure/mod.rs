@@ -1,0 +1,11 @@
+//! The flows that prove and measure packages: [`verify`] (golden vectors on both simulators,
+//! lint and synthesis, the matrix, its report), [`accuracy`] (error against cost), [`energy`]
+//! (gate-level switching energy on a standard-cell library), [`trace`] (scene workloads),
+//! [`unit_energy`] (the renderer's energy model) and the [`progress`] lines long work prints.
+
+pub mod accuracy;
+pub mod energy;
+pub mod progress;
+pub mod trace;
+pub mod unit_energy;
+pub mod verify;
