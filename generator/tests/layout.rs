@@ -165,6 +165,18 @@ fn child_paths(code: &str) -> Vec<String> {
     out
 }
 
+/// The public items a module's code defines (functions, types, constants, macros).
+fn defined_items(code: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    let words: Vec<&str> = code.split(|c: char| !(c.is_alphanumeric() || c == '_' || c == '!')).filter(|w| !w.is_empty()).collect();
+    for w in words.windows(2) {
+        if ["fn", "struct", "enum", "const", "static", "trait", "type", "macro_rules!"].contains(&w[0]) {
+            out.insert(w[1].to_string());
+        }
+    }
+    out
+}
+
 /// A facade holds only `mod`, `use` and comments.
 fn facade(text: &str) -> bool {
     let c = code(text);
@@ -194,8 +206,10 @@ fn facade(text: &str) -> bool {
 struct Crate {
     /// Module path -> file, and whether the file is a facade.
     modules: BTreeMap<Vec<String>, (PathBuf, bool)>,
-    /// Facade re-exports: facade module -> the modules its `pub use` lines name.
-    reexports: BTreeMap<Vec<String>, Vec<Vec<String>>>,
+    /// Facade re-exports: facade module -> (item name or `*`, the module the item comes from).
+    reexports: BTreeMap<Vec<String>, Vec<(String, Vec<String>)>>,
+    /// The public items each module defines.
+    items: BTreeMap<Vec<String>, BTreeSet<String>>,
 }
 
 impl Crate {
@@ -210,18 +224,39 @@ impl Crate {
             let text = std::fs::read_to_string(f).unwrap();
             modules.insert(module_of(src, f), (f.clone(), facade(&text)));
         }
-        let mut c = Crate { modules, reexports: BTreeMap::new() };
+        let mut c = Crate { modules, reexports: BTreeMap::new(), items: BTreeMap::new() };
+        for (m, (f, _)) in &c.modules {
+            c.items.insert(m.clone(), defined_items(&code(&std::fs::read_to_string(f).unwrap())));
+        }
         let facades: Vec<_> = c.modules.iter().filter(|(_, (_, fa))| *fa).map(|(m, (f, _))| (m.clone(), f.clone())).collect();
         for (m, f) in facades {
             let text = std::fs::read_to_string(&f).unwrap();
-            let targets: Vec<Vec<String>> = paths(&code(&text)).iter().filter_map(|p| c.resolve(&m, p)).collect();
-            c.reexports.insert(m, targets);
+            let mut v = Vec::new();
+            for l in code(&text).split(';') {
+                let l = l.trim();
+                let Some(u) = l.strip_prefix("pub use ").or_else(|| l.strip_prefix("pub(crate) use ")) else { continue };
+                let mut ps = Vec::new();
+                expand("self", u, &mut ps);
+                for p in ps {
+                    let item = p.rsplit("::").next().unwrap().to_string();
+                    let module = p.rsplit_once("::").unwrap().0;
+                    if let Some(target) = c.resolve(&m, &format!("{module}::x")) {
+                        v.push((item, target));
+                    }
+                }
+            }
+            c.reexports.insert(m, v);
         }
         c
     }
 
     /// The module a path names from module `at` (the deepest known module on it).
     fn resolve(&self, at: &[String], path: &str) -> Option<Vec<String>> {
+        self.resolve_item(at, path).map(|(m, _)| m)
+    }
+
+    /// The module a path names and the item after it on the path, if any.
+    fn resolve_item(&self, at: &[String], path: &str) -> Option<(Vec<String>, Option<String>)> {
         let segs: Vec<&str> = path.split("::").filter(|s| !s.is_empty()).collect();
         let (mut base, rest): (Vec<String>, &[&str]) = match segs.first() {
             Some(&"crate") => (Vec::new(), &segs[1..]),
@@ -244,25 +279,34 @@ impl Crate {
                 return None;
             }
         }
+        let mut item = None;
         for s in rest {
             let mut next = base.clone();
             next.push(s.to_string());
             if self.modules.contains_key(&next) {
                 base = next;
             } else {
+                item = Some(s.to_string());
                 break;
             }
         }
-        Some(base)
+        Some((base, item))
     }
 
-    /// The files a module depends on: through a facade, the modules it re-exports from.
-    fn targets(&self, m: &[String], seen: &mut BTreeSet<Vec<String>>) -> Vec<Vec<String>> {
+    /// The files a path into module `m` depends on: `m` itself, or through a facade the module
+    /// its item is re-exported from (every module it re-exports from when the item is not
+    /// named or not found).
+    fn targets(&self, m: &[String], item: Option<&str>, seen: &mut BTreeSet<Vec<String>>) -> Vec<Vec<String>> {
         if !seen.insert(m.to_vec()) {
             return Vec::new();
         }
         match self.modules.get(m) {
-            Some((_, true)) => self.reexports.get(m).into_iter().flatten().flat_map(|t| self.targets(t, seen)).collect(),
+            Some((_, true)) => {
+                let re = self.reexports.get(m).cloned().unwrap_or_default();
+                let named: Vec<_> = re.iter().filter(|(i, t)| item.is_some_and(|it| i == it || (i == "*" && self.items.get(t).is_some_and(|s| s.contains(it))))).collect();
+                let pick: Vec<_> = if named.is_empty() { re.iter().collect() } else { named };
+                pick.into_iter().flat_map(|(i, t)| self.targets(t, if i == "*" { item } else { Some(i.as_str()) }, seen)).collect()
+            }
             Some((_, false)) => vec![m.to_vec()],
             None => Vec::new(),
         }
@@ -276,8 +320,8 @@ impl Crate {
             }
             let text = std::fs::read_to_string(f).unwrap();
             for p in paths(&code(&text)).into_iter().chain(child_paths(&code(&text))) {
-                let Some(t) = self.resolve(m, &p) else { continue };
-                for t in self.targets(&t, &mut BTreeSet::new()) {
+                let Some((t, item)) = self.resolve_item(m, &p) else { continue };
+                for t in self.targets(&t, item.as_deref(), &mut BTreeSet::new()) {
                     if t != *m {
                         g.entry(m.clone()).or_default().insert(t);
                     }

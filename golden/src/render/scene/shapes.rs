@@ -3,7 +3,16 @@
 
 use glam::DVec3;
 
-use super::UvMap;
+/// How texture coordinates are made for a mesh without its own.
+#[derive(serde::Deserialize, Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UvMap {
+    Auto,
+    Planar,
+    Spherical,
+    Cylindrical,
+}
+
 
 /// Triangles with per-vertex normals and (optionally) texture coordinates, object space.
 #[derive(Clone, Debug, PartialEq)]

@@ -5,7 +5,8 @@ use std::path::PathBuf;
 
 use serde::Deserialize;
 
-use super::{one, Animation, GouraudSpecular, NormalMode, PoleAxis, ShadingMode, UvMap, Viewing};
+use super::types::{one, Animation, GouraudSpecular, NormalMode, PoleAxis, ShadingMode, Viewing};
+use super::shapes::UvMap;
 use crate::cordic::Preset;
 use crate::texture::{Arith, Filter, Wrap};
 

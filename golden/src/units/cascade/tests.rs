@@ -3,6 +3,8 @@
 //! +-1, and the model against a direct evaluation of its own algorithm statement.
 
 use super::*;
+use crate::cordic::ShiftRounding;
+use crate::fixed::{round_drop, saturate};
 use crate::cordic::Preset;
 use crate::fixed::Rounding;
 use proptest::prelude::*;

@@ -14,7 +14,7 @@
 //!   negation of four words when the coarse flag is set: the same results in about a third
 //!   of the bits.
 
-use super::{Cordic, U, V, W, X, Y, Z};
+use super::limits::{U, V, W, X, Y, Z};
 
 /// The full-layout ROM: entry `index` is the resolved state (x, y, z, u, v, w) after R
 /// iterations, with the coarse negation applied.
@@ -26,10 +26,11 @@ pub struct Rom {
 }
 
 impl Rom {
-    pub(crate) fn build(core: &Cordic) -> Rom {
-        let r = core.config().rom_iterations;
-        let entries = (0..1usize << (2 * r + 1)).map(|i| core.rom_entry(i)).collect();
-        Rom { rom_iterations: r, word_bits: core.rom_word_bits(), entries }
+    /// The ROM of `rom_iterations` (R) whose entry at each address is `entry(address)`, words
+    /// of `word_bits` bits (the model computes the entries: [`super::Cordic::new`]).
+    pub(crate) fn build(rom_iterations: u32, word_bits: u32, entry: impl Fn(usize) -> [i64; 6]) -> Rom {
+        let entries = (0..1usize << (2 * rom_iterations + 1)).map(entry).collect();
+        Rom { rom_iterations, word_bits, entries }
     }
 
     /// The state read at an address.
