@@ -1,0 +1,10 @@
+//! The 3D CORDIC's RTL: the package emitter ([`emitter`]), its options ([`options`]), the
+//! templates' context ([`context`]) and the power flow's groups ([`power_groups`]).
+
+mod context;
+mod emitter;
+mod options;
+mod power_groups;
+
+pub use emitter::CordicRtl;
+pub use options::{Gating, Pipelining, Resolve};
