@@ -32,6 +32,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("atan", include_str!("../../../templates/cordic/atan.v.tera")),
     ("finish", include_str!("../../../templates/cordic/finish.v.tera")),
     ("pipelined", include_str!("../../../templates/cordic/pipelined.v.tera")),
+    ("pipelined_stages", include_str!("../../../templates/cordic/pipelined_stages.v.tera")),
     ("iterative", include_str!("../../../templates/cordic/iterative.v.tera")),
 ];
 
