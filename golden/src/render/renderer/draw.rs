@@ -1,202 +1,29 @@
-//! The golden renderer: a [`Scene`] through the bit-accurate units, frame by frame.
-//!
-//! Per frame: the still objects are drawn once into a base layer (colour and depth); when
-//! objects move, each of `subframes` sub-frames copies the base, draws the moving objects at
-//! their sub-frame time (spread over the shutter interval) and adds the result into an
-//! accumulation buffer whose mean is the frame (motion blur). A still scene draws one
-//! sub-frame. Per object and triangle: camera-space transform, optional back-face culling,
-//! clipping against the near plane, projection, and the DDA of [`crate::raster`], in
-//! horizontal bands of the frame drawn in parallel (rayon; every pixel belongs to one band, so
-//! the result does not depend on the thread count).
-//!
-//! Shading (Eq. 1 with Blinn's N.H; the viewer direction V is constant per object, from the
-//! object's centre to the eye, so H is constant per directional light, as the paper assumes):
-//!
-//! - flat: one evaluation per triangle, face normal at the centroid;
-//! - Gouraud: Eq. 1 without the specular term at each vertex, the light intensity
-//!   interpolated (the material colour and texture applied per pixel); with
-//!   `gouraud_specular = "vertex"` (OpenGL's model) the specular term too, per vertex,
-//!   interpolated as a second colour and added after the material colour and texture;
-//! - Phong: per pixel with the normal from f64 linear interpolation + normalization, f64
-//!   slerp across each span, or the bit-accurate CORDIC vector interpolator over each span
-//!   (its polar angles' poles on the object's [`crate::scene::PoleAxis`]);
-//! - Fast Phong: Phong with (N.H)^s replaced by Eq. 11. The paper prints Eq. 11 as
-//!   ns / ((N.H) - (N.H) ns + ns), which is ns (not 1) at N.H = 1; the operation count it gives
-//!   (one multiplication, subtraction, addition and division) is that of Schlick's
-//!   t / (n - n t + t) with t = N.H, which is what this uses.
-//!
-//! Textures are sampled through the bit-accurate [`Sampler`], with perspective-correct
-//! coordinates and the LOD from their screen-space derivatives; the texel modulates the
-//! material colour. Normals and Gouraud intensities are interpolated linearly in screen space,
-//! as the paper's DDA does.
+//! Drawing one object into a band's colour and depth: the modes it is drawn in, near-plane
+//! clipping, the rasterizer's spans, the CORDIC normals of a band in one batch, and the shading
+//! of each span.
 
 use glam::{DVec3, DVec4};
 use rayon::prelude::*;
-use serde::Serialize;
 
 use crate::cordic::CordicInput;
 use crate::raster::{scan_triangle_rows, DdaCounters, ScreenVertex};
-use crate::render::{slerp, Frame};
+use crate::render::slerp;
 use crate::scene::{GouraudSpecular, Light, NormalMode, Object, Scene, ShadingMode};
-use crate::texture::{Filter, FilterCounters, FilterUnit, Footprint, Lod, Sampler};
+use crate::texture::{Filter, FilterUnit, Lod, Sampler};
 
 /// Camera-space near plane.
-pub const NEAR: f64 = 0.01;
-/// Rows per parallel band.
-pub const BAND_ROWS: u32 = 16;
-
-/// Options of a render.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct RenderOptions {
-    /// Render the full-quality reference: every object Phong with f64 normals, its texture
-    /// trilinear without MAC reductions, the exact specular power; the same motion blur.
-    pub reference: bool,
-    /// Record what each object sends to the hardware units ([`RenderedFrame::traces`]).
-    pub trace: bool,
-}
-
-/// What one object's drawing sent to the hardware units in a frame, in the order a
-/// scan-line renderer sends it (band by band from the top, triangle by triangle, span by span;
-/// sub-frame by sub-frame under motion blur).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct UnitTrace {
-    /// The CORDIC's inputs, one per span step, at the object's iterations (the spans the
-    /// vector interpolator could set up; a span it refuses is drawn with f64 normals).
-    pub cordic: Vec<CordicInput>,
-    /// The texture unit's footprints, one per shaded textured pixel (see
-    /// [`crate::texture::Beat::stream`] for the beats they make).
-    pub texture: Vec<Footprint>,
-}
-
-impl UnitTrace {
-    fn append(&mut self, o: &mut UnitTrace) {
-        self.cordic.append(&mut o.cordic);
-        self.texture.append(&mut o.texture);
-    }
-}
-
-/// What one object cost in a frame.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
-pub struct ObjectCounters {
-    pub triangles: u64,
-    pub culled: u64,
-    /// Triangles the near plane cut (each drawn as one or two).
-    pub clipped: u64,
-    pub fragments: u64,
-    pub pixels_shaded: u64,
-    /// Evaluations of Eq. 1 (per pixel, per vertex or per triangle, times the lights).
-    pub lighting_evaluations: u64,
-    pub specular_evaluations: u64,
-    pub cordic_vectors: u64,
-    pub cordic_iterations: u64,
-    pub texture_samples: u64,
-    pub filter: FilterCounters,
-    /// Sub-frames the object was drawn in.
-    pub subframes: u64,
-    pub dda: DdaCounters,
-}
-
-impl ObjectCounters {
-    fn add(&mut self, o: &ObjectCounters) {
-        self.triangles += o.triangles;
-        self.culled += o.culled;
-        self.clipped += o.clipped;
-        self.fragments += o.fragments;
-        self.pixels_shaded += o.pixels_shaded;
-        self.lighting_evaluations += o.lighting_evaluations;
-        self.specular_evaluations += o.specular_evaluations;
-        self.cordic_vectors += o.cordic_vectors;
-        self.cordic_iterations += o.cordic_iterations;
-        self.texture_samples += o.texture_samples;
-        self.filter.add(&o.filter);
-        self.dda.spans += o.dda.spans;
-        self.dda.pixels += o.dda.pixels;
-        self.dda.additions += o.dda.additions;
-    }
-}
-
-/// One object's modes and counters in a frame.
-#[derive(Clone, Debug, Serialize)]
-pub struct ObjectReport {
-    pub name: String,
-    pub shading: ShadingMode,
-    pub normals: NormalMode,
-    pub cordic_iters: Option<u32>,
-    /// The configuration hash of the CORDIC core that ran (with `cordic_iters`).
-    pub cordic_config: Option<String>,
-    pub filter: Option<Filter>,
-    /// The configuration hash of the texture filter unit that ran.
-    pub texture_config: Option<String>,
-    pub moving: bool,
-    /// The stages that ran: transform and raster always; one of triangle-, vertex- and
-    /// pixel-lighting; specular, cordic, texture and motion-blur only when they did work.
-    pub stages: Vec<&'static str>,
-    pub counters: ObjectCounters,
-}
-
-fn stages(shading: ShadingMode, c: &ObjectCounters) -> Vec<&'static str> {
-    let mut v = vec!["transform", "raster"];
-    v.push(match shading {
-        ShadingMode::Flat => "triangle-lighting",
-        ShadingMode::Gouraud => "vertex-lighting",
-        _ => "pixel-lighting",
-    });
-    for (name, ran) in [("specular", c.specular_evaluations > 0), ("cordic", c.cordic_vectors > 0), ("texture", c.texture_samples > 0), ("motion-blur", c.subframes > 1)] {
-        if ran {
-            v.push(name);
-        }
-    }
-    v
-}
-
-/// A rendered frame and what it cost.
-#[derive(Clone, Debug)]
-pub struct RenderedFrame {
-    pub frame: Frame,
-    /// The frame before clamping and rounding (light adds up here).
-    pub linear: Vec<DVec3>,
-    pub subframes: u32,
-    pub objects: Vec<ObjectReport>,
-    /// Per object, with [`RenderOptions::trace`] (else empty).
-    pub traces: Vec<UnitTrace>,
-}
-
-/// Clamp and round linear colours to an RGB8 frame.
-pub fn to_frame(linear: &[DVec3], width: u32, height: u32) -> Frame {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("sse4.1") {
-            // SAFETY: the CPU supports SSE4.1, checked just above.
-            return unsafe { to_frame_sse41(linear, width, height) };
-        }
-    }
-    to_frame_portable(linear, width, height)
-}
-
-/// [`to_frame`] compiled with SSE4.1, where `f64::round` (half away from zero, the same
-/// function) is an instruction sequence instead of a libm call.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "sse4.1")]
-unsafe fn to_frame_sse41(linear: &[DVec3], width: u32, height: u32) -> Frame {
-    to_frame_portable(linear, width, height)
-}
-
-#[inline(always)]
-fn to_frame_portable(linear: &[DVec3], width: u32, height: u32) -> Frame {
-    let q = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-    Frame { width, height, rgb: linear.iter().map(|c| [q(c.x), q(c.y), q(c.z)]).collect() }
-}
+use super::options::{ObjectCounters, RenderOptions, UnitTrace, BAND_ROWS, NEAR};
 
 /// The modes an object is drawn with (its own, or the reference's).
 #[derive(Clone, Debug)]
-struct Modes<'a> {
-    shading: ShadingMode,
-    normals: NormalMode,
-    sampler: Option<Sampler>,
-    obj: &'a Object,
+pub(super) struct Modes<'a> {
+    pub(super) shading: ShadingMode,
+    pub(super) normals: NormalMode,
+    pub(super) sampler: Option<Sampler>,
+    pub(super) obj: &'a Object,
 }
 
-fn modes<'a>(o: &'a Object, opts: &RenderOptions) -> Modes<'a> {
+pub(super) fn modes<'a>(o: &'a Object, opts: &RenderOptions) -> Modes<'a> {
     if opts.reference {
         let sampler = o.material.texture.as_ref().map(|(_, s)| {
             let mut cfg = s.unit.config().clone();
@@ -320,7 +147,7 @@ impl Shader<'_> {
 }
 
 /// Draw one object at time t into colour and depth (bands in parallel).
-fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &mut [f64], ctr: &mut ObjectCounters, trace: Option<&mut UnitTrace>) {
+pub(super) fn draw_object(scene: &Scene, md: &Modes, t: f64, color: &mut [DVec3], depth: &mut [f64], ctr: &mut ObjectCounters, trace: Option<&mut UnitTrace>) {
     let o = md.obj;
     let cam = &scene.camera;
     let (w, h) = (cam.width, cam.height);
@@ -666,83 +493,4 @@ fn shade_span(md: &Modes, shader: &Shader, flat: Option<DVec3>, grad: &[[f64; 2]
         };
         col[i] = c;
     });
-}
-
-/// Render frame `index` of a scene.
-pub fn render_frame(scene: &Scene, index: u32, opts: &RenderOptions) -> RenderedFrame {
-    let cam = &scene.camera;
-    let n = (cam.width * cam.height) as usize;
-    let t0 = index as f64 / scene.animation.fps;
-    let all: Vec<Modes> = scene.objects.iter().map(|o| modes(o, opts)).collect();
-    let mut reports: Vec<ObjectCounters> = vec![ObjectCounters::default(); all.len()];
-    let mut traces: Vec<UnitTrace> = vec![UnitTrace::default(); if opts.trace { all.len() } else { 0 }];
-    let mut base_col = vec![scene.background; n];
-    let mut base_dep = vec![0.0f64; n];
-    for (k, md) in all.iter().enumerate() {
-        if !scene.in_motion(md.obj) {
-            draw_object(scene, md, t0, &mut base_col, &mut base_dep, &mut reports[k], traces.get_mut(k));
-            reports[k].subframes = 1;
-        }
-    }
-    let moving = all.iter().any(|m| scene.in_motion(m.obj));
-    let subframes = if moving { scene.animation.subframes } else { 1 };
-    let final_col = if moving {
-        let mut acc = vec![DVec3::ZERO; n];
-        let dt = scene.animation.shutter / scene.animation.fps;
-        for s in 0..subframes {
-            let ts = t0 + dt * ((s as f64 + 0.5) / subframes as f64 - 0.5);
-            let mut col = base_col.clone();
-            let mut dep = base_dep.clone();
-            for (k, md) in all.iter().enumerate() {
-                if scene.in_motion(md.obj) {
-                    draw_object(scene, md, ts, &mut col, &mut dep, &mut reports[k], traces.get_mut(k));
-                    reports[k].subframes += 1;
-                }
-            }
-            for (a, c) in acc.iter_mut().zip(&col) {
-                *a += c.clamp(DVec3::ZERO, DVec3::ONE);
-            }
-        }
-        acc.into_iter().map(|c| c / subframes as f64).collect()
-    } else {
-        base_col
-    };
-    let frame = to_frame(&final_col, cam.width, cam.height);
-    let objects = all
-        .iter()
-        .zip(reports)
-        .map(|(m, counters)| {
-            let cordic = (m.normals == NormalMode::Cordic && matches!(m.shading, ShadingMode::Phong | ShadingMode::FastPhong)).then_some(m.obj.cordic.as_ref()).flatten();
-            ObjectReport {
-            name: m.obj.name.clone(),
-            shading: m.shading,
-            normals: m.normals,
-            cordic_iters: cordic.map(|c| c.1),
-            cordic_config: cordic.map(|c| c.0.cordic().config().hash()),
-            filter: m.sampler.as_ref().map(|s| s.filter),
-            texture_config: m.sampler.as_ref().map(|s| s.unit.config().hash()),
-            moving: scene.in_motion(m.obj),
-            stages: stages(m.shading, &counters),
-            counters,
-        }
-        })
-        .collect();
-    RenderedFrame { frame, linear: final_col, subframes, objects, traces }
-}
-
-/// A sheet of three frames side by side: reference, approximation, and their absolute
-/// difference amplified by `gain`.
-pub fn sheet(reference: &Frame, approx: &Frame, gain: f64) -> Frame {
-    let (w, h) = (reference.width, reference.height);
-    let mut rgb = vec![[0u8; 3]; (3 * w * h) as usize];
-    for y in 0..h {
-        for x in 0..w {
-            let i = (y * w + x) as usize;
-            let o = (y * 3 * w) as usize;
-            rgb[o + x as usize] = reference.rgb[i];
-            rgb[o + (w + x) as usize] = approx.rgb[i];
-            rgb[o + (2 * w + x) as usize] = [0, 1, 2].map(|k| ((reference.rgb[i][k] as f64 - approx.rgb[i][k] as f64).abs() * gain).min(255.0) as u8);
-        }
-    }
-    Frame { width: 3 * w, height: h, rgb }
 }
