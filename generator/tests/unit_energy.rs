@@ -5,7 +5,7 @@ mod common;
 
 use common::{root, run, scratch};
 use golden::hvp::{EnergyModel, Work};
-use golden::unit_energy::UnitSource;
+use golden::energy_table::UnitSource;
 
 #[test]
 fn the_committed_unit_energies_are_of_todays_unit_packages() {

@@ -61,7 +61,7 @@ pub mod units;
 
 // The modules by their short names (`golden::cordic`, `golden::scene`, ...), as the other
 // crates and the tests use them.
-pub use perception::{hvp, power, unit_energy};
+pub use perception::{energy_table, hvp, shading_cost};
 pub use render::{adaptive, calibrate, mesh, raster, renderer, scene};
 pub use units::{cascade, cordic, fixed, interp, texture};
 

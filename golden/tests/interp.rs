@@ -286,7 +286,7 @@ fn teapot_gamma_statistics_match_the_papers_fig_14() {
     let mesh = golden::mesh::Mesh::load_obj(&path).unwrap();
     let it = interp(Preset::Accurate);
     let n = it.cordic().config().iterations;
-    let rep = golden::render::gamma::gamma_report(&it, &mesh, 16, n, 5.0, golden::scene::PoleAxis::View).unwrap();
+    let rep = golden::render::normal_angles::gamma_report(&it, &mesh, 16, n, 5.0, golden::scene::PoleAxis::View).unwrap();
     assert_eq!(rep.edges + rep.skipped, mesh.edges().len() as u64);
     let total: u64 = rep.bins.iter().map(|b| b.edges).sum();
     assert_eq!(total, rep.edges);
@@ -304,7 +304,7 @@ fn teapot_gamma_statistics_match_the_papers_fig_14() {
     // relabelling is a rotation; a gamma at a bin edge may round into the next bin), and the
     // CORDIC still follows that axis's polar path.
     for axis in [golden::scene::PoleAxis::X, golden::scene::PoleAxis::Y] {
-        let other = golden::render::gamma::gamma_report(&it, &mesh, 16, n, 5.0, axis).unwrap();
+        let other = golden::render::normal_angles::gamma_report(&it, &mesh, 16, n, 5.0, axis).unwrap();
         assert_eq!((other.edges, other.skipped, other.pole_axis), (rep.edges, rep.skipped, axis));
         assert!((other.below_30_deg - rep.below_30_deg).abs() <= 2.0 / rep.edges as f64);
         for b in &other.bins {

@@ -175,7 +175,7 @@ proptest! {
 
     #[test]
     fn unit_energies_of_arbitrary_text_are_refused_naming_the_file(text in "\\PC{0,300}") {
-        if let Err(e) = golden::unit_energy::UnitEnergies::parse(&text, "u.json") {
+        if let Err(e) = golden::energy_table::UnitEnergies::parse(&text, "u.json") {
             prop_assert!(e.contains("u.json"), "{}", e);
         }
     }

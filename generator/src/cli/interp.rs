@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use glam::DVec3;
-use golden::render::gamma::gamma_report;
+use golden::render::normal_angles::gamma_report;
 use golden::interp::reference::{angle_between, slerp};
 use golden::interp::{Interp, InterpConfig};
 use golden::mesh::Mesh;
@@ -144,7 +144,7 @@ pub fn report(r: &ReportInterp) -> Result<ExitCode> {
                 println!("| pole axis | edges | CORDIC max dev (deg) | CORDIC mean dev (deg) | f64 polar max dev (deg) |");
                 println!("|---|---|---|---|---|");
                 for rep in &reps {
-                    let max = |f: fn(&golden::render::gamma::GammaBin) -> f64| rep.bins.iter().map(f).fold(0.0f64, f64::max);
+                    let max = |f: fn(&golden::render::normal_angles::GammaBin) -> f64| rep.bins.iter().map(f).fold(0.0f64, f64::max);
                     let mean = rep.bins.iter().map(|b| b.cordic_mean_deg * b.edges as f64).sum::<f64>() / rep.edges.max(1) as f64;
                     println!("| {} | {} | {:.3} | {:.4} | {:.3} |", rep.pole_axis, rep.edges, max(|b| b.cordic_max_deg), mean, max(|b| b.polar_max_deg));
                 }

@@ -7,7 +7,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use anyhow::{Context, Result};
-use golden::unit_energy::{CordicEnergy, TextureEnergy, UnitEnergies};
+use golden::energy_table::{CordicEnergy, TextureEnergy, UnitEnergies};
 use testbench::package::Package;
 
 use crate::rtl::emit::Emitter;

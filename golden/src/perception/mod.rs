@@ -10,5 +10,5 @@
 //! them.
 
 pub mod hvp;
-pub mod power;
-pub mod unit_energy;
+pub mod shading_cost;
+pub mod energy_table;

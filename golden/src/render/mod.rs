@@ -11,7 +11,7 @@
 //!   [`crate::perception`] choose each object's modes per frame);
 //! - [`frame`]: the RGB8 frame with its PSNR, PNG output, the camera's view matrix, spherical
 //!   interpolation (its items are re-exported here);
-//! - [`gamma`]: the paper's Fig. 14 study of the interpolator over a mesh's edges;
+//! - [`normal_angles`]: the paper's Fig. 14 study of the interpolator over a mesh's edges;
 //! - [`memory`]: the bound on what a render holds per pixel;
 //! - [`visible`]: the error as the eye sees it (weighted band by band with the CSF).
 //!
@@ -21,7 +21,7 @@
 pub mod adaptive;
 pub mod calibrate;
 pub mod frame;
-pub mod gamma;
+pub mod normal_angles;
 pub mod memory;
 pub mod mesh;
 pub mod raster;

@@ -6,7 +6,7 @@ use std::process::ExitCode;
 
 use anyhow::Result;
 use clap::Args;
-use golden::power::{min_side, shading_power, UnitCosts};
+use golden::shading_cost::{min_side, shading_power, UnitCosts};
 use serde_json::json;
 
 use crate::cli::plot::{draw, Panel, Series};
