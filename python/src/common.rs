@@ -1,0 +1,86 @@
+//! What the classes share: the exceptions, conversions between Python values and serde
+//! types, and a configuration from keyword arguments or a package's params.json.
+
+use std::path::Path;
+
+use pyo3::create_exception;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+
+use golden::cordic::{CordicConfig, CordicParams};
+
+create_exception!(agr_golden, ConfigError, PyValueError, "A configuration agr does not accept; the message names the parameter.");
+create_exception!(agr_golden, InputError, PyValueError, "An input the core does not accept; the message names the field.");
+
+
+pub(crate) fn config_err(e: golden::ConfigError) -> PyErr {
+    ConfigError::new_err(e.to_string())
+}
+
+pub(crate) fn input_err(e: golden::InputError) -> PyErr {
+    InputError::new_err(e.to_string())
+}
+
+/// A Rust value as the Python value of its JSON (dicts, lists, numbers, strings).
+pub(crate) fn to_py<'py, T: Serialize>(py: Python<'py>, v: &T) -> PyResult<Bound<'py, PyAny>> {
+    let s = serde_json::to_string(v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (s,))
+}
+
+/// A Python value (a dict as in params.json) as a Rust configuration.
+pub(crate) fn from_py<T: DeserializeOwned>(py: Python<'_>, what: &str, v: &Bound<'_, PyAny>) -> PyResult<T> {
+    let s: String = py.import("json")?.call_method1("dumps", (v,))?.extract()?;
+    serde_json::from_str(&s).map_err(|e| ConfigError::new_err(format!("invalid {what}: {e}")))
+}
+
+/// The configuration of a generated package: `params.json` in `dir`, whose `core` must be one
+/// of `cores`; returns its `config`.
+pub(crate) fn package_config<T: DeserializeOwned>(dir: &Path, cores: &[&str]) -> PyResult<T> {
+    let path = dir.join("params.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| PyOSError::new_err(format!("{}: {e}", path.display())))?;
+    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| ConfigError::new_err(format!("{}:{}: {e}", path.display(), e.line())))?;
+    let core = v.get("core").and_then(|c| c.as_str()).unwrap_or("");
+    if !cores.contains(&core) {
+        return Err(ConfigError::new_err(format!("{}: the package is a `{core}` core, not {}", path.display(), cores.join(" or "))));
+    }
+    let config = v.get("config").ok_or_else(|| ConfigError::new_err(format!("{}: no `config`", path.display())))?;
+    serde_json::from_value(config.clone()).map_err(|e| ConfigError::new_err(format!("{}: `config`: {e}", path.display())))
+}
+
+/// Keyword arguments as a configuration's parameters (`CordicParams`, `TextureParams`): the
+/// command line's flag names with `_` for `-`, deserialized by the parameters' own serde
+/// definition (an unknown keyword or a value of the wrong type is an error naming it).
+pub(crate) fn params_of<T: DeserializeOwned>(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<T> {
+    let json = py.import("json")?;
+    let mut map = serde_json::Map::new();
+    if let Some(p) = preset {
+        map.insert("preset".into(), serde_json::Value::String(p.into()));
+    }
+    for (k, v) in kwargs.into_iter().flat_map(|d| d.iter()) {
+        let key: String = k.extract()?;
+        let text: String = json.call_method1("dumps", (v,))?.extract()?;
+        let value = serde_json::from_str(&text).map_err(|e| ConfigError::new_err(format!("invalid parameter `{key}`: {e}")))?;
+        map.insert(key.replace('_', "-"), value);
+    }
+    serde_path_to_error::deserialize(serde_json::Value::Object(map)).map_err(|e| {
+        let at = e.path().to_string();
+        let mut msg = e.into_inner().to_string();
+        if msg.starts_with("unknown field") {
+            // The fields as Python spells them.
+            msg = msg.replace('-', "_");
+        }
+        ConfigError::new_err(if at == "." { format!("invalid parameters: {msg}") } else { format!("invalid parameter `{}`: {msg}", at.replace('-', "_")) })
+    })
+}
+
+/// A CORDIC configuration from `agr generate cordic`'s flags as keywords.
+pub(crate) fn cordic_config(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<CordicConfig> {
+    let p: CordicParams = params_of(py, preset, kwargs)?;
+    if p.preset.is_none() && p.width.is_none() {
+        return Err(ConfigError::new_err("give a preset or a width (as `agr` needs --preset or --width)"));
+    }
+    Ok(p.resolve().map_err(config_err)?.0)
+}

@@ -1,0 +1,232 @@
+//! `agr_golden.Cordic`: the 3D redundant CORDIC.
+
+use std::path::PathBuf;
+
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2, PyReadonlyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use golden::cordic::{CordicConfig, CordicInput};
+use golden::interp::InterpConfig;
+
+use crate::common::*;
+
+/// The 3D redundant CORDIC of the paper (section 4): raw binary angles in (A bits, full scale
+/// pi), raw Q1.(W-1) components out, bit-exact with the generated RTL.
+///
+/// `Cordic(preset="paper")`, `Cordic(width=16)` (faithful, the rest derived),
+/// `Cordic(preset="paper", rom_iterations=4)`: the flags of `agr generate cordic`.
+#[pyclass(module = "agr_golden", frozen)]
+#[derive(Clone)]
+pub struct Cordic {
+    pub(crate) core: golden::cordic::Cordic,
+}
+
+impl Cordic {
+    fn from_cfg(cfg: CordicConfig) -> PyResult<Cordic> {
+        Ok(Cordic { core: golden::cordic::Cordic::new(cfg).map_err(config_err)? })
+    }
+
+    fn iters(&self, iters: Option<u32>) -> PyResult<u32> {
+        let it = iters.unwrap_or(self.core.config().iterations);
+        self.core.check_input(0, 0, it).map_err(input_err)?;
+        Ok(it)
+    }
+}
+
+/// `iters` of a batch: one count for all, or one per vector.
+#[derive(FromPyObject)]
+enum Iters<'py> {
+    One(u32),
+    Each(PyReadonlyArray1<'py, i64>),
+}
+
+#[pymethods]
+impl Cordic {
+    /// `Cordic(preset=None, **flags)`: `agr generate cordic`'s configuration flags as
+    /// keywords (`width`, `iterations`, `guard_bits`, `angle_bits`, `angle_guard_bits`,
+    /// `rom_iterations`, `adder`, `rounding`, `shift_rounding`, `modes`, `force_large_rom`).
+    #[new]
+    #[pyo3(signature = (preset=None, **flags))]
+    fn new(py: Python<'_>, preset: Option<&str>, flags: Option<&Bound<'_, PyDict>>) -> PyResult<Self> {
+        Cordic::from_cfg(cordic_config(py, preset, flags)?)
+    }
+
+    /// The core of a package `agr generate cordic` wrote (its params.json), or the CORDIC
+    /// inside a vector-interpolator package.
+    #[staticmethod]
+    fn from_package(dir: PathBuf) -> PyResult<Self> {
+        match package_config::<CordicConfig>(&dir, &["cordic"]) {
+            Ok(c) => Cordic::from_cfg(c),
+            Err(e) => match package_config::<InterpConfig>(&dir, &["vinterp"]) {
+                Ok(i) => Cordic::from_cfg(i.cordic),
+                Err(_) => Err(e),
+            },
+        }
+    }
+
+    /// The core of a configuration dict (params.json's `config`).
+    #[staticmethod]
+    fn from_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Cordic::from_cfg(from_py(py, "CORDIC configuration", config)?)
+    }
+
+    /// Every parameter, as params.json's `config`.
+    #[getter]
+    fn config<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, self.core.config())
+    }
+
+    /// The derived constants (F, state bits, ROM word bits, c1, c2, the elementary angles).
+    #[getter]
+    fn derived<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_py(py, &self.core.derived_values())
+    }
+
+    /// (name, value) of every parameter, as the Verilog header lists them.
+    #[getter]
+    fn parameters(&self) -> Vec<(&'static str, String)> {
+        self.core.config().parameters()
+    }
+
+    /// The stable hash of the configuration (params.json's `config_hash`).
+    #[getter]
+    fn config_hash(&self) -> String {
+        self.core.config().hash()
+    }
+
+    #[getter]
+    fn width(&self) -> u32 {
+        self.core.config().width
+    }
+
+    #[getter]
+    fn angle_bits(&self) -> u32 {
+        self.core.config().angle_bits
+    }
+
+    #[getter]
+    fn iterations(&self) -> u32 {
+        self.core.config().iterations
+    }
+
+    #[getter]
+    fn rom_iterations(&self) -> u32 {
+        self.core.config().rom_iterations
+    }
+
+    #[getter]
+    fn modes(&self) -> Vec<u32> {
+        self.core.config().modes.clone()
+    }
+
+    /// Largest raw elevation (pi/2).
+    #[getter]
+    fn phi_max(&self) -> i64 {
+        self.core.phi_max_raw()
+    }
+
+    /// One vector: raw (x, y, z) of raw angles at `iters` iterations (default N).
+    #[pyo3(signature = (theta, phi, iters=None))]
+    fn eval(&self, theta: i64, phi: i64, iters: Option<u32>) -> PyResult<(i64, i64, i64)> {
+        let it = iters.unwrap_or(self.core.config().iterations);
+        let [x, y, z] = self.core.eval(theta, phi, it).map_err(input_err)?;
+        Ok((x, y, z))
+    }
+
+    /// Many vectors: int64 arrays theta, phi (same length) and iters (one int for all, or an
+    /// array); returns an (n, 3) int64 array of raw x, y, z, bit-identical to `eval` one at a
+    /// time. Every input is checked first (the error names the index).
+    #[pyo3(signature = (theta, phi, iters=None))]
+    fn eval_batch<'py>(&self, py: Python<'py>, theta: PyReadonlyArray1<'py, i64>, phi: PyReadonlyArray1<'py, i64>, iters: Option<Iters<'py>>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let t = theta.as_array();
+        let p = phi.as_array();
+        if t.len() != p.len() {
+            return Err(InputError::new_err(format!("invalid input `phi`: {} values for {} thetas", p.len(), t.len())));
+        }
+        let n = t.len();
+        let each: Option<Vec<i64>> = match &iters {
+            Some(Iters::Each(a)) => {
+                let a = a.as_array();
+                if a.len() != n {
+                    return Err(InputError::new_err(format!("invalid input `iters`: {} values for {n} vectors", a.len())));
+                }
+                Some(a.to_vec())
+            }
+            _ => None,
+        };
+        let one = match iters {
+            Some(Iters::One(k)) => k,
+            _ => self.core.config().iterations,
+        };
+        let mut inputs = Vec::with_capacity(n);
+        for k in 0..n {
+            let it = match &each {
+                Some(v) => u32::try_from(v[k]).map_err(|_| InputError::new_err(format!("vector {k}: invalid input `iters`: {} is negative or too large", v[k])))?,
+                None => one,
+            };
+            self.core.check_input(t[k], p[k], it).map_err(|e| InputError::new_err(format!("vector {k}: {e}")))?;
+            inputs.push(CordicInput { theta: t[k], phi: p[k], iters: it });
+        }
+        let core = &self.core;
+        let out = py.detach(|| {
+            let mut out = Vec::with_capacity(n);
+            core.emulate_batch(&inputs, &mut out);
+            out
+        });
+        let flat: Vec<i64> = out.into_iter().flatten().collect();
+        Ok(Array2::from_shape_vec((n, 3), flat).expect("n x 3 values").into_pyarray(py))
+    }
+
+    /// The stated error bound at `iters` iterations (default N): a dict with the bound in
+    /// output ulps (`ulps`, `radians_ulps`) and its parts.
+    #[pyo3(signature = (iters=None))]
+    fn bound<'py>(&self, py: Python<'py>, iters: Option<u32>) -> PyResult<Bound<'py, PyAny>> {
+        let it = self.iters(iters)?;
+        to_py(py, &self.core.bound(it))
+    }
+
+    /// The f64 reference of raw angles: the unit vector (cos phi cos theta, cos phi sin
+    /// theta, sin phi).
+    fn reference(&self, theta: i64, phi: i64) -> PyResult<(f64, f64, f64)> {
+        self.core.check_input(theta, phi, self.core.config().iterations).map_err(input_err)?;
+        let [x, y, z] = golden::cordic::reference::unit_vector(self.core.raw_to_radians(theta), self.core.raw_to_radians(phi));
+        Ok((x, y, z))
+    }
+
+    /// Largest component error, in output ulps, of a raw result against the reference.
+    fn error_ulps(&self, out: (i64, i64, i64), theta: i64, phi: i64) -> f64 {
+        golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], self.core.raw_to_radians(theta), self.core.raw_to_radians(phi))
+    }
+
+    /// The standard hard cases, named: (name, theta, phi, iters) at every iteration count
+    /// R..=N (the angle wrap, the coarse-rotation boundary, the poles, results of +-1, ...).
+    fn hard_cases(&self) -> Vec<(String, i64, i64, u32)> {
+        golden::cordic::cases::hard_cases(&self.core).into_iter().map(|c| (c.name, c.input.theta, c.input.phi, c.input.iters)).collect()
+    }
+
+    /// Radians to the raw azimuth (rounded, wrapped into [-pi, pi)).
+    fn theta_to_raw(&self, theta: f64) -> PyResult<i64> {
+        self.core.theta_to_raw(theta).map_err(input_err)
+    }
+
+    /// Radians to the raw elevation (rounded; must be within [-pi/2, pi/2]).
+    fn phi_to_raw(&self, phi: f64) -> PyResult<i64> {
+        self.core.phi_to_raw(phi).map_err(input_err)
+    }
+
+    fn raw_to_radians(&self, raw: i64) -> f64 {
+        self.core.raw_to_radians(raw)
+    }
+
+    /// A raw output component as a real number.
+    fn output_value(&self, raw: i64) -> f64 {
+        self.core.output_value(raw)
+    }
+
+    fn __repr__(&self) -> String {
+        let c = self.core.config();
+        format!("Cordic(width={}, iterations={}, rom_iterations={}, adder={:?}, hash={})", c.width, c.iterations, c.rom_iterations, c.adder.name(), c.hash())
+    }
+}
