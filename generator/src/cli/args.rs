@@ -56,6 +56,34 @@ impl PipelineArgs {
     }
 }
 
+/// G, A and the angle residual's guard bits: the widths inside a core, as the 3D CORDIC and
+/// the cascade both take them.
+#[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Configuration")]
+pub struct InnerWidths {
+    /// G: internal guard bits.
+    #[arg(long)]
+    pub guard_bits: Option<u32>,
+    /// A: input angle bits (full scale pi).
+    #[arg(long)]
+    pub angle_bits: Option<u32>,
+    /// Extra fraction bits of the angle residual path.
+    #[arg(long)]
+    pub angle_guard_bits: Option<u32>,
+}
+
+/// The roundings of a core's result and of its internal shifts.
+#[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Configuration")]
+pub struct RoundingArgs {
+    /// Result rounding.
+    #[arg(value_parser = named::<Rounding>(), long)]
+    pub rounding: Option<Rounding>,
+    /// Internal shift rounding.
+    #[arg(value_parser = named::<ShiftRounding>(), long)]
+    pub shift_rounding: Option<ShiftRounding>,
+}
+
 /// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
 /// a faithful (<= 1 ulp) result.
 #[derive(Args, Debug, Clone, Default)]
@@ -70,27 +98,16 @@ pub struct CordicArgs {
     /// N: iterations of the full-precision mode.
     #[arg(long)]
     pub iterations: Option<u32>,
-    /// G: internal guard bits.
-    #[arg(long)]
-    pub guard_bits: Option<u32>,
-    /// A: input angle bits (full scale pi).
-    #[arg(long)]
-    pub angle_bits: Option<u32>,
-    /// Extra fraction bits of the angle residual path.
-    #[arg(long)]
-    pub angle_guard_bits: Option<u32>,
+    #[command(flatten)]
+    pub inner: InnerWidths,
     /// R: iterations read from the first-iterations ROM.
     #[arg(long)]
     pub rom_iterations: Option<u32>,
     /// Adder style of the iterations: carry-propagate adders, a 4:2 compressor and one adder, or carry-save throughout.
     #[arg(value_parser = named::<AdderStyle>(), long)]
     pub adder: Option<AdderStyle>,
-    /// Result rounding.
-    #[arg(value_parser = named::<Rounding>(), long)]
-    pub rounding: Option<Rounding>,
-    /// Internal shift rounding.
-    #[arg(value_parser = named::<ShiftRounding>(), long)]
-    pub shift_rounding: Option<ShiftRounding>,
+    #[command(flatten)]
+    pub round: RoundingArgs,
     /// Runtime iteration modes, comma-separated (each in R..=N).
     #[arg(long, value_delimiter = ',')]
     pub modes: Option<Vec<u32>>,
@@ -105,13 +122,13 @@ impl CordicArgs {
             preset: self.preset,
             width: self.width,
             iterations: self.iterations,
-            guard_bits: self.guard_bits,
-            angle_bits: self.angle_bits,
-            angle_guard_bits: self.angle_guard_bits,
+            guard_bits: self.inner.guard_bits,
+            angle_bits: self.inner.angle_bits,
+            angle_guard_bits: self.inner.angle_guard_bits,
             rom_iterations: self.rom_iterations,
             adder: self.adder,
-            rounding: self.rounding,
-            shift_rounding: self.shift_rounding,
+            rounding: self.round.rounding,
+            shift_rounding: self.round.shift_rounding,
             modes: self.modes.clone(),
             force_large_rom: self.force_large_rom,
         }
@@ -142,21 +159,10 @@ pub struct CascadeArgs {
     /// N: iterations of each 2D core.
     #[arg(long)]
     pub iterations: Option<u32>,
-    /// G: internal guard bits.
-    #[arg(long)]
-    pub guard_bits: Option<u32>,
-    /// A: input angle bits (full scale pi).
-    #[arg(long)]
-    pub angle_bits: Option<u32>,
-    /// Extra fraction bits of the angle residual path.
-    #[arg(long)]
-    pub angle_guard_bits: Option<u32>,
-    /// Result rounding.
-    #[arg(value_parser = named::<Rounding>(), long)]
-    pub rounding: Option<Rounding>,
-    /// Internal shift rounding.
-    #[arg(value_parser = named::<ShiftRounding>(), long)]
-    pub shift_rounding: Option<ShiftRounding>,
+    #[command(flatten)]
+    pub inner: InnerWidths,
+    #[command(flatten)]
+    pub round: RoundingArgs,
 }
 
 impl CascadeArgs {
@@ -165,11 +171,11 @@ impl CascadeArgs {
             preset: self.preset,
             width: self.width,
             iterations: self.iterations,
-            guard_bits: self.guard_bits,
-            angle_bits: self.angle_bits,
-            angle_guard_bits: self.angle_guard_bits,
-            rounding: self.rounding,
-            shift_rounding: self.shift_rounding,
+            guard_bits: self.inner.guard_bits,
+            angle_bits: self.inner.angle_bits,
+            angle_guard_bits: self.inner.angle_guard_bits,
+            rounding: self.round.rounding,
+            shift_rounding: self.round.shift_rounding,
         }
     }
 

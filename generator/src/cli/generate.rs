@@ -38,6 +38,14 @@ pub struct GenerateCordic {
     /// as `<name>_core`; default name suffix `_axis`).
     #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::emit::Interface,
+    #[command(flatten)]
+    pub package: PackageArgs,
+}
+
+/// The package's own options, beside the core's configuration: its name, where it goes, and
+/// its timing constraints.
+#[derive(Args, Debug, Clone)]
+pub struct PackageArgs {
     /// Package and top-module name (default: derived from the configuration).
     #[arg(long)]
     pub name: Option<String>,
@@ -47,13 +55,6 @@ pub struct GenerateCordic {
     /// Replace the output folder whatever it holds.
     #[arg(long)]
     pub force: bool,
-    #[command(flatten)]
-    pub package: PackageArgs,
-}
-
-/// The package's own options, beside the core's configuration.
-#[derive(Args, Debug, Clone)]
-pub struct PackageArgs {
     /// The clock the package's timing constraints (`<name>.sdc`) ask for, MHz (the texture
     /// unit: clk_full; clk_half at half of it).
     #[arg(long, default_value_t = crate::rtl::package::DEFAULT_CLOCK_MHZ)]
@@ -113,13 +114,13 @@ fn check_name(name: &str) -> Result<()> {
 
 pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let core = g.cfg.core()?;
-    let name = g.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
+    let name = g.package.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
-    let name = if g.name.is_none() { format!("{name}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
+    let name = if g.package.name.is_none() { format!("{name}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
     let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining()).with_interface(g.interface);
     rtl.check()?;
-    write_one(&rtl, &g.out, g.force, &g.package)
+    write_one(&rtl, &g.package)
 }
 
 #[derive(Args, Debug)]
@@ -129,25 +130,16 @@ pub struct GenerateCascade {
     /// Ports: `ce` (the core's own) or `axis` (AXI4-Stream; see `agr generate cordic --help`).
     #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::emit::Interface,
-    /// Package and top-module name (default: derived from the configuration).
-    #[arg(long)]
-    pub name: Option<String>,
-    /// Output folder: missing, empty, or a package agr wrote before (replaced).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the output folder whatever it holds.
-    #[arg(long)]
-    pub force: bool,
     #[command(flatten)]
     pub package: PackageArgs,
 }
 
 pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
     let core = g.cfg.core()?;
-    let name = g.name.clone().unwrap_or_else(|| crate::rtl::cascade::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
+    let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::cascade::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
     check_name(&name)?;
-    let name = if g.name.is_none() { name + g.interface.name_suffix() } else { name };
-    write_one(&crate::rtl::cascade::CascadeRtl { core, name, interface: g.interface }, &g.out, g.force, &g.package)
+    let name = if g.package.name.is_none() { name + g.interface.name_suffix() } else { name };
+    write_one(&crate::rtl::cascade::CascadeRtl { core, name, interface: g.interface }, &g.package)
 }
 
 /// `--resolve` is a choice of the pipelined core only.
@@ -163,7 +155,8 @@ pub fn resolve_for(arch: Arch, resolve: Option<Resolve>) -> Result<Resolve> {
 
 /// Write one package into `out` (replacing what agr wrote there before, keeping the rest:
 /// [`check_out_dir`]) and say so.
-fn write_one(e: &dyn Emitter, out: &Path, force: bool, package: &PackageArgs) -> Result<ExitCode> {
+fn write_one(e: &dyn Emitter, package: &PackageArgs) -> Result<ExitCode> {
+    let (out, force) = (package.out.as_path(), package.force);
     let opts = package.options()?;
     let files = crate::rtl::package::package_with_testbench_at(e, &opts)?;
     let kept = write_package_forced(out, &files, force).with_context(|| format!("writing package {}", out.display()))?;
@@ -267,15 +260,6 @@ pub struct GenerateVinterp {
     /// a skid buffer (the interpolator inside as `<name>_core`; default name suffix `_axis`).
     #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::emit::Interface,
-    /// Package and top-module name (default: derived from the configuration).
-    #[arg(long)]
-    pub name: Option<String>,
-    /// Output folder: missing, empty, or a package agr wrote before (replaced).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the output folder whatever it holds.
-    #[arg(long)]
-    pub force: bool,
     #[command(flatten)]
     pub package: PackageArgs,
 }
@@ -283,10 +267,10 @@ pub struct GenerateVinterp {
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
     let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::rtl::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
-    let name = g.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
+    let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
     check_name(&name)?;
     let rtl = crate::rtl::vinterp::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };
-    write_one(&rtl, &g.out, g.force, &g.package)
+    write_one(&rtl, &g.package)
 }
 
 #[derive(Args, Debug)]
@@ -317,25 +301,16 @@ pub struct GenerateTexture {
     /// filter's clk_core (the filter inside as `<name>_core`; default name suffix `_axis`).
     #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::emit::Interface,
-    /// Package and top-module name (default: derived from the configuration).
-    #[arg(long)]
-    pub name: Option<String>,
-    /// Output folder: missing, empty, or a package agr wrote before (replaced).
-    #[arg(long)]
-    pub out: PathBuf,
-    /// Replace the output folder whatever it holds.
-    #[arg(long)]
-    pub force: bool,
     #[command(flatten)]
     pub package: PackageArgs,
 }
 
 pub fn texture(g: &GenerateTexture) -> Result<ExitCode> {
     let unit = g.unit.unit()?;
-    let name = g.name.clone().unwrap_or_else(|| crate::rtl::texture::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
+    let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::texture::TextureRtl::default_name(unit.config(), g.unit.plain_preset()));
     check_name(&name)?;
-    let name = if g.name.is_none() { format!("{name}{}{}{}", g.pipeline.name_suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
+    let name = if g.package.name.is_none() { format!("{name}{}{}{}", g.pipeline.name_suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
     let rtl = crate::rtl::texture::TextureRtl { unit, name, tag_bits: g.tag_bits, settle_cycles: g.settle_cycles, gating: g.clock_gating, interface: g.interface, pipeline: g.pipeline };
     rtl.validate()?;
-    write_one(&rtl, &g.out, g.force, &g.package)
+    write_one(&rtl, &g.package)
 }
