@@ -220,56 +220,33 @@ impl TextureRtl {
     }
 
     fn context(&self, module: &str, what: &str) -> tera::Context {
+        tera::Context::from_serialize(self.template_context(module, what)).expect("a texture context serializes")
+    }
+
+    /// The typed context of one module of this package.
+    fn template_context(&self, module: &str, what: &str) -> TextureContext {
         let c = self.unit.config();
         let (b, f, ch) = (c.texel_bits, c.frac_bits, c.channels);
-        let mut ctx = tera::Context::new();
-        ctx.insert("m", &self.name);
-        ctx.insert("b", &b);
-        ctx.insert("c", &ch);
-        ctx.insert("f", &f);
-        ctx.insert("f2", &(2 * f));
-        ctx.insert("n", &c.merge_msbs);
-        ctx.insert("k", &c.weight_threshold);
-        ctx.insert("arith", c.arith.name());
-        ctx.insert("k_lit", &hex_literal(c.weight_threshold as i64, 2 * f + 1));
-        ctx.insert("cb", &(ch * b));
-        ctx.insert("qw", &(4 * ch * b));
-        ctx.insert("tw", &self.tag_bits);
-        ctx.insert("one_f1", &format!("{}'d1", f + 1));
-        ctx.insert("one_b1", &format!("{}'d1", b + 1));
         let unit_sum = module == "bilinear_paper" || module == "bilinear_deep";
         let pb = if unit_sum { b + 2 * f + 1 } else { b + f + 1 };
         let half = if unit_sum { 1i64 << (2 * f - 1) } else { 1i64 << (f - 1) };
-        ctx.insert("half_pb", &hex_literal(half, pb));
-        ctx.insert("half_lp", &hex_literal(1i64 << (f - 1), b + f + 2));
         let sb = bits_for(self.settle_cycles as u64);
-        ctx.insert("sb", &sb);
-        ctx.insert("settle", &self.settle_cycles);
-        ctx.insert("settle_lit", &hex_literal(self.settle_cycles as i64 - 1, sb));
-        ctx.insert("minus_one", &hex_literal(-1, sb));
-        ctx.insert("latency", &self.latency());
-        ctx.insert("gated", &(self.gating == Gating::Latch));
         let (lb, lbl) = (self.bilinear_latency(), self.blend_latency());
-        ctx.insert("lb", &lb);
-        ctx.insert("lbl", &lbl);
-        ctx.insert("sbn", &(lb + lbl));
         let deep = lbl > 0;
-        ctx.insert("ova", if deep { "ra" } else { "va" });
-        ctx.insert("ovb", if deep { "rb" } else { "vb" });
-        ctx.insert("resa", if deep { "res_a" } else { "bil_a" });
-        ctx.insert("resb", if deep { "res_b" } else { "bil_b" });
-        if deep {
+        let deep_stages = deep.then(|| {
             let d = DeepStages::new(c);
-            ctx.insert("lw", &d.lw);
-            ctx.insert("lp", &d.lp);
-            ctx.insert("wf", &d.wf);
-            ctx.insert("op", &d.op);
-            ctx.insert("lat", &d.lat);
-            ctx.insert("wb", &(2 * f + 1));
-            ctx.insert("lf", &d.lw);
-            ctx.insert("half_pw", &hex_literal(1i64 << (f - 1), b + f + 1));
-            ctx.insert("one_wb", &format!("{}'d1", 2 * f + 1));
-        }
+            DeepContext {
+                lw: d.lw,
+                lp: d.lp,
+                wf: d.wf,
+                op: d.op,
+                lat: d.lat,
+                wb: 2 * f + 1,
+                lf: d.lw,
+                half_pw: hex_literal(1i64 << (f - 1), b + f + 1),
+                one_wb: format!("{}'d1", 2 * f + 1),
+            }
+        });
         let mut derived = vec![
             ("weight bits", format!("{}", 2 * f + 1)),
             ("bilinear latency", format!("{lb} cycles")),
@@ -283,10 +260,108 @@ impl TextureRtl {
             ("trilinear bound", format!("{:.4} texel units (no reductions)", self.unit.trilinear_bound())),
         ]);
         let mname = if what.is_empty() { self.name.clone() } else { format!("{}_{what}", self.name) };
-        ctx.insert("header", &verilog_header(&mname, "texture filter", &self.parameters(), &derived));
-        ctx.insert("footer", VERILOG_FOOTER);
-        ctx
+        TextureContext {
+            m: self.name.clone(),
+            b,
+            c: ch,
+            f,
+            f2: 2 * f,
+            n: c.merge_msbs,
+            k: c.weight_threshold,
+            arith: c.arith.name(),
+            k_lit: hex_literal(c.weight_threshold as i64, 2 * f + 1),
+            cb: ch * b,
+            qw: 4 * ch * b,
+            tw: self.tag_bits,
+            one_f1: format!("{}'d1", f + 1),
+            one_b1: format!("{}'d1", b + 1),
+            half_pb: hex_literal(half, pb),
+            half_lp: hex_literal(1i64 << (f - 1), b + f + 2),
+            sb,
+            settle: self.settle_cycles,
+            settle_lit: hex_literal(self.settle_cycles as i64 - 1, sb),
+            minus_one: hex_literal(-1, sb),
+            latency: self.latency(),
+            gated: self.gating == Gating::Latch,
+            lb,
+            lbl,
+            sbn: lb + lbl,
+            ova: if deep { "ra" } else { "va" },
+            ovb: if deep { "rb" } else { "vb" },
+            resa: if deep { "res_a" } else { "bil_a" },
+            resb: if deep { "res_b" } else { "bil_b" },
+            deep: deep_stages,
+            header: verilog_header(&mname, "texture filter", &self.parameters(), &derived),
+            footer: VERILOG_FOOTER,
+        }
     }
+}
+
+/// What the texture filter's templates read, per module. `<x>1` is `<x> + 1` where a literal
+/// of one more bit is meant (`one_f1` is 1 at F + 1 bits).
+#[derive(serde::Serialize)]
+struct TextureContext {
+    /// The package's (and top module's) name.
+    m: String,
+    /// Texel bits B, channels C, fraction bits F and 2F.
+    b: u32,
+    c: u32,
+    f: u32,
+    f2: u32,
+    /// Merging MSBs N and the weight threshold k (raw), as the arithmetic.
+    n: u32,
+    k: u32,
+    arith: &'static str,
+    /// k as a weight-width literal.
+    k_lit: String,
+    /// Bits of a texel's channels, and of a quad's.
+    cb: u32,
+    qw: u32,
+    /// Bits of a beat's tag.
+    tw: u32,
+    one_f1: String,
+    one_b1: String,
+    /// One half of the product's (or the lerp's) last bit, at its width: the rounding constant.
+    half_pb: String,
+    half_lp: String,
+    /// Bits of the clock multiplexer's settle counter, its cycles, and the counter's literals.
+    sb: u32,
+    settle: u32,
+    settle_lit: String,
+    minus_one: String,
+    /// Cycles from a beat to its result.
+    latency: u32,
+    /// Latch-based clock gating.
+    gated: bool,
+    /// Latencies of the bilinear units, of the blend, and of both.
+    lb: u32,
+    lbl: u32,
+    sbn: u32,
+    /// The names the blend reads: the units' registered outputs with the deep pipeline.
+    ova: &'static str,
+    ovb: &'static str,
+    resa: &'static str,
+    resb: &'static str,
+    /// The deep pipeline's stages (absent for the compact one).
+    #[serde(flatten)]
+    deep: Option<DeepContext>,
+    header: String,
+    footer: &'static str,
+}
+
+/// The deep pipeline's part of [`TextureContext`]: the product trees' and the blend's stages.
+#[derive(serde::Serialize)]
+struct DeepContext {
+    lw: u32,
+    lp: u32,
+    wf: u32,
+    op: u32,
+    lat: u32,
+    /// Weight bits, 2F + 1.
+    wb: u32,
+    lf: u32,
+    half_pw: String,
+    one_wb: String,
 }
 
 impl TextureRtl {

@@ -89,6 +89,48 @@ impl VinterpRtl {
     }
 }
 
+/// What the interpolator's template reads (the CORDIC inside has its own context). `<x>1` is
+/// `<x> - 1`, the top bit index of an `<x>`-bit bus.
+#[derive(serde::Serialize)]
+struct VinterpContext {
+    /// The package's (and top module's) name.
+    m: String,
+    /// Angle bits A of the CORDIC.
+    a: u32,
+    a1: u32,
+    /// Fraction bits of the DDA's angle accumulators.
+    d: u32,
+    /// Bits of a span's step count.
+    s: u32,
+    s1: u32,
+    /// Top bit of the CORDIC's runtime iteration count.
+    ib1: u32,
+    /// Output width W.
+    w: u32,
+    /// The CORDIC's ROM iterations R and iterations N.
+    r: u32,
+    n_iter: u32,
+    /// Most steps of a span.
+    max_steps: u32,
+    /// Cycles from a span's start to its first vector.
+    latency: u32,
+    /// The CORDIC's architecture.
+    arch: &'static str,
+    /// One half in the accumulators' fraction, as theta's and phi's literal.
+    half_t: String,
+    half_p: String,
+    /// The elevation limit pi/2 and its negation, at A + 1 bits and at A bits.
+    pm_lit: String,
+    npm_lit: String,
+    pm_a: String,
+    npm_a: String,
+    /// The accumulators' load values: the start angles with D zero fraction bits.
+    load_t: String,
+    load_p: String,
+    header: String,
+    footer: &'static str,
+}
+
 impl Emitter for VinterpRtl {
     /// The DDA issues a step each cycle the CORDIC takes one; the CORDIC's pipeline follows.
     fn pipeline(&self) -> crate::rtl::emit::Pipeline {
@@ -123,37 +165,39 @@ impl Emitter for VinterpRtl {
         let (a, d) = (c.cordic.angle_bits, c.dda_frac_bits);
         let pm = core.phi_max_raw();
         let t = templates(TEMPLATES)?;
-        let mut ctx = tera::Context::new();
-        ctx.insert("m", &self.name);
-        ctx.insert("a", &a);
-        ctx.insert("a1", &(a - 1));
-        ctx.insert("d", &d);
-        ctx.insert("s", &c.step_bits);
-        ctx.insert("s1", &(c.step_bits - 1));
-        ctx.insert("ib1", &(core.iters_bits() - 1));
-        ctx.insert("w", &c.cordic.width);
-        ctx.insert("r", &c.cordic.rom_iterations);
-        ctx.insert("n_iter", &c.cordic.iterations);
-        ctx.insert("max_steps", &it.max_steps());
-        ctx.insert("latency", &self.latency());
-        ctx.insert("arch", self.arch.name());
         let half = (1i64 << d) >> 1;
-        ctx.insert("half_t", &hex_literal(half, a + d));
-        ctx.insert("half_p", &hex_literal(half, a + d + 1));
-        ctx.insert("pm_lit", &hex_literal(pm, a + 1));
-        ctx.insert("npm_lit", &hex_literal(-pm, a + 1));
-        ctx.insert("pm_a", &hex_literal(pm, a));
-        ctx.insert("npm_a", &hex_literal(-pm, a));
         let zeros = if d > 0 { format!(", {d}'d0") } else { String::new() };
-        ctx.insert("load_t", &format!("{{ theta0{zeros} }}"));
-        ctx.insert("load_p", &format!("{{ phi0[{}], phi0{zeros} }}", a - 1));
         let derived = vec![
             ("increment bits", format!("dtheta {}, dphi {}", it.dtheta_bits(), it.dphi_bits())),
             ("latency", format!("{} cycles", self.latency())),
             ("polar bound", format!("{:.3e} rad", it.polar_bound())),
         ];
-        ctx.insert("header", &verilog_header(&self.name, "vector interpolator", &self.parameters(), &derived));
-        ctx.insert("footer", VERILOG_FOOTER);
+        let context = VinterpContext {
+            m: self.name.clone(),
+            a,
+            a1: a - 1,
+            d,
+            s: c.step_bits,
+            s1: c.step_bits - 1,
+            ib1: core.iters_bits() - 1,
+            w: c.cordic.width,
+            r: c.cordic.rom_iterations,
+            n_iter: c.cordic.iterations,
+            max_steps: it.max_steps(),
+            latency: self.latency(),
+            arch: self.arch.name(),
+            half_t: hex_literal(half, a + d),
+            half_p: hex_literal(half, a + d + 1),
+            pm_lit: hex_literal(pm, a + 1),
+            npm_lit: hex_literal(-pm, a + 1),
+            pm_a: hex_literal(pm, a),
+            npm_a: hex_literal(-pm, a),
+            load_t: format!("{{ theta0{zeros} }}"),
+            load_p: format!("{{ phi0[{}], phi0{zeros} }}", a - 1),
+            header: verilog_header(&self.name, "vector interpolator", &self.parameters(), &derived),
+            footer: VERILOG_FOOTER,
+        };
+        let ctx = tera::Context::from_serialize(&context)?;
         let mut text = render(&t, "vinterp", &ctx)?;
         text.push('\n');
         files.push(GeneratedFile { path: format!("{}.v", self.name), contents: text });
