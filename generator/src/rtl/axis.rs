@@ -75,23 +75,24 @@ pub fn layout(c: &AxisCore) -> serde_json::Value {
 /// the header.
 pub fn wrapper(outer: &str, inner: &str, c: &AxisCore, what: &str, params: &[(&str, String)]) -> Result<GeneratedFile> {
     let (ab, wb) = (bytes(c.a), bytes(c.w));
-    let mut ctx = tera::Context::new();
-    ctx.insert("m", outer);
-    ctx.insert("core", inner);
-    ctx.insert("arch", c.arch.name());
-    ctx.insert("a", &c.a);
-    ctx.insert("ab", &ab);
-    ctx.insert("ib", &c.ib);
-    ctx.insert("w", &c.w);
-    ctx.insert("wb", &wb);
-    ctx.insert("sb", &(2 * ab));
-    ctx.insert("mb", &(3 * wb));
-    ctx.insert("interval", &c.interval);
-    ctx.insert("pad_note_s", &pad_notes(&[("phi", c.a, true), ("theta", c.a, true)]));
-    ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
+    let ctx = CoreWrapperContext {
+        m: outer.to_string(),
+        core: inner.to_string(),
+        arch: c.arch.name(),
+        a: c.a,
+        ab,
+        ib: c.ib,
+        w: c.w,
+        wb,
+        sb: 2 * ab,
+        mb: 3 * wb,
+        interval: c.interval.clone(),
+        pad_note_s: pad_notes(&[("phi", c.a, true), ("theta", c.a, true)]),
+        pad_note_m: pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))),
+    };
     let mut derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", (2 * ab).to_string()), ("m_axis_tdata bits", (3 * wb).to_string())];
     derived.extend(c.timing.delayed(EXTRA_LATENCY).header());
-    render_wrapper(("axis", TEMPLATE), ctx, outer, what, params, &derived)
+    render_wrapper(("axis", TEMPLATE), &ctx, outer, what, params, &derived)
 }
 
 /// The output fields, most significant first.
@@ -109,7 +110,8 @@ fn pad_notes(fields: &[(&str, u32, bool)]) -> String {
 
 /// A wrapper module from its template and context: the header lists the core's `params` and
 /// the interface, and `derived`.
-fn render_wrapper(template: (&str, &str), mut ctx: tera::Context, outer: &str, what: &str, params: &[(&str, String)], derived: &[(&str, String)]) -> Result<GeneratedFile> {
+fn render_wrapper(template: (&str, &str), context: &impl serde::Serialize, outer: &str, what: &str, params: &[(&str, String)], derived: &[(&str, String)]) -> Result<GeneratedFile> {
+    let mut ctx = tera::Context::from_serialize(context)?;
     let mut p: Vec<(&str, String)> = params.to_vec();
     p.push(("interface", "axis".into()));
     ctx.insert("header", &verilog_header(outer, what, &p, derived));
@@ -230,22 +232,33 @@ pub fn vinterp_wrapper(outer: &str, inner: &str, c: &AxisVinterp, params: &[(&st
     let (lsbs, sb) = c.offsets();
     let wb = bytes(c.w);
     let qd = c.fifo_entries();
-    let mut ctx = tera::Context::new();
-    ctx.insert("m", outer);
-    ctx.insert("core", inner);
-    ctx.insert("arch", c.arch.name());
-    for (k, v) in [("a", c.a), ("dtb", c.dtheta_bits), ("dpb", c.dphi_bits), ("s", c.s), ("ib", c.ib), ("w", c.w), ("wb", wb), ("sb", sb), ("mb", 3 * wb), ("qd", qd), ("qb", qd.trailing_zeros())] {
-        ctx.insert(k, &v);
-    }
-    for (k, l) in ["th_lsb", "ph_lsb", "dt_lsb", "dp_lsb", "st_lsb"].iter().zip(&lsbs) {
-        ctx.insert(*k, l);
-    }
     let mut inputs = c.inputs();
     inputs.reverse();
-    ctx.insert("pad_note_s", &pad_notes(&inputs));
-    ctx.insert("pad_note_m", &pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))));
+    let ctx = VinterpWrapperContext {
+        m: outer.to_string(),
+        core: inner.to_string(),
+        arch: c.arch.name(),
+        a: c.a,
+        dtb: c.dtheta_bits,
+        dpb: c.dphi_bits,
+        s: c.s,
+        ib: c.ib,
+        w: c.w,
+        wb,
+        sb,
+        mb: 3 * wb,
+        qd,
+        qb: qd.trailing_zeros(),
+        th_lsb: lsbs[0],
+        ph_lsb: lsbs[1],
+        dt_lsb: lsbs[2],
+        dp_lsb: lsbs[3],
+        st_lsb: lsbs[4],
+        pad_note_s: pad_notes(&inputs),
+        pad_note_m: pad_notes(&XYZ_MSB_FIRST.map(|f| (f, c.w, true))),
+    };
     let derived = vec![("core module", inner.to_string()), ("s_axis_tdata bits", sb.to_string()), ("m_axis_tdata bits", (3 * wb).to_string()), ("span FIFO entries", qd.to_string())];
-    render_wrapper(("axis_vinterp", VINTERP_TEMPLATE), ctx, outer, "vector interpolator", params, &derived)
+    render_wrapper(("axis_vinterp", VINTERP_TEMPLATE), &ctx, outer, "vector interpolator", params, &derived)
 }
 
 const TEXTURE_TEMPLATE: &str = include_str!("../../templates/axis/axis_texture.v.tera");
@@ -339,21 +352,36 @@ pub fn texture_wrapper(outer: &str, inner: &str, c: &AxisTexture, params: &[(&st
     let fifo = fifo_module(outer);
     let (ie, oe) = (c.in_entries(), c.out_entries());
     let used: u32 = c.inputs().iter().map(|(_, b)| b).sum();
-    let mut ctx = tera::Context::new();
-    ctx.insert("m", outer);
-    ctx.insert("core", inner);
-    ctx.insert("fifo", &fifo);
-    for (k, v) in [("b", c.b), ("f", c.f), ("qw", c.quad_bits()), ("cb", cb), ("cbb", cbb), ("tw", c.tw), ("sb", sb), ("mb", 2 * cbb), ("ub", c.user_bits()), ("ie", ie), ("oe", oe), ("ia", ie.trailing_zeros()), ("oa", oe.trailing_zeros())] {
-        ctx.insert(k, &v);
-    }
-    for (k, l) in ["qa_l", "xa_l", "ya_l", "qb_l", "xb_l", "yb_l", "lf_l"].iter().zip(&lsbs) {
-        ctx.insert(*k, l);
-    }
-    ctx.insert("pad", &(used < sb));
     let mut inputs: Vec<(&str, u32, bool)> = c.inputs().iter().map(|&(n, b)| (n, b, false)).collect();
     inputs.reverse();
-    ctx.insert("pad_note_s", &pad_notes(&inputs));
-    ctx.insert("pad_note_m", &pad_notes(&[("texel_b", cb, false), ("texel_a", cb, false)]));
+    let ctx = TextureWrapperContext {
+        m: outer.to_string(),
+        core: inner.to_string(),
+        fifo: fifo.clone(),
+        b: c.b,
+        f: c.f,
+        qw: c.quad_bits(),
+        cb,
+        cbb,
+        tw: c.tw,
+        sb,
+        mb: 2 * cbb,
+        ub: c.user_bits(),
+        ie,
+        oe,
+        ia: ie.trailing_zeros(),
+        oa: oe.trailing_zeros(),
+        qa_l: lsbs[0],
+        xa_l: lsbs[1],
+        ya_l: lsbs[2],
+        qb_l: lsbs[3],
+        xb_l: lsbs[4],
+        yb_l: lsbs[5],
+        lf_l: lsbs[6],
+        pad: used < sb,
+        pad_note_s: pad_notes(&inputs),
+        pad_note_m: pad_notes(&[("texel_b", cb, false), ("texel_a", cb, false)]),
+    };
     let derived = vec![
         ("core module", inner.to_string()),
         ("s_axis_tdata bits", sb.to_string()),
@@ -361,9 +389,105 @@ pub fn texture_wrapper(outer: &str, inner: &str, c: &AxisTexture, params: &[(&st
         ("tuser bits", c.user_bits().to_string()),
         ("FIFO entries", format!("{ie} in, {oe} out")),
     ];
-    let mut fctx = tera::Context::new();
-    fctx.insert("m", &fifo);
-    let fifo_file = render_wrapper(("afifo", FIFO_TEMPLATE), fctx, &fifo, "texture filter", params, &derived)?;
-    let top = render_wrapper(("axis_texture", TEXTURE_TEMPLATE), ctx, outer, "texture filter", params, &derived)?;
+    let fifo_file = render_wrapper(("afifo", FIFO_TEMPLATE), &FifoContext { m: fifo.clone() }, &fifo, "texture filter", params, &derived)?;
+    let top = render_wrapper(("axis_texture", TEXTURE_TEMPLATE), &ctx, outer, "texture filter", params, &derived)?;
     Ok(vec![fifo_file, top])
+}
+
+/// What the CORDIC's and the cascade's wrapper template reads. Widths in bits, `..b` in bytes.
+#[derive(serde::Serialize)]
+struct CoreWrapperContext {
+    /// The wrapper's (the package's top) name and the core's inside it.
+    m: String,
+    core: String,
+    arch: &'static str,
+    /// Angle bits A and their bytes.
+    a: u32,
+    ab: u32,
+    /// Bits of the runtime iteration count (TUSER).
+    ib: u32,
+    /// Output width W and its bytes.
+    w: u32,
+    wb: u32,
+    /// Bytes of s_axis_tdata and m_axis_tdata.
+    sb: u32,
+    mb: u32,
+    /// Cycles between inputs, as the header states it.
+    interval: String,
+    /// How the streams' fields are padded to whole bytes.
+    pad_note_s: String,
+    pad_note_m: String,
+}
+
+/// What the interpolator's wrapper template reads.
+#[derive(serde::Serialize)]
+struct VinterpWrapperContext {
+    m: String,
+    core: String,
+    arch: &'static str,
+    /// Angle bits, the increments' bits, the step count's bits, the iteration count's bits.
+    a: u32,
+    dtb: u32,
+    dpb: u32,
+    s: u32,
+    ib: u32,
+    /// Output width and its bytes; the bytes of s_axis_tdata and m_axis_tdata.
+    w: u32,
+    wb: u32,
+    sb: u32,
+    mb: u32,
+    /// Span FIFO entries and their address bits.
+    qd: u32,
+    qb: u32,
+    /// The lowest bit of each input field in s_axis_tdata.
+    th_lsb: u32,
+    ph_lsb: u32,
+    dt_lsb: u32,
+    dp_lsb: u32,
+    st_lsb: u32,
+    pad_note_s: String,
+    pad_note_m: String,
+}
+
+/// What the texture filter's wrapper template reads.
+#[derive(serde::Serialize)]
+struct TextureWrapperContext {
+    m: String,
+    core: String,
+    /// The asynchronous FIFO module's name.
+    fifo: String,
+    /// Texel channel bits, fraction bits, a quad's bits, a texel's bits and bytes, tag bits.
+    b: u32,
+    f: u32,
+    qw: u32,
+    cb: u32,
+    cbb: u32,
+    tw: u32,
+    /// Bytes of s_axis_tdata and m_axis_tdata, bits of m_axis_tuser.
+    sb: u32,
+    mb: u32,
+    ub: u32,
+    /// Input and output FIFO entries and their address bits.
+    ie: u32,
+    oe: u32,
+    ia: u32,
+    oa: u32,
+    /// The lowest bit of each input field in s_axis_tdata.
+    qa_l: u32,
+    xa_l: u32,
+    ya_l: u32,
+    qb_l: u32,
+    xb_l: u32,
+    yb_l: u32,
+    lf_l: u32,
+    /// s_axis_tdata has padding bits above its fields.
+    pad: bool,
+    pad_note_s: String,
+    pad_note_m: String,
+}
+
+/// What the asynchronous FIFO's template reads: its module name.
+#[derive(serde::Serialize)]
+struct FifoContext {
+    m: String,
 }
