@@ -35,7 +35,7 @@ pub struct CascadeRtl {
     pub interface: crate::rtl::emit::Interface,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 struct Stage {
     k: u32,
     i: u32,
@@ -44,7 +44,7 @@ struct Stage {
     has_r: bool,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 struct ZOp {
     what: String,
     t: String,
@@ -56,7 +56,7 @@ struct ZOp {
     neg: &'static str,
 }
 
-#[derive(Serialize)]
+#[derive(Serialize, Clone)]
 struct AzStage {
     k: u32,
     i: u32,
@@ -140,7 +140,8 @@ impl CascadeRtl {
         d
     }
 
-    fn context(&self) -> tera::Context {
+    /// The context every module of the package starts from.
+    fn context(&self) -> CascadeContext {
         let core = &self.core;
         let c = core.config();
         let n = core.state_bits();
@@ -149,41 +150,9 @@ impl CascadeRtl {
         let zg = core.z_guard_bits();
         let g = c.guard_bits;
         let kb = bits_for((c.iterations - 1).max(1) as u64);
-        let mut ctx = tera::Context::new();
-        ctx.insert("m", &self.name);
-        ctx.insert("n", &n);
-        ctx.insert("n1", &(n - 1));
-        ctx.insert("nz", &nz);
-        ctx.insert("nz1", &(nz - 1));
-        ctx.insert("zg", &zg);
-        ctx.insert("rb", &rb);
-        ctx.insert("rb1", &(rb - 1));
-        ctx.insert("a", &c.angle_bits);
-        ctx.insert("a1", &(c.angle_bits - 1));
-        ctx.insert("w", &c.width);
-        ctx.insert("g", &g);
-        ctx.insert("ga", &c.angle_guard_bits);
-        ctx.insert("frac", &core.frac_bits());
-        ctx.insert("n_iter", &c.iterations);
-        ctx.insert("kb", &kb);
-        ctx.insert("kb1", &(kb - 1));
-        ctx.insert("kbz", &self.z_shift_bits());
-        ctx.insert("adder", "tree");
-        ctx.insert("add2_what", "of the 2D iterations");
-        ctx.insert("redundant", &false);
-        ctx.insert("rounding", c.rounding.name());
-        ctx.insert("shift_rounding", c.shift_rounding.name());
-        ctx.insert("latency", &self.latency());
-        ctx.insert("c0", &core.c0());
-        ctx.insert("c0_hex", &hex_literal(core.c0(), n));
-        ctx.insert("neg_c0_hex", &hex_literal(-core.c0(), n));
-        ctx.insert("m_scale", &core.z_scale());
-        ctx.insert("digits", core.digits());
         let alpha = |i: u32| hex_literal(core.alpha()[i as usize], rb);
-        ctx.insert("alpha0", &alpha(0));
         let nn = c.iterations;
         let elev: Vec<Stage> = (2..=nn).map(|k| Stage { k, i: k - 1, prev: k - 1, alpha: alpha(k - 1), has_r: k < nn }).collect();
-        ctx.insert("elev", &elev);
         // The z terms, spread over the azimuth stages.
         let (f, per) = (core.frac_bits(), self.digits_per_stage());
         let digits = core.digits();
@@ -225,23 +194,59 @@ impl CascadeRtl {
                 carry_y: hi < digits.len(),
             });
         }
-        ctx.insert("azim", &azim);
-        ctx
+        CascadeContext {
+            m: self.name.clone(),
+            n,
+            n1: n - 1,
+            nz,
+            nz1: nz - 1,
+            zg,
+            rb,
+            rb1: rb - 1,
+            a: c.angle_bits,
+            a1: c.angle_bits - 1,
+            w: c.width,
+            g,
+            ga: c.angle_guard_bits,
+            frac: core.frac_bits(),
+            n_iter: c.iterations,
+            kb,
+            kb1: kb - 1,
+            kbz: self.z_shift_bits(),
+            adder: "tree",
+            add2_what: "of the 2D iterations",
+            redundant: false,
+            rounding: c.rounding.name(),
+            shift_rounding: c.shift_rounding.name(),
+            latency: self.latency(),
+            c0: core.c0(),
+            c0_hex: hex_literal(core.c0(), n),
+            neg_c0_hex: hex_literal(-core.c0(), n),
+            m_scale: core.z_scale(),
+            digits: core.digits().to_vec(),
+            alpha0: alpha(0),
+            elev,
+            azim,
+            sfx: None,
+            finish: None,
+        }
     }
 
     /// The finish template's variables at a word width `bits` dropping `drop` bits.
-    fn finish_ctx(&self, ctx: &mut tera::Context, bits: u32, drop: u32) {
+    fn finish_ctx(&self, ctx: &mut CascadeContext, bits: u32, drop: u32) {
         let w = self.core.config().width;
         let qb = bits + 1 - drop;
-        ctx.insert("n", &bits);
-        ctx.insert("n1", &(bits - 1));
-        ctx.insert("g", &drop);
-        ctx.insert("frac", &(self.core.frac_bits() + bits - self.core.state_bits()));
-        ctx.insert("qb1", &(qb - 1));
-        ctx.insert("sat_max", &hex_literal((1i64 << (w - 1)) - 1, qb));
-        ctx.insert("sat_min", &hex_literal(-(1i64 << (w - 1)), qb));
-        ctx.insert("max_hex", &format!("{:x}", (1u64 << (w - 1)) - 1));
-        ctx.insert("min_hex", &format!("{:x}", 1u64 << (w - 1)));
+        ctx.n = bits;
+        ctx.n1 = bits - 1;
+        ctx.g = drop;
+        ctx.frac = self.core.frac_bits() + bits - self.core.state_bits();
+        ctx.finish = Some(FinishContext {
+            qb1: qb - 1,
+            sat_max: hex_literal((1i64 << (w - 1)) - 1, qb),
+            sat_min: hex_literal(-(1i64 << (w - 1)), qb),
+            max_hex: format!("{:x}", (1u64 << (w - 1)) - 1),
+            min_hex: format!("{:x}", 1u64 << (w - 1)),
+        });
     }
 
     /// How the power flow splits the cascade: the elevation core, the azimuth core, the z
@@ -276,6 +281,74 @@ impl CascadeRtl {
     }
 }
 
+/// What the cascade's templates read; a module's own widths replace the package's (the z
+/// word's shifter and adder, the two finishes). `<x>1` is `<x> - 1`.
+#[derive(Serialize, Clone)]
+struct CascadeContext {
+    /// The package's (and top module's) name.
+    m: String,
+    /// Bits of a state word (of the module's word: the z word's for the `_z` modules).
+    n: u32,
+    n1: u32,
+    /// Bits of the z word and its guard bits.
+    nz: u32,
+    nz1: u32,
+    zg: u32,
+    /// Bits of an angle residual.
+    rb: u32,
+    rb1: u32,
+    /// Angle bits A, output width W, guard bits G (the bits a finish drops), angle guard bits.
+    a: u32,
+    a1: u32,
+    w: u32,
+    g: u32,
+    ga: u32,
+    /// Fraction bits of the module's word.
+    frac: u32,
+    /// Iterations N of each core.
+    n_iter: u32,
+    /// Bits of a shift amount (of the z word's shifter: `kbz`).
+    kb: u32,
+    kb1: u32,
+    kbz: u32,
+    adder: &'static str,
+    /// What the two-input adder module adds, for its header.
+    add2_what: &'static str,
+    redundant: bool,
+    rounding: &'static str,
+    shift_rounding: &'static str,
+    /// Cycles from input to result.
+    latency: u32,
+    /// The elevation core's start value c0 = 2^F / K^2, as a number and as literals.
+    c0: i64,
+    c0_hex: String,
+    neg_c0_hex: String,
+    /// The z scale M = round(K 2^F) and its canonical signed digits.
+    m_scale: i64,
+    digits: Vec<golden::cascade::Digit>,
+    /// The first elementary angle.
+    alpha0: String,
+    /// The elevation core's stages after the first, and the azimuth core's with the z terms.
+    elev: Vec<Stage>,
+    azim: Vec<AzStage>,
+    /// `_z` for the z word's modules.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    sfx: Option<&'static str>,
+    /// A finish module's rounding and saturation.
+    #[serde(flatten)]
+    finish: Option<FinishContext>,
+}
+
+/// A finish's part of [`CascadeContext`]: the resolved word's top bit and the saturation bounds.
+#[derive(Serialize, Clone)]
+struct FinishContext {
+    qb1: u32,
+    sat_max: String,
+    sat_min: String,
+    max_hex: String,
+    min_hex: String,
+}
+
 impl Emitter for CascadeRtl {
     fn name(&self) -> &str {
         &self.name
@@ -292,38 +365,39 @@ impl Emitter for CascadeRtl {
         let derived = self.derived();
         let base = self.context();
         let mut files = Vec::new();
-        let mut emit = |tpl: &str, module: String, ctx: &mut tera::Context| -> Result<()> {
-            files.push(crate::rtl::emit::module_file(&t, tpl, &module, CORE, &params, &derived, ctx)?);
+        let mut emit = |tpl: &str, module: String, ctx: &CascadeContext| -> Result<()> {
+            let mut ctx = tera::Context::from_serialize(ctx)?;
+            files.push(crate::rtl::emit::module_file(&t, tpl, &module, CORE, &params, &derived, &mut ctx)?);
             Ok(())
         };
         let m = &self.name;
         let (n, nz) = (self.core.state_bits(), self.core.z_bits());
         for (tpl, sfx) in [("shr", ""), ("add2", ""), ("angle", ""), ("iter", "")] {
-            emit(tpl, format!("{m}_{tpl}{sfx}"), &mut base.clone())?;
+            emit(tpl, format!("{m}_{tpl}{sfx}"), &base)?;
         }
         // The z word's shifter and adder: the same templates at its width.
         let mut zctx = base.clone();
-        zctx.insert("sfx", "_z");
-        zctx.insert("n", &nz);
-        zctx.insert("n1", &(nz - 1));
-        zctx.insert("add2_what", "of the z scaling (shift-add by the digits of K)");
+        zctx.sfx = Some("_z");
+        zctx.n = nz;
+        zctx.n1 = nz - 1;
+        zctx.add2_what = "of the z scaling (shift-add by the digits of K)";
         if self.has_right_shift() {
             let kbz = self.z_shift_bits();
-            zctx.insert("kb", &kbz);
-            zctx.insert("kb1", &(kbz - 1));
-            emit("shr", format!("{m}_shr_z"), &mut zctx.clone())?;
+            zctx.kb = kbz;
+            zctx.kb1 = kbz - 1;
+            emit("shr", format!("{m}_shr_z"), &zctx)?;
         }
         if self.core.digits().len() > 1 {
-            emit("add2", format!("{m}_add2_z"), &mut zctx.clone())?;
+            emit("add2", format!("{m}_add2_z"), &zctx)?;
         }
         let mut fctx = base.clone();
         self.finish_ctx(&mut fctx, n, self.core.config().guard_bits);
-        emit("finish", format!("{m}_finish"), &mut fctx)?;
+        emit("finish", format!("{m}_finish"), &fctx)?;
         let mut fz = base.clone();
-        fz.insert("sfx", "_z");
+        fz.sfx = Some("_z");
         self.finish_ctx(&mut fz, nz, self.core.config().guard_bits + self.core.z_guard_bits());
-        emit("finish", format!("{m}_finish_z"), &mut fz)?;
-        emit("cascade", m.clone(), &mut base.clone())?;
+        emit("finish", format!("{m}_finish_z"), &fz)?;
+        emit("cascade", m.clone(), &base)?;
         Ok(files)
     }
 
