@@ -218,10 +218,6 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
     files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::rtl::emit::pipeline_svg(name, &e.pipeline()) });
-    let mut ctx = tera::Context::new();
-    ctx.insert("generator", crate::rtl::emit::GENERATOR);
-    ctx.insert("kind", &kind);
-    ctx.insert("name", name);
     // The core's version names the configuration: agr's version, then `.c` and 16 hex digits
     // of SHA-256 of the package's params.json (FuseSoC allows alphanumerics, `.`, `-` and `_`
     // in a version, and takes a `-` for the revision's).
@@ -238,13 +234,18 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
         use sha2::{Digest, Sha256};
         Sha256::digest(params_text.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect::<String>()
     };
-    ctx.insert("version", &format!("{}.c{digest}", env!("CARGO_PKG_VERSION")));
-    ctx.insert("generated", &opts.generated_core);
-    ctx.insert("what", what);
-    ctx.insert("modules", &modules.iter().map(|m| m.path.as_str()).collect::<Vec<_>>());
-    ctx.insert("tb", tb.0);
-    ctx.insert("sdc", &sdc_file);
-    ctx.insert("defines", defines);
+    let ctx = tera::Context::from_serialize(CoreFileContext {
+        generator: crate::rtl::emit::GENERATOR,
+        kind: &kind,
+        name,
+        version: format!("{}.c{digest}", env!("CARGO_PKG_VERSION")),
+        generated: opts.generated_core,
+        what,
+        modules: modules.iter().map(|m| m.path.as_str()).collect(),
+        tb: tb.0,
+        sdc: &sdc_file,
+        defines,
+    })?;
     let t = crate::rtl::emit::templates(&[("core", CORE_TEMPLATE)])?;
     let core = crate::rtl::emit::render(&t, "core", &ctx)?;
     files.push(GeneratedFile { path: format!("{name}.core"), contents: core });
@@ -363,4 +364,25 @@ pub fn write_package_forced(dir: &Path, files: &[GeneratedFile], force: bool) ->
         Ok(())
     })?;
     Ok(keep)
+}
+
+/// What the FuseSoC core file's template reads.
+#[derive(serde::Serialize)]
+struct CoreFileContext<'a> {
+    /// agr and its version, as every header names it.
+    generator: &'static str,
+    /// The core kind (`cordic`, `cascade`, `vinterp`, `texture`) and what it is, in words.
+    kind: &'a str,
+    what: &'a str,
+    /// The package's (and top module's) name, and the core's version (agr's, then the hash of
+    /// params.json).
+    name: &'a str,
+    version: String,
+    /// Written by a FuseSoC generator (the core file then lists no generator of its own).
+    generated: bool,
+    /// The RTL files, the testbench file, the SDC file and the testbench's defines.
+    modules: Vec<&'a str>,
+    tb: &'a str,
+    sdc: &'a str,
+    defines: &'a [(&'a str, String)],
 }

@@ -382,8 +382,7 @@ impl TextureRtl {
         let mut files = Vec::new();
         for (na, nb) in shapes {
             let what = format!("mul{}{na}x{nb}", if signed { "s" } else { "" });
-            let mut ctx = self.context("mul", &what);
-            ctx.insert("signed", &signed);
+            let base = self.template_context("mul", &what);
             // The adder tree: row k of level 0 is r<k>; each level adds pairs, an odd one passes.
             let mut nodes: Vec<String> = (0..na).map(|k| format!("r{k}")).collect();
             let mut levels = Vec::new();
@@ -398,11 +397,7 @@ impl TextureRtl {
                 levels.push(level);
             }
             debug_assert_eq!(levels.len() as u32, tree_levels(na));
-            ctx.insert("mname", &format!("{}_{what}", self.name));
-            ctx.insert("na", &na);
-            ctx.insert("nb", &nb);
-            ctx.insert("levels", &levels);
-            ctx.insert("out", &nodes[0]);
+            let ctx = tera::Context::from_serialize(MulContext { base, signed, mname: format!("{}_{what}", self.name), na, nb, levels, out: nodes[0].clone() })?;
             let mut text = render(t, "mul", &ctx)?;
             text.push('\n');
             files.push(GeneratedFile { path: format!("{}_{what}.v", self.name), contents: text });
@@ -627,4 +622,21 @@ mod tests {
             }
         }
     }
+}
+
+/// What a deep-pipeline multiplier's template reads: the unit's context and the product tree.
+#[derive(serde::Serialize)]
+struct MulContext {
+    #[serde(flatten)]
+    base: TextureContext,
+    /// lerp8's columns are two's complement.
+    signed: bool,
+    /// The module's name, its rows and columns.
+    mname: String,
+    na: u32,
+    nb: u32,
+    /// The adder tree, level by level: each node's destination and its two operands.
+    levels: Vec<Vec<serde_json::Value>>,
+    /// The tree's root.
+    out: String,
 }
