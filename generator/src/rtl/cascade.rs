@@ -414,10 +414,7 @@ impl Emitter for CascadeRtl {
             stages.push(("out".into(), "resolve, round, saturate".into()));
         }
         let p = crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() };
-        if self.interface == crate::rtl::emit::Interface::Axis {
-            return p.behind_skid("m_axis_tvalid");
-        }
-        p
+        p.for_interface(self.interface)
     }
 
     fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {

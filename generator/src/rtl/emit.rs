@@ -130,6 +130,15 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
+    /// The pipeline as a package with these ports has it: behind the AXI4-Stream wrapper's
+    /// skid buffer for `axis`, as it is for the core's own ports.
+    pub fn for_interface(self, interface: Interface) -> Pipeline {
+        match interface {
+            Interface::Axis => self.behind_skid("m_axis_tvalid"),
+            Interface::Ce => self,
+        }
+    }
+
     /// The same pipeline behind an AXI4-Stream wrapper: its skid buffer (driving `outputs`) as
     /// the last stage, one cycle more of latency (a number, or a formula in iters).
     pub fn behind_skid(mut self, outputs: &str) -> Pipeline {

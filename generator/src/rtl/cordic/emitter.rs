@@ -361,10 +361,7 @@ impl Emitter for CordicRtl {
             Arch::Iterative => self.iterative_exprs().0,
         };
         let p = crate::rtl::emit::Pipeline { stages, repeat, latency, interval };
-        if self.interface == crate::rtl::emit::Interface::Axis {
-            return p.behind_skid("m_axis_tvalid");
-        }
-        p
+        p.for_interface(self.interface)
     }
 
     fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
