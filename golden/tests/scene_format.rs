@@ -51,14 +51,14 @@ fn the_scene_format_page_lists_every_key() {
         ("golden/src/render/scene/spec.rs", "CordicSpec"),
         ("golden/src/render/scene/spec.rs", "MaterialSpec"),
         ("golden/src/render/scene/spec.rs", "ObjectSpec"),
-        ("golden/src/render/scene/mod.rs", "Viewing"),
-        ("golden/src/render/scene/mod.rs", "Animation"),
-        ("golden/src/perception/hvp.rs", "Rules"),
-        ("golden/src/perception/hvp.rs", "CsfParams"),
-        ("golden/src/perception/hvp.rs", "ControlMap"),
-        ("golden/src/perception/hvp.rs", "Overrides"),
-        ("golden/src/perception/hvp.rs", "EnergyModel"),
-        ("golden/src/perception/power.rs", "UnitCosts"),
+        ("golden/src/render/scene/types.rs", "Viewing"),
+        ("golden/src/render/scene/types.rs", "Animation"),
+        ("golden/src/perception/hvp/rules.rs", "Rules"),
+        ("golden/src/perception/hvp/csf.rs", "CsfParams"),
+        ("golden/src/perception/hvp/rules.rs", "ControlMap"),
+        ("golden/src/perception/hvp/rules.rs", "Overrides"),
+        ("golden/src/perception/hvp/energy.rs", "EnergyModel"),
+        ("golden/src/perception/shading_cost.rs", "UnitCosts"),
     ];
     let mut missing = Vec::new();
     for (file, item) in items {
