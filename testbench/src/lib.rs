@@ -23,6 +23,11 @@ pub const TB_COMMON: &str = include_str!("../tb/tb_common.vh");
 /// `// @agr-texture-word` line.
 pub const TB_TEXTURE_WORD: &str = include_str!("../tb/tb_texture_word.vh");
 
+/// The stream side the three AXI4-Stream testbenches share (random stalls, the state after
+/// reset, the held-beat rule), spliced into each at its `// @agr-axis-common` line.
+pub const TB_AXIS_COMMON: &str = include_str!("../tb/tb_axis_common.vh");
+
+const AXIS_COMMON_MARKER: &str = "    // @agr-axis-common (testbench/tb/tb_axis_common.vh)\n";
 const COMMON_MARKER: &str = "    // @agr-common (testbench/tb/tb_common.vh)\n";
 const TEXTURE_WORD_MARKER: &str = "    // @agr-texture-word (testbench/tb/tb_texture_word.vh)\n";
 
@@ -31,7 +36,8 @@ const TEXTURE_WORD_MARKER: &str = "    // @agr-texture-word (testbench/tb/tb_tex
 fn spliced(source: &str) -> String {
     assert_eq!(source.matches(COMMON_MARKER).count(), 1, "a testbench has one splice marker");
     assert!(source.matches(TEXTURE_WORD_MARKER).count() <= 1);
-    source.replacen(COMMON_MARKER, TB_COMMON, 1).replacen(TEXTURE_WORD_MARKER, TB_TEXTURE_WORD, 1)
+    assert!(source.matches(AXIS_COMMON_MARKER).count() <= 1);
+    source.replacen(COMMON_MARKER, TB_COMMON, 1).replacen(TEXTURE_WORD_MARKER, TB_TEXTURE_WORD, 1).replacen(AXIS_COMMON_MARKER, TB_AXIS_COMMON, 1)
 }
 
 /// The self-checking testbench of the CORDIC cores (both architectures).
@@ -64,5 +70,13 @@ mod tests {
             assert_eq!(tb.matches(super::TB_TEXTURE_WORD).count(), 1);
         }
         assert!(!super::TB_CORDIC.contains(super::TB_TEXTURE_WORD));
+        // The AXI4-Stream testbenches hold their shared stream side once, the others not at all.
+        for tb in [&*super::TB_AXIS, &*super::TB_AXIS_VINTERP, &*super::TB_AXIS_TEXTURE] {
+            assert_eq!(tb.matches(super::TB_AXIS_COMMON).count(), 1);
+            assert!(!tb.contains("@agr-axis-common") && tb.contains("agr_axis_step;\n") && tb.contains("agr_axis_check_held("));
+        }
+        for tb in [&*super::TB_CORDIC, &*super::TB_VINTERP, &*super::TB_TEXTURE] {
+            assert!(!tb.contains(super::TB_AXIS_COMMON));
+        }
     }
 }

@@ -55,16 +55,14 @@ module tb;
     reg [2047:0] trace_file;
     integer count, sent, got, errors, cycles, limit, not_ready;
     integer tin [0:DEPTH-1];
-    reg stall;
-    reg [31:0] lfsr;
     reg [VW-1:0] e;
     reg [3*WB-1:0] want;
-    reg last_m_wait;
     reg [3*WB-1:0] last_m_data;
-    reg s_ready_at_edge, m_valid_at_edge;
     reg [3*WB-1:0] m_data_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
+
+    // @agr-axis-common (testbench/tb/tb_axis_common.vh)
 
     // Sign-extend a W-bit field to WB bits, an A-bit one to AB bits.
     function [WB-1:0] sx_w(input [W-1:0] v);
@@ -108,10 +106,7 @@ module tb;
         repeat (3) @(posedge clk);
         #1 aresetn = 1'b1;
         #1;
-        if (s_ready !== 1'b1 || m_valid !== 1'b0) begin
-            $display("FAIL after reset: s_axis_tready %b (expected 1), m_axis_tvalid %b (expected 0)", s_ready, m_valid);
-            $fatal(1);
-        end
+        agr_axis_after_reset;
     end
 
     always #5 clk = ~clk;
@@ -145,24 +140,20 @@ module tb;
                 got = got + 1;
             end
             // The protocol: a beat waiting for ready stays valid with the same data.
-            if (last_m_wait && (m_valid !== 1'b1 || m_data !== last_m_data)) begin
-                errors = errors + 1;
-                if (errors <= 10)
-                    $display("MISMATCH m_axis_tvalid fell or m_axis_tdata changed before the handshake (output %0d)", got);
-            end
+            agr_axis_check_held(m_valid === 1'b1 && m_data === last_m_data, got, "m_axis_tdata");
             agr_end(got, count, errors, cycles, limit);
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            agr_axis_step;
             // The input: a beat that was not taken stays (valid and data); a new one is
             // offered at random.
             if (sent < count) begin
                 if (!s_valid || s_ready_at_edge) begin
                     present(sent);
-                    s_valid = stall ? (lfsr[2:0] != 3'd0) : 1'b1;
+                    s_valid = agr_axis_offer(1'b0);
                 end
             end else begin
                 s_valid = 1'b0;
             end
-            m_ready = stall ? (lfsr[12:10] != 3'd0 && lfsr[20:19] != 2'd0) : 1'b1;
+            m_ready = agr_axis_take(1'b0);
             // Full rate: with nothing stalled the pipelined wrapper is ready on every clock.
 `ifndef AGR_ITERATIVE
             if (!stall && sent < count && !s_ready) begin

@@ -60,21 +60,20 @@ module tb;
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next, got, pix_in, pix_out, errors, cycles, limit, switches, aclk_ps, reset_edges;
-    reg stall, last_mode, pair_b;
-    reg [31:0] lfsr;
+    reg last_mode, pair_b;
     reg [VW-1:0] e;
     reg [VW-1:0] p;
     reg [2*CBB-1:0] want;
     reg [UB-1:0] want_user;
     reg [TW-1:0] tag_a;
     reg [TW-1:0] tag_b;
-    reg last_m_wait;
     reg [2*CBB+UB-1:0] last_m;
-    reg s_ready_at_edge, m_valid_at_edge;
     reg [2*CBB-1:0] m_data_at_edge;
     reg [UB-1:0] m_user_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
+
+    // @agr-axis-common (testbench/tb/tb_axis_common.vh)
 
     // The input beat of vector line k + 1, its pixels tagged from pix_in.
     task present(input integer k);
@@ -173,23 +172,19 @@ module tb;
                 end
                 got = got + 1;
             end
-            if (last_m_wait && (m_valid !== 1'b1 || {m_user, m_data} !== last_m)) begin
-                errors = errors + 1;
-                if (errors <= 10)
-                    $display("MISMATCH m_axis_tvalid fell or m_axis_tdata / m_axis_tuser changed before the handshake (output %0d)", got);
-            end
+            agr_axis_check_held(m_valid === 1'b1 && {m_user, m_data} === last_m, got, "m_axis_tdata / m_axis_tuser");
             if (got == count && errors == 0) $display("%0d pixels, %0d mode switches, %0d aclk cycles", pix_out, switches, cycles);
             agr_end(got, count, errors, cycles, limit);
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            agr_axis_step;
             if (next < count) begin
                 if (!s_valid || s_ready_at_edge) begin
                     present(next);
-                    s_valid = stall ? (lfsr[2:0] != 3'd0) : 1'b1;
+                    s_valid = agr_axis_offer(1'b0);
                 end
             end else begin
                 s_valid = 1'b0;
             end
-            m_ready = stall ? (lfsr[12:10] != 3'd0 && lfsr[20:19] != 2'd0) : 1'b1;
+            m_ready = agr_axis_take(1'b0);
         end else begin
             // aresetn is registered: from the second edge of the reset on, no output beat.
             reset_edges = reset_edges + 1;

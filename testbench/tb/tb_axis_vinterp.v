@@ -59,17 +59,16 @@ module tb;
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next_span, got, errors, cycles, limit;
-    reg stall;
-    reg [31:0] lfsr;
     reg [VW-1:0] e;
     reg [3*WB-1:0] want;
     reg want_last;
-    reg last_m_wait;
     reg [3*WB:0] last_m;
-    reg s_ready_at_edge, m_valid_at_edge, m_last_at_edge;
+    reg m_last_at_edge;
     reg [3*WB-1:0] m_data_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
+
+    // @agr-axis-common (testbench/tb/tb_axis_common.vh)
 
     function [WB-1:0] sx_w(input [W-1:0] v);
         sx_w = {{(WB - W){v[W-1]}}, v};
@@ -109,10 +108,7 @@ module tb;
         repeat (3) @(posedge clk);
         #1 aresetn = 1'b1;
         #1;
-        if (s_ready !== 1'b1 || m_valid !== 1'b0) begin
-            $display("FAIL after reset: s_axis_tready %b (expected 1), m_axis_tvalid %b (expected 0)", s_ready, m_valid);
-            $fatal(1);
-        end
+        agr_axis_after_reset;
     end
 
     always #5 clk = ~clk;
@@ -139,22 +135,18 @@ module tb;
                 end
                 got = got + 1;
             end
-            if (last_m_wait && (m_valid !== 1'b1 || {m_last, m_data} !== last_m)) begin
-                errors = errors + 1;
-                if (errors <= 10)
-                    $display("MISMATCH m_axis_tvalid fell or m_axis_tdata / m_axis_tlast changed before the handshake (output %0d)", got);
-            end
+            agr_axis_check_held(m_valid === 1'b1 && {m_last, m_data} === last_m, got, "m_axis_tdata / m_axis_tlast");
             agr_end(got, count, errors, cycles, limit);
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            agr_axis_step;
             if (next_span < count) begin
                 if (!s_valid || s_ready_at_edge) begin
                     present(next_span);
-                    s_valid = stall ? (lfsr[2:0] != 3'd0) : 1'b1;
+                    s_valid = agr_axis_offer(1'b0);
                 end
             end else begin
                 s_valid = 1'b0;
             end
-            m_ready = stall ? (lfsr[12:10] != 3'd0 && lfsr[20:19] != 2'd0) : 1'b1;
+            m_ready = agr_axis_take(1'b0);
         end
     end
 
