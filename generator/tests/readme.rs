@@ -246,7 +246,14 @@ fn every_readme_command_runs_as_written() {
         }
     });
     failures.extend(found.into_inner().unwrap());
-    for (page, text) in &pages {
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Every `agr ...` command the prose of README.md and the manual quotes parses.
+#[test]
+fn every_command_in_the_prose_parses() {
+    let mut failures = Vec::new();
+    for (page, text) in &pages() {
         for cmd in inline_commands(text) {
             if let Err(e) = inline_parses(&cmd) {
                 failures.push(format!("{page} prose: `{cmd}` does not parse: {e}"));
