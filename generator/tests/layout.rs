@@ -102,8 +102,7 @@ fn expand(prefix: &str, rest: &str, out: &mut Vec<String>) {
 /// Every `crate::`, `super::` and `self::` path a piece of code names.
 fn paths(code: &str) -> Vec<String> {
     let mut out = Vec::new();
-    let chars: Vec<char> = code.chars().collect();
-    let s: String = chars.iter().collect();
+    let s = code;
     for start in ["crate::", "super::", "self::"] {
         let mut from = 0;
         while let Some(k) = s[from..].find(start) {
@@ -204,8 +203,9 @@ fn facade(text: &str) -> bool {
 }
 
 struct Crate {
-    /// Module path -> file, and whether the file is a facade.
-    modules: BTreeMap<Vec<String>, (PathBuf, bool)>,
+    /// Module path -> the file's code (comments and test modules left out), and whether the
+    /// file is a facade.
+    modules: BTreeMap<Vec<String>, (String, bool)>,
     /// Facade re-exports: facade module -> (item name or `*`, the module the item comes from).
     reexports: BTreeMap<Vec<String>, Vec<(String, Vec<String>)>>,
     /// The public items each module defines.
@@ -222,17 +222,16 @@ impl Crate {
                 continue;
             }
             let text = std::fs::read_to_string(f).unwrap();
-            modules.insert(module_of(src, f), (f.clone(), facade(&text)));
+            modules.insert(module_of(src, f), (code(&text), facade(&text)));
         }
         let mut c = Crate { modules, reexports: BTreeMap::new(), items: BTreeMap::new() };
-        for (m, (f, _)) in &c.modules {
-            c.items.insert(m.clone(), defined_items(&code(&std::fs::read_to_string(f).unwrap())));
+        for (m, (code, _)) in &c.modules {
+            c.items.insert(m.clone(), defined_items(code));
         }
-        let facades: Vec<_> = c.modules.iter().filter(|(_, (_, fa))| *fa).map(|(m, (f, _))| (m.clone(), f.clone())).collect();
-        for (m, f) in facades {
-            let text = std::fs::read_to_string(&f).unwrap();
+        let facades: Vec<_> = c.modules.iter().filter(|(_, (_, fa))| *fa).map(|(m, (code, _))| (m.clone(), code.clone())).collect();
+        for (m, code) in facades {
             let mut v = Vec::new();
-            for l in code(&text).split(';') {
+            for l in code.split(';') {
                 let l = l.trim();
                 let Some(u) = l.strip_prefix("pub use ").or_else(|| l.strip_prefix("pub(crate) use ")) else { continue };
                 let mut ps = Vec::new();
@@ -314,12 +313,11 @@ impl Crate {
 
     fn edges(&self) -> BTreeMap<Vec<String>, BTreeSet<Vec<String>>> {
         let mut g: BTreeMap<Vec<String>, BTreeSet<Vec<String>>> = BTreeMap::new();
-        for (m, (f, fa)) in &self.modules {
+        for (m, (code, fa)) in &self.modules {
             if *fa {
                 continue;
             }
-            let text = std::fs::read_to_string(f).unwrap();
-            for p in paths(&code(&text)).into_iter().chain(child_paths(&code(&text))) {
+            for p in paths(code).into_iter().chain(child_paths(code)) {
                 let Some((t, item)) = self.resolve_item(m, &p) else { continue };
                 for t in self.targets(&t, item.as_deref(), &mut BTreeSet::new()) {
                     if t != *m {
