@@ -212,10 +212,11 @@ fn generate_writes_only_into_a_missing_or_empty_folder_or_its_own_package() {
 /// AXI4-Stream wrapper too), a loop on the iterative core's reused stage; well-formed SVG.
 #[test]
 fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
-    use generator::rtl::emit::Interface;
+    use generator::rtl::interface::Interface;
     use generator::rtl::cordic::{CordicRtl, Pipelining};
 use generator::rtl::emit::Arch;
-    use generator::rtl::emit::{pipeline_svg, Emitter};
+    use generator::rtl::emit::pipeline_svg;
+    use generator::rtl::interface::Emitter;
     let core = golden::cordic::Cordic::new(golden::cordic::CordicParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
     let count_rects = |svg: &str| {
         let mut r = quick_xml::Reader::from_str(svg);

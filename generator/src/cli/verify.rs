@@ -133,8 +133,8 @@ pub struct VerifyTexture {
     #[arg(value_parser = super::args::named::<crate::rtl::texture::TexturePipeline>(), long, default_value = "compact", help_heading = "Configuration")]
     pub pipeline: crate::rtl::texture::TexturePipeline,
     /// Ports: ce | axis (see `agr generate texture --help`).
-    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::rtl::emit::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::interface::Interface,
 }
 
 /// The texture the texture-filter vectors sample when none is given.
@@ -148,8 +148,8 @@ pub struct VerifyVinterp {
     #[arg(long, value_enum, default_value = "both", help_heading = "Configuration")]
     pub arch: ArchChoice,
     /// Ports: ce | axis (see `agr generate vinterp --help`).
-    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::rtl::emit::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::interface::Interface,
     /// Random spans after the hard ones.
     #[arg(long, help_heading = "Vectors", default_value_t = 2000)]
     pub spans: u64,
@@ -178,8 +178,8 @@ pub struct VerifyCordic {
     #[command(flatten)]
     pub pipe: super::args::PipelineArgs,
     /// Ports: ce | axis (see `agr generate cordic --help`).
-    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::rtl::emit::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::interface::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,
@@ -199,8 +199,8 @@ pub struct VerifyCascade {
     #[command(flatten)]
     pub cfg: super::args::CascadeArgs,
     /// Ports: ce | axis (see `agr generate cordic --help`).
-    #[arg(value_parser = super::args::named::<crate::rtl::emit::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
-    pub interface: crate::rtl::emit::Interface,
+    #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
+    pub interface: crate::rtl::interface::Interface,
     /// Random vectors after the hard cases.
     #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
     pub count: u64,

@@ -188,7 +188,7 @@ fn emitted(core: &Cordic, arch: Arch, build: &std::path::Path) -> Result<(String
     use sha2::{Digest, Sha256};
     let name = CordicRtl::default_name(core, arch, None);
     let rtl = CordicRtl::new(core.clone(), arch, name.clone());
-    let files = crate::rtl::emit::Emitter::modules(&rtl)?;
+    let files = crate::rtl::interface::Emitter::modules(&rtl)?;
     let mut h = Sha256::new();
     for f in &files {
         h.update(f.contents.as_bytes());

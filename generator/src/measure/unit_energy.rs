@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use golden::energy_table::{CordicEnergy, TextureEnergy, UnitEnergies};
 use testbench::package::Package;
 
-use crate::rtl::emit::Emitter;
+use crate::rtl::interface::Emitter;
 use crate::rtl::package::{package_with_testbench, write_package};
 use crate::measure::energy::{cordic_workloads, measure, texture_workloads, Activity, PackagePower};
 

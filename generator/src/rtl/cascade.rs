@@ -12,7 +12,9 @@ use serde_json::json;
 
 use testbench::power::{GroupRule, PowerSpec};
 
-use crate::rtl::emit::{bits_for, hex_literal, templates, Emitter, GeneratedFile, GENERATOR};
+use crate::rtl::axis::AxisCore;
+use crate::rtl::emit::{bits_for, hex_literal, templates, Arch, GeneratedFile, GENERATOR};
+use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("add2", include_str!("../../templates/cordic/add2.v.tera")),
@@ -32,7 +34,7 @@ pub struct CascadeRtl {
     pub core: Cascade,
     pub name: String,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
-    pub interface: crate::rtl::emit::Interface,
+    pub interface: crate::rtl::interface::Interface,
 }
 
 #[derive(Serialize, Clone)]
@@ -74,15 +76,6 @@ impl CascadeRtl {
     /// A package with the core's own ports.
     pub fn new(core: Cascade, name: String) -> CascadeRtl {
         CascadeRtl { core, name, interface: Default::default() }
-    }
-
-    /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(CascadeRtl, crate::rtl::axis::AxisCore)> {
-        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
-            let inner = CascadeRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
-            let c = self.core.config();
-            (inner, crate::rtl::axis::AxisCore { arch: crate::rtl::emit::Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing() })
-        })
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -354,12 +347,17 @@ impl Emitter for CascadeRtl {
         &self.name
     }
 
-    fn modules(&self) -> Result<Vec<GeneratedFile>> {
-        if let Some((inner, spec)) = self.axis_core() {
-            let mut files = inner.modules()?;
-            files.push(crate::rtl::axis::wrapper(&self.name, &inner.name, &spec, CORE, &self.core.config().parameters())?);
-            return Ok(files);
-        }
+    /// The core inside the AXI4-Stream wrapper.
+    fn streamed(&self) -> Option<Streamed> {
+        (self.interface == Interface::Axis).then(|| {
+            let core = CascadeRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+            let c = self.core.config();
+            let spec = AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() };
+            Streamed::new(&self.name, core, spec)
+        })
+    }
+
+    fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let t = templates(TEMPLATES)?;
         let params = self.core.config().parameters();
         let derived = self.derived();
@@ -401,7 +399,7 @@ impl Emitter for CascadeRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
+    fn own_pipeline(&self) -> crate::rtl::emit::Pipeline {
         let n = self.core.config().iterations;
         let mut stages = vec![("in".to_string(), "the input edge: coarse rotation of the azimuth, (c0, 0) into the elevation core".to_string())];
         for i in 0..n {
@@ -413,18 +411,10 @@ impl Emitter for CascadeRtl {
         if self.latency() as usize > stages.len() {
             stages.push(("out".into(), "resolve, round, saturate".into()));
         }
-        let p = crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() };
-        p.for_interface(self.interface)
+        crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() }
     }
 
-    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
-        self.interface.clocks()
-    }
-
-    fn params_json(&self) -> Result<serde_json::Value> {
-        if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::layout(&spec), Some(&spec.timing)));
-        }
+    fn own_params_json(&self) -> Result<serde_json::Value> {
         let core = &self.core;
         let c = core.config();
         let mut v = json!({

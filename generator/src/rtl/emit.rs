@@ -14,27 +14,6 @@ pub struct GeneratedFile {
     pub contents: String,
 }
 
-/// Something that turns a validated core into files: the RTL modules (one per file, named
-/// after the module) and the package metadata.
-pub trait Emitter {
-    /// The package (and top module) name.
-    fn name(&self) -> &str;
-    /// The Verilog modules, in dependency order (leaves first, the top last).
-    fn modules(&self) -> Result<Vec<GeneratedFile>>;
-    /// `params.json`: every parameter and derived value a tool needs.
-    fn params_json(&self) -> Result<serde_json::Value>;
-    /// The clock inputs, for the timing constraints (default: one clock, `clk`).
-    fn clocks(&self) -> Vec<Clock> {
-        Interface::Ce.clocks()
-    }
-    /// Outputs that carry a clock (constrained as clocks, not as data).
-    fn clock_outputs(&self) -> Vec<&'static str> {
-        Vec::new()
-    }
-    /// The pipeline, stage by stage (the package's `pipeline.svg`).
-    fn pipeline(&self) -> Pipeline;
-}
-
 /// A clock input of a core: its port, its period in periods of the package's `--clock-mhz`
 /// clock, what it is, and the instance of the clock multiplexer it reaches the registers
 /// through, if it does (the texture filter's clk_full and clk_half).
@@ -43,7 +22,7 @@ pub struct Clock {
     pub port: &'static str,
     pub divide: u32,
     pub what: &'static str,
-    pub mux: Option<&'static str>,
+    pub mux: Option<String>,
 }
 
 /// The header of a generated Verilog file: generator version, module, every parameter and
@@ -130,15 +109,6 @@ pub struct Pipeline {
 }
 
 impl Pipeline {
-    /// The pipeline as a package with these ports has it: behind the AXI4-Stream wrapper's
-    /// skid buffer for `axis`, as it is for the core's own ports.
-    pub fn for_interface(self, interface: Interface) -> Pipeline {
-        match interface {
-            Interface::Axis => self.behind_skid("m_axis_tvalid"),
-            Interface::Ce => self,
-        }
-    }
-
     /// The same pipeline behind an AXI4-Stream wrapper: its skid buffer (driving `outputs`) as
     /// the last stage, one cycle more of latency (a number, or a formula in iters).
     pub fn behind_skid(mut self, outputs: &str) -> Pipeline {
@@ -261,33 +231,3 @@ pub enum Arch {
 }
 
 golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
-
-/// A package's ports.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub enum Interface {
-    /// The core's own: a global clock enable, in_valid / out_valid or start / busy / done.
-    #[default]
-    Ce,
-    /// AXI4-Stream valid / ready on the input and the output stream, a skid buffer between.
-    Axis,
-}
-
-golden::str_enum!(Interface { Ce = "ce", Axis = "axis" });
-
-impl Interface {
-    /// The suffix of default package names (none for the clock-enable interface).
-    pub fn name_suffix(self) -> &'static str {
-        match self {
-            Interface::Ce => "",
-            Interface::Axis => "_axis",
-        }
-    }
-
-    /// The clock of a single-clock core with these ports (`clk`, or the wrapper's `aclk`).
-    pub fn clocks(self) -> Vec<Clock> {
-        match self {
-            Interface::Ce => vec![Clock { port: "clk", divide: 1, what: "the core's clock", mux: None }],
-            Interface::Axis => vec![Clock { port: "aclk", divide: 1, what: "the streams' and the core's clock", mux: None }],
-        }
-    }
-}

@@ -6,7 +6,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
-use crate::rtl::emit::{Emitter, GeneratedFile};
+use crate::rtl::emit::GeneratedFile;
+use crate::rtl::interface::Emitter;
 
 /// The FuseSoC CAPI2 description of a package.
 const CORE_TEMPLATE: &str = include_str!("../../templates/package/core.tera");
@@ -96,7 +97,7 @@ pub fn sdc(e: &dyn Emitter, modules: &[GeneratedFile], clock_mhz: f64) -> Result
             lines.push(format!("create_generated_clock -name {} -source [get_ports {}] -master_clock {} -divide_by 1 -add [get_ports {out}]", generated(c, out), c.port, c.port));
         }
     }
-    if let (true, Some(mux)) = (muxed.len() > 1, muxed.first().and_then(|c| c.mux)) {
+    if let (true, Some(mux)) = (muxed.len() > 1, muxed.first().and_then(|c| c.mux.as_deref())) {
         let names = muxed.iter().map(|c| c.port).collect::<Vec<_>>().join(" and ");
         lines.extend([
             format!("# {names} reach the core's registers through the glitch-free clock multiplexer ({mux}), one"),

@@ -6,7 +6,7 @@ use crate::rtl::cordic::{CordicRtl, Gating};
 use crate::rtl::emit::Arch;
 use crate::rtl::vinterp::VinterpRtl;
 use golden::interp::{Interp, InterpConfig};
-use crate::rtl::emit::Emitter;
+use crate::rtl::interface::Emitter;
 
 /// The preset packages: paper pipelined and iterative (also with latch clock gating, the
 /// ASIC variants the power report measures), accurate pipelined, accurate iterative with the
@@ -52,7 +52,7 @@ pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
         .map(|(p, arch)| {
             let interp = Interp::new(InterpConfig::for_cordic(CordicConfig::preset(p), VINTERP_PRESET_STEP_BITS)).expect("presets are valid");
             let name = VinterpRtl::default_name(&interp, arch, Some(p));
-            VinterpRtl { interp, arch, name, interface: crate::rtl::emit::Interface::Ce }
+            VinterpRtl { interp, arch, name, interface: crate::rtl::interface::Interface::Ce }
         })
         .collect()
 }

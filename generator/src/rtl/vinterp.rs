@@ -6,8 +6,9 @@ use golden::interp::Interp;
 use serde_json::json;
 
 use crate::rtl::cordic::CordicRtl;
-use crate::rtl::emit::Arch;
-use crate::rtl::emit::{hex_literal, render, templates, verilog_header, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::axis::AxisVinterp;
+use crate::rtl::emit::{hex_literal, render, templates, verilog_header, Arch, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../../templates/vinterp/vinterp.v.tera"))];
 
@@ -19,7 +20,7 @@ pub struct VinterpRtl {
     pub arch: Arch,
     pub name: String,
     /// The ports: the core's own, or an AXI4-Stream wrapper (the core inside as `<name>_core`).
-    pub interface: crate::rtl::emit::Interface,
+    pub interface: crate::rtl::interface::Interface,
 }
 
 impl VinterpRtl {
@@ -58,26 +59,6 @@ impl VinterpRtl {
             Arch::Pipelined => 1,
             Arch::Iterative => self.cordic().iterative_interval(self.interp.config().cordic.iterations),
         }
-    }
-
-    /// The interpolator inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(VinterpRtl, crate::rtl::axis::AxisVinterp)> {
-        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
-            let inner = VinterpRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
-            let it = &self.interp;
-            let c = it.config();
-            let spec = crate::rtl::axis::AxisVinterp {
-                arch: self.arch,
-                a: c.cordic.angle_bits,
-                dtheta_bits: it.dtheta_bits(),
-                dphi_bits: it.dphi_bits(),
-                s: c.step_bits,
-                ib: it.cordic().iters_bits(),
-                w: c.cordic.width,
-                latency: self.latency(),
-            };
-            (inner, spec)
-        })
     }
 
     fn parameters(&self) -> Vec<(&'static str, String)> {
@@ -133,31 +114,41 @@ struct VinterpContext {
 
 impl Emitter for VinterpRtl {
     /// The DDA issues a step each cycle the CORDIC takes one; the CORDIC's pipeline follows.
-    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
+    fn own_pipeline(&self) -> crate::rtl::emit::Pipeline {
         let mut p = self.cordic().pipeline();
         if let Some(first) = p.stages.first_mut() {
             first.1 = format!("the DDA issues the step's theta and phi; {}", first.1);
         }
-        if self.interface == crate::rtl::emit::Interface::Axis {
-            return p.behind_skid("m_axis_tvalid, m_axis_tlast");
-        }
         p
-    }
-
-    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
-        self.interface.clocks()
     }
 
     fn name(&self) -> &str {
         &self.name
     }
 
-    fn modules(&self) -> Result<Vec<GeneratedFile>> {
-        if let Some((inner, spec)) = self.axis_core() {
-            let mut files = inner.modules()?;
-            files.push(crate::rtl::axis::vinterp_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
-            return Ok(files);
-        }
+    /// The interpolator inside the AXI4-Stream wrapper.
+    fn streamed(&self) -> Option<Streamed> {
+        (self.interface == Interface::Axis).then(|| {
+            let core = VinterpRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+            let it = &self.interp;
+            let c = it.config();
+            let spec = AxisVinterp {
+                arch: self.arch,
+                a: c.cordic.angle_bits,
+                dtheta_bits: it.dtheta_bits(),
+                dphi_bits: it.dphi_bits(),
+                s: c.step_bits,
+                ib: it.cordic().iters_bits(),
+                w: c.cordic.width,
+                latency: self.latency(),
+                timing: core.timing(),
+                params: self.parameters(),
+            };
+            Streamed::new(&self.name, core, spec)
+        })
+    }
+
+    fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let mut files = self.cordic().modules()?;
         let it = &self.interp;
         let core = it.cordic();
@@ -204,10 +195,7 @@ impl Emitter for VinterpRtl {
         Ok(files)
     }
 
-    fn params_json(&self) -> Result<serde_json::Value> {
-        if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::vinterp_layout(&spec), Some(&inner.timing())));
-        }
+    fn own_params_json(&self) -> Result<serde_json::Value> {
         let it = &self.interp;
         let c = it.config();
         let mut cordic = self.cordic().params_json()?;

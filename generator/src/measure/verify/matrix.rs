@@ -64,7 +64,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         }
         if rtl.gating == Gating::None {
             // Behind the AXI4-Stream wrapper (random valid and ready on both streams).
-            let axis = crate::rtl::emit::Interface::Axis;
+            let axis = crate::rtl::interface::Interface::Axis;
             let name = format!("{}{}", rtl.name, axis.name_suffix());
             out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_interface(axis) }, random(200_000)), false));
         }
@@ -72,7 +72,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
     }
     for rtl in preset_cascade_packages() {
         let exhaustive = vec_cascade::exhaustive_count(&rtl.core) <= 1 << 26;
-        let axis = crate::rtl::emit::Interface::Axis;
+        let axis = crate::rtl::interface::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Cascade(CascadeRtl { name, interface: axis, ..rtl.clone() }, random(200_000)), false));
         out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
@@ -83,7 +83,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
     }
     for rtl in preset_vinterp_packages() {
         // Behind the AXI4-Stream wrapper (a span per input beat, m_axis_tlast on its last vector).
-        let axis = crate::rtl::emit::Interface::Axis;
+        let axis = crate::rtl::interface::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Vinterp(VinterpRtl { name, interface: axis, ..rtl.clone() }, random(500)), false));
         out.push((Job::Vinterp(rtl, random(2000)), true));
@@ -92,7 +92,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
     for rtl in preset_texture_packages() {
         // Behind the AXI4-Stream wrapper (aclk unrelated to the filter's clocks, random valid
         // and ready).
-        let axis = crate::rtl::emit::Interface::Axis;
+        let axis = crate::rtl::interface::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Texture(TextureRtl { name, interface: axis, ..rtl.clone() }, random(20_000), tex.clone()), false));
         let deep = crate::rtl::texture::TexturePipeline::Deep;

@@ -7,7 +7,9 @@ use golden::cordic::{AdderStyle, Cordic, Preset};
 use serde_json::json;
 
 use super::options::{Gating, Pipelining, Resolve};
-use crate::rtl::emit::{bits_for, render, templates, verilog_header, Arch, Emitter, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::axis::AxisCore;
+use crate::rtl::emit::{bits_for, render, templates, verilog_header, Arch, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("icg", include_str!("../../../templates/cordic/icg.v.tera")),
@@ -49,7 +51,7 @@ pub struct CordicRtl {
     /// The pipelined core's extra pipeline registers (none by default).
     pub pipe: Pipelining,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
-    pub interface: crate::rtl::emit::Interface,
+    pub interface: crate::rtl::interface::Interface,
 }
 
 impl CordicRtl {
@@ -60,25 +62,8 @@ impl CordicRtl {
 
     /// With the ports of `interface` (`axis`: the core becomes `<name>_core` inside an
     /// AXI4-Stream wrapper named `<name>`).
-    pub fn with_interface(self, interface: crate::rtl::emit::Interface) -> CordicRtl {
+    pub fn with_interface(self, interface: crate::rtl::interface::Interface) -> CordicRtl {
         CordicRtl { interface, ..self }
-    }
-
-    /// The core inside the AXI4-Stream wrapper, and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(CordicRtl, crate::rtl::axis::AxisCore)> {
-        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
-            let inner = CordicRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
-            let c = self.core.config();
-            let spec = crate::rtl::axis::AxisCore {
-                arch: self.arch,
-                a: c.angle_bits,
-                ib: self.core.iters_bits(),
-                w: c.width,
-                interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
-                timing: self.timing(),
-            };
-            (inner, spec)
-        })
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -286,12 +271,26 @@ impl Emitter for CordicRtl {
         &self.name
     }
 
-    fn modules(&self) -> Result<Vec<GeneratedFile>> {
-        if let Some((inner, spec)) = self.axis_core() {
-            let mut files = inner.modules()?;
-            files.push(crate::rtl::axis::wrapper(&self.name, &inner.name, &spec, "3D CORDIC", &self.core.config().parameters())?);
-            return Ok(files);
-        }
+    /// The core inside the AXI4-Stream wrapper.
+    fn streamed(&self) -> Option<Streamed> {
+        (self.interface == Interface::Axis).then(|| {
+            let core = CordicRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+            let c = self.core.config();
+            let spec = AxisCore {
+                arch: self.arch,
+                a: c.angle_bits,
+                ib: self.core.iters_bits(),
+                w: c.width,
+                interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
+                timing: self.timing(),
+                what: "3D CORDIC",
+                params: c.parameters(),
+            };
+            Streamed::new(&self.name, core, spec)
+        })
+    }
+
+    fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let t = templates(TEMPLATES)?;
         let mut ctx = self.context();
         let params = self.core.config().parameters();
@@ -320,7 +319,7 @@ impl Emitter for CordicRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
+    fn own_pipeline(&self) -> crate::rtl::emit::Pipeline {
         let c = self.core.config();
         let (r, n) = (c.rom_iterations, c.iterations);
         let st = |l: String, w: String| (l, w);
@@ -360,18 +359,10 @@ impl Emitter for CordicRtl {
             Arch::Pipelined => self.latency().to_string(),
             Arch::Iterative => self.iterative_exprs().0,
         };
-        let p = crate::rtl::emit::Pipeline { stages, repeat, latency, interval };
-        p.for_interface(self.interface)
+        crate::rtl::emit::Pipeline { stages, repeat, latency, interval }
     }
 
-    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
-        self.interface.clocks()
-    }
-
-    fn params_json(&self) -> Result<serde_json::Value> {
-        if let Some((inner, spec)) = self.axis_core() {
-            return Ok(crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::layout(&spec), Some(&spec.timing)));
-        }
+    fn own_params_json(&self) -> Result<serde_json::Value> {
         let core = &self.core;
         let c = core.config();
         let rom = core.rom();

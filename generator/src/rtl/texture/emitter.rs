@@ -9,7 +9,9 @@ use serde_json::json;
 use testbench::power::{GroupRule, PowerSpec};
 
 use crate::rtl::cordic::Gating;
-use crate::rtl::emit::{render, templates, Emitter, GeneratedFile, GENERATOR};
+use crate::rtl::axis::AxisTexture;
+use crate::rtl::emit::{render, templates, GeneratedFile, GENERATOR};
+use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("bilinear_paper", include_str!("../../../templates/texture/bilinear_paper.v.tera")),
@@ -116,7 +118,7 @@ pub struct TextureRtl {
     /// Clock gating of the bilinear units' registers (paper arithmetic).
     pub gating: Gating,
     /// The filter's own ports, or an AXI4-Stream wrapper around them.
-    pub interface: crate::rtl::emit::Interface,
+    pub interface: crate::rtl::interface::Interface,
     /// Compact (four stages a unit) or deep (one carry chain per stage).
     pub pipeline: TexturePipeline,
 }
@@ -144,7 +146,7 @@ impl TextureRtl {
 
     /// A package with the default tag width and settle time.
     pub fn new(unit: FilterUnit, name: String) -> TextureRtl {
-        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::rtl::emit::Interface::Ce, pipeline: TexturePipeline::Compact }
+        TextureRtl { unit, name, tag_bits: DEFAULT_TAG_BITS, settle_cycles: DEFAULT_SETTLE_CYCLES, gating: Gating::None, interface: crate::rtl::interface::Interface::Ce, pipeline: TexturePipeline::Compact }
     }
 
     /// Check the emitter's own parameters.
@@ -199,17 +201,6 @@ impl TextureRtl {
         self.bilinear_latency() + self.blend_latency() + 1
     }
 
-    /// Behind the AXI4-Stream wrapper: the filter itself (named `<name>_core`, its own ports)
-    /// and what the wrapper needs of it.
-    fn axis_core(&self) -> Option<(TextureRtl, crate::rtl::axis::AxisTexture)> {
-        (self.interface == crate::rtl::emit::Interface::Axis).then(|| {
-            let inner = TextureRtl { name: format!("{}_core", self.name), interface: crate::rtl::emit::Interface::Ce, ..self.clone() };
-            let c = self.unit.config();
-            let spec = crate::rtl::axis::AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency() };
-            (inner, spec)
-        })
-    }
-
     pub(super) fn parameters(&self) -> Vec<(&'static str, String)> {
         let mut p = self.unit.config().parameters();
         p.push(("tag-bits", self.tag_bits.to_string()));
@@ -227,13 +218,18 @@ impl Emitter for TextureRtl {
         &self.name
     }
 
-    fn modules(&self) -> Result<Vec<GeneratedFile>> {
+    /// The filter inside the AXI4-Stream wrapper.
+    fn streamed(&self) -> Option<Streamed> {
+        (self.interface == Interface::Axis).then(|| {
+            let core = TextureRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+            let c = self.unit.config();
+            let spec = AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency(), params: self.parameters() };
+            Streamed::new(&self.name, core, spec)
+        })
+    }
+
+    fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         self.validate()?;
-        if let Some((inner, spec)) = self.axis_core() {
-            let mut files = inner.modules()?;
-            files.extend(crate::rtl::axis::texture_wrapper(&self.name, &inner.name, &spec, &self.parameters())?);
-            return Ok(files);
-        }
         let t = templates(TEMPLATES)?;
         let deep = self.pipeline == TexturePipeline::Deep;
         let bil = match (self.unit.config().arith, deep) {
@@ -260,7 +256,7 @@ impl Emitter for TextureRtl {
         Ok(files)
     }
 
-    fn pipeline(&self) -> crate::rtl::emit::Pipeline {
+    fn own_pipeline(&self) -> crate::rtl::emit::Pipeline {
         let st = |l: &str, w: &str| (l.to_string(), w.to_string());
         // A multiplier's n adder levels, one stage each.
         let tree = |v: &mut Vec<(String, String)>, label: &str, what: &str, n: u32| {
@@ -322,56 +318,25 @@ impl Emitter for TextureRtl {
             }
         };
         let interval = "1 (2 pixels per clk_half cycle in bilinear mode)".to_string();
-        if let Some((_, spec)) = self.axis_core() {
-            let mut all = vec![st("in FIFO", &format!("the {}-entry asynchronous FIFO, aclk to clk_core (Gray pointers, two flip-flops)", spec.in_entries()))];
-            all.extend(stages);
-            all.push(st("out FIFO", &format!("the {}-entry asynchronous FIFO, clk_core to aclk, under the credit count", spec.out_entries())));
-            let latency = format!("{} clk_core + the two FIFO crossings", self.latency());
-            return crate::rtl::emit::Pipeline { stages: all, repeat: None, latency, interval };
-        }
         crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval }
     }
 
     /// clk_full at the package's clock, clk_half at half its rate (the bilinear mode's).
-    fn clocks(&self) -> Vec<crate::rtl::emit::Clock> {
+    fn own_clocks(&self) -> Vec<crate::rtl::emit::Clock> {
         use crate::rtl::emit::Clock;
-        let axis = self.interface == crate::rtl::emit::Interface::Axis;
-        let mux = Some(if axis { "u_core.u_mux" } else { "u_mux" });
-        let mut clocks = vec![
-            Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock", mux },
+        let mux = Some("u_mux".to_string());
+        vec![
+            Clock { port: "clk_full", divide: 1, what: "the trilinear mode's clock", mux: mux.clone() },
             Clock { port: "clk_half", divide: 2, what: "the bilinear mode's clock, at half the rate", mux },
-        ];
-        if axis {
-            clocks.insert(0, Clock { port: "aclk", divide: 1, what: "the streams' clock", mux: None });
-        }
-        clocks
+        ]
     }
 
     /// clk_core, the filter's own port (inside the AXI4-Stream wrapper).
-    fn clock_outputs(&self) -> Vec<&'static str> {
-        match self.interface {
-            crate::rtl::emit::Interface::Ce => vec!["clk_core"],
-            crate::rtl::emit::Interface::Axis => Vec::new(),
-        }
+    fn own_clock_outputs(&self) -> Vec<&'static str> {
+        vec!["clk_core"]
     }
 
-    fn params_json(&self) -> Result<serde_json::Value> {
-        if let Some((inner, spec)) = self.axis_core() {
-            let mut v = crate::rtl::axis::wrap_params(inner.params_json()?, &self.name, &inner.name, crate::rtl::axis::texture_layout(&spec), None);
-            // The wrapper's FIFO module before its top (wrap_params put the top last); the
-            // filter's clocks in, its mode and supply select out.
-            if let Some(m) = v["modules"].as_array_mut() {
-                let top = m.len().saturating_sub(1);
-                m.insert(top, json!(format!("{}.v", crate::rtl::axis::fifo_module(&self.name))));
-            }
-            for clk in ["clk_full", "clk_half"] {
-                v["ports"]["inputs"][clk] = json!(1);
-            }
-            for out in ["mode", "vdd_sel"] {
-                v["ports"]["outputs"][out] = json!(1);
-            }
-            return Ok(v);
-        }
+    fn own_params_json(&self) -> Result<serde_json::Value> {
         let c = self.unit.config();
         let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
         Ok(json!({
@@ -405,7 +370,7 @@ impl Emitter for TextureRtl {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rtl::emit::Emitter;
+    use crate::rtl::interface::Emitter;
     use golden::texture::Arith;
 
     /// A tree of two-input adders over n rows has ceil(log2 n) levels; a single row is
