@@ -237,16 +237,16 @@ use generator::rtl::emit::Arch;
     ] {
         let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, "p".into()).with_pipelining(pipe).with_interface(interface);
         let p = rtl.pipeline();
-        let lat = rtl.params_json().unwrap()["latency"].as_u64().unwrap();
+        let lat = rtl.params().unwrap().latency as u64;
         assert_eq!(p.stages.len() as u64, lat, "{pipe:?} {interface:?}");
         assert_eq!(p.latency, lat.to_string());
         assert_eq!(count_rects(&pipeline_svg("p", &p)), p.stages.len());
     }
     for c in generator::rtl::presets::preset_cascade_packages() {
-        assert_eq!(c.pipeline().stages.len() as u64, c.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", c.name);
+        assert_eq!(c.pipeline().stages.len() as u64, c.params().unwrap().latency as u64, "{}", c.name);
     }
     for t in generator::rtl::presets::preset_texture_packages() {
-        assert_eq!(t.pipeline().stages.len() as u64, t.params_json().unwrap()["latency"].as_u64().unwrap(), "{}", t.name);
+        assert_eq!(t.pipeline().stages.len() as u64, t.params().unwrap().latency as u64, "{}", t.name);
     }
     let it = CordicRtl::new(core, Arch::Iterative, "i".into());
     let p = it.pipeline();

@@ -8,6 +8,7 @@
 pub mod ecp5;
 pub mod files;
 pub mod package;
+pub mod params;
 pub mod power;
 pub mod sim;
 pub mod sta;

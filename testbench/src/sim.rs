@@ -14,6 +14,7 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use crate::package::Package;
+use crate::params::Params;
 use crate::tools::{require_tool, run_tool, tool_version};
 
 /// Vectors one testbench run holds at most (its `$readmemh` memory depth).
@@ -64,75 +65,69 @@ pub struct Testbench {
     pub depth: usize,
 }
 
-/// The testbench for a package described by its `params.json` value.
-pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
-    let num = |path: &[&str]| -> Result<u64> {
-        let mut v = params;
-        for k in path {
-            v = v.get(k).with_context(|| format!("params.json: no `{}`", path.join(".")))?;
-        }
-        v.as_u64().with_context(|| format!("params.json: `{}` is not a number", path.join(".")))
-    };
-    let s = |k: &str| params.get(k).and_then(|v| v.as_str()).with_context(|| format!("params.json: no `{k}`"));
-    if params.pointer("/interface/kind").and_then(|v| v.as_str()) == Some("axis") {
+/// The testbench for a package described by its `params.json`.
+pub fn testbench_for(params: &Params) -> Result<Testbench> {
+    let num = |path: &[&str]| params.config_num(path);
+    let top = params.top.as_str();
+    if params.interface.as_ref().and_then(|l| l.get("kind")).and_then(|v| v.as_str()) == Some("axis") {
         return axis_testbench(params);
     }
-    match s("core")? {
+    match params.core.as_str() {
         "cordic" => {}
         "vinterp" => {
             let defines = vec![
-                ("AGR_DUT".to_string(), s("top")?.to_string()),
-                ("AGR_A".into(), num(&["config", "cordic", "angle_bits"])?.to_string()),
-                ("AGR_IB".into(), num(&["derived", "iters_bits"])?.to_string()),
-                ("AGR_W".into(), num(&["config", "cordic", "width"])?.to_string()),
-                ("AGR_D".into(), num(&["config", "dda_frac_bits"])?.to_string()),
-                ("AGR_S".into(), num(&["config", "step_bits"])?.to_string()),
-                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
-                ("AGR_PER".into(), num(&["cycles_per_vector"])?.to_string()),
+                ("AGR_DUT".to_string(), top.to_string()),
+                ("AGR_A".into(), num(&["cordic", "angle_bits"])?.to_string()),
+                ("AGR_IB".into(), params.derived_num("iters_bits")?.to_string()),
+                ("AGR_W".into(), num(&["cordic", "width"])?.to_string()),
+                ("AGR_D".into(), num(&["dda_frac_bits"])?.to_string()),
+                ("AGR_S".into(), num(&["step_bits"])?.to_string()),
+                ("AGR_LAT".into(), params.latency.to_string()),
+                ("AGR_PER".into(), params.cycles_per_vector().to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
             ];
             return Ok(Testbench { file_name: "tb_vinterp.v", source: crate::TB_VINTERP.as_str(), defines, depth: DEPTH });
         }
         "texture" => {
             let defines = vec![
-                ("AGR_DUT".to_string(), s("top")?.to_string()),
-                ("AGR_B".into(), num(&["config", "texel_bits"])?.to_string()),
-                ("AGR_C".into(), num(&["config", "channels"])?.to_string()),
-                ("AGR_F".into(), num(&["config", "frac_bits"])?.to_string()),
-                ("AGR_TW".into(), num(&["tag_bits"])?.to_string()),
-                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+                ("AGR_DUT".to_string(), top.to_string()),
+                ("AGR_B".into(), num(&["texel_bits"])?.to_string()),
+                ("AGR_C".into(), num(&["channels"])?.to_string()),
+                ("AGR_F".into(), num(&["frac_bits"])?.to_string()),
+                ("AGR_TW".into(), params.core_num("tag_bits")?.to_string()),
+                ("AGR_LAT".into(), params.latency.to_string()),
                 ("AGR_DEPTH".into(), TEXTURE_DEPTH.to_string()),
             ];
             return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE.as_str(), defines, depth: TEXTURE_DEPTH });
         }
         "cascade" => {
             let defines = vec![
-                ("AGR_DUT".to_string(), s("top")?.to_string()),
-                ("AGR_A".into(), num(&["config", "angle_bits"])?.to_string()),
-                ("AGR_W".into(), num(&["config", "width"])?.to_string()),
+                ("AGR_DUT".to_string(), top.to_string()),
+                ("AGR_A".into(), num(&["angle_bits"])?.to_string()),
+                ("AGR_W".into(), num(&["width"])?.to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
                 ("AGR_NO_ITERS".into(), "1".into()),
-                ("AGR_LAT".into(), num(&["latency"])?.to_string()),
+                ("AGR_LAT".into(), params.latency.to_string()),
             ];
             return Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC.as_str(), defines, depth: DEPTH });
         }
         c => bail!("no testbench for core `{c}`"),
     }
     let mut defines = vec![
-        ("AGR_DUT".to_string(), s("top")?.to_string()),
-        ("AGR_A".into(), num(&["config", "angle_bits"])?.to_string()),
-        ("AGR_IB".into(), num(&["derived", "iters_bits"])?.to_string()),
-        ("AGR_W".into(), num(&["config", "width"])?.to_string()),
+        ("AGR_DUT".to_string(), top.to_string()),
+        ("AGR_A".into(), num(&["angle_bits"])?.to_string()),
+        ("AGR_IB".into(), params.derived_num("iters_bits")?.to_string()),
+        ("AGR_W".into(), num(&["width"])?.to_string()),
         ("AGR_DEPTH".into(), DEPTH.to_string()),
     ];
-    match s("arch")? {
-        "pipelined" => defines.push(("AGR_LAT".into(), num(&["latency"])?.to_string())),
+    match params.arch.as_str() {
+        "pipelined" => defines.push(("AGR_LAT".into(), params.latency.to_string())),
         "iterative" => {
             defines.push(("AGR_ITERATIVE".into(), "1".into()));
-            defines.push(("AGR_R".into(), num(&["config", "rom_iterations"])?.to_string()));
-            defines.push(("AGR_N".into(), num(&["config", "iterations"])?.to_string()));
+            defines.push(("AGR_R".into(), num(&["rom_iterations"])?.to_string()));
+            defines.push(("AGR_N".into(), num(&["iterations"])?.to_string()));
             // The ROM read register's cycle, in the latency and in the interval.
-            let rr = params.get("rom_register").and_then(|v| v.as_bool()).context("params.json: no `rom_register` (true or false)")?;
+            let rr = params.flag("rom_register")?;
             defines.push(("AGR_RR".into(), (rr as u32).to_string()));
         }
         a => bail!("unknown arch `{a}`"),
@@ -142,12 +137,13 @@ pub fn testbench_for(params: &serde_json::Value) -> Result<Testbench> {
 
 /// The testbench of an AXI4-Stream wrapper (`params.json` `interface`): the field widths
 /// from its layout, the wrapper's latency (params.json's, which counts the skid register).
-fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
-    let num = |p: &str| params.pointer(p).and_then(|v| v.as_u64()).with_context(|| format!("params.json: no number at `{p}`"));
-    let top = params.get("top").and_then(|v| v.as_str()).context("params.json: no `top`")?;
-    if params.get("core").and_then(|v| v.as_str()) == Some("vinterp") {
+fn axis_testbench(params: &Params) -> Result<Testbench> {
+    let layout = params.interface.as_ref().context("params.json: no `interface`")?;
+    let num = |p: &str| layout.pointer(p).and_then(|v| v.as_u64()).with_context(|| format!("params.json: no number at `interface{p}`"));
+    let top = params.top.as_str();
+    if params.core == "vinterp" {
         // The input fields in order: theta0, phi0, dtheta, dphi, steps.
-        let f = |k: usize, what: &str| num(&format!("/interface/s_axis_tdata/{k}/{what}"));
+        let f = |k: usize, what: &str| num(&format!("/s_axis_tdata/{k}/{what}"));
         let defines = vec![
             ("AGR_DUT".to_string(), top.to_string()),
             ("AGR_A".into(), f(0, "bits")?.to_string()),
@@ -158,27 +154,27 @@ fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
             ("AGR_DT_L".into(), f(2, "lsb")?.to_string()),
             ("AGR_DP_L".into(), f(3, "lsb")?.to_string()),
             ("AGR_ST_L".into(), f(4, "lsb")?.to_string()),
-            ("AGR_SB".into(), num("/interface/s_axis_tdata_bits")?.to_string()),
-            ("AGR_IB".into(), num("/interface/s_axis_tuser_bits")?.to_string()),
-            ("AGR_W".into(), num("/interface/m_axis_tdata/0/bits")?.to_string()),
-            ("AGR_WB".into(), (num("/interface/m_axis_tdata_bits")? / 3).to_string()),
-            ("AGR_LAT".into(), num("/latency")?.to_string()),
+            ("AGR_SB".into(), num("/s_axis_tdata_bits")?.to_string()),
+            ("AGR_IB".into(), num("/s_axis_tuser_bits")?.to_string()),
+            ("AGR_W".into(), num("/m_axis_tdata/0/bits")?.to_string()),
+            ("AGR_WB".into(), (num("/m_axis_tdata_bits")? / 3).to_string()),
+            ("AGR_LAT".into(), params.latency.to_string()),
             ("AGR_DEPTH".into(), DEPTH.to_string()),
         ];
         return Ok(Testbench { file_name: "tb_axis_vinterp.v", source: crate::TB_AXIS_VINTERP.as_str(), defines, depth: DEPTH });
     }
-    if params.get("core").and_then(|v| v.as_str()) == Some("texture") {
+    if params.core == "texture" {
         // The input fields in order: texels_a, xf_a, yf_a, texels_b, xf_b, yf_b, lod_frac.
-        let lsb = |k: usize| num(&format!("/interface/s_axis_tdata/{k}/lsb"));
+        let lsb = |k: usize| num(&format!("/s_axis_tdata/{k}/lsb"));
         let mut defines = vec![
             ("AGR_DUT".to_string(), top.to_string()),
-            ("AGR_B".into(), num("/config/texel_bits")?.to_string()),
-            ("AGR_C".into(), num("/config/channels")?.to_string()),
-            ("AGR_F".into(), num("/config/frac_bits")?.to_string()),
-            ("AGR_TW".into(), num("/tag_bits")?.to_string()),
-            ("AGR_LAT".into(), num("/latency")?.to_string()),
-            ("AGR_SB".into(), num("/interface/s_axis_tdata_bits")?.to_string()),
-            ("AGR_CBB".into(), num("/interface/m_axis_tdata/1/lsb")?.to_string()),
+            ("AGR_B".into(), params.config_num(&["texel_bits"])?.to_string()),
+            ("AGR_C".into(), params.config_num(&["channels"])?.to_string()),
+            ("AGR_F".into(), params.config_num(&["frac_bits"])?.to_string()),
+            ("AGR_TW".into(), params.core_num("tag_bits")?.to_string()),
+            ("AGR_LAT".into(), params.latency.to_string()),
+            ("AGR_SB".into(), num("/s_axis_tdata_bits")?.to_string()),
+            ("AGR_CBB".into(), num("/m_axis_tdata/1/lsb")?.to_string()),
             ("AGR_DEPTH".into(), TEXTURE_DEPTH.to_string()),
         ];
         for (k, d) in ["AGR_XA_L", "AGR_YA_L", "AGR_QB_L", "AGR_XB_L", "AGR_YB_L", "AGR_LF_L"].iter().enumerate() {
@@ -188,24 +184,24 @@ fn axis_testbench(params: &serde_json::Value) -> Result<Testbench> {
     }
     let mut defines = vec![
         ("AGR_DUT".to_string(), top.to_string()),
-        ("AGR_A".into(), num("/interface/s_axis_tdata/0/bits")?.to_string()),
-        ("AGR_AB".into(), (num("/interface/s_axis_tdata_bits")? / 2).to_string()),
-        ("AGR_W".into(), num("/interface/m_axis_tdata/0/bits")?.to_string()),
-        ("AGR_WB".into(), (num("/interface/m_axis_tdata_bits")? / 3).to_string()),
+        ("AGR_A".into(), num("/s_axis_tdata/0/bits")?.to_string()),
+        ("AGR_AB".into(), (num("/s_axis_tdata_bits")? / 2).to_string()),
+        ("AGR_W".into(), num("/m_axis_tdata/0/bits")?.to_string()),
+        ("AGR_WB".into(), (num("/m_axis_tdata_bits")? / 3).to_string()),
         ("AGR_DEPTH".into(), DEPTH.to_string()),
     ];
-    match num("/interface/s_axis_tuser_bits")? {
+    match num("/s_axis_tuser_bits")? {
         0 => defines.push(("AGR_NO_ITERS".into(), "1".into())),
         ib => defines.push(("AGR_IB".into(), ib.to_string())),
     }
-    let extra = num("/interface/extra_latency")?;
-    match params.get("arch").and_then(|v| v.as_str()) {
-        Some("iterative") => {
+    let extra = num("/extra_latency")?;
+    match params.arch.as_str() {
+        "iterative" => {
             defines.push(("AGR_ITERATIVE".into(), "1".into()));
             defines.push(("AGR_LAT".into(), extra.to_string()));
         }
         // params.json's latency is the wrapper's (the core's and the skid register).
-        _ => defines.push(("AGR_LAT".into(), num("/latency")?.to_string())),
+        _ => defines.push(("AGR_LAT".into(), params.latency.to_string())),
     }
     Ok(Testbench { file_name: "tb_axis.v", source: crate::TB_AXIS.as_str(), defines, depth: DEPTH })
 }

@@ -213,7 +213,7 @@ fn presets_readme(presets: &[Box<dyn crate::rtl::interface::Emitter>]) -> Result
         env!("CARGO_PKG_VERSION")
     );
     for e in presets {
-        let p = e.params_json()?;
+        let p = serde_json::to_value(e.params()?)?;
         let text = |v: &serde_json::Value| v.as_str().map(str::to_string).unwrap_or_else(|| v.to_string());
         // The configuration's values, a nested one (the interpolator's CORDIC) after its own,
         // then the options that differ from the default.

@@ -43,7 +43,7 @@ pub struct Workload {
 
 /// The `config` of a package's params.json as the core's config type.
 fn package_config<T: serde::de::DeserializeOwned>(pkg: &Package) -> Result<T> {
-    serde_json::from_value(pkg.params.get("config").cloned().context("params.json: no `config`")?).with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))
+    serde_json::from_value(pkg.params.config.clone()).with_context(|| format!("{}/params.json: `config`", pkg.dir.display()))
 }
 
 /// The golden core of a CORDIC package, from its params.json.
@@ -206,7 +206,7 @@ pub fn measure(pkg: &Package, liberty: &Path, work: &Path, workloads: &[Workload
     Ok(PackagePower {
         package: pkg.name.clone(),
         liberty: lib.name.clone(),
-        clock_gating: pkg.params.get("clock_gating").and_then(|v| v.as_str()).unwrap_or("none").to_string(),
+        clock_gating: pkg.params.core_str("clock_gating").unwrap_or("none").to_string(),
         unit: spec.unit,
         groups: model.groups.iter().map(|g| g.0.clone()).collect(),
         frontend: model.groups.iter().map(|g| g.1).collect(),

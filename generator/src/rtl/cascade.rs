@@ -13,7 +13,9 @@ use serde_json::json;
 use testbench::power::{GroupRule, PowerSpec};
 
 use crate::rtl::axis::AxisCore;
-use crate::rtl::emit::{bits_for, hex_literal, templates, Arch, GeneratedFile, GENERATOR};
+use testbench::params::Params;
+
+use crate::rtl::emit::{bits_for, fields, hex_literal, own_params, ports, templates, Arch, GeneratedFile};
 use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
@@ -414,29 +416,15 @@ impl Emitter for CascadeRtl {
         crate::rtl::emit::Pipeline { stages, repeat: None, latency: self.latency().to_string(), interval: "1".into() }
     }
 
-    fn own_params_json(&self) -> Result<serde_json::Value> {
+    fn own_params(&self) -> Result<Params> {
         let core = &self.core;
         let c = core.config();
-        let mut v = json!({
-            "generator": GENERATOR,
-            "core": "cascade",
-            "name": self.name,
-            "top": self.name,
-            "arch": "pipelined",
-            "config": c,
-            "config_hash": c.hash(),
-            "derived": core.derived_values(),
-            "ports": {
-                "inputs": {"clk": 1, "rst": 1, "ce": 1, "in_valid": 1, "theta": c.angle_bits, "phi": c.angle_bits},
-                "outputs": {"out_valid": 1, "x": c.width, "y": c.width, "z": c.width},
-            },
-            "error_bound": [core.bound()],
-            "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
-            "power": self.power_spec(),
-        });
-        if let Some(o) = v.as_object_mut() {
-            o.extend(self.timing().json());
-        }
-        Ok(v)
+        let (a, w) = (c.angle_bits, c.width);
+        let mut p = own_params("cascade", &self.name, "pipelined", c, serde_json::to_value(core.derived_values())?, &self.modules()?)?;
+        p.ports = Some(ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a)], &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]));
+        (p.latency, p.cycles) = { let (l, cy) = self.timing().cycles(); (l, Some(cy)) };
+        p.power = Some(self.power_spec());
+        p.core_fields = fields(json!({"config_hash": c.hash(), "error_bound": [core.bound()]}));
+        Ok(p)
     }
 }

@@ -184,20 +184,21 @@ impl Timing {
         self.modes.iter().max_by_key(|m| m.0).map(|&(_, l, i)| (l, i)).unwrap_or((0, 1))
     }
 
-    /// params.json's fields: `latency` and `cycles_per_vector` at the most iterations, both per
-    /// mode (keyed by the mode's iterations), and the formulas (null for a fixed latency).
-    pub fn json(&self) -> serde_json::Map<String, serde_json::Value> {
+    /// params.json's timing: the latency at the most iterations, and the latency and the
+    /// interval per mode (keyed by the mode's iterations) with the formulas (none for a fixed
+    /// latency).
+    pub fn cycles(&self) -> (u32, testbench::params::Cycles) {
         let (l, i) = self.slowest();
-        let per = |f: fn(&(u32, u32, u32)) -> u32| -> serde_json::Map<String, serde_json::Value> { self.modes.iter().map(|m| (m.0.to_string(), serde_json::json!(f(m)))).collect() };
-        let mut o = serde_json::Map::new();
-        o.insert("latency".into(), serde_json::json!(l));
-        o.insert("latency_per_mode".into(), serde_json::Value::Object(per(|m| m.1)));
-        o.insert("cycles_per_vector".into(), serde_json::json!(i));
-        o.insert("cycles_per_vector_per_mode".into(), serde_json::Value::Object(per(|m| m.2)));
+        let per = |f: fn(&(u32, u32, u32)) -> u32| self.modes.iter().map(|m| (m.0.to_string(), f(m))).collect();
         let formula = |k: fn(&(u32, u32, u32)) -> u32| self.formula.map(|f| format!("iters - {} + {}", f.0, k(&f)));
-        o.insert("latency_formula".into(), serde_json::json!(formula(|f| f.1)));
-        o.insert("cycles_per_vector_formula".into(), serde_json::json!(formula(|f| f.2)));
-        o
+        let cycles = testbench::params::Cycles {
+            latency_per_mode: per(|m| m.1),
+            cycles_per_vector: i,
+            cycles_per_vector_per_mode: per(|m| m.2),
+            latency_formula: formula(|f| f.1),
+            cycles_per_vector_formula: formula(|f| f.2),
+        };
+        (l, cycles)
     }
 
     /// The header's lines: the latency and the interval, per mode where they differ.
@@ -231,3 +232,43 @@ pub enum Arch {
 }
 
 golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
+
+/// A core's params.json with its own ports, before the emitter adds its ports, timing, power
+/// groups and the fields of its own (`core_fields`): the generator, the core, the package's
+/// name (its top's too), the architecture, the configuration, the derived values and the
+/// module files.
+pub fn own_params(core: &str, name: &str, arch: &str, config: &impl serde::Serialize, derived: serde_json::Value, modules: &[GeneratedFile]) -> Result<testbench::params::Params> {
+    Ok(testbench::params::Params {
+        generator: GENERATOR.to_string(),
+        core: core.to_string(),
+        name: name.to_string(),
+        top: name.to_string(),
+        core_top: None,
+        arch: arch.to_string(),
+        config: serde_json::to_value(config)?,
+        derived,
+        ports: None,
+        modules: modules.iter().map(|f| f.path.clone()).collect(),
+        files: Vec::new(),
+        latency: 0,
+        cycles: None,
+        timing: None,
+        power: None,
+        interface: None,
+        core_fields: Default::default(),
+    })
+}
+
+/// A top's ports from (name, bits) lists.
+pub fn ports(inputs: &[(&str, u32)], outputs: &[(&str, u32)]) -> testbench::params::Ports {
+    let map = |l: &[(&str, u32)]| l.iter().map(|&(k, b)| (k.to_string(), b)).collect();
+    testbench::params::Ports { inputs: map(inputs), outputs: map(outputs) }
+}
+
+/// The fields of a JSON object (a `json!({...})` literal), for `core_fields`.
+pub fn fields(v: serde_json::Value) -> std::collections::BTreeMap<String, serde_json::Value> {
+    match v {
+        serde_json::Value::Object(o) => o.into_iter().collect(),
+        _ => Default::default(),
+    }
+}

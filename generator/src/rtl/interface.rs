@@ -4,8 +4,11 @@
 //! wrapper ([`Stream`], one per kind of core in [`crate::rtl::axis`]); the package's top is then
 //! the wrapper, `<name>`, and its params.json the core's with the streams' layout.
 
-use anyhow::Result;
-use serde_json::json;
+use std::collections::BTreeMap;
+
+use anyhow::{Context as _, Result};
+
+use testbench::params::{Params, Ports};
 
 use crate::rtl::emit::{Clock, GeneratedFile, Pipeline, Timing};
 
@@ -52,7 +55,7 @@ pub trait Emitter {
     fn own_modules(&self) -> Result<Vec<GeneratedFile>>;
     /// The core's `params.json` with its own ports: every parameter and derived value a tool
     /// needs.
-    fn own_params_json(&self) -> Result<serde_json::Value>;
+    fn own_params(&self) -> Result<Params>;
     /// The core's pipeline, stage by stage, with its own ports.
     fn own_pipeline(&self) -> Pipeline;
     /// The core's clock inputs (default: one clock, `clk`).
@@ -76,11 +79,12 @@ pub trait Emitter {
             None => self.own_modules(),
         }
     }
-    /// The package's `params.json`.
-    fn params_json(&self) -> Result<serde_json::Value> {
+    /// The package's `params.json` (without the timing constraints and the file list, which
+    /// the package writer adds).
+    fn params(&self) -> Result<Params> {
         match self.streamed() {
-            Some(s) => s.params_json(),
-            None => self.own_params_json(),
+            Some(s) => s.params(),
+            None => self.own_params(),
         }
     }
     /// The package's clock inputs, for the timing constraints.
@@ -159,9 +163,9 @@ impl Streamed {
     }
 
     /// The core's params.json with the wrapper as its top.
-    pub fn params_json(&self) -> Result<serde_json::Value> {
+    pub fn params(&self) -> Result<Params> {
         let modules = self.modules()?.into_iter().map(|f| f.path).collect();
-        Ok(wrap_params(self.core.params_json()?, &self.outer, self.core.name(), self.stream.as_ref(), modules))
+        wrap_params(self.core.params()?, &self.outer, self.core.name(), self.stream.as_ref(), modules)
     }
 
     /// The core's pipeline behind the wrapper.
@@ -182,45 +186,39 @@ pub const EXTRA_LATENCY: u32 = 1;
 /// The package's params.json with the wrapper as its top: the core's, renamed, its ports the
 /// streams' and the ones the wrapper passes through, its modules the package's, the
 /// interface's layout, the power groups under the core's instance.
-fn wrap_params(mut v: serde_json::Value, outer: &str, inner: &str, stream: &dyn Stream, modules: Vec<String>) -> serde_json::Value {
+fn wrap_params(mut p: Params, outer: &str, inner: &str, stream: &dyn Stream, modules: Vec<String>) -> Result<Params> {
     // The wrapper's latency: the core's and its skid register, in every mode.
-    if let (Some(t), Some(o)) = (stream.core_timing(), v.as_object_mut()) {
-        o.extend(t.delayed(EXTRA_LATENCY).json());
+    if let Some(t) = stream.core_timing() {
+        let (latency, cycles) = t.delayed(EXTRA_LATENCY).cycles();
+        p.latency = latency;
+        p.cycles = Some(cycles);
     }
-    v["name"] = json!(outer);
-    v["top"] = json!(outer);
-    v["core_top"] = json!(inner);
-    v["interface"] = stream.layout();
-    let l = &v["interface"];
-    let mut ports = json!({
-        "inputs": {"aclk": 1, "aresetn": 1, "s_axis_tvalid": 1, "s_axis_tdata": l["s_axis_tdata_bits"], "s_axis_tuser": l["s_axis_tuser_bits"], "m_axis_tready": 1},
-        "outputs": {"s_axis_tready": 1, "m_axis_tvalid": 1, "m_axis_tdata": l["m_axis_tdata_bits"]},
-    });
-    if l.get("m_axis_tlast").is_some() {
-        ports["outputs"]["m_axis_tlast"] = json!(1);
+    p.name = outer.to_string();
+    p.top = outer.to_string();
+    p.core_top = Some(inner.to_string());
+    let layout = stream.layout();
+    let bits = |k: &str| -> Result<u32> {
+        let n = layout.get(k).and_then(|v| v.as_u64()).with_context(|| format!("the stream layout has no `{k}`"))?;
+        Ok(u32::try_from(n)?)
+    };
+    let mut inputs: BTreeMap<String, u32> = [("aclk", 1), ("aresetn", 1), ("s_axis_tvalid", 1), ("s_axis_tdata", bits("s_axis_tdata_bits")?), ("s_axis_tuser", bits("s_axis_tuser_bits")?), ("m_axis_tready", 1)].map(|(k, b)| (k.to_string(), b)).into();
+    let mut outputs: BTreeMap<String, u32> = [("s_axis_tready", 1), ("m_axis_tvalid", 1), ("m_axis_tdata", bits("m_axis_tdata_bits")?)].map(|(k, b)| (k.to_string(), b)).into();
+    if layout.get("m_axis_tlast").is_some() {
+        outputs.insert("m_axis_tlast".into(), 1);
     }
-    if let Some(b) = l.get("m_axis_tuser_bits") {
-        ports["outputs"]["m_axis_tuser"] = b.clone();
+    if layout.get("m_axis_tuser_bits").is_some() {
+        outputs.insert("m_axis_tuser".into(), bits("m_axis_tuser_bits")?);
     }
-    let (inputs, outputs) = stream.passed_ports();
-    for p in inputs {
-        ports["inputs"][p] = json!(1);
-    }
-    for p in outputs {
-        ports["outputs"][p] = json!(1);
-    }
-    v["ports"] = ports;
-    v["modules"] = json!(modules);
-    if let Some(groups) = v.pointer_mut("/power/groups").and_then(|g| g.as_array_mut()) {
-        for g in groups {
-            if let Some(ps) = g.get_mut("prefixes").and_then(|p| p.as_array_mut()) {
-                for p in ps {
-                    if let Some(s) = p.as_str() {
-                        *p = json!(format!("u_core.{s}"));
-                    }
-                }
-            }
+    let (passed_in, passed_out) = stream.passed_ports();
+    inputs.extend(passed_in.into_iter().map(|p| (p.to_string(), 1)));
+    outputs.extend(passed_out.into_iter().map(|p| (p.to_string(), 1)));
+    p.ports = Some(Ports { inputs, outputs });
+    p.interface = Some(layout);
+    p.modules = modules;
+    if let Some(power) = &mut p.power {
+        for prefix in power.groups.iter_mut().flat_map(|g| g.prefixes.iter_mut()) {
+            *prefix = format!("u_core.{prefix}");
         }
     }
-    v
+    Ok(p)
 }

@@ -6,6 +6,8 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 
+use testbench::params::{Params, TimingSpec};
+
 use crate::rtl::emit::GeneratedFile;
 use crate::rtl::interface::Emitter;
 
@@ -196,16 +198,19 @@ pub fn package_files(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String
 
 /// [`package_files`] with `opts`.
 pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, String)], opts: &PackageOptions) -> Result<Vec<GeneratedFile>> {
+    package_files_of(e, e.params()?, tb, defines, opts)
+}
+
+/// [`package_files_at`] with the emitter's params.json already built (`params`), to which the
+/// timing constraints and the file list are added.
+fn package_files_of(e: &dyn Emitter, mut params: Params, tb: (&str, &str), defines: &[(&str, String)], opts: &PackageOptions) -> Result<Vec<GeneratedFile>> {
     let clock_mhz = opts.clock_mhz;
     let name = e.name();
     let modules = e.modules()?;
-    let mut params = e.params_json()?;
     let sdc_file = format!("{name}.sdc");
-    if let Some(o) = params.as_object_mut() {
-        let clocks: serde_json::Map<String, serde_json::Value> = e.clocks().iter().map(|c| (c.port.to_string(), serde_json::json!(clock_mhz / c.divide as f64))).collect();
-        o.insert("timing".into(), serde_json::json!({"sdc": sdc_file, "clock_mhz": clocks}));
-    }
-    let kind = params.get("core").and_then(|v| v.as_str()).unwrap_or("core").to_string();
+    let clocks = e.clocks().iter().map(|c| (c.port.to_string(), clock_mhz / c.divide as f64)).collect();
+    params.timing = Some(TimingSpec { clock_mhz: clocks, sdc: sdc_file.clone() });
+    let kind = params.core.clone();
     let what = match kind.as_str() {
         "cordic" => "3D CORDIC",
         "cascade" => "3D rotation by a 2D-CORDIC cascade (the baseline)",
@@ -226,11 +231,8 @@ pub fn package_files_at(e: &dyn Emitter, tb: (&str, &str), defines: &[(&str, Str
     // and keeps every other.
     let mut listed: Vec<String> = files.iter().map(|f| f.path.clone()).collect();
     listed.extend([format!("{name}.core"), "params.json".to_string(), format!("tb/{}", tb.0)]);
-    if let Some(o) = params.as_object_mut() {
-        o.insert("files".into(), serde_json::json!(listed));
-    }
-    let mut params_text = serde_json::to_string_pretty(&params)?;
-    params_text.push('\n');
+    params.files = listed;
+    let params_text = params.to_text()?;
     let digest = {
         use sha2::{Digest, Sha256};
         Sha256::digest(params_text.as_bytes()).iter().take(8).map(|b| format!("{b:02x}")).collect::<String>()
@@ -262,9 +264,10 @@ pub fn package_with_testbench(e: &dyn Emitter) -> Result<Vec<GeneratedFile>> {
 
 /// [`package_with_testbench`] with `opts`.
 pub fn package_with_testbench_at(e: &dyn Emitter, opts: &PackageOptions) -> Result<Vec<GeneratedFile>> {
-    let tb = testbench::sim::testbench_for(&e.params_json()?)?;
+    let params = e.params()?;
+    let tb = testbench::sim::testbench_for(&params)?;
     let defines: Vec<(&str, String)> = tb.defines.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
-    package_files_at(e, (tb.file_name, tb.source), &defines, opts)
+    package_files_of(e, params, (tb.file_name, tb.source), &defines, opts)
 }
 
 /// Files agr writes into a package folder after generating it (`agr generate all --synth`).

@@ -7,7 +7,9 @@ use serde_json::json;
 
 use crate::rtl::cordic::CordicRtl;
 use crate::rtl::axis::AxisVinterp;
-use crate::rtl::emit::{hex_literal, render, templates, verilog_header, Arch, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use testbench::params::Params;
+
+use crate::rtl::emit::{fields, hex_literal, own_params, render, templates, verilog_header, Arch, GeneratedFile, VERILOG_FOOTER};
 use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../../templates/vinterp/vinterp.v.tera"))];
@@ -195,34 +197,23 @@ impl Emitter for VinterpRtl {
         Ok(files)
     }
 
-    fn own_params_json(&self) -> Result<serde_json::Value> {
+    fn own_params(&self) -> Result<Params> {
         let it = &self.interp;
         let c = it.config();
-        let mut cordic = self.cordic().params_json()?;
-        let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
+        let mut cordic = serde_json::to_value(self.cordic().params()?)?;
         if let Some(o) = cordic.as_object_mut() {
             o.remove("modules");
         }
-        let mut v = json!({
-            "generator": GENERATOR,
-            "core": "vinterp",
-            "name": self.name,
-            "top": self.name,
-            "arch": self.arch.name(),
-            "config": c,
-            "derived": {
-                "iters_bits": it.cordic().iters_bits(),
-                "dtheta_bits": it.dtheta_bits(),
-                "dphi_bits": it.dphi_bits(),
-                "max_steps": it.max_steps(),
-                "polar_bound_rad": it.polar_bound(),
-            },
-            "cordic": cordic,
-            "modules": modules,
+        let derived = json!({
+            "iters_bits": it.cordic().iters_bits(),
+            "dtheta_bits": it.dtheta_bits(),
+            "dphi_bits": it.dphi_bits(),
+            "max_steps": it.max_steps(),
+            "polar_bound_rad": it.polar_bound(),
         });
-        if let Some(o) = v.as_object_mut() {
-            o.extend(self.timing().json());
-        }
-        Ok(v)
+        let mut p = own_params("vinterp", &self.name, self.arch.name(), c, derived, &self.modules()?)?;
+        (p.latency, p.cycles) = { let (l, cy) = self.timing().cycles(); (l, Some(cy)) };
+        p.core_fields = fields(json!({ "cordic": cordic }));
+        Ok(p)
     }
 }

@@ -129,7 +129,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         } else {
             let core = package_core(&pkg)?;
             let c = core.config();
-            let arch = pkg.params["arch"].as_str().unwrap_or("");
+            let arch = pkg.params.arch.as_str();
             design = format!("3D CORDIC, {arch}, {}, R = {}", c.adder, c.rom_iterations);
             width = c.width;
             progress(&format!("{}: error against f64", pkg.name));

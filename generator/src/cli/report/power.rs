@@ -71,8 +71,8 @@ pub enum ActivityArg {
 fn is_papers_core(pkg: &Package) -> bool {
     let paper_cordic = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper).hash();
     match pkg.core.as_str() {
-        "cordic" => pkg.params["config_hash"].as_str() == Some(paper_cordic.as_str()),
-        "texture" => pkg.params["config"]["arith"].as_str() == Some("paper"),
+        "cordic" => pkg.params.core_str("config_hash") == Some(paper_cordic.as_str()),
+        "texture" => pkg.params.config.get("arith").and_then(|v| v.as_str()) == Some("paper"),
         _ => false,
     }
 }

@@ -76,32 +76,10 @@ pub fn ecp5_unless(no_ecp5: bool, args: &Ecp5Args) -> Result<Option<&Ecp5Args>> 
 }
 
 /// A package's latency (cycles from input to result) and cycles per vector at its full
-/// iterations, from params.json (an iterative core's are `iters - R + k`); the texture unit
-/// takes a beat per cycle.
+/// iterations, from params.json; the texture unit takes a beat per cycle.
 pub fn package_timing(pkg: &Package) -> Result<(u64, u64)> {
-    let iters = pkg.params["config"]["iterations"].as_u64();
-    let eval = |key: &str| -> Result<Option<u64>> {
-        let v = &pkg.params[key];
-        if let Some(n) = v.as_u64() {
-            return Ok(Some(n));
-        }
-        let Some(e) = v.as_str() else { return Ok(None) };
-        // "iters - 5 + 2", left to right.
-        let mut total: i64 = 0;
-        let mut sign = 1;
-        for tok in e.split_whitespace() {
-            match tok {
-                "+" => sign = 1,
-                "-" => sign = -1,
-                "iters" => total += sign * iters.with_context(|| format!("{}: `{key}` uses iters, but the config has no iterations", pkg.dir.display()))? as i64,
-                t => total += sign * t.parse::<i64>().with_context(|| format!("{}: `{key}` = `{e}` is not iters +- integers", pkg.dir.display()))?,
-            }
-        }
-        anyhow::ensure!(total > 0, "{}: `{key}` = `{e}` is {total} cycles", pkg.dir.display());
-        Ok(Some(total as u64))
-    };
-    let latency = eval("latency")?.with_context(|| format!("{}: params.json has no latency", pkg.dir.display()))?;
-    Ok((latency, eval("cycles_per_vector")?.unwrap_or(1)))
+    anyhow::ensure!(pkg.params.latency > 0, "{}/params.json: a latency of 0 cycles", pkg.dir.display());
+    Ok((pkg.params.latency.into(), pkg.params.cycles_per_vector().into()))
 }
 
 /// Synthesize a package (or reuse its synth.json or the cache) and optionally place and route

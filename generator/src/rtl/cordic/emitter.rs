@@ -8,7 +8,9 @@ use serde_json::json;
 
 use super::options::{Gating, Pipelining, Resolve};
 use crate::rtl::axis::AxisCore;
-use crate::rtl::emit::{bits_for, render, templates, verilog_header, Arch, GeneratedFile, GENERATOR, VERILOG_FOOTER};
+use testbench::params::Params;
+
+use crate::rtl::emit::{bits_for, fields, own_params, ports, render, templates, verilog_header, Arch, GeneratedFile, VERILOG_FOOTER};
 use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
@@ -362,39 +364,30 @@ impl Emitter for CordicRtl {
         crate::rtl::emit::Pipeline { stages, repeat, latency, interval }
     }
 
-    fn own_params_json(&self) -> Result<serde_json::Value> {
+    fn own_params(&self) -> Result<Params> {
         let core = &self.core;
         let c = core.config();
         let rom = core.rom();
         let bounds: Vec<_> = (c.rom_iterations..=c.iterations).map(|m| core.bound(m)).collect();
+        let (a, w, ib) = (c.angle_bits, c.width, core.iters_bits());
         let ports = match self.arch {
-            Arch::Pipelined => json!({
-                "inputs": {"clk": 1, "rst": 1, "ce": 1, "in_valid": 1, "theta": c.angle_bits, "phi": c.angle_bits, "iters": core.iters_bits()},
-                "outputs": {"out_valid": 1, "x": c.width, "y": c.width, "z": c.width},
-            }),
-            Arch::Iterative => json!({
-                "inputs": {"clk": 1, "rst": 1, "ce": 1, "start": 1, "theta": c.angle_bits, "phi": c.angle_bits, "iters": core.iters_bits()},
-                "outputs": {"busy": 1, "done": 1, "x": c.width, "y": c.width, "z": c.width},
-            }),
+            Arch::Pipelined => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a), ("iters", ib)], &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]),
+            Arch::Iterative => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("start", 1), ("theta", a), ("phi", a), ("iters", ib)], &[("busy", 1), ("done", 1), ("x", w), ("y", w), ("z", w)]),
         };
         let mut derived = serde_json::to_value(core.derived_values())?;
         derived["shift_bits"] = json!(self.shift_bits());
-        let mut v = json!({
-            "generator": GENERATOR,
-            "core": "cordic",
-            "name": self.name,
-            "top": self.name,
-            "arch": self.arch.name(),
+        let mut p = own_params("cordic", &self.name, self.arch.name(), c, derived, &self.modules()?)?;
+        p.ports = Some(ports);
+        (p.latency, p.cycles) = { let (l, cy) = self.timing().cycles(); (l, Some(cy)) };
+        p.power = Some(self.power_spec());
+        p.core_fields = fields(json!({
             "clock_gating": self.gating.name(),
             "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
             "front_steps": self.pipe.front_steps,
             "rom_register": self.pipe.rom_register,
             "iteration_stages": self.pipe.iteration_stages,
             "control_copies": self.pipe.control_copies,
-            "config": c,
             "config_hash": c.hash(),
-            "derived": derived,
-            "ports": ports,
             "rom": {
                 "entries": rom.entries().len(),
                 "words": 6,
@@ -403,12 +396,7 @@ impl Emitter for CordicRtl {
                 "packed_bits": rom.packed().bits(),
             },
             "error_bound": bounds,
-            "modules": self.modules()?.iter().map(|f| f.path.clone()).collect::<Vec<_>>(),
-            "power": self.power_spec(),
-        });
-        if let Some(o) = v.as_object_mut() {
-            o.extend(self.timing().json());
-        }
-        Ok(v)
+        }));
+        Ok(p)
     }
 }

@@ -10,7 +10,9 @@ use testbench::power::{GroupRule, PowerSpec};
 
 use crate::rtl::cordic::Gating;
 use crate::rtl::axis::AxisTexture;
-use crate::rtl::emit::{render, templates, GeneratedFile, GENERATOR};
+use testbench::params::Params;
+
+use crate::rtl::emit::{fields, own_params, render, templates, GeneratedFile};
 use crate::rtl::interface::{Emitter, Interface, Streamed};
 
 const TEMPLATES: &[(&str, &str)] = &[
@@ -336,34 +338,28 @@ impl Emitter for TextureRtl {
         vec!["clk_core"]
     }
 
-    fn own_params_json(&self) -> Result<serde_json::Value> {
+    fn own_params(&self) -> Result<Params> {
         let c = self.unit.config();
-        let modules: Vec<String> = self.modules()?.iter().map(|f| f.path.clone()).collect();
-        Ok(json!({
-            "generator": GENERATOR,
-            "core": "texture",
-            "name": self.name,
-            "top": self.name,
-            "arch": "dual-bilinear",
-            "config": c,
+        let derived = json!({
+            "weight_bits": 2 * c.frac_bits + 1,
+            "quad_bits": 4 * c.channels * c.texel_bits,
+            "texel_out_bits": c.channels * c.texel_bits,
+            "bilinear_latency": self.bilinear_latency(),
+            "blend_latency": self.blend_latency(),
+            "bilinear_bound": self.unit.bilinear_bound(),
+            "trilinear_bound": self.unit.trilinear_bound(),
+        });
+        let mut p = own_params("texture", &self.name, "dual-bilinear", c, derived, &self.modules()?)?;
+        p.latency = self.latency();
+        p.power = Some(self.power_spec());
+        p.core_fields = fields(json!({
             "config_hash": c.hash(),
             "tag_bits": self.tag_bits,
             "clock_gating": self.gating.name(),
             "settle_cycles": self.settle_cycles,
             "pipeline": self.pipeline.name(),
-            "latency": self.latency(),
-            "derived": {
-                "weight_bits": 2 * c.frac_bits + 1,
-                "quad_bits": 4 * c.channels * c.texel_bits,
-                "texel_out_bits": c.channels * c.texel_bits,
-                "bilinear_latency": self.bilinear_latency(),
-                "blend_latency": self.blend_latency(),
-                "bilinear_bound": self.unit.bilinear_bound(),
-                "trilinear_bound": self.unit.trilinear_bound(),
-            },
-            "modules": modules,
-            "power": self.power_spec(),
-        }))
+        }));
+        Ok(p)
     }
 }
 
