@@ -61,8 +61,8 @@ fn eval_takes_and_echoes_the_port_words() {
     }
 }
 
-#[test]
-fn eval_cordic_accurate_is_within_one_ulp() {
+/// 200 (theta, phi) pairs over the whole sphere, and the `agr eval` input lines that give them.
+fn angle_sweep() -> (String, Vec<(f64, f64)>) {
     let mut input = String::new();
     let mut cases = Vec::new();
     for k in 0..200 {
@@ -71,6 +71,12 @@ fn eval_cordic_accurate_is_within_one_ulp() {
         input.push_str(&format!("{{\"theta\": {t}, \"phi\": {p}}}\n"));
         cases.push((t, p));
     }
+    (input, cases)
+}
+
+#[test]
+fn eval_cordic_accurate_is_within_one_ulp() {
+    let (input, cases) = angle_sweep();
     let o = run(&["eval", "cordic", "--preset", "accurate"], Some(&input));
     assert!(o.status.success());
     let ulp = 2f64.powi(-15);
@@ -146,14 +152,7 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
 
 #[test]
 fn eval_cordic2d_cascade_accurate_is_within_one_ulp_and_names_bad_lines() {
-    let mut input = String::new();
-    let mut cases = Vec::new();
-    for k in 0..200 {
-        let t = -3.14159 + k as f64 * 0.0314;
-        let p = -1.5707 + (k * 7 % 200) as f64 * 0.0157;
-        input.push_str(&format!("{{\"theta\": {t}, \"phi\": {p}}}\n"));
-        cases.push((t, p));
-    }
+    let (mut input, cases) = angle_sweep();
     input.push_str("{\"theta\": 0.1, \"phi\": 2.0}\n{\"theta\": 0.1, \"phi\": 0.0, \"iters\": 6}\n");
     let o = run(&["eval", "cordic2d-cascade", "--preset", "accurate"], Some(&input));
     // Two bad lines: answered in place, exit 1.

@@ -354,3 +354,45 @@ pub(crate) fn parse_range(s: &str) -> Result<(u32, u32), String> {
     }
     Ok((a, b))
 }
+
+/// Random vectors after the hard cases when `--count` is not given, for `agr vectors` and
+/// `agr verify` alike.
+pub const DEFAULT_COUNT: u64 = 100_000;
+
+/// Which vectors a run takes: the hard cases, then seeded random ones or every input; all of
+/// them or one shard.
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Vectors")]
+pub struct VectorArgs {
+    /// Random vectors after the hard cases.
+    #[arg(long, default_value_t = DEFAULT_COUNT)]
+    pub count: u64,
+    /// Every input (every angle pair, with every iters in R..=N where the core has runtime
+    /// modes) instead of random ones.
+    #[arg(long)]
+    pub exhaustive: bool,
+    /// Seed of the random vectors.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Keep shard K of M of the vectors (K/M, 1-based).
+    #[arg(long, value_parser = parse_shard)]
+    pub shard: Option<(u64, u64)>,
+}
+
+/// Parse `K/M` with 1 <= K <= M.
+pub fn parse_shard(s: &str) -> Result<(u64, u64), String> {
+    let (k, m) = s.split_once('/').ok_or_else(|| format!("`{s}` is not K/M"))?;
+    let k: u64 = k.parse().map_err(|_| format!("`{s}`: K is not a number"))?;
+    let m: u64 = m.parse().map_err(|_| format!("`{s}`: M is not a number"))?;
+    if k == 0 || m == 0 || k > m {
+        return Err(format!("`{s}`: need 1 <= K <= M"));
+    }
+    Ok((k, m))
+}
+
+impl VectorArgs {
+    /// The vectors of a verify run.
+    pub fn plan(&self) -> crate::measure::verify::VectorPlan {
+        crate::measure::verify::VectorPlan { count: self.count, exhaustive: self.exhaustive, seed: self.seed, shard: self.shard }
+    }
+}

@@ -39,15 +39,9 @@ pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
         let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
         let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
         let raw = core.eval(t, p, iters)?;
-        Ok(json!({
-            "x": core.output_value(raw[0]),
-            "y": core.output_value(raw[1]),
-            "z": core.output_value(raw[2]),
-            "raw": raw,
-            "theta_raw": t,
-            "phi_raw": p,
-            "iters": iters,
-        }))
+        let mut out = rotation_record(raw, t, p, |r| core.output_value(r));
+        out["iters"] = json!(iters);
+        Ok(out)
     })
 }
 
@@ -66,13 +60,19 @@ pub fn cascade(args: &super::args::CascadeArgs) -> Result<ExitCode> {
         let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
         let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
         let raw = core.eval(t, p)?;
-        Ok(json!({
-            "x": core.output_value(raw[0]),
-            "y": core.output_value(raw[1]),
-            "z": core.output_value(raw[2]),
-            "raw": raw,
-            "theta_raw": t,
-            "phi_raw": p,
-        }))
+        Ok(rotation_record(raw, t, p, |r| core.output_value(r)))
+    })
+}
+
+/// The output record of a 3D rotation: x, y, z as values (`value` of a raw output), the raw
+/// outputs, and the raw angles the core took.
+fn rotation_record(raw: [i64; 3], theta_raw: i64, phi_raw: i64, value: impl Fn(i64) -> f64) -> serde_json::Value {
+    json!({
+        "x": value(raw[0]),
+        "y": value(raw[1]),
+        "z": value(raw[2]),
+        "raw": raw,
+        "theta_raw": theta_raw,
+        "phi_raw": phi_raw,
     })
 }

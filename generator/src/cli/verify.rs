@@ -57,7 +57,7 @@ pub struct VerifyArgs {
     /// With --all: run shard K of M of the matrix (K/M). The shards together run every
     /// package once; each writes its own report (build/verify-all-K-of-M.json unless
     /// --report), which `agr verify merge` combines.
-    #[arg(long, value_parser = super::vectors::parse_shard, requires = "all")]
+    #[arg(long, value_parser = super::args::parse_shard, requires = "all")]
     pub shard: Option<(u64, u64)>,
     /// With --shard: split the matrix by the package times of this earlier report (a merged
     /// one, say) so that the shards take about the same time; without it the packages are
@@ -118,7 +118,7 @@ pub struct VerifyTexture {
     #[arg(long, default_value_t = 1, help_heading = "Vectors")]
     pub seed: u64,
     /// Run shard K of M of the beats (K/M).
-    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::args::parse_shard)]
     pub shard: Option<(u64, u64)>,
     /// Bits of the pixel tags.
     #[arg(long, help_heading = "Configuration", default_value_t = crate::rtl::texture::DEFAULT_TAG_BITS)]
@@ -157,7 +157,7 @@ pub struct VerifyVinterp {
     #[arg(long, default_value_t = 1, help_heading = "Vectors")]
     pub seed: u64,
     /// Run shard K of M of the spans (K/M).
-    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
+    #[arg(long, help_heading = "Vectors", value_parser = super::args::parse_shard)]
     pub shard: Option<(u64, u64)>,
 }
 
@@ -180,18 +180,8 @@ pub struct VerifyCordic {
     /// Ports: ce | axis (see `agr generate cordic --help`).
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::rtl::interface::Interface,
-    /// Random vectors after the hard cases.
-    #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
-    pub count: u64,
-    /// Every input instead of random ones.
-    #[arg(long, help_heading = "Vectors")]
-    pub exhaustive: bool,
-    /// Seed of the random vectors.
-    #[arg(long, help_heading = "Vectors", default_value_t = 1)]
-    pub seed: u64,
-    /// Run shard K of M of the vectors (K/M).
-    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
-    pub shard: Option<(u64, u64)>,
+    #[command(flatten)]
+    pub vectors: super::args::VectorArgs,
 }
 
 #[derive(Args, Debug)]
@@ -201,18 +191,8 @@ pub struct VerifyCascade {
     /// Ports: ce | axis (see `agr generate cordic --help`).
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::rtl::interface::Interface,
-    /// Random vectors after the hard cases.
-    #[arg(long, help_heading = "Vectors", default_value_t = super::vectors::DEFAULT_COUNT)]
-    pub count: u64,
-    /// Every input instead of random ones.
-    #[arg(long, help_heading = "Vectors")]
-    pub exhaustive: bool,
-    /// Seed of the random vectors.
-    #[arg(long, help_heading = "Vectors", default_value_t = 1)]
-    pub seed: u64,
-    /// Run shard K of M of the vectors (K/M).
-    #[arg(long, help_heading = "Vectors", value_parser = super::vectors::parse_shard)]
-    pub shard: Option<(u64, u64)>,
+    #[command(flatten)]
+    pub vectors: super::args::VectorArgs,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum)]
@@ -357,7 +337,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         }
         (Some(VerifyWhat::Cordic(v)), false) => {
             let core = v.cfg.core()?;
-            let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
+            let plan = v.vectors.plan();
             if v.arch == ArchChoice::Iterative {
                 super::generate::resolve_for(Arch::Iterative, v.resolve)?;
                 CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_pipelining(v.pipe.pipelining()).check()?;
@@ -380,7 +360,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         (Some(VerifyWhat::Cordic2dCascade(v)), false) => {
             let core = v.cfg.core()?;
             let name = crate::rtl::cascade::CascadeRtl::default_name(&core, v.cfg.plain_preset());
-            let plan = VectorPlan { count: v.count, exhaustive: v.exhaustive, seed: v.seed, shard: v.shard };
+            let plan = v.vectors.plan();
             one(vec![(Job::Cascade(crate::rtl::cascade::CascadeRtl { core, name: name + v.interface.name_suffix(), interface: v.interface }, plan), true)])
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
