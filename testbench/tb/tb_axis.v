@@ -93,14 +93,8 @@ module tb;
         s_user = {IB{1'b0}};
 `endif
         sent = 0;
-        got = 0;
-        errors = 0;
-        cycles = 0;
         not_ready = 0;
-        last_m_wait = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_axis_begin;
         limit = 16 * (count + LAT) * (LAT + 2) + 100;
         agr_trace;
         repeat (3) @(posedge clk);
@@ -142,18 +136,7 @@ module tb;
             // The protocol: a beat waiting for ready stays valid with the same data.
             agr_axis_check_held(m_valid === 1'b1 && m_data === last_m_data, got, "m_axis_tdata");
             agr_end(got, count, errors, cycles, limit);
-            agr_axis_step;
-            // The input: a beat that was not taken stays (valid and data); a new one is
-            // offered at random.
-            if (sent < count) begin
-                if (!s_valid || s_ready_at_edge) begin
-                    present(sent);
-                    s_valid = agr_axis_offer(1'b0);
-                end
-            end else begin
-                s_valid = 1'b0;
-            end
-            m_ready = agr_axis_take(1'b0);
+            agr_axis_drive(sent);
             // Full rate: with nothing stalled the pipelined wrapper is ready on every clock.
 `ifndef AGR_ITERATIVE
             if (!stall && sent < count && !s_ready) begin

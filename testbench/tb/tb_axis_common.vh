@@ -1,7 +1,7 @@
     // The stream side the AXI4-Stream testbenches share (testbench/tb/tb_axis_common.vh,
     // spliced in where each testbench marks it): the random stalls of both streams, the
     // wrapper's state after reset, and the rule that an output beat waiting for its handshake
-    // stays valid with the same payload.
+    // stays valid with the same payload; the start of a run and the inputs after each clock.
     reg stall;
     reg [31:0] lfsr;
     reg last_m_wait;
@@ -37,5 +37,37 @@
             errors = errors + 1;
             if (errors <= 10)
                 $display("MISMATCH m_axis_tvalid fell or %0s changed before the handshake (output %0d)", what, beat);
+        end
+    endtask
+
+    // The start of a run: no results, errors or cycles yet, the stalls' LFSR seeded, the
+    // vectors read, stalls on unless +nostall.
+    task agr_axis_begin;
+        begin
+            got = 0;
+            errors = 0;
+            cycles = 0;
+            last_m_wait = 1'b0;
+            lfsr = 32'h1;
+            agr_read_vectors;
+            stall = !$test$plusargs("nostall");
+        end
+    endtask
+
+    // The inputs for the next clock: a beat that was not taken stays (valid and data); while
+    // vectors remain from `next` on, a new one (the testbench's `present(next)`) is offered at
+    // random; the output is taken at random.
+    task agr_axis_drive(input integer next_in);
+        begin
+            agr_axis_step;
+            if (next_in < count) begin
+                if (!s_valid || s_ready_at_edge) begin
+                    present(next_in);
+                    s_valid = agr_axis_offer(1'b0);
+                end
+            end else begin
+                s_valid = 1'b0;
+            end
+            m_ready = agr_axis_take(1'b0);
         end
     endtask

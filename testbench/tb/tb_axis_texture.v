@@ -103,19 +103,13 @@ module tb;
         s_data = {SB{1'b0}};
         s_user = {UB{1'b0}};
         next = 0;
-        got = 0;
         pix_in = 0;
         pix_out = 0;
-        errors = 0;
-        cycles = 0;
         switches = 0;
         reset_edges = 0;
         last_mode = 1'b0;
-        last_m_wait = 1'b0;
-        lfsr = 32'h1;
         if (!$value$plusargs("aclk_ps=%d", aclk_ps)) aclk_ps = 7000;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_axis_begin;
         limit = 64 * count + 64 * LAT + 2000;
         agr_trace;
         // Reset: longer than three cycles of the slowest clock (clk_half, 20 ns).
@@ -175,16 +169,7 @@ module tb;
             agr_axis_check_held(m_valid === 1'b1 && {m_user, m_data} === last_m, got, "m_axis_tdata / m_axis_tuser");
             if (got == count && errors == 0) $display("%0d pixels, %0d mode switches, %0d aclk cycles", pix_out, switches, cycles);
             agr_end(got, count, errors, cycles, limit);
-            agr_axis_step;
-            if (next < count) begin
-                if (!s_valid || s_ready_at_edge) begin
-                    present(next);
-                    s_valid = agr_axis_offer(1'b0);
-                end
-            end else begin
-                s_valid = 1'b0;
-            end
-            m_ready = agr_axis_take(1'b0);
+            agr_axis_drive(next);
         end else begin
             // aresetn is registered: from the second edge of the reset on, no output beat.
             reset_edges = reset_edges + 1;

@@ -96,13 +96,7 @@ module tb;
         s_data = {SB{1'b0}};
         s_user = {IB{1'b0}};
         next_span = 0;
-        got = 0;
-        errors = 0;
-        cycles = 0;
-        last_m_wait = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_axis_begin;
         limit = 16 * (count + LAT) * (LAT + 2) + 100;
         agr_trace;
         repeat (3) @(posedge clk);
@@ -137,16 +131,7 @@ module tb;
             end
             agr_axis_check_held(m_valid === 1'b1 && {m_last, m_data} === last_m, got, "m_axis_tdata / m_axis_tlast");
             agr_end(got, count, errors, cycles, limit);
-            agr_axis_step;
-            if (next_span < count) begin
-                if (!s_valid || s_ready_at_edge) begin
-                    present(next_span);
-                    s_valid = agr_axis_offer(1'b0);
-                end
-            end else begin
-                s_valid = 1'b0;
-            end
-            m_ready = agr_axis_take(1'b0);
+            agr_axis_drive(next_span);
         end
     end
 

@@ -351,11 +351,10 @@ impl Emitter for CascadeRtl {
 
     /// The core inside the AXI4-Stream wrapper.
     fn streamed(&self) -> Option<Streamed> {
-        (self.interface == Interface::Axis).then(|| {
-            let core = CascadeRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+        let own = |name| CascadeRtl { name, interface: Interface::Ce, ..self.clone() };
+        Streamed::when(self.interface, &self.name, own, || {
             let c = self.core.config();
-            let spec = AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() };
-            Streamed::new(&self.name, core, spec)
+            AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
         })
     }
 

@@ -150,6 +150,12 @@ impl Streamed {
         Streamed { outer: outer.to_string(), core: Box::new(core), stream: Box::new(stream) }
     }
 
+    /// The package `outer` of a core with `interface`: `None` for the core's own ports; for
+    /// AXI4-Stream, the core (`own`, given its name inside the wrapper) inside `stream`.
+    pub fn when<E: Emitter + 'static, S: Stream + 'static>(interface: Interface, outer: &str, own: impl FnOnce(String) -> E, stream: impl FnOnce() -> S) -> Option<Streamed> {
+        (interface == Interface::Axis).then(|| Streamed::new(outer, own(Streamed::core_name(outer)), stream()))
+    }
+
     /// The name of the core's top inside the package `outer`'s wrapper.
     pub fn core_name(outer: &str) -> String {
         format!("{outer}_core")

@@ -130,11 +130,11 @@ impl Emitter for VinterpRtl {
 
     /// The interpolator inside the AXI4-Stream wrapper.
     fn streamed(&self) -> Option<Streamed> {
-        (self.interface == Interface::Axis).then(|| {
-            let core = VinterpRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+        let own = |name| VinterpRtl { name, interface: Interface::Ce, ..self.clone() };
+        Streamed::when(self.interface, &self.name, own, || {
             let it = &self.interp;
             let c = it.config();
-            let spec = AxisVinterp {
+            AxisVinterp {
                 arch: self.arch,
                 a: c.cordic.angle_bits,
                 dtheta_bits: it.dtheta_bits(),
@@ -143,10 +143,9 @@ impl Emitter for VinterpRtl {
                 ib: it.cordic().iters_bits(),
                 w: c.cordic.width,
                 latency: self.latency(),
-                timing: core.timing(),
+                timing: self.timing(),
                 params: self.parameters(),
-            };
-            Streamed::new(&self.name, core, spec)
+            }
         })
     }
 

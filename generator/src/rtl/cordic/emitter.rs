@@ -275,10 +275,10 @@ impl Emitter for CordicRtl {
 
     /// The core inside the AXI4-Stream wrapper.
     fn streamed(&self) -> Option<Streamed> {
-        (self.interface == Interface::Axis).then(|| {
-            let core = CordicRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+        let own = |name| CordicRtl { name, interface: Interface::Ce, ..self.clone() };
+        Streamed::when(self.interface, &self.name, own, || {
             let c = self.core.config();
-            let spec = AxisCore {
+            AxisCore {
                 arch: self.arch,
                 a: c.angle_bits,
                 ib: self.core.iters_bits(),
@@ -287,8 +287,7 @@ impl Emitter for CordicRtl {
                 timing: self.timing(),
                 what: "3D CORDIC",
                 params: c.parameters(),
-            };
-            Streamed::new(&self.name, core, spec)
+            }
         })
     }
 

@@ -222,11 +222,10 @@ impl Emitter for TextureRtl {
 
     /// The filter inside the AXI4-Stream wrapper.
     fn streamed(&self) -> Option<Streamed> {
-        (self.interface == Interface::Axis).then(|| {
-            let core = TextureRtl { name: Streamed::core_name(&self.name), interface: Interface::Ce, ..self.clone() };
+        let own = |name| TextureRtl { name, interface: Interface::Ce, ..self.clone() };
+        Streamed::when(self.interface, &self.name, own, || {
             let c = self.unit.config();
-            let spec = AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency(), params: self.parameters() };
-            Streamed::new(&self.name, core, spec)
+            AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency(), params: self.parameters() }
         })
     }
 
