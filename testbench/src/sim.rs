@@ -434,20 +434,45 @@ pub fn sources_hash(paths: &[PathBuf]) -> Result<String> {
 
 /// Place and route the iCE40 netlist of [`synth_files`] (`<work>/<name>-ice40-netlist.json`)
 /// on an HX8K (CT256) with nextpnr-ice40, I/O unconstrained, and read the estimated maximum
-/// frequency. A design that does not fit reports nextpnr's error as its outcome.
-pub fn place_route(name: &str, work: &Path) -> Result<PnrReport> {
+/// frequency. A design that does not fit reports nextpnr's error as its outcome; one that
+/// fits so tightly that routing has not finished after `limit` is stopped, and its outcome
+/// says so with the logic cells it used (no frequency).
+pub fn place_route(name: &str, work: &Path, limit: std::time::Duration) -> Result<PnrReport> {
     require_tool("nextpnr-ice40")?;
     let netlist = work.join(format!("{name}-ice40-netlist.json"));
     anyhow::ensure!(netlist.is_file(), "{}: no iCE40 netlist (synthesize first)", netlist.display());
     let log = work.join(format!("{name}-nextpnr.log"));
-    let out = Command::new("nextpnr-ice40")
+    let output = work.join(format!("{name}-nextpnr.out"));
+    let out_file = std::fs::File::create(&output).with_context(|| format!("creating {}", output.display()))?;
+    let mut child = Command::new("nextpnr-ice40")
         .args(["--hx8k", "--package", "ct256", "--pcf-allow-unconstrained", "--timing-allow-fail", "--freq", "1", "--json"])
         .arg(&netlist)
         .arg("--log")
         .arg(&log)
-        .output()
+        .stdout(out_file.try_clone()?)
+        .stderr(out_file)
+        .spawn()
         .context("starting nextpnr-ice40")?;
-    let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let start = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().context("waiting for nextpnr-ice40")? {
+            break Some(status);
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            break None;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    };
+    let text = std::fs::read_to_string(&output).unwrap_or_default();
+    let device = "iCE40 HX8K CT256".to_string();
+    let Some(status) = status else {
+        // "Info: 	         ICESTORM_LC:  7295/ 7680    94%"
+        let used = text.lines().find(|l| l.contains("ICESTORM_LC:")).map(|l| l.split("ICESTORM_LC:").nth(1).unwrap_or("").split_whitespace().collect::<Vec<_>>().join(" ")).unwrap_or_default();
+        let outcome = format!("routing not finished in {} s (logic cells {used}); stopped", limit.as_secs());
+        return Ok(PnrReport { device, fmax_mhz: None, outcome });
+    };
     let mut fmax: Option<f64> = None;
     for l in text.lines() {
         // "Info: Max frequency for clock 'clk$SB_IO_IN_$glb_clk': 123.45 MHz (PASS at 1.00 MHz)"
@@ -457,12 +482,12 @@ pub fn place_route(name: &str, work: &Path) -> Result<PnrReport> {
             }
         }
     }
-    let outcome = if out.status.success() {
+    let outcome = if status.success() {
         "routed".to_string()
     } else {
         text.lines().filter(|l| l.contains("ERROR")).last().unwrap_or("nextpnr failed").trim().to_string()
     };
-    Ok(PnrReport { device: "iCE40 HX8K CT256".into(), fmax_mhz: if out.status.success() { fmax } else { None }, outcome })
+    Ok(PnrReport { device, fmax_mhz: if status.success() { fmax } else { None }, outcome })
 }
 
 /// Synthesize with Yosys: `synth -top` then `check -assert` (no latches outside the clock

@@ -97,7 +97,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             bail!("invalid parameter `package`: {} is a `{}` package; compare takes CORDIC and cascade packages", d.display(), pkg.core);
         }
         progress(&format!("{}: synthesis{}", pkg.name, if ecp5.is_some() { " and ECP5 place and route" } else { "" }));
-        let synth = synth_package(&pkg, &a.build.join(&pkg.name), false, false, ecp5).with_context(|| pkg.name.clone())?;
+        let synth = synth_package(&pkg, &a.build.join(&pkg.name), false, None, ecp5).with_context(|| pkg.name.clone())?;
         let (lat, per_full) = package_timing(&pkg)?;
         let work = a.power_build.join(&pkg.name);
         let power = match &liberty {
