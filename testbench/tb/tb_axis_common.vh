@@ -40,10 +40,14 @@
         end
     endtask
 
-    // The start of a run: no results, errors or cycles yet, the stalls' LFSR seeded, the
-    // vectors read, stalls on unless +nostall.
+    // The start of a run: in reset with no beat offered or taken, no results, errors or
+    // cycles yet, the stalls' LFSR seeded, the vectors read, stalls on unless +nostall, the
+    // trace started if asked for.
     task agr_axis_begin;
         begin
+            aresetn = 1'b0;
+            s_valid = 1'b0;
+            m_ready = 1'b0;
             got = 0;
             errors = 0;
             cycles = 0;
@@ -51,6 +55,7 @@
             lfsr = 32'h1;
             agr_read_vectors;
             stall = !$test$plusargs("nostall");
+            agr_trace;
         end
     endtask
 

@@ -97,9 +97,6 @@ module tb;
         aclk = 1'b0;
         clk_full = 1'b0;
         clk_half = 1'b0;
-        aresetn = 1'b0;
-        s_valid = 1'b0;
-        m_ready = 1'b0;
         s_data = {SB{1'b0}};
         s_user = {UB{1'b0}};
         next = 0;
@@ -111,7 +108,6 @@ module tb;
         if (!$value$plusargs("aclk_ps=%d", aclk_ps)) aclk_ps = 7000;
         agr_axis_begin;
         limit = 64 * count + 64 * LAT + 2000;
-        agr_trace;
         // Reset: longer than three cycles of the slowest clock (clk_half, 20 ns).
         #100;
         @(negedge aclk);

@@ -90,15 +90,11 @@ module tb;
 
     initial begin
         clk = 1'b0;
-        aresetn = 1'b0;
-        s_valid = 1'b0;
-        m_ready = 1'b0;
         s_data = {SB{1'b0}};
         s_user = {IB{1'b0}};
         next_span = 0;
         agr_axis_begin;
         limit = 16 * (count + LAT) * (LAT + 2) + 100;
-        agr_trace;
         repeat (3) @(posedge clk);
         #1 aresetn = 1'b1;
         #1;
