@@ -135,6 +135,9 @@ pub struct CordicContext {
     /// The front-end stages of `--front-steps`, and the steps per stage.
     fstages: Vec<FrontStage>,
     fk: u32,
+    /// The last front stage's residuals go nowhere (a pipelined core with no iteration after
+    /// the ROM).
+    front_rest_unused: bool,
     /// `--rom-register`, as a flag and as the cycle it adds.
     rom_reg: bool,
     rr: u32,
@@ -323,6 +326,7 @@ impl CordicRtl {
             redundant,
             gated: self.gating == Gating::Latch,
             early: self.resolve == Resolve::Early,
+            front_rest_unused: self.arch == Arch::Pipelined && r == c.iterations,
             fstages,
             fk,
             rom_reg: self.pipe.rom_register,

@@ -37,6 +37,7 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("finish", include_str!("../../../templates/cordic/finish.v.tera")),
     ("pipelined", include_str!("../../../templates/cordic/pipelined.v.tera")),
     ("pipelined_stages", include_str!("../../../templates/cordic/pipelined_stages.v.tera")),
+    ("front_stages", include_str!("../../../templates/cordic/front_stages.v.tera")),
     ("iterative", include_str!("../../../templates/cordic/iterative.v.tera")),
 ];
 
