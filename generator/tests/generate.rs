@@ -88,10 +88,9 @@ fn generate_cordic_writes_a_package_and_rejects_bad_parameters() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("`resolve`"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!bad.exists());
-    // --front-steps: the pipelined core's, and only with a ROM to recode for;
-    // --iteration-stages: the pipelined core's, 1 or 2.
+    // --front-steps: only with a ROM to recode for; --iteration-stages: the pipelined core's,
+    // 1 or 2.
     for (args, what) in [
-        (vec!["--arch", "iterative", "--front-steps", "1"], "pipelined core"),
         (vec!["--rom-iterations", "0", "--front-steps", "1"], "R = 0"),
         (vec!["--arch", "iterative", "--iteration-stages", "2"], "pipelined core"),
         (vec!["--iteration-stages", "3"], "3 (1 or 2"),

@@ -458,6 +458,17 @@ fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every
     let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-fs1/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1/pkg/params.json")).unwrap()).unwrap();
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     assert_eq!(params["latency"].as_u64(), Some((c.iterations - c.rom_iterations + 2 + c.rom_iterations) as u64));
+    // The iterative core: its front stages come before the ROM read and add to its latency and
+    // its interval (the testbench checks both for every vector); with the ROM read register,
+    // and over every input at W = 6 with latch gating (Yosys checks it for latches).
+    let out = verify(&["cordic", "--preset", "paper", "--arch", "iterative", "--front-steps", "2", "--rom-register", "--count", "20000", "--no-synth"], "rtl-it-fs2-rr");
+    assert!(out.contains("_fs2_rr: "), "{out}");
+    verify(&["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--front-steps", "1", "--clock-gating", "latch", "--exhaustive"], "rtl-it-fs1-cg");
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-fs2-rr/cordic_w10_n10_r5_redundant_iterative_a85a6a_fs2_rr/pkg/params.json")).unwrap()).unwrap();
+    let r = c.rom_iterations;
+    // iters - R + 2 (the ROM's edge and the resolve), + 1 (the ROM read register), + ceil(R / 2).
+    assert_eq!(params["latency_formula"].as_str(), Some(format!("iters - {r} + {}", 2 + 1 + r.div_ceil(2)).as_str()));
+    assert_eq!(params["cycles_per_vector_formula"].as_str(), Some(format!("iters - {r} + {}", 1 + 1 + r.div_ceil(2)).as_str()));
 }
 
 #[test]

@@ -43,7 +43,7 @@
 //   start, theta, phi, iters: sampled on a rising edge with ce high while busy is low.
 //     theta, phi: 22-bit binary angles, full scale pi (phi in [-pi/2, pi/2]);
 //     iters: 4..18 (below 4 acts as 4, above 18 as 18).
-//   busy: the iteration stage holds a vector. done: high for one ce-cycle when x, y, z hold a
+//   busy: the core holds a vector. done: high for one ce-cycle when x, y, z hold a
 //   new result; x, y, z keep it until the next done. Results come in the order of the starts.
 module cordic_accurate_iterative_redundant (
     input  wire        clk,
@@ -59,23 +59,25 @@ module cordic_accurate_iterative_redundant (
     output reg  [15:0] y,
     output reg  [15:0] z
 );
-    wire [8:0] rom_addr;
-    wire [26:0] front_rt;
-    wire [26:0] front_rp;
-    cordic_accurate_iterative_redundant_front u_front (.theta(theta), .phi(phi), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
+    reg        running;
+    wire [8:0] a_in;
+    wire [26:0] rt_in;
+    wire [26:0] rp_in;
+    cordic_accurate_iterative_redundant_front u_front (.theta(theta), .phi(phi), .rom_addr(a_in), .rt(rt_in), .rp(rp_in));
+    wire [4:0] it_in = iters;
+    wire v_in = start;
     wire [27:0] rom_x;
     wire [27:0] rom_y;
     wire [27:0] rom_z;
     wire [27:0] rom_u;
     wire [27:0] rom_v;
     wire [27:0] rom_w;
-    cordic_accurate_iterative_redundant_rom u_rom (.addr(rom_addr), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
-    reg        running;
+    cordic_accurate_iterative_redundant_rom u_rom (.addr(a_in), .x(rom_x), .y(rom_y), .z(rom_z), .u(rom_u), .v(rom_v), .w(rom_w));
     // The vector the state loads: the one at the inputs.
-    wire l_start = start;
-    wire [4:0] l_iters = iters;
-    wire [26:0] l_rt = front_rt;
-    wire [26:0] l_rp = front_rp;
+    wire l_start = v_in;
+    wire [4:0] l_iters = it_in;
+    wire [26:0] l_rt = rt_in;
+    wire [26:0] l_rp = rp_in;
 
     // running: the state s holds a vector being iterated; fin: the final state f waits for
     // its resolve edge.

@@ -126,9 +126,17 @@ pub fn testbench_for(params: &Params) -> Result<Testbench> {
             defines.push(("AGR_ITERATIVE".into(), "1".into()));
             defines.push(("AGR_R".into(), num(&["rom_iterations"])?.to_string()));
             defines.push(("AGR_N".into(), num(&["iterations"])?.to_string()));
-            // The ROM read register's cycle, in the latency and in the interval.
-            let rr = params.flag("rom_register")?;
-            defines.push(("AGR_RR".into(), (rr as u32).to_string()));
+            // The cycles the front stages and the ROM read register add, to the latency and to
+            // the interval: a mode's latency, iters - R + 2 + extra, less its iterations after
+            // the ROM and the core's own two cycles (the ROM's edge and the resolve).
+            let r = num(&["rom_iterations"])?;
+            let extra = params
+                .cycles
+                .as_ref()
+                .and_then(|c| c.latency_per_mode.iter().next())
+                .and_then(|(m, &l)| (u64::from(l) + r).checked_sub(m.parse::<u64>().ok()? + 2))
+                .context("params.json: no mode latency of iters - R + 2 cycles or more (`latency_per_mode`)")?;
+            defines.push(("AGR_RR".into(), extra.to_string()));
         }
         a => bail!("unknown arch `{a}`"),
     }

@@ -20,14 +20,14 @@ pub fn named<T: golden::StrEnum>() -> impl clap::builder::TypedValueParser<Value
     clap::builder::PossibleValuesParser::new(T::NAMES).map(|s| s.parse::<T>().unwrap_or_else(|_| unreachable!("`{s}` is one of the type's names")))
 }
 
-/// The pipelined CORDIC's extra pipeline registers (`agr generate cordic`, `agr verify cordic`).
+/// The CORDIC's extra pipeline registers (`agr generate cordic`, `agr verify cordic`).
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Configuration")]
 pub struct PipelineArgs {
-    /// Pipelined core: the angle recoding in front of the ROM in pipeline stages of K angle
-    /// steps each (one chain of K residual adders per cycle, a registered ROM address;
-    /// ceil(R / K) cycles more of latency; default name suffix `_fs<K>`). 0: all R steps in
-    /// the ROM's cycle.
+    /// The angle recoding in front of the ROM in pipeline stages of K angle steps each (one
+    /// chain of K residual adders per cycle, a registered ROM address; ceil(R / K) cycles more
+    /// of latency, and of the iterative core's interval too; default name suffix `_fs<K>`).
+    /// 0: all R steps in the ROM's cycle.
     #[arg(long, default_value_t = 0)]
     pub front_steps: u32,
     /// Register the ROM's output (a block RAM's read register, so the ROM maps to block RAM).

@@ -348,9 +348,10 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .into_iter()
                 .map(|arch| {
                     let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
-                    // --arch both: the front-end stages and the stages per iteration apply to
-                    // the pipelined core, the ROM read register to both.
-                    let pipe = if arch == Arch::Pipelined { v.pipe.pipelining() } else { Pipelining { rom_register: v.pipe.rom_register, ..Pipelining::default() } };
+                    // --arch both: the stages per iteration and the control copies apply to
+                    // the pipelined core, the front stages and the ROM read register to both.
+                    let all = v.pipe.pipelining();
+                    let pipe = if arch == Arch::Pipelined { all } else { Pipelining { front_steps: all.front_steps, rom_register: all.rom_register, ..Pipelining::default() } };
                     let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix();
                     (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface), plan), true)
                 })

@@ -135,6 +135,8 @@ pub struct CordicContext {
     /// The front-end stages of `--front-steps`, and the steps per stage.
     fstages: Vec<FrontStage>,
     fk: u32,
+    /// The number of front stages (the cycles they add).
+    fe: u32,
     /// The last front stage's residuals go nowhere (a pipelined core with no iteration after
     /// the ROM).
     front_rest_unused: bool,
@@ -214,7 +216,7 @@ impl CordicRtl {
         let qb = n + 1 - g;
         let alpha = |i: u32| hex_literal(core.alpha()[i as usize], rb);
         let fk = self.pipe.front_steps;
-        let fstages: Vec<FrontStage> = if fk == 0 || self.arch != Arch::Pipelined {
+        let fstages: Vec<FrontStage> = if fk == 0 {
             Vec::new()
         } else {
             let p = self.front_stages();
@@ -226,7 +228,11 @@ impl CordicRtl {
                         lo,
                         hi,
                         last: k == p,
-                        valid_in: if k == 1 { "in_valid".into() } else { format!("fe{}_valid", k - 1) },
+                        valid_in: match (k, self.arch) {
+                            (1, Arch::Pipelined) => "in_valid".into(),
+                            (1, Arch::Iterative) => "take".into(),
+                            _ => format!("fe{}_valid", k - 1),
+                        },
                         steps: (lo..hi).map(|i| Step { i, alpha: alpha(i) }).collect(),
                     }
                 })
@@ -326,6 +332,7 @@ impl CordicRtl {
             redundant,
             gated: self.gating == Gating::Latch,
             early: self.resolve == Resolve::Early,
+            fe: fstages.len() as u32,
             front_rest_unused: self.arch == Arch::Pipelined && r == c.iterations,
             fstages,
             fk,

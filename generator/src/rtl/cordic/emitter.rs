@@ -90,9 +90,8 @@ impl CordicRtl {
     /// The choices that do not go together, as an error naming the flag.
     pub fn check(&self) -> Result<()> {
         let p = &self.pipe;
-        let only = "the pipelined core's option (the iterative core reads its ROM in the cycle of the start and runs every iteration through one stage)";
+        let only = "the pipelined core's option (the iterative core runs every iteration through one stage)";
         if p.front_steps > 0 {
-            anyhow::ensure!(self.arch == Arch::Pipelined, "invalid parameter `front-steps`: {only}");
             anyhow::ensure!(self.core.config().rom_iterations > 0, "invalid parameter `front-steps`: with R = 0 there is no angle recoding in front of the ROM to pipeline");
         }
         anyhow::ensure!(
@@ -160,7 +159,7 @@ impl CordicRtl {
     /// latency less the resolve cycle, in which the next vector starts.
     pub fn iterative_interval(&self, iters: u32) -> u32 {
         let c = self.core.config();
-        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_register as u32
+        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_register as u32 + self.front_stages()
     }
 
     /// The iterative core's latency and interval as expressions of `iters` (`iters - R + k`),

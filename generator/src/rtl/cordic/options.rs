@@ -53,13 +53,14 @@ impl Gating {
     }
 }
 
-/// The pipelined core's extra pipeline registers: what trades cycles of latency for a shorter
+/// The core's extra pipeline registers: what trades cycles of latency for a shorter
 /// clock period (every choice bit-exact with the same golden model; only the latency changes).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Pipelining {
     /// The angle recoding in front of the ROM in pipeline stages of this many angle steps each
-    /// (0: all R steps in the ROM's cycle): ceil(R / K) cycles more of latency, one chain of K
-    /// residual adders per cycle, and a registered ROM address.
+    /// (0: all R steps in the ROM's cycle): ceil(R / K) cycles more of latency (and of the
+    /// iterative core's interval), one chain of K residual adders per cycle, and a registered
+    /// ROM address.
     pub front_steps: u32,
     /// Register the ROM's output before stage 0 (a block RAM's read register): one cycle
     /// more, the RAM's clock-to-output apart from stage 1's logic.
