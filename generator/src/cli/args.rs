@@ -84,30 +84,40 @@ pub struct RoundingArgs {
     pub shift_rounding: Option<ShiftRounding>,
 }
 
-/// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
-/// a faithful (<= 1 ulp) result.
+/// What the 3D CORDIC's and the 2D cascade's configurations share, as flags: a preset, W, N,
+/// the inner widths and the rounding.
 #[derive(Args, Debug, Clone, Default)]
 #[command(next_help_heading = "Configuration")]
-pub struct CordicArgs {
-    /// Start from a preset; other flags override its values.
+pub struct RotationArgs {
+    /// Start from a preset; other flags override its values. For the cascade, `paper` has the
+    /// 3D paper preset's W, N, G, A and rounding, and `accurate` is faithful at 16 bits.
     #[arg(value_parser = named::<Preset>(), long)]
     pub preset: Option<Preset>,
     /// W: output bits (Q1.(W-1)).
     #[arg(long)]
     pub width: Option<u32>,
-    /// N: iterations of the full-precision mode.
+    /// N: iterations (the 3D CORDIC's full-precision mode; each 2D core's in the cascade).
     #[arg(long)]
     pub iterations: Option<u32>,
     #[command(flatten)]
     pub inner: InnerWidths,
+    #[command(flatten)]
+    pub round: RoundingArgs,
+}
+
+/// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
+/// a faithful (<= 1 ulp) result.
+#[derive(Args, Debug, Clone, Default)]
+#[command(next_help_heading = "Configuration")]
+pub struct CordicArgs {
+    #[command(flatten)]
+    pub rot: RotationArgs,
     /// R: iterations read from the first-iterations ROM.
     #[arg(long)]
     pub rom_iterations: Option<u32>,
     /// Adder style of the iterations: carry-propagate adders, a 4:2 compressor and one adder, or carry-save throughout.
     #[arg(value_parser = named::<AdderStyle>(), long)]
     pub adder: Option<AdderStyle>,
-    #[command(flatten)]
-    pub round: RoundingArgs,
     /// Runtime iteration modes, comma-separated (each in R..=N).
     #[arg(long, value_delimiter = ',')]
     pub modes: Option<Vec<u32>>,
@@ -118,17 +128,18 @@ pub struct CordicArgs {
 
 impl CordicArgs {
     pub fn params(&self) -> CordicParams {
+        let r = &self.rot;
         CordicParams {
-            preset: self.preset,
-            width: self.width,
-            iterations: self.iterations,
-            guard_bits: self.inner.guard_bits,
-            angle_bits: self.inner.angle_bits,
-            angle_guard_bits: self.inner.angle_guard_bits,
+            preset: r.preset,
+            width: r.width,
+            iterations: r.iterations,
+            guard_bits: r.inner.guard_bits,
+            angle_bits: r.inner.angle_bits,
+            angle_guard_bits: r.inner.angle_guard_bits,
             rom_iterations: self.rom_iterations,
             adder: self.adder,
-            rounding: self.round.rounding,
-            shift_rounding: self.round.shift_rounding,
+            rounding: r.round.rounding,
+            shift_rounding: r.round.shift_rounding,
             modes: self.modes.clone(),
             force_large_rom: self.force_large_rom,
         }
@@ -149,40 +160,30 @@ impl CordicArgs {
 #[derive(Args, Debug, Clone, Default)]
 #[command(next_help_heading = "Configuration")]
 pub struct CascadeArgs {
-    /// Start from a preset: `paper` has the 3D paper preset's W, N, G, A and rounding,
-    /// `accurate` is faithful at 16 bits; other flags override its values.
-    #[arg(value_parser = named::<Preset>(), long)]
-    pub preset: Option<Preset>,
-    /// W: output bits (Q1.(W-1)).
-    #[arg(long)]
-    pub width: Option<u32>,
-    /// N: iterations of each 2D core.
-    #[arg(long)]
-    pub iterations: Option<u32>,
     #[command(flatten)]
-    pub inner: InnerWidths,
-    #[command(flatten)]
-    pub round: RoundingArgs,
+    pub rot: RotationArgs,
 }
 
 impl CascadeArgs {
     pub fn params(&self) -> golden::cascade::CascadeParams {
+        let r = &self.rot;
         golden::cascade::CascadeParams {
-            preset: self.preset,
-            width: self.width,
-            iterations: self.iterations,
-            guard_bits: self.inner.guard_bits,
-            angle_bits: self.inner.angle_bits,
-            angle_guard_bits: self.inner.angle_guard_bits,
-            rounding: self.round.rounding,
-            shift_rounding: self.round.shift_rounding,
+            preset: r.preset,
+            width: r.width,
+            iterations: r.iterations,
+            guard_bits: r.inner.guard_bits,
+            angle_bits: r.inner.angle_bits,
+            angle_guard_bits: r.inner.angle_guard_bits,
+            rounding: r.round.rounding,
+            shift_rounding: r.round.shift_rounding,
         }
     }
 
     /// Only --preset given.
     pub fn plain_preset(&self) -> Option<Preset> {
-        let p = CascadeArgs { preset: self.preset, ..Default::default() };
-        (self.params() == p.params()).then_some(self.preset).flatten()
+        let preset = self.rot.preset;
+        let p = CascadeArgs { rot: RotationArgs { preset, ..Default::default() } };
+        (self.params() == p.params()).then_some(preset).flatten()
     }
 
     /// Resolve and validate; prints what was derived on stderr.

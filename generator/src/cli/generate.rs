@@ -114,7 +114,7 @@ fn check_name(name: &str) -> Result<()> {
 
 pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let core = g.cfg.core()?;
-    let name = g.package.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.preset.filter(|_| is_plain_preset(&g.cfg))));
+    let name = g.package.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.rot.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
     let name = if g.package.name.is_none() { format!("{name}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
@@ -174,7 +174,7 @@ fn say_kept(out: &Path, kept: &[String]) {
 
 /// Only --preset given: the package gets the preset's short name.
 pub fn is_plain_preset(a: &CordicArgs) -> bool {
-    let p = CordicArgs { preset: a.preset, ..Default::default() };
+    let p = CordicArgs { rot: super::args::RotationArgs { preset: a.rot.preset, ..Default::default() }, ..Default::default() };
     a.params() == p.params()
 }
 
@@ -266,7 +266,7 @@ pub struct GenerateVinterp {
 
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
-    let preset = g.interp.cordic.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::rtl::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
+    let preset = g.interp.cordic.rot.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::rtl::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
     let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
     check_name(&name)?;
     let rtl = crate::rtl::vinterp::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };

@@ -366,7 +366,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;
-            let preset = v.interp.cordic.preset.filter(|_| super::generate::is_plain_preset(&v.interp.cordic));
+            let preset = v.interp.cordic.rot.preset.filter(|_| super::generate::is_plain_preset(&v.interp.cordic));
             let plan = VectorPlan { count: v.spans, exhaustive: false, seed: v.seed, shard: v.shard };
             let jobs = v
                 .arch

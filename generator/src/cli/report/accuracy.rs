@@ -18,7 +18,7 @@ use serde_json::json;
 
 use crate::cli::plot::{draw, Panel, Series};
 use crate::cli::table::{progress, Format, Table};
-use crate::cli::args::CordicArgs;
+use crate::cli::args::{CordicArgs, RotationArgs};
 use crate::measure::accuracy::{sweep, sweep_rows, teapot_scene, AccuracyRow, Sweep, SweepOptions};
 use crate::rtl::emit::Arch;
 
@@ -81,7 +81,7 @@ pub struct ReportAccuracy {
 }
 
 pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
-    let base_args = if a.cfg.params() == CordicArgs::default().params() { CordicArgs { preset: Some(golden::cordic::Preset::Paper), ..a.cfg.clone() } } else { a.cfg.clone() };
+    let base_args = if a.cfg.params() == CordicArgs::default().params() { CordicArgs { rot: RotationArgs { preset: Some(golden::cordic::Preset::Paper), ..a.cfg.rot.clone() }, ..a.cfg.clone() } } else { a.cfg.clone() };
     let base = base_args.core()?.config().clone();
     let rows_in = sweep_rows(&base, a.sweep, a.values.as_deref())?;
     let synth = !a.no_synth && testbench::tools::has_tool("yosys");
