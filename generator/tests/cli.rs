@@ -2,6 +2,7 @@
 
 mod common;
 
+use golden::cordic::AnglePorts;
 use common::{root, run, scratch};
 use golden::cordic::{reference::unit_vector, Cordic, Preset};
 

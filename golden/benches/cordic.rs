@@ -2,6 +2,7 @@
 //! the `accurate` preset (W = 16, resolved tree adder) and the `paper` preset (redundant
 //! carry-save adder): both batch through a lane kernel.
 
+use golden::cordic::AnglePorts;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use golden::cordic::{Cordic, CordicInput, Preset};
 

@@ -4,6 +4,7 @@
 //! full one, the batch API equal to the per-vector one, the paper's printed Eq. 5 shown wrong,
 //! configuration errors that name their parameter.
 
+use golden::cordic::AnglePorts;
 use golden::cordic::reference::{error_ulps, float_cordic, unit_vector, Eq5, ErrorStats};
 use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, Preset, Rounding, ShiftRounding};
 use proptest::prelude::*;

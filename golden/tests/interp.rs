@@ -3,6 +3,7 @@
 //! and proptest over endpoints aimed at them: no NaN, no wrap, every output within the CORDIC
 //! bound of unit length and of the exact polar path.
 
+use golden::cordic::AnglePorts;
 use glam::DVec3;
 use golden::cordic::{CordicConfig, Preset};
 use golden::interp::reference::{angle_between, from_polar, polar_path, slerp};

@@ -1,5 +1,6 @@
 //! `agr_golden.Cordic`: the 3D redundant CORDIC.
 
+use golden::cordic::AnglePorts;
 use std::path::PathBuf;
 
 use numpy::ndarray::Array2;

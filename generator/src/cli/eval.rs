@@ -4,6 +4,7 @@
 //! words it used (and `iters`), so that a testbench driving the RTL needs no rounding of its
 //! own.
 
+use golden::cordic::AnglePorts;
 use std::process::ExitCode;
 
 use anyhow::Result;

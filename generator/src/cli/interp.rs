@@ -1,6 +1,7 @@
 //! `agr eval interp` (spans of interpolated normals from JSON lines) and `agr report interp`
 //! (the gamma statistics and path deviations of a mesh, the paper's Fig. 14).
 
+use golden::cordic::AnglePorts;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

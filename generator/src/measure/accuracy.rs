@@ -7,6 +7,7 @@
 //! (cycles, error) and (LUTs, error). The command (cli/report_accuracy.rs) parses the flags,
 //! prints and plots.
 
+use golden::cordic::AnglePorts;
 use std::path::PathBuf;
 use std::time::Instant;
 

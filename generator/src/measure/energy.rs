@@ -2,6 +2,7 @@
 //! files, one per mode), the measurement through [`testbench::power`], and the ratios beside
 //! the paper's Table 3. `agr report power` prints what this computes; tests call it directly.
 
+use golden::cordic::AnglePorts;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};

@@ -1,6 +1,7 @@
 //! The Verilog emitter of the vector interpolator: the DDA top in front of the pipelined
 //! CORDIC, whose modules (named `<name>_cordic*`) come from the CORDIC emitter.
 
+use golden::cordic::AnglePorts;
 use anyhow::Result;
 use golden::interp::Interp;
 use serde_json::json;

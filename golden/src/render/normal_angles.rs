@@ -3,6 +3,7 @@
 //! from spherical interpolation (the CORDIC interpolator, the exact f64 polar path, and
 //! linear interpolation plus normalization), at the same parameter t = k / (n - 1).
 
+use crate::cordic::AnglePorts;
 use glam::DVec3;
 use serde::Serialize;
 

@@ -1,6 +1,7 @@
 //! Golden vectors of a 2D-CORDIC cascade: its hard cases, then seeded random inputs (or every
 //! input with `exhaustive`), each with the golden model's expected output; no iters field.
 
+use golden::cordic::AnglePorts;
 use super::{Layout, VectorFile};
 use anyhow::Result;
 use golden::cascade::Cascade;

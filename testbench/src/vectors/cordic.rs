@@ -2,6 +2,7 @@
 //! input with `exhaustive`), each with the golden model's expected output. `shard = (k, m)`
 //! keeps every m-th vector starting at the k-th (1-based), for spreading a sweep over machines.
 
+use golden::cordic::AnglePorts;
 use super::{Layout, VectorFile};
 use anyhow::Result;
 use golden::cordic::{cases, Cordic, CordicInput};

@@ -2,6 +2,7 @@
 //! clipping, the rasterizer's spans, the CORDIC normals of a band in one batch, and the shading
 //! of each span.
 
+use crate::cordic::AnglePorts;
 use glam::{DVec3, DVec4};
 use rayon::prelude::*;
 

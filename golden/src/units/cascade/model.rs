@@ -5,7 +5,7 @@ use super::config::CascadeConfig;
 use serde::Serialize;
 
 use crate::cordic::reference::unit_vector;
-use crate::cordic::ShiftRounding;
+use crate::cordic::{AnglePorts, ShiftRounding};
 use crate::error::{ConfigError, InputError};
 use crate::fixed::{cond_neg, round_drop, saturate, sra, sra_round, wrap};
 
@@ -145,18 +145,6 @@ impl Cascade {
     pub fn digits(&self) -> &[Digit] {
         &self.digits
     }
-    /// Largest legal elevation, raw: pi/2.
-    pub fn phi_max_raw(&self) -> i64 {
-        1i64 << (self.cfg.angle_bits - 2)
-    }
-    /// One input angle step in radians.
-    pub fn angle_step(&self) -> f64 {
-        std::f64::consts::PI / (1u64 << (self.cfg.angle_bits - 1)) as f64
-    }
-    /// One output ulp: 2^-(W-1).
-    pub fn ulp(&self) -> f64 {
-        0.5f64.powi(self.cfg.width as i32 - 1)
-    }
     /// One residual unit in radians.
     pub fn residual_unit(&self) -> f64 {
         std::f64::consts::PI / (1u64 << (self.residual_bits - 1)) as f64
@@ -236,16 +224,7 @@ impl Cascade {
 
     /// Check that raw inputs are in the documented ranges.
     pub fn check_input(&self, theta: i64, phi: i64) -> Result<(), InputError> {
-        let a = self.cfg.angle_bits;
-        let half = 1i64 << (a - 1);
-        if !(-half..half).contains(&theta) {
-            return Err(InputError::new("theta", format!("raw azimuth {theta} is outside the {a}-bit range")));
-        }
-        let pm = self.phi_max_raw();
-        if !(-pm..=pm).contains(&phi) {
-            return Err(InputError::new("phi", format!("raw elevation {phi} is outside [-pi/2, pi/2] = [{}, {pm}]", -pm)));
-        }
-        Ok(())
+        self.check_angles(theta, phi)
     }
 
     /// [`Cascade::emulate`] for checked inputs.
@@ -254,26 +233,9 @@ impl Cascade {
         Ok(self.emulate(theta, phi))
     }
 
-    /// Azimuth in radians -> raw binary angle (any finite value, reduced exactly; as the 3D
-    /// CORDIC's [`crate::cordic::theta_to_raw`]).
-    pub fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
-        crate::cordic::theta_to_raw(theta, self.cfg.angle_bits)
-    }
 
-    /// Elevation in radians -> raw binary angle (must lie in [-pi/2, pi/2]).
-    pub fn phi_to_raw(&self, phi: f64) -> Result<i64, InputError> {
-        crate::cordic::phi_to_raw(phi, self.cfg.angle_bits)
-    }
 
-    /// Raw output -> value (raw / 2^(W-1)).
-    pub fn output_value(&self, raw: i64) -> f64 {
-        raw as f64 * self.ulp()
-    }
 
-    /// Raw binary angle -> radians.
-    pub fn raw_to_radians(&self, raw: i64) -> f64 {
-        raw as f64 * self.angle_step()
-    }
 
     /// Largest component error in output ulps against the f64 unit vector at the raw angles.
     pub fn error_ulps(&self, theta: i64, phi: i64) -> f64 {
@@ -397,5 +359,14 @@ impl Cascade {
             "z_digits": self.digits,
             "alpha": self.alpha,
         })
+    }
+}
+
+impl AnglePorts for Cascade {
+    fn angle_bits(&self) -> u32 {
+        self.cfg.angle_bits
+    }
+    fn width(&self) -> u32 {
+        self.cfg.width
     }
 }

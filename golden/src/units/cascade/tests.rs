@@ -2,6 +2,7 @@
 //! widths, hard cases and random inputs at large ones), the canonical digits, saturation at
 //! +-1, and the model against a direct evaluation of its own algorithm statement.
 
+use crate::cordic::AnglePorts;
 use super::*;
 use crate::cordic::ShiftRounding;
 use crate::fixed::{round_drop, saturate};

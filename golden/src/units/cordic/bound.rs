@@ -24,6 +24,7 @@
 //! radians, the input quantization (half an angle step on each angle) adds to e_theta and
 //! e_phi. A relative margin of 1e-9 covers the f64 evaluation of the reference itself.
 
+use crate::cordic::AnglePorts;
 use serde::Serialize;
 
 use super::{AdderStyle, Cordic, Rounding, ShiftRounding};

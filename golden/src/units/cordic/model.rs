@@ -3,8 +3,8 @@
 //! style, the resolve, and the conversions between radians and the core's binary angles.
 
 use super::config::{AdderStyle, CordicConfig, Preset, ShiftRounding};
+use super::format::AnglePorts;
 use super::limits::*;
-use super::reduce;
 use super::rom::Rom;
 use crate::error::{ConfigError, InputError};
 use crate::fixed::{compress4, cond_neg, round_drop, saturate, sra, sra_round, wrap};
@@ -156,18 +156,6 @@ impl Cordic {
     /// behaviour; [`Cordic::eval`] rejects values outside that range).
     pub fn effective_iters(&self, iters: u32) -> u32 {
         iters.clamp(self.cfg.rom_iterations, self.cfg.iterations)
-    }
-    /// Largest legal elevation, raw: pi/2.
-    pub fn phi_max_raw(&self) -> i64 {
-        1i64 << (self.cfg.angle_bits - 2)
-    }
-    /// One input angle step in radians.
-    pub fn angle_step(&self) -> f64 {
-        std::f64::consts::PI / (1u64 << (self.cfg.angle_bits - 1)) as f64
-    }
-    /// One output ulp: 2^-(W-1).
-    pub fn ulp(&self) -> f64 {
-        0.5f64.powi(self.cfg.width as i32 - 1)
     }
 
     /// Start state (before any iteration): x = c2, w = c1.
@@ -383,15 +371,7 @@ impl Cordic {
 
     /// Check that raw inputs are in the documented ranges.
     pub fn check_input(&self, theta: i64, phi: i64, iters: u32) -> Result<(), InputError> {
-        let a = self.cfg.angle_bits;
-        let half = 1i64 << (a - 1);
-        if !(-half..half).contains(&theta) {
-            return Err(InputError::new("theta", format!("raw azimuth {theta} is outside the {a}-bit range")));
-        }
-        let pm = self.phi_max_raw();
-        if !(-pm..=pm).contains(&phi) {
-            return Err(InputError::new("phi", format!("raw elevation {phi} is outside [-pi/2, pi/2] = [{}, {pm}]", -pm)));
-        }
+        self.check_angles(theta, phi)?;
         let (r, n) = (self.cfg.rom_iterations, self.cfg.iterations);
         if !(r..=n).contains(&iters) {
             return Err(InputError::new("iters", format!("{iters} is outside R..=N = {r}..={n}")));
@@ -405,55 +385,9 @@ impl Cordic {
         Ok(self.emulate(theta, phi, iters))
     }
 
-    /// Azimuth in radians -> raw binary angle ([`theta_to_raw`] at this core's A).
-    pub fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
-        theta_to_raw(theta, self.cfg.angle_bits)
-    }
 
-    /// Elevation in radians -> raw binary angle ([`phi_to_raw`] at this core's A).
-    pub fn phi_to_raw(&self, phi: f64) -> Result<i64, InputError> {
-        phi_to_raw(phi, self.cfg.angle_bits)
-    }
 
-    /// Raw binary angle -> radians.
-    pub fn raw_to_radians(&self, raw: i64) -> f64 {
-        raw as f64 * self.angle_step()
-    }
 
-    /// Raw output -> value (raw / 2^(W-1)).
-    pub fn output_value(&self, raw: i64) -> f64 {
-        raw as f64 * self.ulp()
-    }
-}
-
-/// Azimuth in radians -> A-bit raw binary angle (wrapped into [-pi, pi), rounded to nearest).
-/// Any finite f64 is accepted: beyond [-pi, pi] the reduction modulo 2 pi is exact
-/// ([`reduce::binary_angle`]), so the result is the binary angle nearest the exact input.
-pub fn theta_to_raw(theta: f64, a: u32) -> Result<i64, InputError> {
-    if !theta.is_finite() {
-        return Err(InputError::new("theta", format!("{theta} is not a finite number")));
-    }
-    if theta.abs() > std::f64::consts::PI {
-        return Ok(wrap(reduce::binary_angle(theta, a) as i64, a));
-    }
-    let step = std::f64::consts::PI / (1u64 << (a - 1)) as f64;
-    let steps = (theta / step).round();
-    let full = (1u64 << a) as f64;
-    Ok(wrap(steps.rem_euclid(full) as i64, a))
-}
-
-/// Elevation in radians -> A-bit raw binary angle (rounded; must lie in [-pi/2, pi/2]).
-pub fn phi_to_raw(phi: f64, a: u32) -> Result<i64, InputError> {
-    if !phi.is_finite() {
-        return Err(InputError::new("phi", format!("{phi} is not a finite number")));
-    }
-    let step = std::f64::consts::PI / (1u64 << (a - 1)) as f64;
-    let raw = (phi / step).round();
-    let pm = (1i64 << (a - 2)) as f64;
-    if raw.abs() > pm {
-        return Err(InputError::new("phi", format!("{phi} is outside [-pi/2, pi/2]")));
-    }
-    Ok(raw as i64)
 }
 
 /// The gains of `iters` iterations: prod (1 + 2^-2i) of the (x, y, u, v) group and its square
@@ -531,4 +465,13 @@ pub fn normalize((s, c): (i64, i64), n: u32) -> (i64, i64) {
     };
     debug_assert!(crate::fixed::fits(s + c, n - 1), "carry-save pair out of range after normalization");
     (s, c)
+}
+
+impl AnglePorts for Cordic {
+    fn angle_bits(&self) -> u32 {
+        self.cfg.angle_bits
+    }
+    fn width(&self) -> u32 {
+        self.cfg.width
+    }
 }

@@ -1,5 +1,6 @@
 //! The f64 reference of the CORDIC and error measurement against it.
 
+use crate::cordic::AnglePorts;
 use serde::Serialize;
 
 use super::Cordic;

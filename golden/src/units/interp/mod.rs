@@ -26,6 +26,7 @@
 
 pub mod reference;
 
+use crate::cordic::AnglePorts;
 use serde::{Deserialize, Serialize};
 
 use crate::cordic::{Cordic, CordicConfig, CordicInput};
