@@ -216,7 +216,7 @@ fn the_pipeline_picture_has_a_stage_per_cycle_of_latency() {
 use generator::rtl::emit::Arch;
     use generator::rtl::emit::pipeline_svg;
     use generator::rtl::interface::Emitter;
-    let core = golden::cordic::Cordic::new(golden::cordic::CordicParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
+    let core = golden::cordic::Cordic::new(golden::cordic::CordicParams { rotation: golden::cordic::RotationParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }, ..Default::default() }.resolve().unwrap().0).unwrap();
     let count_rects = |svg: &str| {
         let mut r = quick_xml::Reader::from_str(svg);
         let mut n = 0;

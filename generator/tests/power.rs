@@ -13,7 +13,7 @@ use generator::rtl::cordic::{CordicRtl, Gating, Resolve};
 use generator::rtl::emit::Arch;
 use generator::rtl::package::{package_with_testbench, write_package};
 use generator::measure::energy::{cordic_workloads, measure, Activity, PackagePower};
-use golden::cordic::{Cordic, CordicParams};
+use golden::cordic::{Cordic, CordicParams, RotationParams};
 use testbench::package::Package;
 
 fn liberty() -> PathBuf {
@@ -25,7 +25,7 @@ fn small(arch: Arch, gating: Gating, dir: &Path) -> Package {
 }
 
 fn small_resolved(arch: Arch, gating: Gating, resolve: Resolve, dir: &Path) -> Package {
-    let (cfg, _) = CordicParams { width: Some(6), modes: Some(vec![4, 8]), ..Default::default() }.resolve().unwrap();
+    let (cfg, _) = CordicParams { rotation: RotationParams { width: Some(6), ..Default::default() }, modes: Some(vec![4, 8]), ..Default::default() }.resolve().unwrap();
     let core = Cordic::new(cfg).unwrap();
     let name = format!("p6_{}_{}_{}", arch.name(), gating.name(), resolve.name());
     let rtl = CordicRtl::new(core, arch, name.clone()).with_gating(gating).with_resolve(resolve);

@@ -6,7 +6,7 @@
 
 use golden::cordic::AnglePorts;
 use golden::cordic::reference::{error_ulps, float_cordic, unit_vector, Eq5, ErrorStats};
-use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, Preset, Rounding, ShiftRounding};
+use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, Preset, RotationParams, Rounding, ShiftRounding};
 use proptest::prelude::*;
 
 fn cfg(width: u32, iterations: u32, guard: u32, angle: u32, rom: u32, adder: AdderStyle) -> CordicConfig {
@@ -250,9 +250,9 @@ fn configuration_errors_name_the_parameter() {
     c.modes = vec![1, 6];
     assert_eq!(bad(c), "modes");
     assert_eq!(bad(cfg(30, 20, 40, 10, 0, AdderStyle::Tree)), "guard-bits");
-    let p = CordicParams { width: Some(8), rounding: Some(Rounding::Truncate), ..Default::default() };
+    let p = CordicParams { rotation: RotationParams { width: Some(8), rounding: Some(Rounding::Truncate), ..Default::default() }, ..Default::default() };
     assert_eq!(p.resolve().unwrap_err().param, "rounding");
-    let p = CordicParams { iterations: Some(5), ..Default::default() };
+    let p = CordicParams { rotation: RotationParams { iterations: Some(5), ..Default::default() }, ..Default::default() };
     assert_eq!(p.resolve().unwrap_err().param, "width");
     let core = Cordic::preset(Preset::Paper);
     assert_eq!(core.eval(0, 0, 4).unwrap_err().field, "iters");
@@ -264,7 +264,7 @@ fn configuration_errors_name_the_parameter() {
 #[test]
 fn width_only_derives_a_faithful_core() {
     for w in [4, 8, 12, 16, 20, 24] {
-        let (c, derived) = CordicParams { width: Some(w), ..Default::default() }.resolve().unwrap();
+        let (c, derived) = CordicParams { rotation: RotationParams { width: Some(w), ..Default::default() }, ..Default::default() }.resolve().unwrap();
         let core = Cordic::new(c).unwrap();
         assert!(core.bound(core.config().iterations).faithful, "W={w}");
         assert!(derived.iter().any(|d| d.param == "iterations"));
@@ -409,7 +409,7 @@ fn large_radian_azimuths_are_reduced_exactly() {
 /// parameter was given).
 #[test]
 fn no_faithful_core_at_the_given_n_derives_the_least_error() {
-    let (cfg, derived) = CordicParams { width: Some(7), iterations: Some(8), ..Default::default() }.resolve().unwrap();
+    let (cfg, derived) = CordicParams { rotation: RotationParams { width: Some(7), iterations: Some(8), ..Default::default() }, ..Default::default() }.resolve().unwrap();
     assert_eq!((cfg.width, cfg.iterations), (7, 8));
     let core = Cordic::new(cfg.clone()).unwrap();
     let b = core.bound(8);
@@ -422,5 +422,5 @@ fn no_faithful_core_at_the_given_n_derives_the_least_error() {
     let b_most = Cordic::new(most).unwrap().bound(8).ulps;
     assert!(b.ulps <= b_most + 0.03, "{} against {b_most}", b.ulps);
     // Without N there is nothing to trade: still an error naming the parameter.
-    assert!(CordicParams { width: Some(7), rounding: Some(Rounding::Truncate), ..Default::default() }.resolve().is_err());
+    assert!(CordicParams { rotation: RotationParams { width: Some(7), rounding: Some(Rounding::Truncate), ..Default::default() }, ..Default::default() }.resolve().is_err());
 }

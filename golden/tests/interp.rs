@@ -231,7 +231,7 @@ fn polar_strategy() -> impl Strategy<Value = [f64; 3]> {
 fn polar_cores() -> Vec<Interp> {
     let mut v = vec![interp(Preset::Paper), interp(Preset::Accurate)];
     for w in [4, 28] {
-        let (cfg, _) = golden::cordic::CordicParams { width: Some(w), ..Default::default() }.resolve().unwrap();
+        let (cfg, _) = golden::cordic::CordicParams { rotation: golden::cordic::RotationParams { width: Some(w), ..Default::default() }, ..Default::default() }.resolve().unwrap();
         v.push(Interp::new(InterpConfig::for_cordic(cfg, 12)).unwrap());
     }
     v

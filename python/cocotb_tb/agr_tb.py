@@ -37,6 +37,18 @@ def bits(value: int, width: int) -> int:
     return value & ((1 << width) - 1)
 
 
+def drive(dut, **ports) -> None:
+    """Set each named input port to a value, given as (value, width): the value as the
+    width-bit pattern the port takes."""
+    for name, (value, width) in ports.items():
+        getattr(dut, name).value = bits(value, width)
+
+
+def xyz(dut) -> tuple:
+    """The unit vector at a rotation core's outputs, as signed integers (x, y, z)."""
+    return (dut.x.value.to_signed(), dut.y.value.to_signed(), dut.z.value.to_signed())
+
+
 def check(name: str, got: list, want: list, describe) -> None:
     """Fail naming the first difference (describe(k) says what item k was), or a count that
     differs."""

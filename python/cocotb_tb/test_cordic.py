@@ -13,7 +13,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 import agr_golden
-from agr_tb import bits, check, count, package, params, reset, rng, settle_cycles
+from agr_tb import check, count, drive, package, params, reset, rng, settle_cycles, xyz
 
 
 def inputs_of(core: agr_golden.Cordic, r, n: int):
@@ -61,15 +61,13 @@ async def cordic_matches_golden_model(dut):
         else:
             th, phi, iters = r.getrandbits(a), r.getrandbits(a), r.getrandbits(ib)
         (dut.in_valid if pipelined else dut.start).value = int(go)
-        dut.theta.value = bits(th, a)
-        dut.phi.value = bits(phi, a)
-        dut.iters.value = bits(iters, ib)
+        drive(dut, theta=(th, a), phi=(phi, a), iters=(iters, ib))
         await RisingEdge(dut.clk)
         if ce and go:
             sent += 1
         await ReadOnly()
         if ce and int((dut.out_valid if pipelined else dut.done).value):
-            got.append((dut.x.value.to_signed(), dut.y.value.to_signed(), dut.z.value.to_signed()))
+            got.append(xyz(dut))
         if sent == len(vec) and len(got) >= len(vec):
             idle += 1
             if idle > 3 * settle_cycles(p, core):

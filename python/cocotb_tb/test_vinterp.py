@@ -14,7 +14,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 import agr_golden
-from agr_tb import bits, check, count, package, params, reset, rng, settle_cycles
+from agr_tb import check, count, drive, package, params, reset, rng, settle_cycles, xyz
 
 
 def normal(r):
@@ -83,18 +83,13 @@ async def vinterp_matches_golden_model(dut):
         else:
             theta0, phi0, dtheta, dphi, steps, iters = (r.getrandbits(w) for w in (a, a, it.dtheta_bits, it.dphi_bits, sb, ib))
         dut.start.value = int(go)
-        dut.theta0.value = bits(theta0, a)
-        dut.phi0.value = bits(phi0, a)
-        dut.dtheta.value = bits(dtheta, it.dtheta_bits)
-        dut.dphi.value = bits(dphi, it.dphi_bits)
-        dut.steps.value = bits(steps, sb)
-        dut.iters.value = bits(iters, ib)
+        drive(dut, theta0=(theta0, a), phi0=(phi0, a), dtheta=(dtheta, it.dtheta_bits), dphi=(dphi, it.dphi_bits), steps=(steps, sb), iters=(iters, ib))
         await RisingEdge(dut.clk)
         if ce and go:
             sent += 1
         await ReadOnly()
         if ce and int(dut.out_valid.value):
-            got.append((dut.x.value.to_signed(), dut.y.value.to_signed(), dut.z.value.to_signed()))
+            got.append(xyz(dut))
         if sent == len(spans) and len(got) >= len(want) and not int(dut.busy.value):
             idle += 1
             if idle > 3 * settle_cycles(p["cordic"], core):

@@ -17,38 +17,17 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam A = `AGR_A;
+    // @agr-cordic-word (testbench/tb/tb_cordic_word.vh)
     localparam AB = `AGR_AB;
-`ifdef AGR_NO_ITERS
-    localparam IB = 0;
-`else
-    localparam IB = `AGR_IB;
-`endif
-    localparam W = `AGR_W;
     localparam WB = `AGR_WB;
-    localparam DEPTH = `AGR_DEPTH;
     localparam LAT = `AGR_LAT;
-    localparam VW = 2 * A + IB + 3 * W;
+    localparam ACLK_PS = 10000;
+    localparam SB = 2 * AB;
+    localparam MB = 3 * WB;
+    localparam MPW = MB;
 
-    reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg aresetn;
-    reg s_valid;
-    wire s_ready;
-    reg [2*AB-1:0] s_data;
 `ifndef AGR_NO_ITERS
     reg [IB-1:0] s_user;
-`endif
-    wire m_valid;
-    reg m_ready;
-    wire [3*WB-1:0] m_data;
-
-`ifdef AGR_NO_ITERS
-    `AGR_DUT dut (.aclk(clk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
-                  .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
-`else
-    `AGR_DUT dut (.aclk(clk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
-                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
 `endif
 
     reg [2047:0] path;
@@ -57,12 +36,19 @@ module tb;
     integer tin [0:DEPTH-1];
     reg [VW-1:0] e;
     reg [3*WB-1:0] want;
-    reg [3*WB-1:0] last_m_data;
-    reg [3*WB-1:0] m_data_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
 
     // @agr-axis-common (testbench/tb/tb_axis_common.vh)
+
+`ifdef AGR_NO_ITERS
+    `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
+                  .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+`else
+    `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
+                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+`endif
+    assign m_payload = m_data;
 
     // Sign-extend a W-bit field to WB bits, an A-bit one to AB bits.
     function [WB-1:0] sx_w(input [W-1:0] v);
@@ -84,8 +70,7 @@ module tb;
     endtask
 
     initial begin
-        clk = 1'b0;
-        s_data = {2*AB{1'b0}};
+        s_data = {SB{1'b0}};
 `ifndef AGR_NO_ITERS
         s_user = {IB{1'b0}};
 `endif
@@ -93,32 +78,27 @@ module tb;
         not_ready = 0;
         agr_axis_begin;
         limit = 16 * (count + LAT) * (LAT + 2) + 100;
-        repeat (3) @(posedge clk);
-        #1 aresetn = 1'b1;
-        #1;
-        agr_axis_after_reset;
+        agr_axis_release;
     end
-
-    always #5 clk = ~clk;
 
     // The falling edge looks at what the rising edge before took and gave, then sets the
     // inputs for the next one.
-    always @(negedge clk) begin
+    always @(negedge aclk) begin
         if (aresetn) begin
             cycles = cycles + 1;
             // What the last rising edge did (the handshakes were decided before it).
-            if (sent < count && s_valid && s_ready_at_edge) begin
+            if (agr_axis_took(sent)) begin
                 tin[sent] = cycles;
                 sent = sent + 1;
             end
-            if (m_valid_at_edge && m_ready) begin
+            if (agr_axis_gave(1'b0)) begin
                 e = mem[got + 1];
                 want = {sx_w(e[W-1:0]), sx_w(e[2*W-1:W]), sx_w(e[3*W-1:2*W])};
-                if (m_data_at_edge !== want) begin
+                if (m_payload_at_edge !== want) begin
                     errors = errors + 1;
                     if (errors <= 10)
                         $display("MISMATCH vector %0d: theta=%0d phi=%0d expected tdata %h got %h",
-                            got, $signed(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), want, m_data_at_edge);
+                            got, $signed(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), want, m_payload_at_edge);
                 end
                 if (!stall && cycles - tin[got] != LAT) begin
 `ifndef AGR_ITERATIVE
@@ -130,7 +110,7 @@ module tb;
                 got = got + 1;
             end
             // The protocol: a beat waiting for ready stays valid with the same data.
-            agr_axis_check_held(m_valid === 1'b1 && m_data === last_m_data, got, "m_axis_tdata");
+            agr_axis_check_held(got, "m_axis_tdata");
             agr_end(got, count, errors, cycles, limit);
             agr_axis_drive(sent);
             // Full rate: with nothing stalled the pipelined wrapper is ready on every clock.
@@ -143,15 +123,6 @@ module tb;
             end
 `endif
         end
-    end
-
-    // The handshake signals as the rising edge saw them.
-    always @(posedge clk) begin
-        s_ready_at_edge <= s_ready;
-        m_valid_at_edge <= m_valid;
-        m_data_at_edge <= m_data;
-        last_m_wait <= m_valid && !m_ready && aresetn;
-        last_m_data <= m_data;
     end
 endmodule
 `default_nettype wire

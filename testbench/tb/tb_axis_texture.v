@@ -20,12 +20,7 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam B = `AGR_B;
-    localparam C = `AGR_C;
-    localparam F = `AGR_F;
-    localparam TW = `AGR_TW;
-    localparam LAT = `AGR_LAT;
-    localparam DEPTH = `AGR_DEPTH;
+    // @agr-texture-common (testbench/tb/tb_texture_common.vh)
     localparam SB = `AGR_SB;
     localparam CBB = `AGR_CBB;
     localparam XA_L = `AGR_XA_L;
@@ -35,31 +30,19 @@ module tb;
     localparam YB_L = `AGR_YB_L;
     localparam LF_L = `AGR_LF_L;
     localparam UB = 2 + 2 * TW;
-    // @agr-texture-word (testbench/tb/tb_texture_word.vh)
+    localparam ACLK_PS = 7000;
+    localparam MB = 2 * CBB;
+    localparam MPW = MB + UB;
 
     reg [VW-1:0] mem [0:DEPTH];
-    reg aclk;
-    reg clk_full;
-    reg clk_half;
-    reg aresetn;
-    reg s_valid;
-    wire s_ready;
-    reg [SB-1:0] s_data;
     reg [UB-1:0] s_user;
-    wire m_valid;
-    reg m_ready;
-    wire [2*CBB-1:0] m_data;
     wire [UB-1:0] m_user;
     wire mode;
     wire vdd_sel;
 
-    `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .clk_full(clk_full), .clk_half(clk_half), .s_axis_tvalid(s_valid),
-                  .s_axis_tready(s_ready), .s_axis_tdata(s_data), .s_axis_tuser(s_user), .m_axis_tvalid(m_valid),
-                  .m_axis_tready(m_ready), .m_axis_tdata(m_data), .m_axis_tuser(m_user), .mode(mode), .vdd_sel(vdd_sel));
-
     reg [2047:0] path;
     reg [2047:0] trace_file;
-    integer count, next, got, pix_in, pix_out, errors, cycles, limit, switches, aclk_ps, reset_edges;
+    integer count, next, got, pix_in, pix_out, errors, cycles, limit, switches, reset_edges;
     reg last_mode, pair_b;
     reg [VW-1:0] e;
     reg [VW-1:0] p;
@@ -67,13 +50,15 @@ module tb;
     reg [UB-1:0] want_user;
     reg [TW-1:0] tag_a;
     reg [TW-1:0] tag_b;
-    reg [2*CBB+UB-1:0] last_m;
-    reg [2*CBB-1:0] m_data_at_edge;
-    reg [UB-1:0] m_user_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
 
     // @agr-axis-common (testbench/tb/tb_axis_common.vh)
+
+    `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .clk_full(clk_full), .clk_half(clk_half), .s_axis_tvalid(s_valid),
+                  .s_axis_tready(s_ready), .s_axis_tdata(s_data), .s_axis_tuser(s_user), .m_axis_tvalid(m_valid),
+                  .m_axis_tready(m_ready), .m_axis_tdata(m_data), .m_axis_tuser(m_user), .mode(mode), .vdd_sel(vdd_sel));
+    assign m_payload = {m_user, m_data};
 
     // The input beat of vector line k + 1, its pixels tagged from pix_in.
     task present(input integer k);
@@ -94,9 +79,6 @@ module tb;
     endtask
 
     initial begin
-        aclk = 1'b0;
-        clk_full = 1'b0;
-        clk_half = 1'b0;
         s_data = {SB{1'b0}};
         s_user = {UB{1'b0}};
         next = 0;
@@ -105,7 +87,6 @@ module tb;
         switches = 0;
         reset_edges = 0;
         last_mode = 1'b0;
-        if (!$value$plusargs("aclk_ps=%d", aclk_ps)) aclk_ps = 7000;
         agr_axis_begin;
         limit = 64 * count + 64 * LAT + 2000;
         // Reset: longer than three cycles of the slowest clock (clk_half, 20 ns).
@@ -114,16 +95,6 @@ module tb;
         aresetn = 1'b1;
     end
 
-    initial begin
-        #1;
-        forever #(aclk_ps / 2000.0) aclk = ~aclk;
-    end
-    // clk_full: 100 MHz; clk_half: 50 MHz, offset so that no edges coincide.
-    always #5 clk_full = ~clk_full;
-    initial begin
-        #3;
-        forever #10 clk_half = ~clk_half;
-    end
 
     always @(mode) begin
         if (aresetn && mode !== last_mode) switches = switches + 1;
@@ -135,11 +106,11 @@ module tb;
     always @(negedge aclk) begin
         if (aresetn) begin
             cycles = cycles + 1;
-            if (next < count && s_valid && s_ready_at_edge) begin
+            if (agr_axis_took(next)) begin
                 pix_in = pix_in + 1 + ((p[MD0] && p[PR0]) ? 1 : 0);
                 next = next + 1;
             end
-            if (m_valid_at_edge && m_ready) begin
+            if (agr_axis_gave(1'b0)) begin
                 if (got >= count) begin
                     errors = errors + 1;
                     if (errors <= 10) $display("MISMATCH an output beat after all %0d", count);
@@ -152,17 +123,17 @@ module tb;
                     want[CB-1:0] = e[EA0+CB-1:EA0];
                     if (pair_b) want[CBB+CB-1:CBB] = e[EB0+CB-1:EB0];
                     want_user = {tag_b, tag_a, pair_b, e[MD0]};
-                    if (m_data_at_edge !== want || m_user_at_edge !== want_user) begin
+                    if (m_payload_at_edge !== {want_user, want}) begin
                         errors = errors + 1;
                         if (errors <= 10)
                             $display("MISMATCH beat %0d (mode %0d, pair %0d): expected tdata %h tuser %h, got %h tuser %h",
-                                got, e[MD0], e[PR0], want, want_user, m_data_at_edge, m_user_at_edge);
+                                got, e[MD0], e[PR0], want, want_user, m_payload_at_edge[2*CBB-1:0], m_payload_at_edge[MPW-1:2*CBB]);
                     end
                     pix_out = pix_out + 1 + (pair_b ? 1 : 0);
                 end
                 got = got + 1;
             end
-            agr_axis_check_held(m_valid === 1'b1 && {m_user, m_data} === last_m, got, "m_axis_tdata / m_axis_tuser");
+            agr_axis_check_held(got, "m_axis_tdata / m_axis_tuser");
             if (got == count && errors == 0) $display("%0d pixels, %0d mode switches, %0d aclk cycles", pix_out, switches, cycles);
             agr_end(got, count, errors, cycles, limit);
             agr_axis_drive(next);
@@ -174,15 +145,6 @@ module tb;
                 $fatal(1);
             end
         end
-    end
-
-    always @(posedge aclk) begin
-        s_ready_at_edge <= s_ready;
-        m_valid_at_edge <= m_valid;
-        m_data_at_edge <= m_data;
-        m_user_at_edge <= m_user;
-        last_m_wait <= m_valid && !m_ready && aresetn;
-        last_m <= {m_user, m_data};
     end
 endmodule
 `default_nettype wire

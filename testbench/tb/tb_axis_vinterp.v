@@ -16,45 +16,19 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam A = `AGR_A;
-    localparam IB = `AGR_IB;
-    localparam W = `AGR_W;
     localparam WB = `AGR_WB;
-    localparam S = `AGR_S;
-    localparam DTB = `AGR_DTB;
-    localparam DPB = `AGR_DPB;
     localparam SB = `AGR_SB;
     localparam PH_L = `AGR_PH_L;
     localparam DT_L = `AGR_DT_L;
     localparam DP_L = `AGR_DP_L;
     localparam ST_L = `AGR_ST_L;
-    localparam DEPTH = `AGR_DEPTH;
-    localparam LAT = `AGR_LAT;
-    // The vector word, low field first: z, y, x, k, iters, steps, dphi, dtheta, phi0, theta0.
-    localparam K0 = 3 * W;
-    localparam IT0 = K0 + S;
-    localparam ST0 = IT0 + IB;
-    localparam DP0 = ST0 + S;
-    localparam DT0 = DP0 + DPB;
-    localparam PH0 = DT0 + DTB;
-    localparam TH0 = PH0 + A;
-    localparam VW = TH0 + A;
+    localparam ACLK_PS = 10000;
+    localparam MB = 3 * WB;
+    localparam MPW = MB + 1;
+    // @agr-vinterp-word (testbench/tb/tb_vinterp_word.vh)
 
-    reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg aresetn;
-    reg s_valid;
-    wire s_ready;
-    reg [SB-1:0] s_data;
     reg [IB-1:0] s_user;
-    wire m_valid;
-    reg m_ready;
-    wire [3*WB-1:0] m_data;
     wire m_last;
-
-    `AGR_DUT dut (.aclk(clk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
-                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data),
-                  .m_axis_tlast(m_last));
 
     reg [2047:0] path;
     reg [2047:0] trace_file;
@@ -62,13 +36,15 @@ module tb;
     reg [VW-1:0] e;
     reg [3*WB-1:0] want;
     reg want_last;
-    reg [3*WB:0] last_m;
-    reg m_last_at_edge;
-    reg [3*WB-1:0] m_data_at_edge;
 
     // @agr-common (testbench/tb/tb_common.vh)
 
     // @agr-axis-common (testbench/tb/tb_axis_common.vh)
+
+    `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
+                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data),
+                  .m_axis_tlast(m_last));
+    assign m_payload = {m_last, m_data};
 
     function [WB-1:0] sx_w(input [W-1:0] v);
         sx_w = {{(WB - W){v[W-1]}}, v};
@@ -89,55 +65,40 @@ module tb;
     endtask
 
     initial begin
-        clk = 1'b0;
         s_data = {SB{1'b0}};
         s_user = {IB{1'b0}};
         next_span = 0;
         agr_axis_begin;
         limit = 16 * (count + LAT) * (LAT + 2) + 100;
-        repeat (3) @(posedge clk);
-        #1 aresetn = 1'b1;
-        #1;
-        agr_axis_after_reset;
+        agr_axis_release;
     end
-
-    always #5 clk = ~clk;
 
     // Everything happens at the falling edge: look at what the last rising edge did (the
     // handshakes as sampled there), then set the inputs for the next one.
-    always @(negedge clk) begin
+    always @(negedge aclk) begin
         if (aresetn) begin
             cycles = cycles + 1;
-            if (next_span < count && s_valid && s_ready_at_edge) begin
+            if (agr_axis_took(next_span)) begin
                 e = mem[next_span + 1];
                 next_span = next_span + e[ST0+S-1:ST0];
             end
-            if (m_valid_at_edge && m_ready) begin
+            if (agr_axis_gave(1'b0)) begin
                 e = mem[got + 1];
                 want = {sx_w(e[W-1:0]), sx_w(e[2*W-1:W]), sx_w(e[3*W-1:2*W])};
                 want_last = e[K0+S-1:K0] + 1 == e[ST0+S-1:ST0];
-                if (m_data_at_edge !== want || m_last_at_edge !== want_last) begin
+                if (m_payload_at_edge !== {want_last, want}) begin
                     errors = errors + 1;
                     if (errors <= 10)
                         $display("MISMATCH vector %0d: span theta0=%0d phi0=%0d steps=%0d iters=%0d, step %0d: expected tdata %h tlast %b, got %h tlast %b",
                             got, $signed(e[TH0+A-1:TH0]), $signed(e[PH0+A-1:PH0]), e[ST0+S-1:ST0], e[IT0+IB-1:IT0], e[K0+S-1:K0],
-                            want, want_last, m_data_at_edge, m_last_at_edge);
+                            want, want_last, m_payload_at_edge[3*WB-1:0], m_payload_at_edge[3*WB]);
                 end
                 got = got + 1;
             end
-            agr_axis_check_held(m_valid === 1'b1 && {m_last, m_data} === last_m, got, "m_axis_tdata / m_axis_tlast");
+            agr_axis_check_held(got, "m_axis_tdata / m_axis_tlast");
             agr_end(got, count, errors, cycles, limit);
             agr_axis_drive(next_span);
         end
-    end
-
-    always @(posedge clk) begin
-        s_ready_at_edge <= s_ready;
-        m_valid_at_edge <= m_valid;
-        m_data_at_edge <= m_data;
-        m_last_at_edge <= m_last;
-        last_m_wait <= m_valid && !m_ready && aresetn;
-        last_m <= {m_last, m_data};
     end
 endmodule
 `default_nettype wire

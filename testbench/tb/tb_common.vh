@@ -1,6 +1,7 @@
     // ---- The set-up every agr testbench shares (testbench/tb/tb_common.vh; agr splices it
     // into each testbench, so that a package's testbench stays one file). It uses the
-    // testbench's own `path`, `trace_file`, `mem`, `count`, `VW` and `DEPTH`.
+    // testbench's own `path`, `trace_file`, `mem`, `count`, `errors`, `cycles`, `VW` and
+    // `DEPTH`.
     // The vectors: +VECTORS=<path> (hex, $readmemh) or +VECTORS_BIN=<path> (the same words
     // big-endian in whole bytes, $fread) read into mem; word 0 holds the count (at most DEPTH).
     integer agr_fd, agr_bytes;
@@ -42,6 +43,25 @@
                 if ($test$plusargs("trace_dut")) $dumpvars(0, dut);
                 else $dumpvars(0, tb);
             end
+        end
+    endtask
+    // The pseudo-random stalls: one LFSR the testbench draws its stalls from, on unless
+    // +nostall.
+    reg stall;
+    reg [31:0] lfsr;
+    task agr_lfsr_step;
+        lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+    endtask
+    // The start of a run: no errors or cycles yet, the LFSR seeded, the vectors read, stalls
+    // on unless +nostall, the trace started if asked for.
+    task agr_begin;
+        begin
+            errors = 0;
+            cycles = 0;
+            lfsr = 32'h1;
+            agr_read_vectors;
+            stall = !$test$plusargs("nostall");
+            agr_trace;
         end
     endtask
     // The end of a run: PASS when all `count_n` results came and none mismatched, else FAIL

@@ -19,15 +19,7 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam A = `AGR_A;
-`ifdef AGR_NO_ITERS
-    localparam IB = 0;
-`else
-    localparam IB = `AGR_IB;
-`endif
-    localparam W = `AGR_W;
-    localparam DEPTH = `AGR_DEPTH;
-    localparam VW = 2 * A + IB + 3 * W;
+    // @agr-cordic-word (testbench/tb/tb_cordic_word.vh)
     localparam real PI = 3.14159265358979323846;
 `ifdef AGR_ITERATIVE
     localparam R = `AGR_R;
@@ -37,10 +29,6 @@ module tb;
     localparam LAT = `AGR_LAT;
 `endif
 
-    reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg rst;
-    reg ce;
     reg [A-1:0] theta;
     reg [A-1:0] phi;
 `ifndef AGR_NO_ITERS
@@ -52,8 +40,21 @@ module tb;
     // drive: the input is presented; result: a new result is at the outputs.
     reg drive;
     wire result;
-    // warm: the reset check before the vectors (the checker waits).
-    reg warm;
+    integer tin [0:DEPTH-1];
+    reg [2047:0] path;
+    reg [2047:0] trace_file;
+    integer count, sent, got, errors, tick, cycles, took, want, limit;
+    reg last_drive;
+    reg [VW-1:0] e;
+
+    function real angle(input [A-1:0] raw);
+        angle = $itor($signed(raw)) * PI / (2.0 ** (A - 1));
+    endfunction
+
+    // @agr-common (testbench/tb/tb_common.vh)
+
+    // @agr-ce-common (testbench/tb/tb_ce_common.vh)
+
 `ifdef AGR_ITERATIVE
     wire busy;
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
@@ -67,24 +68,7 @@ module tb;
                   .iters(iters), .out_valid(result), .x(x), .y(y), .z(z));
 `endif
 
-    integer tin [0:DEPTH-1];
-    reg [2047:0] path;
-    reg [2047:0] trace_file;
-    integer count, sent, got, errors, tick, cycles, took, want, limit;
-    reg stall, last_ce, last_drive;
-    reg [31:0] lfsr;
-    reg [VW-1:0] e;
-
-    function real angle(input [A-1:0] raw);
-        angle = $itor($signed(raw)) * PI / (2.0 ** (A - 1));
-    endfunction
-
-    // @agr-common (testbench/tb/tb_common.vh)
-
     initial begin
-        clk = 1'b0;
-        rst = 1'b1;
-        ce = 1'b0;
         drive = 1'b0;
         theta = {A{1'b0}};
         phi = {A{1'b0}};
@@ -93,20 +77,14 @@ module tb;
 `endif
         sent = 0;
         got = 0;
-        errors = 0;
         tick = 0;
-        cycles = 0;
-        last_ce = 1'b0;
         last_drive = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_ce_begin;
 `ifdef AGR_ITERATIVE
         limit = 2 * (N + 3) * (count + 1) + 100;
 `else
         limit = 8 * (count + LAT) + 100;
 `endif
-        agr_trace;
         // rst acts whatever ce is (ce low holds every other register): two vectors enter with
         // ce high, then a reset with ce low must clear them, or they come out as results the
         // golden vectors do not have (and out_valid / busy stay unknown on Icarus).
@@ -132,16 +110,13 @@ module tb;
             $fatal(1);
         end
 `endif
-        warm = 1'b0;
-        #2 rst = 1'b0;
+        agr_ce_release;
     end
-
-    always #5 clk = ~clk;
 
     // Everything happens at the falling edge: look at what the last rising edge did, then
     // set the inputs for the next one.
     always @(negedge clk) begin
-        if (!rst && !warm) begin
+        if (agr_ce_checking(1'b0)) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 tick = tick + 1;
@@ -194,8 +169,7 @@ module tb;
                 end
             end
             agr_end(got, count, errors, cycles, limit);
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
-            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+            agr_ce_next;
 `ifdef AGR_ITERATIVE
             drive = !busy && (sent < count);
 `else

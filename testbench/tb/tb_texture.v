@@ -16,18 +16,10 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam B = `AGR_B;
-    localparam C = `AGR_C;
-    localparam F = `AGR_F;
-    localparam TW = `AGR_TW;
-    localparam LAT = `AGR_LAT;
-    localparam DEPTH = `AGR_DEPTH;
-    // @agr-texture-word (testbench/tb/tb_texture_word.vh)
+    // @agr-texture-common (testbench/tb/tb_texture_common.vh)
     localparam real T_FULL = 10.0;
 
     reg [VW-1:0] mem [0:DEPTH];
-    reg clk_full;
-    reg clk_half;
     reg rst;
     reg mode_req;
     reg in_valid;
@@ -61,8 +53,7 @@ module tb;
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next, oline, pix_in, pix_out, errors, cycles, limit, switches, glitches;
-    reg stall, last_mode, running;
-    reg [31:0] lfsr;
+    reg last_mode, running;
     reg [VW-1:0] e;
     reg [VW-1:0] o;
     realtime t_pos, t_neg, period;
@@ -70,8 +61,6 @@ module tb;
     // @agr-common (testbench/tb/tb_common.vh)
 
     initial begin
-        clk_full = 1'b0;
-        clk_half = 1'b0;
         rst = 1'b1;
         mode_req = 1'b0;
         in_valid = 1'b0;
@@ -89,19 +78,14 @@ module tb;
         oline = 0;
         pix_in = 0;
         pix_out = 0;
-        errors = 0;
-        cycles = 0;
         switches = 0;
         glitches = 0;
         last_mode = 1'b0;
         running = 1'b0;
         t_pos = 0.0;
         t_neg = 0.0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_begin;
         limit = 8 * count + 64 * LAT + 1000;
-        agr_trace;
         #37 rst = 1'b0;
     end
 
@@ -121,20 +105,19 @@ module tb;
         end
     end
 
-    // clk_full: 100 MHz; clk_half: 50 MHz, offset so that no edges coincide.
-    always #5 clk_full = ~clk_full;
-    initial begin
-        #3;
-        forever #10 clk_half = ~clk_half;
-    end
 
     // clk_core: no phase shorter than half a clk_full period; while running, a period of one
     // clk_full cycle in trilinear mode and one clk_half cycle in bilinear mode.
-    always @(posedge clk_core) begin
-        if (!rst && t_neg > 0.0 && $realtime - t_neg < T_FULL / 2.0 - 0.001) begin
+    // A clk_core phase that began at `since` (0: none yet) and ends now is no glitch.
+    task check_phase(input realtime since, input [8*4-1:0] level);
+        if (!rst && since > 0.0 && $realtime - since < T_FULL / 2.0 - 0.001) begin
             glitches = glitches + 1;
-            $display("FAIL clk_core low phase of %0t at %0t", $realtime - t_neg, $realtime);
+            $display("FAIL clk_core %0s phase of %0t at %0t", level, $realtime - since, $realtime);
         end
+    endtask
+
+    always @(posedge clk_core) begin
+        check_phase(t_neg, "low");
         period = $realtime - t_pos;
         if (!rst && running && mode == last_mode && t_pos > 0.0) begin
             if ((!mode && (period < T_FULL - 0.001 || period > T_FULL + 0.001)) || (mode && (period < 2.0 * T_FULL - 0.001 || period > 2.0 * T_FULL + 0.001))) begin
@@ -146,10 +129,7 @@ module tb;
     end
 
     always @(negedge clk_core) begin
-        if (!rst && t_pos > 0.0 && $realtime - t_pos < T_FULL / 2.0 - 0.001) begin
-            glitches = glitches + 1;
-            $display("FAIL clk_core high phase of %0t at %0t", $realtime - t_pos, $realtime);
-        end
+        check_phase(t_pos, "high");
         t_neg = $realtime;
         if (!rst) begin
             cycles = cycles + 1;
@@ -214,7 +194,7 @@ module tb;
                 $fatal(1);
             end
             // The next beat, in the mode its line asks for.
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            agr_lfsr_step;
             in_valid = 1'b0;
             if (next < count) begin
                 e = mem[next + 1];

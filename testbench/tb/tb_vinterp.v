@@ -6,37 +6,20 @@
 // when busy is low, from its k = 0 line; every output is checked in order against the next
 // line. Pseudo-random clock-enable stalls unless +nostall. Ends with `PASS <n> vectors`, or
 // `FAIL ...` and a non-zero exit. +trace dumps a VCD (+trace_dut: of the design only).
-// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_D, AGR_S, AGR_LAT, AGR_PER (most cycles per
-// vector: 1 for the pipelined CORDIC), AGR_DEPTH.
+// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_DTB and AGR_DPB (the widths of dtheta and
+// dphi), AGR_S, AGR_LAT, AGR_PER (most cycles per vector: 1 for the pipelined CORDIC),
+// AGR_DEPTH.
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
-    localparam A = `AGR_A;
-    localparam IB = `AGR_IB;
-    localparam W = `AGR_W;
-    localparam D = `AGR_D;
-    localparam S = `AGR_S;
-    localparam LAT = `AGR_LAT;
     localparam PER = `AGR_PER;
-    localparam DEPTH = `AGR_DEPTH;
-    localparam K0 = 3 * W;
-    localparam IT0 = K0 + S;
-    localparam ST0 = IT0 + IB;
-    localparam DP0 = ST0 + S;
-    localparam DT0 = DP0 + A + D + 1;
-    localparam PH0 = DT0 + A + D;
-    localparam TH0 = PH0 + A;
-    localparam VW = TH0 + A;
+    // @agr-vinterp-word (testbench/tb/tb_vinterp_word.vh)
 
-    reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg rst;
-    reg ce;
     reg start;
     reg [A-1:0] theta0;
     reg [A-1:0] phi0;
-    reg [A+D-1:0] dtheta;
-    reg [A+D:0] dphi;
+    reg [DTB-1:0] dtheta;
+    reg [DPB-1:0] dphi;
     reg [S-1:0] steps;
     reg [IB-1:0] iters;
     wire busy;
@@ -45,42 +28,32 @@ module tb;
     wire [W-1:0] y;
     wire [W-1:0] z;
 
-    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(start), .theta0(theta0), .phi0(phi0), .dtheta(dtheta),
-                  .dphi(dphi), .steps(steps), .iters(iters), .busy(busy), .out_valid(out_valid), .x(x), .y(y), .z(z));
-
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next_span, got, errors, cycles, limit;
-    reg stall, last_ce, last_start;
-    // warm: the reset check before the spans (the checker waits).
-    reg warm;
-    reg [31:0] lfsr;
+    reg last_start;
     reg [VW-1:0] e;
 
     // @agr-common (testbench/tb/tb_common.vh)
 
+    // @agr-ce-common (testbench/tb/tb_ce_common.vh)
+
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(start), .theta0(theta0), .phi0(phi0), .dtheta(dtheta),
+                  .dphi(dphi), .steps(steps), .iters(iters), .busy(busy), .out_valid(out_valid), .x(x), .y(y), .z(z));
+
     initial begin
-        clk = 1'b0;
-        rst = 1'b1;
-        ce = 1'b0;
         start = 1'b0;
         theta0 = {A{1'b0}};
         phi0 = {A{1'b0}};
-        dtheta = {(A+D){1'b0}};
-        dphi = {(A+D+1){1'b0}};
+        dtheta = {DTB{1'b0}};
+        dphi = {DPB{1'b0}};
         steps = {S{1'b0}};
         iters = {IB{1'b0}};
         next_span = 0;
         got = 0;
-        errors = 0;
-        cycles = 0;
-        last_ce = 1'b0;
         last_start = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_ce_begin;
         limit = 4 * ((PER + 1) * count + LAT) + 100;
-        agr_trace;
         // rst acts whatever ce is (ce low holds every other register): a span of 3 steps starts
         // with ce high, then a reset with ce low must end it, or its steps come out as vectors
         // the golden file does not have (and busy / out_valid stay unknown on Icarus).
@@ -103,14 +76,11 @@ module tb;
             $fatal(1);
         end
         steps = {S{1'b0}};
-        warm = 1'b0;
-        #2 rst = 1'b0;
+        agr_ce_release;
     end
 
-    always #5 clk = ~clk;
-
     always @(negedge clk) begin
-        if (!rst && !warm) begin
+        if (agr_ce_checking(1'b0)) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 if (last_start) begin
@@ -123,35 +93,22 @@ module tb;
                         errors = errors + 1;
                         if (errors <= 10)
                             $display("MISMATCH vector %0d: span theta0=%0d phi0=%0d dtheta=%0d dphi=%0d steps=%0d iters=%0d, step %0d: expected (%0d, %0d, %0d) got (%0d, %0d, %0d)",
-                                got, $signed(e[TH0+A-1:TH0]), $signed(e[PH0+A-1:PH0]), $signed(e[DT0+A+D-1:DT0]), $signed(e[DP0+A+D:DP0]),
+                                got, $signed(e[TH0+A-1:TH0]), $signed(e[PH0+A-1:PH0]), $signed(e[DT0+DTB-1:DT0]), $signed(e[DP0+DPB-1:DP0]),
                                 e[ST0+S-1:ST0], e[IT0+IB-1:IT0], e[K0+S-1:K0],
                                 $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]), $signed(x), $signed(y), $signed(z));
                     end
                     got = got + 1;
                 end
             end
-            if (got == count) begin
-                if (errors == 0) begin
-                    $display("PASS %0d vectors", count);
-                    $finish;
-                end else begin
-                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
-                    $fatal(1);
-                end
-            end
-            if (cycles > limit) begin
-                $display("FAIL timeout: %0d of %0d vectors after %0d cycles", got, count, cycles);
-                $fatal(1);
-            end
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
-            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+            agr_end(got, count, errors, cycles, limit);
+            agr_ce_next;
             start = !busy && !last_start && (next_span < count);
             if (start) begin
                 e = mem[next_span + 1];
                 theta0 = e[TH0+A-1:TH0];
                 phi0 = e[PH0+A-1:PH0];
-                dtheta = e[DT0+A+D-1:DT0];
-                dphi = e[DP0+A+D:DP0];
+                dtheta = e[DT0+DTB-1:DT0];
+                dphi = e[DP0+DPB-1:DP0];
                 steps = e[ST0+S-1:ST0];
                 iters = e[IT0+IB-1:IT0];
             end

@@ -2,7 +2,7 @@
 //! for the CORDIC and the cascade, at the smallest and the preset widths.
 
 use golden::cascade::{Cascade, CascadeParams};
-use golden::cordic::{Cordic, CordicParams, Preset};
+use golden::cordic::{Cordic, CordicParams, Preset, RotationParams};
 use testbench::vectors::{cascade, cordic};
 
 fn scratch(name: &str) -> std::path::PathBuf {
@@ -15,8 +15,8 @@ fn scratch(name: &str) -> std::path::PathBuf {
 #[test]
 fn a_streamed_cordic_file_is_the_file_in_memory() {
     let d = scratch("cordic");
-    let paper = CordicParams { preset: Some(Preset::Paper), ..Default::default() }.resolve().unwrap().0;
-    let smallest = CordicParams { width: Some(golden::cordic::MIN_WIDTH), ..Default::default() }.resolve().unwrap().0;
+    let paper = CordicParams { rotation: RotationParams { preset: Some(Preset::Paper), ..Default::default() }, ..Default::default() }.resolve().unwrap().0;
+    let smallest = CordicParams { rotation: RotationParams { width: Some(golden::cordic::MIN_WIDTH), ..Default::default() }, ..Default::default() }.resolve().unwrap().0;
     for cfg in [paper, smallest] {
         let core = Cordic::new(cfg).unwrap();
         // Random vectors past one batch, every shard of 3, and a small exhaustive sweep's shard.

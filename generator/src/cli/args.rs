@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use golden::cordic::{AdderStyle, CordicParams, Preset, Rounding, ShiftRounding};
+use golden::cordic::{AdderStyle, CordicParams, Preset, RotationParams, Rounding, ShiftRounding};
 use golden::hvp::Rules;
 use golden::scene::Scene;
 
@@ -105,6 +105,22 @@ pub struct RotationArgs {
     pub round: RoundingArgs,
 }
 
+impl RotationArgs {
+    /// The parameters every rotation core takes, as given.
+    pub fn params(&self) -> RotationParams {
+        RotationParams {
+            preset: self.preset,
+            width: self.width,
+            iterations: self.iterations,
+            guard_bits: self.inner.guard_bits,
+            angle_bits: self.inner.angle_bits,
+            angle_guard_bits: self.inner.angle_guard_bits,
+            rounding: self.round.rounding,
+            shift_rounding: self.round.shift_rounding,
+        }
+    }
+}
+
 /// The configuration of a CORDIC core, as flags. Given only --width, the rest is derived for
 /// a faithful (<= 1 ulp) result.
 #[derive(Args, Debug, Clone, Default)]
@@ -128,18 +144,10 @@ pub struct CordicArgs {
 
 impl CordicArgs {
     pub fn params(&self) -> CordicParams {
-        let r = &self.rot;
         CordicParams {
-            preset: r.preset,
-            width: r.width,
-            iterations: r.iterations,
-            guard_bits: r.inner.guard_bits,
-            angle_bits: r.inner.angle_bits,
-            angle_guard_bits: r.inner.angle_guard_bits,
+            rotation: self.rot.params(),
             rom_iterations: self.rom_iterations,
             adder: self.adder,
-            rounding: r.round.rounding,
-            shift_rounding: r.round.shift_rounding,
             modes: self.modes.clone(),
             force_large_rom: self.force_large_rom,
         }
@@ -166,17 +174,7 @@ pub struct CascadeArgs {
 
 impl CascadeArgs {
     pub fn params(&self) -> golden::cascade::CascadeParams {
-        let r = &self.rot;
-        golden::cascade::CascadeParams {
-            preset: r.preset,
-            width: r.width,
-            iterations: r.iterations,
-            guard_bits: r.inner.guard_bits,
-            angle_bits: r.inner.angle_bits,
-            angle_guard_bits: r.inner.angle_guard_bits,
-            rounding: r.round.rounding,
-            shift_rounding: r.round.shift_rounding,
-        }
+        self.rot.params()
     }
 
     /// Only --preset given.

@@ -16,7 +16,7 @@ use crate::rtl::axis::AxisCore;
 use testbench::params::Params;
 
 use crate::rtl::emit::{bits_for, fields, hex_literal, own_params, ports, templates, Arch, GeneratedFile};
-use crate::rtl::interface::{Emitter, Interface, Streamed};
+use crate::rtl::interface::{name_and_streamed, Emitter};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("add2", include_str!("../../templates/cordic/add2.v.tera")),
@@ -345,18 +345,11 @@ struct FinishContext {
 }
 
 impl Emitter for CascadeRtl {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The core inside the AXI4-Stream wrapper.
-    fn streamed(&self) -> Option<Streamed> {
-        let own = |name| CascadeRtl { name, interface: Interface::Ce, ..self.clone() };
-        Streamed::when(self.interface, &self.name, own, || {
-            let c = self.core.config();
-            AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
-        })
-    }
+    // Its name; the core inside the AXI4-Stream wrapper.
+    name_and_streamed!(self, {
+        let c = self.core.config();
+        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
+    });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let t = templates(TEMPLATES)?;

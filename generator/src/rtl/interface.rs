@@ -42,6 +42,24 @@ impl Interface {
     }
 }
 
+/// An emitter's [`Emitter::name`] and [`Emitter::streamed`], for an emitter struct with a
+/// `name` and an `interface` field (and `Clone`): the package name; and for AXI4-Stream the
+/// emitter itself with its own ports, named `<name>_core`, inside the wrapper that `$stream`
+/// describes (built only then). Written once here, expanded in each core's `impl Emitter`.
+macro_rules! name_and_streamed {
+    ($self:ident, $stream:expr) => {
+        fn name(&$self) -> &str {
+            &$self.name
+        }
+
+        fn streamed(&$self) -> Option<$crate::rtl::interface::Streamed> {
+            let own = |name| Self { name, interface: $crate::rtl::interface::Interface::Ce, ..$self.clone() };
+            $crate::rtl::interface::Streamed::when($self.interface, &$self.name, own, || $stream)
+        }
+    };
+}
+pub(crate) use name_and_streamed;
+
 /// Something that turns a validated core into files: the RTL modules (one per file, named
 /// after the module) and the package metadata. An emitter writes the core with its own ports
 /// (`own_*`); a package with the AXI4-Stream interface is the same core inside the wrapper

@@ -11,7 +11,7 @@ use crate::rtl::axis::AxisVinterp;
 use testbench::params::Params;
 
 use crate::rtl::emit::{fields, hex_literal, own_params, render, templates, verilog_header, Arch, GeneratedFile, VERILOG_FOOTER};
-use crate::rtl::interface::{Emitter, Interface, Streamed};
+use crate::rtl::interface::{name_and_streamed, Emitter};
 
 const TEMPLATES: &[(&str, &str)] = &[("vinterp", include_str!("../../templates/vinterp/vinterp.v.tera"))];
 
@@ -125,30 +125,23 @@ impl Emitter for VinterpRtl {
         p
     }
 
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The interpolator inside the AXI4-Stream wrapper.
-    fn streamed(&self) -> Option<Streamed> {
-        let own = |name| VinterpRtl { name, interface: Interface::Ce, ..self.clone() };
-        Streamed::when(self.interface, &self.name, own, || {
-            let it = &self.interp;
-            let c = it.config();
-            AxisVinterp {
-                arch: self.arch,
-                a: c.cordic.angle_bits,
-                dtheta_bits: it.dtheta_bits(),
-                dphi_bits: it.dphi_bits(),
-                s: c.step_bits,
-                ib: it.cordic().iters_bits(),
-                w: c.cordic.width,
-                latency: self.latency(),
-                timing: self.timing(),
-                params: self.parameters(),
-            }
-        })
-    }
+    // Its name; the interpolator inside the AXI4-Stream wrapper.
+    name_and_streamed!(self, {
+        let it = &self.interp;
+        let c = it.config();
+        AxisVinterp {
+            arch: self.arch,
+            a: c.cordic.angle_bits,
+            dtheta_bits: it.dtheta_bits(),
+            dphi_bits: it.dphi_bits(),
+            s: c.step_bits,
+            ib: it.cordic().iters_bits(),
+            w: c.cordic.width,
+            latency: self.latency(),
+            timing: self.timing(),
+            params: self.parameters(),
+        }
+    });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let mut files = self.cordic().modules()?;

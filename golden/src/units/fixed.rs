@@ -25,6 +25,17 @@ pub enum ShiftRounding {
 crate::str_enum!(Rounding { Truncate = "truncate", HalfUp = "half-up", HalfEven = "half-even" });
 crate::str_enum!(ShiftRounding { Truncate = "truncate", HalfUp = "half-up" });
 
+impl ShiftRounding {
+    /// Arithmetic right shift of `v` by `k` in this rounding ([`sra`] or [`sra_round`]).
+    #[inline(always)]
+    pub fn shift(self, v: i64, k: u32) -> i64 {
+        match self {
+            ShiftRounding::Truncate => sra(v, k),
+            ShiftRounding::HalfUp => sra_round(v, k),
+        }
+    }
+}
+
 /// Sign-extend the low `bits` bits of `v` (that is, reduce `v` modulo 2^bits into the signed
 /// range), as a `bits`-wide register holds it.
 #[inline(always)]

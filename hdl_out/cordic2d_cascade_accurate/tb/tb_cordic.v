@@ -19,6 +19,10 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
+    // ---- The rotation cores' vector word (testbench/tb/tb_cordic_word.vh; agr splices it
+    // into the CORDIC's and the cascade's testbench and into their AXI4-Stream wrappers'):
+    // {theta, phi, iters, x, y, z}, or {theta, phi, x, y, z} with AGR_NO_ITERS (the
+    // cascade), and the vectors read.
     localparam A = `AGR_A;
 `ifdef AGR_NO_ITERS
     localparam IB = 0;
@@ -28,6 +32,8 @@ module tb;
     localparam W = `AGR_W;
     localparam DEPTH = `AGR_DEPTH;
     localparam VW = 2 * A + IB + 3 * W;
+    reg [VW-1:0] mem [0:DEPTH];
+    // ---- end of the rotation cores' vector word
     localparam real PI = 3.14159265358979323846;
 `ifdef AGR_ITERATIVE
     localparam R = `AGR_R;
@@ -37,10 +43,6 @@ module tb;
     localparam LAT = `AGR_LAT;
 `endif
 
-    reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg rst;
-    reg ce;
     reg [A-1:0] theta;
     reg [A-1:0] phi;
 `ifndef AGR_NO_ITERS
@@ -52,27 +54,11 @@ module tb;
     // drive: the input is presented; result: a new result is at the outputs.
     reg drive;
     wire result;
-    // warm: the reset check before the vectors (the checker waits).
-    reg warm;
-`ifdef AGR_ITERATIVE
-    wire busy;
-    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
-                  .iters(iters), .busy(busy), .done(result), .x(x), .y(y), .z(z));
-    integer eff, gap;
-`elsif AGR_NO_ITERS
-    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
-                  .out_valid(result), .x(x), .y(y), .z(z));
-`else
-    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
-                  .iters(iters), .out_valid(result), .x(x), .y(y), .z(z));
-`endif
-
     integer tin [0:DEPTH-1];
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, sent, got, errors, tick, cycles, took, want, limit;
-    reg stall, last_ce, last_drive;
-    reg [31:0] lfsr;
+    reg last_drive;
     reg [VW-1:0] e;
 
     function real angle(input [A-1:0] raw);
@@ -81,7 +67,8 @@ module tb;
 
     // ---- The set-up every agr testbench shares (testbench/tb/tb_common.vh; agr splices it
     // into each testbench, so that a package's testbench stays one file). It uses the
-    // testbench's own `path`, `trace_file`, `mem`, `count`, `VW` and `DEPTH`.
+    // testbench's own `path`, `trace_file`, `mem`, `count`, `errors`, `cycles`, `VW` and
+    // `DEPTH`.
     // The vectors: +VECTORS=<path> (hex, $readmemh) or +VECTORS_BIN=<path> (the same words
     // big-endian in whole bytes, $fread) read into mem; word 0 holds the count (at most DEPTH).
     integer agr_fd, agr_bytes;
@@ -125,6 +112,25 @@ module tb;
             end
         end
     endtask
+    // The pseudo-random stalls: one LFSR the testbench draws its stalls from, on unless
+    // +nostall.
+    reg stall;
+    reg [31:0] lfsr;
+    task agr_lfsr_step;
+        lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+    endtask
+    // The start of a run: no errors or cycles yet, the LFSR seeded, the vectors read, stalls
+    // on unless +nostall, the trace started if asked for.
+    task agr_begin;
+        begin
+            errors = 0;
+            cycles = 0;
+            lfsr = 32'h1;
+            agr_read_vectors;
+            stall = !$test$plusargs("nostall");
+            agr_trace;
+        end
+    endtask
     // The end of a run: PASS when all `count_n` results came and none mismatched, else FAIL
     // (a non-zero exit); a run past `limit_n` cycles is a FAIL too.
     task agr_end(input integer got_n, input integer count_n, input integer errors_n, input integer cycles_n, input integer limit_n);
@@ -146,10 +152,63 @@ module tb;
     endtask
     // ---- end of the shared set-up
 
+    // ---- What the clock-enable testbenches of the rotation cores share
+    // (testbench/tb/tb_ce_common.vh; agr splices it into the CORDIC's and the interpolator's):
+    // the clock, reset and clock enable, the reset check before the vectors, and the random
+    // clock-enable stalls.
+    reg clk;
+    reg rst;
+    reg ce;
+    // warm: the reset check before the vectors (the checker waits).
+    reg warm;
+    // ce as the last rising edge saw it.
+    reg last_ce;
+    always #5 clk = ~clk;
+    // The start of a run: the clock low, in reset, not enabled; then as every testbench
+    // starts (agr_begin).
+    task agr_ce_begin;
+        begin
+            clk = 1'b0;
+            rst = 1'b1;
+            ce = 1'b0;
+            last_ce = 1'b0;
+            agr_begin;
+        end
+    endtask
+    // The reset check is over: the checker starts, and reset falls 2 ns later.
+    task agr_ce_release;
+        begin
+            warm = 1'b0;
+            #2 rst = 1'b0;
+        end
+    endtask
+    // Whether the checker runs: out of reset and past the reset check.
+    function agr_ce_checking(input unused);
+        agr_ce_checking = !rst && !warm;
+    endfunction
+    // ce for the next clock: low on one clock in 16 at random, unless +nostall.
+    task agr_ce_next;
+        begin
+            agr_lfsr_step;
+            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+        end
+    endtask
+    // ---- end of what the clock-enable testbenches share
+
+`ifdef AGR_ITERATIVE
+    wire busy;
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
+                  .iters(iters), .busy(busy), .done(result), .x(x), .y(y), .z(z));
+    integer eff, gap;
+`elsif AGR_NO_ITERS
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
+                  .out_valid(result), .x(x), .y(y), .z(z));
+`else
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
+                  .iters(iters), .out_valid(result), .x(x), .y(y), .z(z));
+`endif
+
     initial begin
-        clk = 1'b0;
-        rst = 1'b1;
-        ce = 1'b0;
         drive = 1'b0;
         theta = {A{1'b0}};
         phi = {A{1'b0}};
@@ -158,20 +217,14 @@ module tb;
 `endif
         sent = 0;
         got = 0;
-        errors = 0;
         tick = 0;
-        cycles = 0;
-        last_ce = 1'b0;
         last_drive = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_ce_begin;
 `ifdef AGR_ITERATIVE
         limit = 2 * (N + 3) * (count + 1) + 100;
 `else
         limit = 8 * (count + LAT) + 100;
 `endif
-        agr_trace;
         // rst acts whatever ce is (ce low holds every other register): two vectors enter with
         // ce high, then a reset with ce low must clear them, or they come out as results the
         // golden vectors do not have (and out_valid / busy stay unknown on Icarus).
@@ -197,16 +250,13 @@ module tb;
             $fatal(1);
         end
 `endif
-        warm = 1'b0;
-        #2 rst = 1'b0;
+        agr_ce_release;
     end
-
-    always #5 clk = ~clk;
 
     // Everything happens at the falling edge: look at what the last rising edge did, then
     // set the inputs for the next one.
     always @(negedge clk) begin
-        if (!rst && !warm) begin
+        if (agr_ce_checking(1'b0)) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 tick = tick + 1;
@@ -259,8 +309,7 @@ module tb;
                 end
             end
             agr_end(got, count, errors, cycles, limit);
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
-            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+            agr_ce_next;
 `ifdef AGR_ITERATIVE
             drive = !busy && (sent < count);
 `else

@@ -16,16 +16,17 @@
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
+    // ---- What the texture testbenches share (testbench/tb/tb_texture_common.vh; agr splices
+    // it into both, the filter's and its AXI4-Stream wrapper's): the filter's parameters, the
+    // vector word and the two filter clocks.
     localparam B = `AGR_B;
     localparam C = `AGR_C;
     localparam F = `AGR_F;
     localparam TW = `AGR_TW;
     localparam LAT = `AGR_LAT;
     localparam DEPTH = `AGR_DEPTH;
-    // ---- The texture vector word (testbench/tb/tb_texture_word.vh; agr splices it into both
-    // texture testbenches, the filter's and its AXI4-Stream wrapper's), low field first:
-    // expected_b, expected_a, texels_b, yf_b, xf_b, texels_a, yf_a, xf_a, lod_frac, pair,
-    // mode. It uses the testbench's B, C and F.
+    // The vector word, low field first: expected_b, expected_a, texels_b, yf_b, xf_b,
+    // texels_a, yf_a, xf_a, lod_frac, pair, mode.
     localparam CB = C * B;
     localparam QW = 4 * CB;
     localparam EB0 = 0;
@@ -40,12 +41,20 @@ module tb;
     localparam PR0 = LF0 + F;
     localparam MD0 = PR0 + 1;
     localparam VW = MD0 + 1;
-    // ---- end of the texture vector word
+    // clk_full: 100 MHz; clk_half: 50 MHz, offset so that no edges coincide.
+    reg clk_full;
+    reg clk_half;
+    initial begin
+        clk_full = 1'b0;
+        clk_half = 1'b0;
+        #3;
+        forever #10 clk_half = ~clk_half;
+    end
+    always #5 clk_full = ~clk_full;
+    // ---- end of what the texture testbenches share
     localparam real T_FULL = 10.0;
 
     reg [VW-1:0] mem [0:DEPTH];
-    reg clk_full;
-    reg clk_half;
     reg rst;
     reg mode_req;
     reg in_valid;
@@ -79,15 +88,15 @@ module tb;
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next, oline, pix_in, pix_out, errors, cycles, limit, switches, glitches;
-    reg stall, last_mode, running;
-    reg [31:0] lfsr;
+    reg last_mode, running;
     reg [VW-1:0] e;
     reg [VW-1:0] o;
     realtime t_pos, t_neg, period;
 
     // ---- The set-up every agr testbench shares (testbench/tb/tb_common.vh; agr splices it
     // into each testbench, so that a package's testbench stays one file). It uses the
-    // testbench's own `path`, `trace_file`, `mem`, `count`, `VW` and `DEPTH`.
+    // testbench's own `path`, `trace_file`, `mem`, `count`, `errors`, `cycles`, `VW` and
+    // `DEPTH`.
     // The vectors: +VECTORS=<path> (hex, $readmemh) or +VECTORS_BIN=<path> (the same words
     // big-endian in whole bytes, $fread) read into mem; word 0 holds the count (at most DEPTH).
     integer agr_fd, agr_bytes;
@@ -131,6 +140,25 @@ module tb;
             end
         end
     endtask
+    // The pseudo-random stalls: one LFSR the testbench draws its stalls from, on unless
+    // +nostall.
+    reg stall;
+    reg [31:0] lfsr;
+    task agr_lfsr_step;
+        lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+    endtask
+    // The start of a run: no errors or cycles yet, the LFSR seeded, the vectors read, stalls
+    // on unless +nostall, the trace started if asked for.
+    task agr_begin;
+        begin
+            errors = 0;
+            cycles = 0;
+            lfsr = 32'h1;
+            agr_read_vectors;
+            stall = !$test$plusargs("nostall");
+            agr_trace;
+        end
+    endtask
     // The end of a run: PASS when all `count_n` results came and none mismatched, else FAIL
     // (a non-zero exit); a run past `limit_n` cycles is a FAIL too.
     task agr_end(input integer got_n, input integer count_n, input integer errors_n, input integer cycles_n, input integer limit_n);
@@ -153,8 +181,6 @@ module tb;
     // ---- end of the shared set-up
 
     initial begin
-        clk_full = 1'b0;
-        clk_half = 1'b0;
         rst = 1'b1;
         mode_req = 1'b0;
         in_valid = 1'b0;
@@ -172,19 +198,14 @@ module tb;
         oline = 0;
         pix_in = 0;
         pix_out = 0;
-        errors = 0;
-        cycles = 0;
         switches = 0;
         glitches = 0;
         last_mode = 1'b0;
         running = 1'b0;
         t_pos = 0.0;
         t_neg = 0.0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_begin;
         limit = 8 * count + 64 * LAT + 1000;
-        agr_trace;
         #37 rst = 1'b0;
     end
 
@@ -204,20 +225,19 @@ module tb;
         end
     end
 
-    // clk_full: 100 MHz; clk_half: 50 MHz, offset so that no edges coincide.
-    always #5 clk_full = ~clk_full;
-    initial begin
-        #3;
-        forever #10 clk_half = ~clk_half;
-    end
 
     // clk_core: no phase shorter than half a clk_full period; while running, a period of one
     // clk_full cycle in trilinear mode and one clk_half cycle in bilinear mode.
-    always @(posedge clk_core) begin
-        if (!rst && t_neg > 0.0 && $realtime - t_neg < T_FULL / 2.0 - 0.001) begin
+    // A clk_core phase that began at `since` (0: none yet) and ends now is no glitch.
+    task check_phase(input realtime since, input [8*4-1:0] level);
+        if (!rst && since > 0.0 && $realtime - since < T_FULL / 2.0 - 0.001) begin
             glitches = glitches + 1;
-            $display("FAIL clk_core low phase of %0t at %0t", $realtime - t_neg, $realtime);
+            $display("FAIL clk_core %0s phase of %0t at %0t", level, $realtime - since, $realtime);
         end
+    endtask
+
+    always @(posedge clk_core) begin
+        check_phase(t_neg, "low");
         period = $realtime - t_pos;
         if (!rst && running && mode == last_mode && t_pos > 0.0) begin
             if ((!mode && (period < T_FULL - 0.001 || period > T_FULL + 0.001)) || (mode && (period < 2.0 * T_FULL - 0.001 || period > 2.0 * T_FULL + 0.001))) begin
@@ -229,10 +249,7 @@ module tb;
     end
 
     always @(negedge clk_core) begin
-        if (!rst && t_pos > 0.0 && $realtime - t_pos < T_FULL / 2.0 - 0.001) begin
-            glitches = glitches + 1;
-            $display("FAIL clk_core high phase of %0t at %0t", $realtime - t_pos, $realtime);
-        end
+        check_phase(t_pos, "high");
         t_neg = $realtime;
         if (!rst) begin
             cycles = cycles + 1;
@@ -297,7 +314,7 @@ module tb;
                 $fatal(1);
             end
             // The next beat, in the mode its line asks for.
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+            agr_lfsr_step;
             in_valid = 1'b0;
             if (next < count) begin
                 e = mem[next + 1];

@@ -6,37 +6,41 @@
 // when busy is low, from its k = 0 line; every output is checked in order against the next
 // line. Pseudo-random clock-enable stalls unless +nostall. Ends with `PASS <n> vectors`, or
 // `FAIL ...` and a non-zero exit. +trace dumps a VCD (+trace_dut: of the design only).
-// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_D, AGR_S, AGR_LAT, AGR_PER (most cycles per
-// vector: 1 for the pipelined CORDIC), AGR_DEPTH.
+// Defines: AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_DTB and AGR_DPB (the widths of dtheta and
+// dphi), AGR_S, AGR_LAT, AGR_PER (most cycles per vector: 1 for the pipelined CORDIC),
+// AGR_DEPTH.
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
+    localparam PER = `AGR_PER;
+    // ---- The interpolator's vector word (testbench/tb/tb_vinterp_word.vh; agr splices it
+    // into both interpolator testbenches, the core's and its AXI4-Stream wrapper's): the
+    // widths of its fields, their offsets (low field first: z, y, x, k, iters, steps, dphi,
+    // dtheta, phi0, theta0) and the vectors read.
     localparam A = `AGR_A;
     localparam IB = `AGR_IB;
     localparam W = `AGR_W;
-    localparam D = `AGR_D;
     localparam S = `AGR_S;
+    localparam DTB = `AGR_DTB;
+    localparam DPB = `AGR_DPB;
     localparam LAT = `AGR_LAT;
-    localparam PER = `AGR_PER;
     localparam DEPTH = `AGR_DEPTH;
     localparam K0 = 3 * W;
     localparam IT0 = K0 + S;
     localparam ST0 = IT0 + IB;
     localparam DP0 = ST0 + S;
-    localparam DT0 = DP0 + A + D + 1;
-    localparam PH0 = DT0 + A + D;
+    localparam DT0 = DP0 + DPB;
+    localparam PH0 = DT0 + DTB;
     localparam TH0 = PH0 + A;
     localparam VW = TH0 + A;
-
     reg [VW-1:0] mem [0:DEPTH];
-    reg clk;
-    reg rst;
-    reg ce;
+    // ---- end of the interpolator's vector word
+
     reg start;
     reg [A-1:0] theta0;
     reg [A-1:0] phi0;
-    reg [A+D-1:0] dtheta;
-    reg [A+D:0] dphi;
+    reg [DTB-1:0] dtheta;
+    reg [DPB-1:0] dphi;
     reg [S-1:0] steps;
     reg [IB-1:0] iters;
     wire busy;
@@ -45,21 +49,16 @@ module tb;
     wire [W-1:0] y;
     wire [W-1:0] z;
 
-    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(start), .theta0(theta0), .phi0(phi0), .dtheta(dtheta),
-                  .dphi(dphi), .steps(steps), .iters(iters), .busy(busy), .out_valid(out_valid), .x(x), .y(y), .z(z));
-
     reg [2047:0] path;
     reg [2047:0] trace_file;
     integer count, next_span, got, errors, cycles, limit;
-    reg stall, last_ce, last_start;
-    // warm: the reset check before the spans (the checker waits).
-    reg warm;
-    reg [31:0] lfsr;
+    reg last_start;
     reg [VW-1:0] e;
 
     // ---- The set-up every agr testbench shares (testbench/tb/tb_common.vh; agr splices it
     // into each testbench, so that a package's testbench stays one file). It uses the
-    // testbench's own `path`, `trace_file`, `mem`, `count`, `VW` and `DEPTH`.
+    // testbench's own `path`, `trace_file`, `mem`, `count`, `errors`, `cycles`, `VW` and
+    // `DEPTH`.
     // The vectors: +VECTORS=<path> (hex, $readmemh) or +VECTORS_BIN=<path> (the same words
     // big-endian in whole bytes, $fread) read into mem; word 0 holds the count (at most DEPTH).
     integer agr_fd, agr_bytes;
@@ -103,6 +102,25 @@ module tb;
             end
         end
     endtask
+    // The pseudo-random stalls: one LFSR the testbench draws its stalls from, on unless
+    // +nostall.
+    reg stall;
+    reg [31:0] lfsr;
+    task agr_lfsr_step;
+        lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
+    endtask
+    // The start of a run: no errors or cycles yet, the LFSR seeded, the vectors read, stalls
+    // on unless +nostall, the trace started if asked for.
+    task agr_begin;
+        begin
+            errors = 0;
+            cycles = 0;
+            lfsr = 32'h1;
+            agr_read_vectors;
+            stall = !$test$plusargs("nostall");
+            agr_trace;
+        end
+    endtask
     // The end of a run: PASS when all `count_n` results came and none mismatched, else FAIL
     // (a non-zero exit); a run past `limit_n` cycles is a FAIL too.
     task agr_end(input integer got_n, input integer count_n, input integer errors_n, input integer cycles_n, input integer limit_n);
@@ -124,28 +142,65 @@ module tb;
     endtask
     // ---- end of the shared set-up
 
+    // ---- What the clock-enable testbenches of the rotation cores share
+    // (testbench/tb/tb_ce_common.vh; agr splices it into the CORDIC's and the interpolator's):
+    // the clock, reset and clock enable, the reset check before the vectors, and the random
+    // clock-enable stalls.
+    reg clk;
+    reg rst;
+    reg ce;
+    // warm: the reset check before the vectors (the checker waits).
+    reg warm;
+    // ce as the last rising edge saw it.
+    reg last_ce;
+    always #5 clk = ~clk;
+    // The start of a run: the clock low, in reset, not enabled; then as every testbench
+    // starts (agr_begin).
+    task agr_ce_begin;
+        begin
+            clk = 1'b0;
+            rst = 1'b1;
+            ce = 1'b0;
+            last_ce = 1'b0;
+            agr_begin;
+        end
+    endtask
+    // The reset check is over: the checker starts, and reset falls 2 ns later.
+    task agr_ce_release;
+        begin
+            warm = 1'b0;
+            #2 rst = 1'b0;
+        end
+    endtask
+    // Whether the checker runs: out of reset and past the reset check.
+    function agr_ce_checking(input unused);
+        agr_ce_checking = !rst && !warm;
+    endfunction
+    // ce for the next clock: low on one clock in 16 at random, unless +nostall.
+    task agr_ce_next;
+        begin
+            agr_lfsr_step;
+            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+        end
+    endtask
+    // ---- end of what the clock-enable testbenches share
+
+    `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(start), .theta0(theta0), .phi0(phi0), .dtheta(dtheta),
+                  .dphi(dphi), .steps(steps), .iters(iters), .busy(busy), .out_valid(out_valid), .x(x), .y(y), .z(z));
+
     initial begin
-        clk = 1'b0;
-        rst = 1'b1;
-        ce = 1'b0;
         start = 1'b0;
         theta0 = {A{1'b0}};
         phi0 = {A{1'b0}};
-        dtheta = {(A+D){1'b0}};
-        dphi = {(A+D+1){1'b0}};
+        dtheta = {DTB{1'b0}};
+        dphi = {DPB{1'b0}};
         steps = {S{1'b0}};
         iters = {IB{1'b0}};
         next_span = 0;
         got = 0;
-        errors = 0;
-        cycles = 0;
-        last_ce = 1'b0;
         last_start = 1'b0;
-        lfsr = 32'h1;
-        agr_read_vectors;
-        stall = !$test$plusargs("nostall");
+        agr_ce_begin;
         limit = 4 * ((PER + 1) * count + LAT) + 100;
-        agr_trace;
         // rst acts whatever ce is (ce low holds every other register): a span of 3 steps starts
         // with ce high, then a reset with ce low must end it, or its steps come out as vectors
         // the golden file does not have (and busy / out_valid stay unknown on Icarus).
@@ -168,14 +223,11 @@ module tb;
             $fatal(1);
         end
         steps = {S{1'b0}};
-        warm = 1'b0;
-        #2 rst = 1'b0;
+        agr_ce_release;
     end
 
-    always #5 clk = ~clk;
-
     always @(negedge clk) begin
-        if (!rst && !warm) begin
+        if (agr_ce_checking(1'b0)) begin
             cycles = cycles + 1;
             if (last_ce) begin
                 if (last_start) begin
@@ -188,35 +240,22 @@ module tb;
                         errors = errors + 1;
                         if (errors <= 10)
                             $display("MISMATCH vector %0d: span theta0=%0d phi0=%0d dtheta=%0d dphi=%0d steps=%0d iters=%0d, step %0d: expected (%0d, %0d, %0d) got (%0d, %0d, %0d)",
-                                got, $signed(e[TH0+A-1:TH0]), $signed(e[PH0+A-1:PH0]), $signed(e[DT0+A+D-1:DT0]), $signed(e[DP0+A+D:DP0]),
+                                got, $signed(e[TH0+A-1:TH0]), $signed(e[PH0+A-1:PH0]), $signed(e[DT0+DTB-1:DT0]), $signed(e[DP0+DPB-1:DP0]),
                                 e[ST0+S-1:ST0], e[IT0+IB-1:IT0], e[K0+S-1:K0],
                                 $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]), $signed(x), $signed(y), $signed(z));
                     end
                     got = got + 1;
                 end
             end
-            if (got == count) begin
-                if (errors == 0) begin
-                    $display("PASS %0d vectors", count);
-                    $finish;
-                end else begin
-                    $display("FAIL %0d mismatches in %0d vectors", errors, count);
-                    $fatal(1);
-                end
-            end
-            if (cycles > limit) begin
-                $display("FAIL timeout: %0d of %0d vectors after %0d cycles", got, count, cycles);
-                $fatal(1);
-            end
-            lfsr = {lfsr[30:0], lfsr[31] ^ lfsr[21] ^ lfsr[1] ^ lfsr[0]};
-            ce = stall ? (lfsr[3:0] != 4'd0) : 1'b1;
+            agr_end(got, count, errors, cycles, limit);
+            agr_ce_next;
             start = !busy && !last_start && (next_span < count);
             if (start) begin
                 e = mem[next_span + 1];
                 theta0 = e[TH0+A-1:TH0];
                 phi0 = e[PH0+A-1:PH0];
-                dtheta = e[DT0+A+D-1:DT0];
-                dphi = e[DP0+A+D:DP0];
+                dtheta = e[DT0+DTB-1:DT0];
+                dphi = e[DP0+DPB-1:DP0];
                 steps = e[ST0+S-1:ST0];
                 iters = e[IT0+IB-1:IT0];
             end

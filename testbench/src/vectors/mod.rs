@@ -279,8 +279,8 @@ mod tests {
 
     #[test]
     fn a_shard_is_built_alone_and_equals_the_shard_of_the_whole() {
-        use golden::cordic::{AdderStyle, Cordic, CordicParams};
-        let (cfg, _) = CordicParams { width: Some(4), adder: Some(AdderStyle::Tree), ..Default::default() }.resolve().unwrap();
+        use golden::cordic::{AdderStyle, Cordic, CordicParams, RotationParams};
+        let (cfg, _) = CordicParams { rotation: RotationParams { width: Some(4), ..Default::default() }, adder: Some(AdderStyle::Tree), ..Default::default() }.resolve().unwrap();
         let core = Cordic::new(cfg).unwrap();
         for exhaustive in [false, true] {
             let all = cordic::inputs(&core, 1000, 7, exhaustive).unwrap();
@@ -333,8 +333,8 @@ mod tests {
             }
         }
         // The CORDIC's and the cascade's direct packing: the file's binary form.
-        use golden::cordic::{Cordic, CordicParams, Preset};
-        let core = Cordic::new(CordicParams { preset: Some(Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
+        use golden::cordic::{Cordic, CordicParams, Preset, RotationParams};
+        let core = Cordic::new(CordicParams { rotation: RotationParams { preset: Some(Preset::Paper), ..Default::default() }, ..Default::default() }.resolve().unwrap().0).unwrap();
         let ins = cordic::inputs(&core, 70_000, 3, false).unwrap();
         assert_eq!(cordic::bin(&core, &ins), cordic::file(&core, &ins, 3).render_bin());
         let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams { width: Some(8), ..Default::default() }.resolve().unwrap().0).unwrap();

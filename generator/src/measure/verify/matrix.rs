@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use anyhow::Result;
-use golden::cordic::{AdderStyle, Cordic, CordicParams};
+use golden::cordic::{AdderStyle, Cordic, CordicParams, RotationParams};
 use testbench::vectors::cascade as vec_cascade;
 use testbench::vectors::cordic as vec_cordic;
 
@@ -106,7 +106,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
     for w in [4u32, 6, 8, 10, 12, 16, 20, 24] {
         for r in [0u32, 2, 5] {
             for adder in AdderStyle::ALL.iter().copied() {
-                let (cfg, _) = CordicParams { width: Some(w), rom_iterations: Some(r), adder: Some(adder), ..Default::default() }.resolve()?;
+                let (cfg, _) = CordicParams { rotation: RotationParams { width: Some(w), ..Default::default() }, rom_iterations: Some(r), adder: Some(adder), ..Default::default() }.resolve()?;
                 let core = Cordic::new(cfg)?;
                 for &arch in Arch::ALL {
                     let exhaustive = vec_cordic::exhaustive_count(&core) <= 1 << 22;

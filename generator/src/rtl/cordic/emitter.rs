@@ -11,7 +11,7 @@ use crate::rtl::axis::AxisCore;
 use testbench::params::Params;
 
 use crate::rtl::emit::{bits_for, fields, own_params, ports, render, templates, verilog_header, Arch, GeneratedFile, VERILOG_FOOTER};
-use crate::rtl::interface::{Emitter, Interface, Streamed};
+use crate::rtl::interface::{name_and_streamed, Emitter};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("icg", include_str!("../../../templates/cordic/icg.v.tera")),
@@ -269,27 +269,20 @@ impl CordicRtl {
 }
 
 impl Emitter for CordicRtl {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The core inside the AXI4-Stream wrapper.
-    fn streamed(&self) -> Option<Streamed> {
-        let own = |name| CordicRtl { name, interface: Interface::Ce, ..self.clone() };
-        Streamed::when(self.interface, &self.name, own, || {
-            let c = self.core.config();
-            AxisCore {
-                arch: self.arch,
-                a: c.angle_bits,
-                ib: self.core.iters_bits(),
-                w: c.width,
-                interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
-                timing: self.timing(),
-                what: "3D CORDIC",
-                params: c.parameters(),
-            }
-        })
-    }
+    // Its name; the core inside the AXI4-Stream wrapper.
+    name_and_streamed!(self, {
+        let c = self.core.config();
+        AxisCore {
+            arch: self.arch,
+            a: c.angle_bits,
+            ib: self.core.iters_bits(),
+            w: c.width,
+            interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
+            timing: self.timing(),
+            what: "3D CORDIC",
+            params: c.parameters(),
+        }
+    });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         let t = templates(TEMPLATES)?;

@@ -13,7 +13,7 @@ use crate::rtl::axis::AxisTexture;
 use testbench::params::Params;
 
 use crate::rtl::emit::{fields, own_params, render, templates, GeneratedFile};
-use crate::rtl::interface::{Emitter, Interface, Streamed};
+use crate::rtl::interface::{name_and_streamed, Emitter};
 
 const TEMPLATES: &[(&str, &str)] = &[
     ("bilinear_paper", include_str!("../../../templates/texture/bilinear_paper.v.tera")),
@@ -216,18 +216,11 @@ impl TextureRtl {
 
 
 impl Emitter for TextureRtl {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The filter inside the AXI4-Stream wrapper.
-    fn streamed(&self) -> Option<Streamed> {
-        let own = |name| TextureRtl { name, interface: Interface::Ce, ..self.clone() };
-        Streamed::when(self.interface, &self.name, own, || {
-            let c = self.unit.config();
-            AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency(), params: self.parameters() }
-        })
-    }
+    // Its name; the filter inside the AXI4-Stream wrapper.
+    name_and_streamed!(self, {
+        let c = self.unit.config();
+        AxisTexture { b: c.texel_bits, c: c.channels, f: c.frac_bits, tw: self.tag_bits, latency: self.latency(), params: self.parameters() }
+    });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
         self.validate()?;

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 
-use crate::cordic::{CordicParams, Preset};
+use crate::cordic::{CordicParams, Preset, RotationParams};
 use crate::interp::{Interp, InterpConfig};
 use crate::texture::{FilterConfig, FilterUnit, Sampler, Texture};
 
@@ -155,7 +155,7 @@ impl Scene {
             let cordic = match (o.normals, &o.cordic) {
                 (NormalMode::Cordic, spec) => {
                     let s = spec.clone().unwrap_or_default();
-                    let params = CordicParams { preset: s.preset.or(if s.width.is_none() { Some(Preset::Paper) } else { None }), width: s.width, rom_iterations: s.rom_iterations, ..Default::default() };
+                    let params = CordicParams { rotation: RotationParams { preset: s.preset.or(if s.width.is_none() { Some(Preset::Paper) } else { None }), width: s.width, ..Default::default() }, rom_iterations: s.rom_iterations, ..Default::default() };
                     let (cfg, _) = params.resolve().map_err(|e| err(key(&format!("cordic.{}", e.param)), e.message))?;
                     let interp = Interp::new(InterpConfig::for_cordic(cfg.clone(), 12)).map_err(|e| err(key(&format!("cordic.{}", e.param)), e.message))?;
                     let iters = s.iters.unwrap_or(cfg.iterations);

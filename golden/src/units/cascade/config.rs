@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cordic::{CordicConfig, Preset, Rounding, ShiftRounding};
+use crate::cordic::{CordicConfig, Rounding, ShiftRounding};
 
 /// Every parameter of a 2D-CORDIC cascade. Build a [`super::Cascade`] from it to validate it
 /// and derive its constants; nothing downstream reads a parameter from anywhere else.
@@ -48,32 +48,15 @@ impl CascadeConfig {
 
     /// Every parameter as (name, value) pairs, names as on the command line.
     pub fn parameters(&self) -> Vec<(&'static str, String)> {
-        vec![
-            ("width", self.width.to_string()),
-            ("iterations", self.iterations.to_string()),
-            ("guard-bits", self.guard_bits.to_string()),
-            ("angle-bits", self.angle_bits.to_string()),
-            ("angle-guard-bits", self.angle_guard_bits.to_string()),
-            ("rounding", self.rounding.to_string()),
-            ("shift-rounding", self.shift_rounding.to_string()),
-        ]
+        let (widths, roundings) = crate::cordic::shared_parameters([self.width, self.iterations, self.guard_bits, self.angle_bits, self.angle_guard_bits], self.rounding, self.shift_rounding);
+        widths.into_iter().chain(roundings).collect()
     }
 }
 
 /// Parameters as a user gives them: any may be missing. [`CascadeParams::resolve`] fills the
 /// gaps from the preset, or derives them for a faithful result, and validates the outcome.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename_all = "kebab-case")]
-pub struct CascadeParams {
-    pub preset: Option<Preset>,
-    pub width: Option<u32>,
-    pub iterations: Option<u32>,
-    pub guard_bits: Option<u32>,
-    pub angle_bits: Option<u32>,
-    pub angle_guard_bits: Option<u32>,
-    pub rounding: Option<Rounding>,
-    pub shift_rounding: Option<ShiftRounding>,
-}
+/// They are the parameters every rotation core takes, and no more.
+pub type CascadeParams = crate::cordic::RotationParams;
 
 pub use crate::cordic::Derived;
 

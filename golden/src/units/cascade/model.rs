@@ -5,9 +5,9 @@ use super::config::CascadeConfig;
 use serde::Serialize;
 
 use crate::cordic::reference::unit_vector;
-use crate::cordic::{AnglePorts, ShiftRounding};
+use crate::cordic::{AnglePorts, ErrorBound, ShiftRounding};
 use crate::error::{ConfigError, InputError};
-use crate::fixed::{cond_neg, round_drop, saturate, sra, sra_round, wrap};
+use crate::fixed::{cond_neg, round_drop, saturate, wrap};
 
 /// Narrowest output width.
 pub const MIN_WIDTH: u32 = crate::cordic::MIN_WIDTH;
@@ -156,10 +156,7 @@ impl Cascade {
 
     #[inline(always)]
     fn shr(&self, v: i64, k: u32) -> i64 {
-        match self.cfg.shift_rounding {
-            ShiftRounding::Truncate => sra(v, k),
-            ShiftRounding::HalfUp => sra_round(v, k),
-        }
+        self.cfg.shift_rounding.shift(v, k)
     }
 
     /// One 2D iteration on (x, y, r): returns the new values.
@@ -258,8 +255,7 @@ impl Cascade {
     }
 }
 
-/// The deterministic worst-case error bound (the 3D CORDIC's, [`crate::cordic::ErrorBound`],
-/// adapted): against the f64 unit vector at the binary input angles every component is within
+/// The deterministic worst-case error bound (the 3D CORDIC's adapted): against the f64 unit vector at the binary input angles every component is within
 ///
 /// ```text
 /// x, y: |c0 K^2 - 1| + sqrt(e_theta^2 + e_phi^2) + (K + 1) E 2^-F
@@ -269,31 +265,11 @@ impl Cascade {
 /// (c0, M as reals), e = worst final residual + elementary-angle quantization, E the rounding
 /// recurrence of one 2D core, E' = sqrt(1 + 2^-2i) E + sqrt(2) tau from i = 1 (tau = 1 internal
 /// ulp truncated, 1/2 rounded), the elevation core's error carried through the azimuth core
-/// (gain K) and into z (gain M); plus the output rounding, and never less than 1 ulp.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct CascadeBound {
-    pub iters: u32,
-    /// Worst final angle residual (each angle), radians.
-    pub residual: f64,
-    pub alpha_quantization: f64,
-    pub scale_xy: f64,
-    pub scale_z: f64,
-    /// Datapath rounding error of x, y and of z (real units).
-    pub rounding_xy: f64,
-    pub rounding_z: f64,
-    /// Output rounding of x, y and of z, ulps.
-    pub output_rounding_ulps: f64,
-    pub output_rounding_z_ulps: f64,
-    /// The bound for binary-angle inputs, ulps.
-    pub ulps: f64,
-    /// For radian inputs (adds half an input step on each angle), ulps.
-    pub radians_ulps: f64,
-    pub faithful: bool,
-}
-
+/// (gain K) and into z (gain M); plus the output rounding, and never less than 1 ulp. In the
+/// 3D CORDIC's form, with the output rounding of z apart.
 impl Cascade {
     /// The worst-case error bound.
-    pub fn bound(&self) -> CascadeBound {
+    pub fn bound(&self) -> ErrorBound {
         let cfg = &self.cfg;
         let n = cfg.iterations;
         let unit = self.residual_unit();
@@ -327,23 +303,9 @@ impl Cascade {
             let dz = (scale_z + angle + rounding_z) / ulp + or_z;
             dxy.max(dz).max(1.0)
         };
-        let angle = residual + quant;
-        let input_quant = 0.5 * self.angle_step();
-        let margin = 1.0 + crate::cordic::F64_MARGIN;
-        CascadeBound {
-            iters: n,
-            residual,
-            alpha_quantization: quant,
-            scale_xy,
-            scale_z,
-            rounding_xy,
-            rounding_z,
-            output_rounding_ulps: or_xy,
-            output_rounding_z_ulps: or_z,
-            ulps: d(angle) * margin,
-            radians_ulps: d(angle + input_quant) * margin,
-            faithful: d(angle + input_quant) <= 1.0,
-        }
+        let (ulps, radians_ulps, faithful) = crate::cordic::bound_totals(residual + quant, 0.5 * self.angle_step(), d);
+        let (alpha_quantization, output_rounding_ulps, output_rounding_z_ulps) = (quant, or_xy, Some(or_z));
+        ErrorBound { iters: n, residual, alpha_quantization, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps, output_rounding_z_ulps, ulps, radians_ulps, faithful }
     }
 
     /// Every derived constant, for reports and `params.json`.

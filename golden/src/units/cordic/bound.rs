@@ -32,7 +32,8 @@ use super::{AdderStyle, Cordic, Rounding, ShiftRounding};
 /// Relative safety margin for the f64 evaluation of reference and bound.
 pub const F64_MARGIN: f64 = 1e-9;
 
-/// The error bound of one iteration mode, with its parts (radians or real units).
+/// The error bound of one iteration mode, with its parts (radians or real units): of the 3D
+/// CORDIC's ([`super::Cordic::bound`]) and of the 2D cascade's.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ErrorBound {
     /// Iterations run.
@@ -47,14 +48,27 @@ pub struct ErrorBound {
     /// Datapath rounding error of the (x, y) components and of z (real units).
     pub rounding_xy: f64,
     pub rounding_z: f64,
-    /// Output rounding, ulps.
+    /// Output rounding (of x and y, and of z unless said apart), ulps.
     pub output_rounding_ulps: f64,
+    /// Output rounding of z where it differs from x's and y's, ulps (the 2D cascade's z
+    /// keeps more guard bits).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub output_rounding_z_ulps: Option<f64>,
     /// The bound for binary-angle inputs, ulps of the output.
     pub ulps: f64,
     /// The bound for radian inputs (adds the input quantization), ulps.
     pub radians_ulps: f64,
     /// Every component within 1 ulp of the reference at the radian input (before the margin).
     pub faithful: bool,
+}
+
+/// A bound's totals from `d`, the worst error in output ulps for a given angle error: at the
+/// binary-angle input (`angle`: the final residual and the elementary angles' quantization)
+/// and at the radian input (`input_quant` more), each with the f64 margin; and whether the
+/// latter is within 1 ulp before the margin (faithful).
+pub(crate) fn totals(angle: f64, input_quant: f64, d: impl Fn(f64) -> f64) -> (f64, f64, bool) {
+    let margin = 1.0 + F64_MARGIN;
+    (d(angle) * margin, d(angle + input_quant) * margin, d(angle + input_quant) <= 1.0)
 }
 
 /// The worst error, in output ulps, of rounding away `dropped` fraction bits: 1 - 2^-dropped
@@ -111,20 +125,8 @@ impl Cordic {
             let total = dxy.max(dz) / ulp_out + out_round;
             total.max(1.0)
         };
-        let angle = residual + quant;
-        let input_quant = 0.5 * self.angle_step();
-        ErrorBound {
-            iters,
-            residual,
-            alpha_quantization: quant,
-            scale_xy,
-            scale_z,
-            rounding_xy,
-            rounding_z,
-            output_rounding_ulps: out_round,
-            ulps: d(angle) * (1.0 + F64_MARGIN),
-            radians_ulps: d(angle + input_quant) * (1.0 + F64_MARGIN),
-            faithful: d(angle + input_quant) <= 1.0,
-        }
+        let (ulps, radians_ulps, faithful) = totals(residual + quant, 0.5 * self.angle_step(), d);
+        let (alpha_quantization, output_rounding_ulps, output_rounding_z_ulps) = (quant, out_round, None);
+        ErrorBound { iters, residual, alpha_quantization, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps, output_rounding_z_ulps, ulps, radians_ulps, faithful }
     }
 }

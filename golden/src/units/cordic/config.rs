@@ -72,20 +72,40 @@ impl CordicConfig {
 
     /// Every parameter as (name, value) pairs, names as on the command line.
     pub fn parameters(&self) -> Vec<(&'static str, String)> {
-        vec![
-            ("width", self.width.to_string()),
-            ("iterations", self.iterations.to_string()),
-            ("guard-bits", self.guard_bits.to_string()),
-            ("angle-bits", self.angle_bits.to_string()),
-            ("angle-guard-bits", self.angle_guard_bits.to_string()),
-            ("rom-iterations", self.rom_iterations.to_string()),
-            ("adder", self.adder.to_string()),
-            ("rounding", self.rounding.to_string()),
-            ("shift-rounding", self.shift_rounding.to_string()),
-            ("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")),
-            ("force-large-rom", self.force_large_rom.to_string()),
-        ]
+        let (widths, roundings) = shared_parameters([self.width, self.iterations, self.guard_bits, self.angle_bits, self.angle_guard_bits], self.rounding, self.shift_rounding);
+        let mut v = widths.to_vec();
+        v.push(("rom-iterations", self.rom_iterations.to_string()));
+        v.push(("adder", self.adder.to_string()));
+        v.extend(roundings);
+        v.push(("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")));
+        v.push(("force-large-rom", self.force_large_rom.to_string()));
+        v
     }
+}
+
+/// The parameters the 3D CORDIC and the 2D cascade share as (name, value) pairs, names as on
+/// the command line: W, N, G, A and the angle guard bits (in that order), and the two
+/// roundings.
+pub(crate) fn shared_parameters(widths: [u32; 5], rounding: Rounding, shift_rounding: ShiftRounding) -> ([(&'static str, String); 5], [(&'static str, String); 2]) {
+    let names = ["width", "iterations", "guard-bits", "angle-bits", "angle-guard-bits"];
+    (std::array::from_fn(|i| (names[i], widths[i].to_string())), [("rounding", rounding.to_string()), ("shift-rounding", shift_rounding.to_string())])
+}
+
+/// The parameters a user gives a rotation core, any of them missing: the ones the 3D CORDIC
+/// and the 2D cascade share (a preset, W, N, G, A, the angle guard bits and both roundings).
+/// They are the cascade's whole set ([`crate::cascade::CascadeParams`]); the 3D CORDIC's
+/// ([`CordicParams`]) adds its own.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct RotationParams {
+    pub preset: Option<Preset>,
+    pub width: Option<u32>,
+    pub iterations: Option<u32>,
+    pub guard_bits: Option<u32>,
+    pub angle_bits: Option<u32>,
+    pub angle_guard_bits: Option<u32>,
+    pub rounding: Option<Rounding>,
+    pub shift_rounding: Option<ShiftRounding>,
 }
 
 /// Parameters as a user gives them: any may be missing. [`CordicParams::resolve`] fills the
@@ -93,16 +113,11 @@ impl CordicConfig {
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "kebab-case")]
 pub struct CordicParams {
-    pub preset: Option<Preset>,
-    pub width: Option<u32>,
-    pub iterations: Option<u32>,
-    pub guard_bits: Option<u32>,
-    pub angle_bits: Option<u32>,
-    pub angle_guard_bits: Option<u32>,
+    /// The parameters every rotation core takes (given at the top level, as the others).
+    #[serde(flatten)]
+    pub rotation: RotationParams,
     pub rom_iterations: Option<u32>,
     pub adder: Option<AdderStyle>,
-    pub rounding: Option<Rounding>,
-    pub shift_rounding: Option<ShiftRounding>,
     pub modes: Option<Vec<u32>>,
     #[serde(default)]
     pub force_large_rom: bool,

@@ -3,7 +3,7 @@
 //! iterations, guard bits and angle bits ([`derive_faithful`]).
 
 use super::bound::ErrorBound;
-use super::config::{AdderStyle, CordicConfig, CordicParams, Derived, Preset, Rounding, ShiftRounding};
+use super::config::{AdderStyle, CordicConfig, CordicParams, Derived, Preset, Rounding, RotationParams, ShiftRounding};
 use super::limits::{MAX_ANGLE_BITS, MAX_STATE_BITS, MAX_WIDTH, MIN_ANGLE_BITS, MIN_WIDTH};
 use super::model::Cordic;
 use crate::error::ConfigError;
@@ -33,7 +33,7 @@ impl CordicConfig {
                 ACCURATE
                     .get_or_init(|| {
                         let mut c = derive_faithful(&CordicParams {
-                            width: Some(16),
+                            rotation: RotationParams { width: Some(16), ..RotationParams::default() },
                             rom_iterations: Some(4),
                             adder: Some(AdderStyle::Redundant),
                             ..CordicParams::default()
@@ -52,23 +52,23 @@ impl CordicConfig {
 impl CordicParams {
     /// Resolve into a validated configuration; returns what was derived.
     pub fn resolve(&self) -> Result<(CordicConfig, Vec<Derived>), ConfigError> {
-        let (cfg, derived) = match self.preset {
+        let (cfg, derived) = match self.rotation.preset {
             Some(p) => {
                 let mut c = CordicConfig::preset(p);
                 let o = self;
-                if let Some(v) = o.width {
+                if let Some(v) = o.rotation.width {
                     c.width = v;
                 }
-                if let Some(v) = o.iterations {
+                if let Some(v) = o.rotation.iterations {
                     c.iterations = v;
                 }
-                if let Some(v) = o.guard_bits {
+                if let Some(v) = o.rotation.guard_bits {
                     c.guard_bits = v;
                 }
-                if let Some(v) = o.angle_bits {
+                if let Some(v) = o.rotation.angle_bits {
                     c.angle_bits = v;
                 }
-                if let Some(v) = o.angle_guard_bits {
+                if let Some(v) = o.rotation.angle_guard_bits {
                     c.angle_guard_bits = v;
                 }
                 if let Some(v) = o.rom_iterations {
@@ -77,15 +77,15 @@ impl CordicParams {
                 if let Some(v) = o.adder {
                     c.adder = v;
                 }
-                if let Some(v) = o.rounding {
+                if let Some(v) = o.rotation.rounding {
                     c.rounding = v;
                 }
-                if let Some(v) = o.shift_rounding {
+                if let Some(v) = o.rotation.shift_rounding {
                     c.shift_rounding = v;
                 }
                 if let Some(v) = &o.modes {
                     c.modes = v.clone();
-                } else if o.iterations.is_some() || o.rom_iterations.is_some() {
+                } else if o.rotation.iterations.is_some() || o.rom_iterations.is_some() {
                     // Keep the preset's modes that remain legal, always including N.
                     let (r, n) = (c.rom_iterations, c.iterations);
                     c.modes.retain(|&m| m >= r && m <= n);
@@ -97,16 +97,16 @@ impl CordicParams {
                 (c, Vec::new())
             }
             None => {
-                if self.width.is_none() {
+                if self.rotation.width.is_none() {
                     return Err(ConfigError::new("width", "give --width W or --preset NAME"));
                 }
-                let all_given = self.iterations.is_some()
-                    && self.guard_bits.is_some()
-                    && self.angle_bits.is_some();
+                let all_given = self.rotation.iterations.is_some()
+                    && self.rotation.guard_bits.is_some()
+                    && self.rotation.angle_bits.is_some();
                 if all_given {
-                    let c = fill_defaults(self, self.iterations.unwrap(), self.guard_bits.unwrap(),
-                        self.angle_bits.unwrap(), None);
-                    let derived = if self.angle_guard_bits.is_none() {
+                    let c = fill_defaults(self, self.rotation.iterations.unwrap(), self.rotation.guard_bits.unwrap(),
+                        self.rotation.angle_bits.unwrap(), None);
+                    let derived = if self.rotation.angle_guard_bits.is_none() {
                         vec![Derived {
                             param: "angle-guard-bits",
                             value: c.angle_guard_bits.to_string(),
@@ -133,15 +133,15 @@ fn default_angle_guard(iterations: u32) -> u32 {
 fn fill_defaults(p: &CordicParams, n: u32, g: u32, a: u32, ga: Option<u32>) -> CordicConfig {
     let r = p.rom_iterations.unwrap_or(0);
     CordicConfig {
-        width: p.width.unwrap_or(16),
+        width: p.rotation.width.unwrap_or(16),
         iterations: n,
         guard_bits: g,
         angle_bits: a,
-        angle_guard_bits: p.angle_guard_bits.or(ga).unwrap_or_else(|| default_angle_guard(n)),
+        angle_guard_bits: p.rotation.angle_guard_bits.or(ga).unwrap_or_else(|| default_angle_guard(n)),
         rom_iterations: r,
         adder: p.adder.unwrap_or(AdderStyle::Compressor),
-        rounding: p.rounding.unwrap_or(Rounding::HalfUp),
-        shift_rounding: p.shift_rounding.unwrap_or(ShiftRounding::Truncate),
+        rounding: p.rotation.rounding.unwrap_or(Rounding::HalfUp),
+        shift_rounding: p.rotation.shift_rounding.unwrap_or(ShiftRounding::Truncate),
         modes: p.modes.clone().unwrap_or_else(|| vec![n]),
         force_large_rom: p.force_large_rom,
     }
@@ -158,7 +158,7 @@ const SEARCH_MAX_ANGLE_GUARD: u32 = 10;
 /// [`Cordic::bound`]. Minimizes N first (time), then G (area), then A, then the angle
 /// guard bits.
 pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>), ConfigError> {
-    let w = p.width.ok_or_else(|| ConfigError::new("width", "a width is needed to derive a faithful core"))?;
+    let w = p.rotation.width.ok_or_else(|| ConfigError::new("width", "a width is needed to derive a faithful core"))?;
     if !(MIN_WIDTH..=MAX_WIDTH).contains(&w) {
         return Err(ConfigError::new("width", format!("must be in {}..={} (got {w})", MIN_WIDTH, MAX_WIDTH)));
     }
@@ -188,39 +188,39 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
         Some((core.bound(n), c))
     };
     let faithful = |n: u32, g: u32, a: u32, ga: u32| candidate(n, g, a, ga).filter(|(b, _)| b.faithful).map(|(_, c)| c);
-    let n_range: Vec<u32> = match p.iterations {
+    let n_range: Vec<u32> = match p.rotation.iterations {
         Some(n) => vec![n],
         None => (p.rom_iterations.unwrap_or(1).max(1)..=SEARCH_MAX_ITERATIONS).collect(),
     };
     let g_range = |fixed: Option<u32>| -> Vec<u32> { fixed.map(|v| vec![v]).unwrap_or_else(|| (0..=g_max).collect()) };
-    let a_range: Vec<u32> = p.angle_bits.map(|v| vec![v]).unwrap_or_else(|| (MIN_ANGLE_BITS..=a_max).collect());
-    let ga_range: Vec<u32> = p.angle_guard_bits.map(|v| vec![v]).unwrap_or_else(|| (0..=SEARCH_MAX_ANGLE_GUARD).collect());
-    let (gm, am, gam) = (*g_range(p.guard_bits).last().unwrap(), *a_range.last().unwrap(), *ga_range.last().unwrap());
+    let a_range: Vec<u32> = p.rotation.angle_bits.map(|v| vec![v]).unwrap_or_else(|| (MIN_ANGLE_BITS..=a_max).collect());
+    let ga_range: Vec<u32> = p.rotation.angle_guard_bits.map(|v| vec![v]).unwrap_or_else(|| (0..=SEARCH_MAX_ANGLE_GUARD).collect());
+    let (gm, am, gam) = (*g_range(p.rotation.guard_bits).last().unwrap(), *a_range.last().unwrap(), *ga_range.last().unwrap());
     for &n in &n_range {
         if faithful(n, gm, am, gam).is_none() {
             continue;
         }
-        let g = *g_range(p.guard_bits).iter().find(|&&g| faithful(n, g, am, gam).is_some()).unwrap();
+        let g = *g_range(p.rotation.guard_bits).iter().find(|&&g| faithful(n, g, am, gam).is_some()).unwrap();
         let a = *a_range.iter().find(|&&a| faithful(n, g, a, gam).is_some()).unwrap();
         let ga = *ga_range.iter().find(|&&ga| faithful(n, g, a, ga).is_some()).unwrap();
         let cfg = faithful(n, g, a, ga).unwrap();
         let mut derived = Vec::new();
         let why = "smallest value for which the error bound (radians in) is at most 1 ulp";
-        if p.iterations.is_none() {
+        if p.rotation.iterations.is_none() {
             derived.push(Derived { param: "iterations", value: n.to_string(), why: why.into() });
         }
-        if p.guard_bits.is_none() {
+        if p.rotation.guard_bits.is_none() {
             derived.push(Derived { param: "guard-bits", value: g.to_string(), why: why.into() });
         }
-        if p.angle_bits.is_none() {
+        if p.rotation.angle_bits.is_none() {
             derived.push(Derived { param: "angle-bits", value: a.to_string(), why: why.into() });
         }
-        if p.angle_guard_bits.is_none() {
+        if p.rotation.angle_guard_bits.is_none() {
             derived.push(Derived { param: "angle-guard-bits", value: ga.to_string(), why: why.into() });
         }
         return Ok((cfg, derived));
     }
-    if let Some(n) = p.iterations {
+    if let Some(n) = p.rotation.iterations {
         // No faithful core at this N: the guard and angle bits that minimise the error bound
         // for radian inputs (the one faithfulness is judged by) at N. The least bound is the
         // one with every guard and angle bit at its search maximum; each parameter in turn
@@ -234,7 +234,7 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
             let limit = least? + TOLERANCE_ULPS * k / 3.0;
             vals.iter().copied().find(|&v| f(v).is_some_and(|(b, _)| b <= limit))
         };
-        if let Some(g) = step(&g_range(p.guard_bits), 1.0, &|g| at(g, am, gam)) {
+        if let Some(g) = step(&g_range(p.rotation.guard_bits), 1.0, &|g| at(g, am, gam)) {
             if let Some(a) = step(&a_range, 2.0, &|a| at(g, a, gam)) {
                 if let Some(ga) = step(&ga_range, 3.0, &|ga| at(g, a, ga)) {
                     if let Some((ulps, cfg)) = at(g, a, ga) {
@@ -243,7 +243,7 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
                             "smallest error bound at N = {n} for radian inputs: {ulps:.3} ulps ({binary:.3} for binary-angle inputs); NOT faithful (no core within 1 ulp exists at width {w} with N = {n})"
                         );
                         let mut derived = Vec::new();
-                        for (param, given, value) in [("guard-bits", p.guard_bits, g), ("angle-bits", p.angle_bits, a), ("angle-guard-bits", p.angle_guard_bits, ga)] {
+                        for (param, given, value) in [("guard-bits", p.rotation.guard_bits, g), ("angle-bits", p.rotation.angle_bits, a), ("angle-guard-bits", p.rotation.angle_guard_bits, ga)] {
                             if given.is_none() {
                                 derived.push(Derived { param, value: value.to_string(), why: why.clone() });
                             }
@@ -259,15 +259,15 @@ pub fn derive_faithful(p: &CordicParams) -> Result<(CordicConfig, Vec<Derived>),
             return Err(e);
         }
     }
-    if p.rounding == Some(Rounding::Truncate) {
+    if p.rotation.rounding == Some(Rounding::Truncate) {
         return Err(ConfigError::new(
             "rounding",
             format!("a truncated result is up to 1 ulp off by itself, so no faithful core exists at width {w}: use half-up or half-even, or give every parameter"),
         ));
     }
-    let param = if p.iterations.is_some() {
+    let param = if p.rotation.iterations.is_some() {
         "iterations"
-    } else if p.guard_bits.is_some() {
+    } else if p.rotation.guard_bits.is_some() {
         "guard-bits"
     } else {
         "angle-bits"

@@ -2,12 +2,12 @@
 //! end (coarse rotation, the first R iterations from the ROM), one iteration in each adder
 //! style, the resolve, and the conversions between radians and the core's binary angles.
 
-use super::config::{AdderStyle, CordicConfig, Preset, ShiftRounding};
+use super::config::{AdderStyle, CordicConfig, Preset};
 use super::format::AnglePorts;
 use super::limits::*;
 use super::rom::Rom;
 use crate::error::{ConfigError, InputError};
-use crate::fixed::{compress4, cond_neg, round_drop, saturate, sra, sra_round, wrap};
+use crate::fixed::{compress4, cond_neg, round_drop, saturate, wrap};
 
 /// A validated CORDIC core: its configuration and every constant derived from it.
 #[derive(Clone, Debug)]
@@ -204,10 +204,7 @@ impl Cordic {
 
     #[inline(always)]
     fn shr(&self, v: i64, k: u32) -> i64 {
-        match self.cfg.shift_rounding {
-            ShiftRounding::Truncate => sra(v, k),
-            ShiftRounding::HalfUp => sra_round(v, k),
-        }
+        self.cfg.shift_rounding.shift(v, k)
     }
 
     /// One iteration on a resolved state (tree and compressor styles).
