@@ -242,7 +242,8 @@ fn report_accuracy_places_on_ecp5_and_marks_the_latency_front() {
 /// `report compare`: a 3D CORDIC and the cascade of its width, placed on ECP5 and measured at
 /// gate level; every figure follows from the parts the other reports measure (latency in ns
 /// from the cycles and the Fmax, the ratios from the rows), the measured error stays within
-/// each bound, and a package of another kind is refused, naming the parameter.
+/// each bound, the ASIC critical path is `report timing`'s, and a package of another kind is
+/// refused, naming the parameter.
 #[test]
 fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
     let d = scratch("report-compare");
@@ -254,7 +255,7 @@ fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
     let build = d.join("build");
     let pb = d.join("power");
     let v = json(&["report", "compare", "--package", p3.to_str().unwrap(), "--package", p2.to_str().unwrap(), "--vectors", "60", "--samples", "2000",
-        "--build", build.to_str().unwrap(), "--power-build", pb.to_str().unwrap(), "--format", "json"]);
+        "--build", build.to_str().unwrap(), "--power-build", pb.to_str().unwrap(), "--timing-build", d.join("timing").to_str().unwrap(), "--format", "json"]);
     let rows = v["rows"].as_array().unwrap();
     // Two modes of the 3D core, one row of the cascade.
     assert_eq!(rows.len(), 3, "{v}");
@@ -265,6 +266,15 @@ fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
         assert!((r["latency_ns"].as_f64().unwrap() - lat * 1e3 / f).abs() < 1e-9, "{r}");
         assert!(r["measured_ulps"].as_f64().unwrap() <= r["bound_ulps"].as_f64().unwrap(), "{r}");
         assert!(r["pj_per_vector"].as_f64().unwrap() > 0.0 && r["total_lut4"].as_u64().unwrap() > 0, "{r}");
+        // The ASIC time: the critical path is the one `agr report timing` measures on the
+        // same mapping (its clock's period less the worst slack), the latency its cycles at it.
+        let c = r["asic_critical_ns"].as_f64().unwrap();
+        assert!((r["asic_latency_ns"].as_f64().unwrap() - lat * c).abs() < 1e-9 && (r["asic_fmax_mhz"].as_f64().unwrap() - 1e3 / c).abs() < 1e-9, "{r}");
+        let pkg = if r["design"] == "2D-CORDIC cascade" { &p2 } else { &p3 };
+        let t = json(&["report", "timing", "--package", pkg.to_str().unwrap(), "--build", d.join("timing").to_str().unwrap(), "--format", "json"]);
+        let groups = t[0]["timing"]["groups"].as_array().unwrap();
+        let critical = groups.iter().filter(|g| g["period_ns"].is_number()).map(|g| g["period_ns"].as_f64().unwrap() - g["slack_ns"].as_f64().unwrap()).fold(f64::MIN, f64::max);
+        assert!(critical > 0.0 && (critical - c).abs() < 1e-9, "{r} against {t}");
     }
     let cascade = rows.iter().find(|r| r["design"] == "2D-CORDIC cascade").unwrap();
     let n = cascade["iters"].as_u64().unwrap();
@@ -278,6 +288,8 @@ fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
         assert!((x["energy"].as_f64().unwrap() - q).abs() < 1e-12, "{x}");
         let q = r["latency_ns"].as_f64().unwrap() / cascade["latency_ns"].as_f64().unwrap();
         assert!((x["latency_ns"].as_f64().unwrap() - q).abs() < 1e-12, "{x}");
+        let q = r["asic_latency_ns"].as_f64().unwrap() / cascade["asic_latency_ns"].as_f64().unwrap();
+        assert!((x["asic_latency_ns"].as_f64().unwrap() - q).abs() < 1e-12, "{x}");
     }
     // A texture package is not a rotation.
     let t = d.join("t");

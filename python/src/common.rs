@@ -53,7 +53,7 @@ pub(crate) fn package_config<T: DeserializeOwned>(dir: &Path, cores: &[&str]) ->
 /// Keyword arguments as a configuration's parameters (`CordicParams`, `TextureParams`): the
 /// command line's flag names with `_` for `-`, deserialized by the parameters' own serde
 /// definition (an unknown keyword or a value of the wrong type is an error naming it).
-pub(crate) fn params_of<T: DeserializeOwned>(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<T> {
+pub(crate) fn params_of<T: DeserializeOwned + serde::Serialize + Default>(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<T> {
     let json = py.import("json")?;
     let mut map = serde_json::Map::new();
     if let Some(p) = preset {
@@ -65,10 +65,25 @@ pub(crate) fn params_of<T: DeserializeOwned>(py: Python<'_>, preset: Option<&str
         let value = serde_json::from_str(&text).map_err(|e| ConfigError::new_err(format!("invalid parameter `{key}`: {e}")))?;
         map.insert(key.replace('_', "-"), value);
     }
-    serde_path_to_error::deserialize(serde_json::Value::Object(map)).map_err(|e| {
-        let at = e.path().to_string();
+    serde_path_to_error::deserialize(serde_json::Value::Object(map.clone())).map_err(|e| {
+        let mut at = e.path().to_string();
+        if at == "." {
+            // Fields flattened in from another type lose their path: the keyword that fails
+            // alone is the one (every field may be left out, so the others pass alone).
+            let alone = |k: &String, v: &serde_json::Value| serde_json::from_value::<T>(serde_json::Value::Object([(k.clone(), v.clone())].into_iter().collect())).is_err();
+            if let Some((k, _)) = map.iter().find(|(k, v)| alone(k, v)) {
+                at = k.clone();
+            }
+        }
         let mut msg = e.into_inner().to_string();
         if msg.starts_with("unknown field") {
+            if !msg.contains("expected") {
+                // A type with fields of another flattened into it names no list: every field
+                // it takes, as its default serializes them.
+                if let Ok(serde_json::Value::Object(fields)) = serde_json::to_value(T::default()) {
+                    msg = format!("{msg}, expected one of {}", fields.keys().map(|k| format!("`{k}`")).collect::<Vec<_>>().join(", "));
+                }
+            }
             // The fields as Python spells them.
             msg = msg.replace('-', "_");
         }
@@ -79,7 +94,7 @@ pub(crate) fn params_of<T: DeserializeOwned>(py: Python<'_>, preset: Option<&str
 /// A CORDIC configuration from `agr generate cordic`'s flags as keywords.
 pub(crate) fn cordic_config(py: Python<'_>, preset: Option<&str>, kwargs: Option<&Bound<'_, PyDict>>) -> PyResult<CordicConfig> {
     let p: CordicParams = params_of(py, preset, kwargs)?;
-    if p.preset.is_none() && p.width.is_none() {
+    if p.rotation.preset.is_none() && p.rotation.width.is_none() {
         return Err(ConfigError::new_err("give a preset or a width (as `agr` needs --preset or --width)"));
     }
     Ok(p.resolve().map_err(config_err)?.0)

@@ -1,10 +1,12 @@
 //! `agr report compare`: the paper's 3D CORDIC beside the conventional baseline, a 2D-CORDIC
 //! cascade of the same width: error (bound and measured against f64), area and Fmax on ECP5
 //! (behind input registers), latency in cycles and ns, throughput, and gate-level energy per
-//! vector on the OSU 0.18 um cells, per runtime mode; then the 3D core's ratios to the cascade
-//! of its width. What a user needs before choosing the paper's design. Synthesis and place and
-//! route are [`crate::cli::report::synth`]'s (cached by source hash under its build folder), energy is
-//! [`crate::measure::energy`]'s.
+//! vector on the OSU 0.18 um cells, the critical path and latency in ns on the same cells
+//! (OpenSTA, as `agr report timing` measures it), per runtime mode; then the 3D core's ratios
+//! to the cascade of its width. What a user needs before choosing the paper's design.
+//! Synthesis and place and route are [`crate::cli::report::synth`]'s (cached by source hash
+//! under its build folder), energy is [`crate::measure::energy`]'s, ASIC timing
+//! [`crate::cli::report::timing`]'s.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -43,6 +45,9 @@ pub struct ReportCompare {
     /// Skip the gate-level energy runs.
     #[arg(long)]
     pub no_power: bool,
+    /// Skip the ASIC timing (OpenSTA on the package mapped onto the Liberty cells).
+    #[arg(long)]
+    pub no_asic_timing: bool,
     #[command(flatten)]
     pub ecp5: Ecp5Args,
     /// Liberty file of the energy runs (default: the OSU 0.18 um library, or $AGR_LIBERTY).
@@ -54,6 +59,9 @@ pub struct ReportCompare {
     /// Work folder of the energy runs.
     #[arg(long, default_value = "build/report-power")]
     pub power_build: PathBuf,
+    /// Work folder of the ASIC timing (shared with `agr report timing`).
+    #[arg(long, default_value = "build/report-timing")]
+    pub timing_build: PathBuf,
     #[arg(long, value_enum, default_value = "md")]
     pub format: Format,
 }
@@ -83,12 +91,31 @@ pub struct Row {
     pub latency_ns: Option<f64>,
     pub mvectors_per_second: Option<f64>,
     pub pj_per_vector: Option<f64>,
+    /// The critical path on the Liberty cells (OpenSTA, pre-layout): the clock period less the
+    /// worst setup slack of the core's clock, inputs and outputs at registers.
+    pub asic_critical_ns: Option<f64>,
+    pub asic_fmax_mhz: Option<f64>,
+    /// `latency_cycles` at the ASIC critical path.
+    pub asic_latency_ns: Option<f64>,
+}
+
+/// The critical path (ns) of an OpenSTA report: over the path groups of a clock (the
+/// recovery and gating checks aside), the period less the worst setup slack.
+fn critical_path_ns(sta: &testbench::sta::StaReport) -> Option<f64> {
+    sta.groups.iter().filter_map(|g| g.period_ns.map(|p| p - g.slack_ns)).max_by(f64::total_cmp).filter(|c| *c > 0.0)
 }
 
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
     let ecp5 = crate::cli::report::synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
     let liberty = if a.no_power { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
+    let timing_lib = if a.no_asic_timing {
+        None
+    } else {
+        let path = crate::cli::report::power::liberty(&a.liberty)?;
+        let lib = testbench::power::liberty::Library::read(&path)?;
+        Some((path, lib))
+    };
     let progress = crate::cli::report::power::stage_progress(Instant::now());
     let mut rows = Vec::new();
     for d in &dirs {
@@ -108,6 +135,14 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                     cordic_workloads(&pkg, a.vectors, a.seed, Activity::Random, &work.join("vectors"))?
                 };
                 Some(measure(&pkg, lib, &work, &w, &progress)?)
+            }
+            None => None,
+        };
+        let asic_critical = match &timing_lib {
+            Some((path, lib)) => {
+                progress(&format!("{}: ASIC timing (OpenSTA)", pkg.name));
+                let sta = crate::cli::report::timing::time_package(&pkg, path, lib, &a.timing_build).with_context(|| format!("timing {}", pkg.name))?;
+                Some(critical_path_ns(&sta).with_context(|| format!("{}: OpenSTA reported no clocked path", pkg.name))?)
             }
             None => None,
         };
@@ -162,6 +197,9 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 latency_ns: fmax.map(|f| lat as f64 * 1e3 / f),
                 mvectors_per_second: fmax.map(|f| f / per as f64),
                 pj_per_vector: pj,
+                asic_critical_ns: asic_critical,
+                asic_fmax_mhz: asic_critical.map(|c| 1e3 / c),
+                asic_latency_ns: asic_critical.map(|c| lat as f64 * c),
             });
         }
     }
@@ -178,6 +216,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 ratio(r.latency_ns, b.latency_ns),
                 ratio(r.mvectors_per_second, b.mvectors_per_second),
                 ratio(r.pj_per_vector, b.pj_per_vector),
+                ratio(r.asic_latency_ns, b.asic_latency_ns),
             ));
         }
     }
@@ -187,13 +226,13 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         Format::Json => {
             let v: Vec<serde_json::Value> = ratios
                 .iter()
-                .map(|(r, b, l, t, th, e)| serde_json::json!({"package": r.package, "mode": r.mode, "baseline": b, "lut4": l, "latency_ns": t, "throughput": th, "energy": e}))
+                .map(|(r, b, l, t, th, e, at)| serde_json::json!({"package": r.package, "mode": r.mode, "baseline": b, "lut4": l, "latency_ns": t, "throughput": th, "energy": e, "asic_latency_ns": at}))
                 .collect();
             println!("{}", serde_json::to_string_pretty(&serde_json::json!({"rows": rows, "ratios_to_baseline": v}))?);
         }
         f => {
-            let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)"];
-            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "measured_over_all_inputs", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector"];
+            let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)", "ASIC critical path / latency (ns)"];
+            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "measured_over_all_inputs", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector", "asic_critical_ns", "asic_fmax_mhz", "asic_latency_ns"];
             let mut t = Table::with_csv(&md_head, &csv_head);
             for r in &rows {
                 let opt = |v: Option<f64>, d: usize| v.map(|v| format!("{v:.d$}")).unwrap_or_default();
@@ -214,6 +253,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         format!("{} / {}", r.latency_cycles, f2(r.latency_ns, 1)),
                         f2(r.mvectors_per_second, 1),
                         f2(r.pj_per_vector, 1),
+                        format!("{} / {}", f2(r.asic_critical_ns, 2), f2(r.asic_latency_ns, 1)),
                     ],
                     vec![
                         r.package.clone(),
@@ -234,6 +274,9 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         opt(r.latency_ns, 2),
                         opt(r.mvectors_per_second, 3),
                         opt(r.pj_per_vector, 2),
+                        opt(r.asic_critical_ns, 3),
+                        opt(r.asic_fmax_mhz, 1),
+                        opt(r.asic_latency_ns, 2),
                     ],
                 );
             }
@@ -242,19 +285,20 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 return Ok(ExitCode::SUCCESS);
             }
             println!(
-                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over every input where there are at most 2^24 angle pairs, else the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}.\n",
+                "The 3D CORDIC beside a 2D-CORDIC cascade of the same width. Error: against the f64 unit vector at the binary input angles, over every input where there are at most 2^24 angle pairs, else the hard cases and {} seeded random inputs. Area and time: ECP5{} (`agr report synth`). Energy: gate-level, {} random vectors per mode{}. ASIC time: {}.\n",
                 a.samples,
                 if ecp5.is_none() { " skipped".to_string() } else { format!(" {} (seed {}), behind input registers", a.ecp5.ecp5_device, a.ecp5.pnr_seed) },
                 a.vectors,
-                liberty.as_ref().map(|l| format!(" on {}", l.display())).unwrap_or_else(|| " (skipped)".into())
+                liberty.as_ref().map(|l| format!(" on {}", l.display())).unwrap_or_else(|| " (skipped)".into()),
+                timing_lib.as_ref().map(|(l, _)| format!("OpenSTA on {} (Yosys `abc -D` for each package's clock; ideal clocks, no wire loads: pre-layout), inputs and outputs at registers", l.display())).unwrap_or_else(|| "skipped".into())
             );
             print!("{}", t.md());
             if !ratios.is_empty() {
-                let mut rt = Table::new(&["3D package", "mode", "baseline", "LUT4", "latency (ns)", "throughput", "energy per vector"]);
-                for (r, b, l, lat, th, e) in &ratios {
-                    rt.push(vec![r.package.clone(), r.mode.clone(), b.clone(), f2(*l, 2), f2(*lat, 2), f2(*th, 2), f2(*e, 2)]);
+                let mut rt = Table::new(&["3D package", "mode", "baseline", "LUT4", "latency (ns)", "throughput", "energy per vector", "ASIC latency (ns)"]);
+                for (r, b, l, lat, th, e, at) in &ratios {
+                    rt.push(vec![r.package.clone(), r.mode.clone(), b.clone(), f2(*l, 2), f2(*lat, 2), f2(*th, 2), f2(*e, 2), f2(*at, 2)]);
                 }
-                println!("\nThe 3D CORDIC as a multiple of the cascade of its width (below 1 is better for LUT4, latency and energy, above 1 for throughput):\n");
+                println!("\nThe 3D CORDIC as a multiple of the cascade of its width (below 1 is better for LUT4, latency, energy and ASIC latency, above 1 for throughput):\n");
                 print!("{}", rt.md());
             }
         }
