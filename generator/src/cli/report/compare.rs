@@ -91,12 +91,20 @@ pub struct Row {
     pub latency_ns: Option<f64>,
     pub mvectors_per_second: Option<f64>,
     pub pj_per_vector: Option<f64>,
-    /// The critical path on the Liberty cells (OpenSTA, pre-layout): the clock period less the
-    /// worst setup slack of the core's clock, inputs and outputs at registers.
-    pub asic_critical_ns: Option<f64>,
-    pub asic_fmax_mhz: Option<f64>,
-    /// `latency_cycles` at the ASIC critical path.
-    pub asic_latency_ns: Option<f64>,
+    /// The time on the Liberty cells (none when skipped).
+    #[serde(flatten)]
+    pub asic: Option<AsicTime>,
+}
+
+/// A design's time on the Liberty cells (OpenSTA, pre-layout, inputs and outputs at
+/// registers).
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct AsicTime {
+    /// The clock period less the worst setup slack of the core's clock.
+    pub asic_critical_ns: f64,
+    pub asic_fmax_mhz: f64,
+    /// The latency in cycles at the critical path.
+    pub asic_latency_ns: f64,
 }
 
 /// The critical path (ns) of an OpenSTA report: over the path groups of a clock (the
@@ -197,9 +205,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 latency_ns: fmax.map(|f| lat as f64 * 1e3 / f),
                 mvectors_per_second: fmax.map(|f| f / per as f64),
                 pj_per_vector: pj,
-                asic_critical_ns: asic_critical,
-                asic_fmax_mhz: asic_critical.map(|c| 1e3 / c),
-                asic_latency_ns: asic_critical.map(|c| lat as f64 * c),
+                asic: asic_critical.map(|c| AsicTime { asic_critical_ns: c, asic_fmax_mhz: 1e3 / c, asic_latency_ns: lat as f64 * c }),
             });
         }
     }
@@ -216,7 +222,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 ratio(r.latency_ns, b.latency_ns),
                 ratio(r.mvectors_per_second, b.mvectors_per_second),
                 ratio(r.pj_per_vector, b.pj_per_vector),
-                ratio(r.asic_latency_ns, b.asic_latency_ns),
+                ratio(r.asic.map(|t| t.asic_latency_ns), b.asic.map(|t| t.asic_latency_ns)),
             ));
         }
     }
@@ -253,7 +259,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         format!("{} / {}", r.latency_cycles, f2(r.latency_ns, 1)),
                         f2(r.mvectors_per_second, 1),
                         f2(r.pj_per_vector, 1),
-                        format!("{} / {}", f2(r.asic_critical_ns, 2), f2(r.asic_latency_ns, 1)),
+                        format!("{} / {}", f2(r.asic.map(|t| t.asic_critical_ns), 2), f2(r.asic.map(|t| t.asic_latency_ns), 1)),
                     ],
                     vec![
                         r.package.clone(),
@@ -274,9 +280,9 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         opt(r.latency_ns, 2),
                         opt(r.mvectors_per_second, 3),
                         opt(r.pj_per_vector, 2),
-                        opt(r.asic_critical_ns, 3),
-                        opt(r.asic_fmax_mhz, 1),
-                        opt(r.asic_latency_ns, 2),
+                        opt(r.asic.map(|t| t.asic_critical_ns), 3),
+                        opt(r.asic.map(|t| t.asic_fmax_mhz), 1),
+                        opt(r.asic.map(|t| t.asic_latency_ns), 2),
                     ],
                 );
             }
