@@ -137,6 +137,12 @@ impl StaReport {
         self.groups.iter().map(|g| g.slack_ns).min_by(f64::total_cmp)
     }
 
+    /// The critical path (ns): over the path groups of a clock (the recovery and gating checks
+    /// aside), the period less the worst setup slack. None when no clocked path was timed.
+    pub fn critical_path_ns(&self) -> Option<f64> {
+        self.groups.iter().filter_map(|g| g.period_ns.map(|p| p - g.slack_ns)).max_by(f64::total_cmp).filter(|c| *c > 0.0)
+    }
+
     /// Every constraint met and nothing left unconstrained.
     pub fn met(&self) -> bool {
         self.problems.is_empty() && self.groups.iter().all(|g| g.slack_ns >= 0.0)

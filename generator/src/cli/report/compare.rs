@@ -107,22 +107,19 @@ pub struct AsicTime {
     pub asic_latency_ns: f64,
 }
 
-/// The critical path (ns) of an OpenSTA report: over the path groups of a clock (the
-/// recovery and gating checks aside), the period less the worst setup slack.
-fn critical_path_ns(sta: &testbench::sta::StaReport) -> Option<f64> {
-    sta.groups.iter().filter_map(|g| g.period_ns.map(|p| p - g.slack_ns)).max_by(f64::total_cmp).filter(|c| *c > 0.0)
-}
 
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
     let ecp5 = crate::cli::report::synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
-    let liberty = if a.no_power { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
-    let timing_lib = if a.no_asic_timing {
-        None
-    } else {
-        let path = crate::cli::report::power::liberty(&a.liberty)?;
-        let lib = testbench::power::liberty::Library::read(&path)?;
-        Some((path, lib))
+    // The Liberty file of the energy runs and of the ASIC timing, found once.
+    let cells = if a.no_power && a.no_asic_timing { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
+    let liberty = cells.clone().filter(|_| !a.no_power);
+    let timing_lib = match cells.filter(|_| !a.no_asic_timing) {
+        Some(path) => {
+            let lib = testbench::power::liberty::Library::read(&path)?;
+            Some((path, lib))
+        }
+        None => None,
     };
     let progress = crate::cli::report::power::stage_progress(Instant::now());
     let mut rows = Vec::new();
@@ -150,7 +147,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             Some((path, lib)) => {
                 progress(&format!("{}: ASIC timing (OpenSTA)", pkg.name));
                 let sta = crate::cli::report::timing::time_package(&pkg, path, lib, &a.timing_build).with_context(|| format!("timing {}", pkg.name))?;
-                Some(critical_path_ns(&sta).with_context(|| format!("{}: OpenSTA reported no clocked path", pkg.name))?)
+                Some(sta.critical_path_ns().with_context(|| format!("{}: OpenSTA reported no clocked path", pkg.name))?)
             }
             None => None,
         };

@@ -255,7 +255,8 @@ impl Cascade {
     }
 }
 
-/// The deterministic worst-case error bound (the 3D CORDIC's adapted): against the f64 unit vector at the binary input angles every component is within
+/// The deterministic worst-case error bound (the 3D CORDIC's adapted): against the f64 unit
+/// vector at the binary input angles every component is within
 ///
 /// ```text
 /// x, y: |c0 K^2 - 1| + sqrt(e_theta^2 + e_phi^2) + (K + 1) E 2^-F
@@ -304,8 +305,7 @@ impl Cascade {
             dxy.max(dz).max(1.0)
         };
         let (ulps, radians_ulps, faithful) = crate::cordic::bound_totals(residual + quant, 0.5 * self.angle_step(), d);
-        let (alpha_quantization, output_rounding_ulps, output_rounding_z_ulps) = (quant, or_xy, Some(or_z));
-        ErrorBound { iters: n, residual, alpha_quantization, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps, output_rounding_z_ulps, ulps, radians_ulps, faithful }
+        ErrorBound { iters: n, residual, alpha_quantization: quant, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps: or_xy, output_rounding_z_ulps: Some(or_z), ulps, radians_ulps, faithful }
     }
 
     /// Every derived constant, for reports and `params.json`.

@@ -126,7 +126,6 @@ impl Cordic {
             total.max(1.0)
         };
         let (ulps, radians_ulps, faithful) = totals(residual + quant, 0.5 * self.angle_step(), d);
-        let (alpha_quantization, output_rounding_ulps, output_rounding_z_ulps) = (quant, out_round, None);
-        ErrorBound { iters, residual, alpha_quantization, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps, output_rounding_z_ulps, ulps, radians_ulps, faithful }
+        ErrorBound { iters, residual, alpha_quantization: quant, scale_xy, scale_z, rounding_xy, rounding_z, output_rounding_ulps: out_round, output_rounding_z_ulps: None, ulps, radians_ulps, faithful }
     }
 }
