@@ -18,7 +18,11 @@ pub fn run(args: &[&str], stdin: Option<&str>) -> Output {
     {
         let mut i = child.stdin.take().unwrap();
         if let Some(s) = stdin {
-            i.write_all(s.as_bytes()).unwrap();
+            // A command that stops at a bad flag exits without reading its input: the pipe is
+            // then closed, and what the command did is judged by its output and exit status.
+            if let Err(e) = i.write_all(s.as_bytes()) {
+                assert_eq!(e.kind(), std::io::ErrorKind::BrokenPipe, "writing agr's input: {e}");
+            }
         }
     }
     child.wait_with_output().unwrap()
