@@ -27,6 +27,7 @@
 //   latency formula           = iters - 4 + 2 cycles
 //   cycles per vector formula = iters - 4 + 1 cycles
 //   rom-register              = false
+//   target                    = generic
 //   error bound (ulps)        = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -29,6 +29,7 @@
 //   rom-register       = false
 //   iteration-stages   = 1
 //   control-copies     = false
+//   target             = generic
 //   error bound (ulps) = 18: 1.000
 `timescale 1ns / 1ps
 `default_nettype none

@@ -27,6 +27,7 @@
 //   latency formula           = iters - 5 + 2 cycles
 //   cycles per vector formula = iters - 5 + 1 cycles
 //   rom-register              = false
+//   target                    = generic
 //   error bound (ulps)        = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

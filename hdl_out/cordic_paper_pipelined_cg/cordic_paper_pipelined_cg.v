@@ -29,6 +29,7 @@
 //   rom-register       = false
 //   iteration-stages   = 1
 //   control-copies     = false
+//   target             = generic
 //   error bound (ulps) = 6: 27.141, 8: 11.614, 10: 8.933
 `timescale 1ns / 1ps
 `default_nettype none

@@ -23,7 +23,7 @@ impl Package {
     /// Read `dir/params.json`.
     pub fn open(dir: &Path) -> Result<Package> {
         let params = Params::read(&dir.join("params.json"))?;
-        for m in &params.modules {
+        for m in params.modules.iter().chain(&params.sim_models) {
             if !dir.join(m).is_file() {
                 bail!("{}: module file {m} listed in params.json is missing", dir.display());
             }
@@ -32,8 +32,20 @@ impl Package {
         Ok(Package { dir: dir.to_path_buf(), name: p.name, top: p.top, core: p.core, arch: p.arch, modules: p.modules, params })
     }
 
-    /// Absolute paths of the module files.
+    /// Absolute paths of the module files (what synthesis reads).
     pub fn module_paths(&self) -> Vec<PathBuf> {
         self.modules.iter().map(|m| self.dir.join(m)).collect()
+    }
+
+    /// Absolute paths of what simulation and lint read: the models of the vendor primitives
+    /// the modules instantiate, then the modules.
+    pub fn sim_paths(&self) -> Vec<PathBuf> {
+        self.params.sim_models.iter().map(|m| self.dir.join(m)).chain(self.module_paths()).collect()
+    }
+
+    /// The device the package's RTL is written for: `generic`, or `ecp5` for a ROM in DP16KD
+    /// primitives (which only the ECP5 flows can map).
+    pub fn target(&self) -> &str {
+        self.params.core_fields.get("target").and_then(|t| t.as_str()).or_else(|| self.params.core_fields.get("cordic").and_then(|c| c.get("target")).and_then(|t| t.as_str())).unwrap_or("generic")
     }
 }

@@ -14,6 +14,9 @@ use serde_json::Value;
 
 use crate::power::netlist::GroupRule;
 
+/// The folder of a package's simulation models (see [`Params::sim_models`]).
+pub const SIM_MODEL_DIR: &str = "sim/";
+
 /// The whole of a package's `params.json`.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Params {
@@ -39,6 +42,11 @@ pub struct Params {
     pub ports: Option<Ports>,
     /// The module files, leaves first, the top last (paths inside the package).
     pub modules: Vec<String>,
+    /// Behavioural models of vendor primitives the modules instantiate (the DP16KD block RAM
+    /// of `--target ecp5`), under `sim/`: simulation reads them before the modules, synthesis
+    /// takes the tools' own primitives instead.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sim_models: Vec<String>,
     /// Every file agr wrote into the package: a later `agr generate` into the folder replaces
     /// these and keeps every other.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -101,6 +109,14 @@ pub struct PowerSpec {
 }
 
 impl Params {
+    /// Set the module list and the simulation models from the package's Verilog files (the
+    /// models are those under [`SIM_MODEL_DIR`]).
+    pub fn set_modules(&mut self, paths: impl IntoIterator<Item = String>) {
+        let (sim, modules): (Vec<String>, Vec<String>) = paths.into_iter().partition(|p| p.starts_with(SIM_MODEL_DIR));
+        self.modules = modules;
+        self.sim_models = sim;
+    }
+
     /// Read and check `path` (a package's `params.json`).
     pub fn read(path: &Path) -> Result<Params> {
         let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;

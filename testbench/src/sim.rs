@@ -237,7 +237,7 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
     let (tb, defs) = testbench(pkg)?;
     let mut h = Sha256::new();
     h.update(tool_version(sim.tool()));
-    for p in pkg.module_paths() {
+    for p in pkg.sim_paths() {
         h.update(std::fs::read(&p).with_context(|| format!("reading {}", p.display()))?);
     }
     h.update(tb);
@@ -258,7 +258,7 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
     let t0 = Instant::now();
     match sim {
         Simulator::Verilator => {
-            let mut sources = pkg.module_paths();
+            let mut sources = pkg.sim_paths();
             sources.push(tb_path.clone());
             crate::verilator::build(&dir, &sources, &defs)?;
         }
@@ -268,7 +268,7 @@ pub fn build(pkg: &Package, sim: Simulator, build_root: &Path) -> Result<Built> 
             for (k, v) in &defs {
                 c.arg(format!("-D{k}={v}"));
             }
-            c.args(pkg.module_paths()).arg(&tb_path);
+            c.args(pkg.sim_paths()).arg(&tb_path);
             run_tool(&mut c, "iverilog build", &dir.join("build.log"))?;
         }
     }
@@ -387,7 +387,7 @@ pub fn lint(pkg: &Package) -> Result<Vec<String>> {
     require_tool("verilator")?;
     let out = Command::new("verilator")
         .args(["--lint-only", "-Wall", "--top-module", &pkg.top])
-        .args(pkg.module_paths())
+        .args(pkg.sim_paths())
         .output()
         .context("starting verilator --lint-only")?;
     let text = format!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
@@ -501,26 +501,46 @@ pub fn place_route(name: &str, work: &Path, limit: std::time::Duration) -> Resul
 
 /// Synthesize with Yosys: `synth -top` then `check -assert` (no latches outside the clock
 /// gate `*_icg` of a `--clock-gating latch` package, no undriven or multiply driven nets), generic cell count; then `synth_ice40` cell counts.
+///
+/// A package with vendor primitives (`--target ecp5`) is synthesized generically with the
+/// primitives as black boxes (their models read with `read_verilog -lib`), and not for iCE40.
 pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
-    synth_files(&pkg.name, &pkg.top, &pkg.module_paths(), work)
+    if pkg.target() == "generic" {
+        synth_files(&pkg.name, &pkg.top, &pkg.module_paths(), work)
+    } else {
+        let models: Vec<PathBuf> = pkg.params.sim_models.iter().map(|m| pkg.dir.join(m)).collect();
+        synth_generic_only(&pkg.name, &pkg.top, &pkg.module_paths(), &models, work)
+    }
 }
 
 /// [`synth`] on a list of Verilog files with a given top module (e.g. one module of a package
 /// inside a wrapper); `name` names the work files.
 pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Result<SynthReport> {
+    synth_with(name, top, paths, &[], true, work)
+}
+
+/// The generic synthesis of [`synth_files`] alone, the modules of `black_boxes` (models of
+/// vendor primitives) kept as black boxes; the iCE40 counts are 0.
+pub fn synth_generic_only(name: &str, top: &str, paths: &[PathBuf], black_boxes: &[PathBuf], work: &Path) -> Result<SynthReport> {
+    synth_with(name, top, paths, black_boxes, false, work)
+}
+
+fn synth_with(name: &str, top: &str, paths: &[PathBuf], black_boxes: &[PathBuf], ice40: bool, work: &Path) -> Result<SynthReport> {
     require_tool("yosys")?;
     std::fs::create_dir_all(work)?;
     let files: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
     let generic_json = work.join(format!("{name}-generic.json"));
     let ice_json = work.join(format!("{name}-ice40.json"));
     let netlist = work.join(format!("{name}-ice40-netlist.json"));
-    let script = format!(
-        "read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_* %u *_icg %d\ntee -q -o {g} stat -json\ndesign -reset\nread_verilog {files}\nsynth_ice40 -top {top} -json {n}\ntee -q -o {i} stat -json\n",
+    let lib: String = black_boxes.iter().map(|p| format!("read_verilog -lib {}\n", p.display())).collect();
+    let mut script = format!(
+        "{lib}read_verilog {files}\nsynth -flatten -top {top}\ncheck -assert\nselect -assert-none t:$dlatch t:$_DLATCH_* %u *_icg %d\ntee -q -o {g} stat -json\n",
         files = files.join(" "),
         g = generic_json.display(),
-        i = ice_json.display(),
-        n = netlist.display()
     );
+    if ice40 {
+        script.push_str(&format!("design -reset\nread_verilog {files}\nsynth_ice40 -top {top} -json {n}\ntee -q -o {i} stat -json\n", files = files.join(" "), i = ice_json.display(), n = netlist.display()));
+    }
     let script_path = work.join(format!("{name}.ys"));
     std::fs::write(&script_path, script)?;
     let mut c = Command::new("yosys");
@@ -539,7 +559,7 @@ pub fn synth_files(name: &str, top: &str, paths: &[PathBuf], work: &Path) -> Res
         Ok((total, by))
     };
     let (generic, _) = cells(&generic_json)?;
-    let (_, ice) = cells(&ice_json)?;
+    let ice = if ice40 { cells(&ice_json)?.1 } else { Default::default() };
     let sum = |pred: &dyn Fn(&str) -> bool| ice.iter().filter(|(k, _)| pred(k)).map(|(_, v)| *v).sum::<u64>();
     Ok(SynthReport {
         top: top.to_string(),

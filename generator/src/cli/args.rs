@@ -48,12 +48,27 @@ pub struct PipelineArgs {
     /// suffix `_cc`).
     #[arg(long)]
     pub control_copies: bool,
+    #[command(flatten)]
+    pub target: TargetArg,
 }
 
 impl PipelineArgs {
     pub fn pipelining(&self) -> crate::rtl::cordic::Pipelining {
-        crate::rtl::cordic::Pipelining { front_steps: self.front_steps, rom_register: self.rom_register, iteration_stages: self.iteration_stages, control_copies: self.control_copies }
+        crate::rtl::cordic::Pipelining { front_steps: self.front_steps, rom_register: self.rom_register, iteration_stages: self.iteration_stages, control_copies: self.control_copies, target: self.target.target }
     }
+}
+
+/// The device a ROM is written for (`agr generate cordic|vinterp`, `agr verify cordic|vinterp`).
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "Configuration")]
+pub struct TargetArg {
+    /// The device the ROM is written for. `generic`: a `case` ROM every flow maps. `ecp5`: the
+    /// ROM as Lattice ECP5 DP16KD block RAMs with their output register on, which synthesis
+    /// does not infer (two cycles more of latency than the `case` ROM, the iterative core's
+    /// interval too; the package carries a behavioural model of the primitive for simulation;
+    /// only the ECP5 flows map it; default name suffix `_ecp5`).
+    #[arg(long, value_parser = named::<crate::rtl::cordic::Target>(), default_value = "generic")]
+    pub target: crate::rtl::cordic::Target,
 }
 
 /// G, A and the angle residual's guard bits: the widths inside a core, as the 3D CORDIC and

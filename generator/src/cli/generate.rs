@@ -261,15 +261,18 @@ pub struct GenerateVinterp {
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::interface::Interface,
     #[command(flatten)]
+    pub target: super::args::TargetArg,
+    #[command(flatten)]
     pub package: PackageArgs,
 }
 
 pub fn vinterp(g: &GenerateVinterp) -> Result<ExitCode> {
     let (interp, _) = g.interp.interp()?;
     let preset = g.interp.cordic.rot.preset.filter(|_| is_plain_preset(&g.interp.cordic) && g.interp.step_bits == crate::rtl::presets::VINTERP_PRESET_STEP_BITS && g.interp.dda_frac_bits.is_none());
-    let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.interface.name_suffix());
+    let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::vinterp::VinterpRtl::default_name(&interp, g.arch, preset) + g.target.target.name_suffix() + g.interface.name_suffix());
     check_name(&name)?;
-    let rtl = crate::rtl::vinterp::VinterpRtl { interp, arch: g.arch, name, interface: g.interface };
+    let rtl = crate::rtl::vinterp::VinterpRtl { interp, arch: g.arch, name, interface: g.interface, target: g.target.target };
+    rtl.cordic().check()?;
     write_one(&rtl, &g.package)
 }
 

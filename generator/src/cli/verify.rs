@@ -150,6 +150,8 @@ pub struct VerifyVinterp {
     /// Ports: ce | axis (see `agr generate vinterp --help`).
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::rtl::interface::Interface,
+    #[command(flatten)]
+    pub target: super::args::TargetArg,
     /// Random spans after the hard ones.
     #[arg(long, help_heading = "Vectors", default_value_t = 2000)]
     pub spans: u64,
@@ -349,13 +351,15 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .map(|arch| {
                     let resolve = if arch == Arch::Pipelined { v.resolve.unwrap_or_default() } else { Resolve::default() };
                     // --arch both: the stages per iteration and the control copies apply to
-                    // the pipelined core, the front stages and the ROM read register to both.
+                    // the pipelined core, the front stages, the ROM read register and the target to both.
                     let all = v.pipe.pipelining();
-                    let pipe = if arch == Arch::Pipelined { all } else { Pipelining { front_steps: all.front_steps, rom_register: all.rom_register, ..Pipelining::default() } };
+                    let pipe = if arch == Arch::Pipelined { all } else { Pipelining { front_steps: all.front_steps, rom_register: all.rom_register, target: all.target, ..Pipelining::default() } };
                     let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix();
-                    (Job::Cordic(CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface), plan), true)
+                    let rtl = CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface);
+                    rtl.check()?;
+                    Ok((Job::Cordic(rtl, plan), true))
                 })
-                .collect();
+                .collect::<Result<Vec<_>>>()?;
             one(jobs)
         }
         (Some(VerifyWhat::Cordic2dCascade(v)), false) => {
@@ -373,10 +377,12 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 .archs()
                 .into_iter()
                 .map(|arch| {
-                    let name = VinterpRtl::default_name(&interp, arch, preset) + v.interface.name_suffix();
-                    (Job::Vinterp(VinterpRtl { interp: interp.clone(), arch, name, interface: v.interface }, plan), true)
+                    let name = VinterpRtl::default_name(&interp, arch, preset) + v.target.target.name_suffix() + v.interface.name_suffix();
+                    let rtl = VinterpRtl { interp: interp.clone(), arch, name, interface: v.interface, target: v.target.target };
+                    rtl.cordic().check()?;
+                    Ok((Job::Vinterp(rtl, plan), true))
                 })
-                .collect();
+                .collect::<Result<Vec<_>>>()?;
             one(jobs)
         }
         (Some(VerifyWhat::Texture(v)), false) => {

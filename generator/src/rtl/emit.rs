@@ -238,7 +238,7 @@ golden::str_enum!(Arch { Pipelined = "pipelined", Iterative = "iterative" });
 /// name (its top's too), the architecture, the configuration, the derived values and the
 /// module files.
 pub fn own_params(core: &str, name: &str, arch: &str, config: &impl serde::Serialize, derived: serde_json::Value, modules: &[GeneratedFile]) -> Result<testbench::params::Params> {
-    Ok(testbench::params::Params {
+    let mut p = testbench::params::Params {
         generator: GENERATOR.to_string(),
         core: core.to_string(),
         name: name.to_string(),
@@ -248,7 +248,8 @@ pub fn own_params(core: &str, name: &str, arch: &str, config: &impl serde::Seria
         config: serde_json::to_value(config)?,
         derived,
         ports: None,
-        modules: modules.iter().map(|f| f.path.clone()).collect(),
+        modules: Vec::new(),
+        sim_models: Vec::new(),
         files: Vec::new(),
         latency: 0,
         cycles: None,
@@ -256,7 +257,9 @@ pub fn own_params(core: &str, name: &str, arch: &str, config: &impl serde::Seria
         power: None,
         interface: None,
         core_fields: Default::default(),
-    })
+    };
+    p.set_modules(modules.iter().map(|f| f.path.clone()));
+    Ok(p)
 }
 
 /// A top's ports from (name, bits) lists.

@@ -238,7 +238,7 @@ fn wrap_params(mut p: Params, outer: &str, inner: &str, stream: &dyn Stream, mod
     outputs.extend(passed_out.into_iter().map(|p| (p.to_string(), 1)));
     p.ports = Some(Ports { inputs, outputs });
     p.interface = Some(layout);
-    p.modules = modules;
+    p.set_modules(modules);
     if let Some(power) = &mut p.power {
         for prefix in power.groups.iter_mut().flat_map(|g| g.prefixes.iter_mut()) {
             *prefix = format!("u_core.{prefix}");

@@ -153,7 +153,7 @@ fn declared_modules(text: &str) -> Vec<&str> {
 /// The package's file list `<name>.f`: the modules, leaves first, as paths relative to the
 /// package folder, after comment lines (`//`, which Verilator and Icarus skip) that say how to
 /// read the package from any folder.
-fn file_list(name: &str, modules: &[GeneratedFile]) -> String {
+fn file_list(name: &str, modules: &[GeneratedFile], sim_models: &[String]) -> String {
     let mut t = format!(
         "// {name}.f: the modules of {name}, leaves first, as paths relative to this file's folder.\n\
          // Inside the package folder: verilator -f {name}.f, iverilog -c {name}.f.\n\
@@ -162,7 +162,10 @@ fn file_list(name: &str, modules: &[GeneratedFile]) -> String {
          //   iverilog -y PKG PKG/{name}.v\n\
          //   yosys -p 'read_verilog PKG/{name}.v; hierarchy -libdir PKG -top {name}'\n"
     );
-    for m in modules {
+    for m in sim_models {
+        t.push_str(&format!("// Simulation reads {m} too, first (a behavioural model of a vendor primitive; synthesis takes the tool's own).\n"));
+    }
+    for m in modules.iter().filter(|m| !sim_models.contains(&m.path)) {
         t.push_str(&m.path);
         t.push('\n');
     }
@@ -220,7 +223,7 @@ fn package_files_of(e: &dyn Emitter, mut params: Params, tb: (&str, &str), defin
     };
     check_module_names(name, &modules, tb)?;
     let mut files = modules.clone();
-    let f_list = file_list(name, &modules);
+    let f_list = file_list(name, &modules, &params.sim_models);
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
     files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::rtl::emit::pipeline_svg(name, &e.pipeline()) });
@@ -244,7 +247,8 @@ fn package_files_of(e: &dyn Emitter, mut params: Params, tb: (&str, &str), defin
         version: format!("{}.c{digest}", env!("CARGO_PKG_VERSION")),
         generated: opts.generated_core,
         what,
-        modules: modules.iter().map(|m| m.path.as_str()).collect(),
+        modules: params.modules.iter().map(String::as_str).collect(),
+        sim_models: params.sim_models.iter().map(String::as_str).collect(),
         tb: tb.0,
         sdc: &sdc_file,
         defines,
@@ -384,8 +388,10 @@ struct CoreFileContext<'a> {
     version: String,
     /// Written by a FuseSoC generator (the core file then lists no generator of its own).
     generated: bool,
-    /// The RTL files, the testbench file, the SDC file and the testbench's defines.
+    /// The RTL files, the simulation models, the testbench file, the SDC file and the
+    /// testbench's defines.
     modules: Vec<&'a str>,
+    sim_models: Vec<&'a str>,
     tb: &'a str,
     sdc: &'a str,
     defines: &'a [(&'a str, String)],

@@ -52,7 +52,7 @@ pub fn preset_vinterp_packages() -> Vec<VinterpRtl> {
         .map(|(p, arch)| {
             let interp = Interp::new(InterpConfig::for_cordic(CordicConfig::preset(p), VINTERP_PRESET_STEP_BITS)).expect("presets are valid");
             let name = VinterpRtl::default_name(&interp, arch, Some(p));
-            VinterpRtl { interp, arch, name, interface: crate::rtl::interface::Interface::Ce }
+            VinterpRtl { interp, arch, name, interface: crate::rtl::interface::Interface::Ce, target: Default::default() }
         })
         .collect()
 }

@@ -24,12 +24,15 @@ pub struct VinterpRtl {
     pub name: String,
     /// The ports: the core's own, or an AXI4-Stream wrapper (the core inside as `<name>_core`).
     pub interface: crate::rtl::interface::Interface,
+    /// The device the CORDIC's ROM is written for.
+    pub target: crate::rtl::cordic::Target,
 }
 
 impl VinterpRtl {
     /// The CORDIC inside.
     pub fn cordic(&self) -> CordicRtl {
-        CordicRtl::new(self.interp.cordic().clone(), self.arch, format!("{}_cordic", self.name))
+        let pipe = crate::rtl::cordic::Pipelining { target: self.target, ..Default::default() };
+        CordicRtl::new(self.interp.cordic().clone(), self.arch, format!("{}_cordic", self.name)).with_pipelining(pipe)
     }
 
     /// The name of a preset's package, or a descriptive one.

@@ -102,6 +102,12 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
 /// timing wants; it goes to its own folder (`<name>-gates-D<ps>`).
 pub fn map_for(pkg: &Package, liberty: &Path, lib: &Library, work: &Path, delay_ps: Option<u64>) -> Result<Mapped> {
     require_tool("yosys")?;
+    anyhow::ensure!(
+        pkg.target() == "generic",
+        "{}: the package is written for {} (its ROM in that FPGA's block RAM primitives), which standard cells cannot map; the power and ASIC timing flows take the same core generated with --target generic",
+        pkg.dir.display(),
+        pkg.target()
+    );
     // A timing netlist needs no power groups (and the interpolator's package has none).
     let keep_modules = if delay_ps.is_some() { Vec::new() } else { PowerSpec::of(pkg)?.keep };
     let liberty = std::fs::canonicalize(liberty).with_context(|| format!("liberty file {}", liberty.display()))?;

@@ -99,8 +99,12 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: Option<std::t
     // The build folder's cache first: it also holds the place-and-route results.
     let mut rep = match (rerun, cached(&cache).or_else(|| cached(&pkg.dir.join("synth.json")))) {
         (false, Some(r)) => r,
-        _ => sim::synth_files(&pkg.name, &pkg.top, &paths, &work.join("yosys"))?,
+        _ => sim::synth(pkg, &work.join("yosys"))?,
     };
+    let ice40 = pkg.target() == "generic";
+    if !ice40 {
+        rep.pnr = Some(PnrReport { device: "iCE40 HX8K CT256".into(), fmax_mhz: None, outcome: format!("not for iCE40 (--target {})", pkg.target()) });
+    }
     if let (Some(limit), None) = (pnr, &rep.pnr) {
         rep.pnr = Some(if rep.ice40_lut4 > HX8K_LUTS || rep.ice40_bram > HX8K_BRAMS {
             PnrReport {
@@ -211,7 +215,8 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                 let time = in_time(r, *tm);
                 let e = r.ecp5.as_ref();
                 // The Yosys and iCE40 columns, the same in both forms.
-                let cells = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), r.ice40_lut4.to_string(), r.ice40_carry.to_string(), r.ice40_dff.to_string(), r.ice40_bram.to_string()];
+                let ice = |n: u64| if p.target() == "generic" { n.to_string() } else { "-".into() };
+                let cells = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), ice(r.ice40_lut4), ice(r.ice40_carry), ice(r.ice40_dff), ice(r.ice40_bram)];
                 let mut csv = cells.clone();
                 csv.extend([
                     fmax_csv,

@@ -9,7 +9,7 @@ use testbench::vectors::cascade as vec_cascade;
 use testbench::vectors::cordic as vec_cordic;
 
 use crate::rtl::cascade::CascadeRtl;
-use crate::rtl::cordic::{CordicRtl, Gating, Pipelining, Resolve};
+use crate::rtl::cordic::{CordicRtl, Gating, Pipelining, Resolve, Target};
 use crate::rtl::emit::Arch;
 use super::job::*;
 use crate::rtl::presets::{preset_cascade_packages, preset_packages, preset_texture_packages, preset_vinterp_packages};
@@ -40,7 +40,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
                 &[(1, true, 2, Resolve::Early)]
             };
             for &(front_steps, rom_register, iteration_stages, resolve) in variants {
-                let pipe = Pipelining { front_steps, rom_register, iteration_stages, control_copies: false };
+                let pipe = Pipelining { front_steps, rom_register, iteration_stages, ..Pipelining::default() };
                 let v = rtl.clone().with_pipelining(pipe).with_resolve(resolve);
                 let name = format!("{}{}{}", rtl.name.strip_suffix(rtl.gating.name_suffix()).unwrap_or(&rtl.name), resolve.name_suffix(), pipe.suffix()) + rtl.gating.name_suffix();
                 out.push((Job::Cordic(CordicRtl { name, ..v }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
@@ -50,7 +50,7 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
                 // chains), resolved at the output, every pipeline register and the control
                 // copies (the fastest clock of these widths on ECP5; README, ECP5).
                 let core = Cordic::new(golden::cordic::CordicConfig { adder: AdderStyle::Tree, ..rtl.core.config().clone() })?;
-                let pipe = Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: true };
+                let pipe = Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: true, ..Pipelining::default() };
                 let name = format!("{}{}{}", CordicRtl::default_name(&core, rtl.arch, None), Resolve::Output.name_suffix(), pipe.suffix());
                 let v = CordicRtl::new(core, rtl.arch, name).with_pipelining(pipe).with_resolve(Resolve::Output);
                 out.push((Job::Cordic(v, VectorPlan { exhaustive, ..random(1_000_000) }), false));
@@ -61,6 +61,16 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             let pipe = Pipelining { rom_register: true, ..Pipelining::default() };
             let name = format!("{}{}", rtl.name, pipe.suffix());
             out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_pipelining(pipe) }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
+        }
+        if rtl.gating == Gating::None {
+            // The ROM in ECP5 block RAM (DP16KD primitives and their model), alone and, for
+            // the pipelined core, with the recoding in stages of one step.
+            let fronts: &[u32] = if rtl.arch == Arch::Pipelined { &[0, 1] } else { &[0] };
+            for &front_steps in fronts {
+                let pipe = Pipelining { front_steps, target: Target::Ecp5, ..Pipelining::default() };
+                let name = format!("{}{}", rtl.name, pipe.suffix());
+                out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_pipelining(pipe) }, VectorPlan { exhaustive, ..random(1_000_000) }), false));
+            }
         }
         if rtl.gating == Gating::None {
             // Behind the AXI4-Stream wrapper (random valid and ready on both streams).
@@ -86,6 +96,9 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         let axis = crate::rtl::interface::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Vinterp(VinterpRtl { name, interface: axis, ..rtl.clone() }, random(500)), false));
+        // The CORDIC's ROM in ECP5 block RAM.
+        let name = format!("{}{}", rtl.name, Target::Ecp5.name_suffix());
+        out.push((Job::Vinterp(VinterpRtl { name, target: Target::Ecp5, ..rtl.clone() }, random(500)), false));
         out.push((Job::Vinterp(rtl, random(2000)), true));
     }
     let tex = tex.to_path_buf();

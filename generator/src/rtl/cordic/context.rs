@@ -10,7 +10,7 @@ use golden::cordic::{AdderStyle, WORD_NAMES};
 use serde::Serialize;
 
 use super::emitter::CordicRtl;
-use super::options::{Gating, Resolve};
+use super::options::{Gating, Resolve, Target};
 use crate::rtl::emit::{bits_for, hex_literal, Arch};
 
 /// One term of a 4-input (or 2-input) sum: the shifted operand and the sign that negates it.
@@ -140,8 +140,10 @@ pub struct CordicContext {
     /// The last front stage's residuals go nowhere (a pipelined core with no iteration after
     /// the ROM).
     front_rest_unused: bool,
-    /// `--rom-register`, as a flag and as the cycle it adds.
+    /// `--rom-register` (with the generic ROM), the ROM in ECP5 block RAM (`--target ecp5`),
+    /// and the cycles the ROM's read adds (0, 1 or 2).
     rom_reg: bool,
+    bram: bool,
     rr: u32,
     /// The suffixes of a word's parts (`_s`, `_c` for a carry-save pair, else one).
     parts: Vec<&'static str>,
@@ -336,8 +338,9 @@ impl CordicRtl {
             front_rest_unused: self.arch == Arch::Pipelined && r == c.iterations,
             fstages,
             fk,
-            rom_reg: self.pipe.rom_register,
-            rr: self.pipe.rom_register as u32,
+            rom_reg: self.pipe.rom_register && self.pipe.target == Target::Generic,
+            bram: self.pipe.target == Target::Ecp5,
+            rr: self.pipe.rom_cycles(),
             parts,
             words: WORD_NAMES,
             out_ports,

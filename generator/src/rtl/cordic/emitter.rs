@@ -6,7 +6,8 @@ use anyhow::{Context as _, Result};
 use golden::cordic::{AdderStyle, Cordic, Preset};
 use serde_json::json;
 
-use super::options::{Gating, Pipelining, Resolve};
+use super::bram::Dp16kdLayout;
+use super::options::{Gating, Pipelining, Resolve, Target};
 use crate::rtl::axis::AxisCore;
 use testbench::params::Params;
 
@@ -26,6 +27,8 @@ const TEMPLATES: &[(&str, &str)] = &[
     ("front", include_str!("../../../templates/cordic/front.v.tera")),
     ("rom", include_str!("../../../templates/cordic/rom.v.tera")),
     ("rom_reg", include_str!("../../../templates/cordic/rom_reg.v.tera")),
+    ("rom_dp16kd", include_str!("../../../templates/cordic/rom_dp16kd.v.tera")),
+    ("dp16kd_model", include_str!("../../../templates/cordic/dp16kd_model.v.tera")),
     ("decision_ports", include_str!("../../../templates/cordic/decision_ports.v.tera")),
     ("decision_tp", include_str!("../../../templates/cordic/decision_tp.v.tera")),
     ("rotate", include_str!("../../../templates/cordic/rotate.v.tera")),
@@ -100,6 +103,11 @@ impl CordicRtl {
             p.iteration_stages
         );
         anyhow::ensure!(!(p.iteration_stages > 1 && self.arch != Arch::Pipelined), "invalid parameter `iteration-stages`: {only}");
+        if p.target == Target::Ecp5 {
+            anyhow::ensure!(!p.rom_register, "invalid parameter `rom-register`: --target ecp5 reads the ROM through the DP16KD's own address and output registers already");
+            anyhow::ensure!(self.gating == Gating::None, "invalid parameter `target`: --target ecp5 is an FPGA target, --clock-gating latch an ASIC option (the FPGA's flip-flops have clock enables)");
+            Dp16kdLayout::of(self.core.rom())?;
+        }
         if p.control_copies {
             anyhow::ensure!(self.arch == Arch::Pipelined, "invalid parameter `control-copies`: {only}");
             anyhow::ensure!(self.gating == Gating::None, "invalid parameter `control-copies`: not with --clock-gating latch (a gated group has one enable, so its copies would share one clock gate)");
@@ -140,16 +148,17 @@ impl CordicRtl {
         Ok(vec![rom, GeneratedFile { path: format!("{module}.v"), contents: text }])
     }
 
-    /// Pipelined latency in cycles: the front-end stages, the ROM stage, the ROM read register,
+    /// Pipelined latency in cycles: the front-end stages, the ROM stage, the ROM's read
+    /// registers (--rom-register's one, or the DP16KD's output register and the one after it),
     /// N - R iterations of one or two stages each, the output stage.
     /// The iterative core's latency at its most iterations is the same number.
     pub fn latency(&self) -> u32 {
         let c = self.core.config();
-        (c.iterations - c.rom_iterations) * self.pipe.iteration_stages + 2 + self.front_stages() + self.pipe.rom_register as u32
+        (c.iterations - c.rom_iterations) * self.pipe.iteration_stages + 2 + self.front_stages() + self.pipe.rom_cycles()
     }
 
     /// The iterative core's cycles from a start to its result at `iters` (clamped to R..N as
-    /// the RTL does): the load (and the ROM read register's cycle), one per iteration
+    /// the RTL does): the load (and the ROM's read registers' cycles), one per iteration
     /// R..iters-1, the resolve.
     pub fn iterative_latency(&self, iters: u32) -> u32 {
         self.iterative_interval(iters) + 1
@@ -159,7 +168,7 @@ impl CordicRtl {
     /// latency less the resolve cycle, in which the next vector starts.
     pub fn iterative_interval(&self, iters: u32) -> u32 {
         let c = self.core.config();
-        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_register as u32 + self.front_stages()
+        iters.clamp(c.rom_iterations, c.iterations) - c.rom_iterations + 1 + self.pipe.rom_cycles() + self.front_stages()
     }
 
     /// The iterative core's latency and interval as expressions of `iters` (`iters - R + k`),
@@ -230,10 +239,20 @@ impl CordicRtl {
                 d.push(("rom-register", self.pipe.rom_register.to_string()));
             }
         }
+        d.push(("target", self.pipe.target.name().to_string()));
+        if let Some(l) = self.dp16kd() {
+            d.push(("rom block RAM", format!("{} DP16KD (x{}, {} bank(s) x {} columns), output register on: the ROM's read takes {} cycles", l.blocks.len(), l.width, l.banks, l.columns, self.pipe.rom_cycles())));
+        }
         let bounds: Vec<String> =
             core.config().modes.iter().map(|&m| format!("{m}: {:.3}", core.bound(m).ulps)).collect();
         d.push(("error bound (ulps)", bounds.join(", ")));
         d
+    }
+
+    /// The ROM's layout over DP16KD block RAMs, with `--target ecp5` (checked to fit by
+    /// [`CordicRtl::check`]).
+    pub fn dp16kd(&self) -> Option<Dp16kdLayout> {
+        (self.pipe.target == Target::Ecp5).then(|| Dp16kdLayout::of(self.core.rom()).ok()).flatten()
     }
 
     pub(super) fn module_names(&self) -> Vec<&'static str> {
@@ -307,9 +326,23 @@ impl Emitter for CordicRtl {
                 ctx.remove("sfx");
                 continue;
             }
+            if m == "rom" && self.pipe.target == Target::Ecp5 {
+                ctx.insert("ram", &Dp16kdLayout::of(self.core.rom())?);
+                emit("rom_dp16kd", format!("{}_rom", self.name), &mut ctx)?;
+                ctx.remove("ram");
+                continue;
+            }
             emit(m, format!("{}_{m}", self.name), &mut ctx)?;
         }
         emit(self.arch.name(), self.name.clone(), &mut ctx)?;
+        if self.pipe.target == Target::Ecp5 {
+            // The primitive's model, for simulation only (under sim/, which synthesis skips).
+            let names: Vec<String> = (0..64).map(|i| format!("INITVAL_{i:02X}")).collect();
+            ctx.insert("initvals", &names);
+            let mut model = crate::rtl::emit::module_file(&t, "dp16kd_model", "DP16KD", "3D CORDIC", &params, &derived, &mut ctx)?;
+            model.path = format!("{}{}", testbench::params::SIM_MODEL_DIR, model.path);
+            files.insert(0, model);
+        }
         Ok(files)
     }
 
@@ -324,7 +357,10 @@ impl Emitter for CordicRtl {
             stages.push(st(format!("rec {a}-{}", b - 1), format!("angle recoding, steps {a}..{}: one chain of residual adders, registered", b - 1)));
         }
         stages.push(st("ROM".into(), format!("the input edge: the ROM address from the recoded angles, the entry of the first {r} iterations")));
-        if self.pipe.rom_register {
+        if self.pipe.target == Target::Ecp5 {
+            stages.push(st("RAM out".into(), "the DP16KD block RAM's output register".into()));
+            stages.push(st("ROM reg".into(), "the ROM words, registered after the block RAM".into()));
+        } else if self.pipe.rom_register {
             stages.push(st("ROM reg".into(), "the ROM's read register (block RAM)".into()));
         }
         let interval;
@@ -377,6 +413,8 @@ impl Emitter for CordicRtl {
             "resolve": if self.arch == Arch::Pipelined { Some(self.resolve.name()) } else { None },
             "front_steps": self.pipe.front_steps,
             "rom_register": self.pipe.rom_register,
+            "target": self.pipe.target.name(),
+            "rom_cycles": self.pipe.rom_cycles(),
             "iteration_stages": self.pipe.iteration_stages,
             "control_copies": self.pipe.control_copies,
             "config_hash": c.hash(),
