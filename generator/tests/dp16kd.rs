@@ -176,3 +176,77 @@ fn the_accurate_roms_block_rams_hold_the_golden_rom_in_agrs_packing_and_in_yosys
     }
     check(Preset::Accurate, &[]);
 }
+
+#[test]
+fn targeted_presets_verify_bit_exact_on_both_simulators() {
+    let out = common::verify(&["cordic", "--preset", "paper", "--target", "ecp5", "--count", "20000", "--no-synth"], "dp16kd-paper");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    let out = common::verify(&["vinterp", "--preset", "paper", "--target", "ecp5", "--spans", "300", "--no-synth"], "dp16kd-vinterp");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    assert!(out.contains("vinterp_paper_ecp5") && out.contains("vinterp_paper_iterative_ecp5"), "{out}");
+}
+
+#[test]
+fn targeted_odd_widths_verify_with_four_banks_and_with_a_padded_address() {
+    // 13 address bits: four banks of 2048 x9 entries, selected after the read.
+    let out = common::verify(&["cordic", "--width", "7", "--iterations", "8", "--rom-iterations", "6", "--guard-bits", "3", "--angle-bits", "10", "--target", "ecp5", "--count", "20000", "--no-synth"], "dp16kd-w7");
+    assert_eq!(out.matches("verilator PASS").count(), 2, "{out}");
+    // 3 address bits in a 1024-deep primitive, the iterative core with a front stage.
+    let out = common::verify(
+        &["cordic", "--width", "5", "--iterations", "6", "--rom-iterations", "1", "--guard-bits", "2", "--angle-bits", "7", "--adder", "tree", "--arch", "iterative", "--front-steps", "1", "--target", "ecp5", "--exhaustive", "--no-synth"],
+        "dp16kd-w5",
+    );
+    assert!(out.contains("_fs1_ecp5"), "{out}");
+}
+
+#[test]
+fn the_block_ram_adds_two_cycles_which_params_json_and_the_header_state() {
+    let dir = common::scratch("dp16kd-latency");
+    for arch in ["pipelined", "iterative"] {
+        let mut latency = Vec::new();
+        for target in ["generic", "ecp5"] {
+            let out = dir.join(format!("{arch}-{target}"));
+            let o = common::run(&["generate", "cordic", "--preset", "paper", "--arch", arch, "--target", target, "--out", out.to_str().unwrap()], None);
+            assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+            let p: Value = serde_json::from_str(&std::fs::read_to_string(out.join("params.json")).unwrap()).unwrap();
+            assert_eq!(p["target"], target);
+            let name = p["name"].as_str().unwrap();
+            let top = std::fs::read_to_string(out.join(format!("{name}.v"))).unwrap();
+            assert!(top.lines().any(|l| l.starts_with("//   target ") && l.ends_with(&format!(" = {target}"))), "the header names the target");
+            latency.push(p["latency_per_mode"].as_object().unwrap().values().map(|v| v.as_u64().unwrap()).collect::<Vec<_>>());
+            let models = p["sim_models"].as_array().map(|m| m.len()).unwrap_or(0);
+            assert_eq!(models, if target == "ecp5" { 1 } else { 0 }, "the model of the primitive is listed for simulation only");
+            let listed = std::fs::read_to_string(out.join(format!("{name}.f"))).unwrap();
+            assert!(!listed.lines().any(|l| l == "sim/DP16KD.v"), "the file list is synthesis's: no model");
+        }
+        // The DP16KD's address and output registers: two cycles more in every mode.
+        let more: Vec<u64> = latency[0].iter().zip(&latency[1]).map(|(g, e)| e - g).collect();
+        assert!(more.iter().all(|&d| d == 2), "{arch}: {:?} against {:?}", latency[1], latency[0]);
+    }
+}
+
+#[test]
+fn the_target_refuses_what_it_cannot_take_and_the_asic_flows_refuse_it() {
+    let o = common::run(&["generate", "cordic", "--preset", "paper", "--target", "ecp5", "--rom-register", "--out", "/nonexistent/x"], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("`rom-register`"), "{err}");
+    let o = common::run(&["generate", "cordic", "--preset", "paper", "--target", "ecp5", "--clock-gating", "latch", "--out", "/nonexistent/x"], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("`target`"), "{err}");
+    // At R = 8 the ROM has 2^17 entries: more DP16KDs than the 208 of the largest ECP5.
+    let o = common::run(&["generate", "cordic", "--width", "8", "--iterations", "10", "--rom-iterations", "8", "--target", "ecp5", "--out", "/nonexistent/x"], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("`target`") && err.contains("208"), "{err}");
+
+    let dir = common::scratch("dp16kd-refusals");
+    let pkg = dir.join("pkg");
+    assert!(common::run(&["generate", "cordic", "--preset", "paper", "--target", "ecp5", "--out", pkg.to_str().unwrap()], None).status.success());
+    let o = common::run(&["report", "timing", "--package", pkg.to_str().unwrap(), "--build", dir.join("t").to_str().unwrap()], None);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--target generic"), "{err}");
+    // Synthesis: generic with the primitives as black boxes; not for iCE40.
+    let o = common::run(&["report", "synth", "--package", pkg.to_str().unwrap(), "--no-ecp5", "--build", dir.join("s").to_str().unwrap()], None);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("not for iCE40 (--target ecp5)"), "{out}");
+}

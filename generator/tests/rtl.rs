@@ -6,24 +6,7 @@
 
 mod common;
 
-use common::{root, run};
-
-fn verify(args: &[&str], build: &str) -> String {
-    let b = root().join("target").join("agr-tests").join(build);
-    let mut all = vec!["verify"];
-    all.extend_from_slice(args);
-    all.extend_from_slice(&["--build", b.to_str().unwrap(), "--icarus-max", "1500"]);
-    let o = run(&all, None);
-    let out = String::from_utf8_lossy(&o.stdout).to_string();
-    let err = String::from_utf8_lossy(&o.stderr).to_string();
-    assert!(o.status.success(), "agr {}\n{out}\n{err}", all.join(" "));
-    assert!(out.contains(" 0 mismatches, 0 failed"), "{out}");
-    for l in out.lines().filter(|l| l.starts_with("  ") && l.contains(" vectors checked,")) {
-        assert!(l.contains(" PASS ") && l.contains(" 0 mismatches"), "{l}");
-    }
-    assert_eq!(out.matches("verilator PASS").count(), out.matches("icarus    PASS").count());
-    out
-}
+use common::{root, run, verify};
 
 #[test]
 fn paper_preset_both_architectures() {

@@ -57,3 +57,23 @@ pub fn tree(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
     }
     out
 }
+
+/// Run `agr verify` with `args` into the build folder `build` (under target/agr-tests), at
+/// most 1500 vectors on Icarus; assert that it passed with 0 mismatches on both simulators,
+/// and return its standard output.
+pub fn verify(args: &[&str], build: &str) -> String {
+    let b = root().join("target").join("agr-tests").join(build);
+    let mut all = vec!["verify"];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--build", b.to_str().unwrap(), "--icarus-max", "1500"]);
+    let o = run(&all, None);
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    let err = String::from_utf8_lossy(&o.stderr).to_string();
+    assert!(o.status.success(), "agr {}\n{out}\n{err}", all.join(" "));
+    assert!(out.contains(" 0 mismatches, 0 failed"), "{out}");
+    for l in out.lines().filter(|l| l.starts_with("  ") && l.contains(" vectors checked,")) {
+        assert!(l.contains(" PASS ") && l.contains(" 0 mismatches"), "{l}");
+    }
+    assert_eq!(out.matches("verilator PASS").count(), out.matches("icarus    PASS").count());
+    out
+}
