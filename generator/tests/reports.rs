@@ -255,8 +255,24 @@ fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
     let build = d.join("build");
     let pb = d.join("power");
     let v = json(&["report", "compare", "--package", p3.to_str().unwrap(), "--package", p2.to_str().unwrap(), "--vectors", "60", "--samples", "2000",
-        "--build", build.to_str().unwrap(), "--power-build", pb.to_str().unwrap(), "--timing-build", d.join("timing").to_str().unwrap(), "--format", "json"]);
+        "--build", build.to_str().unwrap(), "--power-build", pb.to_str().unwrap(), "--timing-build", d.join("timing").to_str().unwrap(), "--plot", d.join("pareto.png").to_str().unwrap(), "--format", "json"]);
     let rows = v["rows"].as_array().unwrap();
+    // The plot of the fronts, a PNG.
+    assert!(std::fs::read(d.join("pareto.png")).unwrap().starts_with(b"\x89PNG"));
+    // Each front: a row is on it exactly when no other row (all of one width here) is at most
+    // as costly and as wrong and better in one.
+    for (name, key) in [("ECP5 ns", "latency_ns"), ("ASIC ns", "asic_latency_ns"), ("pJ", "pj_per_vector")] {
+        let pt = |r: &Value| (r[key].as_f64().unwrap(), r["measured_ulps"].as_f64().unwrap());
+        for r in rows {
+            let (c, e) = pt(r);
+            let dominated = rows.iter().any(|o| {
+                let (c2, e2) = pt(o);
+                c2 <= c && e2 <= e && (c2 < c || e2 < e)
+            });
+            let marked = r["pareto"].as_array().unwrap().iter().any(|x| x == name);
+            assert_eq!(marked, !dominated, "{name}: {r}");
+        }
+    }
     // Two modes of the 3D core, one row of the cascade.
     assert_eq!(rows.len(), 3, "{v}");
     for r in rows {

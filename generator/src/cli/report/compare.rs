@@ -3,7 +3,9 @@
 //! (behind input registers), latency in cycles and ns, throughput, and gate-level energy per
 //! vector on the OSU 0.18 um cells, the critical path and latency in ns on the same cells
 //! (OpenSTA, as `agr report timing` measures it), per runtime mode; then the 3D core's ratios
-//! to the cascade of its width. What a user needs before choosing the paper's design.
+//! to the cascade of its width, and the Pareto fronts of error against latency (FPGA and ASIC)
+//! and against energy per vector among the designs of each width (`--plot` draws them). What a
+//! user needs before choosing the paper's design.
 //! Synthesis and place and route are [`crate::cli::report::synth`]'s (cached by source hash
 //! under its build folder), energy is [`crate::measure::energy`]'s, ASIC timing
 //! [`crate::cli::report::timing`]'s.
@@ -62,8 +64,66 @@ pub struct ReportCompare {
     /// Work folder of the ASIC timing (shared with `agr report timing`).
     #[arg(long, default_value = "build/report-timing")]
     pub timing_build: PathBuf,
+    /// Draw the measured error against the latency on ECP5, the latency on the Liberty cells
+    /// and the energy per vector, each design and mode a point, the Pareto front of each width
+    /// a line (PNG or SVG by the extension; the file is written whole or not at all).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
     #[arg(long, value_enum, default_value = "md")]
     pub format: Format,
+}
+
+/// The costs a row's error is set against, with the row's value of each.
+const COSTS: [(&str, &str, fn(&Row) -> Option<f64>); 3] = [
+    ("ECP5 ns", "latency on ECP5 (ns)", |r| r.latency_ns),
+    ("ASIC ns", "latency on the Liberty cells (ns)", |r| r.asic.map(|t| t.asic_latency_ns)),
+    ("pJ", "energy per vector (pJ)", |r| r.pj_per_vector),
+];
+
+/// Mark each row with the costs on whose Pareto front (cost, measured error) it is among the
+/// rows of its width that have that cost.
+fn mark_pareto(rows: &mut [Row]) {
+    for (name, _, cost) in COSTS {
+        let widths: std::collections::BTreeSet<u32> = rows.iter().map(|r| r.width).collect();
+        for w in widths {
+            let idx: Vec<usize> = (0..rows.len()).filter(|&i| rows[i].width == w && cost(&rows[i]).is_some()).collect();
+            let points: Vec<(f64, f64)> = idx.iter().map(|&i| (cost(&rows[i]).unwrap_or_default(), rows[i].measured_ulps)).collect();
+            for (&i, on) in idx.iter().zip(crate::measure::accuracy::pareto(&points)) {
+                if on {
+                    rows[i].pareto.push(name);
+                }
+            }
+        }
+    }
+}
+
+/// The plot of `--plot`: a panel per cost and width, a point series per package and the
+/// front as a line.
+fn plot(path: &std::path::Path, rows: &[Row]) -> Result<()> {
+    use crate::cli::plot::{draw, Panel, Series};
+    let mut panels = Vec::new();
+    let widths: std::collections::BTreeSet<u32> = rows.iter().map(|r| r.width).collect();
+    for w in widths {
+        for (name, label, cost) in COSTS {
+            let of_w: Vec<&Row> = rows.iter().filter(|r| r.width == w && cost(r).is_some()).collect();
+            if of_w.is_empty() {
+                continue;
+            }
+            let mut series = Vec::new();
+            let mut packages: Vec<&str> = of_w.iter().map(|r| r.package.as_str()).collect();
+            packages.dedup();
+            for p in packages {
+                let points = of_w.iter().filter(|r| r.package == p).map(|r| (cost(r).unwrap_or_default(), r.measured_ulps.max(1e-3))).collect();
+                series.push(Series { label: p.to_string(), points, markers_only: true });
+            }
+            let mut front: Vec<(f64, f64)> = of_w.iter().filter(|r| r.pareto.contains(&name)).map(|r| (cost(r).unwrap_or_default(), r.measured_ulps.max(1e-3))).collect();
+            front.sort_by(|a, b| a.0.total_cmp(&b.0));
+            series.push(Series { label: "Pareto front".into(), points: front, markers_only: false });
+            panels.push(Panel { title: format!("W = {w}: error against {label}"), x_label: label.into(), y_label: "measured max error (ulps)".into(), series, log_y: true });
+        }
+    }
+    anyhow::ensure!(!panels.is_empty(), "invalid parameter `plot`: no row has a latency or an energy to plot (every measurement was skipped)");
+    draw(path, &panels)
 }
 
 /// One row: a package in one mode.
@@ -94,6 +154,9 @@ pub struct Row {
     /// The time on the Liberty cells (none when skipped).
     #[serde(flatten)]
     pub asic: Option<AsicTime>,
+    /// The costs on whose Pareto front against the measured error the row is, among the rows
+    /// of its width (`ECP5 ns`, `ASIC ns`, `pJ`).
+    pub pareto: Vec<&'static str>,
 }
 
 /// A design's time on the Liberty cells (OpenSTA, pre-layout, inputs and outputs at
@@ -111,6 +174,10 @@ pub struct AsicTime {
 pub fn report(a: &ReportCompare) -> Result<ExitCode> {
     let dirs: Vec<PathBuf> = if a.packages.is_empty() { DEFAULT_PACKAGES.iter().map(|n| PathBuf::from("hdl_out").join(n)).collect() } else { a.packages.clone() };
     let ecp5 = crate::cli::report::synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
+    if let Some(p) = &a.plot {
+        let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+        anyhow::ensure!(ext == "png" || ext == "svg", "invalid parameter `plot`: {} must end in .png or .svg", p.display());
+    }
     // The Liberty file of the energy runs and of the ASIC timing, found once.
     let cells = if a.no_power && a.no_asic_timing { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
     let liberty = cells.clone().filter(|_| !a.no_power);
@@ -132,7 +199,11 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         let synth = synth_package(&pkg, &a.build.join(&pkg.name), false, None, ecp5).with_context(|| pkg.name.clone())?;
         let (lat, per_full) = package_timing(&pkg)?;
         let work = a.power_build.join(&pkg.name);
-        let power = match &liberty {
+        // A package written for an FPGA's primitives (`--target ecp5`) has no standard-cell
+        // mapping: its rows leave energy and ASIC time out (the same core generated with
+        // --target generic has them).
+        let cells_map = pkg.target() == "generic";
+        let power = match liberty.as_ref().filter(|_| cells_map) {
             Some(lib) => {
                 let w = if pkg.core == "cascade" {
                     cascade_workloads(&pkg, a.vectors, a.seed, Activity::Random, &work.join("vectors"))?
@@ -143,7 +214,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             }
             None => None,
         };
-        let asic_critical = match &timing_lib {
+        let asic_critical = match timing_lib.as_ref().filter(|_| cells_map) {
             Some((path, lib)) => {
                 progress(&format!("{}: ASIC timing (OpenSTA)", pkg.name));
                 let sta = crate::cli::report::timing::time_package(&pkg, path, lib, &a.timing_build).with_context(|| format!("timing {}", pkg.name))?;
@@ -203,10 +274,16 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 mvectors_per_second: fmax.map(|f| f / per as f64),
                 pj_per_vector: pj,
                 asic: asic_critical.map(|c| AsicTime { asic_critical_ns: c, asic_fmax_mhz: 1e3 / c, asic_latency_ns: lat as f64 * c }),
+                pareto: Vec::new(),
             });
         }
     }
     eprintln!();
+    mark_pareto(&mut rows);
+    if let Some(path) = &a.plot {
+        plot(path, &rows)?;
+        eprintln!("agr: wrote {}", path.display());
+    }
     // The 3D rows against the cascade of their width at its full iterations.
     let ratio = |x: Option<f64>, y: Option<f64>| -> Option<f64> { Some(x? / y?).filter(|r| r.is_finite()) };
     let mut ratios = Vec::new();
@@ -234,8 +311,8 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             println!("{}", serde_json::to_string_pretty(&serde_json::json!({"rows": rows, "ratios_to_baseline": v}))?);
         }
         f => {
-            let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)", "ASIC critical path / latency (ns)"];
-            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "measured_over_all_inputs", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector", "asic_critical_ns", "asic_fmax_mhz", "asic_latency_ns"];
+            let md_head = ["package", "design", "W", "mode", "error bound (ulps)", "measured max (ulps)", "LUT4 (logic + 2 x carry)", "FF", "BRAM", "DSP", "Fmax (MHz)", "latency (cycles / ns)", "throughput (M vectors/s)", "energy (pJ/vector)", "ASIC critical path / latency (ns)", "Pareto"];
+            let csv_head = ["package", "design", "width", "mode", "iters", "bound_ulps", "measured_ulps", "measured_over_all_inputs", "ecp5_total_lut4", "ecp5_ff", "ecp5_bram", "ecp5_dsp", "ecp5_fmax_mhz", "latency_cycles", "cycles_per_vector", "latency_ns", "mvectors_per_second", "pj_per_vector", "asic_critical_ns", "asic_fmax_mhz", "asic_latency_ns", "pareto"];
             let mut t = Table::with_csv(&md_head, &csv_head);
             for r in &rows {
                 let opt = |v: Option<f64>, d: usize| v.map(|v| format!("{v:.d$}")).unwrap_or_default();
@@ -257,6 +334,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         f2(r.mvectors_per_second, 1),
                         f2(r.pj_per_vector, 1),
                         format!("{} / {}", f2(r.asic.map(|t| t.asic_critical_ns), 2), f2(r.asic.map(|t| t.asic_latency_ns), 1)),
+                        r.pareto.join(", "),
                     ],
                     vec![
                         r.package.clone(),
@@ -280,6 +358,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                         opt(r.asic.map(|t| t.asic_critical_ns), 3),
                         opt(r.asic.map(|t| t.asic_fmax_mhz), 1),
                         opt(r.asic.map(|t| t.asic_latency_ns), 2),
+                        r.pareto.join(" "),
                     ],
                 );
             }
@@ -296,6 +375,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
                 timing_lib.as_ref().map(|(l, _)| format!("OpenSTA on {} (Yosys `abc -D` for each package's clock; ideal clocks, no wire loads: pre-layout), inputs and outputs at registers", l.display())).unwrap_or_else(|| "skipped".into())
             );
             print!("{}", t.md());
+            println!("\nPareto: the costs on whose front against the measured error a row is, among the rows of its width (no other is at most as costly and as wrong, and better in one): latency on ECP5 (`ECP5 ns`), on the Liberty cells (`ASIC ns`), energy per vector (`pJ`).");
             if !ratios.is_empty() {
                 let mut rt = Table::new(&["3D package", "mode", "baseline", "LUT4", "latency (ns)", "throughput", "energy per vector", "ASIC latency (ns)"]);
                 for (r, b, l, lat, th, e, at) in &ratios {
