@@ -239,6 +239,37 @@ fn report_accuracy_places_on_ecp5_and_marks_the_latency_front() {
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`ecp5`"));
 }
 
+/// `report accuracy --asic-timing`: each row's critical path is the one `report timing` finds
+/// on the row's package, its latency in ns the row's cycles at it; an N sweep's rows each take
+/// more cycles, and the front marks every row that no other beats in both.
+#[test]
+fn report_accuracy_times_each_row_on_the_liberty_cells() {
+    let d = scratch("accuracy-asic");
+    let v = json(&["report", "accuracy", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "3", "--angle-bits", "8", "--values", "4,6", "--no-render", "--no-synth", "--asic-timing", "--build", d.to_str().unwrap(), "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{v}");
+    for r in rows {
+        let c = r["asic_critical_ns"].as_f64().unwrap();
+        let lat = r["pipelined_latency"].as_f64().unwrap();
+        assert!((r["asic_latency_ns"].as_f64().unwrap() - lat * c).abs() < 1e-9, "{r}");
+        let name = format!("cordic_w6_n{}_r2_compressor_pipelined_{}", r["iterations"], &r["config_hash"].as_str().unwrap()[..6]);
+        let pkg = d.join(&name).join("package");
+        let t = json(&["report", "timing", "--package", pkg.to_str().unwrap(), "--build", d.join(&name).join("asic").to_str().unwrap(), "--format", "json"]);
+        let groups = t[0]["timing"]["groups"].as_array().unwrap();
+        let critical = groups.iter().filter(|g| g["period_ns"].is_number()).map(|g| g["period_ns"].as_f64().unwrap() - g["slack_ns"].as_f64().unwrap()).fold(f64::MIN, f64::max);
+        assert!((critical - c).abs() < 1e-9, "{r} against {t}");
+    }
+    let pt = |r: &Value| (r["asic_latency_ns"].as_f64().unwrap(), r["max_ulps"].as_f64().unwrap());
+    for r in rows {
+        let (c, e) = pt(r);
+        let dominated = rows.iter().any(|o| {
+            let (c2, e2) = pt(o);
+            c2 <= c && e2 <= e && (c2 < c || e2 < e)
+        });
+        assert_eq!(r["pareto_asic_ns"].as_bool(), Some(!dominated), "{r}");
+    }
+}
+
 /// `report compare`: a 3D CORDIC and the cascade of its width, placed on ECP5 and measured at
 /// gate level; every figure follows from the parts the other reports measure (latency in ns
 /// from the cycles and the Fmax, the ratios from the rows), the measured error stays within

@@ -123,6 +123,13 @@ pub struct AccuracyRow {
     pub pareto_luts: bool,
     /// On the Pareto front of (latency ns, max error).
     pub pareto_ns: bool,
+    /// The time of the same architecture on the Liberty cells (`--asic-timing`): the
+    /// critical path OpenSTA finds (ns) and the latency at it (cycles at the row's iterations
+    /// times the critical path).
+    pub asic_critical_ns: Option<f64>,
+    pub asic_latency_ns: Option<f64>,
+    /// On the Pareto front of (ASIC latency ns, max error).
+    pub pareto_asic_ns: bool,
 }
 
 impl AccuracyRow {
@@ -235,6 +242,24 @@ pub fn ecp5_cached(core: &Cordic, arch: Arch, build: &std::path::Path, device: &
     Ok(r)
 }
 
+/// The critical path (ns) of a core on the Liberty cells: the whole package written under
+/// `build` (its constraints included) and timed as `agr report timing` times it; the mapped
+/// netlist is reused while the sources are unchanged.
+pub fn asic_cached(core: &Cordic, arch: Arch, build: &std::path::Path, liberty: &std::path::Path, lib: &testbench::power::liberty::Library) -> Result<f64> {
+    let (name, dir, stamp, _) = emitted(core, arch, build)?;
+    let pkg_dir = dir.join("package");
+    let stamp_file = dir.join("package.stamp");
+    if !std::fs::read_to_string(&stamp_file).is_ok_and(|s| s == stamp) {
+        let rtl = CordicRtl::new(core.clone(), arch, name.clone());
+        let files = crate::rtl::package::package_with_testbench(&rtl)?;
+        crate::rtl::package::write_package(&pkg_dir, &files)?;
+        testbench::files::write_atomic(&stamp_file, stamp.as_bytes())?;
+    }
+    let pkg = testbench::package::Package::open(&pkg_dir)?;
+    let sta = crate::measure::asic_time::time_package(&pkg, liberty, lib, &dir.join("asic"))?;
+    sta.critical_path_ns().with_context(|| format!("{name}: OpenSTA reported no clocked path"))
+}
+
 /// Repetitions of [`ns_per_vector`]'s timed batch: the median of these is the figure.
 pub const NS_REPETITIONS: usize = 7;
 
@@ -292,6 +317,9 @@ pub struct SweepOptions {
     pub render: Option<(Scene, Frame)>,
     /// Place and route the first of `synth` on ECP5: (device, seed).
     pub ecp5: Option<(String, u64)>,
+    /// Time the first of `synth` (the pipelined core without synthesis) on these Liberty
+    /// cells: (file, library).
+    pub asic: Option<(PathBuf, testbench::power::liberty::Library)>,
 }
 
 /// Measure each (label, core, iters) row of a sweep; `bar` advances once per row. A measured
@@ -327,6 +355,19 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
             };
             latency_ns = r.fmax_mhz.map(|f| cycles as f64 * 1e3 / f);
             ecp5 = Some(r);
+        }
+        let (mut asic_critical_ns, mut asic_latency_ns) = (None, None);
+        if let Some((liberty, lib)) = &opts.asic {
+            let arch = opts.synth.first().copied().unwrap_or(Arch::Pipelined);
+            bar.set_message(format!("{label}: ASIC timing {}", arch.name()));
+            let critical = asic_cached(core, arch, &opts.build, liberty, lib)?;
+            let rtl = CordicRtl::new(core.clone(), arch, String::new());
+            let cycles = match arch {
+                Arch::Pipelined => rtl.latency(),
+                Arch::Iterative => rtl.iterative_latency(*iters),
+            };
+            asic_critical_ns = Some(critical);
+            asic_latency_ns = Some(cycles as f64 * critical);
         }
         let psnr = match &opts.render {
             Some((scene, reference)) => {
@@ -366,6 +407,9 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
             pareto_cycles: false,
             pareto_luts: false,
             pareto_ns: false,
+            asic_critical_ns,
+            asic_latency_ns,
+            pareto_asic_ns: false,
         });
         bar.inc(1);
     }
@@ -377,6 +421,12 @@ pub fn sweep(rows_in: &[(String, Cordic, u32)], opts: &SweepOptions, bar: &indic
         let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
         for (r, p) in rows.iter_mut().zip(pareto(&pts)) {
             r.pareto_ns = p;
+        }
+    }
+    if rows.iter().all(|r| r.asic_latency_ns.is_some()) {
+        let pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.asic_latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
+        for (r, p) in rows.iter_mut().zip(pareto(&pts)) {
+            r.pareto_asic_ns = p;
         }
     }
     if rows.iter().all(|r| r.ice40_lut4().is_some()) {

@@ -59,6 +59,15 @@ pub struct ReportAccuracy {
     pub ecp5: bool,
     #[command(flatten)]
     pub ecp5_args: crate::cli::report::synth::Ecp5Args,
+    /// Also time each row's core (the first of --synth-arch; the pipelined one with
+    /// --no-synth) on the standard cells, as `agr report timing` does: the critical path and the
+    /// latency in ns, and their Pareto front (OpenSTA on Yosys' delay-driven mapping; about a
+    /// minute per row, the netlist cached by source hash).
+    #[arg(long)]
+    pub asic_timing: bool,
+    /// Liberty file of --asic-timing (default: the OSU 0.18 um library, or $AGR_LIBERTY).
+    #[arg(long)]
+    pub liberty: Option<PathBuf>,
     /// Skip the teapot render.
     #[arg(long)]
     pub no_render: bool,
@@ -109,7 +118,15 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
         testbench::ecp5::require()?;
     }
     let ecp5 = a.ecp5.then(|| (a.ecp5_args.ecp5_device.clone(), a.ecp5_args.pnr_seed));
-    let opts = SweepOptions { samples: a.samples, seed: a.seed, synth: if synth { archs } else { Vec::new() }, build: a.build.clone(), render, ecp5 };
+    let asic = match a.asic_timing {
+        true => {
+            let path = crate::cli::report::power::liberty(&a.liberty)?;
+            let lib = testbench::power::liberty::Library::read(&path)?;
+            Some((path, lib))
+        }
+        false => None,
+    };
+    let opts = SweepOptions { samples: a.samples, seed: a.seed, synth: if synth { archs } else { Vec::new() }, build: a.build.clone(), render, ecp5, asic };
     let rows = sweep(&rows_in, &opts, &bar)?;
     bar.finish_and_clear();
     let cyc: Vec<(f64, f64)> = rows.iter().map(|r| (r.iterative_cycles as f64, r.max_ulps)).collect();
@@ -155,6 +172,20 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
                 log_y: true,
             });
         }
+        if rows.iter().all(|r| r.asic_latency_ns.is_some()) {
+            let mut pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.asic_latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
+            pts.sort_by(|x, y| x.0.total_cmp(&y.0));
+            panels.push(Panel {
+                title: "error against latency on the Liberty cells".into(),
+                x_label: "latency (ns)".into(),
+                y_label: "error (ulps)".into(),
+                series: vec![
+                    Series { label: "max error".into(), points: pts, markers_only: true },
+                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_asic_ns).map(|r| (r.asic_latency_ns.unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
+                ],
+                log_y: true,
+            });
+        }
         draw(path, &panels)?;
         eprintln!("agr: wrote {}", path.display());
     }
@@ -170,14 +201,14 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
         f => {
             let ns_head = format!("golden ns/vector (median of {})", crate::measure::accuracy::NS_REPETITIONS);
             let mut t = Table::with_csv(&[
-                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", &ns_head, "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "teapot PSNR (dB)", "Pareto",
+                "row", "iters", "bound", "max", "mean", "RMS", "vectors", "pipelined latency", "iterative cycles", &ns_head, "cells", "LUT4 / carry / DFF", "ECP5 LUT4 / Fmax (MHz)", "latency (ns)", "ASIC critical path / latency (ns)", "teapot PSNR (dB)", "Pareto",
             ], &[
                 "row", "iters", "bound_ulps", "max_ulps", "mean_ulps", "rms_ulps", "vectors", "exhaustive", "pipelined_latency_cycles", "iterative_cycles", "golden_ns_per_vector",
-                "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "ecp5_total_lut4", "ecp5_fmax_mhz", "latency_ns", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts", "pareto_ns",
+                "yosys_cells", "ice40_lut4", "ice40_carry", "ice40_dff", "ecp5_total_lut4", "ecp5_fmax_mhz", "latency_ns", "asic_critical_ns", "asic_latency_ns", "teapot_psnr_db", "teapot_identical", "pareto_cycles", "pareto_luts", "pareto_ns", "pareto_asic_ns",
             ]);
             for r in rows {
                 let s = r.synth_pipelined.as_ref().or(r.synth_iterative.as_ref());
-                let pareto: Vec<&str> = [(r.pareto_cycles, "cycles"), (r.pareto_luts, "LUTs"), (r.pareto_ns, "ns")].iter().filter(|p| p.0).map(|p| p.1).collect();
+                let pareto: Vec<&str> = [(r.pareto_cycles, "cycles"), (r.pareto_luts, "LUTs"), (r.pareto_ns, "ns"), (r.pareto_asic_ns, "ASIC ns")].iter().filter(|p| p.0).map(|p| p.1).collect();
                 let pareto = pareto.join(", ");
                 let e5 = r.ecp5.as_ref();
                 // The error columns, the same in both forms.
@@ -200,11 +231,14 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     e5.map(|e| e.total_lut4().to_string()).unwrap_or_default(),
                     e5.and_then(|e| e.fmax_mhz).map(|f| format!("{f:.1}")).unwrap_or_default(),
                     r.latency_ns.map(|l| format!("{l:.1}")).unwrap_or_default(),
+                    r.asic_critical_ns.map(|l| format!("{l:.3}")).unwrap_or_default(),
+                    r.asic_latency_ns.map(|l| format!("{l:.2}")).unwrap_or_default(),
                     r.psnr_db.filter(|p| p.is_finite()).map(|p| format!("{p:.2}")).unwrap_or_default(),
                     r.psnr_db.map(|p| (!p.is_finite()).to_string()).unwrap_or_default(),
                     r.pareto_cycles.to_string(),
                     r.pareto_luts.to_string(),
                     r.pareto_ns.to_string(),
+                    r.pareto_asic_ns.to_string(),
                 ]);
                 let mut md = errors;
                 md.extend([
@@ -216,6 +250,10 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     s.map(|s| format!("{} / {} / {}", s.ice40_lut4, s.ice40_carry, s.ice40_dff)).unwrap_or_else(|| "-".into()),
                     e5.map(|e| format!("{} / {}", e.total_lut4(), e.fmax_mhz.map(|f| format!("{f:.1}")).unwrap_or_else(|| e.outcome.clone()))).unwrap_or_else(|| "-".into()),
                     r.latency_ns.map(|l| format!("{l:.1}")).unwrap_or_else(|| "-".into()),
+                    match (r.asic_critical_ns, r.asic_latency_ns) {
+                        (Some(c), Some(l)) => format!("{c:.2} / {l:.1}"),
+                        _ => "-".into(),
+                    },
                     r.psnr_db.map(|p| if p.is_finite() { format!("{p:.2}") } else { "identical".into() }).unwrap_or_else(|| "-".into()),
                     pareto.into(),
                 ]);
@@ -240,7 +278,7 @@ fn render_rows(rows: &[AccuracyRow], base: &CordicConfig, a: &ReportAccuracy, sy
                     a.render_width,
                     a.render_height,
                     t.md(),
-                    "\nPareto: not dominated in (iterative cycles, max error), (iCE40 LUT4, max error) or, with --ecp5, (latency in ns on ECP5, max error). ECP5 LUT4 counts logic LUT4s plus two per carry cell.\n"
+                    "\nPareto: not dominated in (iterative cycles, max error), (iCE40 LUT4, max error) or, with --ecp5, (latency in ns on ECP5, max error) and, with --asic-timing, (latency in ns on the Liberty cells, max error). ECP5 LUT4 counts logic LUT4s plus two per carry cell.\n"
                 )
             }
         }
