@@ -192,6 +192,28 @@ fn batch_equals_per_vector() {
     }
 }
 
+/// A batch whose lanes all take one iteration count (a sweep of one mode) runs only the
+/// iterations that count takes, and gives the per-vector results all the same, for counts
+/// below R and above N too (clamped as the RTL clamps them).
+#[test]
+fn batch_of_one_mode_equals_per_vector_at_every_count() {
+    for preset in [Preset::Accurate, Preset::Paper] {
+        for adder in AdderStyle::ALL.iter().copied() {
+            let core = Cordic::new(CordicConfig { adder, ..CordicConfig::preset(preset) }).unwrap();
+            let (r, n) = (core.config().rom_iterations, core.config().iterations);
+            let angles: Vec<(i64, i64)> = cases::hard_cases(&core).into_iter().map(|c| (c.input.theta, c.input.phi)).collect();
+            for iters in r.saturating_sub(1)..=n + 1 {
+                let inputs: Vec<CordicInput> = angles.iter().map(|&(theta, phi)| CordicInput { theta, phi, iters }).collect();
+                let mut out = Vec::new();
+                core.emulate_batch(&inputs, &mut out);
+                for (v, o) in inputs.iter().zip(&out) {
+                    assert_eq!(*o, core.emulate(v.theta, v.phi, v.iters), "{v:?}");
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn exact_unit_results_saturate_and_never_wrap() {
     for preset in [Preset::Paper, Preset::Accurate] {

@@ -18,6 +18,14 @@ use crate::fixed::{round_drop, saturate};
 /// Vectors per lane group.
 pub const LANES: usize = 16;
 
+/// The iterations a lane group runs: up to the most any of its lanes takes (`iters` clamped
+/// to R..=N); the lanes that stop sooner pass through the rest, masked. A group whose lanes
+/// all stop early (a sweep of one low mode) skips the iterations none of them runs.
+#[inline(always)]
+fn lanes_last<const L: usize>(it: &[i32; L]) -> u32 {
+    it.iter().copied().max().unwrap_or(0) as u32
+}
+
 impl Cordic {
     /// Can the i32 lane kernels run this configuration?
     fn lane_kernel_applies(&self) -> bool {
@@ -154,7 +162,7 @@ impl Cordic {
         let k = Csa { wsh: 32 - n, n, top: 1i32 << (n - 1) };
         let (mut rt, mut rp, it, mut s) = self.lane_front::<L>(chunk);
         let mut c = [[0i32; L]; 6];
-        for i in cfg.rom_iterations..cfg.iterations {
+        for i in cfg.rom_iterations..lanes_last(&it) {
             let a = self.alpha()[i as usize] as i32;
             let k1 = i.min(31);
             let k2 = (2 * i).min(31);
@@ -195,7 +203,7 @@ impl Cordic {
         let n = self.state_bits();
         let wsh = 32 - n;
         let (mut rt, mut rp, it, mut s) = self.lane_front::<L>(chunk);
-        for i in cfg.rom_iterations..cfg.iterations {
+        for i in cfg.rom_iterations..lanes_last(&it) {
             let a = self.alpha()[i as usize] as i32;
             let k1 = i.min(31);
             let k2 = (2 * i).min(31);
