@@ -231,8 +231,9 @@ use generator::rtl::emit::Arch;
     };
     for (pipe, interface) in [
         (Pipelining::default(), Interface::Ce),
-        (Pipelining { front_steps: 2, rom_register: true, iteration_stages: 1, control_copies: false }, Interface::Ce),
-        (Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: false }, Interface::Axis),
+        (Pipelining { front_steps: 2, rom_register: true, iteration_stages: 1, control_copies: false, ..Default::default() }, Interface::Ce),
+        (Pipelining { front_steps: 1, rom_register: true, iteration_stages: 2, control_copies: false, ..Default::default() }, Interface::Axis),
+        (Pipelining { front_steps: 1, target: generator::rtl::cordic::Target::Ecp5, ..Default::default() }, Interface::Ce),
     ] {
         let rtl = CordicRtl::new(core.clone(), Arch::Pipelined, "p".into()).with_pipelining(pipe).with_interface(interface);
         let p = rtl.pipeline();

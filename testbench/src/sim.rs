@@ -422,6 +422,18 @@ pub struct SynthReport {
     pub ecp5: Option<crate::ecp5::Ecp5Report>,
 }
 
+impl SynthReport {
+    /// The generic cells and the iCE40 counts in one line, as `agr verify` and `agr generate
+    /// --synth` print them; a package of another FPGA's primitives has no iCE40 synthesis.
+    pub fn summary(&self) -> String {
+        if self.ice40_cells.is_empty() {
+            format!("{} cells, iCE40 not synthesized (another FPGA's primitives)", self.generic_cells)
+        } else {
+            format!("{} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", self.generic_cells, self.ice40_lut4, self.ice40_carry, self.ice40_dff, self.ice40_bram)
+        }
+    }
+}
+
 /// The outcome of `nextpnr-ice40` on a synthesized package.
 #[derive(Clone, Debug, Default, Serialize, serde::Deserialize, PartialEq)]
 pub struct PnrReport {

@@ -242,7 +242,7 @@ pub fn all(out: &Path, synth: bool, force: bool) -> Result<ExitCode> {
             let pkg = testbench::package::Package::open(&out.join(&n))?;
             let r = super::report::synth::synth_package(&pkg, &Path::new("build").join("generate-synth").join(&n), true, None, None)?;
             testbench::files::write_atomic(&out.join(&n).join("synth.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
-            println!("  yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", r.generic_cells, r.ice40_lut4, r.ice40_carry, r.ice40_dff, r.ice40_bram);
+            println!("  yosys: {}", r.summary());
         }
     }
     Ok(ExitCode::SUCCESS)

@@ -294,7 +294,7 @@ pub fn report_lines(r: &PackageReport) -> Vec<String> {
         other => format!("lint {other}"),
     };
     let synth = match &r.synth {
-        Some(s) => format!("yosys: {} cells, iCE40 {} LUT4 / {} carry / {} DFF / {} BRAM", s.generic_cells, s.ice40_lut4, s.ice40_carry, s.ice40_dff, s.ice40_bram),
+        Some(s) => format!("yosys: {}", s.summary()),
         None => "yosys skipped".into(),
     };
     out.push(format!("{}: {} vectors; {lint}; {synth}; {:.1} s", r.name, r.vectors, r.seconds));
