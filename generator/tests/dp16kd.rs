@@ -99,7 +99,7 @@ fn synth_brams(dir: &Path, files: &[String], top: &str) -> Vec<Value> {
 
 fn check(preset: Preset, flags: &[&str]) {
     let core = Cordic::preset(preset);
-    let dir = common::scratch(&format!("dp16kd-{}", preset.name()));
+    let dir = common::scratch(&format!("dp16kd-contents-{}", preset.name()));
     let gen = |what: &str, extra: &[&str]| -> (std::path::PathBuf, Value) {
         let out = dir.join(what);
         let mut args = vec!["generate", "cordic", "--preset", preset.name(), "--out", out.to_str().unwrap()];

@@ -598,7 +598,8 @@ fn shards_cover_the_matrix_and_reports_merge_into_junit() {
     shards.sort();
     assert_eq!(shards, all, "the three shards are not the matrix, once each");
 
-    let b = root().join("target/agr-tests/rtl-junit");
+    // A fresh folder: the report lines name a report they replace.
+    let b = common::scratch("rtl-junit");
     let (report, junit) = (b.join("mine.json"), b.join("mine.xml"));
     let out = verify(
         &["cordic", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--rom-iterations", "0", "--adder", "tree", "--count", "200", "--no-synth", "--report", report.to_str().unwrap(), "--junit", junit.to_str().unwrap()],

@@ -38,28 +38,6 @@ pub fn check_clock_mhz(mhz: f64) -> Result<()> {
     Ok(())
 }
 
-/// The ports of the top module of `text` (a module agr generated: one `input`/`output`
-/// declaration per line in its header), in order, with their direction.
-fn top_ports(text: &str, top: &str) -> Result<Vec<(bool, String)>> {
-    let start = text.find(&format!("module {top} (")).with_context(|| format!("module {top} not found in its file"))?;
-    let mut ports = Vec::new();
-    for line in text[start..].lines().skip(1) {
-        let l = line.trim();
-        if l.starts_with(");") {
-            return Ok(ports);
-        }
-        let (input, rest) = match l.split_once(char::is_whitespace) {
-            Some(("input", r)) => (true, r),
-            Some(("output", r)) => (false, r),
-            _ => continue,
-        };
-        let name = rest.trim_end_matches(',').split_whitespace().last().unwrap_or_default();
-        anyhow::ensure!(name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') && !name.is_empty(), "module {top}: cannot read the port of `{l}`");
-        ports.push((input, name.to_string()));
-    }
-    anyhow::bail!("module {top}: the port list does not end")
-}
-
 /// The package's timing constraints (SDC): each clock at its period, unrelated clocks in
 /// asynchronous groups, and every other port constrained to its clocks with no external delay
 /// (the surrounding logic registers the inputs and outputs, as the ECP5 flow measures).
@@ -67,7 +45,7 @@ pub fn sdc(e: &dyn Emitter, modules: &[GeneratedFile], clock_mhz: f64) -> Result
     check_clock_mhz(clock_mhz)?;
     let name = e.name();
     let top = modules.iter().find(|m| m.path == format!("{name}.v")).with_context(|| format!("{name}.v is not among the modules"))?;
-    let ports = top_ports(&top.contents, name)?;
+    let ports: Vec<(bool, String)> = crate::rtl::deliverables::top_ports(&top.contents, name)?.into_iter().map(|p| (p.input, p.name)).collect();
     let clocks = e.clocks();
     let clock_outputs = e.clock_outputs();
     for c in &clocks {
@@ -227,6 +205,7 @@ fn package_files_of(e: &dyn Emitter, mut params: Params, tb: (&str, &str), defin
     files.push(GeneratedFile { path: format!("{name}.f"), contents: f_list });
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
     files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::rtl::emit::pipeline_svg(name, &e.pipeline()) });
+    files.extend(crate::rtl::deliverables::for_top(name, &modules)?);
     // The core's version names the configuration: agr's version, then `.c` and 16 hex digits
     // of SHA-256 of the package's params.json (FuseSoC allows alphanumerics, `.`, `-` and `_`
     // in a version, and takes a `-` for the revision's).
