@@ -158,34 +158,21 @@ pub fn report(a: &ReportAccuracy) -> Result<ExitCode> {
                 log_y: true,
             });
         }
-        if rows.iter().all(|r| r.latency_ns.is_some()) {
-            let mut pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
+        // Error against a latency in ns, when every row has it: the rows and their front.
+        let latency_panel = |title: &str, ns: fn(&AccuracyRow) -> Option<f64>, front: fn(&AccuracyRow) -> bool| -> Option<Panel> {
+            let mut pts: Vec<(f64, f64)> = rows.iter().map(|r| Some((ns(r)?, r.max_ulps))).collect::<Option<_>>()?;
             pts.sort_by(|x, y| x.0.total_cmp(&y.0));
-            panels.push(Panel {
-                title: "error against latency on ECP5".into(),
+            let on_front = rows.iter().filter(|r| front(r)).filter_map(|r| Some((ns(r)?, r.max_ulps))).collect();
+            Some(Panel {
+                title: title.into(),
                 x_label: "latency (ns)".into(),
                 y_label: "error (ulps)".into(),
-                series: vec![
-                    Series { label: "max error".into(), points: pts, markers_only: true },
-                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_ns).map(|r| (r.latency_ns.unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
-                ],
+                series: vec![Series { label: "max error".into(), points: pts, markers_only: true }, Series { label: "Pareto front".into(), points: on_front, markers_only: true }],
                 log_y: true,
-            });
-        }
-        if rows.iter().all(|r| r.asic_latency_ns.is_some()) {
-            let mut pts: Vec<(f64, f64)> = rows.iter().map(|r| (r.asic_latency_ns.unwrap_or(0.0), r.max_ulps)).collect();
-            pts.sort_by(|x, y| x.0.total_cmp(&y.0));
-            panels.push(Panel {
-                title: "error against latency on the Liberty cells".into(),
-                x_label: "latency (ns)".into(),
-                y_label: "error (ulps)".into(),
-                series: vec![
-                    Series { label: "max error".into(), points: pts, markers_only: true },
-                    Series { label: "Pareto front".into(), points: rows.iter().filter(|r| r.pareto_asic_ns).map(|r| (r.asic_latency_ns.unwrap_or(0.0), r.max_ulps)).collect(), markers_only: true },
-                ],
-                log_y: true,
-            });
-        }
+            })
+        };
+        panels.extend(latency_panel("error against latency on ECP5", |r| r.latency_ns, |r| r.pareto_ns));
+        panels.extend(latency_panel("error against latency on the Liberty cells", |r| r.asic_latency_ns, |r| r.pareto_asic_ns));
         draw(path, &panels)?;
         eprintln!("agr: wrote {}", path.display());
     }
