@@ -97,13 +97,12 @@ fn synth_brams(dir: &Path, files: &[String], top: &str) -> Vec<Value> {
     module["cells"].as_object().unwrap().values().filter(|c| matches!(c["type"].as_str(), Some("DP16KD") | Some("PDPW16KD"))).cloned().collect()
 }
 
-fn check(preset: Preset, flags: &[&str]) {
+fn check(preset: Preset) {
     let core = Cordic::preset(preset);
     let dir = common::scratch(&format!("dp16kd-contents-{}", preset.name()));
     let gen = |what: &str, extra: &[&str]| -> (std::path::PathBuf, Value) {
         let out = dir.join(what);
         let mut args = vec!["generate", "cordic", "--preset", preset.name(), "--out", out.to_str().unwrap()];
-        args.extend(flags);
         args.extend(extra);
         let o = common::run(&args, None);
         assert!(o.status.success(), "agr generate: {}", String::from_utf8_lossy(&o.stderr));
@@ -166,7 +165,7 @@ fn the_paper_roms_block_rams_hold_the_golden_rom_in_agrs_packing_and_in_yosys_ow
     if !testbench::tools::has_tool("yosys") {
         panic!("yosys is not installed (scripts/install-tools installs it)");
     }
-    check(Preset::Paper, &[]);
+    check(Preset::Paper);
 }
 
 #[test]
@@ -174,7 +173,7 @@ fn the_accurate_roms_block_rams_hold_the_golden_rom_in_agrs_packing_and_in_yosys
     if !testbench::tools::has_tool("yosys") {
         panic!("yosys is not installed (scripts/install-tools installs it)");
     }
-    check(Preset::Accurate, &[]);
+    check(Preset::Accurate);
 }
 
 #[test]

@@ -6,6 +6,9 @@ use anyhow::{bail, Result};
 
 use crate::params::Params;
 
+/// The target of a package written for no device in particular (params.json's `target`).
+pub const GENERIC_TARGET: &str = "generic";
+
 /// A generated package on disk.
 #[derive(Clone, Debug)]
 pub struct Package {
@@ -46,6 +49,11 @@ impl Package {
     /// The device the package's RTL is written for: `generic`, or `ecp5` for a ROM in DP16KD
     /// primitives (which only the ECP5 flows can map).
     pub fn target(&self) -> &str {
-        self.params.core_fields.get("target").and_then(|t| t.as_str()).or_else(|| self.params.core_fields.get("cordic").and_then(|c| c.get("target")).and_then(|t| t.as_str())).unwrap_or("generic")
+        self.params.core_fields.get("target").and_then(|t| t.as_str()).or_else(|| self.params.core_fields.get("cordic").and_then(|c| c.get("target")).and_then(|t| t.as_str())).unwrap_or(GENERIC_TARGET)
+    }
+
+    /// Written for no device in particular: every flow (iCE40, the standard cells) maps it.
+    pub fn is_generic(&self) -> bool {
+        self.target() == GENERIC_TARGET
     }
 }

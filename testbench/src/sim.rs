@@ -517,7 +517,7 @@ pub fn place_route(name: &str, work: &Path, limit: std::time::Duration) -> Resul
 /// A package with vendor primitives (`--target ecp5`) is synthesized generically with the
 /// primitives as black boxes (their models read with `read_verilog -lib`), and not for iCE40.
 pub fn synth(pkg: &Package, work: &Path) -> Result<SynthReport> {
-    if pkg.target() == "generic" {
+    if pkg.is_generic() {
         synth_files(&pkg.name, &pkg.top, &pkg.module_paths(), work)
     } else {
         let models: Vec<PathBuf> = pkg.params.sim_models.iter().map(|m| pkg.dir.join(m)).collect();

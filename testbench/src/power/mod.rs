@@ -103,7 +103,7 @@ pub fn map(pkg: &Package, liberty: &Path, lib: &Library, work: &Path) -> Result<
 pub fn map_for(pkg: &Package, liberty: &Path, lib: &Library, work: &Path, delay_ps: Option<u64>) -> Result<Mapped> {
     require_tool("yosys")?;
     anyhow::ensure!(
-        pkg.target() == "generic",
+        pkg.is_generic(),
         "{}: the package is written for {} (its ROM in that FPGA's block RAM primitives), which standard cells cannot map; the power and ASIC timing flows take the same core generated with --target generic",
         pkg.dir.display(),
         pkg.target()

@@ -202,7 +202,7 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         // A package written for an FPGA's primitives (`--target ecp5`) has no standard-cell
         // mapping: its rows leave energy and ASIC time out (the same core generated with
         // --target generic has them).
-        let cells_map = pkg.target() == "generic";
+        let cells_map = pkg.is_generic();
         let power = match liberty.as_ref().filter(|_| cells_map) {
             Some(lib) => {
                 let w = if pkg.core == "cascade" {

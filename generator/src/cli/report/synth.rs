@@ -101,7 +101,7 @@ pub fn synth_package(pkg: &Package, work: &Path, rerun: bool, pnr: Option<std::t
         (false, Some(r)) => r,
         _ => sim::synth(pkg, &work.join("yosys"))?,
     };
-    let ice40 = pkg.target() == "generic";
+    let ice40 = pkg.is_generic();
     if !ice40 {
         rep.pnr = Some(PnrReport { device: "iCE40 HX8K CT256".into(), fmax_mhz: None, outcome: format!("not for iCE40 (--target {})", pkg.target()) });
     }
@@ -215,7 +215,7 @@ pub fn report(a: &ReportSynth) -> Result<ExitCode> {
                 let time = in_time(r, *tm);
                 let e = r.ecp5.as_ref();
                 // The Yosys and iCE40 columns, the same in both forms.
-                let ice = |n: u64| if p.target() == "generic" { n.to_string() } else { "-".into() };
+                let ice = |n: u64| if p.is_generic() { n.to_string() } else { "-".into() };
                 let cells = vec![p.name.clone(), p.core.clone(), r.generic_cells.to_string(), ice(r.ice40_lut4), ice(r.ice40_carry), ice(r.ice40_dff), ice(r.ice40_bram)];
                 let mut csv = cells.clone();
                 csv.extend([

@@ -24,7 +24,7 @@ pub const ECP5_DP16KD_BLOCKS: usize = 208;
 const CONFIGS: [(u32, u32, u32); 2] = [(18, 10, 4), (9, 11, 3)];
 
 /// INITVAL parameters of a DP16KD, and the rows and bits of one.
-const INITVALS: usize = 64;
+pub const INITVALS: usize = 64;
 const ROWS_PER_INITVAL: usize = 16;
 const ROW_BITS: usize = 18;
 const SLOT_BITS: usize = 20;
@@ -98,12 +98,17 @@ impl Dp16kdLayout {
                         rows[s / ROW_BITS] |= ((word >> b) & 1) << (s % ROW_BITS);
                     }
                 }
-                let initvals = rows.chunks(ROWS_PER_INITVAL).enumerate().map(|(i, r)| Initval { name: format!("INITVAL_{i:02X}"), value: initval_literal(r) }).collect();
+                let initvals = rows.chunks(ROWS_PER_INITVAL).enumerate().map(|(i, r)| Initval { name: initval_name(i), value: initval_literal(r) }).collect();
                 out.push(Dp16kdBlock { bank, column, initvals });
             }
         }
         Ok(Dp16kdLayout { width, depth_bits, ada_lsb, address_bits, bank_bits, banks, columns, entry_bits, blocks: out })
     }
+}
+
+/// The name of the DP16KD's INITVAL parameter `i` (`INITVAL_00` .. `INITVAL_3F`).
+pub fn initval_name(i: usize) -> String {
+    format!("INITVAL_{i:02X}")
 }
 
 /// Bits `[lo +: width]` of an entry whose six words are `word_bits` wide, x lowest (bits past

@@ -337,7 +337,7 @@ impl Emitter for CordicRtl {
         emit(self.arch.name(), self.name.clone(), &mut ctx)?;
         if self.pipe.target == Target::Ecp5 {
             // The primitive's model, for simulation only (under sim/, which synthesis skips).
-            let names: Vec<String> = (0..64).map(|i| format!("INITVAL_{i:02X}")).collect();
+            let names: Vec<String> = (0..super::bram::INITVALS).map(super::bram::initval_name).collect();
             ctx.insert("initvals", &names);
             let mut model = crate::rtl::emit::module_file(&t, "dp16kd_model", "DP16KD", "3D CORDIC", &params, &derived, &mut ctx)?;
             model.path = format!("{}{}", testbench::params::SIM_MODEL_DIR, model.path);
