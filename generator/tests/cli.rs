@@ -45,12 +45,13 @@ fn eval_cordic_answers_each_line_in_order_and_names_bad_lines() {
 #[test]
 fn eval_takes_and_echoes_the_port_words() {
     let core = Cordic::preset(Preset::Paper);
-    for (cmd, iters) in [("cordic", true), ("cordic2d-cascade", false)] {
+    for cmd in ["cordic", "cordic2d-cascade"] {
         let o = run(&["eval", cmd, "--preset", "paper"], Some("{\"theta\": 0.3, \"phi\": -0.2}\n"));
         let a: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         let (t, p) = (a["theta_raw"].as_i64().unwrap(), a["phi_raw"].as_i64().unwrap());
         assert_eq!((t, p), (core.theta_to_raw(0.3).unwrap(), core.phi_to_raw(-0.2).unwrap()), "{cmd}: {a}");
-        assert_eq!(iters, a["iters"].as_u64() == Some(10), "{cmd}: {a}");
+        // Both paper presets have runtime modes, N = 10 when a line gives none.
+        assert_eq!(a["iters"].as_u64(), Some(10), "{cmd}: {a}");
         // The echoed words, given back as words, answer the same.
         let o = run(&["eval", cmd, "--preset", "paper"], Some(&format!("{{\"theta_raw\": {t}, \"phi_raw\": {p}}}\n{{\"theta\": 0.3, \"theta_raw\": {t}, \"phi\": 0}}\n{{\"phi_raw\": 0}}\n{{\"theta_raw\": 1000000000, \"phi_raw\": 0}}\n")));
         let lines: Vec<serde_json::Value> = String::from_utf8(o.stdout).unwrap().lines().map(|l| serde_json::from_str(l).unwrap()).collect();
@@ -170,8 +171,32 @@ fn eval_cordic2d_cascade_accurate_is_within_one_ulp_and_names_bad_lines() {
         }
     }
     assert!(lines[200].contains("\"line\":201") && lines[200].contains("`phi`"), "{}", lines[200]);
-    // The cascade has no runtime iterations: an iters field is an unknown field.
-    assert!(lines[201].contains("\"line\":202") && lines[201].contains("iters"), "{}", lines[201]);
+    // The accurate cascade has no runtime modes: every vector runs N, so iters = 6 is refused.
+    assert!(lines[201].contains("\"line\":202") && lines[201].contains("`iters`") && lines[201].contains("no runtime modes"), "{}", lines[201]);
+}
+
+/// The paper cascade's modes through `agr eval`: each count answers as the golden model at
+/// that count, and a count outside 1..=N is refused naming `iters`.
+#[test]
+fn eval_cordic2d_cascade_takes_the_runtime_modes() {
+    let core = golden::cascade::Cascade::preset(Preset::Paper);
+    let mut input = String::new();
+    for m in 1..=10 {
+        input.push_str(&format!("{{\"theta_raw\": 700, \"phi_raw\": -300, \"iters\": {m}}}\n"));
+    }
+    input.push_str("{\"theta\": 0.1, \"phi\": 0.0, \"iters\": 0}\n");
+    let o = run(&["eval", "cordic2d-cascade", "--preset", "paper"], Some(&input));
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8(o.stdout).unwrap();
+    let lines: Vec<serde_json::Value> = out.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    for m in 1..=10u32 {
+        let v = &lines[m as usize - 1];
+        assert_eq!(v["iters"].as_u64(), Some(m as u64));
+        assert_eq!(v["raw"], serde_json::json!(core.emulate_at(700, -300, m)), "{m}: {v}");
+    }
+    // Fewer iterations give another answer (the modes are not ignored).
+    assert_ne!(lines[5]["raw"], lines[9]["raw"]);
+    assert!(lines[10]["error"].as_str().unwrap().contains("`iters`"), "{}", lines[10]);
 }
 
 #[test]

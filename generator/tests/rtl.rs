@@ -378,53 +378,6 @@ fn a_reset_with_ce_low_clears_the_core_and_the_testbench_checks_it() {
 }
 
 #[test]
-fn cascade_paper_exhaustive_and_accurate_random_with_yosys() {
-    // Every input of the paper-width cascade on Verilator (Icarus: the first 1,500).
-    let out = verify(&["cordic2d-cascade", "--preset", "paper", "--exhaustive", "--no-synth"], "rtl-cascade-paper");
-    let golden = golden::cascade::Cascade::preset(golden::cordic::Preset::Paper);
-    let all = testbench::vectors::cascade::exhaustive_count(&golden) + golden.hard_cases().len() as u64;
-    assert!(out.contains(&format!("verilator PASS {all} vectors checked")), "{out}");
-    let out = verify(&["cordic2d-cascade", "--preset", "accurate", "--count", "20000"], "rtl-cascade-acc");
-    assert!(out.contains("yosys:"), "{out}");
-}
-
-#[test]
-fn cascade_smallest_and_largest_widths_one_iteration_and_rounded_shifts() {
-    // W = 4 derived, W = 32 (the widest), N = 1 (no iteration after the constant start), half-up shifts.
-    verify(&["cordic2d-cascade", "--width", "4", "--exhaustive", "--no-synth"], "rtl-cascade-w4");
-    verify(&["cordic2d-cascade", "--width", "32", "--iterations", "33", "--guard-bits", "6", "--angle-bits", "32", "--count", "5000", "--no-synth"], "rtl-cascade-w32");
-    verify(&["cordic2d-cascade", "--width", "6", "--iterations", "1", "--guard-bits", "0", "--angle-bits", "6", "--exhaustive", "--no-synth"], "rtl-cascade-n1");
-    verify(&["cordic2d-cascade", "--width", "12", "--shift-rounding", "half-up", "--count", "20000", "--no-synth"], "rtl-cascade-hu");
-}
-
-#[test]
-fn cascade_testbench_reports_a_corrupted_vector() {
-    use testbench::package::Package;
-    use testbench::sim::{self, Simulator};
-    use testbench::vectors::cascade as vc;
-    let base = root().join("target").join("agr-tests").join("rtl-cascade-corrupt");
-    let pkg_dir = base.join("pkg");
-    let _ = std::fs::remove_dir_all(&pkg_dir);
-    let o = run(&["generate", "cordic2d-cascade", "--preset", "paper", "--out", pkg_dir.to_str().unwrap()], None);
-    assert!(o.status.success());
-    let pkg = Package::open(&pkg_dir).unwrap();
-    let core = golden::cascade::Cascade::preset(golden::cordic::Preset::Paper);
-    let inputs = vc::inputs(&core, 50, 3, false, None).unwrap();
-    let mut file = vc::file(&core, &inputs, 3);
-    let k = file.vectors.len() - 7;
-    file.vectors[k][4] ^= 1; // z of one vector
-    let vpath = base.join("bad.hex");
-    file.write(&vpath).unwrap();
-    for s in Simulator::ALL {
-        let built = sim::build(&pkg, s, &base).unwrap();
-        let r = sim::run(&built, &vpath, &[]).unwrap();
-        assert!(!r.passed, "{}: passed a corrupted vector", s.name());
-        assert_eq!(r.mismatches, 1, "{:?}", r.messages);
-        assert!(r.messages.iter().any(|m| m.starts_with(&format!("MISMATCH vector {k}:")) && m.contains("rad")), "{:?}", r.messages);
-    }
-}
-
-#[test]
 fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every_iters() {
     // One and two angle steps per front stage (5 and 3 stages at R = 5), latch gating, the
     // accurate core resolved at the output; the latency the testbench checks grows by the stages.

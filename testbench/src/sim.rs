@@ -102,14 +102,16 @@ pub fn testbench_for(params: &Params) -> Result<Testbench> {
             return Ok(Testbench { file_name: "tb_texture.v", source: crate::TB_TEXTURE.as_str(), defines, depth: TEXTURE_DEPTH });
         }
         "cascade" => {
-            let defines = vec![
+            let mut defines: Vec<(String, String)> = vec![
                 ("AGR_DUT".to_string(), top.to_string()),
                 ("AGR_A".into(), num(&["angle_bits"])?.to_string()),
                 ("AGR_W".into(), num(&["width"])?.to_string()),
                 ("AGR_DEPTH".into(), DEPTH.to_string()),
-                ("AGR_NO_ITERS".into(), "1".into()),
-                ("AGR_LAT".into(), params.latency.to_string()),
             ];
+            // A cascade with runtime modes has an iters input, as the 3D CORDIC.
+            let modes = params.config.get("modes").and_then(|m| m.as_array()).is_some_and(|m| !m.is_empty());
+            defines.push(if modes { ("AGR_IB".into(), params.derived_num("iters_bits")?.to_string()) } else { ("AGR_NO_ITERS".into(), "1".into()) });
+            defines.push(("AGR_LAT".into(), params.latency.to_string()));
             return Ok(Testbench { file_name: "tb_cordic.v", source: crate::TB_CORDIC.as_str(), defines, depth: DEPTH });
         }
         c => bail!("no testbench for core `{c}`"),

@@ -36,7 +36,7 @@ fn a_streamed_cordic_file_is_the_file_in_memory() {
 #[test]
 fn a_streamed_cascade_file_is_the_file_in_memory() {
     let d = scratch("cascade");
-    let core = Cascade::new(CascadeParams { preset: Some(Preset::Paper), ..Default::default() }.resolve().unwrap().0).unwrap();
+    let core = Cascade::new(CascadeParams::from(golden::cordic::RotationParams { preset: Some(Preset::Paper), ..Default::default() }).resolve().unwrap().0).unwrap();
     for (count, exhaustive, shard) in [(500u64, false, None), (500, false, Some((3, 4))), (0, true, Some((1, 101)))] {
         let p = d.join("c.hex");
         let n = cascade::write_streamed(&core, count, 3, exhaustive, shard, &p).unwrap();

@@ -185,17 +185,22 @@ impl CordicArgs {
 pub struct CascadeArgs {
     #[command(flatten)]
     pub rot: RotationArgs,
+    /// Runtime iteration modes, comma-separated (each in 1..=N): the core gets an iters input
+    /// and both 2D cores run that many iterations. Default: the preset's (paper: those of the
+    /// 3D paper preset), none without a preset.
+    #[arg(long, value_delimiter = ',')]
+    pub modes: Option<Vec<u32>>,
 }
 
 impl CascadeArgs {
     pub fn params(&self) -> golden::cascade::CascadeParams {
-        self.rot.params()
+        golden::cascade::CascadeParams { rotation: self.rot.params(), modes: self.modes.clone() }
     }
 
     /// Only --preset given.
     pub fn plain_preset(&self) -> Option<Preset> {
         let preset = self.rot.preset;
-        let p = CascadeArgs { rot: RotationArgs { preset, ..Default::default() } };
+        let p = CascadeArgs { rot: RotationArgs { preset, ..Default::default() }, modes: None };
         (self.params() == p.params()).then_some(preset).flatten()
     }
 

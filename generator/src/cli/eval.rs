@@ -53,6 +53,7 @@ struct InCascade {
     phi: Option<f64>,
     theta_raw: Option<i64>,
     phi_raw: Option<i64>,
+    iters: Option<u32>,
 }
 
 pub fn cascade(args: &super::args::CascadeArgs) -> Result<ExitCode> {
@@ -60,8 +61,11 @@ pub fn cascade(args: &super::args::CascadeArgs) -> Result<ExitCode> {
     super::json::json_lines(|v: InCascade| {
         let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
         let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
-        let raw = core.eval(t, p)?;
-        Ok(rotation_record(raw, t, p, |r| core.output_value(r)))
+        let iters = v.iters.unwrap_or(core.config().iterations);
+        let raw = core.eval(t, p, iters)?;
+        let mut out = rotation_record(raw, t, p, |r| core.output_value(r));
+        out["iters"] = json!(iters);
+        Ok(out)
     })
 }
 

@@ -81,7 +81,8 @@ pub fn draw_maps(path: &Path, panels: &[MapPanel]) -> Result<()> {
 
 fn draw_figure(path: &Path, fig: &Figure, n: usize) -> Result<()> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let (w, h) = (720 * n.max(1) as u32, 540);
+    let (cols, rows) = grid(n);
+    let (w, h) = (720 * cols as u32, 540 * rows as u32);
     // The temporary file keeps the extension (the PNG encoder goes by it).
     let stem = path.file_stem().map(|s| s.to_string_lossy().to_string()).unwrap_or_default();
     let tmp = path.with_file_name(format!(".{stem}.agr-tmp.{ext}"));
@@ -129,6 +130,13 @@ const MAP_COLOURS: &[RGBColor] = &[
     RGBColor(204, 204, 204),
 ];
 
+/// Panels per row and rows of a figure of `n` panels: side by side up to three, then rows of
+/// three.
+fn grid(n: usize) -> (usize, usize) {
+    let cols = n.clamp(1, 3);
+    (cols, n.max(1).div_ceil(cols))
+}
+
 fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, fig: &Figure) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -138,7 +146,8 @@ where
         Figure::Curves(p) => p.len(),
         Figure::Maps(p) => p.len(),
     };
-    let areas = root.split_evenly((1, n));
+    let (cols, rows) = grid(n);
+    let areas = root.split_evenly((rows, cols));
     match fig {
         Figure::Curves(panels) => render_curves(&areas, panels),
         Figure::Maps(panels) => render_maps(&areas, panels),

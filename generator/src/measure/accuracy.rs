@@ -69,13 +69,27 @@ fn angle_pairs(angle_bits: u32) -> u64 {
     (1u64 << angle_bits) * ((1u64 << (angle_bits - 1)) + 1)
 }
 
-/// The largest error (ulps) of a 2D-CORDIC cascade against the f64 reference, chosen as
+/// The largest error (ulps) of a 2D-CORDIC cascade in one mode (`iters` per core) against the
+/// f64 reference, chosen as
 /// [`measure`] chooses its inputs: every input when there are at most [`EXHAUSTIVE_MAX`]
 /// pairs (then `true`), else its hard cases and `samples` seeded inputs.
-pub fn measure_cascade(core: &golden::cascade::Cascade, samples: u64, seed: u64) -> (f64, bool) {
+pub fn measure_cascade(core: &golden::cascade::Cascade, iters: u32, samples: u64, seed: u64) -> (f64, bool) {
     let exhaustive = angle_pairs(core.config().angle_bits) <= EXHAUSTIVE_MAX;
-    let inputs = testbench::vectors::cascade::inputs(core, samples, seed, exhaustive, None).unwrap_or_default();
-    (inputs.iter().map(|&(t, p)| core.error_ulps(t, p)).fold(0.0, f64::max), exhaustive)
+    let mut worst = 0.0f64;
+    if exhaustive {
+        let half = 1i64 << (core.config().angle_bits - 1);
+        let pm = core.phi_max_raw();
+        for t in -half..half {
+            for p in -pm..=pm {
+                worst = worst.max(core.error_ulps_at(t, p, iters));
+            }
+        }
+    } else {
+        // The angles of the cascade's vectors (hard cases, then the seeded ones), each at the
+        // mode measured whatever iters the vector carries.
+        testbench::vectors::cascade::for_each_input(core, samples, seed, false, None, &mut |(t, p, _)| worst = worst.max(core.error_ulps_at(t, p, iters)));
+    }
+    (worst, exhaustive)
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]

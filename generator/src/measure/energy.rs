@@ -86,8 +86,8 @@ pub fn package_cascade(pkg: &Package) -> Result<golden::cascade::Cascade> {
     Ok(golden::cascade::Cascade::new(package_config(pkg)?)?)
 }
 
-/// The one workload of a cascade package (it has no runtime modes: every vector runs N
-/// iterations in each core): `count` vectors.
+/// One vector file per runtime mode of a cascade package (the one mode N when it has no
+/// iters input): `count` vectors, all in that mode.
 pub fn cascade_workloads(pkg: &Package, count: u64, seed: u64, activity: Activity, dir: &Path) -> Result<Vec<Workload>> {
     if count == 0 {
         bail!("invalid parameter `vectors`: 0");
@@ -97,16 +97,22 @@ pub fn cascade_workloads(pkg: &Package, count: u64, seed: u64, activity: Activit
     let half = 1i64 << (c.angle_bits - 1);
     let pm = core.phi_max_raw();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let inputs: Vec<(i64, i64)> = (0..count)
-        .map(|_| match activity {
-            Activity::Random => (rng.random_range(-half..half), rng.random_range(-pm..=pm)),
-            Activity::Zero => (0, 0),
-        })
-        .collect();
-    let path = dir.join(format!("{}-{}-{count}-{seed}.hex", pkg.name, match activity { Activity::Random => "random", Activity::Zero => "zero" }));
-    testbench::vectors::cascade::file(&core, &inputs, seed).write(&path)?;
-    Ok(vec![Workload { label: format!("{} + {} iterations", c.iterations, c.iterations), iters: None, path, outputs: count, dvs: false, macs: None }])
+    let mut out = Vec::new();
+    for m in core.modes() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let inputs: Vec<testbench::vectors::cascade::Input> = (0..count)
+            .map(|_| match activity {
+                Activity::Random => (rng.random_range(-half..half), rng.random_range(-pm..=pm), m),
+                Activity::Zero => (0, 0, m),
+            })
+            .collect();
+        let act = match activity { Activity::Random => "random", Activity::Zero => "zero" };
+        // A cascade without modes keeps the file name it always had.
+        let path = if core.has_iters() { dir.join(format!("{}-{act}-iters{m}-{count}-{seed}.hex", pkg.name)) } else { dir.join(format!("{}-{act}-{count}-{seed}.hex", pkg.name)) };
+        testbench::vectors::cascade::file(&core, &inputs, seed).write(&path)?;
+        out.push(Workload { label: format!("{m} + {m} iterations"), iters: core.has_iters().then_some(m), path, outputs: count, dvs: false, macs: None });
+    }
+    Ok(out)
 }
 
 /// The golden filter unit of a texture package, from its params.json.

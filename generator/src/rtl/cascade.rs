@@ -94,9 +94,15 @@ impl CascadeRtl {
         self.core.latency()
     }
 
-    /// The core module's timing: one mode (its iterations), a vector per cycle.
+    /// The core module's timing: each mode (its iterations per core) at the same latency, a
+    /// vector per cycle.
     pub fn timing(&self) -> crate::rtl::emit::Timing {
-        crate::rtl::emit::Timing { modes: vec![(self.core.config().iterations, self.latency(), 1)], formula: None }
+        crate::rtl::emit::Timing { modes: self.core.modes().into_iter().map(|m| (m, self.latency(), 1)).collect(), formula: None }
+    }
+
+    /// Bits of the iters input, 0 for a cascade without one.
+    fn iters_bits(&self) -> u32 {
+        if self.core.has_iters() { self.core.iters_bits() } else { 0 }
     }
 
     /// z-scale digits per azimuth stage: the digits spread evenly, first stages first.
@@ -130,8 +136,13 @@ impl CascadeRtl {
             ("z-bits", format!("{} ({} z guard bits)", c.z_bits(), c.z_guard_bits())),
             ("prescale c0", format!("{} (x 2^-{})", c.c0(), c.frac_bits())),
             ("z scale K", format!("{} (x 2^-{}) = {}", c.z_scale(), c.frac_bits(), digits.join(" "))),
-            ("error bound (ulps)", format!("{:.3}", b.ulps)),
         ]);
+        if c.has_iters() {
+            let per: Vec<String> = c.modes().into_iter().map(|m| format!("{m}: {:.3}", c.bound_at(m).ulps)).collect();
+            d.push(("error bound (ulps) per mode", per.join(", ")));
+        } else {
+            d.push(("error bound (ulps)", format!("{:.3}", b.ulps)));
+        }
         d
     }
 
@@ -189,7 +200,12 @@ impl CascadeRtl {
                 carry_y: hi < digits.len(),
             });
         }
+        let ib = core.iters_bits();
         CascadeContext {
+            modes: core.has_iters(),
+            carry_n: core.has_iters() && nn > 1,
+            ib,
+            ib1: ib - 1,
             m: self.name.clone(),
             n,
             n1: n - 1,
@@ -280,6 +296,12 @@ impl CascadeRtl {
 /// word's shifter and adder, the two finishes). `<x>1` is `<x> - 1`.
 #[derive(Serialize, Clone)]
 struct CascadeContext {
+    /// The core has an iters input; its stages carry it (it has more than one iteration per
+    /// core); the input's bits.
+    modes: bool,
+    carry_n: bool,
+    ib: u32,
+    ib1: u32,
     /// The package's (and top module's) name.
     m: String,
     /// Bits of a state word (of the module's word: the z word's for the `_z` modules).
@@ -348,7 +370,7 @@ impl Emitter for CascadeRtl {
     // Its name; the core inside the AXI4-Stream wrapper.
     name_and_streamed!(self, {
         let c = self.core.config();
-        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: 0, w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
+        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: self.iters_bits(), w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
     });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
@@ -413,10 +435,15 @@ impl Emitter for CascadeRtl {
         let c = core.config();
         let (a, w) = (c.angle_bits, c.width);
         let mut p = own_params("cascade", &self.name, "pipelined", c, serde_json::to_value(core.derived_values())?, &self.modules()?)?;
-        p.ports = Some(ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a)], &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]));
+        let mut inputs = vec![("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a)];
+        if core.has_iters() {
+            inputs.push(("iters", core.iters_bits()));
+        }
+        p.ports = Some(ports(&inputs, &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]));
         (p.latency, p.cycles) = { let (l, cy) = self.timing().cycles(); (l, Some(cy)) };
         p.power = Some(self.power_spec());
-        p.core_fields = fields(json!({"config_hash": c.hash(), "error_bound": [core.bound()]}));
+        let bounds: Vec<_> = core.modes().into_iter().map(|m| core.bound_at(m)).collect();
+        p.core_fields = fields(json!({"config_hash": c.hash(), "error_bound": bounds}));
         Ok(p)
     }
 }

@@ -1,5 +1,7 @@
 //! Golden vectors of a 2D-CORDIC cascade: its hard cases, then seeded random inputs (or every
-//! input with `exhaustive`), each with the golden model's expected output; no iters field.
+//! input with `exhaustive`), each with the golden model's expected output. A cascade with
+//! runtime modes has an iters field (random inputs take iters uniformly in 1..=N, the
+//! exhaustive sweep every count); one without has none and runs N.
 
 use golden::cordic::AnglePorts;
 use super::{Layout, VectorFile};
@@ -7,39 +9,56 @@ use anyhow::Result;
 use golden::cascade::Cascade;
 use rand::{Rng, SeedableRng};
 
+/// One input vector: the raw angles and the iterations each core runs (N for a cascade
+/// without an iters input).
+pub type Input = (i64, i64, u32);
+
 /// The field layout of a cascade's vectors.
 pub fn layout(core: &Cascade) -> Layout {
     let c = core.config();
     let (a, w) = (c.angle_bits, c.width);
-    Layout { fields: vec![("theta".into(), a), ("phi".into(), a), ("x".into(), w), ("y".into(), w), ("z".into(), w)] }
+    let mut fields = vec![("theta".into(), a), ("phi".into(), a)];
+    if core.has_iters() {
+        fields.push(("iters".into(), core.iters_bits()));
+    }
+    fields.extend([("x".into(), w), ("y".into(), w), ("z".into(), w)]);
+    Layout { fields }
 }
 
-/// Which fields are signed.
-pub const SIGNED: [bool; 5] = [true; 5];
+/// Which fields are signed, in [`layout`]'s order.
+pub fn signed(core: &Cascade) -> Vec<bool> {
+    layout(core).fields.iter().map(|(name, _)| name != "iters").collect()
+}
 
-/// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation.
+/// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation (at every
+/// count 1..=N for a cascade with an iters input).
 pub fn exhaustive_count(core: &Cascade) -> u64 {
-    (1u64 << core.config().angle_bits) * (2 * core.phi_max_raw() as u64 + 1)
+    let counts = if core.has_iters() { core.config().iterations as u64 } else { 1 };
+    (1u64 << core.config().angle_bits) * (2 * core.phi_max_raw() as u64 + 1) * counts
 }
 
 /// Shard `(k, m)` (every m-th from the k-th, 1-based, counting the hard cases) of the hard
-/// cases then `count` random inputs, or the exhaustive sweep, as (theta, phi).
-pub fn inputs(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<(i64, i64)>> {
+/// cases then `count` random inputs, or the exhaustive sweep.
+pub fn inputs(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<Vec<Input>> {
     let (hard, more, fill) = source(core, count, seed, exhaustive);
     super::sharded(hard, more, exhaustive, shard, fill)
 }
 
 /// The hard cases, how many inputs follow them, and what produces those.
-fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<(i64, i64)>, u64, impl FnOnce(&mut dyn FnMut((i64, i64)))) {
-    let hard: Vec<(i64, i64)> = core.hard_cases().into_iter().map(|(_, t, p)| (t, p)).collect();
+fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<Input>, u64, impl FnOnce(&mut dyn FnMut(Input))) {
+    let hard: Vec<Input> = core.hard_cases().into_iter().map(|(_, t, p, m)| (t, p, m)).collect();
     let more = if exhaustive { exhaustive_count(core) } else { count };
     let half = 1i64 << (core.config().angle_bits - 1);
     let pm = core.phi_max_raw();
-    let fill = move |keep: &mut dyn FnMut((i64, i64))| {
+    let n = core.config().iterations;
+    let counts = if core.has_iters() { 1..=n } else { n..=n };
+    let fill = move |keep: &mut dyn FnMut(Input)| {
         if exhaustive {
-            for theta in -half..half {
-                for phi in -pm..=pm {
-                    keep((theta, phi));
+            for iters in counts {
+                for theta in -half..half {
+                    for phi in -pm..=pm {
+                        keep((theta, phi, iters));
+                    }
                 }
             }
         } else {
@@ -47,7 +66,9 @@ fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<(i64,
             for _ in 0..count {
                 let theta = rng.random_range(-half..half);
                 let phi = rng.random_range(-pm..=pm);
-                keep((theta, phi));
+                // A cascade without modes draws no count: its vectors stay those it had.
+                let iters = if counts.start() == counts.end() { n } else { rng.random_range(counts.clone()) };
+                keep((theta, phi, iters));
             }
         }
     };
@@ -62,7 +83,7 @@ pub fn count(core: &Cascade, count: u64, exhaustive: bool, shard: Option<(u64, u
 }
 
 /// The inputs of [`inputs`] one at a time to `sink`, none held.
-pub fn for_each_input(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut((i64, i64))) {
+pub fn for_each_input(core: &Cascade, count: u64, seed: u64, exhaustive: bool, shard: Option<(u64, u64)>, sink: &mut dyn FnMut(Input)) {
     let (hard, _, fill) = source(core, count, seed, exhaustive);
     super::sharded_each(hard, shard, fill, sink);
 }
@@ -75,9 +96,9 @@ pub fn write_streamed(core: &Cascade, count: u64, seed: u64, exhaustive: bool, s
     let head = super::Header { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core) };
     super::write_text_streamed(path, &head, n, |put| {
         let mut failed = Ok(());
-        super::sharded_each(hard, shard, fill, &mut |(t, p)| {
+        super::sharded_each(hard, shard, fill, &mut |i| {
             if failed.is_ok() {
-                failed = put(&row(t, p, &core.emulate(t, p)));
+                failed = put(&row(core, i));
             }
         });
         failed
@@ -86,26 +107,30 @@ pub fn write_streamed(core: &Cascade, count: u64, seed: u64, exhaustive: bool, s
 }
 
 /// The vector file of given inputs, expected outputs from the golden model.
-pub fn file(core: &Cascade, inputs: &[(i64, i64)], seed: u64) -> VectorFile {
-    let vectors = inputs
-        .iter()
-        .map(|&(t, p)| row(t, p, &core.emulate(t, p)).to_vec())
-        .collect();
+pub fn file(core: &Cascade, inputs: &[Input], seed: u64) -> VectorFile {
+    let vectors = inputs.iter().map(|&i| row(core, i)).collect();
     VectorFile { core: "cascade".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
 }
 
 /// [`file`]'s binary form, packed straight from the inputs and outputs.
-pub fn bin(core: &Cascade, inputs: &[(i64, i64)]) -> Vec<u8> {
+pub fn bin(core: &Cascade, inputs: &[Input]) -> Vec<u8> {
     let l = layout(core);
     let mut out = Vec::with_capacity((inputs.len() + 1) * l.word_bytes());
     super::count_word(&l, inputs.len(), &mut out);
-    for &(t, p) in inputs {
-        l.pack_bytes(&row(t, p, &core.emulate(t, p)), &mut out);
+    for &i in inputs {
+        l.pack_bytes(&row(core, i), &mut out);
     }
     out
 }
 
-/// One vector's fields in [`layout`]'s order: the angles, then the expected output.
-fn row(theta: i64, phi: i64, o: &[i64; 3]) -> [i64; 5] {
-    [theta, phi, o[0], o[1], o[2]]
+/// One vector's fields in [`layout`]'s order: the angles (and iters), then the golden model's
+/// output.
+fn row(core: &Cascade, (theta, phi, iters): Input) -> Vec<i64> {
+    let o = core.emulate_at(theta, phi, iters);
+    let mut v = vec![theta, phi];
+    if core.has_iters() {
+        v.push(iters as i64);
+    }
+    v.extend(o);
+    v
 }

@@ -294,7 +294,7 @@ mod tests {
         let e = cordic::sharded_inputs(&core, MAX_VECTORS + 1, 7, false, None).unwrap_err();
         assert!(e.to_string().contains("`count`"), "{e}");
         // The cascade's vectors shard the same way.
-        let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams { width: Some(4), ..Default::default() }.resolve().unwrap().0).unwrap();
+        let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams::from(golden::cordic::RotationParams { width: Some(4), ..Default::default() }).resolve().unwrap().0).unwrap();
         for exhaustive in [false, true] {
             let all = cascade::inputs(&cas, 1000, 7, exhaustive, None).unwrap();
             for shard in [(1, 1), (1, 3), (3, 3), (2, 7)] {
@@ -337,9 +337,14 @@ mod tests {
         let core = Cordic::new(CordicParams { rotation: RotationParams { preset: Some(Preset::Paper), ..Default::default() }, ..Default::default() }.resolve().unwrap().0).unwrap();
         let ins = cordic::inputs(&core, 70_000, 3, false).unwrap();
         assert_eq!(cordic::bin(&core, &ins), cordic::file(&core, &ins, 3).render_bin());
-        let cas = golden::cascade::Cascade::new(golden::cascade::CascadeParams { width: Some(8), ..Default::default() }.resolve().unwrap().0).unwrap();
-        let ins = cascade::inputs(&cas, 3000, 3, false, None).unwrap();
-        assert_eq!(cascade::bin(&cas, &ins), cascade::file(&cas, &ins, 3).render_bin());
+        for modes in [None, Some(vec![1, 5, 9])] {
+            let p = golden::cascade::CascadeParams { rotation: golden::cordic::RotationParams { width: Some(8), ..Default::default() }, modes };
+            let cas = golden::cascade::Cascade::new(p.resolve().unwrap().0).unwrap();
+            let ins = cascade::inputs(&cas, 3000, 3, false, None).unwrap();
+            assert_eq!(cascade::bin(&cas, &ins), cascade::file(&cas, &ins, 3).render_bin());
+            // With modes the vectors carry iters, in 1..=N beyond the hard cases.
+            assert_eq!(cas.has_iters(), cascade::layout(&cas).fields.iter().any(|(f, _)| f == "iters"));
+        }
         // The file: the count word first, then the vectors.
         let layout = Layout { fields: vec![("a".into(), 12), ("b".into(), 9)] };
         let f = VectorFile { core: "cordic".into(), config_hash: "0".into(), seed: 1, layout, vectors: vec![vec![-1, 3], vec![5, -256]] };

@@ -234,9 +234,12 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             let c = core.config();
             design = "2D-CORDIC cascade".to_string();
             width = c.width;
-            let pj = power.as_ref().and_then(|p| p.modes.first()).map(|m| m.per_vector().0);
             progress(&format!("{}: error against f64", pkg.name));
-            modes.push((format!("{} + {} iterations", c.iterations, c.iterations), c.iterations, core.bound().ulps, crate::measure::accuracy::measure_cascade(&core, a.samples, a.seed), per_full, pj));
+            for m in core.modes().into_iter().rev() {
+                // A cascade without an iters input has the one workload, of N.
+                let pj = power.as_ref().and_then(|p| p.modes.iter().find(|x| x.iters.is_none_or(|i| i == m))).map(|x| x.per_vector().0);
+                modes.push((format!("{m} + {m} iterations"), m, core.bound_at(m).ulps, crate::measure::accuracy::measure_cascade(&core, m, a.samples, a.seed), per_full, pj));
+            }
         } else {
             let core = package_core(&pkg)?;
             let c = core.config();
@@ -284,14 +287,16 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
         plot(path, &rows)?;
         eprintln!("agr: wrote {}", path.display());
     }
-    // The 3D rows against the cascade of their width at its full iterations.
+    // The 3D rows against the cascade of their width in the same mode (iterations), else at
+    // its full iterations.
     let ratio = |x: Option<f64>, y: Option<f64>| -> Option<f64> { Some(x? / y?).filter(|r| r.is_finite()) };
     let mut ratios = Vec::new();
     for r in rows.iter().filter(|r| !r.baseline) {
-        if let Some(b) = rows.iter().find(|b| b.baseline && b.width == r.width) {
+        let same_mode = rows.iter().find(|b| b.baseline && b.width == r.width && b.iters == r.iters);
+        if let Some(b) = same_mode.or_else(|| rows.iter().find(|b| b.baseline && b.width == r.width)) {
             ratios.push((
                 r.clone(),
-                b.package.clone(),
+                format!("{} ({})", b.package, b.mode),
                 ratio(r.total_lut4.map(|v| v as f64), b.total_lut4.map(|v| v as f64)),
                 ratio(r.latency_ns, b.latency_ns),
                 ratio(r.mvectors_per_second, b.mvectors_per_second),
@@ -377,11 +382,11 @@ pub fn report(a: &ReportCompare) -> Result<ExitCode> {
             print!("{}", t.md());
             println!("\nPareto: the costs on whose front against the measured error a row is, among the rows of its width (no other is at most as costly and as wrong, and better in one): latency on ECP5 (`ECP5 ns`), on the Liberty cells (`ASIC ns`), energy per vector (`pJ`).");
             if !ratios.is_empty() {
-                let mut rt = Table::new(&["3D package", "mode", "baseline", "LUT4", "latency (ns)", "throughput", "energy per vector", "ASIC latency (ns)"]);
+                let mut rt = Table::new(&["3D package", "mode", "baseline (mode)", "LUT4", "latency (ns)", "throughput", "energy per vector", "ASIC latency (ns)"]);
                 for (r, b, l, lat, th, e, at) in &ratios {
                     rt.push(vec![r.package.clone(), r.mode.clone(), b.clone(), f2(*l, 2), f2(*lat, 2), f2(*th, 2), f2(*e, 2), f2(*at, 2)]);
                 }
-                println!("\nThe 3D CORDIC as a multiple of the cascade of its width (below 1 is better for LUT4, latency, energy and ASIC latency, above 1 for throughput):\n");
+                println!("\nThe 3D CORDIC as a multiple of the cascade of its width, in the same mode where the cascade has it (else at its N): below 1 is better for LUT4, latency, energy and ASIC latency, above 1 for throughput.\n");
                 print!("{}", rt.md());
             }
         }

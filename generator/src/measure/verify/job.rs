@@ -83,7 +83,7 @@ impl Job {
             Job::Cascade(rtl, plan) => {
                 let (core, p) = (&rtl.core, *plan);
                 vec_cascade::count(core, p.count, p.exhaustive, p.shard)?;
-                let produce = |sink: &mut dyn FnMut((i64, i64))| vec_cascade::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
+                let produce = |sink: &mut dyn FnMut(vec_cascade::Input)| vec_cascade::for_each_input(core, p.count, p.seed, p.exhaustive, p.shard, sink);
                 write_chunks(root, produce, sim::DEPTH, icarus_max, |v| vec_cascade::bin(core, v))
             }
             Job::Texture(rtl, plan, tex) => {

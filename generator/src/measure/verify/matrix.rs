@@ -133,13 +133,14 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
 }
 
 /// The cascade grid of `verify --all`: faithful cascades from the smallest width to 28 bits,
-/// both shift roundings, the widest (32 bits, not faithful), and one- and two-iteration corners.
+/// both shift roundings, the widest (32 bits, not faithful), and one- and two-iteration corners;
+/// then runtime modes at the paper preset, those corners, 16 bits and the widest.
 pub fn cascade_grid() -> Result<Vec<CascadeRtl>> {
     use golden::cascade::{Cascade, CascadeParams};
-    use golden::cordic::ShiftRounding;
+    use golden::cordic::{RotationParams, ShiftRounding};
     let mut out = Vec::new();
-    let mut push = |p: CascadeParams| -> Result<()> {
-        let (cfg, _) = p.resolve()?;
+    let mut push = |p: RotationParams, modes: Option<Vec<u32>>| -> Result<()> {
+        let (cfg, _) = CascadeParams { rotation: p, modes }.resolve()?;
         let core = Cascade::new(cfg)?;
         let name = CascadeRtl::default_name(&core, None);
         out.push(CascadeRtl::new(core, name));
@@ -147,13 +148,19 @@ pub fn cascade_grid() -> Result<Vec<CascadeRtl>> {
     };
     for w in [4u32, 8, 12, 16, 24, 28] {
         for sr in [ShiftRounding::Truncate, ShiftRounding::HalfUp] {
-            push(CascadeParams { width: Some(w), shift_rounding: Some(sr), ..Default::default() })?;
+            push(RotationParams { width: Some(w), shift_rounding: Some(sr), ..Default::default() }, None)?;
         }
     }
     // The widest: no faithful cascade exists at 32 bits (it would need more angle bits).
-    push(CascadeParams { width: Some(32), iterations: Some(33), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() })?;
-    push(CascadeParams { width: Some(6), iterations: Some(1), guard_bits: Some(0), angle_bits: Some(6), ..Default::default() })?;
-    push(CascadeParams { width: Some(8), iterations: Some(2), guard_bits: Some(1), angle_bits: Some(8), angle_guard_bits: Some(0), ..Default::default() })?;
+    push(RotationParams { width: Some(32), iterations: Some(33), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() }, None)?;
+    push(RotationParams { width: Some(6), iterations: Some(1), guard_bits: Some(0), angle_bits: Some(6), ..Default::default() }, None)?;
+    push(RotationParams { width: Some(8), iterations: Some(2), guard_bits: Some(1), angle_bits: Some(8), angle_guard_bits: Some(0), ..Default::default() }, None)?;
+    // Runtime modes: the paper's, at the one- and two-iteration corners and the widest.
+    push(RotationParams { preset: Some(golden::cordic::Preset::Paper), ..Default::default() }, None)?;
+    push(RotationParams { width: Some(6), iterations: Some(1), guard_bits: Some(0), angle_bits: Some(6), ..Default::default() }, Some(vec![1]))?;
+    push(RotationParams { width: Some(8), iterations: Some(2), guard_bits: Some(1), angle_bits: Some(8), angle_guard_bits: Some(0), ..Default::default() }, Some(vec![1, 2]))?;
+    push(RotationParams { width: Some(16), ..Default::default() }, Some(vec![4, 10, 18]))?;
+    push(RotationParams { width: Some(32), iterations: Some(33), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() }, Some(vec![1, 17, 33]))?;
     Ok(out)
 }
 

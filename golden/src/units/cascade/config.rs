@@ -24,12 +24,19 @@ pub struct CascadeConfig {
     pub rounding: Rounding,
     /// Rounding of the internal shifts.
     pub shift_rounding: ShiftRounding,
+    /// The runtime iteration modes the core is meant to be used at (each in 1..=N): the core
+    /// then has an `iters` input and both 2D cores run that many iterations (the others pass
+    /// their operands through). Empty: no `iters` input, every vector runs N in each core.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub modes: Vec<u32>,
 }
 
 impl CascadeConfig {
 
-    /// The cascade with the widths, iterations and rounding of a 3D CORDIC configuration.
+    /// The cascade with the widths, iterations, rounding and runtime modes of a 3D CORDIC
+    /// configuration (its modes when it has more than N alone; modes below 1 are left out).
     pub fn like(c: &CordicConfig) -> CascadeConfig {
+        let modes: Vec<u32> = c.modes.iter().copied().filter(|&m| m >= 1).collect();
         CascadeConfig {
             width: c.width,
             iterations: c.iterations,
@@ -38,6 +45,7 @@ impl CascadeConfig {
             angle_guard_bits: c.angle_guard_bits,
             rounding: c.rounding,
             shift_rounding: c.shift_rounding,
+            modes: if modes == [c.iterations] { Vec::new() } else { modes },
         }
     }
 
@@ -49,14 +57,32 @@ impl CascadeConfig {
     /// Every parameter as (name, value) pairs, names as on the command line.
     pub fn parameters(&self) -> Vec<(&'static str, String)> {
         let (widths, roundings) = crate::cordic::shared_parameters([self.width, self.iterations, self.guard_bits, self.angle_bits, self.angle_guard_bits], self.rounding, self.shift_rounding);
-        widths.into_iter().chain(roundings).collect()
+        let mut v: Vec<(&'static str, String)> = widths.into_iter().chain(roundings).collect();
+        if !self.modes.is_empty() {
+            v.push(("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")));
+        }
+        v
     }
 }
 
 /// Parameters as a user gives them: any may be missing. [`CascadeParams::resolve`] fills the
 /// gaps from the preset, or derives them for a faithful result, and validates the outcome.
-/// They are the parameters every rotation core takes, and no more.
-pub type CascadeParams = crate::cordic::RotationParams;
+/// They are the parameters every rotation core takes, and the runtime modes.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "kebab-case")]
+pub struct CascadeParams {
+    /// The parameters every rotation core takes (given at the top level, as the others).
+    #[serde(flatten)]
+    pub rotation: crate::cordic::RotationParams,
+    /// The runtime iteration modes (each in 1..=N); none given: the preset's, else none.
+    pub modes: Option<Vec<u32>>,
+}
+
+impl From<crate::cordic::RotationParams> for CascadeParams {
+    fn from(rotation: crate::cordic::RotationParams) -> CascadeParams {
+        CascadeParams { rotation, modes: None }
+    }
+}
 
 pub use crate::cordic::Derived;
 

@@ -4,7 +4,7 @@
 
 use super::config::{CascadeConfig, CascadeParams, Derived};
 use super::model::{Cascade, MAX_ANGLE_BITS, MAX_STATE_BITS, MAX_WIDTH, MIN_WIDTH};
-use crate::cordic::{CordicConfig, Preset, Rounding, ShiftRounding};
+use crate::cordic::{CordicConfig, Preset, Rounding, RotationParams, ShiftRounding};
 use crate::error::ConfigError;
 
 impl CascadeConfig {
@@ -17,7 +17,7 @@ impl CascadeConfig {
             Preset::Accurate => {
                 static ACCURATE: std::sync::OnceLock<CascadeConfig> = std::sync::OnceLock::new();
                 ACCURATE
-                    .get_or_init(|| derive_faithful(&CascadeParams { width: Some(16), ..CascadeParams::default() }).expect("the accurate cascade is derivable").0)
+                    .get_or_init(|| derive_faithful(&RotationParams { width: Some(16), ..RotationParams::default() }.into()).expect("the accurate cascade is derivable").0)
                     .clone()
             }
         }
@@ -27,10 +27,10 @@ impl CascadeConfig {
 impl CascadeParams {
     /// Resolve into a validated configuration; returns what was derived.
     pub fn resolve(&self) -> Result<(CascadeConfig, Vec<Derived>), ConfigError> {
-        let (cfg, derived) = match self.preset {
+        let o = &self.rotation;
+        let (mut cfg, derived) = match o.preset {
             Some(p) => {
                 let mut c = CascadeConfig::preset(p);
-                let o = self;
                 c.width = o.width.unwrap_or(c.width);
                 c.iterations = o.iterations.unwrap_or(c.iterations);
                 c.guard_bits = o.guard_bits.unwrap_or(c.guard_bits);
@@ -38,16 +38,24 @@ impl CascadeParams {
                 c.angle_guard_bits = o.angle_guard_bits.unwrap_or(c.angle_guard_bits);
                 c.rounding = o.rounding.unwrap_or(c.rounding);
                 c.shift_rounding = o.shift_rounding.unwrap_or(c.shift_rounding);
+                // Keep the preset's modes that remain legal, always including N.
+                let n = c.iterations;
+                if !c.modes.is_empty() {
+                    c.modes.retain(|&m| m >= 1 && m <= n);
+                    if !c.modes.contains(&n) {
+                        c.modes.push(n);
+                    }
+                }
                 (c, Vec::new())
             }
             None => {
-                if self.width.is_none() {
+                if o.width.is_none() {
                     return Err(ConfigError::new("width", "give --width W or --preset NAME"));
                 }
-                match (self.iterations, self.guard_bits, self.angle_bits) {
+                match (o.iterations, o.guard_bits, o.angle_bits) {
                     (Some(n), Some(g), Some(a)) => {
-                        let ga = self.angle_guard_bits.unwrap_or_else(|| default_angle_guard(n));
-                        let derived = if self.angle_guard_bits.is_none() {
+                        let ga = o.angle_guard_bits.unwrap_or_else(|| default_angle_guard(n));
+                        let derived = if o.angle_guard_bits.is_none() {
                             vec![Derived {
                                 param: "angle-guard-bits",
                                 value: ga.to_string(),
@@ -56,12 +64,15 @@ impl CascadeParams {
                         } else {
                             Vec::new()
                         };
-                        (fill(self, n, g, a, ga), derived)
+                        (fill(o, n, g, a, ga), derived)
                     }
                     _ => derive_faithful(self)?,
                 }
             }
         };
+        if let Some(m) = &self.modes {
+            cfg.modes = m.clone();
+        }
         Cascade::new(cfg.clone())?;
         Ok((cfg, derived))
     }
@@ -71,7 +82,7 @@ fn default_angle_guard(iterations: u32) -> u32 {
     32 - iterations.max(1).next_power_of_two().leading_zeros()
 }
 
-fn fill(p: &CascadeParams, n: u32, g: u32, a: u32, ga: u32) -> CascadeConfig {
+fn fill(p: &RotationParams, n: u32, g: u32, a: u32, ga: u32) -> CascadeConfig {
     CascadeConfig {
         width: p.width.unwrap_or(16),
         iterations: n,
@@ -80,6 +91,7 @@ fn fill(p: &CascadeParams, n: u32, g: u32, a: u32, ga: u32) -> CascadeConfig {
         angle_guard_bits: ga,
         rounding: p.rounding.unwrap_or(Rounding::HalfUp),
         shift_rounding: p.shift_rounding.unwrap_or(ShiftRounding::Truncate),
+        modes: Vec::new(),
     }
 }
 
@@ -93,6 +105,7 @@ const SEARCH_MAX_ANGLE_GUARD: u32 = 10;
 /// minimizes N first (time), then G (area), then A, then the angle guard bits, as the 3D
 /// CORDIC's derivation does.
 pub fn derive_faithful(p: &CascadeParams) -> Result<(CascadeConfig, Vec<Derived>), ConfigError> {
+    let p = &p.rotation;
     let w = p.width.ok_or_else(|| ConfigError::new("width", "a width is needed to derive a faithful core"))?;
     if !(MIN_WIDTH..=MAX_WIDTH).contains(&w) {
         return Err(ConfigError::new("width", format!("must be in {}..={} (got {w})", MIN_WIDTH, MAX_WIDTH)));

@@ -30,8 +30,12 @@
 //! * The result is rounded from F (z: F + Gz) to W - 1 fraction bits and saturated, as the 3D
 //!   CORDIC's.
 //!
-//! Its latency is 2N + 1 clocks (N per core and the output stage) and it has no runtime
-//! iteration count: every vector runs N iterations in each core.
+//! Its latency is 2N + 1 clocks (N per core and the output stage). With runtime modes
+//! (`modes` in its configuration) it has an `iters` input, as the 3D CORDIC: a vector runs
+//! m = clamp(iters, 1, N) iterations in each core, and iterations m..N-1 of both cores pass
+//! their operands through (the shifted operand and the elementary angle forced to 0), so the
+//! latency stays 2N + 1 and z is scaled by the K of N still. Without modes every vector runs
+//! N iterations in each core.
 
 mod config;
 mod derive;

@@ -84,6 +84,14 @@ impl Cascade {
         if residual_bits > crate::cordic::MAX_RESIDUAL_BITS {
             return Err(e("angle-guard-bits", format!("A + angle guard bits = {residual_bits}, over {}", crate::cordic::MAX_RESIDUAL_BITS)));
         }
+        for (k, &m) in cfg.modes.iter().enumerate() {
+            if !(1..=cfg.iterations).contains(&m) {
+                return Err(e("modes", format!("mode {m} is outside 1..=N = 1..={}", cfg.iterations)));
+            }
+            if k > 0 && m <= cfg.modes[k - 1] {
+                return Err(e("modes", "list the modes in increasing order, each once".to_string()));
+            }
+        }
         let frac = cfg.width - 1 + cfg.guard_bits;
         let state_bits = frac + 2;
         let k = (0..cfg.iterations).map(|i| (1.0 + 0.25f64.powi(i as i32)).sqrt()).product::<f64>();
@@ -149,9 +157,28 @@ impl Cascade {
     pub fn residual_unit(&self) -> f64 {
         std::f64::consts::PI / (1u64 << (self.residual_bits - 1)) as f64
     }
-    /// Latency in clocks: N per core and the output stage.
+    /// Latency in clocks: N per core and the output stage (in every mode: a stage a vector
+    /// does not run passes its operands through).
     pub fn latency(&self) -> u32 {
         2 * self.cfg.iterations + 1
+    }
+    /// The core has an `iters` input (its configuration lists runtime modes).
+    pub fn has_iters(&self) -> bool {
+        !self.cfg.modes.is_empty()
+    }
+    /// The runtime modes, each a count of iterations per core: N alone for a core without
+    /// an `iters` input.
+    pub fn modes(&self) -> Vec<u32> {
+        if self.has_iters() { self.cfg.modes.clone() } else { vec![self.cfg.iterations] }
+    }
+    /// Bits of the runtime `iters` input (holds 0..=N).
+    pub fn iters_bits(&self) -> u32 {
+        32 - self.cfg.iterations.leading_zeros()
+    }
+    /// The iterations a vector that asks for `iters` really gets in each core: 1..=N (the
+    /// hardware's comparators: 0 acts as 1, above N as N).
+    pub fn effective_iters(&self, iters: u32) -> u32 {
+        iters.clamp(1, self.cfg.iterations)
     }
 
     #[inline(always)]
@@ -169,10 +196,11 @@ impl Cascade {
         (x1, y1, r - cond_neg(self.alpha[i as usize], d_neg))
     }
 
-    /// The elevation core: (x1, y1) = (cos phi, sin phi) / K for a raw phi (wrapped to A bits).
-    pub fn elevation(&self, phi: i64) -> (i64, i64) {
+    /// The elevation core in `iters` iterations (1..=N): (x1, y1) = (cos phi, sin phi) / K
+    /// for a raw phi (wrapped to A bits).
+    pub fn elevation(&self, phi: i64, iters: u32) -> (i64, i64) {
         let mut s = (self.c0, 0, wrap(phi, self.cfg.angle_bits) << self.cfg.angle_guard_bits);
-        for i in 0..self.cfg.iterations {
+        for i in 0..self.effective_iters(iters) {
             s = self.step(s, i);
         }
         (s.0, s.1)
@@ -187,11 +215,12 @@ impl Cascade {
         (coarse, theta << self.cfg.angle_guard_bits)
     }
 
-    /// The azimuth core on the elevation core's x: (cos phi cos theta, cos phi sin theta).
-    pub fn azimuth(&self, x1: i64, theta: i64) -> (i64, i64) {
+    /// The azimuth core in `iters` iterations on the elevation core's x:
+    /// (cos phi cos theta, cos phi sin theta).
+    pub fn azimuth(&self, x1: i64, theta: i64, iters: u32) -> (i64, i64) {
         let (coarse, r) = self.azimuth_start(theta);
         let mut s = (wrap(cond_neg(x1, coarse), self.state_bits), 0, r);
-        for i in 0..self.cfg.iterations {
+        for i in 0..self.effective_iters(iters) {
             s = self.step(s, i);
         }
         (s.0, s.1)
@@ -209,46 +238,75 @@ impl Cascade {
         acc
     }
 
-    /// The bit-exact result for raw inputs (theta and phi wrapped to A bits): the
-    /// specification of the generated RTL.
+    /// The bit-exact result for raw inputs (theta and phi wrapped to A bits) at N iterations
+    /// in each core.
     pub fn emulate(&self, theta: i64, phi: i64) -> [i64; 3] {
-        let (x1, y1) = self.elevation(phi);
-        let (x, y) = self.azimuth(x1, theta);
+        self.emulate_at(theta, phi, self.cfg.iterations)
+    }
+
+    /// The bit-exact result for raw inputs (theta and phi wrapped to A bits) at `iters`
+    /// iterations in each core (clamped to 1..=N as the hardware does): the specification of
+    /// the generated RTL.
+    pub fn emulate_at(&self, theta: i64, phi: i64, iters: u32) -> [i64; 3] {
+        let (x1, y1) = self.elevation(phi, iters);
+        let (x, y) = self.azimuth(x1, theta, iters);
         let z = self.z_partial(y1, self.digits.len());
         let (g, w, mode) = (self.cfg.guard_bits, self.cfg.width, self.cfg.rounding);
         [saturate(round_drop(x, g, mode), w), saturate(round_drop(y, g, mode), w), saturate(round_drop(z, g + self.z_guard, mode), w)]
     }
 
-    /// Check that raw inputs are in the documented ranges.
-    pub fn check_input(&self, theta: i64, phi: i64) -> Result<(), InputError> {
+    /// Check that raw inputs are in the documented ranges: the angles, and `iters` in 1..=N
+    /// (N alone for a core without an `iters` input).
+    pub fn check_input(&self, theta: i64, phi: i64, iters: u32) -> Result<(), InputError> {
+        let n = self.cfg.iterations;
+        if !self.has_iters() && iters != n {
+            return Err(InputError::new("iters", format!("{iters}: this cascade has no runtime modes, every vector runs N = {n}")));
+        }
+        if !(1..=n).contains(&iters) {
+            return Err(InputError::new("iters", format!("{iters} is outside 1..=N = 1..={n}")));
+        }
         self.check_angles(theta, phi)
     }
 
-    /// [`Cascade::emulate`] for checked inputs.
-    pub fn eval(&self, theta: i64, phi: i64) -> Result<[i64; 3], InputError> {
-        self.check_input(theta, phi)?;
-        Ok(self.emulate(theta, phi))
+    /// [`Cascade::emulate_at`] for checked inputs.
+    pub fn eval(&self, theta: i64, phi: i64, iters: u32) -> Result<[i64; 3], InputError> {
+        self.check_input(theta, phi, iters)?;
+        Ok(self.emulate_at(theta, phi, iters))
     }
 
-
-
-
-
-    /// Largest component error in output ulps against the f64 unit vector at the raw angles.
+    /// Largest component error in output ulps against the f64 unit vector at the raw angles,
+    /// at N iterations.
     pub fn error_ulps(&self, theta: i64, phi: i64) -> f64 {
-        let out = self.emulate(theta, phi);
+        self.error_ulps_at(theta, phi, self.cfg.iterations)
+    }
+
+    /// [`Cascade::error_ulps`] at `iters` iterations in each core.
+    pub fn error_ulps_at(&self, theta: i64, phi: i64, iters: u32) -> f64 {
+        let out = self.emulate_at(theta, phi, iters);
         let r = unit_vector(self.raw_to_radians(theta), self.raw_to_radians(phi));
         (0..3).map(|k| (out[k] as f64 * self.ulp() - r[k]).abs() / self.ulp()).fold(0.0, f64::max)
     }
 
     /// The named hard cases (the 3D CORDIC's angles: wrap at +-pi, the coarse boundary, the
-    /// poles, results of exactly +-1, the diagonals), as (name, theta, phi).
-    pub fn hard_cases(&self) -> Vec<(String, i64, i64)> {
+    /// poles, results of exactly +-1, the diagonals), as (name, theta, phi, iters): at N
+    /// alone, or, for a core with an `iters` input, at every count 1..=N and at the port's
+    /// values outside it (0 and its largest, which act as 1 and N).
+    pub fn hard_cases(&self) -> Vec<(String, i64, i64, u32)> {
         let a = self.cfg.angle_bits;
+        let n = self.cfg.iterations;
+        let counts: Vec<u32> = if self.has_iters() {
+            let top = (1u32 << self.iters_bits()) - 1;
+            std::iter::once(0).chain(1..=n).chain((top > n).then_some(top)).collect()
+        } else {
+            vec![n]
+        };
         let mut out = Vec::new();
-        for (tn, theta) in crate::cordic::cases::named_thetas(a) {
-            for (pn, phi) in crate::cordic::cases::named_phis(a) {
-                out.push((format!("{tn},{pn}"), theta, phi));
+        for &iters in &counts {
+            for (tn, theta) in crate::cordic::cases::named_thetas(a) {
+                for (pn, phi) in crate::cordic::cases::named_phis(a) {
+                    let name = if self.has_iters() { format!("{tn},{pn},iters={iters}") } else { format!("{tn},{pn}") };
+                    out.push((name, theta, phi, iters));
+                }
             }
         }
         out
@@ -263,23 +321,33 @@ impl Cascade {
 /// z:    |c0 K M - 1| + e_phi + M E 2^-F + (truncated z terms) 2^-(F+Gz)
 /// ```
 ///
-/// (c0, M as reals), e = worst final residual + elementary-angle quantization, E the rounding
+/// (c0, M as reals, both those of N; K the gain of the m iterations a vector runs in each core,
+/// m = N unless the core has runtime modes), e = worst final residual + elementary-angle
+/// quantization over those m iterations, E the rounding
 /// recurrence of one 2D core, E' = sqrt(1 + 2^-2i) E + sqrt(2) tau from i = 1 (tau = 1 internal
 /// ulp truncated, 1/2 rounded), the elevation core's error carried through the azimuth core
 /// (gain K) and into z (gain M); plus the output rounding, and never less than 1 ulp. In the
 /// 3D CORDIC's form, with the output rounding of z apart.
 impl Cascade {
-    /// The worst-case error bound.
+    /// The worst-case error bound at N iterations.
     pub fn bound(&self) -> ErrorBound {
+        self.bound_at(self.cfg.iterations)
+    }
+
+    /// The worst-case error bound of a vector that runs `iters` iterations in each core
+    /// (clamped to 1..=N): the sums and gains over the iterations run, with the prescale c0
+    /// and the z scale M of N.
+    pub fn bound_at(&self, iters: u32) -> ErrorBound {
         let cfg = &self.cfg;
-        let n = cfg.iterations;
+        let n = self.effective_iters(iters);
+        let alpha = &self.alpha[..n as usize];
         let unit = self.residual_unit();
         let u = 0.5f64.powi(self.frac as i32);
         let mut b = (1i64 << (self.residual_bits - 2)) as f64;
-        for &a in &self.alpha {
+        for &a in alpha {
             b = (a as f64).max(b - a as f64);
         }
-        let quant: f64 = self.alpha.iter().enumerate().map(|(i, &a)| (a as f64 * unit - 0.5f64.powi(i as i32).atan()).abs()).sum();
+        let quant: f64 = alpha.iter().enumerate().map(|(i, &a)| (a as f64 * unit - 0.5f64.powi(i as i32).atan()).abs()).sum();
         let residual = b * unit;
         let k: f64 = (0..n).map(|i| (1.0 + 0.25f64.powi(i as i32)).sqrt()).product();
         let (c0, m) = (self.c0 as f64 * u, self.m as f64 * u);
@@ -310,6 +378,14 @@ impl Cascade {
 
     /// Every derived constant, for reports and `params.json`.
     pub fn derived_values(&self) -> serde_json::Value {
+        let mut v = self.constants();
+        if self.has_iters() {
+            v["iters_bits"] = self.iters_bits().into();
+        }
+        v
+    }
+
+    fn constants(&self) -> serde_json::Value {
         serde_json::json!({
             "frac_bits": self.frac,
             "state_bits": self.state_bits,

@@ -11,7 +11,14 @@ use crate::fixed::Rounding;
 use proptest::prelude::*;
 
 fn core(w: u32, n: u32, g: u32, a: u32, ga: u32, sr: ShiftRounding, r: Rounding) -> Cascade {
-    Cascade::new(CascadeConfig { width: w, iterations: n, guard_bits: g, angle_bits: a, angle_guard_bits: ga, rounding: r, shift_rounding: sr }).unwrap()
+    Cascade::new(CascadeConfig { width: w, iterations: n, guard_bits: g, angle_bits: a, angle_guard_bits: ga, rounding: r, shift_rounding: sr, modes: Vec::new() }).unwrap()
+}
+
+/// [`core`] with runtime modes 1..=N.
+fn core_with_modes(w: u32, n: u32, g: u32, a: u32, ga: u32, sr: ShiftRounding, r: Rounding) -> Cascade {
+    let mut cfg = core(w, n, g, a, ga, sr, r).config().clone();
+    cfg.modes = (1..=n).collect();
+    Cascade::new(cfg).unwrap()
 }
 
 fn every_input(c: &Cascade) -> impl Iterator<Item = (i64, i64)> + '_ {
@@ -38,8 +45,14 @@ fn canonical_digits_rebuild_the_scale_with_no_two_adjacent() {
 }
 
 /// The algorithm as the module docs state it, in f64-free integer steps written apart from
-/// the model (one loop over both cores, the z sum as one exact product then truncation per term).
+/// the model (one loop over both cores, the z sum as one exact product then truncation per
+/// term), at N iterations in each core.
 fn by_statement(c: &Cascade, theta: i64, phi: i64) -> [i64; 3] {
+    by_statement_at(c, theta, phi, c.config().iterations)
+}
+
+/// [`by_statement`] at `m` iterations in each core (1..=N), the z scale still K of N.
+fn by_statement_at(c: &Cascade, theta: i64, phi: i64, m: u32) -> [i64; 3] {
     let cfg = c.config();
     let (n, f, a, ga) = (c.state_bits(), c.frac_bits(), cfg.angle_bits, cfg.angle_guard_bits);
     let sh = |v: i64, k: u32| -> i64 {
@@ -48,7 +61,7 @@ fn by_statement(c: &Cascade, theta: i64, phi: i64) -> [i64; 3] {
     };
     let w = |v: i64, bits: u32| -> i64 { (v << (64 - bits)) >> (64 - bits) };
     let rotate = |mut x: i64, mut y: i64, mut r: i64| -> (i64, i64) {
-        for i in 0..cfg.iterations {
+        for i in 0..m {
             let d = if r >= 0 { 1 } else { -1 };
             let (xs, ys) = (sh(x, i), sh(y, i));
             x = w(x - d * ys, n);
@@ -113,8 +126,8 @@ fn the_presets_stay_within_their_bound_and_the_accurate_one_is_faithful() {
     assert_eq!(acc.config().width, 16);
     // Hard cases and a stride through every input.
     let mut worst = 0.0f64;
-    for (_, t, p) in acc.hard_cases() {
-        worst = worst.max(acc.error_ulps(t, p));
+    for (_, t, p, m) in acc.hard_cases() {
+        worst = worst.max(acc.error_ulps_at(t, p, m));
     }
     // A deterministic spread over the input space (an LCG), 200,000 inputs.
     let a = acc.config().angle_bits;
@@ -151,29 +164,95 @@ fn results_of_one_saturate_and_never_wrap() {
 
 #[test]
 fn derivation_errors_name_the_parameter() {
-    let e = CascadeParams { width: Some(16), rounding: Some(Rounding::Truncate), ..Default::default() }.resolve().unwrap_err();
+    let e = CascadeParams::from(crate::cordic::RotationParams { width: Some(16), rounding: Some(Rounding::Truncate), ..Default::default() }).resolve().unwrap_err();
     assert_eq!(e.param, "rounding");
-    let e = CascadeParams { width: Some(40), ..Default::default() }.resolve().unwrap_err();
+    let e = CascadeParams::from(crate::cordic::RotationParams { width: Some(40), ..Default::default() }).resolve().unwrap_err();
     assert_eq!(e.param, "width");
-    let e = CascadeParams { width: Some(16), iterations: Some(3), ..Default::default() }.resolve().unwrap_err();
+    let e = CascadeParams::from(crate::cordic::RotationParams { width: Some(16), iterations: Some(3), ..Default::default() }).resolve().unwrap_err();
     assert_eq!(e.param, "iterations");
     // At 32 bits a faithful cascade needs more than 32 angle bits: the width rules it out.
-    let e = CascadeParams { width: Some(32), ..Default::default() }.resolve().unwrap_err();
+    let e = CascadeParams::from(crate::cordic::RotationParams { width: Some(32), ..Default::default() }).resolve().unwrap_err();
     assert_eq!(e.param, "width");
     assert!(e.message.contains("A <= 32"), "{}", e.message);
     let e = Cascade::new(CascadeConfig { iterations: 0, ..CascadeConfig::preset(Preset::Paper) }).unwrap_err();
     assert_eq!(e.param, "iterations");
+    for bad in [vec![0, 10], vec![11], vec![8, 6], vec![6, 6]] {
+        let e = Cascade::new(CascadeConfig { modes: bad.clone(), ..CascadeConfig::preset(Preset::Paper) }).unwrap_err();
+        assert_eq!(e.param, "modes", "{bad:?}");
+    }
+}
+
+#[test]
+fn runtime_modes_are_the_statement_at_each_count_and_clamp_as_the_ports_do() {
+    for sr in [ShiftRounding::Truncate, ShiftRounding::HalfUp] {
+        for (w, n, g) in [(4, 3, 0), (6, 5, 2), (8, 8, 3)] {
+            let c = core_with_modes(w, n, g, 8, 3, sr, Rounding::HalfUp);
+            let top = (1u32 << c.iters_bits()) - 1;
+            for (t, p) in every_input(&c) {
+                for m in 1..=n {
+                    assert_eq!(c.emulate_at(t, p, m), by_statement_at(&c, t, p, m), "W {w} N {n} m {m} theta {t} phi {p}");
+                }
+                assert_eq!(c.emulate_at(t, p, 0), c.emulate_at(t, p, 1), "iters 0 acts as 1");
+                assert_eq!(c.emulate_at(t, p, top), c.emulate(t, p), "iters {top} acts as N");
+            }
+        }
+    }
+}
+
+#[test]
+fn every_mode_of_small_cores_stays_within_its_bound_exhaustively() {
+    for sr in [ShiftRounding::Truncate, ShiftRounding::HalfUp] {
+        for (w, n, g, a) in [(4, 4, 1, 6), (8, 9, 3, 10), (10, 10, 4, 12)] {
+            let c = core_with_modes(w, n, g, a, 4, sr, Rounding::HalfUp);
+            let mut prev = f64::INFINITY;
+            for m in 1..=n {
+                let b = c.bound_at(m);
+                assert_eq!(b.iters, m);
+                let worst = every_input(&c).map(|(t, p)| c.error_ulps_at(t, p, m)).fold(0.0, f64::max);
+                assert!(worst <= b.ulps, "W {w} N {n} mode {m}: measured {worst} over the bound {}", b.ulps);
+                // More iterations never loosen the angle part of the bound.
+                assert!(b.residual <= prev, "mode {m}: the residual grows");
+                prev = b.residual;
+            }
+            assert_eq!(c.bound_at(n), c.bound());
+        }
+    }
+}
+
+#[test]
+fn the_paper_cascade_takes_the_3d_cores_modes_and_resolve_keeps_them_legal() {
+    let paper = Cascade::preset(Preset::Paper);
+    assert_eq!(paper.config().modes, crate::cordic::CordicConfig::preset(Preset::Paper).modes);
+    assert!(paper.has_iters());
+    for m in paper.modes() {
+        let worst = every_input(&paper).map(|(t, p)| paper.error_ulps_at(t, p, m)).fold(0.0, f64::max);
+        assert!(worst <= paper.bound_at(m).ulps, "paper mode {m}: {worst} > {}", paper.bound_at(m).ulps);
+    }
+    // The accurate 3D preset has the one mode N: the cascade like it has no iters input.
+    assert!(!Cascade::preset(Preset::Accurate).has_iters());
+    assert_eq!(Cascade::preset(Preset::Accurate).modes(), vec![Cascade::preset(Preset::Accurate).config().iterations]);
+    let rot = |n: u32| crate::cordic::RotationParams { preset: Some(Preset::Paper), iterations: Some(n), ..Default::default() };
+    let (cfg, _) = CascadeParams::from(rot(7)).resolve().unwrap();
+    assert_eq!(cfg.modes, vec![6, 7]);
+    let (cfg, _) = CascadeParams { rotation: rot(10), modes: Some(vec![2, 5]) }.resolve().unwrap();
+    assert_eq!(cfg.modes, vec![2, 5]);
+    let e = CascadeParams { rotation: rot(10), modes: Some(vec![12]) }.resolve().unwrap_err();
+    assert_eq!(e.param, "modes");
+    // Inputs: iters is checked against the modes' range.
+    assert_eq!(paper.eval(0, 0, 0).unwrap_err().field, "iters");
+    assert_eq!(paper.eval(0, 0, 11).unwrap_err().field, "iters");
+    assert_eq!(Cascade::preset(Preset::Accurate).eval(0, 0, 3).unwrap_err().field, "iters");
 }
 
 #[test]
 fn faithful_derivations_are_minimal_in_iterations() {
     for w in [4u32, 8, 12, 16, 20] {
-        let (cfg, _) = CascadeParams { width: Some(w), ..Default::default() }.resolve().unwrap();
+        let (cfg, _) = CascadeParams::from(crate::cordic::RotationParams { width: Some(w), ..Default::default() }).resolve().unwrap();
         let c = Cascade::new(cfg.clone()).unwrap();
         assert!(c.bound().faithful, "W {w}");
         if cfg.iterations > 1 {
             // One iteration fewer is not faithful at any guard bits the search allows.
-            let fewer = CascadeParams { width: Some(w), iterations: Some(cfg.iterations - 1), ..Default::default() }.resolve();
+            let fewer = CascadeParams::from(crate::cordic::RotationParams { width: Some(w), iterations: Some(cfg.iterations - 1), ..Default::default() }).resolve();
             assert!(fewer.is_err(), "W {w}: N - 1 also faithful");
         }
     }
@@ -187,7 +266,7 @@ proptest! {
     fn random_cores_stay_within_their_bound(
         w in 4u32..=24, n in 1u32..=24, g in 0u32..=8, a in 4u32..=20, ga in 0u32..=6,
         half_up in any::<bool>(), r in 0usize..3,
-        tsel in 0usize..4, psel in 0usize..3, tu in any::<u64>(), pu in any::<u64>(),
+        tsel in 0usize..4, psel in 0usize..3, tu in any::<u64>(), pu in any::<u64>(), mu in any::<u32>(),
     ) {
         let sr = if half_up { ShiftRounding::HalfUp } else { ShiftRounding::Truncate };
         let c = core(w, n, g, a, ga, sr, Rounding::ALL[r]);
@@ -208,5 +287,11 @@ proptest! {
         let e = c.error_ulps(theta, phi);
         prop_assert!(e <= c.bound().ulps, "err {} > bound {}", e, c.bound().ulps);
         prop_assert_eq!(c.emulate(theta, phi), by_statement(&c, theta, phi));
+        // One runtime mode of the same core, the fewest iterations and one included.
+        let m = if mu % 4 == 0 { 1 } else { 1 + mu % n };
+        let cm = core_with_modes(w, n, g, a, ga, sr, Rounding::ALL[r]);
+        let e = cm.error_ulps_at(theta, phi, m);
+        prop_assert!(e <= cm.bound_at(m).ulps, "mode {}: err {} > bound {}", m, e, cm.bound_at(m).ulps);
+        prop_assert_eq!(cm.emulate_at(theta, phi, m), by_statement_at(&cm, theta, phi, m));
     }
 }
