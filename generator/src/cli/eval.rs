@@ -1,17 +1,48 @@
 //! `agr eval cordic` and `agr eval cordic2d-cascade`: JSON lines in, one JSON line out per
 //! input, in order. A line gives the angles in radians (`theta`, `phi`) or as the core's port
-//! words (`theta_raw`, `phi_raw`, two's complement integers); every answer echoes the port
-//! words it used (and `iters`), so that a testbench driving the RTL needs no rounding of its
-//! own.
+//! words (`theta_raw`, `phi_raw`, two's complement integers; with `--raw`, `theta` and `phi`
+//! are port words too); every answer echoes the port words it used (and `iters`), so that a
+//! testbench driving the RTL needs no rounding of its own.
 
 use golden::cordic::AnglePorts;
 use std::process::ExitCode;
 
 use anyhow::Result;
+use clap::Args;
 use serde::Deserialize;
 use serde_json::json;
 
-use super::args::CordicArgs;
+use super::args::{CascadeArgs, CordicArgs};
+
+/// `agr eval cordic`.
+#[derive(Args, Debug)]
+pub struct EvalCordic {
+    #[command(flatten)]
+    pub core: CordicArgs,
+    /// Read `theta` and `phi` as the core's port words (two's complement integers, full scale
+    /// pi), as `theta_raw` and `phi_raw` are.
+    #[arg(long)]
+    pub raw: bool,
+}
+
+/// `agr eval cordic2d-cascade`.
+#[derive(Args, Debug)]
+pub struct EvalCascade {
+    #[command(flatten)]
+    pub core: CascadeArgs,
+    /// Read `theta` and `phi` as the core's port words (two's complement integers, full scale
+    /// pi), as `theta_raw` and `phi_raw` are.
+    #[arg(long)]
+    pub raw: bool,
+}
+
+/// A number of a line that `--raw` makes a port word: an integer, exactly.
+pub fn port_word(name: &str, v: f64) -> Result<i64> {
+    if v.fract() != 0.0 || !v.is_finite() || v.abs() > 2f64.powi(62) {
+        anyhow::bail!("field `{name}`: with --raw it is a port word, an integer (got {v})");
+    }
+    Ok(v as i64)
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -33,12 +64,28 @@ fn angle(name: &str, radians: Option<f64>, raw: Option<i64>, to_raw: impl Fn(f64
     }
 }
 
-pub fn cordic(args: &CordicArgs) -> Result<ExitCode> {
-    let core = args.core()?;
+/// The (theta, phi) port words of a line: radians converted by the core's own rounding, or
+/// port words as given (`*_raw`, or every angle with `--raw`).
+fn angles(core: &impl AnglePorts, raw: bool, theta: Option<f64>, phi: Option<f64>, theta_raw: Option<i64>, phi_raw: Option<i64>) -> Result<(i64, i64)> {
+    if raw {
+        let words = |name: &str, v: Option<f64>, w: Option<i64>| -> Result<i64> {
+            match (v, w) {
+                (Some(_), Some(_)) => anyhow::bail!("fields `{name}` and `{name}_raw`: give one of them"),
+                (Some(v), None) => port_word(name, v),
+                (None, Some(w)) => Ok(w),
+                (None, None) => anyhow::bail!("missing field `{name}` (with --raw, the port word)"),
+            }
+        };
+        return Ok((words("theta", theta, theta_raw)?, words("phi", phi, phi_raw)?));
+    }
+    Ok((angle("theta", theta, theta_raw, |r| core.theta_to_raw(r))?, angle("phi", phi, phi_raw, |r| core.phi_to_raw(r))?))
+}
+
+pub fn cordic(args: &EvalCordic) -> Result<ExitCode> {
+    let core = args.core.core()?;
     super::json::json_lines(|v: In| {
         let iters = v.iters.unwrap_or(core.config().iterations);
-        let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
-        let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
+        let (t, p) = angles(&core, args.raw, v.theta, v.phi, v.theta_raw, v.phi_raw)?;
         let raw = core.eval(t, p, iters)?;
         let mut out = rotation_record(raw, t, p, |r| core.output_value(r));
         out["iters"] = json!(iters);
@@ -56,11 +103,10 @@ struct InCascade {
     iters: Option<u32>,
 }
 
-pub fn cascade(args: &super::args::CascadeArgs) -> Result<ExitCode> {
-    let core = args.core()?;
+pub fn cascade(args: &EvalCascade) -> Result<ExitCode> {
+    let core = args.core.core()?;
     super::json::json_lines(|v: InCascade| {
-        let t = angle("theta", v.theta, v.theta_raw, |r| core.theta_to_raw(r))?;
-        let p = angle("phi", v.phi, v.phi_raw, |r| core.phi_to_raw(r))?;
+        let (t, p) = angles(&core, args.raw, v.theta, v.phi, v.theta_raw, v.phi_raw)?;
         let iters = v.iters.unwrap_or(core.config().iterations);
         let raw = core.eval(t, p, iters)?;
         let mut out = rotation_record(raw, t, p, |r| core.output_value(r));

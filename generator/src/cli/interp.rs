@@ -35,6 +35,17 @@ pub struct InterpArgs {
     pub iters: Option<u32>,
 }
 
+/// `agr eval interp`.
+#[derive(Args, Debug, Clone)]
+pub struct EvalInterp {
+    #[command(flatten)]
+    pub interp: InterpArgs,
+    /// Read each line as the span's port words, {"theta0", "phi0", "dtheta", "dphi", "steps"}
+    /// (two's complement integers as the core's ports take them), in place of two vectors.
+    #[arg(long)]
+    pub raw: bool,
+}
+
 impl InterpArgs {
     pub fn interp(&self) -> Result<(Interp, u32)> {
         let core = self.cordic.core()?;
@@ -53,24 +64,50 @@ struct In {
     steps: u32,
 }
 
-pub fn eval(args: &InterpArgs) -> Result<ExitCode> {
-    let (it, iters) = args.interp()?;
+/// A line of `--raw`: the span as the core's ports take it.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InRaw {
+    theta0: i64,
+    phi0: i64,
+    dtheta: i64,
+    dphi: i64,
+    steps: u32,
+}
+
+pub fn eval(args: &EvalInterp) -> Result<ExitCode> {
+    let (it, iters) = args.interp.interp()?;
     let c = it.cordic();
-    super::json::json_lines(|v: In| {
-        let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
-        let span = it.setup(pa, pb, v.steps)?;
-        let (na, nb) = (DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize());
+    // The span's vectors as values and port words; each against slerp between the ends when
+    // the line gave them (`ends`).
+    let answer = |span: golden::interp::Span, ends: Option<(DVec3, DVec3)>| -> serde_json::Value {
         let vectors: Vec<serde_json::Value> = it
             .emulate_span(&span, iters)
             .iter()
             .enumerate()
             .map(|(k, raw)| {
                 let d = DVec3::new(c.output_value(raw[0]), c.output_value(raw[1]), c.output_value(raw[2]));
-                let t = if v.steps == 1 { 0.0 } else { k as f64 / (v.steps - 1) as f64 };
-                json!({"x": d.x, "y": d.y, "z": d.z, "raw": raw, "slerp_deviation_rad": angle_between(d, slerp(na, nb, t))})
+                let mut v = json!({"x": d.x, "y": d.y, "z": d.z, "raw": raw});
+                if let Some((na, nb)) = ends {
+                    let t = if span.steps == 1 { 0.0 } else { k as f64 / (span.steps - 1) as f64 };
+                    v["slerp_deviation_rad"] = json!(angle_between(d, slerp(na, nb, t)));
+                }
+                v
             })
             .collect();
-        Ok(json!({"span": span, "vectors": vectors}))
+        json!({"span": span, "iters": iters, "vectors": vectors})
+    };
+    if args.raw {
+        return super::json::json_lines(|v: InRaw| {
+            let span = golden::interp::Span { theta0: v.theta0, phi0: v.phi0, dtheta: v.dtheta, dphi: v.dphi, steps: v.steps };
+            it.check_span(&span)?;
+            Ok(answer(span, None))
+        });
+    }
+    super::json::json_lines(|v: In| {
+        let (pa, pb) = (it.to_polar(v.a).context("a")?, it.to_polar(v.b).context("b")?);
+        let span = it.setup(pa, pb, v.steps)?;
+        Ok(answer(span, Some((DVec3::from_array(v.a).normalize(), DVec3::from_array(v.b).normalize()))))
     })
 }
 

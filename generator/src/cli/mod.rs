@@ -3,7 +3,7 @@
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use args::{CascadeArgs, CordicArgs};
+use args::CordicArgs;
 
 pub mod args;
 mod cordic_error;
@@ -135,13 +135,16 @@ pub enum ReportWhat {
 
 #[derive(Subcommand, Debug)]
 pub enum EvalWhat {
-    /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in, {"x", "y", "z", "raw"} out.
-    Cordic(CordicArgs),
-    /// The 2D-CORDIC cascade: {"theta": rad, "phi": rad} per line in, {"x", "y", "z", "raw"} out.
-    Cordic2dCascade(CascadeArgs),
-    /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in; the
-    /// span and its n vectors (float, raw, deviation from slerp) out.
-    Interp(interp::InterpArgs),
+    /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in (port words with
+    /// --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"} out.
+    Cordic(eval::EvalCordic),
+    /// The 2D-CORDIC cascade: {"theta": rad, "phi": rad[, "iters": n]} per line in (port words
+    /// with --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"} out.
+    Cordic2dCascade(eval::EvalCascade),
+    /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in (with
+    /// --raw the span's port words {"theta0", "phi0", "dtheta", "dphi", "steps"}); the span's
+    /// port words, "iters" and its n vectors (float, raw, deviation from slerp) out.
+    Interp(interp::EvalInterp),
     /// The texture sampler: {"s", "t", "lod"} (or "ds_dx", "dt_dx", "ds_dy", "dt_dy") per line
     /// in, {"rgba": [r, g, b, a], "exact": ..., "levels": ...} out.
     Sampler(texture::EvalSampler),
