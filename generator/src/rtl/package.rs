@@ -206,6 +206,9 @@ fn package_files_of(e: &dyn Emitter, mut params: Params, tb: (&str, &str), defin
     files.push(GeneratedFile { path: sdc_file.clone(), contents: sdc(e, &modules, clock_mhz)? });
     files.push(GeneratedFile { path: "pipeline.svg".into(), contents: crate::rtl::emit::pipeline_svg(name, &e.pipeline()) });
     files.extend(crate::rtl::deliverables::for_top(name, &modules)?);
+    let (datasheet, sheet_files) = crate::rtl::datasheet::build(&params, &modules)?;
+    params.core_fields.insert("datasheet".into(), serde_json::to_value(&datasheet)?);
+    files.extend(sheet_files);
     // The core's version names the configuration: agr's version, then `.c` and 16 hex digits
     // of SHA-256 of the package's params.json (FuseSoC allows alphanumerics, `.`, `-` and `_`
     // in a version, and takes a `-` for the revision's).

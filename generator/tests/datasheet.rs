@@ -1,0 +1,121 @@
+//! Every package's datasheet agrees with the package: its ports are the top's (names,
+//! directions, widths as params.json and the VHDL component state them), each with a meaning;
+//! its modes have params.json's latency and interval; every measured error is above 0 and
+//! within its bound; the waveform's result is the golden model's at the angles it shows,
+//! registered on the edge the latency says. The AXI4-Stream and iterative packages of
+//! every core have one too.
+
+mod common;
+
+use common::{root, run, scratch};
+use golden::cordic::AnglePorts;
+use serde_json::Value;
+
+fn read(path: &std::path::Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
+}
+
+/// The checks of one package folder.
+fn check(dir: &std::path::Path) {
+    let p = read(&dir.join("params.json"));
+    let name = p["name"].as_str().unwrap();
+    let md = std::fs::read_to_string(dir.join("datasheet.md")).unwrap_or_else(|_| panic!("{name}: no datasheet.md"));
+    let ds = &p["datasheet"];
+    // The ports: every one of the top's, as params.json lists them where it does.
+    let rows = ds["ports"].as_array().unwrap();
+    assert!(!rows.is_empty(), "{name}");
+    for r in rows {
+        let (port, bits) = (r["name"].as_str().unwrap(), r["bits"].as_u64().unwrap());
+        assert!(!r["meaning"].as_str().unwrap().is_empty(), "{name}: {port}");
+        assert!(md.contains(&format!("| `{port}` | {} | {bits} |", r["direction"].as_str().unwrap())), "{name}: {port} not in the table");
+        if let Some(ports) = p.get("ports") {
+            let side = if r["direction"] == "in" { "inputs" } else { "outputs" };
+            assert_eq!(ports[side][port].as_u64(), Some(bits), "{name}: {port}");
+        }
+    }
+    if let Some(ports) = p.get("ports") {
+        let n = ports["inputs"].as_object().unwrap().len() + ports["outputs"].as_object().unwrap().len();
+        assert_eq!(rows.len(), n, "{name}: every port once");
+    }
+    // The modes: params.json's cycles, the measured error within the bound.
+    for m in ds["modes"].as_array().unwrap() {
+        let label = m["mode"].as_str().unwrap();
+        if let Some(iters) = label.split_whitespace().next().and_then(|w| w.parse::<u32>().ok()) {
+            let key = iters.to_string();
+            if let Some(l) = p["latency_per_mode"].get(&key) {
+                assert_eq!(&m["latency_cycles"], l, "{name} {label}");
+                assert_eq!(&m["interval_cycles"], &p["cycles_per_vector_per_mode"][&key], "{name} {label}");
+            }
+            let (b, e) = (m["bound_ulps"].as_f64().unwrap(), m["measured_ulps"].as_f64().unwrap());
+            assert!(e <= b && e > 0.0, "{name} {label}: measured {e}, bound {b}");
+        } else {
+            assert_eq!(m["latency_cycles"], p["latency"], "{name} {label}");
+        }
+    }
+    // The waveform: the golden model's result at the angles it shows, on the latency's edge.
+    if let Some(w) = ds.get("waveform").and_then(|w| w.as_str()) {
+        let wave = read(&dir.join(w));
+        let sig = |n: &str| wave["signal"].as_array().unwrap().iter().find(|s| s["name"] == n).unwrap_or_else(|| panic!("{name}: no {n}")).clone();
+        let lat = p["latency"].as_u64().unwrap() as usize;
+        assert_eq!(sig("in_valid")["wave"].as_str().unwrap().find('1'), Some(0), "{name}");
+        assert_eq!(sig("out_valid")["wave"].as_str().unwrap().find('1'), Some(lat), "{name}");
+        assert_eq!(sig("x")["wave"].as_str().unwrap().find('='), Some(lat), "{name}");
+        let word = |n: &str| -> i64 { sig(n)["data"][0].as_str().unwrap().split_whitespace().next().unwrap().parse().unwrap() };
+        let out = match p["core"].as_str().unwrap() {
+            "cordic" => {
+                let c = golden::cordic::Cordic::new(serde_json::from_value(p["config"].clone()).unwrap()).unwrap();
+                assert_eq!((word("theta"), word("phi")), (c.theta_to_raw(0.5).unwrap(), c.phi_to_raw(0.3).unwrap()));
+                c.emulate(word("theta"), word("phi"), word("iters") as u32)
+            }
+            "cascade" => {
+                let c = golden::cascade::Cascade::new(serde_json::from_value(p["config"].clone()).unwrap()).unwrap();
+                c.emulate(word("theta"), word("phi"))
+            }
+            other => panic!("{name}: a waveform for `{other}`"),
+        };
+        assert_eq!([word("x"), word("y"), word("z")], out, "{name}");
+    }
+}
+
+#[test]
+fn every_preset_package_has_a_datasheet_that_agrees_with_it() {
+    let mut n = 0;
+    for e in std::fs::read_dir(root().join("hdl_out")).unwrap() {
+        let d = e.unwrap().path();
+        if d.join("params.json").exists() {
+            check(&d);
+            n += 1;
+        }
+    }
+    assert!(n >= 14, "{n} packages");
+}
+
+#[test]
+fn axi4_stream_and_iterative_packages_of_every_core_have_their_datasheet() {
+    let d = scratch("datasheet-axis");
+    for (k, args) in [
+        &["cordic", "--preset", "paper", "--interface", "axis"][..],
+        &["cordic", "--preset", "paper", "--arch", "iterative", "--interface", "axis"],
+        &["cordic2d-cascade", "--preset", "paper", "--interface", "axis"],
+        &["vinterp", "--preset", "paper", "--interface", "axis"],
+        &["texture", "--preset", "paper", "--interface", "axis"],
+        &["cordic", "--width", "16", "--target", "ecp5"],
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let out = d.join(k.to_string());
+        let mut all = vec!["generate"];
+        all.extend(args);
+        all.extend(["--out", out.to_str().unwrap()]);
+        let o = run(&all, None);
+        assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+        check(&out);
+        let md = std::fs::read_to_string(out.join("datasheet.md")).unwrap();
+        // A stream's payload names its fields.
+        if args.contains(&"axis") {
+            assert!(md.contains("| `s_axis_tdata` | in |") && md.contains("the fields `"), "{args:?}");
+        }
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
