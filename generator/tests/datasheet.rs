@@ -119,3 +119,43 @@ fn axi4_stream_and_iterative_packages_of_every_core_have_their_datasheet() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `agr report datasheet`: the figures it writes into a package's datasheet are those
+/// `agr report synth` gives for the package, an energy row per runtime mode follows, a second
+/// run replaces the first one's section, and a package without a datasheet is refused naming
+/// the parameter.
+#[test]
+fn report_datasheet_writes_the_measured_figures_into_the_package() {
+    let d = scratch("datasheet-measured");
+    let pkg = d.join("pkg");
+    let o = run(&["generate", "cordic", "--width", "5", "--iterations", "4", "--rom-iterations", "1", "--guard-bits", "2", "--angle-bits", "6", "--modes", "2,4", "--out", pkg.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let (build, power) = (d.join("synth"), d.join("power"));
+    let args = ["report", "datasheet", "--package", pkg.to_str().unwrap(), "--no-ecp5", "--no-pnr", "--vectors", "40", "--build", build.to_str().unwrap(), "--power-build", power.to_str().unwrap()];
+    for _ in 0..2 {
+        let o = run(&args, None);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let md = std::fs::read_to_string(pkg.join("datasheet.md")).unwrap();
+    assert_eq!(md.matches("## Measured on the tools").count(), 1, "{md}");
+    let o = run(&["report", "synth", "--package", pkg.to_str().unwrap(), "--no-ecp5", "--no-pnr", "--build", build.to_str().unwrap(), "--format", "json"], None);
+    let s: Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stdout)));
+    let r = if s.is_array() { s[0].clone() } else { s["rows"][0].clone() };
+    let lut = r["ice40_lut4"].as_u64().or_else(|| r["synth"]["ice40_lut4"].as_u64()).unwrap_or_else(|| panic!("{s}"));
+    let row = md.lines().find(|l| l.starts_with("| iCE40")).unwrap();
+    assert_eq!(row.split('|').nth(2).unwrap().trim(), lut.to_string(), "{row} against {r}");
+    for m in [4, 2] {
+        let line = md.lines().find(|l| l.starts_with(&format!("| {m} iterations | ")) && l.split('|').count() == 4).unwrap_or_else(|| panic!("no energy row of mode {m}: {md}"));
+        let pj: f64 = line.split('|').nth(2).unwrap().trim().parse().unwrap();
+        assert!(pj > 0.0, "{line}");
+    }
+    // A params.json without a datasheet (a package of an older agr) is refused.
+    let p = pkg.join("params.json");
+    let mut v: Value = serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("datasheet");
+    std::fs::write(&p, serde_json::to_string_pretty(&v).unwrap()).unwrap();
+    let o = run(&args, None);
+    assert!(!o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("`package`"), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::remove_dir_all(&d).unwrap();
+}

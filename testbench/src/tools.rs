@@ -21,6 +21,11 @@ pub fn require_tool(tool: &str) -> Result<()> {
     Ok(())
 }
 
+/// The first version line of each tool, joined by `; ` (as reports stamp their figures).
+pub fn tool_versions(tools: &[&str]) -> String {
+    tools.iter().map(|t| tool_version(t)).collect::<Vec<_>>().join("; ")
+}
+
 pub(crate) fn tool_version(tool: &str) -> String {
     for flag in ["--version", "-V"] {
         if let Ok(o) = Command::new(tool).arg(flag).output() {

@@ -117,6 +117,10 @@ pub enum ReportWhat {
     /// The 3D CORDIC beside the conventional 2D-CORDIC cascade of its width: error, ECP5 area
     /// and Fmax, latency (cycles, ns), throughput and gate-level energy per vector per mode.
     Compare(report::compare::ReportCompare),
+    /// Measure packages on the tools (iCE40 and ECP5 resources and Fmax, the gate-level
+    /// energy per mode of the rotation cores) and write the figures, with the tool versions,
+    /// into each package's datasheet.md.
+    Datasheet(report::datasheet::ReportDatasheet),
     /// Yosys (and nextpnr-ice40 when installed) results of every package in hdl_out/.
     Synth(report::synth::ReportSynth),
     /// Gate-level energy per vector of CORDIC packages in each runtime mode (Yosys onto a
@@ -265,6 +269,7 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Report { what: ReportWhat::Accuracy(r) } => report::accuracy::report(&r),
         Command::Report { what: ReportWhat::Synth(r) } => report::synth::report(&r),
         Command::Report { what: ReportWhat::Compare(r) } => report::compare::report(&r),
+        Command::Report { what: ReportWhat::Datasheet(r) } => report::datasheet::report(&r),
         Command::Report { what: ReportWhat::Power(r) } => report::power::report(&r),
         Command::Report { what: ReportWhat::Timing(r) } => report::timing::report(&r),
         Command::Report { what: ReportWhat::UnitEnergy(r) } => report::unit_energy::report(&r),

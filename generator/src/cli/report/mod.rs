@@ -3,6 +3,7 @@
 
 pub mod accuracy;
 pub mod compare;
+pub mod datasheet;
 pub mod power;
 pub mod rom;
 pub mod savings;
