@@ -99,3 +99,46 @@ pub(crate) fn cordic_config(py: Python<'_>, preset: Option<&str>, kwargs: Option
     }
     Ok(p.resolve().map_err(config_err)?.0)
 }
+
+/// An integer argument as i64: a Python or numpy integer; anything else (a float, a bool, a
+/// string) or an integer beyond 64 bits raises InputError naming `name`.
+pub(crate) fn int_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<i64> {
+    let is_int = !v.is_instance_of::<pyo3::types::PyBool>() && (v.is_instance_of::<pyo3::types::PyInt>() || v.hasattr("__index__")?) && !v.is_instance_of::<pyo3::types::PyFloat>();
+    if !is_int {
+        return Err(InputError::new_err(format!("invalid input `{name}`: an integer is needed (got {})", v.repr()?)));
+    }
+    let i = v.call_method0("__index__")?;
+    i.extract::<i64>().map_err(|_| InputError::new_err(format!("invalid input `{name}`: {i} is outside the 64-bit integers")))
+}
+
+/// [`int_arg`] for a count: 0..=u32::MAX, else InputError naming `name`.
+pub(crate) fn count_arg(name: &str, v: &Bound<'_, PyAny>) -> PyResult<u32> {
+    let i = int_arg(name, v)?;
+    u32::try_from(i).map_err(|_| InputError::new_err(format!("invalid input `{name}`: {i} is negative or too large")))
+}
+
+/// Any integer array or sequence (a numpy array of any integer dtype, a list, a tuple) with
+/// `ndim` dimensions as an int64 numpy array; floats, objects, the wrong number of dimensions
+/// or unsigned values beyond int64 raise InputError naming `name`.
+pub(crate) fn int_array<'py>(py: Python<'py>, name: &str, v: &Bound<'py, PyAny>, ndim: usize) -> PyResult<Bound<'py, PyAny>> {
+    let np = py.import("numpy")?;
+    let a = np.call_method1("asarray", (v,)).map_err(|e| InputError::new_err(format!("invalid input `{name}`: not an array of integers ({e})")))?;
+    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+    if kind != "i" && kind != "u" {
+        let dtype = a.getattr("dtype")?.str()?.to_string();
+        return Err(InputError::new_err(format!("invalid input `{name}`: integers are needed (an array of dtype {dtype})")));
+    }
+    let dims: usize = a.getattr("ndim")?.extract()?;
+    if dims != ndim {
+        let shape = a.getattr("shape")?.repr()?.to_string();
+        return Err(InputError::new_err(format!("invalid input `{name}`: {ndim} dimension(s) are needed (shape {shape})")));
+    }
+    let size: usize = a.getattr("size")?.extract()?;
+    if kind == "u" && size > 0 {
+        let max: u64 = a.call_method0("max")?.extract()?;
+        if max > i64::MAX as u64 {
+            return Err(InputError::new_err(format!("invalid input `{name}`: {max} is outside the 64-bit integers")));
+        }
+    }
+    a.call_method1("astype", ("int64",))
+}

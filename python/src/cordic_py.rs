@@ -29,6 +29,15 @@ impl Cordic {
         Ok(Cordic { core: golden::cordic::Cordic::new(cfg).map_err(config_err)? })
     }
 
+    /// A raw output word: within the W-bit two's complement range.
+    fn check_output(&self, name: &str, v: i64) -> PyResult<()> {
+        let half = 1i64 << (self.core.config().width - 1);
+        if !(-half..half).contains(&v) {
+            return Err(InputError::new_err(format!("invalid input `{name}`: {v} is outside the {}-bit output range {}..={}", self.core.config().width, -half, half - 1)));
+        }
+        Ok(())
+    }
+
     fn iters(&self, iters: Option<u32>) -> PyResult<u32> {
         let it = iters.unwrap_or(self.core.config().iterations);
         self.core.check_input(0, 0, it).map_err(input_err)?;
@@ -36,8 +45,8 @@ impl Cordic {
     }
 }
 
+
 /// `iters` of a batch: one count for all, or one per vector.
-#[derive(FromPyObject)]
 enum Iters<'py> {
     One(u32),
     Each(PyReadonlyArray1<'py, i64>),
@@ -128,19 +137,32 @@ impl Cordic {
         self.core.phi_max_raw()
     }
 
-    /// One vector: raw (x, y, z) of raw angles at `iters` iterations (default N).
+    /// One vector: raw (x, y, z) of raw angles at `iters` iterations (default N). Any input
+    /// the core does not take raises InputError naming it.
     #[pyo3(signature = (theta, phi, iters=None))]
-    fn eval(&self, theta: i64, phi: i64, iters: Option<u32>) -> PyResult<(i64, i64, i64)> {
-        let it = iters.unwrap_or(self.core.config().iterations);
+    fn eval(&self, theta: &Bound<'_, PyAny>, phi: &Bound<'_, PyAny>, iters: Option<&Bound<'_, PyAny>>) -> PyResult<(i64, i64, i64)> {
+        let (theta, phi) = (int_arg("theta", theta)?, int_arg("phi", phi)?);
+        let it = match iters {
+            Some(i) => count_arg("iters", i)?,
+            None => self.core.config().iterations,
+        };
         let [x, y, z] = self.core.eval(theta, phi, it).map_err(input_err)?;
         Ok((x, y, z))
     }
 
-    /// Many vectors: int64 arrays theta, phi (same length) and iters (one int for all, or an
-    /// array); returns an (n, 3) int64 array of raw x, y, z, bit-identical to `eval` one at a
-    /// time. Every input is checked first (the error names the index).
+    /// Many vectors: theta, phi (integer arrays of any integer dtype, or lists, of the same
+    /// length) and iters (one int for all, or an array); returns an (n, 3) int64 array of raw
+    /// x, y, z, bit-identical to `eval` one at a time. Every input is checked first (the error
+    /// names the index).
     #[pyo3(signature = (theta, phi, iters=None))]
-    fn eval_batch<'py>(&self, py: Python<'py>, theta: PyReadonlyArray1<'py, i64>, phi: PyReadonlyArray1<'py, i64>, iters: Option<Iters<'py>>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+    fn eval_batch<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>, iters: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let theta: PyReadonlyArray1<'py, i64> = int_array(py, "theta", theta, 1)?.extract()?;
+        let phi: PyReadonlyArray1<'py, i64> = int_array(py, "phi", phi, 1)?.extract()?;
+        let iters = match iters {
+            None => None,
+            Some(i) if i.hasattr("__len__")? => Some(Iters::Each(int_array(py, "iters", i, 1)?.extract()?)),
+            Some(i) => Some(Iters::One(count_arg("iters", i)?)),
+        };
         let t = theta.as_array();
         let p = phi.as_array();
         if t.len() != p.len() {
@@ -196,9 +218,15 @@ impl Cordic {
         Ok((x, y, z))
     }
 
-    /// Largest component error, in output ulps, of a raw result against the reference.
-    fn error_ulps(&self, out: (i64, i64, i64), theta: i64, phi: i64) -> f64 {
-        golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], self.core.raw_to_radians(theta), self.core.raw_to_radians(phi))
+    /// Largest component error, in output ulps, of a raw result against the reference; a
+    /// result word outside the output's W bits or an angle outside its range raises
+    /// InputError.
+    fn error_ulps(&self, out: (i64, i64, i64), theta: i64, phi: i64) -> PyResult<f64> {
+        self.core.check_input(theta, phi, self.core.config().iterations).map_err(input_err)?;
+        for (name, v) in [("x", out.0), ("y", out.1), ("z", out.2)] {
+            self.check_output(name, v)?;
+        }
+        Ok(golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], self.core.raw_to_radians(theta), self.core.raw_to_radians(phi)))
     }
 
     /// The standard hard cases, named: (name, theta, phi, iters) at every iteration count
@@ -221,9 +249,11 @@ impl Cordic {
         self.core.raw_to_radians(raw)
     }
 
-    /// A raw output component as a real number.
-    fn output_value(&self, raw: i64) -> f64 {
-        self.core.output_value(raw)
+    /// A raw output component as a real number; a word outside the output's W bits raises
+    /// InputError.
+    fn output_value(&self, raw: i64) -> PyResult<f64> {
+        self.check_output("raw", raw)?;
+        Ok(self.core.output_value(raw))
     }
 
     fn __repr__(&self) -> String {

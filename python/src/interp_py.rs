@@ -88,9 +88,12 @@ impl Interp {
     }
 
     /// A normal (x, y, z), finite and not zero, to raw polar angles: (theta, phi,
-    /// azimuth_defined); at a pole theta is 0 and azimuth_defined False.
-    fn to_polar(&self, n: (f64, f64, f64)) -> PyResult<(i64, i64, bool)> {
-        let p = self.it.to_polar([n.0, n.1, n.2]).map_err(input_err)?;
+    /// azimuth_defined); at a pole theta is 0 and azimuth_defined False. The normal is any
+    /// sequence of three numbers (a tuple, a list, a numpy array).
+    fn to_polar(&self, n: &Bound<'_, PyAny>) -> PyResult<(i64, i64, bool)> {
+        let v: Vec<f64> = n.extract().or_else(|_| n.call_method0("tolist").and_then(|l| l.extract())).map_err(|_| InputError::new_err(format!("invalid input `normal`: three numbers are needed (got {})", n.repr().map(|r| r.to_string()).unwrap_or_default())))?;
+        let n: [f64; 3] = v.as_slice().try_into().map_err(|_| InputError::new_err(format!("invalid input `normal`: three numbers are needed (got {})", v.len())))?;
+        let p = self.it.to_polar(n).map_err(input_err)?;
         Ok((p.theta, p.phi, p.azimuth_defined))
     }
 

@@ -29,14 +29,25 @@ impl TextureFilter {
         Ok(TextureFilter { unit: FilterUnit::new(cfg).map_err(config_err)?, counters: FilterCounters::default() })
     }
 
-    fn quad(&self, texels: [[u16; 4]; 4], xf: u32, yf: u32) -> PyResult<Quad> {
-        let q = Quad { texels, xf, yf };
+    fn quad(&self, texels: [[i64; 4]; 4], xf: i64, yf: i64, which: &str) -> PyResult<Quad> {
+        let mut q16 = [[0u16; 4]; 4];
+        for i in 0..4 {
+            for c in 0..4 {
+                let v = texels[i][c];
+                q16[i][c] = u16::try_from(v).map_err(|_| InputError::new_err(format!("invalid input `{which}`: texel {i} channel {c} is {v}, outside 0..={}", self.unit.texel_max())))?;
+            }
+        }
+        let narrow = |name: &str, v: i64| -> PyResult<u32> { u32::try_from(v).map_err(|_| InputError::new_err(format!("invalid input `{name}`: {v} is negative or too large"))) };
+        let q = Quad { texels: q16, xf: narrow("xf", xf)?, yf: narrow("yf", yf)? };
         self.unit.check_quad(&q).map_err(input_err)?;
         Ok(q)
     }
 
     /// Quads of a batch: an (n, 4, 4) array and n fractions each.
-    fn quads(&self, texels: &PyReadonlyArray3<'_, i64>, xf: &PyReadonlyArray1<'_, i64>, yf: &PyReadonlyArray1<'_, i64>, which: &str) -> PyResult<Vec<Quad>> {
+    fn quads<'py>(&self, py: Python<'py>, texels: &Bound<'py, PyAny>, xf: &Bound<'py, PyAny>, yf: &Bound<'py, PyAny>, which: &str) -> PyResult<Vec<Quad>> {
+        let texels: PyReadonlyArray3<'py, i64> = int_array(py, which, texels, 3)?.extract()?;
+        let xf: PyReadonlyArray1<'py, i64> = int_array(py, "xf", xf, 1)?.extract()?;
+        let yf: PyReadonlyArray1<'py, i64> = int_array(py, "yf", yf, 1)?.extract()?;
         let t = texels.as_array();
         let (xf, yf) = (xf.as_array(), yf.as_array());
         let n = t.shape()[0];
@@ -123,15 +134,16 @@ impl TextureFilter {
     }
 
     /// The bilinear weights W0..W3 (Eq. 12) in units of 2^-2F.
-    fn weights(&self, xf: u32, yf: u32) -> PyResult<[u32; 4]> {
+    fn weights(&self, xf: &Bound<'_, PyAny>, yf: &Bound<'_, PyAny>) -> PyResult<[u32; 4]> {
+        let (xf, yf) = (count_arg("xf", xf)?, count_arg("yf", yf)?);
         self.unit.check_frac("xf", xf).map_err(input_err)?;
         self.unit.check_frac("yf", yf).map_err(input_err)?;
         Ok(self.unit.weights(xf, yf))
     }
 
     /// One bilinear sample: the filtered texel's 4 channels.
-    fn bilinear(&mut self, texels: [[u16; 4]; 4], xf: u32, yf: u32) -> PyResult<[u16; 4]> {
-        let q = self.quad(texels, xf, yf)?;
+    fn bilinear(&mut self, texels: [[i64; 4]; 4], xf: i64, yf: i64) -> PyResult<[u16; 4]> {
+        let q = self.quad(texels, xf, yf, "texels")?;
         self.counters.bilinear_samples += 1;
         Ok(self.unit.bilinear(&q, &mut self.counters))
     }
@@ -139,16 +151,18 @@ impl TextureFilter {
     /// One trilinear sample: level l's quad and level l + 1's, blended with the raw F-bit
     /// LOD fraction.
     #[allow(clippy::too_many_arguments)]
-    fn trilinear(&mut self, texels_a: [[u16; 4]; 4], xf_a: u32, yf_a: u32, texels_b: [[u16; 4]; 4], xf_b: u32, yf_b: u32, lod_frac: u32) -> PyResult<[u16; 4]> {
-        let qa = self.quad(texels_a, xf_a, yf_a)?;
-        let qb = self.quad(texels_b, xf_b, yf_b)?;
+    fn trilinear(&mut self, texels_a: [[i64; 4]; 4], xf_a: i64, yf_a: i64, texels_b: [[i64; 4]; 4], xf_b: i64, yf_b: i64, lod_frac: i64) -> PyResult<[u16; 4]> {
+        let qa = self.quad(texels_a, xf_a, yf_a, "texels_a")?;
+        let qb = self.quad(texels_b, xf_b, yf_b, "texels_b")?;
+        let lod_frac = u32::try_from(lod_frac).map_err(|_| InputError::new_err(format!("invalid input `lod_frac`: {lod_frac} is negative or too large")))?;
         self.unit.check_frac("lod_frac", lod_frac).map_err(input_err)?;
         Ok(self.unit.trilinear(&qa, &qb, lod_frac, &mut self.counters))
     }
 
-    /// Many bilinear samples: texels (n, 4, 4), xf and yf (n) int64 arrays; returns (n, 4).
-    fn bilinear_batch<'py>(&mut self, py: Python<'py>, texels: PyReadonlyArray3<'py, i64>, xf: PyReadonlyArray1<'py, i64>, yf: PyReadonlyArray1<'py, i64>) -> PyResult<Bound<'py, PyArray2<i64>>> {
-        let qs = self.quads(&texels, &xf, &yf, "texels")?;
+    /// Many bilinear samples: texels (n, 4, 4), xf and yf (n) integer arrays (any integer
+    /// dtype, or lists); returns (n, 4).
+    fn bilinear_batch<'py>(&mut self, py: Python<'py>, texels: &Bound<'py, PyAny>, xf: &Bound<'py, PyAny>, yf: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<i64>>> {
+        let qs = self.quads(py, texels, xf, yf, "texels")?;
         self.counters.bilinear_samples += qs.len() as u64;
         let out = qs.iter().map(|q| self.unit.bilinear(q, &mut self.counters)).collect();
         Ok(texels_out(py, out))
@@ -160,16 +174,17 @@ impl TextureFilter {
     fn trilinear_batch<'py>(
         &mut self,
         py: Python<'py>,
-        texels_a: PyReadonlyArray3<'py, i64>,
-        xf_a: PyReadonlyArray1<'py, i64>,
-        yf_a: PyReadonlyArray1<'py, i64>,
-        texels_b: PyReadonlyArray3<'py, i64>,
-        xf_b: PyReadonlyArray1<'py, i64>,
-        yf_b: PyReadonlyArray1<'py, i64>,
-        lod_frac: PyReadonlyArray1<'py, i64>,
+        texels_a: &Bound<'py, PyAny>,
+        xf_a: &Bound<'py, PyAny>,
+        yf_a: &Bound<'py, PyAny>,
+        texels_b: &Bound<'py, PyAny>,
+        xf_b: &Bound<'py, PyAny>,
+        yf_b: &Bound<'py, PyAny>,
+        lod_frac: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyArray2<i64>>> {
-        let qa = self.quads(&texels_a, &xf_a, &yf_a, "texels_a")?;
-        let qb = self.quads(&texels_b, &xf_b, &yf_b, "texels_b")?;
+        let qa = self.quads(py, texels_a, xf_a, yf_a, "texels_a")?;
+        let qb = self.quads(py, texels_b, xf_b, yf_b, "texels_b")?;
+        let lod_frac: PyReadonlyArray1<'py, i64> = int_array(py, "lod_frac", lod_frac, 1)?.extract()?;
         let f = lod_frac.as_array();
         if qb.len() != qa.len() || f.len() != qa.len() {
             return Err(InputError::new_err(format!("invalid input: {} level-l quads, {} level-l+1 quads, {} LOD fractions", qa.len(), qb.len(), f.len())));

@@ -153,3 +153,63 @@ def test_texture_errors_name_the_field():
         agr.TextureFilter(k=2.0)
     with pytest.raises(agr.ConfigError, match="`arith`"):
         agr.TextureFilter(arith="lerp8", msbs=3)
+
+
+def test_batches_take_any_integer_array_or_list(core):
+    r = random.Random(3)
+    half = 1 << (core.angle_bits - 1)
+    t = [r.randrange(-half, half) for _ in range(50)]
+    p = [r.randint(-core.phi_max, core.phi_max) for _ in range(50)]
+    want = core.eval_batch(np.array(t, dtype=np.int64), np.array(p, dtype=np.int64))
+    assert (core.eval_batch(t, p) == want).all()
+    assert (core.eval_batch(np.array(t, dtype=np.int32), np.array(p, dtype=np.int32)) == want).all()
+    assert (core.eval_batch(tuple(t), p, [core.iterations] * 50) == want).all()
+    small = np.array([3, 200, 7], dtype=np.uint8)
+    assert (core.eval_batch(small, np.zeros(3, dtype=np.uint16), np.uint8(core.iterations)) == core.eval_batch([3, 200, 7], [0, 0, 0])).all()
+    with pytest.raises(agr.InputError, match="`theta`.*integers"):
+        core.eval_batch(np.array([0.5]), [0])
+    with pytest.raises(agr.InputError, match="`phi`.*dimension"):
+        core.eval_batch([0], [[0]])
+    with pytest.raises(agr.InputError, match="`theta`"):
+        core.eval_batch(np.array([2**64 - 1], dtype=np.uint64), [0])
+
+
+def test_every_bad_scalar_input_is_an_input_error(core):
+    for bad in [(0, 0, -1), (0, 0, 2**40), (0.5, 0), (0, "1"), (2**70, 0), (True, 0)]:
+        with pytest.raises(agr.InputError):
+            core.eval(*bad)
+    top = 1 << (core.width - 1)
+    assert core.output_value(top - 1) == (top - 1) / top
+    for raw in [top, -top - 1]:
+        with pytest.raises(agr.InputError, match="`raw`"):
+            core.output_value(raw)
+        with pytest.raises(agr.InputError, match="`y`"):
+            core.error_ulps((0, raw, 0), 0, 0)
+    with pytest.raises(agr.InputError, match="`phi`"):
+        core.error_ulps((0, 0, 0), 0, core.phi_max + 1)
+    # numpy integers are integers.
+    assert core.eval(np.int32(5), np.int16(-3), np.uint8(core.iterations)) == core.eval(5, -3)
+
+
+def test_texels_outside_their_width_are_input_errors():
+    f = agr.TextureFilter(preset="paper")
+    for v in [-1, 70000]:
+        q = [[0] * 4 for _ in range(4)]
+        q[2][1] = v
+        with pytest.raises(agr.InputError, match="`texels`"):
+            f.bilinear(q, 0, 0)
+        with pytest.raises(agr.InputError, match="`texels`"):
+            f.bilinear_batch(np.array([q]), [0], [0])
+    with pytest.raises(agr.InputError, match="`xf`"):
+        f.bilinear([[0] * 4 for _ in range(4)], -1, 0)
+    # Any integer dtype: uint8 texels filter as int64 ones do.
+    q = np.full((2, 4, 4), 9, dtype=np.uint8)
+    assert (f.bilinear_batch(q, np.array([1, 2], dtype=np.int32), [3, 4]) == f.bilinear_batch(q.astype(np.int64), np.array([1, 2]), np.array([3, 4]))).all()
+
+
+def test_to_polar_takes_a_list_a_tuple_or_an_array():
+    it = agr.Interp(preset="paper")
+    want = it.to_polar((0.3, -0.2, 0.9))
+    assert it.to_polar([0.3, -0.2, 0.9]) == want and it.to_polar(np.array([0.3, -0.2, 0.9])) == want
+    with pytest.raises(agr.InputError, match="`normal`"):
+        it.to_polar([1.0, 0.0])
