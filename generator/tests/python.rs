@@ -112,8 +112,8 @@ fn module_pytest_suite_passes() {
     assert!(text.contains(" passed") && !text.contains("failed"), "{text}");
 }
 
-/// The module's results equal agr's on the same inputs: radians through both, the CORDIC at
-/// several iteration counts, and interpolator spans (set-up and vectors).
+/// The module's results equal agr's on the same inputs: radians through both, the CORDIC and
+/// the cascade at several iteration counts, and interpolator spans (set-up and vectors).
 #[test]
 fn module_equals_agr_command_line() {
     let angles: Vec<(f64, f64, u32)> = (0..40).map(|k| (-3.1 + 0.157 * k as f64, -1.5 + 0.075 * k as f64, [6, 8, 10][k % 3])).collect();
@@ -130,6 +130,18 @@ fn module_equals_agr_command_line() {
         let got: Vec<Vec<i64>> = got.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
         assert_eq!(got.len(), angles.len());
         assert_eq!(got, want, "{preset}: agr_golden.Cordic.eval differs from agr eval cordic");
+        // The cascade of the same preset, in its modes (the accurate one runs N alone).
+        let iters_c = |i: u32| if preset == "paper" { i } else { 18 };
+        let lines: String = angles.iter().map(|&(t, p, i)| format!("{{\"theta\": {t}, \"phi\": {p}, \"iters\": {}}}\n", iters_c(i))).collect();
+        let o = run(&["eval", "cordic2d-cascade", "--preset", preset], Some(&lines));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let want: Vec<Vec<i64>> = String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap()["raw"].as_array().unwrap().iter().map(|v| v.as_i64().unwrap()).collect()).collect();
+        let list: String = angles.iter().map(|&(t, p, i)| format!("({t}, {p}, {}),", iters_c(i))).collect();
+        let got = python(&format!(
+            "import json, agr_golden as agr\nc = agr.Cascade(preset='{preset}')\nfor t, p, i in [{list}]:\n    print(json.dumps(list(c.eval(c.theta_to_raw(t), c.phi_to_raw(p), i))))\n"
+        ));
+        let got: Vec<Vec<i64>> = got.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(got, want, "{preset}: agr_golden.Cascade.eval differs from agr eval cordic2d-cascade");
     }
     let pairs = [([1.0, 0.0, 0.0], [0.0, 0.6, 0.8], 3), ([0.0, 0.0, 1.0], [0.5, -0.5, 0.1], 7), ([-1.0, 0.05, 0.0], [-1.0, -0.05, 0.0], 11), ([0.3, 0.4, 0.5], [0.3, 0.4, 0.5], 4)];
     let lines: String = pairs.iter().map(|(a, b, n)| format!("{{\"a\": {a:?}, \"b\": {b:?}, \"steps\": {n}}}\n")).collect();

@@ -9,6 +9,8 @@
 //!
 //! - [`Cordic`]: the 3D redundant CORDIC (`eval`, `eval_batch` on numpy arrays, `bound`, the
 //!   named hard cases, the f64 reference).
+//! - [`Cascade`]: the 2D-CORDIC cascade, the baseline (`eval`, `eval_batch`, `bound` per
+//!   mode, the named hard cases, `error_ulps` against the f64 reference).
 //! - [`Interp`]: the vector interpolator (polar conversion, span set-up, the DDA's angles, the
 //!   vectors of a span).
 //! - [`TextureFilter`]: the bilinear/trilinear filter with the paper's MAC reductions, with
@@ -20,11 +22,13 @@
 
 use pyo3::prelude::*;
 
+mod cascade_py;
 mod common;
 mod cordic_py;
 mod interp_py;
 mod texture_py;
 
+use cascade_py::Cascade;
 use common::{ConfigError, InputError};
 use cordic_py::Cordic;
 use interp_py::Interp;
@@ -34,6 +38,7 @@ use texture_py::TextureFilter;
 fn agr_golden(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<Cordic>()?;
+    m.add_class::<Cascade>()?;
     m.add_class::<Interp>()?;
     m.add_class::<TextureFilter>()?;
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;

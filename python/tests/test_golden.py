@@ -213,3 +213,42 @@ def test_to_polar_takes_a_list_a_tuple_or_an_array():
     assert it.to_polar([0.3, -0.2, 0.9]) == want and it.to_polar(np.array([0.3, -0.2, 0.9])) == want
     with pytest.raises(agr.InputError, match="`normal`"):
         it.to_polar([1.0, 0.0])
+
+
+@pytest.fixture(params=["paper", "accurate"])
+def cascade(request):
+    return agr.Cascade(preset=request.param)
+
+
+def test_cascade_batch_equals_single_and_the_bound_holds_on_the_hard_cases(cascade):
+    r = random.Random(11)
+    half = 1 << (cascade.angle_bits - 1)
+    t = [r.randrange(-half, half) for _ in range(200)]
+    p = [r.randint(-cascade.phi_max, cascade.phi_max) for _ in range(200)]
+    it = [r.choice(cascade.modes) for _ in range(200)]
+    out = cascade.eval_batch(np.array(t, dtype=np.int32), p, it)
+    assert out.shape == (200, 3)
+    for k in range(200):
+        assert tuple(out[k]) == cascade.eval(t[k], p[k], it[k])
+    worst = {}
+    for name, th, ph, n in cascade.hard_cases():
+        if 1 <= n <= cascade.iterations and (cascade.has_iters or n == cascade.iterations):
+            worst[n] = max(worst.get(n, 0.0), cascade.error_ulps(th, ph, n))
+    for n, e in worst.items():
+        assert e <= cascade.bound(n)["ulps"], f"{n}: {e}"
+
+
+def test_cascade_modes_and_errors():
+    paper = agr.Cascade(preset="paper")
+    assert paper.modes == [6, 8, 10] and paper.has_iters
+    assert paper.eval(700, -300, 6) != paper.eval(700, -300, 10)
+    acc = agr.Cascade(preset="accurate")
+    assert not acc.has_iters and acc.modes == [acc.iterations]
+    with pytest.raises(agr.InputError, match="`iters`"):
+        acc.eval(0, 0, 6)
+    with pytest.raises(agr.InputError, match="`iters`"):
+        paper.eval(0, 0, -1)
+    with pytest.raises(agr.ConfigError, match="`modes`"):
+        agr.Cascade(preset="paper", modes=[12])
+    m = agr.Cascade(width=12, modes=[4, 8])
+    assert m.modes == [4, 8] and agr.Cascade.from_config(m.config).config_hash == m.config_hash
