@@ -256,6 +256,27 @@ impl Cordic {
         Ok(self.core.output_value(raw))
     }
 
+    /// Pickling: the object rebuilt from its configuration.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.get_type::<Self>();
+        let args = pyo3::types::PyTuple::new(py, [self.config(py)?])?;
+        
+        Ok(pyo3::types::PyTuple::new(py, [cls.getattr("from_config")?, args.into_any()])?.into_any())
+    }
+
+    /// Equal: the same configuration.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.cast::<Self>() {
+            Ok(o) => o.get().core.config() == self.core.config(),
+            Err(_) => false,
+        }
+    }
+
+    /// The configuration's hash, as a number (equal objects hash equal).
+    fn __hash__(&self) -> u64 {
+        u64::from_str_radix(&self.core.config().hash(), 16).unwrap_or(0)
+    }
+
     fn __repr__(&self) -> String {
         let c = self.core.config();
         format!("Cordic(width={}, iterations={}, rom_iterations={}, adder={:?}, hash={})", c.width, c.iterations, c.rom_iterations, c.adder.name(), c.hash())

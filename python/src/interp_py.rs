@@ -132,6 +132,33 @@ impl Interp {
         Ok(Array2::from_shape_vec((n, 3), flat).expect("n x 3 values").into_pyarray(py))
     }
 
+    /// The interpolator of a configuration dict (params.json's `config`).
+    #[staticmethod]
+    fn from_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Interp::from_cfg(from_py(py, "interpolator configuration", config)?)
+    }
+
+    /// Pickling: the object rebuilt from its configuration.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.get_type::<Self>();
+        let args = pyo3::types::PyTuple::new(py, [self.config(py)?])?;
+        
+        Ok(pyo3::types::PyTuple::new(py, [cls.getattr("from_config")?, args.into_any()])?.into_any())
+    }
+
+    /// Equal: the same configuration.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.cast::<Self>() {
+            Ok(o) => o.get().it.config() == self.it.config(),
+            Err(_) => false,
+        }
+    }
+
+    /// The configuration's hash, as a number (equal objects hash equal).
+    fn __hash__(&self) -> u64 {
+        u64::from_str_radix(&self.it.config().hash(), 16).unwrap_or(0)
+    }
+
     fn __repr__(&self) -> String {
         let c = self.it.config();
         format!("Interp(width={}, step_bits={}, dda_frac_bits={}, hash={})", c.cordic.width, c.step_bits, c.dda_frac_bits, c.hash())

@@ -210,6 +210,34 @@ impl TextureFilter {
         self.counters = FilterCounters::default();
     }
 
+    /// The filter of a configuration dict (params.json's `config`), its counters at zero.
+    #[staticmethod]
+    fn from_config(py: Python<'_>, config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        TextureFilter::from_cfg(from_py(py, "texture filter configuration", config)?)
+    }
+
+    /// Pickling: the object rebuilt from its configuration (and its counters).
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let cls = py.get_type::<Self>();
+        let args = pyo3::types::PyTuple::new(py, [self.config(py)?])?;
+        let state = to_py(py, &self.counters)?;
+        Ok(pyo3::types::PyTuple::new(py, [cls.getattr("from_config")?, args.into_any(), state])?.into_any())
+    }
+
+    /// Equal: the same configuration and counters.
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        match other.cast::<Self>() {
+            Ok(o) => { let o = o.borrow(); o.unit.config() == self.unit.config() && o.counters == self.counters },
+            Err(_) => false,
+        }
+    }
+
+    /// Unpickling: the counters back.
+    fn __setstate__(&mut self, py: Python<'_>, state: &Bound<'_, PyAny>) -> PyResult<()> {
+        self.counters = from_py(py, "texture filter counters", state)?;
+        Ok(())
+    }
+
     fn __repr__(&self) -> String {
         let c = self.unit.config();
         format!("TextureFilter(arith={:?}, texel_bits={}, channels={}, frac_bits={}, k={}, msbs={})", c.arith.name(), c.texel_bits, c.channels, c.frac_bits, c.threshold(), c.merge_msbs)

@@ -252,3 +252,22 @@ def test_cascade_modes_and_errors():
         agr.Cascade(preset="paper", modes=[12])
     m = agr.Cascade(width=12, modes=[4, 8])
     assert m.modes == [4, 8] and agr.Cascade.from_config(m.config).config_hash == m.config_hash
+
+
+def test_objects_pickle_and_compare_equal():
+    import pickle
+    for obj in [agr.Cordic(preset="paper"), agr.Cascade(preset="paper"), agr.Interp(preset="paper"), agr.TextureFilter(preset="paper")]:
+        back = pickle.loads(pickle.dumps(obj))
+        assert back == obj and back.config == obj.config, type(obj)
+        assert obj != 3
+    assert agr.Cordic(preset="paper") != agr.Cordic(preset="accurate")
+    assert hash(agr.Cordic(preset="paper")) == hash(agr.Cordic(preset="paper"))
+    assert len({agr.Cascade(preset="paper"), agr.Cascade(preset="paper"), agr.Cascade(preset="accurate")}) == 2
+    # A filter's counters travel with it and take part in equality.
+    f = agr.TextureFilter(preset="paper")
+    f.bilinear([[9] * 4 for _ in range(4)], 3, 5)
+    g = pickle.loads(pickle.dumps(f))
+    assert g.counters == f.counters and g == f and g != agr.TextureFilter(preset="paper")
+    # The pickled core answers as the original.
+    c = agr.Cordic(preset="paper")
+    assert pickle.loads(pickle.dumps(c)).eval(700, -300, 8) == c.eval(700, -300, 8)
