@@ -152,7 +152,13 @@ impl Cascade {
             inputs.push((t[k], p[k], it));
         }
         let core = &self.core;
-        let flat: Vec<i64> = py.detach(|| inputs.iter().flat_map(|&(t, p, it)| core.emulate_at(t, p, it)).collect());
+        // In chunks, without the GIL; a pending Ctrl-C ends the call between chunks.
+        let mut flat: Vec<i64> = Vec::with_capacity(3 * n);
+        for chunk in inputs.chunks(1 << 16) {
+            let part: Vec<i64> = py.detach(|| chunk.iter().flat_map(|&(t, p, it)| core.emulate_at(t, p, it)).collect());
+            flat.extend(part);
+            py.check_signals()?;
+        }
         Ok(Array2::from_shape_vec((n, 3), flat).expect("n x 3 values").into_pyarray(py))
     }
 

@@ -142,3 +142,17 @@ pub(crate) fn int_array<'py>(py: Python<'py>, name: &str, v: &Bound<'py, PyAny>,
     }
     a.call_method1("astype", ("int64",))
 }
+
+/// Any real array or sequence (floats or integers, one dimension) as f64 values; anything else
+/// raises InputError naming `name`.
+pub(crate) fn float_values(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let np = py.import("numpy")?;
+    let a = np.call_method1("asarray", (v,)).map_err(|e| InputError::new_err(format!("invalid input `{name}`: not an array of numbers ({e})")))?;
+    let kind: String = a.getattr("dtype")?.getattr("kind")?.extract()?;
+    let dims: usize = a.getattr("ndim")?.extract()?;
+    if !matches!(kind.as_str(), "f" | "i" | "u") || dims != 1 {
+        return Err(InputError::new_err(format!("invalid input `{name}`: a one-dimensional array of numbers is needed")));
+    }
+    let f: numpy::PyReadonlyArray1<'_, f64> = a.call_method1("astype", ("float64",))?.extract()?;
+    Ok(f.as_array().to_vec())
+}

@@ -38,6 +38,20 @@ impl Cordic {
         Ok(())
     }
 
+    /// Raw angle arrays of the same length, each pair in the core's ranges.
+    fn angle_arrays<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>) -> PyResult<(Vec<i64>, Vec<i64>)> {
+        let t: PyReadonlyArray1<'py, i64> = int_array(py, "theta", theta, 1)?.extract()?;
+        let p: PyReadonlyArray1<'py, i64> = int_array(py, "phi", phi, 1)?.extract()?;
+        let (t, p) = (t.as_array().to_vec(), p.as_array().to_vec());
+        if t.len() != p.len() {
+            return Err(InputError::new_err(format!("invalid input `phi`: {} values for {} thetas", p.len(), t.len())));
+        }
+        for k in 0..t.len() {
+            self.core.check_input(t[k], p[k], self.core.config().iterations).map_err(|e| InputError::new_err(format!("vector {k}: {e}")))?;
+        }
+        Ok((t, p))
+    }
+
     fn iters(&self, iters: Option<u32>) -> PyResult<u32> {
         let it = iters.unwrap_or(self.core.config().iterations);
         self.core.check_input(0, 0, it).map_err(input_err)?;
@@ -45,6 +59,9 @@ impl Cordic {
     }
 }
 
+
+/// Vectors per chunk of a batch call (Ctrl-C is honoured between chunks).
+const BATCH_CHUNK: usize = 1 << 16;
 
 /// `iters` of a batch: one count for all, or one per vector.
 enum Iters<'py> {
@@ -193,12 +210,15 @@ impl Cordic {
             inputs.push(CordicInput { theta: t[k], phi: p[k], iters: it });
         }
         let core = &self.core;
-        let out = py.detach(|| {
-            let mut out = Vec::with_capacity(n);
-            core.emulate_batch(&inputs, &mut out);
-            out
-        });
-        let flat: Vec<i64> = out.into_iter().flatten().collect();
+        // In chunks, without the GIL; between chunks a pending Ctrl-C (KeyboardInterrupt)
+        // ends the call.
+        let mut flat: Vec<i64> = Vec::with_capacity(3 * n);
+        let mut out = Vec::new();
+        for chunk in inputs.chunks(BATCH_CHUNK) {
+            py.detach(|| core.emulate_batch(chunk, &mut out));
+            flat.extend(out.iter().flatten());
+            py.check_signals()?;
+        }
         Ok(Array2::from_shape_vec((n, 3), flat).expect("n x 3 values").into_pyarray(py))
     }
 
@@ -233,6 +253,46 @@ impl Cordic {
     /// R..=N (the angle wrap, the coarse-rotation boundary, the poles, results of +-1, ...).
     fn hard_cases(&self) -> Vec<(String, i64, i64, u32)> {
         golden::cordic::cases::hard_cases(&self.core).into_iter().map(|c| (c.name, c.input.theta, c.input.phi, c.input.iters)).collect()
+    }
+
+    /// Radians to raw azimuths, elementwise: a float array (or list) in, an int64 array out.
+    fn theta_to_raw_batch<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>) -> PyResult<Bound<'py, numpy::PyArray1<i64>>> {
+        let v = float_values(py, "theta", theta)?;
+        let out: PyResult<Vec<i64>> = v.iter().enumerate().map(|(k, &t)| self.core.theta_to_raw(t).map_err(|e| InputError::new_err(format!("value {k}: {e}")))).collect();
+        Ok(numpy::ndarray::Array1::from(out?).into_pyarray(py))
+    }
+
+    /// Radians to raw elevations, elementwise (each within [-pi/2, pi/2]).
+    fn phi_to_raw_batch<'py>(&self, py: Python<'py>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, numpy::PyArray1<i64>>> {
+        let v = float_values(py, "phi", phi)?;
+        let out: PyResult<Vec<i64>> = v.iter().enumerate().map(|(k, &p)| self.core.phi_to_raw(p).map_err(|e| InputError::new_err(format!("value {k}: {e}")))).collect();
+        Ok(numpy::ndarray::Array1::from(out?).into_pyarray(py))
+    }
+
+    /// The f64 reference of many raw angle pairs: an (n, 3) float array of unit vectors.
+    fn reference_batch<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let (t, p) = self.angle_arrays(py, theta, phi)?;
+        let flat: Vec<f64> = t.iter().zip(&p).flat_map(|(&t, &p)| golden::cordic::reference::unit_vector(self.core.raw_to_radians(t), self.core.raw_to_radians(p))).collect();
+        Ok(Array2::from_shape_vec((t.len(), 3), flat).expect("n x 3 values").into_pyarray(py))
+    }
+
+    /// The largest component error, in output ulps, of each raw result (an (n, 3) integer
+    /// array) against the reference at its raw angles: an n float array.
+    fn error_ulps_batch<'py>(&self, py: Python<'py>, out: &Bound<'py, PyAny>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+        let (t, p) = self.angle_arrays(py, theta, phi)?;
+        let o: numpy::PyReadonlyArray2<'py, i64> = int_array(py, "out", out, 2)?.extract()?;
+        let o = o.as_array();
+        if o.shape() != [t.len(), 3] {
+            return Err(InputError::new_err(format!("invalid input `out`: shape {:?}, not ({}, 3)", o.shape(), t.len())));
+        }
+        let mut e = Vec::with_capacity(t.len());
+        for k in 0..t.len() {
+            for (c, name) in ["x", "y", "z"].into_iter().enumerate() {
+                self.check_output(name, o[[k, c]]).map_err(|err| InputError::new_err(format!("vector {k}: {err}")))?;
+            }
+            e.push(golden::cordic::reference::error_ulps(&self.core, [o[[k, 0]], o[[k, 1]], o[[k, 2]]], self.core.raw_to_radians(t[k]), self.core.raw_to_radians(p[k])));
+        }
+        Ok(numpy::ndarray::Array1::from(e).into_pyarray(py))
     }
 
     /// Radians to the raw azimuth (rounded, wrapped into [-pi, pi)).

@@ -271,3 +271,22 @@ def test_objects_pickle_and_compare_equal():
     # The pickled core answers as the original.
     c = agr.Cordic(preset="paper")
     assert pickle.loads(pickle.dumps(c)).eval(700, -300, 8) == c.eval(700, -300, 8)
+
+
+def test_vectorised_conversions_reference_and_error(core):
+    th = np.linspace(-3.1, 3.1, 41)
+    ph = np.linspace(-1.5, 1.5, 41)
+    t, p = core.theta_to_raw_batch(th), core.phi_to_raw_batch(list(ph))
+    assert t.dtype == np.int64 and list(t) == [core.theta_to_raw(v) for v in th]
+    assert list(p) == [core.phi_to_raw(v) for v in ph]
+    ref = core.reference_batch(t, p)
+    assert ref.shape == (41, 3) and all(tuple(ref[k]) == core.reference(int(t[k]), int(p[k])) for k in range(41))
+    out = core.eval_batch(t, p)
+    e = core.error_ulps_batch(out, t, p)
+    assert list(e) == [core.error_ulps(tuple(int(v) for v in out[k]), int(t[k]), int(p[k])) for k in range(41)]
+    assert (e <= core.bound()["ulps"]).all()
+    with pytest.raises(agr.InputError, match="value 1"):
+        core.phi_to_raw_batch([0.0, 2.0])
+    with pytest.raises(agr.InputError, match="`out`"):
+        core.error_ulps_batch(out[:3], t, p)
+
