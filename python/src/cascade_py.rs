@@ -76,16 +76,19 @@ impl Cascade {
         self.core.config().hash()
     }
 
+    /// W: output bits (x, y, z are Q1.(W-1)).
     #[getter]
     fn width(&self) -> u32 {
         self.core.config().width
     }
 
+    /// A: bits of a raw angle (full scale pi).
     #[getter]
     fn angle_bits(&self) -> u32 {
         self.core.config().angle_bits
     }
 
+    /// N: the most iterations (of each 2D core, for the cascade).
     #[getter]
     fn iterations(&self) -> u32 {
         self.core.config().iterations

@@ -123,26 +123,31 @@ impl Cordic {
         self.core.config().hash()
     }
 
+    /// W: output bits (x, y, z are Q1.(W-1)).
     #[getter]
     fn width(&self) -> u32 {
         self.core.config().width
     }
 
+    /// A: bits of a raw angle (full scale pi).
     #[getter]
     fn angle_bits(&self) -> u32 {
         self.core.config().angle_bits
     }
 
+    /// N: the most iterations (of each 2D core, for the cascade).
     #[getter]
     fn iterations(&self) -> u32 {
         self.core.config().iterations
     }
 
+    /// R: the iterations the first-iterations ROM holds.
     #[getter]
     fn rom_iterations(&self) -> u32 {
         self.core.config().rom_iterations
     }
 
+    /// The runtime iteration modes the core is meant for.
     #[getter]
     fn modes(&self) -> Vec<u32> {
         self.core.config().modes.clone()
@@ -305,6 +310,7 @@ impl Cordic {
         self.core.phi_to_raw(phi).map_err(input_err)
     }
 
+    /// A raw angle in radians.
     fn raw_to_radians(&self, raw: i64) -> f64 {
         self.core.raw_to_radians(raw)
     }

@@ -34,6 +34,12 @@ use cordic_py::Cordic;
 use interp_py::Interp;
 use texture_py::TextureFilter;
 
+/// agr's bit-accurate golden models, as the RTL agr generates computes: the 3D redundant CORDIC
+/// (`Cordic`), the 2D-CORDIC cascade (`Cascade`), the vector interpolator (`Interp`) and the
+/// dual bilinear texture filter (`TextureFilter`). Keyword arguments are `agr generate`'s flags
+/// (`width=16` is `--width 16`), or `from_package(dir)` reads a package's params.json. Bad
+/// configurations raise `ConfigError`, bad inputs `InputError` (both `ValueError`), naming the
+/// parameter or the field. See docs/python.md.
 #[pymodule]
 fn agr_golden(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

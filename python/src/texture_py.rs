@@ -116,6 +116,7 @@ impl TextureFilter {
         self.unit.texel_max()
     }
 
+    /// Channels per texel.
     #[getter]
     fn channels(&self) -> u32 {
         self.unit.config().channels
@@ -206,6 +207,7 @@ impl TextureFilter {
         to_py(py, &self.counters)
     }
 
+    /// Set every operation counter to zero.
     fn reset_counters(&mut self) {
         self.counters = FilterCounters::default();
     }

@@ -290,3 +290,30 @@ def test_vectorised_conversions_reference_and_error(core):
     with pytest.raises(agr.InputError, match="`out`"):
         core.error_ulps_batch(out[:3], t, p)
 
+
+
+def test_the_type_stubs_cover_the_module_and_ship_with_it():
+    import ast
+    import os
+    stub = os.path.join(os.path.dirname(__file__), "..", "agr_golden.pyi")
+    tree = ast.parse(open(stub).read())
+    classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
+    # (`agr_golden.agr_golden` is the extension module the package wraps.)
+    public = {n for n in dir(agr) if not n.startswith("_")} - {"agr_golden"}
+    assert public <= set(classes) | {"IntArray"}, public - set(classes)
+    for name in ["Cordic", "Cascade", "Interp", "TextureFilter"]:
+        stubbed = {f.name for f in classes[name].body if isinstance(f, ast.FunctionDef)}
+        methods = {m for m in dir(getattr(agr, name)) if not m.startswith("_")}
+        assert methods <= stubbed, (name, methods - stubbed)
+        assert stubbed - {"__init__", "__eq__", "__hash__"} <= methods, (name, stubbed - methods)
+    # The installed module carries the stubs and the marker.
+    here = os.path.dirname(agr.__file__)
+    assert os.path.isfile(os.path.join(here, "py.typed")) and any(f.endswith(".pyi") for f in os.listdir(here)), os.listdir(here)
+    # Every public function and class has a docstring.
+    assert agr.__doc__
+    for name in ["Cordic", "Cascade", "Interp", "TextureFilter"]:
+        cls = getattr(agr, name)
+        assert cls.__doc__, name
+        for m in dir(cls):
+            if not m.startswith("_"):
+                assert getattr(cls, m).__doc__, f"{name}.{m} has no docstring"
