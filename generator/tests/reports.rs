@@ -344,3 +344,33 @@ fn report_compare_puts_the_3d_cordic_beside_the_cascade_of_its_width() {
     let o = run(&["report", "compare", "--package", t.to_str().unwrap(), "--no-ecp5", "--no-power"], None);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("`package`"), "{}", String::from_utf8_lossy(&o.stderr));
 }
+
+/// `report compare` with a cascade of runtime modes: a row per mode of each design, each
+/// within its bound, and each 3D mode divided by the cascade's row of the same count.
+#[test]
+fn report_compare_sets_each_3d_mode_beside_the_cascades_of_the_same_count() {
+    let d = scratch("report-compare-modes");
+    let (p3, p2) = (d.join("p3"), d.join("p2"));
+    let o = run(&["generate", "cordic", "--width", "6", "--rom-iterations", "2", "--modes", "4,6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--out", p3.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(&["generate", "cordic2d-cascade", "--width", "6", "--iterations", "6", "--guard-bits", "3", "--angle-bits", "8", "--modes", "2,4,6", "--out", p2.to_str().unwrap()], None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = json(&["report", "compare", "--package", p3.to_str().unwrap(), "--package", p2.to_str().unwrap(), "--no-ecp5", "--no-power", "--no-asic-timing", "--build", d.join("b").to_str().unwrap(), "--format", "json"]);
+    let rows = v["rows"].as_array().unwrap();
+    let cascade: Vec<&Value> = rows.iter().filter(|r| r["baseline"] == true).collect();
+    assert_eq!(cascade.iter().map(|r| r["iters"].as_u64().unwrap()).collect::<Vec<_>>(), vec![6, 4, 2], "{v}");
+    for r in rows {
+        assert!(r["measured_ulps"].as_f64().unwrap() <= r["bound_ulps"].as_f64().unwrap(), "{r}");
+        assert_eq!(r["exhaustive"], true, "{r}");
+    }
+    // Fewer iterations, a larger error in the cascade too.
+    assert!(cascade[2]["measured_ulps"].as_f64().unwrap() > cascade[0]["measured_ulps"].as_f64().unwrap());
+    let ratios = v["ratios_to_baseline"].as_array().unwrap();
+    assert_eq!(ratios.len(), 2);
+    let name = cascade[0]["package"].as_str().unwrap();
+    for x in ratios {
+        let m: u64 = x["mode"].as_str().unwrap().split_whitespace().next().unwrap().parse().unwrap();
+        assert_eq!(x["baseline"], format!("{name} ({m} + {m} iterations)"), "{x}");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
