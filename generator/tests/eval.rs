@@ -276,3 +276,41 @@ fn raw_flag_reads_port_words_on_every_rotation_subcommand() {
     assert_eq!(raws(&lines[0]), raws(&a));
     assert!(lines[1]["error"].as_str().unwrap().contains("`phi0`"), "{}", lines[1]);
 }
+
+/// The sampler's answer echoes the filter unit's raw inputs (`footprint`: the level, the
+/// quads' texels and fractions, the raw LOD fraction), and those inputs through the unit give
+/// the answer's texel: the words a testbench drives into the filter RTL.
+#[test]
+fn eval_sampler_echoes_the_filter_units_raw_inputs() {
+    use golden::texture::{FilterConfig, FilterCounters, FilterUnit, Quad};
+    let brick = data("brick.png");
+    let o = run(&["eval", "sampler", "--texture", &brick], Some("{\"s\": 0.3, \"t\": 0.4, \"lod\": 1.2}\n{\"s\": 0.7, \"t\": 0.1, \"lod\": 0.0}\n"));
+    assert!(o.status.success());
+    // The unit `agr eval sampler` builds for the texture: the default (paper) filter at its
+    // format (brick.png is 8-bit gray).
+    let unit = FilterUnit::new(FilterConfig { channels: 1, texel_bits: 8, ..golden::texture::TextureParams::default().resolve().unwrap() }).unwrap();
+    let quad = |q: &serde_json::Value| -> Quad {
+        let mut t = [[0u16; 4]; 4];
+        for (i, texel) in q["texels"].as_array().unwrap().iter().enumerate() {
+            for (c, v) in texel.as_array().unwrap().iter().enumerate() {
+                t[i][c] = v.as_u64().unwrap() as u16;
+            }
+        }
+        Quad { texels: t, xf: q["xf"].as_u64().unwrap() as u32, yf: q["yf"].as_u64().unwrap() as u32 }
+    };
+    let mut filters = Vec::new();
+    for l in String::from_utf8_lossy(&o.stdout).lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        let fp = &v["footprint"];
+        let mut ctr = FilterCounters::default();
+        let texel = match fp["filter"].as_str().unwrap() {
+            "trilinear" => unit.trilinear(&quad(&fp["a"]), &quad(&fp["b"]), fp["frac"].as_u64().unwrap() as u32, &mut ctr),
+            "bilinear" => unit.bilinear(&quad(&fp["quad"]), &mut ctr),
+            other => panic!("{other}"),
+        };
+        assert_eq!(texel[0] as u64, v["rgba"][0].as_u64().unwrap(), "{v}");
+        assert_eq!(fp["level"], v["levels"]["level"], "{v}");
+        filters.push(fp["filter"].as_str().unwrap().to_string());
+    }
+    assert_eq!(filters, ["trilinear", "bilinear"]);
+}

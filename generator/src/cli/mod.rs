@@ -150,7 +150,7 @@ pub enum EvalWhat {
     /// port words, "iters" and its n vectors (float, raw, deviation from slerp) out.
     Interp(interp::EvalInterp),
     /// The texture sampler: {"s", "t", "lod"} (or "ds_dx", "dt_dx", "ds_dy", "dt_dy") per line
-    /// in, {"rgba": [r, g, b, a], "exact": ..., "levels": ...} out.
+    /// in, {"rgba": [r, g, b, a], "exact": ..., "levels": ..., "footprint": the filter unit's raw inputs} out.
     Sampler(texture::EvalSampler),
 }
 

@@ -158,7 +158,9 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
             _ => anyhow::bail!("give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`"),
         };
         let mut ctr = FilterCounters::default();
-        let texel = sampler.sample(&tex, v.s, v.t, lod, &mut ctr)?;
+        // The filter unit's raw inputs (the port words a testbench drives), then its answer.
+        let footprint = sampler.footprint(&tex, v.s, v.t, lod)?;
+        let texel = sampler.filter_footprint(&footprint, &mut ctr);
         let exact = sampler.sample_f64(&tex, v.s, v.t, lod)?;
         let lodv = Sampler::lod_value(&tex, lod)?;
         // `rgba`: one channel is gray (r = g = b); two are r, g; a missing alpha is opaque.
@@ -176,7 +178,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
             golden::texture::sampler::LevelChoice::Bilinear { level } => json!({"filter": "bilinear", "level": level}),
             golden::texture::sampler::LevelChoice::Trilinear { level, frac } => json!({"filter": "trilinear", "level": level, "lod_frac": frac}),
         };
-        Ok(json!({ "rgba": rgba, "exact": exact, "lod": lodv, "levels": choice, "counters": ctr }))
+        Ok(json!({ "rgba": rgba, "exact": exact, "lod": lodv, "levels": choice, "counters": ctr, "footprint": footprint }))
     })
 }
 

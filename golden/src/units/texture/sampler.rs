@@ -231,8 +231,10 @@ pub enum LevelChoice {
     Trilinear { level: usize, frac: f64 },
 }
 
-/// The raw inputs of the filter hardware for one sample.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// The raw inputs of the filter hardware for one sample (as JSON: `filter`, `level`, the
+/// quads' texels and fractions, the raw LOD fraction).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "filter", rename_all = "kebab-case")]
 pub enum Footprint {
     Bilinear { level: usize, quad: Quad },
     /// Level l and l + 1, and the raw F-bit LOD fraction.
