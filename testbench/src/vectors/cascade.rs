@@ -31,10 +31,11 @@ pub fn signed(core: &Cascade) -> Vec<bool> {
 }
 
 /// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation (at every
-/// count 1..=N for a cascade with an iters input).
+/// count 1..=N for a cascade with an iters input); `u64::MAX` when that is more than a u64
+/// holds (the widest angles), which every vector-count limit refuses.
 pub fn exhaustive_count(core: &Cascade) -> u64 {
     let counts = if core.has_iters() { core.config().iterations as u64 } else { 1 };
-    (1u64 << core.config().angle_bits) * (2 * core.phi_max_raw() as u64 + 1) * counts
+    (1u64 << core.config().angle_bits).saturating_mul(2 * core.phi_max_raw() as u64 + 1).saturating_mul(counts)
 }
 
 /// Shard `(k, m)` (every m-th from the k-th, 1-based, counting the hard cases) of the hard

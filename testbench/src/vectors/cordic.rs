@@ -22,10 +22,13 @@ pub fn layout(core: &Cordic) -> Layout {
 /// Which fields are signed.
 pub const SIGNED: [bool; 6] = [true, true, false, true, true, true];
 
-/// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation, every iters in R..=N.
+/// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation, every iters
+/// in R..=N (`u64::MAX` when more than a u64 holds).
 pub fn exhaustive_count(core: &Cordic) -> u64 {
     let c = core.config();
-    (1u64 << c.angle_bits) * (2 * core.phi_max_raw() as u64 + 1) * (c.iterations - c.rom_iterations + 1) as u64
+    // Saturated: the widest angles at several counts are more than a u64 holds, and every
+    // vector-count limit refuses u64::MAX.
+    (1u64 << c.angle_bits).saturating_mul(2 * core.phi_max_raw() as u64 + 1).saturating_mul((c.iterations - c.rom_iterations + 1) as u64)
 }
 
 /// The inputs: hard cases then `count` random ones, or the exhaustive sweep.

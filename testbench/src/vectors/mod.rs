@@ -337,6 +337,15 @@ mod tests {
         let core = Cordic::new(CordicParams { rotation: RotationParams { preset: Some(Preset::Paper), ..Default::default() }, ..Default::default() }.resolve().unwrap().0).unwrap();
         let ins = cordic::inputs(&core, 70_000, 3, false).unwrap();
         assert_eq!(cordic::bin(&core, &ins), cordic::file(&core, &ins, 3).render_bin());
+        // The widest angles at several counts: the sweep is more than a u64 counts; it
+        // saturates, and the file-size limit refuses it by name.
+        let widest = golden::cascade::CascadeParams { rotation: golden::cordic::RotationParams { width: Some(32), iterations: Some(33), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() }, modes: Some(vec![1, 17, 33]) };
+        let wide = golden::cascade::Cascade::new(widest.resolve().unwrap().0).unwrap();
+        assert_eq!(cascade::exhaustive_count(&wide), u64::MAX);
+        let e = cascade::count(&wide, 0, true, None).unwrap_err().to_string();
+        assert!(e.contains("`exhaustive`") && e.contains("more than 2^64"), "{e}");
+        let c32 = golden::cordic::Cordic::new(golden::cordic::CordicParams { rotation: golden::cordic::RotationParams { width: Some(32), iterations: Some(34), guard_bits: Some(6), angle_bits: Some(32), ..Default::default() }, rom_iterations: Some(2), modes: Some(vec![33, 34]), ..Default::default() }.resolve().unwrap().0).unwrap();
+        assert_eq!(cordic::exhaustive_count(&c32), u64::MAX);
         for modes in [None, Some(vec![1, 5, 9])] {
             let p = golden::cascade::CascadeParams { rotation: golden::cordic::RotationParams { width: Some(8), ..Default::default() }, modes };
             let cas = golden::cascade::Cascade::new(p.resolve().unwrap().0).unwrap();
@@ -402,11 +411,13 @@ fn sharded_each<T>(hard: Vec<T>, shard: Option<(u64, u64)>, fill: impl FnOnce(&m
 /// [`MAX_VECTORS`] is an error naming `count` or, when `exhaustive`, `exhaustive`.
 fn file_size(hard: u64, more: u64, exhaustive: bool, shard: Option<(u64, u64)>) -> Result<u64> {
     let max = MAX_VECTORS;
-    let total = hard + more;
+    // A sweep of the widest angles is more than a u64 counts (its count saturates).
+    let total = hard.saturating_add(more);
     let kept = shard_size(total, shard);
     if kept > max {
         if exhaustive {
-            bail!("invalid parameter `exhaustive`: the sweep of this config has {total} vectors, {kept} in this shard, over {max} per file: use --shard K/M with M >= {} (or --count)", total.div_ceil(max));
+            let (n, m) = if total == u64::MAX { ("more than 2^64".to_string(), "more than 2^64 / MAX".to_string()) } else { (total.to_string(), total.div_ceil(max).to_string()) };
+            bail!("invalid parameter `exhaustive`: the sweep of this config has {n} vectors, {kept} in this shard, over {max} per file: use --shard K/M with M >= {m} (or --count)");
         }
         bail!("invalid parameter `count`: {more} vectors, {kept} in this shard, over {max} per file: use a smaller --count or --shard K/M with M >= {}", total.div_ceil(max));
     }
