@@ -6,7 +6,7 @@
 
 use golden::cordic::AnglePorts;
 use golden::cordic::reference::{error_ulps, float_cordic, unit_vector, Eq5, ErrorStats};
-use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, Preset, RotationParams, Rounding, ShiftRounding};
+use golden::cordic::{cases, AdderStyle, Cordic, CordicConfig, CordicInput, CordicParams, PhiRange, Preset, RotationParams, Rounding, ShiftRounding};
 use proptest::prelude::*;
 
 fn cfg(width: u32, iterations: u32, guard: u32, angle: u32, rom: u32, adder: AdderStyle) -> CordicConfig {
@@ -20,6 +20,7 @@ fn cfg(width: u32, iterations: u32, guard: u32, angle: u32, rom: u32, adder: Add
         adder,
         rounding: Rounding::HalfUp,
         shift_rounding: ShiftRounding::Truncate,
+        phi_range: PhiRange::Fold,
         modes: vec![iterations],
         force_large_rom: false,
     }
@@ -28,7 +29,7 @@ fn cfg(width: u32, iterations: u32, guard: u32, angle: u32, rom: u32, adder: Add
 /// Check one raw input against the bound; returns the error in ulps.
 fn check(core: &Cordic, theta: i64, phi: i64, iters: u32) -> f64 {
     let out = core.emulate(theta, phi, iters);
-    let (th, ph) = (core.raw_to_radians(theta), core.raw_to_radians(phi));
+    let (th, ph) = core.reference_angles(theta, phi);
     let e = error_ulps(core, out, th, ph);
     let b = core.bound(iters).ulps;
     assert!(e <= b, "{:?}: theta={theta} phi={phi} iters={iters}: error {e} ulps > bound {b}; out={out:?}", core.config());
@@ -278,8 +279,18 @@ fn configuration_errors_name_the_parameter() {
     assert_eq!(p.resolve().unwrap_err().param, "width");
     let core = Cordic::preset(Preset::Paper);
     assert_eq!(core.eval(0, 0, 4).unwrap_err().field, "iters");
-    assert_eq!(core.eval(0, core.phi_max_raw() + 1, 10).unwrap_err().field, "phi");
-    assert_eq!(core.phi_to_raw(2.0).unwrap_err().field, "phi");
+    // The paper preset folds an elevation beyond +-pi/2: any A-bit word and any finite radian
+    // angle is an input; the same core unchecked refuses them, naming phi.
+    let pm = core.phi_max_raw();
+    assert!(core.eval(0, pm + 1, 10).is_ok());
+    assert_eq!(core.eval(0, 2 * pm, 10).unwrap_err().field, "phi");
+    assert_eq!(core.phi_to_raw(2.0).unwrap(), core.theta_to_raw(2.0).unwrap());
+    let mut c = core.config().clone();
+    c.phi_range = PhiRange::Unchecked;
+    let unchecked = Cordic::new(c).unwrap();
+    assert_eq!(unchecked.eval(0, pm + 1, 10).unwrap_err().field, "phi");
+    assert_eq!(unchecked.phi_to_raw(2.0).unwrap_err().field, "phi");
+    assert!(unchecked.eval(0, pm, 10).is_ok());
     assert_eq!(core.theta_to_raw(f64::NAN).unwrap_err().field, "theta");
 }
 
@@ -314,14 +325,21 @@ fn theta_strategy(a: u32) -> impl Strategy<Value = i64> {
     ]
 }
 
-fn phi_strategy(a: u32) -> impl Strategy<Value = i64> {
-    let pm = 1i64 << (a - 2);
-    prop_oneof![Just(pm), Just(-pm), (0i64..4).prop_map(move |d| pm - d), (0i64..4).prop_map(move |d| d - pm), (-2i64..=2), (-pm..=pm)]
+/// Elevations aimed at the poles and zero; with range handling also just past the poles and
+/// at the ends of the A-bit word.
+fn phi_strategy(a: u32, range: PhiRange) -> BoxedStrategy<i64> {
+    let (pm, half) = (1i64 << (a - 2), 1i64 << (a - 1));
+    let legal = prop_oneof![Just(pm), Just(-pm), (0i64..4).prop_map(move |d| pm - d), (0i64..4).prop_map(move |d| d - pm), (-2i64..=2), (-pm..=pm)];
+    if range.has_err() {
+        prop_oneof![3 => legal, 1 => (1i64..4).prop_map(move |d| pm + d), 1 => (1i64..4).prop_map(move |d| -pm - d), 1 => (0i64..3).prop_map(move |d| half - 1 - d), 1 => (0i64..3).prop_map(move |d| d - half), 1 => -half..half].boxed()
+    } else {
+        legal.boxed()
+    }
 }
 
 fn config_strategy() -> impl Strategy<Value = CordicConfig> {
-    (4u32..=24, 0u32..=6, 0u32..=4, 0u32..=4, 0usize..3, 0usize..3, 0usize..2).prop_flat_map(
-        |(w, extra_n, g, extra_a, adder, rounding, sr)| {
+    (4u32..=24, 0u32..=6, 0u32..=4, 0u32..=4, 0usize..3, 0usize..3, 0usize..2, 0usize..3).prop_flat_map(
+        |(w, extra_n, g, extra_a, adder, rounding, sr, range)| {
             let n = (w + extra_n).min(28);
             (0u32..=n.min(5)).prop_map(move |rom| CordicConfig {
                 width: w,
@@ -333,6 +351,7 @@ fn config_strategy() -> impl Strategy<Value = CordicConfig> {
                 adder: AdderStyle::ALL[adder],
                 rounding: Rounding::ALL[rounding],
                 shift_rounding: ShiftRounding::ALL[sr],
+                phi_range: PhiRange::ALL[range],
                 modes: vec![n],
                 force_large_rom: false,
             })
@@ -342,8 +361,8 @@ fn config_strategy() -> impl Strategy<Value = CordicConfig> {
 
 fn case_strategy() -> impl Strategy<Value = (CordicConfig, Vec<(i64, i64)>)> {
     config_strategy().prop_flat_map(|c| {
-        let a = c.angle_bits;
-        (Just(c), proptest::collection::vec((theta_strategy(a), phi_strategy(a)), 100))
+        let (a, range) = (c.angle_bits, c.phi_range);
+        (Just(c), proptest::collection::vec((theta_strategy(a), phi_strategy(a, range)), 100))
     })
 }
 
@@ -445,4 +464,46 @@ fn no_faithful_core_at_the_given_n_derives_the_least_error() {
     assert!(b.ulps <= b_most + 0.03, "{} against {b_most}", b.ulps);
     // Without N there is nothing to trade: still an error naming the parameter.
     assert!(CordicParams { rotation: RotationParams { width: Some(7), rounding: Some(Rounding::Truncate), ..Default::default() }, ..Default::default() }.resolve().is_err());
+}
+
+/// An out-of-range elevation, folded, gives the bit-exact result of the folded in-range words
+/// (the same point of the sphere, so within the bound of the reference at the raw angles);
+/// clamped, the result at the pole; the err flag is high exactly for such words. Every input
+/// of a small core, at every iteration count.
+#[test]
+fn out_of_range_elevations_fold_or_clamp_exhaustively() {
+    for range in [PhiRange::Fold, PhiRange::Clamp] {
+        let mut c = cfg(8, 8, 3, 8, 2, AdderStyle::Redundant);
+        c.modes = vec![2, 5, 8];
+        c.phi_range = range;
+        let core = Cordic::new(c).unwrap();
+        let (half, pm) = (1i64 << 7, core.phi_max_raw());
+        let mut out_of_range = 0;
+        for iters in [2, 5, 8] {
+            for theta in -half..half {
+                for phi in -half..half {
+                    let (t, p, err) = core.range_input(theta, phi);
+                    assert_eq!(err, phi > pm || phi < -pm);
+                    assert!((-pm..=pm).contains(&p));
+                    let out = core.emulate(theta, phi, iters);
+                    assert_eq!(out, core.emulate(t, p, iters), "{range}: ({theta}, {phi})");
+                    if !err {
+                        assert_eq!((t, p), (theta, phi));
+                        continue;
+                    }
+                    out_of_range += 1;
+                    match range {
+                        PhiRange::Fold => {
+                            // Within the bound of the reference at the raw (unfolded) angles.
+                            let r = (core.raw_to_radians(theta), core.raw_to_radians(phi));
+                            let e = error_ulps(&core, out, r.0, r.1);
+                            assert!(e <= core.bound(iters).ulps, "fold ({theta}, {phi}) iters={iters}: {e} ulps");
+                        }
+                        _ => assert_eq!((t, p), (theta, pm * phi.signum())),
+                    }
+                }
+            }
+        }
+        assert_eq!(out_of_range, 3 * 256 * (256 - 2 * pm as usize - 1));
+    }
 }

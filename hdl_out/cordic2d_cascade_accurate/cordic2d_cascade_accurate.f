@@ -8,6 +8,7 @@ cordic2d_cascade_accurate_shr.v
 cordic2d_cascade_accurate_add2.v
 cordic2d_cascade_accurate_angle.v
 cordic2d_cascade_accurate_iter.v
+cordic2d_cascade_accurate_range.v
 cordic2d_cascade_accurate_shr_z.v
 cordic2d_cascade_accurate_add2_z.v
 cordic2d_cascade_accurate_finish.v

@@ -8,11 +8,12 @@
 //   angle-guard-bits   = 6
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 // Derived:
 //   arch               = pipelined
 //   latency            = 37 cycles
 //   cycles per vector  = 1 cycle
-//   config-hash        = 4bc219d5f13b40e1
+//   config-hash        = 089555b3d0e03420
 //   frac-bits          = 24
 //   state-bits         = 26
 //   residual-bits      = 29
@@ -29,10 +30,11 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 23-bit two's-complement binary angles, full scale pi (phi in [-pi/2, pi/2]).
+//     theta, phi: 23-bit two's-complement binary angles, full scale pi (phi beyond +-pi/2 is folded over the pole to the same point, err high).
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi).
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 37; every vector runs all 18 iterations.
+//   err: registered with the result: the vector's phi was beyond +-pi/2 (folded).
 // Stages
 //   e1..e18: the elevation core rotates (c0, 0), c0 = 6186701 x 2^-24 = 1/K^2, by phi:
 //     (cos phi, sin phi) / K. Stage e1 is iteration 0 on that constant start.
@@ -52,11 +54,19 @@ module cordic2d_cascade_accurate (
     output reg         out_valid,
     output reg  [15:0] x,
     output reg  [15:0] y,
-    output reg  [15:0] z
+    output reg  [15:0] z,
+    output reg         err
 );
+    // Elevation range handling (--phi-range fold): the angle path takes cordic2d_cascade_accurate_range's
+    // words; its err flag travels beside the vector to the err output.
+    wire [22:0] theta_f;
+    wire [22:0] phi_f;
+    wire        err_f;
+    cordic2d_cascade_accurate_range u_range (.theta(theta), .phi(phi), .theta_o(theta_f), .phi_o(phi_f), .err(err_f));
+
     // ---- Elevation core.
     // Stage e1: iteration 0 on the constant start (c0, 0): x stays c0, y = +-c0.
-    wire [28:0] phi_r = { phi, 6'd0 };
+    wire [28:0] phi_r = { phi_f, 6'd0 };
     wire d_e1 = phi_r[28];
     wire [28:0] r_e1;
     cordic2d_cascade_accurate_angle u_e1 (.r(phi_r), .alpha(29'h4000000), .sub(~d_e1), .r_next(r_e1));
@@ -74,7 +84,7 @@ module cordic2d_cascade_accurate (
             e1_x <= 26'h5e66cd;
             e1_y <= d_e1 ? 26'h3a19933 : 26'h5e66cd;
             e1_r <= r_e1;
-            e1_t <= theta;
+            e1_t <= theta_f;
         end
     end
 
@@ -1047,6 +1057,11 @@ module cordic2d_cascade_accurate (
     cordic2d_cascade_accurate_finish u_fin_x (.v(a18_x), .y(f_x));
     cordic2d_cascade_accurate_finish u_fin_y (.v(a18_y), .y(f_y));
     cordic2d_cascade_accurate_finish_z u_fin_z (.v(z18_acc), .y(f_z));
+    // err beside the pipeline: a vector's flag moves one register per enabled edge (a bubble
+    // enters as 0); the output stage registers it with the result.
+    reg [35:0] err_d;
+    always @(posedge clk) if (ce) err_d <= { err_d[34:0], err_f & in_valid };
+
     always @(posedge clk) begin
         if (rst) out_valid <= 1'b0;
         else if (ce) out_valid <= a18_valid;
@@ -1056,6 +1071,7 @@ module cordic2d_cascade_accurate (
             x <= f_x;
             y <= f_y;
             z <= f_z;
+            err <= err_d[35];
         end
     end
 endmodule

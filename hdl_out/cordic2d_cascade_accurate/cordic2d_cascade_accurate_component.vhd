@@ -8,11 +8,12 @@
 --   angle-guard-bits   = 6
 --   rounding           = half-up
 --   shift-rounding     = truncate
+--   phi-range          = fold
 -- Derived:
 --   arch               = pipelined
 --   latency            = 37 cycles
 --   cycles per vector  = 1 cycle
---   config-hash        = 4bc219d5f13b40e1
+--   config-hash        = 089555b3d0e03420
 --   frac-bits          = 24
 --   state-bits         = 26
 --   residual-bits      = 29
@@ -38,7 +39,8 @@ package cordic2d_cascade_accurate_pkg is
       out_valid : out std_logic;
       x         : out std_logic_vector(15 downto 0);
       y         : out std_logic_vector(15 downto 0);
-      z         : out std_logic_vector(15 downto 0)
+      z         : out std_logic_vector(15 downto 0);
+      err       : out std_logic
     );
   end component cordic2d_cascade_accurate;
 end package cordic2d_cascade_accurate_pkg;

@@ -8,11 +8,12 @@
 //   angle-guard-bits   = 6
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 // Derived:
 //   arch               = pipelined
 //   latency            = 37 cycles
 //   cycles per vector  = 1 cycle
-//   config-hash        = 4bc219d5f13b40e1
+//   config-hash        = 089555b3d0e03420
 //   frac-bits          = 24
 //   state-bits         = 26
 //   residual-bits      = 29
@@ -35,7 +36,8 @@ module cordic2d_cascade_accurate_inst (
     output wire out_valid,
     output wire [15:0] x,
     output wire [15:0] y,
-    output wire [15:0] z
+    output wire [15:0] z,
+    output wire err
 );
     cordic2d_cascade_accurate u_cordic2d_cascade_accurate (
         .clk(clk),
@@ -47,7 +49,8 @@ module cordic2d_cascade_accurate_inst (
         .out_valid(out_valid),
         .x(x),
         .y(y),
-        .z(z)
+        .z(z),
+        .err(err)
     );
 endmodule
 `default_nettype wire

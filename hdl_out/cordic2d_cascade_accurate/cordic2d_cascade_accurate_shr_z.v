@@ -8,11 +8,12 @@
 //   angle-guard-bits   = 6
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 // Derived:
 //   arch               = pipelined
 //   latency            = 37 cycles
 //   cycles per vector  = 1 cycle
-//   config-hash        = 4bc219d5f13b40e1
+//   config-hash        = 089555b3d0e03420
 //   frac-bits          = 24
 //   state-bits         = 26
 //   residual-bits      = 29

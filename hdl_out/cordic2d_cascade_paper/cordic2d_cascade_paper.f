@@ -8,6 +8,7 @@ cordic2d_cascade_paper_shr.v
 cordic2d_cascade_paper_add2.v
 cordic2d_cascade_paper_angle.v
 cordic2d_cascade_paper_iter.v
+cordic2d_cascade_paper_range.v
 cordic2d_cascade_paper_shr_z.v
 cordic2d_cascade_paper_add2_z.v
 cordic2d_cascade_paper_finish.v

@@ -8,12 +8,13 @@
 //   angle-guard-bits            = 4
 //   rounding                    = half-up
 //   shift-rounding              = truncate
+//   phi-range                   = fold
 //   modes                       = 6,8,10
 // Derived:
 //   arch                        = pipelined
 //   latency                     = 21 cycles in every mode
 //   cycles per vector           = 1 cycle in every mode
-//   config-hash                 = 60b7769cea962924
+//   config-hash                 = 863052d315110822
 //   frac-bits                   = 13
 //   state-bits                  = 15
 //   residual-bits               = 16
@@ -30,12 +31,13 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi in [-pi/2, pi/2]).
+//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi beyond +-pi/2 is folded over the pole to the same point, err high).
 //     iters: iterations each core runs, 1..10 (0 acts as 1, above 10 as 10); the stages of
 //     the iterations not run pass their operands through, so the latency is the same in every mode.
 //   out_valid, x, y, z: the result, 10-bit Q1.9, (cos phi cos theta, cos phi sin theta, sin phi).
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 21.
+//   err: registered with the result: the vector's phi was beyond +-pi/2 (folded).
 // Stages
 //   e1..e10: the elevation core rotates (c0, 0), c0 = 3021 x 2^-13 = 1/K^2, by phi:
 //     (cos phi, sin phi) / K. Stage e1 is iteration 0 on that constant start.
@@ -56,11 +58,19 @@ module cordic2d_cascade_paper (
     output reg         out_valid,
     output reg  [9:0] x,
     output reg  [9:0] y,
-    output reg  [9:0] z
+    output reg  [9:0] z,
+    output reg         err
 );
+    // Elevation range handling (--phi-range fold): the angle path takes cordic2d_cascade_paper_range's
+    // words; its err flag travels beside the vector to the err output.
+    wire [11:0] theta_f;
+    wire [11:0] phi_f;
+    wire        err_f;
+    cordic2d_cascade_paper_range u_range (.theta(theta), .phi(phi), .theta_o(theta_f), .phi_o(phi_f), .err(err_f));
+
     // ---- Elevation core.
     // Stage e1: iteration 0 on the constant start (c0, 0): x stays c0, y = +-c0.
-    wire [15:0] phi_r = { phi, 4'd0 };
+    wire [15:0] phi_r = { phi_f, 4'd0 };
     wire d_e1 = phi_r[15];
     wire [15:0] r_e1;
     cordic2d_cascade_paper_angle u_e1 (.r(phi_r), .alpha(16'h2000), .sub(~d_e1), .r_next(r_e1));
@@ -80,7 +90,7 @@ module cordic2d_cascade_paper (
             e1_x <= 15'hbcd;
             e1_y <= d_e1 ? 15'h7433 : 15'hbcd;
             e1_r <= r_e1;
-            e1_t <= theta;
+            e1_t <= theta_f;
             e1_n <= iters;
         end
     end
@@ -662,6 +672,11 @@ module cordic2d_cascade_paper (
     cordic2d_cascade_paper_finish u_fin_x (.v(a10_x), .y(f_x));
     cordic2d_cascade_paper_finish u_fin_y (.v(a10_y), .y(f_y));
     cordic2d_cascade_paper_finish_z u_fin_z (.v(z10_acc), .y(f_z));
+    // err beside the pipeline: a vector's flag moves one register per enabled edge (a bubble
+    // enters as 0); the output stage registers it with the result.
+    reg [19:0] err_d;
+    always @(posedge clk) if (ce) err_d <= { err_d[18:0], err_f & in_valid };
+
     always @(posedge clk) begin
         if (rst) out_valid <= 1'b0;
         else if (ce) out_valid <= a10_valid;
@@ -671,6 +686,7 @@ module cordic2d_cascade_paper (
             x <= f_x;
             y <= f_y;
             z <= f_z;
+            err <= err_d[19];
         end
     end
 endmodule

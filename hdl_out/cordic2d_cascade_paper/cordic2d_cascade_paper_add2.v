@@ -8,12 +8,13 @@
 //   angle-guard-bits            = 4
 //   rounding                    = half-up
 //   shift-rounding              = truncate
+//   phi-range                   = fold
 //   modes                       = 6,8,10
 // Derived:
 //   arch                        = pipelined
 //   latency                     = 21 cycles in every mode
 //   cycles per vector           = 1 cycle in every mode
-//   config-hash                 = 60b7769cea962924
+//   config-hash                 = 863052d315110822
 //   frac-bits                   = 13
 //   state-bits                  = 15
 //   residual-bits               = 16

@@ -8,12 +8,13 @@
 //   angle-guard-bits            = 4
 //   rounding                    = half-up
 //   shift-rounding              = truncate
+//   phi-range                   = fold
 //   modes                       = 6,8,10
 // Derived:
 //   arch                        = pipelined
 //   latency                     = 21 cycles in every mode
 //   cycles per vector           = 1 cycle in every mode
-//   config-hash                 = 60b7769cea962924
+//   config-hash                 = 863052d315110822
 //   frac-bits                   = 13
 //   state-bits                  = 15
 //   residual-bits               = 16
@@ -37,7 +38,8 @@ module cordic2d_cascade_paper_inst (
     output wire out_valid,
     output wire [9:0] x,
     output wire [9:0] y,
-    output wire [9:0] z
+    output wire [9:0] z,
+    output wire err
 );
     cordic2d_cascade_paper u_cordic2d_cascade_paper (
         .clk(clk),
@@ -50,7 +52,8 @@ module cordic2d_cascade_paper_inst (
         .out_valid(out_valid),
         .x(x),
         .y(y),
-        .z(z)
+        .z(z),
+        .err(err)
     );
 endmodule
 `default_nettype wire

@@ -10,12 +10,13 @@
 //   adder                     = redundant
 //   rounding                  = half-up
 //   shift-rounding            = truncate
+//   phi-range                 = fold
 //   modes                     = 18
 //   force-large-rom           = false
 // Derived:
 //   arch                      = iterative
 //   clock-gating              = none
-//   config-hash               = ae5280e63a6472d1
+//   config-hash               = 468a4dfbc8c05e6b
 //   frac-bits                 = 26
 //   state-bits                = 29
 //   residual-bits             = 27
@@ -46,7 +47,8 @@ module cordic_accurate_iterative_redundant_inst (
     output wire done,
     output wire [15:0] x,
     output wire [15:0] y,
-    output wire [15:0] z
+    output wire [15:0] z,
+    output wire err
 );
     cordic_accurate_iterative_redundant u_cordic_accurate_iterative_redundant (
         .clk(clk),
@@ -60,7 +62,8 @@ module cordic_accurate_iterative_redundant_inst (
         .done(done),
         .x(x),
         .y(y),
-        .z(z)
+        .z(z),
+        .err(err)
     );
 endmodule
 `default_nettype wire

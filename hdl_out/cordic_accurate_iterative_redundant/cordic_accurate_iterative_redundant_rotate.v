@@ -10,12 +10,13 @@
 //   adder                     = redundant
 //   rounding                  = half-up
 //   shift-rounding            = truncate
+//   phi-range                 = fold
 //   modes                     = 18
 //   force-large-rom           = false
 // Derived:
 //   arch                      = iterative
 //   clock-gating              = none
-//   config-hash               = ae5280e63a6472d1
+//   config-hash               = 468a4dfbc8c05e6b
 //   frac-bits                 = 26
 //   state-bits                = 29
 //   residual-bits             = 27

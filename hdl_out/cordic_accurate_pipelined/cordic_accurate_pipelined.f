@@ -10,6 +10,7 @@ cordic_accurate_pipelined_add4.v
 cordic_accurate_pipelined_add2.v
 cordic_accurate_pipelined_shr.v
 cordic_accurate_pipelined_angle.v
+cordic_accurate_pipelined_range.v
 cordic_accurate_pipelined_front.v
 cordic_accurate_pipelined_rom.v
 cordic_accurate_pipelined_rotate.v

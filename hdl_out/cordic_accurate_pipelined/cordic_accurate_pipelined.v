@@ -10,12 +10,13 @@
 //   adder              = compressor
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 //   modes              = 18
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = 666150314b6b6d09
+//   config-hash        = 7edcd4b159b0cdf8
 //   frac-bits          = 26
 //   state-bits         = 28
 //   residual-bits      = 27
@@ -39,11 +40,12 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi in
-//     [-pi/2, pi/2]); iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
+//     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi beyond +-pi/2 is folded over the pole to the same point, err high);
+//     iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi),
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 16.
+//   err: registered with the result: the vector's phi was beyond +-pi/2 (folded).
 // Stages: the input edge loads the ROM entry (the first 4 iterations); one stage per iteration
 // 4..17; the output stage resolves, rounds and saturates.
 // Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
@@ -66,13 +68,21 @@ module cordic_accurate_pipelined (
     output reg         out_valid,
     output reg  [15:0] x,
     output reg  [15:0] y,
-    output reg  [15:0] z
+    output reg  [15:0] z,
+    output reg         err
 );
+    // Elevation range handling (--phi-range fold): the angle path takes cordic_accurate_pipelined_range's
+    // words; its err flag travels beside the vector to the err output.
+    wire [21:0] theta_f;
+    wire [21:0] phi_f;
+    wire        err_f;
+    cordic_accurate_pipelined_range u_range (.theta(theta), .phi(phi), .theta_o(theta_f), .phi_o(phi_f), .err(err_f));
+
     // Angle path to the ROM, and the ROM.
     wire [8:0] rom_addr;
     wire [26:0] front_rt;
     wire [26:0] front_rp;
-    cordic_accurate_pipelined_front u_front (.theta(theta), .phi(phi), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
+    cordic_accurate_pipelined_front u_front (.theta(theta_f), .phi(phi_f), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
     wire        v_in = in_valid;
     wire [8:0] a_in = rom_addr;
     wire [26:0] rt_in = front_rt;
@@ -1599,6 +1609,11 @@ module cordic_accurate_pipelined (
     wire [15:0] q_z;
     cordic_accurate_pipelined_finish u_fin_z (.v(s14_z), .y(q_z));
     wire [15:0] f_z = s14_state ? q_z : s14_res_z;
+    // err beside the pipeline: a vector's flag moves one register per enabled edge (a bubble
+    // enters as 0); the output stage registers it with the result.
+    reg [14:0] err_d;
+    always @(posedge clk) if (ce) err_d <= { err_d[13:0], err_f & in_valid };
+
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;
@@ -1612,6 +1627,7 @@ module cordic_accurate_pipelined (
             x <= f_x;
             y <= f_y;
             z <= f_z;
+            err <= err_d[14];
         end
     end
 endmodule

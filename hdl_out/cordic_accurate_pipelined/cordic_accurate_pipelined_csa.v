@@ -10,12 +10,13 @@
 //   adder              = compressor
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 //   modes              = 18
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = 666150314b6b6d09
+//   config-hash        = 7edcd4b159b0cdf8
 //   frac-bits          = 26
 //   state-bits         = 28
 //   residual-bits      = 27

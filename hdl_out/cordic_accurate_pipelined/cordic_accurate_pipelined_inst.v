@@ -10,12 +10,13 @@
 //   adder              = compressor
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 //   modes              = 18
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = 666150314b6b6d09
+//   config-hash        = 7edcd4b159b0cdf8
 //   frac-bits          = 26
 //   state-bits         = 28
 //   residual-bits      = 27
@@ -47,7 +48,8 @@ module cordic_accurate_pipelined_inst (
     output wire out_valid,
     output wire [15:0] x,
     output wire [15:0] y,
-    output wire [15:0] z
+    output wire [15:0] z,
+    output wire err
 );
     cordic_accurate_pipelined u_cordic_accurate_pipelined (
         .clk(clk),
@@ -60,7 +62,8 @@ module cordic_accurate_pipelined_inst (
         .out_valid(out_valid),
         .x(x),
         .y(y),
-        .z(z)
+        .z(z),
+        .err(err)
     );
 endmodule
 `default_nettype wire

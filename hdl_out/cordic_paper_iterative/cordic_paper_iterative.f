@@ -12,6 +12,7 @@ cordic_paper_iterative_add2.v
 cordic_paper_iterative_shr1.v
 cordic_paper_iterative_shr2.v
 cordic_paper_iterative_angle.v
+cordic_paper_iterative_range.v
 cordic_paper_iterative_front.v
 cordic_paper_iterative_rom.v
 cordic_paper_iterative_rotate.v

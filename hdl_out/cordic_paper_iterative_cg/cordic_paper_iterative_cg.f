@@ -13,6 +13,7 @@ cordic_paper_iterative_cg_add2.v
 cordic_paper_iterative_cg_shr1.v
 cordic_paper_iterative_cg_shr2.v
 cordic_paper_iterative_cg_angle.v
+cordic_paper_iterative_cg_range.v
 cordic_paper_iterative_cg_front.v
 cordic_paper_iterative_cg_rom.v
 cordic_paper_iterative_cg_rotate.v

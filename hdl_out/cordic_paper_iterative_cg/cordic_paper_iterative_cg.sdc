@@ -8,4 +8,4 @@ create_clock -name clk -period 10.000 [get_ports clk]
 # The inputs come from registers and the outputs go to registers on the same clock outside
 # the core: each path gets the whole period.
 set_input_delay 0.000 -clock clk [get_ports {rst ce start theta phi iters}]
-set_output_delay 0.000 -clock clk [get_ports {busy done x y z}]
+set_output_delay 0.000 -clock clk [get_ports {busy done x y z err}]

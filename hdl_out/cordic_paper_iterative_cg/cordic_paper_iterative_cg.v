@@ -10,12 +10,13 @@
 //   adder                     = redundant
 //   rounding                  = half-up
 //   shift-rounding            = truncate
+//   phi-range                 = fold
 //   modes                     = 6,8,10
 //   force-large-rom           = false
 // Derived:
 //   arch                      = iterative
 //   clock-gating              = latch
-//   config-hash               = a85a6a255324c371
+//   config-hash               = b8a013d8de1ae975
 //   frac-bits                 = 13
 //   state-bits                = 16
 //   residual-bits             = 16
@@ -42,10 +43,11 @@
 //   clk, rst (synchronous, active high; acts whatever ce is: ends an iteration), ce (clock
 //   enable: low holds every other register). Cycles count rising edges with ce high.
 //   start, theta, phi, iters: sampled on a rising edge with ce high while busy is low.
-//     theta, phi: 12-bit binary angles, full scale pi (phi in [-pi/2, pi/2]);
+//     theta, phi: 12-bit binary angles, full scale pi (phi beyond +-pi/2 is folded over the pole to the same point, err high);
 //     iters: 5..10 (below 5 acts as 5, above 10 as 10).
 //   busy: the core holds a vector. done: high for one ce-cycle when x, y, z hold a
 //   new result; x, y, z keep it until the next done. Results come in the order of the starts.
+//   err: with x, y, z: the vector's phi was beyond +-pi/2 (folded).
 module cordic_paper_iterative_cg (
     input  wire        clk,
     input  wire        rst,
@@ -58,13 +60,21 @@ module cordic_paper_iterative_cg (
     output reg         done,
     output reg  [9:0] x,
     output reg  [9:0] y,
-    output reg  [9:0] z
+    output reg  [9:0] z,
+    output reg         err
 );
+    // Elevation range handling (--phi-range fold): the angle path takes cordic_paper_iterative_cg_range's
+    // words; its err flag travels beside the vector to the err output.
+    wire [11:0] theta_f;
+    wire [11:0] phi_f;
+    wire        err_f;
+    cordic_paper_iterative_cg_range u_range (.theta(theta), .phi(phi), .theta_o(theta_f), .phi_o(phi_f), .err(err_f));
+
     reg        running;
     wire [10:0] a_in;
     wire [15:0] rt_in;
     wire [15:0] rp_in;
-    cordic_paper_iterative_cg_front u_front (.theta(theta), .phi(phi), .rom_addr(a_in), .rt(rt_in), .rp(rp_in));
+    cordic_paper_iterative_cg_front u_front (.theta(theta_f), .phi(phi_f), .rom_addr(a_in), .rt(rt_in), .rp(rp_in));
     wire [3:0] it_in = iters;
     wire v_in = start;
     wire [14:0] rom_x;
@@ -175,6 +185,15 @@ module cordic_paper_iterative_cg (
     wire es = ce & (running ? ~last : (l_start & has_iter));
     wire ef = ce & (running ? last : (l_start & ~has_iter));
     wire eo = ce & fin;
+    // err beside the vector: taken with it, held with the state
+    // (err_s) and the final state (err_r), registered with the result.
+    wire       l_err = err_f;
+    reg        err_s;
+    reg        err_r;
+    always @(posedge clk) begin
+        if (es & ~running) err_s <= l_err;
+        if (ef) err_r <= running ? err_s : l_err;
+    end
     wire gclk_s;
     cordic_paper_iterative_cg_icg u_cg_s (.clk(clk), .en(es), .gclk(gclk_s));
     always @(posedge gclk_s) begin
@@ -241,6 +260,7 @@ module cordic_paper_iterative_cg (
             x <= q_x;
             y <= q_y;
             z <= q_z;
+            err <= err_r;
         end
     end
 endmodule

@@ -11,6 +11,7 @@ cordic_paper_pipelined_add4.v
 cordic_paper_pipelined_add2.v
 cordic_paper_pipelined_shr.v
 cordic_paper_pipelined_angle.v
+cordic_paper_pipelined_range.v
 cordic_paper_pipelined_front.v
 cordic_paper_pipelined_rom.v
 cordic_paper_pipelined_rotate.v

@@ -12,6 +12,7 @@ cordic_paper_pipelined_cg_add4.v
 cordic_paper_pipelined_cg_add2.v
 cordic_paper_pipelined_cg_shr.v
 cordic_paper_pipelined_cg_angle.v
+cordic_paper_pipelined_cg_range.v
 cordic_paper_pipelined_cg_front.v
 cordic_paper_pipelined_cg_rom.v
 cordic_paper_pipelined_cg_rotate.v

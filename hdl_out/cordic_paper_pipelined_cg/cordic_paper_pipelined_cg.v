@@ -10,12 +10,13 @@
 //   adder              = redundant
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 //   modes              = 6,8,10
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = latch
-//   config-hash        = a85a6a255324c371
+//   config-hash        = b8a013d8de1ae975
 //   frac-bits          = 13
 //   state-bits         = 16
 //   residual-bits      = 16
@@ -39,11 +40,12 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi in
-//     [-pi/2, pi/2]); iters: iterations to run, 5..10 (below 5 acts as 5, above 10 as 10).
+//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi beyond +-pi/2 is folded over the pole to the same point, err high);
+//     iters: iterations to run, 5..10 (below 5 acts as 5, above 10 as 10).
 //   out_valid, x, y, z: the result, 10-bit Q1.9, (cos phi cos theta, cos phi sin theta, sin phi),
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 7.
+//   err: registered with the result: the vector's phi was beyond +-pi/2 (folded).
 // Stages: the input edge loads the ROM entry (the first 5 iterations); one stage per iteration
 // 5..9; the output stage resolves, rounds and saturates.
 // Power: a register loads only for a valid vector (bubbles load nothing). A stage's u, v, w,
@@ -68,13 +70,21 @@ module cordic_paper_pipelined_cg (
     output reg         out_valid,
     output reg  [9:0] x,
     output reg  [9:0] y,
-    output reg  [9:0] z
+    output reg  [9:0] z,
+    output reg         err
 );
+    // Elevation range handling (--phi-range fold): the angle path takes cordic_paper_pipelined_cg_range's
+    // words; its err flag travels beside the vector to the err output.
+    wire [11:0] theta_f;
+    wire [11:0] phi_f;
+    wire        err_f;
+    cordic_paper_pipelined_cg_range u_range (.theta(theta), .phi(phi), .theta_o(theta_f), .phi_o(phi_f), .err(err_f));
+
     // Angle path to the ROM, and the ROM.
     wire [10:0] rom_addr;
     wire [15:0] front_rt;
     wire [15:0] front_rp;
-    cordic_paper_pipelined_cg_front u_front (.theta(theta), .phi(phi), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
+    cordic_paper_pipelined_cg_front u_front (.theta(theta_f), .phi(phi_f), .rom_addr(rom_addr), .rt(front_rt), .rp(front_rp));
     wire        v_in = in_valid;
     wire [10:0] a_in = rom_addr;
     wire [15:0] rt_in = front_rt;
@@ -868,6 +878,11 @@ module cordic_paper_pipelined_cg (
     wire [9:0] q_z;
     cordic_paper_pipelined_cg_finish u_fin_z (.s(s5_z_s), .c(s5_z_c), .y(q_z));
     wire [9:0] f_z = s5_state ? q_z : s5_res_z;
+    // err beside the pipeline: a vector's flag moves one register per enabled edge (a bubble
+    // enters as 0); the output stage registers it with the result.
+    reg [5:0] err_d;
+    always @(posedge clk) if (ce) err_d <= { err_d[4:0], err_f & in_valid };
+
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;
@@ -883,6 +898,7 @@ module cordic_paper_pipelined_cg (
             x <= f_x;
             y <= f_y;
             z <= f_z;
+            err <= err_d[5];
         end
     end
 endmodule

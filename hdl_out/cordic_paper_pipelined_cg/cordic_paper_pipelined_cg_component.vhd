@@ -10,12 +10,13 @@
 --   adder              = redundant
 --   rounding           = half-up
 --   shift-rounding     = truncate
+--   phi-range          = fold
 --   modes              = 6,8,10
 --   force-large-rom    = false
 -- Derived:
 --   arch               = pipelined
 --   clock-gating       = latch
---   config-hash        = a85a6a255324c371
+--   config-hash        = b8a013d8de1ae975
 --   frac-bits          = 13
 --   state-bits         = 16
 --   residual-bits      = 16
@@ -50,7 +51,8 @@ package cordic_paper_pipelined_cg_pkg is
       out_valid : out std_logic;
       x         : out std_logic_vector(9 downto 0);
       y         : out std_logic_vector(9 downto 0);
-      z         : out std_logic_vector(9 downto 0)
+      z         : out std_logic_vector(9 downto 0);
+      err       : out std_logic
     );
   end component cordic_paper_pipelined_cg;
 end package cordic_paper_pipelined_cg_pkg;

@@ -10,12 +10,13 @@
 //   adder              = redundant
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = fold
 //   modes              = 6,8,10
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = latch
-//   config-hash        = a85a6a255324c371
+//   config-hash        = b8a013d8de1ae975
 //   frac-bits          = 13
 //   state-bits         = 16
 //   residual-bits      = 16
@@ -47,7 +48,8 @@ module cordic_paper_pipelined_cg_inst (
     output wire out_valid,
     output wire [9:0] x,
     output wire [9:0] y,
-    output wire [9:0] z
+    output wire [9:0] z,
+    output wire err
 );
     cordic_paper_pipelined_cg u_cordic_paper_pipelined_cg (
         .clk(clk),
@@ -60,7 +62,8 @@ module cordic_paper_pipelined_cg_inst (
         .out_valid(out_valid),
         .x(x),
         .y(y),
-        .z(z)
+        .z(z),
+        .err(err)
     );
 endmodule
 `default_nettype wire

@@ -10,6 +10,7 @@
 //   adder            = compressor
 //   rounding         = half-up
 //   shift-rounding   = truncate
+//   phi-range        = unchecked
 //   modes            = 18
 //   force-large-rom  = false
 //   step-bits        = 12

@@ -10,12 +10,13 @@
 //   adder              = compressor
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = unchecked
 //   modes              = 18
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = 666150314b6b6d09
+//   config-hash        = dc4b1af364db1747
 //   frac-bits          = 26
 //   state-bits         = 28
 //   residual-bits      = 27
@@ -39,8 +40,8 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi in
-//     [-pi/2, pi/2]); iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
+//     theta, phi: 22-bit two's-complement binary angles, full scale pi (phi in [-pi/2, pi/2]; beyond it the result is unspecified);
+//     iters: iterations to run, 4..18 (below 4 acts as 4, above 18 as 18).
 //   out_valid, x, y, z: the result, 16-bit Q1.15, (cos phi cos theta, cos phi sin theta, sin phi),
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 16.
@@ -68,6 +69,7 @@ module vinterp_accurate_cordic (
     output reg  [15:0] y,
     output reg  [15:0] z
 );
+
     // Angle path to the ROM, and the ROM.
     wire [8:0] rom_addr;
     wire [26:0] front_rt;
@@ -1599,6 +1601,7 @@ module vinterp_accurate_cordic (
     wire [15:0] q_z;
     vinterp_accurate_cordic_finish u_fin_z (.v(s14_z), .y(q_z));
     wire [15:0] f_z = s14_state ? q_z : s14_res_z;
+
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;

@@ -10,12 +10,13 @@
 //   adder              = compressor
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = unchecked
 //   modes              = 18
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = 666150314b6b6d09
+//   config-hash        = dc4b1af364db1747
 //   frac-bits          = 26
 //   state-bits         = 28
 //   residual-bits      = 27

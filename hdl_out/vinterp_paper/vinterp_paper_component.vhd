@@ -10,6 +10,7 @@
 --   adder            = redundant
 --   rounding         = half-up
 --   shift-rounding   = truncate
+--   phi-range        = unchecked
 --   modes            = 6,8,10
 --   force-large-rom  = false
 --   step-bits        = 12

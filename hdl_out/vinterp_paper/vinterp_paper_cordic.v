@@ -10,12 +10,13 @@
 //   adder              = redundant
 //   rounding           = half-up
 //   shift-rounding     = truncate
+//   phi-range          = unchecked
 //   modes              = 6,8,10
 //   force-large-rom    = false
 // Derived:
 //   arch               = pipelined
 //   clock-gating       = none
-//   config-hash        = a85a6a255324c371
+//   config-hash        = 09b797949d144a93
 //   frac-bits          = 13
 //   state-bits         = 16
 //   residual-bits      = 16
@@ -39,8 +40,8 @@
 //   clk, rst (synchronous, active high: clears the valid bits, whatever ce is), ce (clock
 //   enable: low holds every other register).
 //   in_valid, theta, phi, iters: one input vector, sampled on a rising edge with ce high.
-//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi in
-//     [-pi/2, pi/2]); iters: iterations to run, 5..10 (below 5 acts as 5, above 10 as 10).
+//     theta, phi: 12-bit two's-complement binary angles, full scale pi (phi in [-pi/2, pi/2]; beyond it the result is unspecified);
+//     iters: iterations to run, 5..10 (below 5 acts as 5, above 10 as 10).
 //   out_valid, x, y, z: the result, 10-bit Q1.9, (cos phi cos theta, cos phi sin theta, sin phi),
 //     Counting rising edges with ce high, the one that samples the input being edge 1, the
 //     result and out_valid are registered on edge 7.
@@ -68,6 +69,7 @@ module vinterp_paper_cordic (
     output reg  [9:0] y,
     output reg  [9:0] z
 );
+
     // Angle path to the ROM, and the ROM.
     wire [10:0] rom_addr;
     wire [15:0] front_rt;
@@ -834,6 +836,7 @@ module vinterp_paper_cordic (
     wire [9:0] q_z;
     vinterp_paper_cordic_finish u_fin_z (.s(s5_z_s), .c(s5_z_c), .y(q_z));
     wire [9:0] f_z = s5_state ? q_z : s5_res_z;
+
     always @(posedge clk) begin
         if (rst) begin
             out_valid <= 1'b0;

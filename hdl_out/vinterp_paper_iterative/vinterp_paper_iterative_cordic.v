@@ -10,12 +10,13 @@
 //   adder                     = redundant
 //   rounding                  = half-up
 //   shift-rounding            = truncate
+//   phi-range                 = unchecked
 //   modes                     = 6,8,10
 //   force-large-rom           = false
 // Derived:
 //   arch                      = iterative
 //   clock-gating              = none
-//   config-hash               = a85a6a255324c371
+//   config-hash               = 09b797949d144a93
 //   frac-bits                 = 13
 //   state-bits                = 16
 //   residual-bits             = 16
@@ -42,7 +43,7 @@
 //   clk, rst (synchronous, active high; acts whatever ce is: ends an iteration), ce (clock
 //   enable: low holds every other register). Cycles count rising edges with ce high.
 //   start, theta, phi, iters: sampled on a rising edge with ce high while busy is low.
-//     theta, phi: 12-bit binary angles, full scale pi (phi in [-pi/2, pi/2]);
+//     theta, phi: 12-bit binary angles, full scale pi (phi in [-pi/2, pi/2]; beyond it the result is unspecified);
 //     iters: 5..10 (below 5 acts as 5, above 10 as 10).
 //   busy: the core holds a vector. done: high for one ce-cycle when x, y, z hold a
 //   new result; x, y, z keep it until the next done. Results come in the order of the starts.
@@ -60,6 +61,7 @@ module vinterp_paper_iterative_cordic (
     output reg  [9:0] y,
     output reg  [9:0] z
 );
+
     reg        running;
     wire [10:0] a_in;
     wire [15:0] rt_in;

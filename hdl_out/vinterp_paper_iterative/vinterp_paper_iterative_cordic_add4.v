@@ -10,12 +10,13 @@
 //   adder                     = redundant
 //   rounding                  = half-up
 //   shift-rounding            = truncate
+//   phi-range                 = unchecked
 //   modes                     = 6,8,10
 //   force-large-rom           = false
 // Derived:
 //   arch                      = iterative
 //   clock-gating              = none
-//   config-hash               = a85a6a255324c371
+//   config-hash               = 09b797949d144a93
 //   frac-bits                 = 13
 //   state-bits                = 16
 //   residual-bits             = 16

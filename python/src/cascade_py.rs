@@ -120,6 +120,15 @@ impl Cascade {
         Ok((x, y, z))
     }
 
+    /// The core's `err` output for raw angles: True when phi is beyond +-pi/2 and the core
+    /// folds or clamps it (always False for a core built with phi_range="unchecked", which has
+    /// no err port).
+    fn err(&self, theta: &Bound<'_, PyAny>, phi: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let (theta, phi) = (int_arg("theta", theta)?, int_arg("phi", phi)?);
+        self.core.check_angles(theta, phi).map_err(input_err)?;
+        Ok(self.core.range_input(theta, phi).2)
+    }
+
     /// Many vectors: theta, phi (integer arrays of any integer dtype, or lists) and iters (one
     /// count for all, or an array); an (n, 3) int64 array back, bit-identical to `eval`.
     #[pyo3(signature = (theta, phi, iters=None))]

@@ -172,6 +172,15 @@ impl Cordic {
         Ok((x, y, z))
     }
 
+    /// The core's `err` output for raw angles: True when phi is beyond +-pi/2 and the core
+    /// folds or clamps it (always False for a core built with phi_range="unchecked", which has
+    /// no err port).
+    fn err(&self, theta: &Bound<'_, PyAny>, phi: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let (theta, phi) = (int_arg("theta", theta)?, int_arg("phi", phi)?);
+        self.core.check_angles(theta, phi).map_err(input_err)?;
+        Ok(self.core.range_input(theta, phi).2)
+    }
+
     /// Many vectors: theta, phi (integer arrays of any integer dtype, or lists, of the same
     /// length) and iters (one int for all, or an array); returns an (n, 3) int64 array of raw
     /// x, y, z, bit-identical to `eval` one at a time. Every input is checked first (the error
@@ -239,7 +248,7 @@ impl Cordic {
     /// theta, sin phi).
     fn reference(&self, theta: i64, phi: i64) -> PyResult<(f64, f64, f64)> {
         self.core.check_input(theta, phi, self.core.config().iterations).map_err(input_err)?;
-        let [x, y, z] = golden::cordic::reference::unit_vector(self.core.raw_to_radians(theta), self.core.raw_to_radians(phi));
+        let [x, y, z] = { let (t, p) = self.core.reference_angles(theta, phi); golden::cordic::reference::unit_vector(t, p) };
         Ok((x, y, z))
     }
 
@@ -251,7 +260,7 @@ impl Cordic {
         for (name, v) in [("x", out.0), ("y", out.1), ("z", out.2)] {
             self.check_output(name, v)?;
         }
-        Ok(golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], self.core.raw_to_radians(theta), self.core.raw_to_radians(phi)))
+        Ok({ let (t, p) = self.core.reference_angles(theta, phi); golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], t, p) })
     }
 
     /// The standard hard cases, named: (name, theta, phi, iters) at every iteration count
@@ -277,7 +286,7 @@ impl Cordic {
     /// The f64 reference of many raw angle pairs: an (n, 3) float array of unit vectors.
     fn reference_batch<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (t, p) = self.angle_arrays(py, theta, phi)?;
-        let flat: Vec<f64> = t.iter().zip(&p).flat_map(|(&t, &p)| golden::cordic::reference::unit_vector(self.core.raw_to_radians(t), self.core.raw_to_radians(p))).collect();
+        let flat: Vec<f64> = t.iter().zip(&p).flat_map(|(&t, &p)| { let (t, p) = self.core.reference_angles(t, p); golden::cordic::reference::unit_vector(t, p) }).collect();
         Ok(Array2::from_shape_vec((t.len(), 3), flat).expect("n x 3 values").into_pyarray(py))
     }
 
@@ -295,7 +304,7 @@ impl Cordic {
             for (c, name) in ["x", "y", "z"].into_iter().enumerate() {
                 self.check_output(name, o[[k, c]]).map_err(|err| InputError::new_err(format!("vector {k}: {err}")))?;
             }
-            e.push(golden::cordic::reference::error_ulps(&self.core, [o[[k, 0]], o[[k, 1]], o[[k, 2]]], self.core.raw_to_radians(t[k]), self.core.raw_to_radians(p[k])));
+            e.push({ let (tr, pr) = self.core.reference_angles(t[k], p[k]); golden::cordic::reference::error_ulps(&self.core, [o[[k, 0]], o[[k, 1]], o[[k, 2]]], tr, pr) });
         }
         Ok(numpy::ndarray::Array1::from(e).into_pyarray(py))
     }

@@ -84,7 +84,9 @@ def test_errors_name_the_parameter():
         agr.Cordic(width="12")
     c = agr.Cordic(preset="paper")
     with pytest.raises(agr.InputError, match="`phi`"):
-        c.eval(0, c.phi_max + 1)
+        c.eval(0, 2 * c.phi_max)
+    with pytest.raises(agr.InputError, match="`phi`"):
+        agr.Cordic(preset="paper", phi_range="unchecked").eval(0, c.phi_max + 1)
     with pytest.raises(agr.InputError, match="vector 2"):
         c.eval_batch(np.zeros(3, dtype=np.int64), np.array([0, 0, 5000], dtype=np.int64))
     with pytest.raises(agr.InputError, match="`iters`"):
@@ -186,7 +188,7 @@ def test_every_bad_scalar_input_is_an_input_error(core):
         with pytest.raises(agr.InputError, match="`y`"):
             core.error_ulps((0, raw, 0), 0, 0)
     with pytest.raises(agr.InputError, match="`phi`"):
-        core.error_ulps((0, 0, 0), 0, core.phi_max + 1)
+        core.error_ulps((0, 0, 0), 0, 2 * core.phi_max)
     # numpy integers are integers.
     assert core.eval(np.int32(5), np.int16(-3), np.uint8(core.iterations)) == core.eval(5, -3)
 
@@ -286,7 +288,7 @@ def test_vectorised_conversions_reference_and_error(core):
     assert list(e) == [core.error_ulps(tuple(int(v) for v in out[k]), int(t[k]), int(p[k])) for k in range(41)]
     assert (e <= core.bound()["ulps"]).all()
     with pytest.raises(agr.InputError, match="value 1"):
-        core.phi_to_raw_batch([0.0, 2.0])
+        core.phi_to_raw_batch([0.0, float("nan")])
     with pytest.raises(agr.InputError, match="`out`"):
         core.error_ulps_batch(out[:3], t, p)
 
@@ -317,3 +319,26 @@ def test_the_type_stubs_cover_the_module_and_ship_with_it():
         for m in dir(cls):
             if not m.startswith("_"):
                 assert getattr(cls, m).__doc__, f"{name}.{m} has no docstring"
+
+
+@pytest.mark.parametrize("preset", ["paper", "accurate"])
+def test_out_of_range_elevations_fold_or_clamp_and_raise_err(preset):
+    core = agr.Cordic(preset=preset)
+    pm = core.phi_max
+    half, full = 2 * pm, 4 * pm
+
+    def wrap(v):
+        return (v + half) % full - half
+
+    assert not core.err(5, pm) and not core.err(5, -pm)
+    clamp = agr.Cordic(preset=preset, phi_range="clamp")
+    unchecked = agr.Cordic(preset=preset, phi_range="unchecked")
+    for theta in [0, 3, -half, half // 2 + 1]:
+        for phi in [pm + 1, -pm - 1, pm + pm // 2, half - 1, -half]:
+            assert core.err(theta, phi) and clamp.err(theta, phi)
+            # Fold: the same point, (theta + pi, +-pi - phi); clamp: the nearer pole.
+            assert core.eval(theta, phi) == core.eval(wrap(theta + half), wrap(half - phi))
+            assert clamp.eval(theta, phi) == clamp.eval(theta, pm if phi > 0 else -pm)
+            with pytest.raises(agr.InputError, match="`phi`"):
+                unchecked.eval(theta, phi)
+            assert not unchecked.err(theta, 0)

@@ -65,8 +65,22 @@ pub struct Testbench {
     pub depth: usize,
 }
 
+/// Does a rotation core's package have the range flag `err` (its configuration's
+/// `phi_range` is fold or clamp)? A package written before the range handling has none.
+fn has_err(params: &Params) -> bool {
+    params.config.get("phi_range").and_then(|v| v.as_str()).is_some_and(|r| r != "unchecked")
+}
+
 /// The testbench for a package described by its `params.json`.
 pub fn testbench_for(params: &Params) -> Result<Testbench> {
+    let mut tb = testbench_defines(params)?;
+    if matches!(params.core.as_str(), "cordic" | "cascade") && has_err(params) {
+        tb.defines.push(("AGR_ERR".into(), "1".into()));
+    }
+    Ok(tb)
+}
+
+fn testbench_defines(params: &Params) -> Result<Testbench> {
     let num = |path: &[&str]| params.config_num(path);
     let top = params.top.as_str();
     if params.interface.as_ref().and_then(|l| l.get("kind")).and_then(|v| v.as_str()) == Some("axis") {

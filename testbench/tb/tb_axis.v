@@ -5,7 +5,8 @@
 // iters, x, y, z} per word, or {theta, phi, x, y, z} with AGR_NO_ITERS). The input stream
 // carries theta and phi in s_axis_tdata (each sign-extended to AB bits) and iters in
 // s_axis_tuser; every output beat must be the next vector's {x, y, z} (each sign-extended to
-// WB bits in m_axis_tdata), in order, and exactly count of them.
+// WB bits in m_axis_tdata), in order, and exactly count of them; with AGR_ERR its
+// m_axis_tuser the vector's range flag err, held with TDATA.
 // Unless +nostall, s_axis_tvalid and m_axis_tready are pseudo-random (and independent); the
 // protocol is checked on both sides: a master's TVALID stays high and its TDATA still until
 // the handshake (the testbench's own input beats obey the same rule). With +nostall (valid and
@@ -13,7 +14,8 @@
 // result AGR_LAT clocks after the k-th input (the core's latency and the skid register).
 // Ends with `PASS <n> vectors`, or `FAIL ...` and a non-zero exit ($fatal). +trace dumps a VCD.
 // Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_AB, AGR_IB, AGR_W, AGR_WB,
-// AGR_DEPTH, AGR_LAT; AGR_ITERATIVE (start/busy/done core: no full-rate check); AGR_NO_ITERS.
+// AGR_DEPTH, AGR_LAT; AGR_ITERATIVE (start/busy/done core: no full-rate check); AGR_NO_ITERS;
+// AGR_ERR (the core has the range flag).
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
@@ -24,7 +26,7 @@ module tb;
     localparam ACLK_PS = 10000;
     localparam SB = 2 * AB;
     localparam MB = 3 * WB;
-    localparam MPW = MB;
+    localparam MPW = MB + E;
 
 `ifndef AGR_NO_ITERS
     reg [IB-1:0] s_user;
@@ -35,20 +37,27 @@ module tb;
     integer count, sent, got, errors, cycles, limit, not_ready;
     integer tin [0:DEPTH-1];
     reg [VW-1:0] e;
-    reg [3*WB-1:0] want;
+    reg [MPW-1:0] want;
 
     // @agr-common (testbench/tb/tb_common.vh)
 
     // @agr-axis-common (testbench/tb/tb_axis_common.vh)
 
+`ifdef AGR_ERR
+    wire m_user;
+    `define AGR_TUSER_PORT , .m_axis_tuser(m_user)
+    assign m_payload = {m_user, m_data};
+`else
+    `define AGR_TUSER_PORT
+    assign m_payload = m_data;
+`endif
 `ifdef AGR_NO_ITERS
     `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
-                  .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+                  .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data) `AGR_TUSER_PORT);
 `else
     `AGR_DUT dut (.aclk(aclk), .aresetn(aresetn), .s_axis_tvalid(s_valid), .s_axis_tready(s_ready), .s_axis_tdata(s_data),
-                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data));
+                  .s_axis_tuser(s_user), .m_axis_tvalid(m_valid), .m_axis_tready(m_ready), .m_axis_tdata(m_data) `AGR_TUSER_PORT);
 `endif
-    assign m_payload = m_data;
 
     // Sign-extend a W-bit field to WB bits, an A-bit one to AB bits.
     function [WB-1:0] sx_w(input [W-1:0] v);
@@ -64,7 +73,7 @@ module tb;
             e = mem[k + 1];
             s_data = {sx_a(e[VW-A-1:VW-2*A]), sx_a(e[VW-1:VW-A])};
 `ifndef AGR_NO_ITERS
-            s_user = e[3*W+IB-1:3*W];
+            s_user = e[3*W+E+IB-1:3*W+E];
 `endif
         end
     endtask
@@ -93,11 +102,15 @@ module tb;
             end
             if (agr_axis_gave(1'b0)) begin
                 e = mem[got + 1];
+`ifdef AGR_ERR
+                want = {e[3*W], sx_w(e[W-1:0]), sx_w(e[2*W-1:W]), sx_w(e[3*W-1:2*W])};
+`else
                 want = {sx_w(e[W-1:0]), sx_w(e[2*W-1:W]), sx_w(e[3*W-1:2*W])};
+`endif
                 if (m_payload_at_edge !== want) begin
                     errors = errors + 1;
                     if (errors <= 10)
-                        $display("MISMATCH vector %0d: theta=%0d phi=%0d expected tdata %h got %h",
+                        $display("MISMATCH vector %0d: theta=%0d phi=%0d expected {tuser, tdata} %h got %h",
                             got, $signed(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), want, m_payload_at_edge);
                 end
                 if (!stall && cycles - tin[got] != LAT) begin

@@ -118,6 +118,13 @@ pub struct RotationArgs {
     pub inner: InnerWidths,
     #[command(flatten)]
     pub round: RoundingArgs,
+    /// What the core does with an elevation beyond +-pi/2 (a raw phi beyond +-2^(A-2)):
+    /// `fold` over the pole to the same point of the sphere (theta + pi, +-pi - phi), so the
+    /// result is right for any input; `clamp` to the nearer pole; both raise the `err` output
+    /// beside that result. `unchecked`: no logic and no `err` port, the result for such an
+    /// input is unspecified. Default: fold (the interpolator's CORDIC is always unchecked).
+    #[arg(value_parser = named::<golden::cordic::PhiRange>(), long)]
+    pub phi_range: Option<golden::cordic::PhiRange>,
 }
 
 impl RotationArgs {
@@ -132,6 +139,7 @@ impl RotationArgs {
             angle_guard_bits: self.inner.angle_guard_bits,
             rounding: self.round.rounding,
             shift_rounding: self.round.shift_rounding,
+            phi_range: self.phi_range,
         }
     }
 }

@@ -87,7 +87,7 @@ pub fn cordic(args: &EvalCordic) -> Result<ExitCode> {
         let iters = v.iters.unwrap_or(core.config().iterations);
         let (t, p) = angles(&core, args.raw, v.theta, v.phi, v.theta_raw, v.phi_raw)?;
         let raw = core.eval(t, p, iters)?;
-        let mut out = rotation_record(raw, t, p, |r| core.output_value(r));
+        let mut out = rotation_record(&core, raw, t, p);
         out["iters"] = json!(iters);
         Ok(out)
     })
@@ -109,21 +109,25 @@ pub fn cascade(args: &EvalCascade) -> Result<ExitCode> {
         let (t, p) = angles(&core, args.raw, v.theta, v.phi, v.theta_raw, v.phi_raw)?;
         let iters = v.iters.unwrap_or(core.config().iterations);
         let raw = core.eval(t, p, iters)?;
-        let mut out = rotation_record(raw, t, p, |r| core.output_value(r));
+        let mut out = rotation_record(&core, raw, t, p);
         out["iters"] = json!(iters);
         Ok(out)
     })
 }
 
-/// The output record of a 3D rotation: x, y, z as values (`value` of a raw output), the raw
-/// outputs, and the raw angles the core took.
-fn rotation_record(raw: [i64; 3], theta_raw: i64, phi_raw: i64, value: impl Fn(i64) -> f64) -> serde_json::Value {
-    json!({
-        "x": value(raw[0]),
-        "y": value(raw[1]),
-        "z": value(raw[2]),
+/// The output record of a 3D rotation: x, y, z as values, the raw outputs, the raw angles the
+/// core took, and for a core with range handling its `err` output (phi was beyond +-pi/2).
+fn rotation_record(core: &impl AnglePorts, raw: [i64; 3], theta_raw: i64, phi_raw: i64) -> serde_json::Value {
+    let mut out = json!({
+        "x": core.output_value(raw[0]),
+        "y": core.output_value(raw[1]),
+        "z": core.output_value(raw[2]),
         "raw": raw,
         "theta_raw": theta_raw,
         "phi_raw": phi_raw,
-    })
+    });
+    if core.phi_range().has_err() {
+        out["err"] = json!(core.range_input(theta_raw, phi_raw).2);
+    }
+    out
 }

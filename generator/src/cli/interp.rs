@@ -48,6 +48,9 @@ pub struct EvalInterp {
 
 impl InterpArgs {
     pub fn interp(&self) -> Result<(Interp, u32)> {
+        if let Some(r) = self.cordic.rot.phi_range.filter(|r| r.has_err()) {
+            return Err(golden::ConfigError::new("phi-range", format!("the interpolator's CORDIC takes no range handling ({r}): the DDA clamps its elevations to +-pi/2")).into());
+        }
         let core = self.cordic.core()?;
         let it = Interp::new(InterpConfig::with_dda(core.config().clone(), self.step_bits, self.dda_frac_bits))?;
         let iters = self.iters.unwrap_or(core.config().iterations);

@@ -140,10 +140,10 @@ pub enum ReportWhat {
 #[derive(Subcommand, Debug)]
 pub enum EvalWhat {
     /// The 3D CORDIC: {"theta": rad, "phi": rad[, "iters": n]} per line in (port words with
-    /// --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"} out.
+    /// --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"[, "err"]} out ("err": the core has range handling and phi was beyond +-pi/2).
     Cordic(eval::EvalCordic),
     /// The 2D-CORDIC cascade: {"theta": rad, "phi": rad[, "iters": n]} per line in (port words
-    /// with --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"} out.
+    /// with --raw, or as "theta_raw", "phi_raw"), {"x", "y", "z", "raw", "theta_raw", "phi_raw", "iters"[, "err"]} out.
     Cordic2dCascade(eval::EvalCascade),
     /// The vector interpolator: {"a": [x, y, z], "b": [x, y, z], "steps": n} per line in (with
     /// --raw the span's port words {"theta0", "phi0", "dtheta", "dphi", "steps"}); the span's

@@ -48,7 +48,7 @@ fn batch_stats(core: &Cordic, inputs: Vec<CordicInput>) -> ErrorStats {
 
 /// Legal (theta, phi) pairs of A-bit binary angles: every azimuth, every elevation in
 /// [-pi/2, pi/2].
-fn angle_pairs(angle_bits: u32) -> u64 {
+pub fn angle_pairs(angle_bits: u32) -> u64 {
     (1u64 << angle_bits) * ((1u64 << (angle_bits - 1)) + 1)
 }
 

@@ -177,11 +177,14 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     anyhow::ensure!(max > 0, "invalid parameter `vectors`: 0");
     let m = read_manifest(dir)?;
     // The texture unit decodes its lines back into beats (pixels and MAC counts).
-    let (hash, signed, unit): (String, &[bool], Option<FilterUnit>) = match pkg.core.as_str() {
-        "cordic" => (crate::measure::energy::package_core(pkg)?.config().hash(), &vc::SIGNED, None),
+    let (hash, signed, unit): (String, Vec<bool>, Option<FilterUnit>) = match pkg.core.as_str() {
+        "cordic" => {
+            let core = crate::measure::energy::package_core(pkg)?;
+            (core.config().hash(), vc::signed(&core), None)
+        }
         "texture" => {
             let u = crate::measure::energy::package_filter(pkg)?;
-            (u.config().hash(), &vt::SIGNED, Some(u))
+            (u.config().hash(), vt::SIGNED.to_vec(), Some(u))
         }
         other => bail!("{}: the power workloads are defined for CORDIC and texture packages (this one is `{other}`)", pkg.dir.display()),
     };
@@ -194,7 +197,7 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     let mut out = Vec::new();
     for e in mine {
         let path: PathBuf = dir.join(&e.file);
-        let vf = VectorFile::read(&path, signed)?;
+        let vf = VectorFile::read(&path, &signed)?;
         if vf.config_hash != hash || vf.core != pkg.core {
             bail!("{}: holds {} configuration {}, the manifest says {} {hash}", path.display(), vf.core, vf.config_hash, pkg.core);
         }

@@ -202,6 +202,7 @@ impl CascadeRtl {
         }
         let ib = core.iters_bits();
         CascadeContext {
+            range: crate::rtl::range::RangeContext::of(c.phi_range),
             modes: core.has_iters(),
             carry_n: core.has_iters() && nn > 1,
             ib,
@@ -296,6 +297,9 @@ impl CascadeRtl {
 /// word's shifter and adder, the two finishes). `<x>1` is `<x> - 1`.
 #[derive(Serialize, Clone)]
 struct CascadeContext {
+    /// The elevation range handling.
+    #[serde(flatten)]
+    range: crate::rtl::range::RangeContext,
     /// The core has an iters input; its stages carry it (it has more than one iteration per
     /// core); the input's bits.
     modes: bool,
@@ -370,11 +374,11 @@ impl Emitter for CascadeRtl {
     // Its name; the core inside the AXI4-Stream wrapper.
     name_and_streamed!(self, {
         let c = self.core.config();
-        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: self.iters_bits(), w: c.width, interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
+        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: self.iters_bits(), w: c.width, err: c.phi_range.has_err(), interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
     });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
-        let t = templates(TEMPLATES)?;
+        let t = templates(&[TEMPLATES, &crate::rtl::range::TEMPLATES[..]].concat())?;
         let params = self.core.config().parameters();
         let derived = self.derived();
         let base = self.context();
@@ -388,6 +392,9 @@ impl Emitter for CascadeRtl {
         let (n, nz) = (self.core.state_bits(), self.core.z_bits());
         for (tpl, sfx) in [("shr", ""), ("add2", ""), ("angle", ""), ("iter", "")] {
             emit(tpl, format!("{m}_{tpl}{sfx}"), &base)?;
+        }
+        if self.core.config().phi_range.has_err() {
+            emit("range", format!("{m}_range"), &base)?;
         }
         // The z word's shifter and adder: the same templates at its width.
         let mut zctx = base.clone();
@@ -439,7 +446,9 @@ impl Emitter for CascadeRtl {
         if core.has_iters() {
             inputs.push(("iters", core.iters_bits()));
         }
-        p.ports = Some(ports(&inputs, &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]));
+        let mut outputs = vec![("out_valid", 1), ("x", w), ("y", w), ("z", w)];
+        outputs.extend(crate::rtl::range::err_port(c.phi_range));
+        p.ports = Some(ports(&inputs, &outputs));
         (p.latency, p.cycles) = { let (l, cy) = self.timing().cycles(); (l, Some(cy)) };
         p.power = Some(self.power_spec());
         let bounds: Vec<_> = core.modes().into_iter().map(|m| core.bound_at(m)).collect();

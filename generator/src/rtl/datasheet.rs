@@ -11,7 +11,7 @@ use std::fmt::Write as _;
 use anyhow::{bail, Context, Result};
 use golden::cordic::AnglePorts;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::json;
 use testbench::params::Params;
 
 use crate::rtl::deliverables::{top_ports, Port};
@@ -67,11 +67,10 @@ enum Rotation {
 }
 
 fn rotation(params: &Params) -> Result<Option<Rotation>> {
-    let cfg = |v: &Value| v.clone();
     Ok(match params.core.as_str() {
-        "cordic" => Some(Rotation::Cordic(golden::cordic::Cordic::new(serde_json::from_value(cfg(&params.config)).context("params: `config`")?)?)),
-        "vinterp" => Some(Rotation::Cordic(golden::cordic::Cordic::new(serde_json::from_value(cfg(&params.config["cordic"])).context("params: `config.cordic`")?)?)),
-        "cascade" => Some(Rotation::Cascade(golden::cascade::Cascade::new(serde_json::from_value(cfg(&params.config)).context("params: `config`")?)?)),
+        "cordic" => Some(Rotation::Cordic(golden::cordic::Cordic::new(serde_json::from_value(params.config.clone()).context("params: `config`")?)?)),
+        "vinterp" => Some(Rotation::Cordic(golden::cordic::Cordic::new(serde_json::from_value(params.config["cordic"].clone()).context("params: `config.cordic`")?)?)),
+        "cascade" => Some(Rotation::Cascade(golden::cascade::Cascade::new(serde_json::from_value(params.config.clone()).context("params: `config`")?)?)),
         _ => None,
     })
 }
@@ -80,10 +79,10 @@ fn rotation(params: &Params) -> Result<Option<Rotation>> {
 /// error (every port a template declares has its line here).
 fn meaning(params: &Params, rot: Option<&Rotation>, p: &Port) -> Result<String> {
     let iterative = params.arch == "iterative";
-    let (a, w) = match rot {
-        Some(Rotation::Cordic(c)) => (c.angle_bits(), c.width()),
-        Some(Rotation::Cascade(c)) => (c.angle_bits(), c.width()),
-        None => (0, 0),
+    let (a, w, range) = match rot {
+        Some(Rotation::Cordic(c)) => (c.angle_bits(), c.width(), c.phi_range()),
+        Some(Rotation::Cascade(c)) => (c.angle_bits(), c.width(), c.phi_range()),
+        None => (0, 0, golden::cordic::PhiRange::Unchecked),
     };
     let iters = match rot {
         Some(Rotation::Cordic(c)) => format!("runtime iterations, {}..{} (below acts as {0}, above as {1}); the modes measured: {}", c.config().rom_iterations, c.config().iterations, join(&c.config().modes)),
@@ -106,7 +105,9 @@ fn meaning(params: &Params, rot: Option<&Rotation>, p: &Port) -> Result<String> 
         "in_valid" if params.core == "texture" => "a beat is offered (taken on a clk_core edge with in_ready)".into(),
         "in_valid" => "an input vector is present on theta, phi (and iters); sampled with ce high".into(),
         "theta" => format!("azimuth, {a}-bit two's complement binary angle, full scale pi"),
-        "phi" => format!("elevation, {a}-bit two's complement binary angle, in [-pi/2, pi/2]"),
+        "phi" if range.has_err() => format!("elevation, {a}-bit two's complement binary angle; beyond [-pi/2, pi/2] it is {}ed and err is raised (--phi-range {range})", range),
+        "phi" => format!("elevation, {a}-bit two's complement binary angle, in [-pi/2, pi/2]; beyond it the result is unspecified (--phi-range unchecked)"),
+        "err" => crate::rtl::range::err_meaning(range),
         "iters" => iters,
         "out_valid" if params.core == "vinterp" => "x, y, z hold the next vector of the span".into(),
         "out_valid" => "x, y, z hold a result".into(),
@@ -207,16 +208,16 @@ fn modes(params: &Params, rot: Option<&Rotation>) -> Vec<ModeRow> {
 
 /// How the error was measured, for the datasheet's note.
 fn error_note(params: &Params, rot: Option<&Rotation>) -> String {
-    let exhaustive = |a: u32| (1u64 << a) * ((1u64 << (a - 1)) + 1) <= crate::measure::error::EXHAUSTIVE_MAX;
+    let exhaustive = |a: u32| crate::measure::error::angle_pairs(a) <= crate::measure::error::EXHAUSTIVE_MAX;
     match rot {
         Some(r) => {
-            let a = match r {
-                Rotation::Cordic(c) => c.angle_bits(),
-                Rotation::Cascade(c) => c.angle_bits(),
+            let (a, range) = match r {
+                Rotation::Cordic(c) => (c.angle_bits(), c.phi_range()),
+                Rotation::Cascade(c) => (c.angle_bits(), c.phi_range()),
             };
-            let over = if exhaustive(a) { "every input".to_string() } else { format!("the hard cases and {SAMPLES} seeded random inputs (seed {SEED})") };
+            let over = if exhaustive(a) { "every input with phi in [-pi/2, pi/2]".to_string() } else { format!("the hard cases and {SAMPLES} seeded random inputs (seed {SEED})") };
             let what = if params.core == "vinterp" { "of the CORDIC inside, at the angles the DDA gives it, " } else { "" };
-            format!("largest component error {what}in ulps of the output against the f64 unit vector at the binary input angles, over {over} (the golden model, bit-exact with the RTL); the bound is the deterministic worst case")
+            format!("largest component error {what}in ulps of the output against the f64 unit vector at the binary input angles, over {over} (the golden model, bit-exact with the RTL); the bound is the deterministic worst case{}", if range.has_err() { format!("; a phi beyond +-pi/2 is {range}ed to in-range words first, whose result it then has bit for bit") } else { String::new() })
         }
         None => {
             let b = |k: &str| params.derived.get(k).and_then(|v| v.as_f64()).map(|v| format!("{v:.4}")).unwrap_or_else(|| "-".into());

@@ -13,5 +13,6 @@ pub mod emit;
 pub mod interface;
 pub mod package;
 pub mod presets;
+pub mod range;
 pub mod texture;
 pub mod vinterp;

@@ -3,7 +3,8 @@
 //
 // Vectors: $readmemh from the file named by +VECTORS=<path>; word 0 holds the vector count,
 // then one vector per word, {theta, phi, iters, x, y, z} (agr vectors cordic), or
-// {theta, phi, x, y, z} with AGR_NO_ITERS.
+// {theta, phi, x, y, z} with AGR_NO_ITERS; with AGR_ERR (range handling) the flag err follows
+// iters, and the core's err output is checked with x, y, z.
 // Pipelined core (default): one vector per enabled clock; checks every output in order and
 // its latency (AGR_LAT cycles). Iterative core (`define AGR_ITERATIVE): starts a vector whenever
 // busy is low; checks every result at done, in order, the cycles from its start (iters - R + 2
@@ -15,14 +16,15 @@
 // (+TRACE_FILE=<path>, default trace.vcd).
 // Defines (from the package's params.json): AGR_DUT, AGR_A, AGR_IB, AGR_W, AGR_DEPTH, and
 // AGR_LAT (pipelined) or AGR_ITERATIVE, AGR_R, AGR_N, AGR_RR (iterative); AGR_NO_ITERS (the cascade,
-// pipelined, AGR_IB unused).
+// pipelined, AGR_IB unused); AGR_ERR (the core has the range flag err).
 `timescale 1ns / 1ps
 `default_nettype none
 module tb;
     // ---- The rotation cores' vector word (testbench/tb/tb_cordic_word.vh; agr splices it
     // into the CORDIC's and the cascade's testbench and into their AXI4-Stream wrappers'):
-    // {theta, phi, iters, x, y, z}, or {theta, phi, x, y, z} with AGR_NO_ITERS (the
-    // cascade), and the vectors read.
+    // {theta, phi, iters, x, y, z}, or {theta, phi, x, y, z} with AGR_NO_ITERS (a cascade
+    // without runtime modes), with the range flag err after iters (AGR_ERR: a core with
+    // --phi-range fold or clamp), and the vectors read.
     localparam A = `AGR_A;
 `ifdef AGR_NO_ITERS
     localparam IB = 0;
@@ -31,7 +33,12 @@ module tb;
 `endif
     localparam W = `AGR_W;
     localparam DEPTH = `AGR_DEPTH;
-    localparam VW = 2 * A + IB + 3 * W;
+`ifdef AGR_ERR
+    localparam E = 1;
+`else
+    localparam E = 0;
+`endif
+    localparam VW = 2 * A + IB + E + 3 * W;
     reg [VW-1:0] mem [0:DEPTH];
     // ---- end of the rotation cores' vector word
     localparam real PI = 3.14159265358979323846;
@@ -51,6 +58,13 @@ module tb;
     wire [W-1:0] x;
     wire [W-1:0] y;
     wire [W-1:0] z;
+`ifdef AGR_ERR
+    wire err;
+    `define AGR_ERR_PORT , .err(err)
+`else
+    wire err = 1'b0;
+    `define AGR_ERR_PORT
+`endif
     // drive: the input is presented; result: a new result is at the outputs.
     reg drive;
     wire result;
@@ -198,14 +212,14 @@ module tb;
 `ifdef AGR_ITERATIVE
     wire busy;
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .start(drive), .theta(theta), .phi(phi),
-                  .iters(iters), .busy(busy), .done(result), .x(x), .y(y), .z(z));
+                  .iters(iters), .busy(busy), .done(result), .x(x), .y(y), .z(z) `AGR_ERR_PORT);
     integer eff, gap;
 `elsif AGR_NO_ITERS
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
-                  .out_valid(result), .x(x), .y(y), .z(z));
+                  .out_valid(result), .x(x), .y(y), .z(z) `AGR_ERR_PORT);
 `else
     `AGR_DUT dut (.clk(clk), .rst(rst), .ce(ce), .in_valid(drive), .theta(theta), .phi(phi),
-                  .iters(iters), .out_valid(result), .x(x), .y(y), .z(z));
+                  .iters(iters), .out_valid(result), .x(x), .y(y), .z(z) `AGR_ERR_PORT);
 `endif
 
     initial begin
@@ -281,7 +295,7 @@ module tb;
                 if (result) begin
                     e = mem[got + 1];
 `ifdef AGR_ITERATIVE
-                    eff = e[3*W+IB-1:3*W];
+                    eff = e[3*W+E+IB-1:3*W+E];
                     if (eff < R) eff = R;
                     if (eff > N) eff = N;
                     want = eff - R + 2 + RR;
@@ -289,20 +303,20 @@ module tb;
                     want = LAT;
 `endif
                     took = tick - tin[got] + 1;
-                    if (x !== e[3*W-1:2*W] || y !== e[2*W-1:W] || z !== e[W-1:0] || took != want) begin
+                    if (x !== e[3*W-1:2*W] || y !== e[2*W-1:W] || z !== e[W-1:0] || err !== (E == 1 ? e[3*W] : 1'b0) || took != want) begin
                         errors = errors + 1;
 `ifdef AGR_NO_ITERS
                         if (errors <= 10)
-                            $display("MISMATCH vector %0d: theta=%0d (%f rad) phi=%0d (%f rad) expected (%0d, %0d, %0d) got (%0d, %0d, %0d) in %0d cycles (expected %0d)",
+                            $display("MISMATCH vector %0d: theta=%0d (%f rad) phi=%0d (%f rad) expected (%0d, %0d, %0d) err %0d got (%0d, %0d, %0d) err %0d in %0d cycles (expected %0d)",
                                 got, $signed(e[VW-1:VW-A]), angle(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), angle(e[VW-A-1:VW-2*A]),
-                                $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]),
-                                $signed(x), $signed(y), $signed(z), took, want);
+                                $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]), E == 1 ? e[3*W] : 1'b0,
+                                $signed(x), $signed(y), $signed(z), err, took, want);
 `else
                         if (errors <= 10)
-                            $display("MISMATCH vector %0d: theta=%0d (%f rad) phi=%0d (%f rad) iters=%0d expected (%0d, %0d, %0d) got (%0d, %0d, %0d) in %0d cycles (expected %0d)",
+                            $display("MISMATCH vector %0d: theta=%0d (%f rad) phi=%0d (%f rad) iters=%0d expected (%0d, %0d, %0d) err %0d got (%0d, %0d, %0d) err %0d in %0d cycles (expected %0d)",
                                 got, $signed(e[VW-1:VW-A]), angle(e[VW-1:VW-A]), $signed(e[VW-A-1:VW-2*A]), angle(e[VW-A-1:VW-2*A]),
-                                e[3*W+IB-1:3*W], $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]),
-                                $signed(x), $signed(y), $signed(z), took, want);
+                                e[3*W+E+IB-1:3*W+E], $signed(e[3*W-1:2*W]), $signed(e[2*W-1:W]), $signed(e[W-1:0]), E == 1 ? e[3*W] : 1'b0,
+                                $signed(x), $signed(y), $signed(z), err, took, want);
 `endif
                     end
                     got = got + 1;
@@ -320,7 +334,7 @@ module tb;
                 theta = e[VW-1:VW-A];
                 phi = e[VW-A-1:VW-2*A];
 `ifndef AGR_NO_ITERS
-                iters = e[3*W+IB-1:3*W];
+                iters = e[3*W+E+IB-1:3*W+E];
 `endif
             end
             last_ce = ce;

@@ -21,13 +21,14 @@ pub fn layout(core: &Cascade) -> Layout {
     if core.has_iters() {
         fields.push(("iters".into(), core.iters_bits()));
     }
+    fields.extend(super::err_field(core));
     fields.extend([("x".into(), w), ("y".into(), w), ("z".into(), w)]);
     Layout { fields }
 }
 
 /// Which fields are signed, in [`layout`]'s order.
 pub fn signed(core: &Cascade) -> Vec<bool> {
-    layout(core).fields.iter().map(|(name, _)| name != "iters").collect()
+    layout(core).fields.iter().map(|(name, _)| name != "iters" && name != "err").collect()
 }
 
 /// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation (at every
@@ -35,7 +36,8 @@ pub fn signed(core: &Cascade) -> Vec<bool> {
 /// holds (the widest angles), which every vector-count limit refuses.
 pub fn exhaustive_count(core: &Cascade) -> u64 {
     let counts = if core.has_iters() { core.config().iterations as u64 } else { 1 };
-    (1u64 << core.config().angle_bits).saturating_mul(2 * core.phi_max_raw() as u64 + 1).saturating_mul(counts)
+    let phis = super::phi_sweep(core).count() as u64;
+    (1u64 << core.config().angle_bits).saturating_mul(phis).saturating_mul(counts)
 }
 
 /// Shard `(k, m)` (every m-th from the k-th, 1-based, counting the hard cases) of the hard
@@ -50,14 +52,15 @@ fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<Input
     let hard: Vec<Input> = core.hard_cases().into_iter().map(|(_, t, p, m)| (t, p, m)).collect();
     let more = if exhaustive { exhaustive_count(core) } else { count };
     let half = 1i64 << (core.config().angle_bits - 1);
-    let pm = core.phi_max_raw();
     let n = core.config().iterations;
+    let phis = super::phi_sweep(core);
+    let core = core.clone();
     let counts = if core.has_iters() { 1..=n } else { n..=n };
     let fill = move |keep: &mut dyn FnMut(Input)| {
         if exhaustive {
             for iters in counts {
                 for theta in -half..half {
-                    for phi in -pm..=pm {
+                    for phi in phis.clone() {
                         keep((theta, phi, iters));
                     }
                 }
@@ -66,7 +69,7 @@ fn source(core: &Cascade, count: u64, seed: u64, exhaustive: bool) -> (Vec<Input
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             for _ in 0..count {
                 let theta = rng.random_range(-half..half);
-                let phi = rng.random_range(-pm..=pm);
+                let phi = super::random_phi(&core, &mut rng);
                 // A cascade without modes draws no count: its vectors stay those it had.
                 let iters = if counts.start() == counts.end() { n } else { rng.random_range(counts.clone()) };
                 keep((theta, phi, iters));
@@ -131,6 +134,9 @@ fn row(core: &Cascade, (theta, phi, iters): Input) -> Vec<i64> {
     let mut v = vec![theta, phi];
     if core.has_iters() {
         v.push(iters as i64);
+    }
+    if core.phi_range().has_err() {
+        v.push(core.range_input(theta, phi).2 as i64);
     }
     v.extend(o);
     v

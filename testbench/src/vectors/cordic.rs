@@ -14,21 +14,26 @@ pub use super::MAX_VECTORS;
 pub fn layout(core: &Cordic) -> Layout {
     let c = core.config();
     let (a, i, w) = (c.angle_bits, core.iters_bits(), c.width);
-    Layout {
-        fields: vec![("theta".into(), a), ("phi".into(), a), ("iters".into(), i), ("x".into(), w), ("y".into(), w), ("z".into(), w)],
-    }
+    let mut fields = vec![("theta".into(), a), ("phi".into(), a), ("iters".into(), i)];
+    fields.extend(super::err_field(core));
+    fields.extend([("x".into(), w), ("y".into(), w), ("z".into(), w)]);
+    Layout { fields }
 }
 
-/// Which fields are signed.
-pub const SIGNED: [bool; 6] = [true, true, false, true, true, true];
+/// Which fields are signed, in [`layout`]'s order (iters and err are not).
+pub fn signed(core: &Cordic) -> Vec<bool> {
+    layout(core).fields.iter().map(|(name, _)| name != "iters" && name != "err").collect()
+}
 
-/// Number of inputs of an exhaustive sweep: every azimuth, every legal elevation, every iters
-/// in R..=N (`u64::MAX` when more than a u64 holds).
+/// Number of inputs of an exhaustive sweep: every azimuth, every elevation of the sweep
+/// (every port word with range handling, the legal ones otherwise), every iters in R..=N
+/// (`u64::MAX` when more than a u64 holds).
 pub fn exhaustive_count(core: &Cordic) -> u64 {
     let c = core.config();
     // Saturated: the widest angles at several counts are more than a u64 holds, and every
     // vector-count limit refuses u64::MAX.
-    (1u64 << c.angle_bits).saturating_mul(2 * core.phi_max_raw() as u64 + 1).saturating_mul((c.iterations - c.rom_iterations + 1) as u64)
+    let phis = super::phi_sweep(core).count() as u64;
+    (1u64 << c.angle_bits).saturating_mul(phis).saturating_mul((c.iterations - c.rom_iterations + 1) as u64)
 }
 
 /// The inputs: hard cases then `count` random ones, or the exhaustive sweep.
@@ -64,12 +69,11 @@ fn source(core: &Cordic, count: u64, seed: u64, exhaustive: bool) -> (Vec<Cordic
     let hard: Vec<CordicInput> = cases::hard_cases(core).into_iter().map(|h| h.input).collect();
     let more = if exhaustive { exhaustive_count(core) } else { count };
     let half = 1i64 << (c.angle_bits - 1);
-    let pm = core.phi_max_raw();
     let fill = move |keep: &mut dyn FnMut(CordicInput)| {
         if exhaustive {
             for iters in c.rom_iterations..=c.iterations {
                 for theta in -half..half {
-                    for phi in -pm..=pm {
+                    for phi in super::phi_sweep(core) {
                         keep(CordicInput { theta, phi, iters });
                     }
                 }
@@ -78,7 +82,7 @@ fn source(core: &Cordic, count: u64, seed: u64, exhaustive: bool) -> (Vec<Cordic
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
             for _ in 0..count {
                 let theta = rng.random_range(-half..half);
-                let phi = rng.random_range(-pm..=pm);
+                let phi = super::random_phi(core, &mut rng);
                 let iters = rng.random_range(c.rom_iterations..=c.iterations);
                 keep(CordicInput { theta, phi, iters });
             }
@@ -101,7 +105,7 @@ pub fn write_streamed(core: &Cordic, count: u64, seed: u64, exhaustive: bool, sh
             core.emulate_batch(batch, &mut out);
             for (i, o) in batch.iter().zip(&out) {
                 if failed.is_ok() {
-                    failed = put(&row(i, o));
+                    failed = put(&row(core, i, o));
                 }
             }
             batch.clear();
@@ -133,7 +137,7 @@ pub fn file(core: &Cordic, inputs: &[CordicInput], seed: u64) -> VectorFile {
     let vectors = inputs
         .iter()
         .zip(&out)
-        .map(|(i, o)| row(i, o).to_vec())
+        .map(|(i, o)| row(core, i, o))
         .collect();
     VectorFile { core: "cordic".into(), config_hash: core.config().hash(), seed, layout: layout(core), vectors }
 }
@@ -148,13 +152,19 @@ pub fn bin(core: &Cordic, inputs: &[CordicInput]) -> Vec<u8> {
     for part in inputs.chunks(1 << 16) {
         core.emulate_batch(part, &mut res);
         for (i, o) in part.iter().zip(&res) {
-            l.pack_bytes(&row(i, o), &mut out);
+            l.pack_bytes(&row(core, i, o), &mut out);
         }
     }
     out
 }
 
-/// One vector's fields in [`layout`]'s order: the input, then the expected output.
-fn row(i: &CordicInput, o: &[i64; 3]) -> [i64; 6] {
-    [i.theta, i.phi, i.iters as i64, o[0], o[1], o[2]]
+/// One vector's fields in [`layout`]'s order: the input, the range flag (for a core with range
+/// handling), then the expected output.
+fn row(core: &Cordic, i: &CordicInput, o: &[i64; 3]) -> Vec<i64> {
+    let mut v = vec![i.theta, i.phi, i.iters as i64];
+    if core.phi_range().has_err() {
+        v.push(core.range_input(i.theta, i.phi).2 as i64);
+    }
+    v.extend(o);
+    v
 }

@@ -136,6 +136,31 @@ impl Layout {
 const PAD_COMMENT: &str = "the testbench memory's last word, so that $readmemh fills its whole range (not a vector)";
 
 /// The first word of a binary vector file: the count, big-endian in the layout's word bytes.
+/// The elevations a rotation core's exhaustive sweep covers: every port word for a core with
+/// range handling (fold or clamp, whose out-of-range words are inputs too), the legal
+/// [-pi/2, pi/2] otherwise.
+fn phi_sweep(core: &impl golden::cordic::AnglePorts) -> std::ops::RangeInclusive<i64> {
+    let (half, pm) = (1i64 << (core.angle_bits() - 1), core.phi_max_raw());
+    if core.phi_range().has_err() { -half..=half - 1 } else { -pm..=pm }
+}
+
+/// A random elevation of a rotation core: a legal one, and for a core with range handling a
+/// quarter of them any port word (about half of those beyond +-pi/2).
+fn random_phi(core: &impl golden::cordic::AnglePorts, rng: &mut impl rand::Rng) -> i64 {
+    let pm = core.phi_max_raw();
+    if core.phi_range().has_err() && rng.random_ratio(1, 4) {
+        let half = 1i64 << (core.angle_bits() - 1);
+        rng.random_range(-half..half)
+    } else {
+        rng.random_range(-pm..=pm)
+    }
+}
+
+/// The `err` field of a rotation core's vectors (the range flag), when the core has it.
+fn err_field(core: &impl golden::cordic::AnglePorts) -> Option<(String, u32)> {
+    core.phi_range().has_err().then(|| ("err".to_string(), 1))
+}
+
 fn count_word(layout: &Layout, count: usize, out: &mut Vec<u8>) {
     let n = layout.word_bytes();
     out.extend((0..n).rev().map(|k| if k < 16 { ((count as u128) >> (8 * k)) as u8 } else { 0 }));

@@ -1,5 +1,6 @@
 //! The wrapper of the cores with the 3D rotation's ports (the 3D CORDIC and the 2D cascade):
-//! `s_axis_tdata` theta and phi, `s_axis_tuser` iters, `m_axis_tdata` x, y, z.
+//! `s_axis_tdata` theta and phi, `s_axis_tuser` iters, `m_axis_tdata` x, y, z, `m_axis_tuser`
+//! the range flag err (a core with --phi-range fold or clamp).
 
 use anyhow::Result;
 use serde_json::json;
@@ -22,6 +23,8 @@ pub struct AxisCore {
     pub ib: u32,
     /// Output bits.
     pub w: u32,
+    /// The core has the range flag `err`, which the wrapper carries in m_axis_tuser.
+    pub err: bool,
     /// The core's cycles per vector (iterative), for the header.
     pub interval: String,
     /// The core's timing in each mode; the wrapper's is one cycle more (its skid register).
@@ -38,7 +41,7 @@ impl Stream for AxisCore {
         let c = self;
         let (ab, wb) = (bytes(c.a), bytes(c.w));
         let field = |name: &str, lsb: u32, bits: u32| json!({"name": name, "lsb": lsb, "bits": bits, "signed": true});
-        json!({
+        let mut layout = json!({
             "kind": "axis",
             "s_axis_tdata_bits": 2 * ab,
             "s_axis_tdata": [field("theta", 0, c.a), field("phi", ab, c.a)],
@@ -48,7 +51,12 @@ impl Stream for AxisCore {
             "m_axis_tdata": [field("x", 0, c.w), field("y", wb, c.w), field("z", 2 * wb, c.w)],
             "skid_entries": 2,
             "extra_latency": EXTRA_LATENCY,
-        })
+        });
+        if c.err {
+            layout["m_axis_tuser_bits"] = json!(1);
+            layout["m_axis_tuser"] = json!([{"name": "err", "lsb": 0, "bits": 1, "signed": false}]);
+        }
+        layout
     }
 
     /// The wrapper module `outer` around the core's top `inner`; the header lists the core's
@@ -65,6 +73,7 @@ impl Stream for AxisCore {
             ib: c.ib,
             w: c.w,
             wb,
+            err: c.err,
             sb: 2 * ab,
             mb: 3 * wb,
             interval: c.interval.clone(),
@@ -96,6 +105,8 @@ struct CoreWrapperContext {
     /// Output width W and its bytes.
     w: u32,
     wb: u32,
+    /// The core's err output, carried in m_axis_tuser.
+    err: bool,
     /// Bytes of s_axis_tdata and m_axis_tdata.
     sb: u32,
     mb: u32,

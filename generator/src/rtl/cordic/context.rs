@@ -90,6 +90,9 @@ pub struct Alpha {
 pub struct CordicContext {
     /// The package's (and top module's) name; the other modules are `<m>_<part>`.
     m: String,
+    /// The elevation range handling.
+    #[serde(flatten)]
+    range: crate::rtl::range::RangeContext,
     /// Bits of a state word.
     n: u32,
     n1: u32,
@@ -308,6 +311,7 @@ impl CordicRtl {
             .collect();
         CordicContext {
             m: self.name.clone(),
+            range: crate::rtl::range::RangeContext::of(c.phi_range),
             n,
             n1: n - 1,
             rb,

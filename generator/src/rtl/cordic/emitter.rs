@@ -138,7 +138,7 @@ impl CordicRtl {
     pub fn rom_probe(&self) -> Result<Vec<GeneratedFile>> {
         let rom_path = format!("{}_rom.v", self.name);
         let rom = self.modules()?.into_iter().find(|f| f.path == rom_path).context("the package has no ROM module")?;
-        let t = templates(TEMPLATES)?;
+        let t = templates(&[TEMPLATES, &crate::rtl::range::TEMPLATES[..]].concat())?;
         let mut ctx = self.context();
         let module = format!("{}_rom_reg", self.name);
         ctx.insert("header", &verilog_header(&module, "3D CORDIC", &self.core.config().parameters(), &self.derived()));
@@ -273,6 +273,9 @@ impl CordicRtl {
             v.push("add4");
         }
         v.extend(["add2", "shr", "angle"]);
+        if self.core.config().phi_range.has_err() {
+            v.push("range");
+        }
         // With --front-steps the top module holds the staged recoding itself.
         if self.front_stages() == 0 {
             v.push("front");
@@ -296,6 +299,7 @@ impl Emitter for CordicRtl {
             a: c.angle_bits,
             ib: self.core.iters_bits(),
             w: c.width,
+            err: c.phi_range.has_err(),
             interval: if self.arch == Arch::Iterative { self.iterative_exprs().1 } else { "1".into() },
             timing: self.timing(),
             what: "3D CORDIC",
@@ -304,7 +308,7 @@ impl Emitter for CordicRtl {
     });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {
-        let t = templates(TEMPLATES)?;
+        let t = templates(&[TEMPLATES, &crate::rtl::range::TEMPLATES[..]].concat())?;
         let mut ctx = self.context();
         let params = self.core.config().parameters();
         let derived = self.derived();
@@ -399,8 +403,8 @@ impl Emitter for CordicRtl {
         let bounds: Vec<_> = (c.rom_iterations..=c.iterations).map(|m| core.bound(m)).collect();
         let (a, w, ib) = (c.angle_bits, c.width, core.iters_bits());
         let ports = match self.arch {
-            Arch::Pipelined => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a), ("iters", ib)], &[("out_valid", 1), ("x", w), ("y", w), ("z", w)]),
-            Arch::Iterative => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("start", 1), ("theta", a), ("phi", a), ("iters", ib)], &[("busy", 1), ("done", 1), ("x", w), ("y", w), ("z", w)]),
+            Arch::Pipelined => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("in_valid", 1), ("theta", a), ("phi", a), ("iters", ib)], &[&[("out_valid", 1), ("x", w), ("y", w), ("z", w)][..], crate::rtl::range::err_port(c.phi_range).as_slice()].concat()),
+            Arch::Iterative => ports(&[("clk", 1), ("rst", 1), ("ce", 1), ("start", 1), ("theta", a), ("phi", a), ("iters", ib)], &[&[("busy", 1), ("done", 1), ("x", w), ("y", w), ("z", w)][..], crate::rtl::range::err_port(c.phi_range).as_slice()].concat()),
         };
         let mut derived = serde_json::to_value(core.derived_values())?;
         derived["shift_bits"] = json!(self.shift_bits());

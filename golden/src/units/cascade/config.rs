@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::cordic::{CordicConfig, Rounding, ShiftRounding};
+use crate::cordic::{CordicConfig, PhiRange, Rounding, ShiftRounding};
 
 /// Every parameter of a 2D-CORDIC cascade. Build a [`super::Cascade`] from it to validate it
 /// and derive its constants; nothing downstream reads a parameter from anywhere else.
@@ -24,6 +24,9 @@ pub struct CascadeConfig {
     pub rounding: Rounding,
     /// Rounding of the internal shifts.
     pub shift_rounding: ShiftRounding,
+    /// What the core does with an elevation beyond +-pi/2 (and whether it has `err`).
+    #[serde(default)]
+    pub phi_range: PhiRange,
     /// The runtime iteration modes the core is meant to be used at (each in 1..=N): the core
     /// then has an `iters` input and both 2D cores run that many iterations (the others pass
     /// their operands through). Empty: no `iters` input, every vector runs N in each core.
@@ -45,6 +48,7 @@ impl CascadeConfig {
             angle_guard_bits: c.angle_guard_bits,
             rounding: c.rounding,
             shift_rounding: c.shift_rounding,
+            phi_range: c.phi_range,
             modes: if modes == [c.iterations] { Vec::new() } else { modes },
         }
     }
@@ -58,6 +62,7 @@ impl CascadeConfig {
     pub fn parameters(&self) -> Vec<(&'static str, String)> {
         let (widths, roundings) = crate::cordic::shared_parameters([self.width, self.iterations, self.guard_bits, self.angle_bits, self.angle_guard_bits], self.rounding, self.shift_rounding);
         let mut v: Vec<(&'static str, String)> = widths.into_iter().chain(roundings).collect();
+        v.push(("phi-range", self.phi_range.to_string()));
         if !self.modes.is_empty() {
             v.push(("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")));
         }

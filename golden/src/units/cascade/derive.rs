@@ -73,6 +73,9 @@ impl CascadeParams {
         if let Some(m) = &self.modes {
             cfg.modes = m.clone();
         }
+        if let Some(v) = o.phi_range {
+            cfg.phi_range = v;
+        }
         Cascade::new(cfg.clone())?;
         Ok((cfg, derived))
     }
@@ -91,6 +94,7 @@ fn fill(p: &RotationParams, n: u32, g: u32, a: u32, ga: u32) -> CascadeConfig {
         angle_guard_bits: ga,
         rounding: p.rounding.unwrap_or(Rounding::HalfUp),
         shift_rounding: p.shift_rounding.unwrap_or(ShiftRounding::Truncate),
+        phi_range: p.phi_range.unwrap_or_default(),
         modes: Vec::new(),
     }
 }

@@ -244,10 +244,12 @@ impl Cascade {
         self.emulate_at(theta, phi, self.cfg.iterations)
     }
 
-    /// The bit-exact result for raw inputs (theta and phi wrapped to A bits) at `iters`
-    /// iterations in each core (clamped to 1..=N as the hardware does): the specification of
-    /// the generated RTL.
+    /// The bit-exact result for raw inputs (theta and phi wrapped to A bits, then folded or
+    /// clamped by the core's range handling) at `iters` iterations in each core (clamped to
+    /// 1..=N as the hardware does): the specification of the generated RTL. The `err` output
+    /// is [`AnglePorts::range_input`]'s flag.
     pub fn emulate_at(&self, theta: i64, phi: i64, iters: u32) -> [i64; 3] {
+        let (theta, phi, _) = self.range_input(theta, phi);
         let (x1, y1) = self.elevation(phi, iters);
         let (x, y) = self.azimuth(x1, theta, iters);
         let z = self.z_partial(y1, self.digits.len());
@@ -274,8 +276,8 @@ impl Cascade {
         Ok(self.emulate_at(theta, phi, iters))
     }
 
-    /// Largest component error in output ulps against the f64 unit vector at the raw angles,
-    /// at N iterations.
+    /// Largest component error in output ulps against the f64 unit vector at the raw angles
+    /// (after the range handling: folded, the same point; clamped, the pole), at N iterations.
     pub fn error_ulps(&self, theta: i64, phi: i64) -> f64 {
         self.error_ulps_at(theta, phi, self.cfg.iterations)
     }
@@ -283,7 +285,8 @@ impl Cascade {
     /// [`Cascade::error_ulps`] at `iters` iterations in each core.
     pub fn error_ulps_at(&self, theta: i64, phi: i64, iters: u32) -> f64 {
         let out = self.emulate_at(theta, phi, iters);
-        let r = unit_vector(self.raw_to_radians(theta), self.raw_to_radians(phi));
+        let (t, p) = self.reference_angles(theta, phi);
+        let r = unit_vector(t, p);
         (0..3).map(|k| (out[k] as f64 * self.ulp() - r[k]).abs() / self.ulp()).fold(0.0, f64::max)
     }
 
@@ -303,7 +306,7 @@ impl Cascade {
         let mut out = Vec::new();
         for &iters in &counts {
             for (tn, theta) in crate::cordic::cases::named_thetas(a) {
-                for (pn, phi) in crate::cordic::cases::named_phis(a) {
+                for (pn, phi) in crate::cordic::cases::named_phis_for(a, self.cfg.phi_range) {
                     let name = if self.has_iters() { format!("{tn},{pn},iters={iters}") } else { format!("{tn},{pn}") };
                     out.push((name, theta, phi, iters));
                 }
@@ -406,5 +409,8 @@ impl AnglePorts for Cascade {
     }
     fn width(&self) -> u32 {
         self.cfg.width
+    }
+    fn phi_range(&self) -> crate::cordic::PhiRange {
+        self.cfg.phi_range
     }
 }

@@ -11,7 +11,7 @@ use crate::fixed::Rounding;
 use proptest::prelude::*;
 
 fn core(w: u32, n: u32, g: u32, a: u32, ga: u32, sr: ShiftRounding, r: Rounding) -> Cascade {
-    Cascade::new(CascadeConfig { width: w, iterations: n, guard_bits: g, angle_bits: a, angle_guard_bits: ga, rounding: r, shift_rounding: sr, modes: Vec::new() }).unwrap()
+    Cascade::new(CascadeConfig { width: w, iterations: n, guard_bits: g, angle_bits: a, angle_guard_bits: ga, rounding: r, shift_rounding: sr, phi_range: crate::cordic::PhiRange::Fold, modes: Vec::new() }).unwrap()
 }
 
 /// [`core`] with runtime modes 1..=N.
@@ -293,5 +293,36 @@ proptest! {
         let e = cm.error_ulps_at(theta, phi, m);
         prop_assert!(e <= cm.bound_at(m).ulps, "mode {}: err {} > bound {}", m, e, cm.bound_at(m).ulps);
         prop_assert_eq!(cm.emulate_at(theta, phi, m), by_statement_at(&cm, theta, phi, m));
+    }
+}
+
+/// Out-of-range elevations: folded, the bit-exact result of the folded words and within the
+/// bound of the reference at the raw angles; clamped, the result at the pole; every input of a
+/// small cascade with modes, at every count.
+#[test]
+fn out_of_range_elevations_fold_or_clamp_exhaustively() {
+    use crate::cordic::PhiRange;
+    for range in [PhiRange::Fold, PhiRange::Clamp] {
+        let mut cfg = core_with_modes(8, 6, 3, 8, 3, ShiftRounding::Truncate, Rounding::HalfUp).config().clone();
+        cfg.phi_range = range;
+        let c = Cascade::new(cfg).unwrap();
+        let (half, pm) = (1i64 << 7, c.phi_max_raw());
+        for iters in 1..=6 {
+            for theta in -half..half {
+                for phi in (-half..-pm).chain(pm + 1..half) {
+                    let (t, p, err) = c.range_input(theta, phi);
+                    assert!(err && (-pm..=pm).contains(&p));
+                    let out = c.emulate_at(theta, phi, iters);
+                    assert_eq!(out, c.emulate_at(t, p, iters), "{range}: ({theta}, {phi})");
+                    if range == PhiRange::Fold {
+                        let r = crate::cordic::reference::unit_vector(c.raw_to_radians(theta), c.raw_to_radians(phi));
+                        let e = (0..3).map(|k| (out[k] as f64 * c.ulp() - r[k]).abs() / c.ulp()).fold(0.0, f64::max);
+                        assert!(e <= c.bound_at(iters).ulps, "fold ({theta}, {phi}) iters={iters}: {e}");
+                    } else {
+                        assert_eq!(p, pm * phi.signum());
+                    }
+                }
+            }
+        }
     }
 }

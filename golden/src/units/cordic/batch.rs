@@ -12,7 +12,7 @@
 //! in a group of 4, 8 or 16 lanes, padded with copies of its last vector (their results
 //! dropped), so that short batches (a renderer's spans) run the kernels too. Wider configurations go through the per-vector model.
 
-use super::{AdderStyle, Cordic, CordicInput, ShiftRounding, U, V, W, X, Y, Z};
+use super::{AdderStyle, AnglePorts, Cordic, CordicInput, ShiftRounding, U, V, W, X, Y, Z};
 use crate::fixed::{round_drop, saturate};
 
 /// Vectors per lane group.
@@ -113,8 +113,8 @@ impl Cordic {
         let ash = 32 - ab;
         let mut idx = [0u32; L];
         for (l, v) in chunk.iter().enumerate() {
-            let th = ((v.theta as i32) << ash) >> ash;
-            let ph = ((v.phi as i32) << ash) >> ash;
+            let (th, ph, _) = self.range_input(v.theta, v.phi);
+            let (th, ph) = (th as i32, ph as i32);
             let coarse = ((th >> (ab - 1)) ^ (th >> (ab - 2))) & 1;
             let th = ((th ^ (coarse << (ab - 1))) << ash) >> ash;
             rt[l] = th << ga;

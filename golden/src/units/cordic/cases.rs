@@ -1,6 +1,8 @@
 //! The standard hard cases of a CORDIC configuration, named: the angle wrap at +-pi, the
 //! coarse-rotation boundary at +-pi/2 and its neighbours, the poles, results of exactly +-1,
-//! the diagonals, each at every runtime iteration count R..=N.
+//! the diagonals, each at every runtime iteration count R..=N; for a core with range handling
+//! (fold or clamp), the elevations beyond +-pi/2 too: just past each pole, +-3pi/4, and the
+//! ends of the A-bit word.
 
 use super::{Cordic, CordicInput};
 
@@ -42,7 +44,26 @@ pub fn named_thetas(a: u32) -> Vec<(&'static str, i64)> {
 
 /// Named elevations (raw) of a configuration.
 pub fn hard_phis(core: &Cordic) -> Vec<(&'static str, i64)> {
-    named_phis(core.config().angle_bits)
+    named_phis_for(core.config().angle_bits, core.config().phi_range)
+}
+
+/// The named elevations a core of A-bit angles and this range handling takes: [`named_phis`],
+/// and with fold or clamp the out-of-range words (shared with the 2D cascade).
+pub fn named_phis_for(a: u32, range: super::PhiRange) -> Vec<(&'static str, i64)> {
+    let mut v = named_phis(a);
+    if range.has_err() {
+        let (half, pm) = (1i64 << (a - 1), 1i64 << (a - 2));
+        v.extend([
+            ("phi=pi/2+1", pm + 1),
+            ("phi=-pi/2-1", -pm - 1),
+            ("phi=3pi/4", pm + pm / 2),
+            ("phi=-3pi/4", -pm - pm / 2),
+            ("phi=pi-1", half - 1),
+            ("phi=-pi", -half),
+            ("phi=-pi+1", -half + 1),
+        ]);
+    }
+    v
 }
 
 /// The named elevations of A-bit binary angles (shared with the 2D cascade).

@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::range::PhiRange;
+
 
 /// How the 4-input sums of one iteration are built. `Tree` and `Compressor` resolve every
 /// sum in each iteration and are numerically identical; `Redundant` keeps the state in
@@ -56,6 +58,9 @@ pub struct CordicConfig {
     pub rounding: Rounding,
     /// Rounding of the internal shifts.
     pub shift_rounding: ShiftRounding,
+    /// What the core does with an elevation beyond +-pi/2 (and whether it has `err`).
+    #[serde(default)]
+    pub phi_range: PhiRange,
     /// The runtime iteration modes the core is meant to be used at (each in [R, N]); the
     /// hardware accepts any iters in [R, N], these are the ones reports and vectors single out.
     pub modes: Vec<u32>,
@@ -77,6 +82,7 @@ impl CordicConfig {
         v.push(("rom-iterations", self.rom_iterations.to_string()));
         v.push(("adder", self.adder.to_string()));
         v.extend(roundings);
+        v.push(("phi-range", self.phi_range.to_string()));
         v.push(("modes", self.modes.iter().map(|m| m.to_string()).collect::<Vec<_>>().join(",")));
         v.push(("force-large-rom", self.force_large_rom.to_string()));
         v
@@ -106,6 +112,7 @@ pub struct RotationParams {
     pub angle_guard_bits: Option<u32>,
     pub rounding: Option<Rounding>,
     pub shift_rounding: Option<ShiftRounding>,
+    pub phi_range: Option<PhiRange>,
 }
 
 /// Parameters as a user gives them: any may be missing. [`CordicParams::resolve`] fills the

@@ -6,6 +6,7 @@ use super::bound::ErrorBound;
 use super::config::{AdderStyle, CordicConfig, CordicParams, Derived, Preset, Rounding, RotationParams, ShiftRounding};
 use super::limits::{MAX_ANGLE_BITS, MAX_STATE_BITS, MAX_WIDTH, MIN_ANGLE_BITS, MIN_WIDTH};
 use super::model::Cordic;
+use super::range::PhiRange;
 use crate::error::ConfigError;
 
 impl CordicConfig {
@@ -22,6 +23,7 @@ impl CordicConfig {
                 adder: AdderStyle::Redundant,
                 rounding: Rounding::HalfUp,
                 shift_rounding: ShiftRounding::Truncate,
+                phi_range: PhiRange::Fold,
                 modes: vec![6, 8, 10],
                 force_large_rom: false,
             },
@@ -52,7 +54,7 @@ impl CordicConfig {
 impl CordicParams {
     /// Resolve into a validated configuration; returns what was derived.
     pub fn resolve(&self) -> Result<(CordicConfig, Vec<Derived>), ConfigError> {
-        let (cfg, derived) = match self.rotation.preset {
+        let (mut cfg, derived) = match self.rotation.preset {
             Some(p) => {
                 let mut c = CordicConfig::preset(p);
                 let o = self;
@@ -121,6 +123,9 @@ impl CordicParams {
                 }
             }
         };
+        if let Some(v) = self.rotation.phi_range {
+            cfg.phi_range = v;
+        }
         Cordic::new(cfg.clone())?;
         Ok((cfg, derived))
     }
@@ -142,6 +147,7 @@ fn fill_defaults(p: &CordicParams, n: u32, g: u32, a: u32, ga: Option<u32>) -> C
         adder: p.adder.unwrap_or(AdderStyle::Compressor),
         rounding: p.rotation.rounding.unwrap_or(Rounding::HalfUp),
         shift_rounding: p.rotation.shift_rounding.unwrap_or(ShiftRounding::Truncate),
+        phi_range: p.rotation.phi_range.unwrap_or_default(),
         modes: p.modes.clone().unwrap_or_else(|| vec![n]),
         force_large_rom: p.force_large_rom,
     }

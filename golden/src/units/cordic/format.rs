@@ -1,7 +1,9 @@
 //! The number formats of a 3D rotation's ports, which the 3D CORDIC and the 2D-CORDIC cascade
-//! share: A-bit binary angles (full scale pi; the elevation within +-pi/2) in, W-bit outputs
-//! Q1.(W-1) out. [`AnglePorts`] gives a core its conversions from its two widths.
+//! share: A-bit binary angles (full scale pi; the elevation within +-pi/2, or folded or clamped
+//! into it by [`PhiRange`]) in, W-bit outputs Q1.(W-1) out. [`AnglePorts`] gives a core its
+//! conversions from its two widths and its range handling.
 
+use super::range::PhiRange;
 use super::reduce;
 use crate::error::InputError;
 use crate::fixed::wrap;
@@ -13,6 +15,8 @@ pub trait AnglePorts {
     fn angle_bits(&self) -> u32;
     /// W: output bits (Q1.(W-1)).
     fn width(&self) -> u32;
+    /// What the core does with an elevation beyond +-pi/2.
+    fn phi_range(&self) -> PhiRange;
 
     /// Largest legal elevation, raw: pi/2.
     fn phi_max_raw(&self) -> i64 {
@@ -30,9 +34,26 @@ pub trait AnglePorts {
     fn theta_to_raw(&self, theta: f64) -> Result<i64, InputError> {
         theta_to_raw(theta, self.angle_bits())
     }
-    /// Elevation in radians -> raw binary angle ([`phi_to_raw`] at this core's A).
+    /// Elevation in radians -> raw binary angle: [`phi_to_raw`] at this core's A for a core
+    /// without range handling (`unchecked`); with fold or clamp any finite angle, reduced
+    /// modulo 2 pi as an azimuth is (the port word the core then folds or clamps).
     fn phi_to_raw(&self, phi: f64) -> Result<i64, InputError> {
-        phi_to_raw(phi, self.angle_bits())
+        if self.phi_range().has_err() {
+            theta_to_raw(phi, self.angle_bits()).map_err(|e| InputError::new("phi", e.message))
+        } else {
+            phi_to_raw(phi, self.angle_bits())
+        }
+    }
+    /// The port words the angle path sees and the `err` flag ([`PhiRange::apply`]).
+    fn range_input(&self, theta: i64, phi: i64) -> (i64, i64, bool) {
+        self.phi_range().apply(theta, phi, self.angle_bits())
+    }
+    /// The angles, in radians, whose unit vector is the core's specified result for raw port
+    /// words: after the range handling (folded, the same point of the sphere; clamped, the
+    /// pole).
+    fn reference_angles(&self, theta: i64, phi: i64) -> (f64, f64) {
+        let (t, p, _) = self.range_input(theta, phi);
+        (self.raw_to_radians(t), self.raw_to_radians(p))
     }
     /// Raw binary angle -> radians.
     fn raw_to_radians(&self, raw: i64) -> f64 {
@@ -43,16 +64,23 @@ pub trait AnglePorts {
         raw as f64 * self.ulp()
     }
     /// Raw angles the core's ports can take: theta in the A-bit range, phi within
-    /// [-pi/2, pi/2]; an error names the one that is not.
+    /// [-pi/2, pi/2] (`unchecked`) or in the A-bit range (fold, clamp); an error names the one
+    /// that is not.
     fn check_angles(&self, theta: i64, phi: i64) -> Result<(), InputError> {
         let a = self.angle_bits();
         let half = 1i64 << (a - 1);
         if !(-half..half).contains(&theta) {
             return Err(InputError::new("theta", format!("raw azimuth {theta} is outside the {a}-bit range")));
         }
+        if self.phi_range().has_err() {
+            if !(-half..half).contains(&phi) {
+                return Err(InputError::new("phi", format!("raw elevation {phi} is outside the {a}-bit range")));
+            }
+            return Ok(());
+        }
         let pm = self.phi_max_raw();
         if !(-pm..=pm).contains(&phi) {
-            return Err(InputError::new("phi", format!("raw elevation {phi} is outside [-pi/2, pi/2] = [{}, {pm}]", -pm)));
+            return Err(InputError::new("phi", format!("raw elevation {phi} is outside [-pi/2, pi/2] = [{}, {pm}] (the core is built with --phi-range unchecked)", -pm)));
         }
         Ok(())
     }

@@ -55,6 +55,7 @@ mod derive;
 mod format;
 mod limits;
 mod model;
+pub mod range;
 pub mod reference;
 mod rom;
 
@@ -68,4 +69,5 @@ pub use derive::derive_faithful;
 pub use format::{phi_to_raw, theta_to_raw, AnglePorts};
 pub use limits::*;
 pub use model::*;
+pub use range::PhiRange;
 pub use rom::{PackedRom, Rom};

@@ -166,11 +166,11 @@ impl Cordic {
         s
     }
 
-    /// Coarse rotation and initial residuals for raw angles (wrapped to A bits).
+    /// Coarse rotation and initial residuals for raw angles (wrapped to A bits, then folded
+    /// or clamped by the range handling).
     fn initial_residuals(&self, theta: i64, phi: i64) -> (bool, i64, i64) {
         let a = self.cfg.angle_bits;
-        let theta = wrap(theta, a);
-        let phi = wrap(phi, a);
+        let (theta, phi, _) = self.range_input(theta, phi);
         let coarse = ((theta >> (a - 1)) & 1) != ((theta >> (a - 2)) & 1);
         let theta = if coarse { wrap(theta ^ (1i64 << (a - 1)), a) } else { theta };
         let g = self.cfg.angle_guard_bits;
@@ -330,8 +330,9 @@ impl Cordic {
     }
 
     /// The bit-exact result for raw inputs: theta and phi are A-bit binary angles (wrapped to A
-    /// bits), iters is clamped to R..=N as the hardware does. This is the specification of the
-    /// generated RTL.
+    /// bits, then folded or clamped by the core's range handling), iters is clamped to R..=N
+    /// as the hardware does. This is the specification of the generated RTL; its `err`
+    /// output is [`AnglePorts::range_input`]'s flag.
     pub fn emulate(&self, theta: i64, phi: i64, iters: u32) -> [i64; 3] {
         let fr = self.front(theta, phi);
         let (mut rt, mut rp) = (fr.theta_res, fr.phi_res);
@@ -470,5 +471,8 @@ impl AnglePorts for Cordic {
     }
     fn width(&self) -> u32 {
         self.cfg.width
+    }
+    fn phi_range(&self) -> super::PhiRange {
+        self.cfg.phi_range
     }
 }

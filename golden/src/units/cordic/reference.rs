@@ -39,7 +39,8 @@ impl ErrorStats {
     /// Add the result `out` the core gave for one raw input (from [`Cordic::emulate`] or the
     /// batch API, which give the same).
     pub fn add_result(&mut self, core: &Cordic, theta: i64, phi: i64, out: [i64; 3]) -> f64 {
-        let e = error_ulps(core, out, core.raw_to_radians(theta), core.raw_to_radians(phi));
+        let (t, p) = core.reference_angles(theta, phi);
+        let e = error_ulps(core, out, t, p);
         let norm = out.iter().map(|&v| core.output_value(v).powi(2)).sum::<f64>().sqrt();
         self.max_norm_dev = self.max_norm_dev.max((norm - 1.0).abs() / core.ulp());
         self.count += 1;

@@ -56,7 +56,11 @@ impl InterpConfig {
 
     /// An interpolator in front of a CORDIC configuration, with D = S + 2 fraction bits so
     /// that the drift over the longest span stays within a quarter of an angle step.
-    pub fn for_cordic(cordic: CordicConfig, step_bits: u32) -> InterpConfig {
+    /// The CORDIC is taken without range handling (`phi-range unchecked`): the DDA's
+    /// elevations are clamped to +-pi/2 ([`Interp::step_angles`]), so fold or clamp logic and
+    /// its `err` output would never act.
+    pub fn for_cordic(mut cordic: CordicConfig, step_bits: u32) -> InterpConfig {
+        cordic.phi_range = crate::cordic::PhiRange::Unchecked;
         InterpConfig { cordic, dda_frac_bits: step_bits + 2, step_bits }
     }
 
@@ -109,6 +113,9 @@ pub struct Span {
 impl Interp {
     pub fn new(cfg: InterpConfig) -> Result<Interp, ConfigError> {
         let cordic = Cordic::new(cfg.cordic.clone())?;
+        if cfg.cordic.phi_range != crate::cordic::PhiRange::Unchecked {
+            return Err(ConfigError::new("phi-range", "the interpolator's CORDIC takes no range handling: its elevations are clamped to +-pi/2 by the DDA (give unchecked)"));
+        }
         if !(1..=MAX_STEP_BITS).contains(&cfg.step_bits) {
             return Err(ConfigError::new("step-bits", format!("must be in 1..={MAX_STEP_BITS} (got {})", cfg.step_bits)));
         }
