@@ -35,13 +35,19 @@ fn vectors_file_holds_hard_cases_then_seeded_random_vectors() {
     }
     assert_eq!(std::fs::read(&p1).unwrap(), std::fs::read(&p2).unwrap(), "same seed, same file");
     let core = Cordic::preset(Preset::Paper);
-    let f = testbench::vectors::VectorFile::read(&p1, &testbench::vectors::cordic::SIGNED).unwrap();
+    let f = testbench::vectors::VectorFile::read(&p1, &testbench::vectors::cordic::signed(&core)).unwrap();
     let hard = golden::cordic::cases::hard_cases(&core).len();
     assert_eq!(f.vectors.len(), hard + 500);
     assert_eq!(f.config_hash, core.config().hash());
+    // {theta, phi, iters, err, x, y, z}: the paper preset folds, so each vector carries its flag.
+    use golden::cordic::AnglePorts;
+    let mut flagged = 0;
     for v in &f.vectors {
-        assert_eq!(core.emulate(v[0], v[1], v[2] as u32).to_vec(), v[3..].to_vec());
+        assert_eq!(v[3] == 1, core.range_input(v[0], v[1]).2, "{v:?}");
+        flagged += v[3];
+        assert_eq!(core.emulate(v[0], v[1], v[2] as u32).to_vec(), v[4..].to_vec());
     }
+    assert!(flagged > 0, "no out-of-range elevation among the vectors");
     let o = run(&["vectors", "cordic", "--preset", "paper", "--count", "500", "--shard", "3/2", "--out", p1.to_str().unwrap()], None);
     assert!(!o.status.success());
     // A count past what a file holds is an error naming it (it aborted on the allocation),

@@ -9,7 +9,7 @@ use golden::cordic::{reference::unit_vector, Cordic, Preset};
 
 #[test]
 fn eval_cordic_answers_each_line_in_order_and_names_bad_lines() {
-    let input = "{\"theta\": 0.3, \"phi\": -0.2}\n{\"theta\": 1.0, \"phi\": 0.5, \"iters\": 6}\nnot json\n{\"theta\": 0.1, \"phi\": 3.0}\n{\"theta\": -3.1, \"phi\": 1.5}\n";
+    let input = "{\"theta\": 0.3, \"phi\": -0.2}\n{\"theta\": 1.0, \"phi\": 0.5, \"iters\": 6}\nnot json\n{\"theta\": 0.1, \"phi_raw\": 5000}\n{\"theta\": -3.1, \"phi\": 1.5}\n";
     let o = run(&["eval", "cordic", "--preset", "paper"], Some(input));
     assert_eq!(o.status.code(), Some(1), "bad lines give a non-zero exit");
     let out = String::from_utf8(o.stdout).unwrap();
@@ -95,7 +95,8 @@ fn eval_cordic_accurate_is_within_one_ulp() {
 #[test]
 fn eval_cordic2d_cascade_accurate_is_within_one_ulp_and_names_bad_lines() {
     let (mut input, cases) = angle_sweep();
-    input.push_str("{\"theta\": 0.1, \"phi\": 2.0}\n{\"theta\": 0.1, \"phi\": 0.0, \"iters\": 6}\n");
+    // A phi word beyond the 22-bit port (a radian phi beyond pi/2 is folded, as the core does).
+    input.push_str("{\"theta\": 0.1, \"phi_raw\": 99999999}\n{\"theta\": 0.1, \"phi\": 0.0, \"iters\": 6}\n");
     let o = run(&["eval", "cordic2d-cascade", "--preset", "accurate"], Some(&input));
     // Two bad lines: answered in place, exit 1.
     assert_eq!(o.status.code(), Some(1));

@@ -47,10 +47,11 @@ module top (
     output wire       out_valid,
     output wire [5:0] x,
     output wire [5:0] y,
-    output wire [5:0] z
+    output wire [5:0] z,
+    output wire       err
 );
     demo_cordic u_c (.clk(clk), .rst(rst), .ce(ce), .in_valid(in_valid), .theta(theta), .phi(phi), .iters(iters),
-                     .out_valid(out_valid), .x(x), .y(y), .z(z));
+                     .out_valid(out_valid), .x(x), .y(y), .z(z), .err(err));
 endmodule
 `default_nettype wire
 ";

@@ -164,7 +164,12 @@ fn a_run_that_does_not_pass_is_an_error_and_the_report_prints_the_ratios_of_rand
     let r = run(&["render", scene.to_str().unwrap(), "--out", dir.join("frames").to_str().unwrap(), "--trace", trace.to_str().unwrap()], None);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let m = generator::measure::trace::read_manifest(&trace).unwrap();
-    let hash = generator::measure::energy::package_core(&pkg).unwrap().config().hash();
+    // The scene's CORDIC is the interpolator's, without range handling (its DDA keeps phi
+    // within +-pi/2); the trace matches the package (which folds) on the rest of the configuration.
+    let mut traced = generator::measure::energy::package_core(&pkg).unwrap().config().clone();
+    assert_eq!(traced.phi_range, golden::cordic::PhiRange::Fold);
+    traced.phi_range = golden::cordic::PhiRange::Unchecked;
+    let hash = traced.hash();
     let entries: Vec<(Option<u32>, u64, &str)> = m.entries.iter().map(|e| (e.iters, e.vectors, e.config_hash.as_str())).collect();
     assert_eq!(entries.len(), 2, "{entries:?}");
     assert!(entries.iter().all(|e| e.2 == hash && e.1 > 40), "{entries:?}");

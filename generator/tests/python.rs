@@ -163,6 +163,23 @@ fn module_equals_agr_command_line() {
     ));
     let got: Vec<(Vec<i64>, Vec<Vec<i64>>)> = got.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert_eq!(got, want, "agr_golden.Interp differs from agr eval interp");
+    // The mip-chain sampler: every field of every answer, trilinear and bilinear, an explicit
+    // LOD and derivatives, the texture's own format and a converted one.
+    let samples = [(0.1, 0.2, "\"lod\": 1.3"), (0.77, 0.05, "\"lod\": -0.4"), (0.5, 0.5, "\"lod\": 9.0"), (0.31, 0.93, "\"ds_dx\": 0.01, \"dt_dx\": 0.002, \"ds_dy\": -0.004, \"dt_dy\": 0.02")];
+    let tex = root().join("data").join("brick.png");
+    let tex = tex.to_str().unwrap();
+    for (filter, flags, kw) in [("trilinear", vec![], ""), ("bilinear", vec!["--preset", "paper-reduced", "--channels", "1"], ", preset='paper-reduced', channels=1")] {
+        let lines: String = samples.iter().map(|(s, t, l)| format!("{{\"s\": {s}, \"t\": {t}, {l}}}\n")).collect();
+        let mut args = vec!["eval", "sampler", "--texture", tex, "--filter", filter];
+        args.extend(flags.iter().copied());
+        let o = run(&args, Some(&lines));
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let want: Vec<serde_json::Value> = String::from_utf8_lossy(&o.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        let calls: String = samples.iter().map(|(s, t, l)| format!("    print(json.dumps(sm.sample({s}, {t}, {})))\n", l.replace("\"", "").replace(": ", "="))).collect();
+        let got = python(&format!("import json, agr_golden as agr\nsm = agr.Sampler({tex:?}, filter='{filter}'{kw})\nif True:\n{calls}"));
+        let got: Vec<serde_json::Value> = got.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+        assert_eq!(got, want, "{filter}: agr_golden.Sampler differs from agr eval sampler");
+    }
 }
 
 /// Generate a package with agr into `dir/name`.
@@ -219,4 +236,12 @@ fn cocotb_testbench_fails_on_broken_rtl() {
     let (passed, text) = cocotb(&pkg, 20);
     assert!(!passed, "a broken x must fail:\n{text}");
     assert!(text.contains("RTL (") && text.contains("golden model ("), "the failure names the vector and both results:\n{text}");
+    // An err output that misses the elevations below -pi/2 fails too.
+    let pkg = generate(&dir, "cordic", "py_broken_err", &["--preset", "paper"]);
+    let range = pkg.join("py_broken_err_range.v");
+    let v = std::fs::read_to_string(&range).unwrap();
+    assert!(v.contains("assign err = above | below;"));
+    std::fs::write(&range, v.replace("assign err = above | below;", "assign err = above;")).unwrap();
+    let (passed, text) = cocotb(&pkg, 200);
+    assert!(!passed, "a broken err must fail:\n{text}");
 }

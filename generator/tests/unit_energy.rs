@@ -61,7 +61,7 @@ fn report_savings_says_which_energy_model_it_used() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["energy_model"]["unit_energies"].as_str().unwrap().contains("unit_energy.json"));
     let srcs: Vec<&str> = v["energy_model"]["sources"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
-    assert!(srcs.iter().any(|l| l.starts_with("CORDIC normals: measured (cordic_paper_pipelined)")), "{srcs:?}");
+    assert!(srcs.iter().any(|l| l.starts_with("CORDIC normals: measured (cordic_paper_pipelined_unchecked)")), "{srcs:?}");
     assert!(srcs.iter().any(|l| l.starts_with("texture filter: measured (texture_paper_b8_c1_f8_k0_n0)")), "{srcs:?}");
     let ops = run(&["report", "savings", s, "--frames", "0..1", "--format", "json", "--energy-model", "ops"], None);
     let w: serde_json::Value = serde_json::from_slice(&ops.stdout).unwrap();

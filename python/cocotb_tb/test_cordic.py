@@ -5,7 +5,9 @@ package's own configuration.
 The inputs are the configuration's named hard cases (angle wrap at +-pi, the coarse-rotation
 boundary, the poles, results of +-1, at every iteration count) and seeded random vectors; the
 clock enable ce is dropped at random and the valid input pulses with gaps, with junk on the data
-ports while it is low. Results must come out in order, one per input, equal to eval_batch."""
+ports while it is low. Results must come out in order, one per input, equal to eval_batch; a
+core with range handling (phi_range fold or clamp) also gets elevations beyond +-pi/2, and its
+err output must equal the model's err()."""
 
 import cocotb
 import numpy as np
@@ -16,12 +18,14 @@ import agr_golden
 from agr_tb import check, count, drive, package, params, reset, rng, settle_cycles, xyz
 
 
-def inputs_of(core: agr_golden.Cordic, r, n: int):
-    """The hard cases, then n random vectors: (theta, phi, iters) lists."""
+def inputs_of(core: agr_golden.Cordic, r, n: int, any_phi: bool):
+    """The hard cases, then n random vectors: (theta, phi, iters) lists; with any_phi a
+    quarter of the elevations are any port word."""
     cases = [(t, p, i) for _, t, p, i in core.hard_cases()]
     half = 1 << (core.angle_bits - 1)
     for _ in range(n):
-        cases.append((r.randrange(-half, half), r.randint(-core.phi_max, core.phi_max), r.randint(core.rom_iterations, core.iterations)))
+        phi = r.randrange(-half, half) if any_phi and r.random() < 0.25 else r.randint(-core.phi_max, core.phi_max)
+        cases.append((r.randrange(-half, half), phi, r.randint(core.rom_iterations, core.iterations)))
     return cases
 
 
@@ -30,11 +34,14 @@ async def cordic_matches_golden_model(dut):
     p = params()
     core = agr_golden.Cordic.from_package(package())
     r = rng()
-    vec = inputs_of(core, r, count(1000))
+    has_err = "err" in p["ports"]["outputs"]
+    vec = inputs_of(core, r, count(1000), has_err)
     t = np.array([v[0] for v in vec], dtype=np.int64)
     ph = np.array([v[1] for v in vec], dtype=np.int64)
     it = np.array([v[2] for v in vec], dtype=np.int64)
     want = [tuple(int(c) for c in row) for row in core.eval_batch(t, ph, it)]
+    if has_err:
+        want = [w_ + (int(core.err(v[0], v[1])),) for w_, v in zip(want, vec)]
     ports = p["ports"]["inputs"]
     a, ib, w = ports["theta"], ports["iters"], core.width
     pipelined = "in_valid" in ports
@@ -67,10 +74,11 @@ async def cordic_matches_golden_model(dut):
             sent += 1
         await ReadOnly()
         if ce and int((dut.out_valid if pipelined else dut.done).value):
-            got.append(xyz(dut))
+            got.append(xyz(dut) + ((int(dut.err.value),) if has_err else ()))
         if sent == len(vec) and len(got) >= len(vec):
             idle += 1
             if idle > 3 * settle_cycles(p, core):
                 break
     check("vector", got, want, lambda k: f"theta {vec[k][0]}, phi {vec[k][1]}, iters {vec[k][2]}")
-    assert all(-(1 << (w - 1)) <= c < (1 << (w - 1)) for row in got for c in row)
+    assert all(-(1 << (w - 1)) <= c < (1 << (w - 1)) for row in got for c in row[:3])
+    assert not has_err or any(row[3] for row in got), "no vector raised err"

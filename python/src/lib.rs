@@ -15,6 +15,8 @@
 //!   vectors of a span).
 //! - [`TextureFilter`]: the bilinear/trilinear filter with the paper's MAC reductions, with
 //!   its operation counters.
+//! - [`Sampler`]: the mip-chain sampler on a PNG texture (level of detail, addressing,
+//!   bilinear or trilinear), as `agr eval sampler`.
 //!
 //! Configuration errors raise `agr_golden.ConfigError`, inputs the core does not accept
 //! `agr_golden.InputError` (both `ValueError`s), with agr's own messages naming the parameter
@@ -26,12 +28,14 @@ mod cascade_py;
 mod common;
 mod cordic_py;
 mod interp_py;
+mod sampler_py;
 mod texture_py;
 
 use cascade_py::Cascade;
 use common::{ConfigError, InputError};
 use cordic_py::Cordic;
 use interp_py::Interp;
+use sampler_py::Sampler;
 use texture_py::TextureFilter;
 
 /// agr's bit-accurate golden models, as the RTL agr generates computes: the 3D redundant CORDIC
@@ -47,6 +51,7 @@ fn agr_golden(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Cascade>()?;
     m.add_class::<Interp>()?;
     m.add_class::<TextureFilter>()?;
+    m.add_class::<Sampler>()?;
     m.add("ConfigError", m.py().get_type::<ConfigError>())?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     Ok(())

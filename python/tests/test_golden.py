@@ -303,7 +303,7 @@ def test_the_type_stubs_cover_the_module_and_ship_with_it():
     # (`agr_golden.agr_golden` is the extension module the package wraps.)
     public = {n for n in dir(agr) if not n.startswith("_")} - {"agr_golden"}
     assert public <= set(classes) | {"IntArray"}, public - set(classes)
-    for name in ["Cordic", "Cascade", "Interp", "TextureFilter"]:
+    for name in ["Cordic", "Cascade", "Interp", "TextureFilter", "Sampler"]:
         stubbed = {f.name for f in classes[name].body if isinstance(f, ast.FunctionDef)}
         methods = {m for m in dir(getattr(agr, name)) if not m.startswith("_")}
         assert methods <= stubbed, (name, methods - stubbed)
@@ -313,7 +313,7 @@ def test_the_type_stubs_cover_the_module_and_ship_with_it():
     assert os.path.isfile(os.path.join(here, "py.typed")) and any(f.endswith(".pyi") for f in os.listdir(here)), os.listdir(here)
     # Every public function and class has a docstring.
     assert agr.__doc__
-    for name in ["Cordic", "Cascade", "Interp", "TextureFilter"]:
+    for name in ["Cordic", "Cascade", "Interp", "TextureFilter", "Sampler"]:
         cls = getattr(agr, name)
         assert cls.__doc__, name
         for m in dir(cls):
@@ -342,3 +342,26 @@ def test_out_of_range_elevations_fold_or_clamp_and_raise_err(preset):
             with pytest.raises(agr.InputError, match="`phi`"):
                 unchecked.eval(theta, phi)
             assert not unchecked.err(theta, 0)
+
+
+def test_sampler_answers_and_errors():
+    import os
+    tex = os.path.join(os.path.dirname(__file__), "..", "..", "data", "brick.png")
+    sm = agr.Sampler(tex)
+    a = sm.sample(0.25, 0.75, lod=1.5)
+    assert a["levels"]["filter"] == "trilinear" and a["levels"]["level"] == 1
+    assert a["footprint"]["filter"] == "trilinear" and len(a["exact"]) == sm.config["channels"]
+    # The bit-exact texel stays within the unit's bound of the f64 reference.
+    unit = agr.TextureFilter.from_config(sm.config)
+    assert all(abs(a["rgba"][c] - a["exact"][c]) <= unit.trilinear_bound for c in range(len(a["exact"])))
+    assert sm.levels > 1 and sm.converted is None
+    other = 4 if sm.config["channels"] == 1 else 1
+    assert agr.Sampler(tex, channels=other).converted
+    with pytest.raises(agr.ConfigError, match="`filter`"):
+        agr.Sampler(tex, filter="nearest")
+    with pytest.raises(agr.InputError, match="`lod`"):
+        sm.sample(0.5, 0.5, lod=1.0, ds_dx=0.1)
+    with pytest.raises(agr.InputError, match="`s`"):
+        sm.sample(float("nan"), 0.5, lod=0.0)
+    with pytest.raises(agr.InputError, match="`texture`"):
+        agr.Sampler(tex + ".missing")

@@ -65,16 +65,11 @@ pub struct Testbench {
     pub depth: usize,
 }
 
-/// Does a rotation core's package have the range flag `err` (its configuration's
-/// `phi_range` is fold or clamp)? A package written before the range handling has none.
-fn has_err(params: &Params) -> bool {
-    params.config.get("phi_range").and_then(|v| v.as_str()).is_some_and(|r| r != "unchecked")
-}
-
-/// The testbench for a package described by its `params.json`.
+/// The testbench for a package described by its `params.json`; a rotation core with the range
+/// flag `err` (`phi_range` fold or clamp; a package written before it has none) gets AGR_ERR.
 pub fn testbench_for(params: &Params) -> Result<Testbench> {
     let mut tb = testbench_defines(params)?;
-    if matches!(params.core.as_str(), "cordic" | "cascade") && has_err(params) {
+    if matches!(params.core.as_str(), "cordic" | "cascade") && params.config.get("phi_range").and_then(|v| v.as_str()).is_some_and(|r| r != "unchecked") {
         tb.defines.push(("AGR_ERR".into(), "1".into()));
     }
     Ok(tb)

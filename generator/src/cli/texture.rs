@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use anyhow::{Context, Result};
 use clap::Args;
 use golden::texture::stats::{plane_footprints, random_footprints, reduction_row, uniform_weight_cdf, PlaneView, ReductionRow, ERROR_LEVELS};
-use golden::texture::{Arith, Filter, FilterConfig, FilterCounters, FilterUnit, Lod, Sampler, Texture, TextureParams, TexturePreset, Wrap};
+use golden::texture::{Arith, Filter, FilterConfig, FilterUnit, Lod, Texture, TextureParams, TexturePreset, Wrap};
 use serde::Deserialize;
 use serde_json::json;
 
@@ -134,51 +134,17 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
         eprintln!("note: {}: {n}", a.texture.display());
     }
     // The unit's format: the texture's, unless given; a given one converts the texture.
-    let mut cfg = a.unit.config()?;
-    cfg.channels = a.unit.channels.unwrap_or(tex.channels);
-    cfg.texel_bits = a.unit.texel_bits.unwrap_or(tex.bits);
-    if a.unit.texel_bits.is_none() {
-        cfg.merge_msbs = cfg.merge_msbs.min(tex.bits);
+    let setup = golden::texture::SamplerSetup::new(tex, a.unit.config()?, a.unit.channels, a.unit.texel_bits, a.filter, a.wrap).with_context(|| format!("sampling {}", a.texture.display()))?;
+    if let Some(n) = &setup.converted {
+        eprintln!("note: {}: {n}", a.texture.display());
     }
-    // The unit validates its format (naming the flag) before the texture is converted to it.
-    let unit = FilterUnit::new(cfg.clone())?;
-    let tex = if (cfg.channels, cfg.texel_bits) != (tex.channels, tex.bits) {
-        let t = tex.convert(cfg.channels, cfg.texel_bits).with_context(|| format!("converting {}", a.texture.display()))?;
-        eprintln!("note: {}: converted from {} channel(s) x {} bits to the unit's {} x {} (channel c is the file's c mod {}; {})", a.texture.display(), tex.channels, tex.bits, cfg.channels, cfg.texel_bits, tex.channels,
-            if cfg.texel_bits < tex.bits { "texels keep their top bits" } else if cfg.texel_bits > tex.bits { "texels repeat their bits" } else { "texels unchanged" });
-        t
-    } else {
-        tex
-    };
-    let sampler = Sampler { unit, filter: a.filter, wrap: a.wrap };
     super::json::json_lines(|v: SampleIn| {
         let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
             (Some(l), None, None, None, None) => Lod::Explicit(l),
             (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },
             _ => anyhow::bail!("give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`"),
         };
-        let mut ctr = FilterCounters::default();
-        // The filter unit's raw inputs (the port words a testbench drives), then its answer.
-        let footprint = sampler.footprint(&tex, v.s, v.t, lod)?;
-        let texel = sampler.filter_footprint(&footprint, &mut ctr);
-        let exact = sampler.sample_f64(&tex, v.s, v.t, lod)?;
-        let lodv = Sampler::lod_value(&tex, lod)?;
-        // `rgba`: one channel is gray (r = g = b); two are r, g; a missing alpha is opaque.
-        // `exact` has the unit's channels.
-        let m = (1u32 << tex.bits) - 1;
-        let t = |c: usize| texel[c] as u32;
-        let rgba = match tex.channels {
-            1 => [t(0), t(0), t(0), m],
-            2 => [t(0), t(1), 0, m],
-            3 => [t(0), t(1), t(2), m],
-            _ => [t(0), t(1), t(2), t(3)],
-        };
-        let exact = exact[..tex.channels as usize].to_vec();
-        let choice = match sampler.choose(&tex, lodv) {
-            golden::texture::sampler::LevelChoice::Bilinear { level } => json!({"filter": "bilinear", "level": level}),
-            golden::texture::sampler::LevelChoice::Trilinear { level, frac } => json!({"filter": "trilinear", "level": level, "lod_frac": frac}),
-        };
-        Ok(json!({ "rgba": rgba, "exact": exact, "lod": lodv, "levels": choice, "counters": ctr, "footprint": footprint }))
+        Ok(serde_json::to_value(setup.sample(v.s, v.t, lod)?)?)
     })
 }
 

@@ -177,18 +177,31 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     anyhow::ensure!(max > 0, "invalid parameter `vectors`: 0");
     let m = read_manifest(dir)?;
     // The texture unit decodes its lines back into beats (pixels and MAC counts).
-    let (hash, signed, unit): (String, Vec<bool>, Option<FilterUnit>) = match pkg.core.as_str() {
+    let (hash, cordic, unit): (String, Option<Cordic>, Option<FilterUnit>) = match pkg.core.as_str() {
         "cordic" => {
             let core = crate::measure::energy::package_core(pkg)?;
-            (core.config().hash(), vc::signed(&core), None)
+            (core.config().hash(), Some(core), None)
         }
         "texture" => {
             let u = crate::measure::energy::package_filter(pkg)?;
-            (u.config().hash(), vt::SIGNED.to_vec(), Some(u))
+            (u.config().hash(), None, Some(u))
         }
         other => bail!("{}: the power workloads are defined for CORDIC and texture packages (this one is `{other}`)", pkg.dir.display()),
     };
-    let mine: Vec<&TraceEntry> = m.entries.iter().filter(|e| e.core == pkg.core && e.config_hash == hash).collect();
+    // A scene's CORDIC inputs come from the interpolator, whose CORDIC has no range handling
+    // (the DDA keeps phi within +-pi/2): they are inputs of the package's core whatever its
+    // --phi-range, so a CORDIC trace matches on the rest of the configuration and its vectors
+    // are evaluated again by the package's core.
+    let same = |e: &TraceEntry| -> bool {
+        match &cordic {
+            Some(core) => serde_json::from_value::<golden::cordic::CordicConfig>(e.config.clone()).is_ok_and(|mut c| {
+                c.phi_range = core.config().phi_range;
+                c.hash() == hash
+            }),
+            None => e.config_hash == hash,
+        }
+    };
+    let mine: Vec<&TraceEntry> = m.entries.iter().filter(|e| e.core == pkg.core && same(e)).collect();
     if mine.is_empty() {
         let have: Vec<String> = m.entries.iter().map(|e| format!("{} {} ({})", e.core, e.config_hash, e.mode)).collect();
         bail!("{}: no trace of package {} ({} configuration {hash}); it holds: {}", dir.display(), pkg.name, pkg.core, if have.is_empty() { "nothing".into() } else { have.join(", ") });
@@ -197,10 +210,25 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     let mut out = Vec::new();
     for e in mine {
         let path: PathBuf = dir.join(&e.file);
-        let vf = VectorFile::read(&path, &signed)?;
-        if vf.config_hash != hash || vf.core != pkg.core {
-            bail!("{}: holds {} configuration {}, the manifest says {} {hash}", path.display(), vf.core, vf.config_hash, pkg.core);
-        }
+        let vf = match &cordic {
+            Some(core) => {
+                // The trace's own layout, then the inputs through the package's core.
+                let traced = Cordic::new(serde_json::from_value(e.config.clone())?)?;
+                let vf = VectorFile::read(&path, &vc::signed(&traced))?;
+                if vf.config_hash != e.config_hash || vf.core != pkg.core {
+                    bail!("{}: holds {} configuration {}, the manifest says {} {}", path.display(), vf.core, vf.config_hash, pkg.core, e.config_hash);
+                }
+                let inputs: Vec<CordicInput> = vf.vectors.iter().map(|v| CordicInput { theta: v[0], phi: v[1], iters: v[2] as u32 }).collect();
+                vc::file(core, &inputs, vf.seed)
+            }
+            None => {
+                let vf = VectorFile::read(&path, &vt::SIGNED)?;
+                if vf.config_hash != hash || vf.core != pkg.core {
+                    bail!("{}: holds {} configuration {}, the manifest says {} {hash}", path.display(), vf.core, vf.config_hash, pkg.core);
+                }
+                vf
+            }
+        };
         let ranges = keep(vf.vectors.len(), max as usize);
         let vectors: Vec<Vec<i64>> = ranges.iter().flat_map(|r| vf.vectors[r.clone()].iter().cloned()).collect();
         let kept = vectors.len() as u64;

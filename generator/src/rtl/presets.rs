@@ -107,7 +107,12 @@ pub fn all_presets() -> Vec<Box<dyn Emitter>> {
 pub fn unit_energy_packages() -> (CordicRtl, Vec<crate::rtl::texture::TextureRtl>) {
     use golden::texture::{FilterConfig, FilterUnit, TexturePreset};
     use crate::rtl::texture::TextureRtl;
-    let cordic = preset_packages().into_iter().next().expect("the paper pipelined preset comes first");
+    let paper = preset_packages().into_iter().next().expect("the paper pipelined preset comes first");
+    // The renderer's normals come from the interpolator's CORDIC, which has no range handling
+    // (its DDA keeps phi within +-pi/2): the unit measured is that core.
+    let mut cfg = paper.core.config().clone();
+    cfg.phi_range = golden::cordic::PhiRange::Unchecked;
+    let cordic = CordicRtl::new(golden::cordic::Cordic::new(cfg).expect("valid"), paper.arch, format!("{}_unchecked", paper.name));
     let mut tex = preset_texture_packages();
     tex.retain(|t| t.unit.config().arith == golden::texture::Arith::Paper);
     let base = FilterConfig::preset(TexturePreset::Paper);

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! // agr golden vectors: core=cordic config=<hash> count=<n> seed=<s>
-//! // fields (msb first): theta[A] phi[A] iters[I] x[W] y[W] z[W]
+//! // fields (msb first): theta[A] phi[A] iters[I] err[1] x[W] y[W] z[W]
 //! <count, as a word of the same width>
 //! <vector 0>
 //! ...

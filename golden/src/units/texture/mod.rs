@@ -4,12 +4,14 @@
 //! with stated error bounds, the dual unit's work items and hard cases, and the statistics of
 //! the paper's Figs. 19-22.
 
+pub mod answer;
 pub mod cases;
 pub mod config;
 pub mod filter;
 pub mod sampler;
 pub mod stats;
 
+pub use answer::{SampleAnswer, SamplerSetup, SetupError};
 pub use cases::Beat;
 pub use config::{Arith, FilterConfig, TextureParams, TexturePreset};
 pub use filter::{FilterCounters, FilterUnit, MacPlan, Quad, Texel};
