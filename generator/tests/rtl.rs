@@ -391,7 +391,7 @@ fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every
     // R = N: no iteration after the ROM, every input, with and without the ROM read register.
     verify(&["cordic", "--width", "6", "--rom-iterations", "3", "--iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "pipelined", "--front-steps", "2", "--exhaustive", "--no-synth"], "rtl-fs-rn");
     verify(&["cordic", "--width", "6", "--rom-iterations", "3", "--iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "pipelined", "--front-steps", "2", "--rom-register", "--exhaustive", "--no-synth"], "rtl-fs-rn-rr");
-    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-fs1/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1/pkg/params.json")).unwrap()).unwrap();
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join(format!("target/agr-tests/rtl-fs1/cordic_w10_n10_r5_redundant_pipelined_{}_fs1/pkg/params.json", hash6(golden::cordic::Preset::Paper)))).unwrap()).unwrap();
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     assert_eq!(params["latency"].as_u64(), Some((c.iterations - c.rom_iterations + 2 + c.rom_iterations) as u64));
     // The iterative core: its front stages come before the ROM read and add to its latency and
@@ -400,7 +400,7 @@ fn front_end_in_stages_and_rom_register_paper_and_accurate_with_gating_and_every
     let out = verify(&["cordic", "--preset", "paper", "--arch", "iterative", "--front-steps", "2", "--rom-register", "--count", "20000", "--no-synth"], "rtl-it-fs2-rr");
     assert!(out.contains("_fs2_rr: "), "{out}");
     verify(&["cordic", "--width", "6", "--iterations", "5", "--rom-iterations", "3", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--front-steps", "1", "--clock-gating", "latch", "--exhaustive"], "rtl-it-fs1-cg");
-    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-fs2-rr/cordic_w10_n10_r5_redundant_iterative_a85a6a_fs2_rr/pkg/params.json")).unwrap()).unwrap();
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join(format!("target/agr-tests/rtl-it-fs2-rr/cordic_w10_n10_r5_redundant_iterative_{}_fs2_rr/pkg/params.json", hash6(golden::cordic::Preset::Paper)))).unwrap()).unwrap();
     let r = c.rom_iterations;
     // iters - R + 2 (the ROM's edge and the resolve), + 1 (the ROM read register), + ceil(R / 2).
     assert_eq!(params["latency_formula"].as_str(), Some(format!("iters - {r} + {}", 2 + 1 + r.div_ceil(2)).as_str()));
@@ -432,7 +432,7 @@ fn two_stages_per_iteration_every_adder_style_both_resolves_gated_and_fewest_ite
     );
     // The latency the testbench checked: one cycle more per iteration after the ROM, plus the
     // front-end stages and the ROM read register.
-    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-is2/cordic_w10_n10_r5_redundant_pipelined_a85a6a_fs1_rr_is2/pkg/params.json")).unwrap()).unwrap();
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join(format!("target/agr-tests/rtl-is2/cordic_w10_n10_r5_redundant_pipelined_{}_fs1_rr_is2/pkg/params.json", hash6(golden::cordic::Preset::Paper)))).unwrap()).unwrap();
     let c = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper);
     let after_rom = (c.iterations - c.rom_iterations) as u64;
     assert_eq!(params["latency"].as_u64(), Some(2 * after_rom + 2 + c.rom_iterations as u64 + 1));
@@ -517,7 +517,7 @@ fn iterative_rom_register_adds_one_cycle_to_latency_and_interval_gated_and_not()
     let out = verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--exhaustive"], "rtl-it-rr-small");
     assert!(out.contains("yosys") && !out.contains("yosys skipped"), "{out}");
     verify(&["cordic", "--width", "6", "--iterations", "6", "--rom-iterations", "2", "--guard-bits", "2", "--angle-bits", "8", "--arch", "iterative", "--rom-register", "--clock-gating", "latch", "--exhaustive", "--no-synth"], "rtl-it-rr-cg");
-    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join("target/agr-tests/rtl-it-rr/cordic_w16_n18_r4_compressor_iterative_666150_rr/pkg/params.json")).unwrap()).unwrap();
+    let params: serde_json::Value = serde_json::from_slice(&std::fs::read(root().join(format!("target/agr-tests/rtl-it-rr/cordic_w16_n18_r4_compressor_iterative_{}_rr/pkg/params.json", hash6(golden::cordic::Preset::Accurate)))).unwrap()).unwrap();
     let r = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Accurate).rom_iterations;
     assert_eq!(params["latency_formula"], format!("iters - {r} + 3"));
     assert_eq!(params["cycles_per_vector_formula"], format!("iters - {r} + 2"));
@@ -641,4 +641,10 @@ fn vinterp_axis_wrapper_marks_span_ends_under_backpressure() {
     assert_eq!(p["ports"]["outputs"]["m_axis_tlast"], 1, "{}", p["ports"]);
     assert!(l["span_fifo_entries"].as_u64().unwrap().is_power_of_two());
     assert_eq!(p["top"], pkg.file_name().unwrap().to_string_lossy().as_ref());
+}
+
+/// The first six hex digits of a preset's configuration hash: what the default name of a
+/// package that overrides a preset's flags carries (its folder under the verify build).
+fn hash6(p: golden::cordic::Preset) -> String {
+    golden::cordic::CordicConfig::preset(p).hash()[..6].to_string()
 }
