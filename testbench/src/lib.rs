@@ -12,6 +12,7 @@ pub mod params;
 pub mod power;
 pub mod sim;
 pub mod sta;
+pub mod testbenches;
 pub mod tools;
 pub mod vectors;
 pub mod verilator;
