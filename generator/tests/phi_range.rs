@@ -5,7 +5,7 @@
 //! path that the testbench must catch.
 
 mod common;
-use common::{root, run, verify};
+use common::{mutant, root, run, verify};
 
 use golden::cordic::{AnglePorts, PhiRange};
 
@@ -109,36 +109,6 @@ fn eval_reports_err_and_the_folded_result() {
     assert!(u.get("err").is_none());
 }
 
-/// Generate `pkg` into a scratch folder, apply `edit` to the file ending in `file`, and run
-/// the vectors of `inputs` on both simulators: each must fail, and every mismatch must be a
-/// vector that `bad` picks (the MISMATCH line names its vector index).
-fn mutant(name: &str, pkg: &[&str], file: &str, from: &str, to: &str, vectors: &testbench::vectors::VectorFile, bad: impl Fn(usize) -> bool) {
-    use testbench::package::Package;
-    use testbench::sim::{self, Simulator};
-    let base = root().join("target").join("agr-tests").join(format!("rtl-range-mutant-{name}"));
-    let pkg_dir = base.join("pkg");
-    let _ = std::fs::remove_dir_all(&pkg_dir);
-    let mut args = vec!["generate"];
-    args.extend_from_slice(pkg);
-    args.extend_from_slice(&["--out", pkg_dir.to_str().unwrap()]);
-    let o = run(&args, None);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let path = std::fs::read_dir(&pkg_dir).unwrap().map(|e| e.unwrap().path()).find(|p| p.to_string_lossy().ends_with(file)).unwrap();
-    let text = std::fs::read_to_string(&path).unwrap();
-    assert_eq!(text.matches(from).count(), 1, "{name}: `{from}` in {}", path.display());
-    std::fs::write(&path, text.replace(from, to)).unwrap();
-    let vpath = base.join("v.hex");
-    vectors.write(&vpath).unwrap();
-    let pkg = Package::open(&pkg_dir).unwrap();
-    for s in Simulator::ALL {
-        let r = sim::run(&sim::build(&pkg, s, &base.join(s.name())).unwrap(), &vpath, &[]).unwrap();
-        assert!(!r.passed, "{name}: {} passed the mutant", s.name());
-        let idx: Vec<usize> = r.messages.iter().filter_map(|m| m.strip_prefix("MISMATCH vector ")?.split(|c: char| !c.is_ascii_digit()).next()?.parse().ok()).collect();
-        assert!(!idx.is_empty(), "{name}: {:?}", r.messages);
-        assert!(idx.iter().all(|&k| bad(k)), "{name}: {} flagged a vector the mutant does not touch: {:?}", s.name(), &r.messages[..r.messages.len().min(4)]);
-    }
-}
-
 #[test]
 fn mutants_of_the_range_logic_and_the_flags_path_are_caught() {
     use testbench::vectors::{cascade as vca, cordic as vc};
@@ -147,9 +117,9 @@ fn mutants_of_the_range_logic_and_the_flags_path_are_caught() {
     let file = vc::file(&core, &inputs, 5);
     let pm = core.phi_max_raw();
     // err that forgets the words below -pi/2: only those vectors fail.
-    mutant("below", &["cordic", "--preset", "paper"], "_range.v", "assign err = above | below;", "assign err = above;", &file, |k| inputs[k].phi < -pm);
+    mutant("rtl-range-mutant-below", &["cordic", "--preset", "paper"], "_range.v", "assign err = above | below;", "assign err = above;", &file, |k| inputs[k].phi < -pm);
     // A fold that keeps theta: x and y of the folded vectors are wrong (not z, not err).
-    mutant("theta", &["cordic", "--preset", "paper", "--arch", "iterative", "--front-steps", "2"], "_range.v", "{ theta[11] ^ err, theta[10:0] }", "theta", &file, |k| core.range_input(inputs[k].theta, inputs[k].phi).2);
+    mutant("rtl-range-mutant-theta", &["cordic", "--preset", "paper", "--arch", "iterative", "--front-steps", "2"], "_range.v", "{ theta[11] ^ err, theta[10:0] }", "theta", &file, |k| core.range_input(inputs[k].theta, inputs[k].phi).2);
     // The cascade's flag one register short: a vector's result comes out with the flag of the
     // one sampled an enabled edge after it (the next vector, or a bubble's 0).
     let cas = golden::cascade::Cascade::preset(golden::cordic::Preset::Paper);
@@ -157,6 +127,6 @@ fn mutants_of_the_range_logic_and_the_flags_path_are_caught() {
     let cfile = vca::file(&cas, &cin, 6);
     let lat = 2 * cas.config().iterations + 1;
     let flag = |k: usize| cas.range_input(cin[k].0, cin[k].1).2;
-    mutant("delay", &["cordic2d-cascade", "--preset", "paper"], "cordic2d_cascade_paper.v", &format!("err <= err_d[{}];", lat - 2), &format!("err <= err_d[{}];", lat - 3), &cfile, |k| flag(k) || (k + 1 < cin.len() && flag(k + 1)));
+    mutant("rtl-range-mutant-delay", &["cordic2d-cascade", "--preset", "paper"], "cordic2d_cascade_paper.v", &format!("err <= err_d[{}];", lat - 2), &format!("err <= err_d[{}];", lat - 3), &cfile, |k| flag(k) || (k + 1 < cin.len() && flag(k + 1)));
     assert_eq!(PhiRange::default(), PhiRange::Fold, "the documented default");
 }

@@ -163,9 +163,33 @@ fn axis_testbench(params: &Params) -> Result<Testbench> {
         ("AGR_WB".into(), (num("/m_axis_tdata_bits")? / 3).to_string()),
         ("AGR_DEPTH".into(), DEPTH.to_string()),
     ];
-    match num("/s_axis_tuser_bits")? {
+    // s_axis_tuser: iters (if the core has runtime modes) and the user sideband above it;
+    // m_axis_tuser: err (if the core has the range flag) and the user sideband above it.
+    let field_bits = |stream: &str, name: &str| -> u64 {
+        layout.get(stream).and_then(|f| f.as_array()).into_iter().flatten().filter(|f| f["name"] == name).filter_map(|f| f["bits"].as_u64()).sum()
+    };
+    match field_bits("s_axis_tuser", "iters") {
         0 => defines.push(("AGR_NO_ITERS".into(), "1".into())),
         ib => defines.push(("AGR_IB".into(), ib.to_string())),
+    }
+    let user = field_bits("s_axis_tuser", "user");
+    anyhow::ensure!(user == field_bits("m_axis_tuser", "user"), "params.json: the user sideband differs between s_axis_tuser and m_axis_tuser");
+    defines.push(("AGR_UB".into(), user.to_string()));
+    let flag = |key: &str| layout.get(key).is_some_and(|v| v.as_bool() != Some(false));
+    let off = |key: &str| layout.get(key).and_then(|v| v.as_bool()) == Some(false);
+    let tlast = flag("s_axis_tlast");
+    anyhow::ensure!(tlast == flag("m_axis_tlast"), "params.json: TLAST on one stream only");
+    for (on, define) in [
+        (num("/s_axis_tuser_bits")? > 0, "AGR_S_TUSER"),
+        (layout.pointer("/m_axis_tuser_bits").and_then(|v| v.as_u64()).unwrap_or(0) > 0, "AGR_M_TUSER"),
+        (tlast, "AGR_TLAST"),
+        (flag("aclken"), "AGR_ACLKEN"),
+        (off("m_axis_tready"), "AGR_NB"),
+        (off("s_axis_tready"), "AGR_NO_S_READY"),
+    ] {
+        if on {
+            defines.push((define.into(), "1".into()));
+        }
     }
     let extra = num("/extra_latency")?;
     match params.arch.as_str() {

@@ -5,7 +5,12 @@
     // The testbench gives the widths of s_axis_tdata (SB), m_axis_tdata (MB) and of the
     // output payload (MPW: every output signal the handshake holds still, TDATA with TLAST or
     // TUSER, which it assigns to m_payload), and aclk's default period (ACLK_PS).
+    // AGR_ACLKEN: the testbench drives the wrapper's aclken (`ken`) at random unless +nostall,
+    // and a beat transfers only on an edge with it high. AGR_NB: the wrapper has no
+    // m_axis_tready, and every output beat is taken.
     reg aclk;
+    reg ken;
+    reg ken_at_edge;
     reg aresetn;
     reg s_valid;
     wire s_ready;
@@ -36,16 +41,29 @@
 
     // Whether the testbench takes an output beat on this clock (always with +nostall).
     function agr_axis_take(input unused);
+`ifdef AGR_NB
+        agr_axis_take = 1'b1;
+`else
         agr_axis_take = stall ? (lfsr[12:10] != 3'd0 && lfsr[20:19] != 2'd0) : 1'b1;
+`endif
+    endfunction
+
+    // Whether aclken is high on the next clock (always without AGR_ACLKEN, or with +nostall).
+    function agr_axis_ken(input unused);
+`ifdef AGR_ACLKEN
+        agr_axis_ken = stall ? (lfsr[27:25] != 3'd0) : 1'b1;
+`else
+        agr_axis_ken = 1'b1;
+`endif
     endfunction
 
     // Whether the last rising edge took an input beat (of the vectors from `next_in` on), and
     // whether it gave an output beat.
     function agr_axis_took(input integer next_in);
-        agr_axis_took = next_in < count && s_valid && s_ready_at_edge;
+        agr_axis_took = next_in < count && s_valid && s_ready_at_edge && ken_at_edge;
     endfunction
     function agr_axis_gave(input unused);
-        agr_axis_gave = m_valid_at_edge && m_ready;
+        agr_axis_gave = m_valid_at_edge && m_ready && ken_at_edge;
     endfunction
 
     // Out of reset the wrapper takes input and gives no output.
@@ -83,6 +101,7 @@
             aresetn = 1'b0;
             s_valid = 1'b0;
             m_ready = 1'b0;
+            ken = 1'b1;
             got = 0;
             last_m_wait = 1'b0;
             agr_begin;
@@ -96,7 +115,7 @@
         begin
             agr_lfsr_step;
             if (next_in < count) begin
-                if (!s_valid || s_ready_at_edge) begin
+                if (!s_valid || (s_ready_at_edge && ken_at_edge)) begin
                     present(next_in);
                     s_valid = agr_axis_offer(1'b0);
                 end
@@ -104,6 +123,7 @@
                 s_valid = 1'b0;
             end
             m_ready = agr_axis_take(1'b0);
+            ken = agr_axis_ken(1'b0);
         end
     endtask
 
@@ -111,7 +131,8 @@
     always @(posedge aclk) begin
         s_ready_at_edge <= s_ready;
         m_valid_at_edge <= m_valid;
+        ken_at_edge <= ken;
         m_payload_at_edge <= m_payload;
-        last_m_wait <= m_valid && !m_ready && aresetn;
+        last_m_wait <= m_valid && !(m_ready && ken) && aresetn;
         last_m <= m_payload;
     end

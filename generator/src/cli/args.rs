@@ -58,6 +58,40 @@ impl PipelineArgs {
     }
 }
 
+/// The rotation cores' AXI4-Stream options (`agr generate cordic|cordic2d-cascade`, `agr verify
+/// cordic|cordic2d-cascade`, with `--interface axis`).
+#[derive(Args, Debug, Clone)]
+#[command(next_help_heading = "AXI4-Stream")]
+pub struct AxisArgs {
+    /// `blocking`: m_axis_tready and a skid buffer; a result that cannot leave stops the core.
+    /// `non-blocking`: no m_axis_tready and no buffer (a result is valid for one clock and the
+    /// slave must take it; the latency one cycle less); the pipelined core has no
+    /// s_axis_tready either (default name suffix `_nb`).
+    #[arg(value_parser = super::args::named::<crate::rtl::axis::Flow>(), long, default_value = "blocking")]
+    pub axis_flow: crate::rtl::axis::Flow,
+    /// An `aclken` input: the wrapper and the core move, and beats transfer, only on clocks
+    /// with aclken high (default name suffix `_ken`).
+    #[arg(long)]
+    pub aclken: bool,
+    /// `s_axis_tlast` in and `m_axis_tlast` out: a vector's TLAST leaves with its result
+    /// (default name suffix `_last`).
+    #[arg(long)]
+    pub tlast: bool,
+    /// Bits of user sideband above iters in s_axis_tuser and above err in m_axis_tuser,
+    /// carried with each vector to its result (default name suffix `_u<bits>`).
+    #[arg(long, default_value_t = 0)]
+    pub tuser_bits: u32,
+}
+
+impl AxisArgs {
+    /// The options, checked against the package's interface.
+    pub fn options(&self, interface: crate::rtl::interface::Interface) -> anyhow::Result<crate::rtl::axis::AxisOptions> {
+        let o = crate::rtl::axis::AxisOptions { flow: self.axis_flow, aclken: self.aclken, tlast: self.tlast, user_bits: self.tuser_bits };
+        o.check(interface)?;
+        Ok(o)
+    }
+}
+
 /// The device a ROM is written for (`agr generate cordic|vinterp`, `agr verify cordic|vinterp`).
 #[derive(Args, Debug, Clone)]
 #[command(next_help_heading = "Configuration")]

@@ -35,9 +35,12 @@ pub struct GenerateCordic {
     pub pipe: super::args::PipelineArgs,
     /// Ports: `ce`, the core's own (a global clock enable; in_valid / out_valid or start /
     /// busy / done), or `axis`, AXI4-Stream valid / ready with a skid buffer (the core inside
-    /// as `<name>_core`; default name suffix `_axis`).
+    /// as `<name>_core`; default name suffix `_axis`). The wrapper's options are under
+    /// AXI4-Stream below.
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::interface::Interface,
+    #[command(flatten)]
+    pub axis: super::args::AxisArgs,
     #[command(flatten)]
     pub package: PackageArgs,
 }
@@ -117,8 +120,9 @@ pub fn cordic(g: &GenerateCordic) -> Result<ExitCode> {
     let name = g.package.name.clone().unwrap_or_else(|| CordicRtl::default_name(&core, g.arch, g.cfg.rot.preset.filter(|_| is_plain_preset(&g.cfg))));
     check_name(&name)?;
     let resolve = resolve_for(g.arch, g.resolve)?;
-    let name = if g.package.name.is_none() { format!("{name}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix()) } else { name };
-    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining()).with_interface(g.interface);
+    let axis = g.axis.options(g.interface)?;
+    let name = if g.package.name.is_none() { format!("{name}{}{}{}{}{}", resolve.name_suffix(), &g.pipe.pipelining().suffix(), g.clock_gating.name_suffix(), g.interface.name_suffix(), axis.name_suffix()) } else { name };
+    let rtl = CordicRtl::new(core, g.arch, name).with_gating(g.clock_gating).with_resolve(resolve).with_pipelining(g.pipe.pipelining()).with_interface(g.interface).with_axis(axis);
     rtl.check()?;
     write_one(&rtl, &g.package)
 }
@@ -131,6 +135,8 @@ pub struct GenerateCascade {
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce")]
     pub interface: crate::rtl::interface::Interface,
     #[command(flatten)]
+    pub axis: super::args::AxisArgs,
+    #[command(flatten)]
     pub package: PackageArgs,
 }
 
@@ -138,8 +144,9 @@ pub fn cascade(g: &GenerateCascade) -> Result<ExitCode> {
     let core = g.cfg.core()?;
     let name = g.package.name.clone().unwrap_or_else(|| crate::rtl::cascade::CascadeRtl::default_name(&core, g.cfg.plain_preset()));
     check_name(&name)?;
-    let name = if g.package.name.is_none() { name + g.interface.name_suffix() } else { name };
-    write_one(&crate::rtl::cascade::CascadeRtl { core, name, interface: g.interface }, &g.package)
+    let axis = g.axis.options(g.interface)?;
+    let name = if g.package.name.is_none() { name + g.interface.name_suffix() + &axis.name_suffix() } else { name };
+    write_one(&crate::rtl::cascade::CascadeRtl { core, name, interface: g.interface, axis }, &g.package)
 }
 
 /// `--resolve` is a choice of the pipelined core only.

@@ -183,6 +183,8 @@ pub struct VerifyCordic {
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::rtl::interface::Interface,
     #[command(flatten)]
+    pub axis: super::args::AxisArgs,
+    #[command(flatten)]
     pub vectors: super::args::VectorArgs,
 }
 
@@ -193,6 +195,8 @@ pub struct VerifyCascade {
     /// Ports: ce | axis (see `agr generate cordic --help`).
     #[arg(value_parser = super::args::named::<crate::rtl::interface::Interface>(), long, default_value = "ce", help_heading = "Configuration")]
     pub interface: crate::rtl::interface::Interface,
+    #[command(flatten)]
+    pub axis: super::args::AxisArgs,
     #[command(flatten)]
     pub vectors: super::args::VectorArgs,
 }
@@ -344,6 +348,7 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                 super::generate::resolve_for(Arch::Iterative, v.resolve)?;
                 CordicRtl::new(core.clone(), Arch::Iterative, String::new()).with_pipelining(v.pipe.pipelining()).check()?;
             }
+            let axis = v.axis.options(v.interface)?;
             let jobs = v
                 .arch
                 .archs()
@@ -354,8 +359,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
                     // the pipelined core, the front stages, the ROM read register and the target to both.
                     let all = v.pipe.pipelining();
                     let pipe = if arch == Arch::Pipelined { all } else { Pipelining { front_steps: all.front_steps, rom_register: all.rom_register, target: all.target, ..Pipelining::default() } };
-                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix();
-                    let rtl = CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface);
+                    let name = CordicRtl::default_name(&core, arch, None) + resolve.name_suffix() + &pipe.suffix() + v.clock_gating.name_suffix() + v.interface.name_suffix() + &axis.name_suffix();
+                    let rtl = CordicRtl::new(core.clone(), arch, name).with_gating(v.clock_gating).with_resolve(resolve).with_pipelining(pipe).with_interface(v.interface).with_axis(axis);
                     rtl.check()?;
                     Ok((Job::Cordic(rtl, plan), true))
                 })
@@ -366,7 +371,8 @@ pub fn run(a: &VerifyArgs) -> Result<ExitCode> {
             let core = v.cfg.core()?;
             let name = crate::rtl::cascade::CascadeRtl::default_name(&core, v.cfg.plain_preset());
             let plan = v.vectors.plan();
-            one(vec![(Job::Cascade(crate::rtl::cascade::CascadeRtl { core, name: name + v.interface.name_suffix(), interface: v.interface }, plan), true)])
+            let axis = v.axis.options(v.interface)?;
+            one(vec![(Job::Cascade(crate::rtl::cascade::CascadeRtl { core, name: name + v.interface.name_suffix() + &axis.name_suffix(), interface: v.interface, axis }, plan), true)])
         }
         (Some(VerifyWhat::Vinterp(v)), false) => {
             let (interp, _) = v.interp.interp()?;

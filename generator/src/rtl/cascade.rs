@@ -37,6 +37,8 @@ pub struct CascadeRtl {
     pub name: String,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
     pub interface: crate::rtl::interface::Interface,
+    /// The AXI4-Stream wrapper's options (with `interface` axis).
+    pub axis: crate::rtl::axis::AxisOptions,
 }
 
 #[derive(Serialize, Clone)]
@@ -77,7 +79,7 @@ struct AzStage {
 impl CascadeRtl {
     /// A package with the core's own ports.
     pub fn new(core: Cascade, name: String) -> CascadeRtl {
-        CascadeRtl { core, name, interface: Default::default() }
+        CascadeRtl { core, name, interface: Default::default(), axis: Default::default() }
     }
 
     /// The package name a preset gets in `hdl_out/`, or a descriptive one for other configs.
@@ -374,7 +376,7 @@ impl Emitter for CascadeRtl {
     // Its name; the core inside the AXI4-Stream wrapper.
     name_and_streamed!(self, {
         let c = self.core.config();
-        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: self.iters_bits(), w: c.width, err: c.phi_range.has_err(), interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters() }
+        AxisCore { arch: Arch::Pipelined, a: c.angle_bits, ib: self.iters_bits(), w: c.width, err: c.phi_range.has_err(), interval: "1".into(), timing: self.timing(), what: CORE, params: c.parameters(), opts: self.axis }
     });
 
     fn own_modules(&self) -> Result<Vec<GeneratedFile>> {

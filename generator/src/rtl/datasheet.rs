@@ -79,6 +79,7 @@ fn rotation(params: &Params) -> Result<Option<Rotation>> {
 /// error (every port a template declares has its line here).
 fn meaning(params: &Params, rot: Option<&Rotation>, p: &Port) -> Result<String> {
     let iterative = params.arch == "iterative";
+    let non_blocking = params.interface.as_ref().and_then(|i| i["flow"].as_str()) == Some("non-blocking");
     let (a, w, range) = match rot {
         Some(Rotation::Cordic(c)) => (c.angle_bits(), c.width(), c.phi_range()),
         Some(Rotation::Cascade(c)) => (c.angle_bits(), c.width(), c.phi_range()),
@@ -140,10 +141,14 @@ fn meaning(params: &Params, rot: Option<&Rotation>, p: &Port) -> Result<String> 
         "texel_a" | "texel_b" => "a filtered pixel, channels packed".into(),
         "out_tag_a" | "out_tag_b" => "the tag that came in with the pixel".into(),
         "aclk" => "the streams' clock".into(),
+        "aclken" => "clock enable of the streams and the core: beats transfer and registers move only on edges with it high".into(),
         "aresetn" => "synchronous reset, active low".into(),
         "s_axis_tvalid" => "the input beat is valid".into(),
+        "s_axis_tready" if non_blocking => "the core takes the input beat: low while it holds a vector (from registers only)".into(),
         "s_axis_tready" => "the wrapper takes the input beat (from registers only)".into(),
         "s_axis_tdata" | "s_axis_tuser" | "m_axis_tdata" | "m_axis_tuser" => field(&p.name)?,
+        "s_axis_tlast" => params.interface.as_ref().and_then(|i| i["s_axis_tlast"].as_str()).unwrap_or("the last beat of a packet").to_string(),
+        "m_axis_tvalid" if non_blocking => "the output beat is valid, for one enabled clock: the sink must take it (non-blocking, no m_axis_tready)".into(),
         "m_axis_tvalid" => "the output beat is valid (from registers only)".into(),
         "m_axis_tready" => "the sink takes the output beat".into(),
         "m_axis_tlast" => params.interface.as_ref().and_then(|i| i["m_axis_tlast"].as_str()).unwrap_or("the last beat of a packet").to_string(),

@@ -136,9 +136,14 @@ pub trait Stream {
     fn files(&self, outer: &str, inner: &str) -> Result<Vec<GeneratedFile>>;
     /// params.json's `interface`: the streams' fields and the wrapper's buffers.
     fn layout(&self) -> serde_json::Value;
-    /// The core's timing in cycles, which the wrapper delays by [`EXTRA_LATENCY`]; `None`
-    /// where the package's latency is not a number of cycles of one clock.
+    /// The core's timing in cycles, which the wrapper delays by [`Stream::extra_latency`];
+    /// `None` where the package's latency is not a number of cycles of one clock.
     fn core_timing(&self) -> Option<Timing>;
+    /// The cycles of latency the wrapper adds to its core (default [`EXTRA_LATENCY`], the
+    /// skid buffer's output register).
+    fn extra_latency(&self) -> u32 {
+        EXTRA_LATENCY
+    }
     /// The package's pipeline: the core's behind the wrapper's skid buffer.
     fn pipeline(&self, core: Pipeline) -> Pipeline {
         core.behind_skid("m_axis_tvalid")
@@ -213,7 +218,7 @@ pub const EXTRA_LATENCY: u32 = 1;
 fn wrap_params(mut p: Params, outer: &str, inner: &str, stream: &dyn Stream, modules: Vec<String>) -> Result<Params> {
     // The wrapper's latency: the core's and its skid register, in every mode.
     if let Some(t) = stream.core_timing() {
-        let (latency, cycles) = t.delayed(EXTRA_LATENCY).cycles();
+        let (latency, cycles) = t.delayed(stream.extra_latency()).cycles();
         p.latency = latency;
         p.cycles = Some(cycles);
     }
@@ -229,6 +234,20 @@ fn wrap_params(mut p: Params, outer: &str, inner: &str, stream: &dyn Stream, mod
     let mut outputs: BTreeMap<String, u32> = [("s_axis_tready", 1), ("m_axis_tvalid", 1), ("m_axis_tdata", bits("m_axis_tdata_bits")?)].map(|(k, b)| (k.to_string(), b)).into();
     if layout.get("m_axis_tlast").is_some() {
         outputs.insert("m_axis_tlast".into(), 1);
+    }
+    // The optional ports the layout names: TLAST in, aclken; and the handshakes a
+    // non-blocking wrapper has not.
+    if layout.get("s_axis_tlast").is_some() {
+        inputs.insert("s_axis_tlast".into(), 1);
+    }
+    if layout.get("aclken").and_then(|v| v.as_bool()) == Some(true) {
+        inputs.insert("aclken".into(), 1);
+    }
+    if layout.get("s_axis_tready").and_then(|v| v.as_bool()) == Some(false) {
+        outputs.remove("s_axis_tready");
+    }
+    if layout.get("m_axis_tready").and_then(|v| v.as_bool()) == Some(false) {
+        inputs.remove("m_axis_tready");
     }
     if layout.get("m_axis_tuser_bits").is_some() {
         outputs.insert("m_axis_tuser".into(), bits("m_axis_tuser_bits")?);

@@ -77,3 +77,33 @@ pub fn verify(args: &[&str], build: &str) -> String {
     assert_eq!(out.matches("verilator PASS").count(), out.matches("icarus    PASS").count());
     out
 }
+
+/// Generate `pkg` into the scratch folder `name` (under target/agr-tests), replace `from` (once
+/// in the file ending in `file`) by `to`, and run `vectors` on both simulators: each must fail, and every mismatch must be a
+/// vector that `bad` picks (the MISMATCH line names its vector index).
+pub fn mutant(name: &str, pkg: &[&str], file: &str, from: &str, to: &str, vectors: &testbench::vectors::VectorFile, bad: impl Fn(usize) -> bool) {
+    use testbench::package::Package;
+    use testbench::sim::{self, Simulator};
+    let base = root().join("target").join("agr-tests").join(name);
+    let pkg_dir = base.join("pkg");
+    let _ = std::fs::remove_dir_all(&pkg_dir);
+    let mut args = vec!["generate"];
+    args.extend_from_slice(pkg);
+    args.extend_from_slice(&["--out", pkg_dir.to_str().unwrap()]);
+    let o = run(&args, None);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let path = std::fs::read_dir(&pkg_dir).unwrap().map(|e| e.unwrap().path()).find(|p| p.to_string_lossy().ends_with(file)).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.matches(from).count(), 1, "{name}: `{from}` in {}", path.display());
+    std::fs::write(&path, text.replace(from, to)).unwrap();
+    let vpath = base.join("v.hex");
+    vectors.write(&vpath).unwrap();
+    let pkg = Package::open(&pkg_dir).unwrap();
+    for s in Simulator::ALL {
+        let r = sim::run(&sim::build(&pkg, s, &base.join(s.name())).unwrap(), &vpath, &[]).unwrap();
+        assert!(!r.passed, "{name}: {} passed the mutant", s.name());
+        let idx: Vec<usize> = r.messages.iter().filter_map(|m| m.strip_prefix("MISMATCH vector ")?.split(|c: char| !c.is_ascii_digit()).next()?.parse().ok()).collect();
+        assert!(!idx.is_empty(), "{name}: {:?}", r.messages);
+        assert!(idx.iter().all(|&k| bad(k)), "{name}: {} flagged a vector the mutant does not touch: {:?}", s.name(), &r.messages[..r.messages.len().min(4)]);
+    }
+}

@@ -77,6 +77,10 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
             let axis = crate::rtl::interface::Interface::Axis;
             let name = format!("{}{}", rtl.name, axis.name_suffix());
             out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_interface(axis) }, random(200_000)), false));
+            // Non-blocking, with aclken, TLAST and user bits (random aclken too).
+            let opts = full_stream_options();
+            let name = format!("{}{}{}", rtl.name, axis.name_suffix(), opts.name_suffix());
+            out.push((Job::Cordic(CordicRtl { name, ..rtl.clone().with_interface(axis).with_axis(opts) }, random(200_000)), false));
         }
         out.push((Job::Cordic(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
@@ -85,6 +89,9 @@ pub fn full_matrix(tex: &Path) -> Result<Vec<(Job, bool)>> {
         let axis = crate::rtl::interface::Interface::Axis;
         let name = format!("{}{}", rtl.name, axis.name_suffix());
         out.push((Job::Cascade(CascadeRtl { name, interface: axis, ..rtl.clone() }, random(200_000)), false));
+        let opts = full_stream_options();
+        let name = format!("{}{}{}", rtl.name, axis.name_suffix(), opts.name_suffix());
+        out.push((Job::Cascade(CascadeRtl { name, interface: axis, axis: opts, ..rtl.clone() }, random(200_000)), false));
         out.push((Job::Cascade(rtl, VectorPlan { exhaustive, ..random(1_000_000) }), true));
     }
     for rtl in cascade_grid()? {
@@ -215,4 +222,9 @@ mod tests {
         assert!(widths.contains(&4) && widths.contains(&32));
         assert!(cascade_grid().unwrap().iter().any(|c| c.core.config().iterations == 1));
     }
+}
+
+/// The rotation wrapper with every stream option: non-blocking, aclken, TLAST and 5 user bits.
+fn full_stream_options() -> crate::rtl::axis::AxisOptions {
+    crate::rtl::axis::AxisOptions { flow: crate::rtl::axis::Flow::NonBlocking, aclken: true, tlast: true, user_bits: 5 }
 }

@@ -4,11 +4,13 @@
 //! field in whole bytes). Each is a [`crate::rtl::interface::Stream`] that the decorator
 //! [`crate::rtl::interface::Streamed`] puts around any emitter.
 
+mod options;
 mod rotation;
 mod shared;
 mod texture;
 mod vinterp;
 
+pub use options::{AxisOptions, Flow, MAX_USER_BITS};
 pub use rotation::AxisCore;
 pub use texture::AxisTexture;
 pub use vinterp::AxisVinterp;

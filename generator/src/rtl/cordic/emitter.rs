@@ -58,18 +58,26 @@ pub struct CordicRtl {
     pub pipe: Pipelining,
     /// The ports: the core's own (clock enable), or an AXI4-Stream wrapper around it.
     pub interface: crate::rtl::interface::Interface,
+    /// The AXI4-Stream wrapper's options (with `interface` axis).
+    pub axis: crate::rtl::axis::AxisOptions,
 }
 
 impl CordicRtl {
     /// A package without clock gating.
     pub fn new(core: Cordic, arch: Arch, name: String) -> CordicRtl {
-        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), pipe: Pipelining::default(), interface: Default::default() }
+        CordicRtl { core, arch, name, gating: Gating::None, resolve: Resolve::default(), pipe: Pipelining::default(), interface: Default::default(), axis: Default::default() }
     }
 
     /// With the ports of `interface` (`axis`: the core becomes `<name>_core` inside an
     /// AXI4-Stream wrapper named `<name>`).
     pub fn with_interface(self, interface: crate::rtl::interface::Interface) -> CordicRtl {
         CordicRtl { interface, ..self }
+    }
+
+    /// With the AXI4-Stream wrapper's options ([`CordicRtl::check`] refuses them without
+    /// `--interface axis`).
+    pub fn with_axis(self, axis: crate::rtl::axis::AxisOptions) -> CordicRtl {
+        CordicRtl { axis, ..self }
     }
 
     pub fn with_gating(self, gating: Gating) -> CordicRtl {
@@ -94,6 +102,7 @@ impl CordicRtl {
     pub fn check(&self) -> Result<()> {
         let p = &self.pipe;
         let only = "the pipelined core's option (the iterative core runs every iteration through one stage)";
+        self.axis.check(self.interface)?;
         if p.front_steps > 0 {
             anyhow::ensure!(self.core.config().rom_iterations > 0, "invalid parameter `front-steps`: with R = 0 there is no angle recoding in front of the ROM to pipeline");
         }
@@ -304,6 +313,7 @@ impl Emitter for CordicRtl {
             timing: self.timing(),
             what: "3D CORDIC",
             params: c.parameters(),
+            opts: self.axis,
         }
     });
 
