@@ -159,3 +159,28 @@ fn report_datasheet_writes_the_measured_figures_into_the_package() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("`package`"), "{}", String::from_utf8_lossy(&o.stderr));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn generate_measure_writes_the_figures_of_every_tool_into_the_new_package() {
+    // `generate --measure` is `report datasheet` with its defaults: iCE40 and ECP5 routed,
+    // the energy of every mode; its work folders under the folder it runs in.
+    let d = scratch("datasheet-generate-measure");
+    let o = common::agr()
+        .current_dir(&d)
+        .args(["generate", "cordic", "--width", "5", "--iterations", "4", "--rom-iterations", "1", "--guard-bits", "2", "--angle-bits", "6", "--modes", "2,4", "--out", "pkg", "--measure"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let md = std::fs::read_to_string(d.join("pkg").join("datasheet.md")).unwrap();
+    assert_eq!(md.matches("## Measured on the tools").count(), 1, "{md}");
+    for target in ["| iCE40 (", "| ECP5 "] {
+        let row = md.lines().find(|l| l.starts_with(target)).unwrap_or_else(|| panic!("no {target} row: {md}"));
+        let fmax: f64 = row.split('|').nth(7).unwrap().trim().parse().unwrap_or_else(|e| panic!("{e}: {row}"));
+        assert!(fmax > 0.0, "{row}");
+        assert!(row.contains("Yosys"), "{row}");
+    }
+    for m in [4, 2] {
+        assert!(md.lines().any(|l| l.starts_with(&format!("| {m} iterations | ")) && l.split('|').count() == 4), "no energy row of mode {m}: {md}");
+    }
+    assert!(d.join("build").join("report-synth").is_dir() && d.join("build").join("report-power").is_dir());
+}

@@ -14,19 +14,8 @@ use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 use crate::package::Package;
-pub use crate::testbenches::{testbench_for, Testbench};
+pub use crate::testbenches::{depth_of, testbench_for, Testbench, DEPTH, TEXTURE_DEPTH};
 use crate::tools::{require_tool, run_tool, tool_version};
-
-/// Vectors one testbench run holds at most (its `$readmemh` memory depth).
-pub const DEPTH: usize = 1 << 20;
-/// The same for the texture testbench, whose vectors are about 360 bits wide.
-pub const TEXTURE_DEPTH: usize = 1 << 16;
-
-/// The memory depth of the testbench of a core (`cordic`, `vinterp`, `texture`): its memory is
-/// `mem[0:depth]`, word 0 the count.
-pub fn depth_of(core: &str) -> usize {
-    if core == "texture" { TEXTURE_DEPTH } else { DEPTH }
-}
 
 /// A simulator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, serde::Deserialize)]

@@ -6,7 +6,17 @@
 use anyhow::{bail, Context, Result};
 
 use crate::params::Params;
-use crate::sim::{DEPTH, TEXTURE_DEPTH};
+
+/// Vectors one testbench run holds at most (its `$readmemh` memory depth).
+pub const DEPTH: usize = 1 << 20;
+/// The same for the texture testbench, whose vectors are about 360 bits wide.
+pub const TEXTURE_DEPTH: usize = 1 << 16;
+
+/// The memory depth of the testbench of a core (`cordic`, `vinterp`, `texture`): its memory is
+/// `mem[0:depth]`, word 0 the count.
+pub fn depth_of(core: &str) -> usize {
+    if core == "texture" { TEXTURE_DEPTH } else { DEPTH }
+}
 
 /// The testbench of a core: file name, source, and the defines it takes, from the package's
 /// `params.json` (one place decides them, for the runner and for the package's `.core` file).

@@ -62,6 +62,12 @@ pub struct PackageArgs {
     /// unit: clk_full; clk_half at half of it).
     #[arg(long, default_value_t = crate::rtl::package::DEFAULT_CLOCK_MHZ)]
     pub clock_mhz: f64,
+    /// Once written, measure the package on the tools as `agr report datasheet --package <out>`
+    /// does with its defaults (iCE40 and ECP5 resources and Fmax, the gate-level energy per
+    /// mode; work folders build/report-synth and build/report-power) and write the figures
+    /// into its datasheet.
+    #[arg(long)]
+    pub measure: bool,
     /// Write the .core as a FuseSoC generator's output: the rtl and constraints filesets in
     /// the default target only (`agr generate fusesoc` sets it).
     #[arg(long, hide = true)]

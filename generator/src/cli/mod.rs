@@ -274,14 +274,14 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Report { what: ReportWhat::Timing(r) } => report::timing::report(&r),
         Command::Report { what: ReportWhat::UnitEnergy(r) } => report::unit_energy::report(&r),
         Command::Eval { what: EvalWhat::Sampler(a) } => texture::eval_sampler(&a),
-        Command::Generate { what: GenerateWhat::Texture(g) } => generate::texture(&g),
+        Command::Generate { what: GenerateWhat::Texture(g) } => measured(generate::texture(&g), &g.package),
         Command::Cordic { what: CordicCmd::Info { cfg, format } } => info::cordic(&cfg, format.get()),
         Command::Cordic { what: CordicCmd::Error { cfg, samples, seed, all_iters, format } } => cordic_error::cordic(&cfg, samples, seed, all_iters, format.get()),
-        Command::Generate { what: GenerateWhat::Cordic(g) } => generate::cordic(&g),
-        Command::Generate { what: GenerateWhat::Cordic2dCascade(g) } => generate::cascade(&g),
+        Command::Generate { what: GenerateWhat::Cordic(g) } => measured(generate::cordic(&g), &g.package),
+        Command::Generate { what: GenerateWhat::Cordic2dCascade(g) } => measured(generate::cascade(&g), &g.package),
         Command::Vectors { what: VectorsWhat::Cordic2dCascade(v) } => vectors::cascade(&v),
         Command::Generate { what: GenerateWhat::All { out, synth, force } } => generate::all(&out, synth, force),
-        Command::Generate { what: GenerateWhat::Vinterp(g) } => generate::vinterp(&g),
+        Command::Generate { what: GenerateWhat::Vinterp(g) } => measured(generate::vinterp(&g), &g.package),
         Command::Generate { what: GenerateWhat::Fusesoc { input } } => {
             let (args, vlnv) = fusesoc::generate_args(&input)?;
             let cli = Cli::parse_args(&args).map_err(|e| anyhow::anyhow!("{} (for {vlnv}): {}", input.display(), e.render().to_string().lines().next().unwrap_or_default()))?;
@@ -299,4 +299,13 @@ fn dispatch(command: Command) -> anyhow::Result<ExitCode> {
         Command::Hvp { what } => hvp::run(&what),
         Command::Report { what: ReportWhat::Savings(r) } => report::savings::savings(&r),
     }
+}
+
+/// A package `agr generate` wrote, then measured on the tools with `--measure`.
+fn measured(written: anyhow::Result<ExitCode>, package: &generate::PackageArgs) -> anyhow::Result<ExitCode> {
+    let code = written?;
+    if package.measure {
+        return report::datasheet::measure_defaults(&package.out);
+    }
+    Ok(code)
 }

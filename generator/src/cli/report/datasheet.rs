@@ -52,6 +52,15 @@ pub struct ReportDatasheet {
     pub power_build: PathBuf,
 }
 
+/// `agr report datasheet --package <dir>` with every other option at its default (what
+/// `agr generate ... --measure` runs on the package it wrote).
+pub fn measure_defaults(dir: &std::path::Path) -> Result<ExitCode> {
+    use clap::{Args as _, FromArgMatches as _};
+    let cmd = ReportDatasheet::augment_args(clap::Command::new("datasheet"));
+    let m = cmd.try_get_matches_from([std::ffi::OsStr::new("datasheet"), std::ffi::OsStr::new("--package"), dir.as_os_str()])?;
+    report(&ReportDatasheet::from_arg_matches(&m)?)
+}
+
 pub fn report(a: &ReportDatasheet) -> Result<ExitCode> {
     let ecp5 = crate::cli::report::synth::ecp5_unless(a.no_ecp5, &a.ecp5)?;
     let liberty = if a.no_power { None } else { Some(crate::cli::report::power::liberty(&a.liberty)?) };
