@@ -192,6 +192,11 @@ pub fn texture_grid() -> Result<Vec<TextureRtl>> {
     Ok(out)
 }
 
+/// The rotation wrapper with every stream option: non-blocking, aclken, TLAST and 5 user bits.
+fn full_stream_options() -> crate::rtl::axis::AxisOptions {
+    crate::rtl::axis::AxisOptions { flow: crate::rtl::axis::Flow::NonBlocking, aclken: true, tlast: true, user_bits: 5 }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -212,19 +217,15 @@ mod tests {
                 r.check().unwrap();
             }
         }
-        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr", "cordic_paper_pipelined_fs1_rr_is2", "cordic_accurate_pipelined_ro_is2", "cordic_paper_pipelined_fs1_rr_is2_cg", "cordic_paper_iterative_rr", "cordic_paper_pipelined_axis", "cordic_accurate_iterative_redundant_axis", "cordic2d_cascade_paper_axis"] {
+        for want in ["cordic2d_cascade_paper", "cordic2d_cascade_accurate", "cordic_paper_pipelined_fs1", "cordic_paper_pipelined_fs2", "cordic_accurate_pipelined_fs2", "cordic_paper_pipelined_fs2_rr", "cordic_paper_pipelined_fs1_rr_is2", "cordic_accurate_pipelined_ro_is2", "cordic_paper_pipelined_fs1_rr_is2_cg", "cordic_paper_iterative_rr", "cordic_paper_pipelined_axis", "cordic_accurate_iterative_redundant_axis", "cordic2d_cascade_paper_axis", "cordic_paper_pipelined_axis_nb_ken_last_u5", "cordic_paper_iterative_axis_nb_ken_last_u5", "cordic2d_cascade_paper_axis_nb_ken_last_u5"] {
             assert!(names.contains(&want), "{want} is not in the matrix");
         }
         let cascades = jobs.iter().filter(|(j, _)| matches!(j, Job::Cascade(..))).count();
-        assert_eq!(cascades, 2 * 2 + cascade_grid().unwrap().len());
+        // Each preset alone, behind the plain wrapper and behind the one with every option.
+        assert_eq!(cascades, 2 * 3 + cascade_grid().unwrap().len());
         // The widest and the narrowest cascade, and a one-iteration one.
         let widths: Vec<u32> = cascade_grid().unwrap().iter().map(|c| c.core.config().width).collect();
         assert!(widths.contains(&4) && widths.contains(&32));
         assert!(cascade_grid().unwrap().iter().any(|c| c.core.config().iterations == 1));
     }
-}
-
-/// The rotation wrapper with every stream option: non-blocking, aclken, TLAST and 5 user bits.
-fn full_stream_options() -> crate::rtl::axis::AxisOptions {
-    crate::rtl::axis::AxisOptions { flow: crate::rtl::axis::Flow::NonBlocking, aclken: true, tlast: true, user_bits: 5 }
 }
