@@ -214,6 +214,9 @@ fn cocotb_testbench_of_each_core_passes() {
         generate(&dir, "texture", "py_tex_lerp8_c3", &["--preset", "lerp8", "--channels", "3", "--texel-bits", "6"]),
         // Behind the AXI4-Stream wrappers: test_axis.py, test_axis_texture.py.
         generate(&dir, "cordic", "py_axis_iter", &["--preset", "paper", "--arch", "iterative", "--interface", "axis"]),
+        // The stream options: random aclken, TLAST and user bits checked, no TREADY.
+        generate(&dir, "cordic", "py_axis_nb_opts", &["--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--axis-flow", "non-blocking", "--aclken", "--tlast", "--tuser-bits", "5"]),
+        generate(&dir, "cordic", "py_axis_iter_opts", &["--preset", "paper", "--arch", "iterative", "--interface", "axis", "--aclken", "--tlast", "--tuser-bits", "3"]),
         generate(&dir, "vinterp", "py_axis_vinterp", &["--preset", "paper", "--interface", "axis"]),
         generate(&dir, "texture", "py_axis_tex_c3", &["--preset", "lerp8", "--channels", "3", "--texel-bits", "6", "--tag-bits", "5", "--interface", "axis"]),
     ];
@@ -244,4 +247,14 @@ fn cocotb_testbench_fails_on_broken_rtl() {
     std::fs::write(&range, v.replace("assign err = above | below;", "assign err = above;")).unwrap();
     let (passed, text) = cocotb(&pkg, 200);
     assert!(!passed, "a broken err must fail:\n{text}");
+    // A wrapper whose sideband moves on clocks with aclken low fails: the user bits and TLAST
+    // slip away from their vectors.
+    let pkg = generate(&dir, "cordic", "py_broken_side", &["--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--aclken", "--tlast", "--tuser-bits", "4"]);
+    let top = pkg.join("py_broken_side.v");
+    let v = std::fs::read_to_string(&top).unwrap();
+    assert!(v.contains("always @(posedge aclk) if (ce) side_d <="));
+    std::fs::write(&top, v.replace("always @(posedge aclk) if (ce) side_d <=", "always @(posedge aclk) side_d <=")).unwrap();
+    let (passed, text) = cocotb(&pkg, 200);
+    assert!(!passed, "a sideband that slips must fail:\n{text}");
+    assert!(text.contains("side ports"), "the failure names the side ports:\n{text}");
 }

@@ -3,11 +3,14 @@ architectures) and of the vector interpolator, checked against the Python golden
 package's own configuration.
 
 The streams' packing comes from params.json (`interface`: every field's lsb, bits and
-signedness). The input stream's TVALID rises at random and then stays high with the same
-TDATA until the handshake, as AXI4-Stream requires of a master; the output stream's TREADY is
-random every clock. Every output beat must be the next result in order (for the interpolator,
-m_axis_tlast exactly on each span's last vector), exactly one per input (per step), and the
-wrapper must hold a waiting beat (TVALID high, TDATA and TLAST unchanged) until its
+signedness, and the CORDIC wrapper's stream options). The input stream's TVALID rises at random
+and then stays high with the same TDATA until the handshake, as AXI4-Stream requires of a
+master; the output stream's TREADY is random every clock (a non-blocking wrapper has none: every
+beat is taken), and so is aclken where the wrapper has it (a beat transfers only on an edge with
+it high). Every output beat must be the next result in order (for the interpolator,
+m_axis_tlast exactly on each span's last vector; for the CORDIC, m_axis_tuser its err and user
+bits and m_axis_tlast the TLAST it came in with), exactly one per input (per step), and the
+wrapper must hold a waiting beat (TVALID high, TDATA, TUSER and TLAST unchanged) until its
 handshake."""
 
 import cocotb
@@ -39,16 +42,37 @@ def unpack(fields, word: int):
     return tuple(out)
 
 
+def field_bits(layout, stream: str, name: str) -> int:
+    """Bits of the field `name` of a stream in params.json's layout (0 when it has none)."""
+    return sum(f["bits"] for f in layout.get(stream, []) if f["name"] == name)
+
+
 def cordic_beats(p, r, n):
-    """(tdata values, tuser, expected) per input beat, and the expected outputs."""
+    """(tdata values, tuser, tlast) per input beat; per output beat (x, y, z) and the side
+    ports' values (m_axis_tuser: err and the user bits above it; m_axis_tlast); the side ports'
+    names."""
+    layout = p["interface"]
     core = agr_golden.Cordic.from_package(package())
     vec = [(t, ph, i) for _, t, ph, i in core.hard_cases()]
     half = 1 << (core.angle_bits - 1)
     vec += [(r.randrange(-half, half), r.randint(-core.phi_max, core.phi_max), r.randint(core.rom_iterations, core.iterations)) for _ in range(n)]
     out = core.eval_batch(np.array([v[0] for v in vec], dtype=np.int64), np.array([v[1] for v in vec], dtype=np.int64), np.array([v[2] for v in vec], dtype=np.int64))
-    beats = [((t, ph), i) for t, ph, i in vec]
-    want = [(tuple(int(c) for c in row), None) for row in out]
-    return beats, want
+    ib, ub = field_bits(layout, "s_axis_tuser", "iters"), field_bits(layout, "s_axis_tuser", "user")
+    e = field_bits(layout, "m_axis_tuser", "err")
+    tlast = "s_axis_tlast" in layout
+    sides = (["m_axis_tuser"] if "m_axis_tuser" in layout else []) + (["m_axis_tlast"] if tlast else [])
+    beats, want = [], []
+    for (t, ph, i), row in zip(vec, out):
+        user = r.getrandbits(ub) if ub else 0
+        last = r.random() < 0.25 if tlast else None
+        beats.append(((t, ph), i | user << ib, last))
+        side = []
+        if "m_axis_tuser" in layout:
+            side.append((int(core.err(t, ph)) if e else 0) | user << e)
+        if tlast:
+            side.append(int(last))
+        want.append((tuple(int(c) for c in row), tuple(side)))
+    return beats, want, sides
 
 
 def vinterp_beats(p, r, n):
@@ -67,8 +91,8 @@ def vinterp_beats(p, r, n):
         beats.append((span, iters))
         rows = it.span(span, iters)
         for k, row in enumerate(rows):
-            want.append((tuple(int(c) for c in row), k == len(rows) - 1))
-    return beats, want
+            want.append((tuple(int(c) for c in row), (int(k == len(rows) - 1),)))
+    return beats, want, ["m_axis_tlast"]
 
 
 @cocotb.test()
@@ -78,63 +102,84 @@ async def axis_wrapper_matches_golden_model(dut):
     assert layout["kind"] == "axis", "run.py gives this testbench AXI4-Stream packages"
     r = rng()
     if p["core"] == "cordic":
-        beats, want = cordic_beats(p, r, count(600))
+        beats, want, sides = cordic_beats(p, r, count(600))
     else:
-        beats, want = vinterp_beats(p, r, count(40))
-    has_last = "m_axis_tlast" in layout
-    cocotb.log.info("%s: %d input beats, %d output beats expected", p["name"], len(beats), len(want))
+        beats, want, sides = vinterp_beats(p, r, count(40))
+    cocotb.log.info("%s: %d input beats, %d output beats expected; side ports %s", p["name"], len(beats), len(want), sides or "none")
 
     Clock(dut.aclk, 10, unit="ns").start()
-    side = "m_axis_tlast" if has_last else None
-    out = await stream(dut, r, layout, beats, len(want), side, reset_cycles=3)
-    got = [(unpack(layout["m_axis_tdata"], d), bool(x) if has_last else None) for d, x in out]
-    check("output beat", got, want, lambda k: "span's last" if want[k][1] else f"beat {k}")
+    out = await stream(dut, r, layout, beats, len(want), sides, reset_cycles=3)
+    got = [(unpack(layout["m_axis_tdata"], d), side) for d, side in out]
+    check("output beat", got, want, lambda k: f"beat {k}, side ports {sides} = {want[k][1]}")
 
 
 async def stream(dut, r, layout, beats, n_out: int, side, reset_cycles: int, idle_cycles: int = 40):
-    """Drive `beats` ((tdata values, tuser) each) into the slave stream and take the master
-    stream's beats, on aclk (already running), after holding aresetn low `reset_cycles`
-    clocks: TVALID rises at random and holds its beat until the handshake, TREADY is random
-    every clock. Returns (TDATA, the `side` port's value or None) per output beat, once every
-    input is in and `n_out` beats are out and nothing more came for `idle_cycles` clocks;
-    fails when the wrapper drops TVALID or changes a waiting beat before its handshake."""
+    """Drive `beats` ((tdata values, tuser) or (tdata values, tuser, tlast) each) into the slave
+    stream and take the master stream's beats, on aclk (already running), after holding
+    aresetn low `reset_cycles` clocks: TVALID rises at random and holds its beat until the
+    handshake, TREADY (where the wrapper has it) and aclken (where it has it) are random every
+    clock. Returns (TDATA, the side ports' values) per output beat: `side` names one port (its
+    value), a list of them (a tuple of their values), or None. It returns once every input is
+    in and `n_out` beats are out and nothing more came for `idle_cycles` clocks; fails when the
+    wrapper drops TVALID or changes a waiting beat before its handshake."""
+    names = [side] if isinstance(side, str) else list(side or [])
+    s_ready_port = layout.get("s_axis_tready", True) is not False
+    m_ready_port = layout.get("m_axis_tready", True) is not False
+    ken_port = layout.get("aclken") is True
+    has_tuser = layout.get("s_axis_tuser_bits", 0) > 0
     dut.s_axis_tvalid.value = 0
-    dut.m_axis_tready.value = 0
+    if m_ready_port:
+        dut.m_axis_tready.value = 0
+    if ken_port:
+        dut.aclken.value = 1
     dut.aresetn.value = 0
     for _ in range(reset_cycles):
         await RisingEdge(dut.aclk)
     dut.aresetn.value = 1
 
+    def sides():
+        values = tuple(int(getattr(dut, n).value) for n in names)
+        return values[0] if isinstance(side, str) else values
+
     got = []
     sent = 0
     s_valid = False
-    m_ready = False
+    m_ready = not m_ready_port
+    ken = True
     waiting = None
     idle = 0
     for cycle in range(80 * (n_out + 100)):
         await RisingEdge(dut.aclk)
-        # The handshakes of this edge, from the values before it.
-        if s_valid and int(dut.s_axis_tready.value):
+        # The handshakes of this edge, from the values before it (none with aclken low).
+        if ken and s_valid and (not s_ready_port or int(dut.s_axis_tready.value)):
             sent += 1
             s_valid = False
         m_valid = int(dut.m_axis_tvalid.value)
-        beat = (int(dut.m_axis_tdata.value), int(getattr(dut, side).value) if side else None) if m_valid else None
+        beat = (int(dut.m_axis_tdata.value), sides()) if m_valid else None
         if waiting is not None:
-            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/{side} before the handshake ({waiting} then {beat})"
-        if m_valid and m_ready:
+            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/{names} before the handshake ({waiting} then {beat})"
+        if m_valid and m_ready and ken:
             got.append(beat)
             waiting = None
         else:
             waiting = beat
-        # The next inputs: a new beat at random once the last one is taken; a random ready.
+        # The next inputs: a new beat at random once the last one is taken; a random ready and
+        # aclken.
         if not s_valid and sent < len(beats) and r.random() < 0.8:
-            values, user = beats[sent]
+            values, user, *last = beats[sent]
             dut.s_axis_tdata.value = pack(layout["s_axis_tdata"], values)
-            dut.s_axis_tuser.value = user
+            if has_tuser:
+                dut.s_axis_tuser.value = user
+            if last and last[0] is not None:
+                dut.s_axis_tlast.value = int(last[0])
             s_valid = True
         dut.s_axis_tvalid.value = int(s_valid)
-        m_ready = r.random() < 0.7
-        dut.m_axis_tready.value = int(m_ready)
+        if m_ready_port:
+            m_ready = r.random() < 0.7
+            dut.m_axis_tready.value = int(m_ready)
+        if ken_port:
+            ken = r.random() < 0.85
+            dut.aclken.value = int(ken)
         if sent == len(beats) and len(got) >= n_out:
             idle += 1
             if idle > idle_cycles:
