@@ -52,28 +52,63 @@ fn check(dir: &std::path::Path) {
             assert_eq!(m["latency_cycles"], p["latency"], "{name} {label}");
         }
     }
-    // The waveform: the golden model's result at the angles it shows, on the latency's edge.
+    // The waveform: the golden model's result at the angles it shows, on the latency's edge,
+    // through the core's own ports or its AXI4-Stream wrapper.
     if let Some(w) = ds.get("waveform").and_then(|w| w.as_str()) {
         let wave = read(&dir.join(w));
-        let sig = |n: &str| wave["signal"].as_array().unwrap().iter().find(|s| s["name"] == n).unwrap_or_else(|| panic!("{name}: no {n}")).clone();
+        let signals = wave["signal"].as_array().unwrap().clone();
+        let find = |n: &str| signals.iter().find(|s| s["name"] == n).cloned();
+        let sig = |n: &str| find(n).unwrap_or_else(|| panic!("{name}: no {n}"));
+        let first = |n: &str, c: char| sig(n)["wave"].as_str().unwrap().find(c);
         let lat = p["latency"].as_u64().unwrap() as usize;
-        assert_eq!(sig("in_valid")["wave"].as_str().unwrap().find('1'), Some(0), "{name}");
-        assert_eq!(sig("out_valid")["wave"].as_str().unwrap().find('1'), Some(lat), "{name}");
-        assert_eq!(sig("x")["wave"].as_str().unwrap().find('='), Some(lat), "{name}");
-        let word = |n: &str| -> i64 { sig(n)["data"][0].as_str().unwrap().split_whitespace().next().unwrap().parse().unwrap() };
+        let stream = p.get("interface").is_some_and(|i| !i.is_null());
+        let (input, output, data) = if stream { ("s_axis_tvalid", "m_axis_tvalid", "m_axis_tdata") } else if find("start").is_some() { ("start", "done", "x") } else { ("in_valid", "out_valid", "x") };
+        assert_eq!(first(input, '1'), Some(0), "{name}");
+        assert_eq!(first(output, '1'), Some(lat), "{name}");
+        assert_eq!(first(data, '='), Some(lat), "{name}");
+        if input == "start" {
+            // Busy from the start edge until the cycle whose edge takes the next start.
+            let interval = p["cycles_per_vector"].as_u64().unwrap() as usize;
+            let busy = sig("busy")["wave"].as_str().unwrap().to_string();
+            if interval > 1 {
+                assert_eq!(busy.find('1'), Some(1), "{name}: {busy}");
+                assert_eq!(busy[1..].find('0').map(|k| k + 1), Some(interval), "{name}: {busy}");
+            } else {
+                assert!(!busy.contains('1'), "{name}: {busy}");
+            }
+        }
+        let label = |n: &str| sig(n)["data"][0].as_str().unwrap().split_whitespace().next().unwrap().to_string();
+        let word = |n: &str| -> i64 { label(n).parse().unwrap() };
+        // A stream word's fields (params.json's layout), sign-extended from their bits.
+        let fields = |stream_name: &str, port: &str| -> Vec<i64> {
+            let w = u128::from_str_radix(label(port).trim_start_matches("0x"), 16).unwrap();
+            p["interface"][stream_name].as_array().unwrap().iter().map(|f| {
+                let (lsb, bits) = (f["lsb"].as_u64().unwrap(), f["bits"].as_u64().unwrap());
+                let v = ((w >> lsb) & ((1u128 << bits) - 1)) as i64;
+                if f["signed"] == true && v >> (bits - 1) == 1 { v - (1i64 << bits) } else { v }
+            }).collect()
+        };
+        let (theta, phi, iters) = if stream {
+            let s = fields("s_axis_tdata", "s_axis_tdata");
+            let iters = find("s_axis_tuser").map(|_| fields("s_axis_tuser", "s_axis_tuser")[0]);
+            (s[0], s[1], iters)
+        } else {
+            (word("theta"), word("phi"), find("iters").map(|_| word("iters")))
+        };
         let out = match p["core"].as_str().unwrap() {
             "cordic" => {
                 let c = golden::cordic::Cordic::new(serde_json::from_value(p["config"].clone()).unwrap()).unwrap();
-                assert_eq!((word("theta"), word("phi")), (c.theta_to_raw(0.5).unwrap(), c.phi_to_raw(0.3).unwrap()));
-                c.emulate(word("theta"), word("phi"), word("iters") as u32)
+                assert_eq!((theta, phi), (c.theta_to_raw(0.5).unwrap(), c.phi_to_raw(0.3).unwrap()));
+                c.emulate(theta, phi, iters.unwrap() as u32)
             }
             "cascade" => {
                 let c = golden::cascade::Cascade::new(serde_json::from_value(p["config"].clone()).unwrap()).unwrap();
-                c.emulate(word("theta"), word("phi"))
+                c.emulate(theta, phi)
             }
             other => panic!("{name}: a waveform for `{other}`"),
         };
-        assert_eq!([word("x"), word("y"), word("z")], out, "{name}");
+        let got = if stream { let f = fields("m_axis_tdata", "m_axis_tdata"); [f[0], f[1], f[2]] } else { [word("x"), word("y"), word("z")] };
+        assert_eq!(got, out, "{name}");
     }
 }
 
@@ -100,6 +135,7 @@ fn axi4_stream_and_iterative_packages_of_every_core_have_their_datasheet() {
         &["vinterp", "--preset", "paper", "--interface", "axis"],
         &["texture", "--preset", "paper", "--interface", "axis"],
         &["cordic", "--width", "16", "--target", "ecp5"],
+        &["cordic", "--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--axis-flow", "non-blocking", "--aclken", "--tlast", "--tuser-bits", "3"],
     ]
     .into_iter()
     .enumerate()
@@ -112,10 +148,13 @@ fn axi4_stream_and_iterative_packages_of_every_core_have_their_datasheet() {
         assert!(o.status.success(), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
         check(&out);
         let md = std::fs::read_to_string(out.join("datasheet.md")).unwrap();
-        // A stream's payload names its fields.
+        // A stream's payload names its fields; the pipelined cores have their picture behind
+        // the wrapper too.
         if args.contains(&"axis") {
             assert!(md.contains("| `s_axis_tdata` | in |") && md.contains("the fields `"), "{args:?}");
         }
+        let pipelined_rotation = (args[0] == "cordic" && !args.contains(&"iterative")) || args[0] == "cordic2d-cascade";
+        assert_eq!(out.join("waveform.json").exists(), pipelined_rotation, "{args:?}");
     }
     std::fs::remove_dir_all(&d).unwrap();
 }

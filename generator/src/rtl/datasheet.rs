@@ -11,7 +11,6 @@ use std::fmt::Write as _;
 use anyhow::{bail, Context, Result};
 use golden::cordic::AnglePorts;
 use serde::{Deserialize, Serialize};
-use serde_json::json;
 use testbench::params::Params;
 
 use crate::rtl::deliverables::{top_ports, Port};
@@ -231,51 +230,25 @@ fn error_note(params: &Params, rot: Option<&Rotation>) -> String {
     }
 }
 
-/// The WaveDrom waveform of one vector through a pipelined core with a clock enable (the
-/// rotation cores): the input sampled on edge 1, the result registered on edge `latency`, with
-/// the golden model's values.
+/// The WaveDrom waveform of one vector (theta 0.5 rad, phi 0.3 rad, every iteration) through a
+/// rotation core, with the golden model's values ([`crate::rtl::waveform`]).
 fn waveform(params: &Params, rot: Option<&Rotation>, ports: &[Port]) -> Result<Option<String>> {
-    if params.arch != "pipelined" || params.interface.is_some() || !ports.iter().any(|p| p.name == "in_valid") {
-        return Ok(None);
-    }
-    let (t, p, iters, out) = match rot {
+    let (theta_rad, phi_rad) = (0.5, 0.3);
+    let v = match rot {
         Some(Rotation::Cordic(c)) => {
-            let (t, p) = (c.theta_to_raw(0.5)?, c.phi_to_raw(0.3)?);
+            let (t, p) = (c.theta_to_raw(theta_rad)?, c.phi_to_raw(phi_rad)?);
             let n = c.config().iterations;
-            (t, p, Some(n), c.emulate(t, p, n))
+            crate::rtl::waveform::OneVector { theta: t, phi: p, theta_rad, phi_rad, iters: Some(n), out: c.emulate(t, p, n), err: c.range_input(t, p).2 }
         }
         Some(Rotation::Cascade(c)) => {
-            let (t, p) = (c.theta_to_raw(0.5)?, c.phi_to_raw(0.3)?);
+            let (t, p) = (c.theta_to_raw(theta_rad)?, c.phi_to_raw(phi_rad)?);
             let n = c.config().iterations;
-            (t, p, c.has_iters().then_some(n), c.emulate_at(t, p, n))
+            crate::rtl::waveform::OneVector { theta: t, phi: p, theta_rad, phi_rad, iters: c.has_iters().then_some(n), out: c.emulate_at(t, p, n), err: c.range_input(t, p).2 }
         }
         None => return Ok(None),
     };
-    let l = params.latency as usize;
-    let cycles = l + 3;
-    // Period k of the picture begins with edge k: the input is present in period 0 and sampled
-    // by edge 1; the result is registered on edge `latency`.
-    let pulse = |at: usize| -> String { (0..cycles).map(|k| if k == at { '1' } else if k == at + 1 { '0' } else if k == 0 { '0' } else { '.' }).collect() };
-    let data = |at: usize| -> String { (0..cycles).map(|k| if k == at { '=' } else if k == at + 1 { 'x' } else if k == 0 { 'x' } else { '.' }).collect() };
-    let mut signal = vec![
-        json!({"name": "clk", "wave": format!("p{}", ".".repeat(cycles - 1))}),
-        json!({"name": "ce", "wave": format!("1{}", ".".repeat(cycles - 1))}),
-        json!({"name": "in_valid", "wave": pulse(0)}),
-        json!({"name": "theta", "wave": data(0), "data": [format!("{t} (0.5 rad)")]}),
-        json!({"name": "phi", "wave": data(0), "data": [format!("{p} (0.3 rad)")]}),
-    ];
-    if let Some(n) = iters {
-        signal.push(json!({"name": "iters", "wave": data(0), "data": [n.to_string()]}));
-    }
-    signal.push(json!({"name": "out_valid", "wave": pulse(l)}));
-    for (k, name) in ["x", "y", "z"].into_iter().enumerate() {
-        signal.push(json!({"name": name, "wave": data(l), "data": [out[k].to_string()]}));
-    }
-    let wave = json!({
-        "signal": signal,
-        "head": {"text": format!("{}: one vector, sampled on edge 1, its result registered on edge {l} (the golden model's values)", params.name), "tick": 0},
-    });
-    Ok(Some(serde_json::to_string_pretty(&wave)? + "\n"))
+    let names: Vec<&str> = ports.iter().map(|p| p.name.as_str()).collect();
+    crate::rtl::waveform::draw(params, &v, &names)
 }
 
 /// The datasheet of a package and its files (`datasheet.md`, and the waveform when drawn).

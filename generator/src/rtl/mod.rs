@@ -16,3 +16,4 @@ pub mod presets;
 pub mod range;
 pub mod texture;
 pub mod vinterp;
+pub mod waveform;
