@@ -16,35 +16,9 @@ handshake."""
 import cocotb
 import numpy as np
 from cocotb.clock import Clock
-from cocotb.triggers import RisingEdge
 
 import agr_golden
-from agr_tb import bits, check, count, package, params, rng
-
-
-def pack(fields, values) -> int:
-    """Fields (params.json's list) and their values as one TDATA word: each field at its lsb,
-    sign- or zero-extended to the next field."""
-    word = 0
-    for f, v in zip(fields, values):
-        width = (f["bits"] + 7) // 8 * 8
-        word |= bits(v, width) << f["lsb"]
-    return word
-
-
-def unpack(fields, word: int):
-    out = []
-    for f in fields:
-        v = (word >> f["lsb"]) & ((1 << f["bits"]) - 1)
-        if f["signed"] and v >> (f["bits"] - 1):
-            v -= 1 << f["bits"]
-        out.append(v)
-    return tuple(out)
-
-
-def field_bits(layout, stream: str, name: str) -> int:
-    """Bits of the field `name` of a stream in params.json's layout (0 when it has none)."""
-    return sum(f["bits"] for f in layout.get(stream, []) if f["name"] == name)
+from agr_golden.testbench import check, count, field_bits, package, params, rng, stream, unpack
 
 
 def cordic_beats(p, r, n):
@@ -111,77 +85,3 @@ async def axis_wrapper_matches_golden_model(dut):
     out = await stream(dut, r, layout, beats, len(want), sides, reset_cycles=3)
     got = [(unpack(layout["m_axis_tdata"], d), side) for d, side in out]
     check("output beat", got, want, lambda k: f"beat {k}, side ports {sides} = {want[k][1]}")
-
-
-async def stream(dut, r, layout, beats, n_out: int, side, reset_cycles: int, idle_cycles: int = 40):
-    """Drive `beats` ((tdata values, tuser) or (tdata values, tuser, tlast) each) into the slave
-    stream and take the master stream's beats, on aclk (already running), after holding
-    aresetn low `reset_cycles` clocks: TVALID rises at random and holds its beat until the
-    handshake, TREADY (where the wrapper has it) and aclken (where it has it) are random every
-    clock. Returns (TDATA, the side ports' values) per output beat: `side` names one port (its
-    value), a list of them (a tuple of their values), or None. It returns once every input is
-    in and `n_out` beats are out and nothing more came for `idle_cycles` clocks; fails when the
-    wrapper drops TVALID or changes a waiting beat before its handshake."""
-    names = [side] if isinstance(side, str) else list(side or [])
-    s_ready_port = layout.get("s_axis_tready", True) is not False
-    m_ready_port = layout.get("m_axis_tready", True) is not False
-    ken_port = layout.get("aclken") is True
-    has_tuser = layout.get("s_axis_tuser_bits", 0) > 0
-    dut.s_axis_tvalid.value = 0
-    if m_ready_port:
-        dut.m_axis_tready.value = 0
-    if ken_port:
-        dut.aclken.value = 1
-    dut.aresetn.value = 0
-    for _ in range(reset_cycles):
-        await RisingEdge(dut.aclk)
-    dut.aresetn.value = 1
-
-    def sides():
-        values = tuple(int(getattr(dut, n).value) for n in names)
-        return values[0] if isinstance(side, str) else values
-
-    got = []
-    sent = 0
-    s_valid = False
-    m_ready = not m_ready_port
-    ken = True
-    waiting = None
-    idle = 0
-    for cycle in range(80 * (n_out + 100)):
-        await RisingEdge(dut.aclk)
-        # The handshakes of this edge, from the values before it (none with aclken low).
-        if ken and s_valid and (not s_ready_port or int(dut.s_axis_tready.value)):
-            sent += 1
-            s_valid = False
-        m_valid = int(dut.m_axis_tvalid.value)
-        beat = (int(dut.m_axis_tdata.value), sides()) if m_valid else None
-        if waiting is not None:
-            assert m_valid and beat == waiting, f"output {len(got)}: the wrapper dropped TVALID or changed TDATA/{names} before the handshake ({waiting} then {beat})"
-        if m_valid and m_ready and ken:
-            got.append(beat)
-            waiting = None
-        else:
-            waiting = beat
-        # The next inputs: a new beat at random once the last one is taken; a random ready and
-        # aclken.
-        if not s_valid and sent < len(beats) and r.random() < 0.8:
-            values, user, *last = beats[sent]
-            dut.s_axis_tdata.value = pack(layout["s_axis_tdata"], values)
-            if has_tuser:
-                dut.s_axis_tuser.value = user
-            if last and last[0] is not None:
-                dut.s_axis_tlast.value = int(last[0])
-            s_valid = True
-        dut.s_axis_tvalid.value = int(s_valid)
-        if m_ready_port:
-            m_ready = r.random() < 0.7
-            dut.m_axis_tready.value = int(m_ready)
-        if ken_port:
-            ken = r.random() < 0.85
-            dut.aclken.value = int(ken)
-        if sent == len(beats) and len(got) >= n_out:
-            idle += 1
-            if idle > idle_cycles:
-                break
-    return got

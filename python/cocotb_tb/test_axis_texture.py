@@ -16,8 +16,7 @@ import cocotb
 from cocotb.clock import Clock
 
 import agr_golden
-from agr_tb import check, count, package, params, rng
-from test_axis import pack, stream, unpack
+from agr_golden.testbench import check, count, pack, package, params, rng, stream, unpack
 from test_texture import hard_samples, pack_quad, random_quad, unpack_texel
 
 

@@ -17,7 +17,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import ReadOnly, RisingEdge
 
 import agr_golden
-from agr_tb import check, count, package, params, rng
+from agr_golden.testbench import check, count, package, params, rng
 
 
 def pack_quad(q, b: int, channels: int) -> int:

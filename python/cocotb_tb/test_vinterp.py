@@ -14,7 +14,7 @@ from cocotb.clock import Clock
 from cocotb.triggers import FallingEdge, ReadOnly, RisingEdge
 
 import agr_golden
-from agr_tb import check, count, drive, package, params, reset, rng, settle_cycles, xyz
+from agr_golden.testbench import check, count, drive, package, params, reset, rng, settle_cycles, xyz
 
 
 def normal(r):

@@ -297,11 +297,11 @@ def test_vectorised_conversions_reference_and_error(core):
 def test_the_type_stubs_cover_the_module_and_ship_with_it():
     import ast
     import os
-    stub = os.path.join(os.path.dirname(__file__), "..", "agr_golden.pyi")
+    stub = os.path.join(os.path.dirname(__file__), "..", "pysrc", "agr_golden", "__init__.pyi")
     tree = ast.parse(open(stub).read())
     classes = {n.name: n for n in tree.body if isinstance(n, ast.ClassDef)}
     # (`agr_golden.agr_golden` is the extension module the package wraps.)
-    public = {n for n in dir(agr) if not n.startswith("_")} - {"agr_golden"}
+    public = {n for n in dir(agr) if not n.startswith("_")} - {"agr_golden", "testbench"}
     assert public <= set(classes) | {"IntArray"}, public - set(classes)
     for name in ["Cordic", "Cascade", "Interp", "TextureFilter", "Sampler"]:
         stubbed = {f.name for f in classes[name].body if isinstance(f, ast.FunctionDef)}
@@ -365,3 +365,19 @@ def test_sampler_answers_and_errors():
         sm.sample(float("nan"), 0.5, lod=0.0)
     with pytest.raises(agr.InputError, match="`texture`"):
         agr.Sampler(tex + ".missing")
+
+
+def test_the_cocotb_helpers_are_installed_with_the_module_and_pack_as_params_json_says():
+    import os
+    from agr_golden import testbench as tb
+    # Installed beside the extension module, not read from the source tree.
+    assert os.path.dirname(tb.__file__) == os.path.dirname(agr.__file__)
+    assert tb.__doc__ and all(getattr(tb, n).__doc__ for n in tb.__all__)
+    # A stream word: each field at its lsb, sign-extended to whole bytes; unpack undoes it.
+    fields = [{"name": "theta", "lsb": 0, "bits": 12, "signed": True}, {"name": "phi", "lsb": 16, "bits": 12, "signed": True}]
+    word = tb.pack(fields, (-1, 5))
+    assert word == 0x0005FFFF
+    assert tb.unpack(fields, word) == (-1, 5)
+    layout = {"s_axis_tuser": [{"name": "iters", "lsb": 0, "bits": 4}, {"name": "user", "lsb": 4, "bits": 3}]}
+    assert (tb.field_bits(layout, "s_axis_tuser", "user"), tb.field_bits(layout, "s_axis_tuser", "err")) == (3, 0)
+    assert tb.bits(-2, 4) == 0b1110
