@@ -507,3 +507,16 @@ fn out_of_range_elevations_fold_or_clamp_exhaustively() {
         assert_eq!(out_of_range, 3 * 256 * (256 - 2 * pm as usize - 1));
     }
 }
+
+#[test]
+fn the_datapath_hash_ignores_the_range_handling_only() {
+    use golden::cordic::{CordicConfig, PhiRange, Preset};
+    let paper = CordicConfig::preset(Preset::Paper);
+    let with = |r: PhiRange| CordicConfig { phi_range: r, ..paper.clone() };
+    let hashes: Vec<String> = PhiRange::ALL.iter().map(|&r| with(r).datapath_hash()).collect();
+    assert!(hashes.windows(2).all(|w| w[0] == w[1]), "{hashes:?}");
+    // The configurations themselves differ, and so does another datapath.
+    assert_ne!(with(PhiRange::Fold).hash(), with(PhiRange::Unchecked).hash());
+    assert_ne!(CordicConfig { width: paper.width + 1, ..paper.clone() }.datapath_hash(), paper.datapath_hash());
+    assert_eq!(with(PhiRange::Unchecked).datapath_hash(), with(PhiRange::Unchecked).hash());
+}

@@ -248,7 +248,7 @@ impl Cordic {
     /// theta, sin phi).
     fn reference(&self, theta: i64, phi: i64) -> PyResult<(f64, f64, f64)> {
         self.core.check_input(theta, phi, self.core.config().iterations).map_err(input_err)?;
-        let [x, y, z] = { let (t, p) = self.core.reference_angles(theta, phi); golden::cordic::reference::unit_vector(t, p) };
+        let [x, y, z] = golden::cordic::reference::port_reference(&self.core, theta, phi);
         Ok((x, y, z))
     }
 
@@ -260,7 +260,7 @@ impl Cordic {
         for (name, v) in [("x", out.0), ("y", out.1), ("z", out.2)] {
             self.check_output(name, v)?;
         }
-        Ok({ let (t, p) = self.core.reference_angles(theta, phi); golden::cordic::reference::error_ulps(&self.core, [out.0, out.1, out.2], t, p) })
+        Ok(golden::cordic::reference::port_error_ulps(&self.core, [out.0, out.1, out.2], theta, phi))
     }
 
     /// The standard hard cases, named: (name, theta, phi, iters) at every iteration count
@@ -286,7 +286,7 @@ impl Cordic {
     /// The f64 reference of many raw angle pairs: an (n, 3) float array of unit vectors.
     fn reference_batch<'py>(&self, py: Python<'py>, theta: &Bound<'py, PyAny>, phi: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (t, p) = self.angle_arrays(py, theta, phi)?;
-        let flat: Vec<f64> = t.iter().zip(&p).flat_map(|(&t, &p)| { let (t, p) = self.core.reference_angles(t, p); golden::cordic::reference::unit_vector(t, p) }).collect();
+        let flat: Vec<f64> = t.iter().zip(&p).flat_map(|(&t, &p)| golden::cordic::reference::port_reference(&self.core, t, p)).collect();
         Ok(Array2::from_shape_vec((t.len(), 3), flat).expect("n x 3 values").into_pyarray(py))
     }
 
@@ -304,7 +304,7 @@ impl Cordic {
             for (c, name) in ["x", "y", "z"].into_iter().enumerate() {
                 self.check_output(name, o[[k, c]]).map_err(|err| InputError::new_err(format!("vector {k}: {err}")))?;
             }
-            e.push({ let (tr, pr) = self.core.reference_angles(t[k], p[k]); golden::cordic::reference::error_ulps(&self.core, [o[[k, 0]], o[[k, 1]], o[[k, 2]]], tr, pr) });
+            e.push(golden::cordic::reference::port_error_ulps(&self.core, [o[[k, 0]], o[[k, 1]], o[[k, 2]]], t[k], p[k]));
         }
         Ok(numpy::ndarray::Array1::from(e).into_pyarray(py))
     }

@@ -49,11 +49,7 @@ impl Sampler {
     #[pyo3(signature = (s, t, lod=None, ds_dx=None, dt_dx=None, ds_dy=None, dt_dy=None))]
     #[allow(clippy::too_many_arguments)]
     fn sample<'py>(&self, py: Python<'py>, s: f64, t: f64, lod: Option<f64>, ds_dx: Option<f64>, dt_dx: Option<f64>, ds_dy: Option<f64>, dt_dy: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
-        let lod = match (lod, ds_dx, dt_dx, ds_dy, dt_dy) {
-            (Some(l), None, None, None, None) => Lod::Explicit(l),
-            (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },
-            _ => return Err(InputError::new_err("invalid input `lod`: give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`")),
-        };
+        let lod = Lod::from_fields(lod, ds_dx, dt_dx, ds_dy, dt_dy).map_err(input_err)?;
         to_py(py, &self.setup.sample(s, t, lod).map_err(input_err)?)
     }
 

@@ -139,11 +139,7 @@ pub fn eval_sampler(a: &EvalSampler) -> Result<ExitCode> {
         eprintln!("note: {}: {n}", a.texture.display());
     }
     super::json::json_lines(|v: SampleIn| {
-        let lod = match (v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy) {
-            (Some(l), None, None, None, None) => Lod::Explicit(l),
-            (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy },
-            _ => anyhow::bail!("give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`"),
-        };
+        let lod = Lod::from_fields(v.lod, v.ds_dx, v.dt_dx, v.ds_dy, v.dt_dy)?;
         Ok(serde_json::to_value(setup.sample(v.s, v.t, lod)?)?)
     })
 }

@@ -180,7 +180,7 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     let (hash, cordic, unit): (String, Option<Cordic>, Option<FilterUnit>) = match pkg.core.as_str() {
         "cordic" => {
             let core = crate::measure::energy::package_core(pkg)?;
-            (core.config().hash(), Some(core), None)
+            (core.config().datapath_hash(), Some(core), None)
         }
         "texture" => {
             let u = crate::measure::energy::package_filter(pkg)?;
@@ -190,14 +190,11 @@ pub fn workloads(pkg: &Package, dir: &Path, max: u64, work: &Path) -> Result<Vec
     };
     // A scene's CORDIC inputs come from the interpolator, whose CORDIC has no range handling
     // (the DDA keeps phi within +-pi/2): they are inputs of the package's core whatever its
-    // --phi-range, so a CORDIC trace matches on the rest of the configuration and its vectors
-    // are evaluated again by the package's core.
+    // --phi-range, so a CORDIC trace matches on the datapath's hash and its vectors are
+    // evaluated again by the package's core.
     let same = |e: &TraceEntry| -> bool {
         match &cordic {
-            Some(core) => serde_json::from_value::<golden::cordic::CordicConfig>(e.config.clone()).is_ok_and(|mut c| {
-                c.phi_range = core.config().phi_range;
-                c.hash() == hash
-            }),
+            Some(_) => serde_json::from_value::<golden::cordic::CordicConfig>(e.config.clone()).is_ok_and(|c| c.datapath_hash() == hash),
             None => e.config_hash == hash,
         }
     };

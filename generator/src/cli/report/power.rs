@@ -66,12 +66,12 @@ pub enum ActivityArg {
     Zero,
 }
 
-/// Is the package's core the paper's: the paper preset's CORDIC configuration (Table 3's
-/// core, any architecture), or a texture unit in the paper's arithmetic (Table 4's)?
+/// Is the package's core the paper's: the paper preset's CORDIC datapath (Table 3's core, any
+/// architecture and range handling), or a texture unit in the paper's arithmetic (Table 4's)?
 fn is_papers_core(pkg: &Package) -> bool {
-    let paper_cordic = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper).hash();
+    let paper_cordic = golden::cordic::CordicConfig::preset(golden::cordic::Preset::Paper).datapath_hash();
     match pkg.core.as_str() {
-        "cordic" => pkg.params.core_str("config_hash") == Some(paper_cordic.as_str()),
+        "cordic" => serde_json::from_value::<golden::cordic::CordicConfig>(pkg.params.config.clone()).is_ok_and(|c| c.datapath_hash() == paper_cordic),
         "texture" => pkg.params.config.get("arith").and_then(|v| v.as_str()) == Some("paper"),
         _ => false,
     }

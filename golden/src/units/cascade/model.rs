@@ -4,7 +4,6 @@
 use super::config::CascadeConfig;
 use serde::Serialize;
 
-use crate::cordic::reference::unit_vector;
 use crate::cordic::{AnglePorts, ErrorBound, ShiftRounding};
 use crate::error::{ConfigError, InputError};
 use crate::fixed::{cond_neg, round_drop, saturate, wrap};
@@ -284,10 +283,7 @@ impl Cascade {
 
     /// [`Cascade::error_ulps`] at `iters` iterations in each core.
     pub fn error_ulps_at(&self, theta: i64, phi: i64, iters: u32) -> f64 {
-        let out = self.emulate_at(theta, phi, iters);
-        let (t, p) = self.reference_angles(theta, phi);
-        let r = unit_vector(t, p);
-        (0..3).map(|k| (out[k] as f64 * self.ulp() - r[k]).abs() / self.ulp()).fold(0.0, f64::max)
+        crate::cordic::reference::port_error_ulps(self, self.emulate_at(theta, phi, iters), theta, phi)
     }
 
     /// The named hard cases (the 3D CORDIC's angles: wrap at +-pi, the coarse boundary, the

@@ -75,6 +75,14 @@ impl CordicConfig {
         crate::config_hash(self)
     }
 
+    /// The hash of the datapath the configuration has for inputs within +-pi/2: the
+    /// configuration's but for its range handling, which such inputs pass untouched (the same
+    /// for `fold`, `clamp` and `unchecked`). A scene's CORDIC trace (the interpolator's core,
+    /// unchecked) matches a package's core by it.
+    pub fn datapath_hash(&self) -> String {
+        CordicConfig { phi_range: super::PhiRange::Unchecked, ..self.clone() }.hash()
+    }
+
     /// Every parameter as (name, value) pairs, names as on the command line.
     pub fn parameters(&self) -> Vec<(&'static str, String)> {
         let (widths, roundings) = shared_parameters([self.width, self.iterations, self.guard_bits, self.angle_bits, self.angle_guard_bits], self.rounding, self.shift_rounding);

@@ -19,6 +19,20 @@ pub fn error_ulps(core: &Cordic, out: [i64; 3], theta: f64, phi: f64) -> f64 {
     (0..3).map(|k| (core.output_value(out[k]) - r[k]).abs() / core.ulp()).fold(0.0, f64::max)
 }
 
+/// The f64 reference of a rotation core's raw port words: the unit vector at the angles after
+/// its range handling ([`AnglePorts::reference_angles`]).
+pub fn port_reference(core: &impl AnglePorts, theta: i64, phi: i64) -> [f64; 3] {
+    let (t, p) = core.reference_angles(theta, phi);
+    unit_vector(t, p)
+}
+
+/// Largest component error in output ulps of a rotation core's raw result against the f64
+/// reference of its raw port words ([`port_reference`]).
+pub fn port_error_ulps(core: &impl AnglePorts, out: [i64; 3], theta: i64, phi: i64) -> f64 {
+    let r = port_reference(core, theta, phi);
+    (0..3).map(|k| (core.output_value(out[k]) - r[k]).abs() / core.ulp()).fold(0.0, f64::max)
+}
+
 /// Running error statistics (ulps).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
 pub struct ErrorStats {
@@ -39,8 +53,7 @@ impl ErrorStats {
     /// Add the result `out` the core gave for one raw input (from [`Cordic::emulate`] or the
     /// batch API, which give the same).
     pub fn add_result(&mut self, core: &Cordic, theta: i64, phi: i64, out: [i64; 3]) -> f64 {
-        let (t, p) = core.reference_angles(theta, phi);
-        let e = error_ulps(core, out, t, p);
+        let e = port_error_ulps(core, out, theta, phi);
         let norm = out.iter().map(|&v| core.output_value(v).powi(2)).sum::<f64>().sqrt();
         self.max_norm_dev = self.max_norm_dev.max((norm - 1.0).abs() / core.ulp());
         self.count += 1;

@@ -224,6 +224,19 @@ pub enum Lod {
     Derivatives { ds_dx: f64, dt_dx: f64, ds_dy: f64, dt_dy: f64 },
 }
 
+impl Lod {
+    /// The level of detail from a sample's optional fields, as `agr eval sampler` lines and
+    /// the Python `Sampler.sample` give them: `lod` alone, or all four derivatives; anything
+    /// else is an error naming `lod`.
+    pub fn from_fields(lod: Option<f64>, ds_dx: Option<f64>, dt_dx: Option<f64>, ds_dy: Option<f64>, dt_dy: Option<f64>) -> Result<Lod, InputError> {
+        match (lod, ds_dx, dt_dx, ds_dy, dt_dy) {
+            (Some(l), None, None, None, None) => Ok(Lod::Explicit(l)),
+            (None, Some(ds_dx), Some(dt_dx), Some(ds_dy), Some(dt_dy)) => Ok(Lod::Derivatives { ds_dx, dt_dx, ds_dy, dt_dy }),
+            _ => Err(InputError::new("lod", "give either `lod` or all of `ds_dx`, `dt_dx`, `ds_dy`, `dt_dy`")),
+        }
+    }
+}
+
 /// What a sample does: which levels, with which fraction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LevelChoice {
@@ -412,6 +425,16 @@ impl Sampler {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_level_of_detail_is_lod_alone_or_all_four_derivatives() {
+        assert_eq!(Lod::from_fields(Some(1.5), None, None, None, None).unwrap(), Lod::Explicit(1.5));
+        assert_eq!(Lod::from_fields(None, Some(1.0), Some(0.0), Some(0.0), Some(2.0)).unwrap(), Lod::Derivatives { ds_dx: 1.0, dt_dx: 0.0, ds_dy: 0.0, dt_dy: 2.0 });
+        for bad in [(None, None, None, None, None), (Some(1.0), Some(1.0), None, None, None), (None, Some(1.0), Some(1.0), Some(1.0), None)] {
+            let e = Lod::from_fields(bad.0, bad.1, bad.2, bad.3, bad.4).unwrap_err();
+            assert_eq!(e.field, "lod", "{bad:?}");
+        }
+    }
 
     #[test]
     fn rescale_repeats_or_truncates() {
