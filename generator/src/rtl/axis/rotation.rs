@@ -71,7 +71,9 @@ impl AxisCore {
 
 impl Stream for AxisCore {
     /// The streams' fields: `s_axis_tdata` holds theta then phi, `m_axis_tdata` x, y, z, each
-    /// sign-extended to whole bytes; `s_axis_tuser` holds iters.
+    /// sign-extended to whole bytes; `s_axis_tuser` iters then the user bits, `m_axis_tuser`
+    /// err then the user bits; and the options: `flow`, `aclken`, the handshakes a
+    /// non-blocking wrapper lacks (false), TLAST.
     fn layout(&self) -> serde_json::Value {
         let c = self;
         let (ab, wb) = (bytes(c.a), bytes(c.w));
