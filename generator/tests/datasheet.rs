@@ -136,6 +136,8 @@ fn axi4_stream_and_iterative_packages_of_every_core_have_their_datasheet() {
         &["texture", "--preset", "paper", "--interface", "axis"],
         &["cordic", "--width", "16", "--target", "ecp5"],
         &["cordic", "--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--axis-flow", "non-blocking", "--aclken", "--tlast", "--tuser-bits", "3"],
+        // No iters, no err: the wrapper has no TUSER at all, and params.json lists none.
+        &["cordic2d-cascade", "--width", "12", "--phi-range", "unchecked", "--interface", "axis"],
     ]
     .into_iter()
     .enumerate()

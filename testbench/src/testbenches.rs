@@ -185,17 +185,18 @@ fn axis_testbench(params: &Params) -> Result<Testbench> {
     let user = field_bits("s_axis_tuser", "user");
     anyhow::ensure!(user == field_bits("m_axis_tuser", "user"), "params.json: the user sideband differs between s_axis_tuser and m_axis_tuser");
     defines.push(("AGR_UB".into(), user.to_string()));
-    let flag = |key: &str| layout.get(key).is_some_and(|v| v.as_bool() != Some(false));
-    let off = |key: &str| layout.get(key).and_then(|v| v.as_bool()) == Some(false);
-    let tlast = flag("s_axis_tlast");
-    anyhow::ensure!(tlast == flag("m_axis_tlast"), "params.json: TLAST on one stream only");
+    // The optional ports, as params.json lists the top's.
+    let ports = params.ports.as_ref().context("params.json: no `ports`")?;
+    let (input, output) = (|p: &str| ports.inputs.contains_key(p), |p: &str| ports.outputs.contains_key(p));
+    let tlast = input("s_axis_tlast");
+    anyhow::ensure!(tlast == output("m_axis_tlast"), "params.json: TLAST on one stream only");
     for (on, define) in [
-        (num("/s_axis_tuser_bits")? > 0, "AGR_S_TUSER"),
-        (layout.pointer("/m_axis_tuser_bits").and_then(|v| v.as_u64()).unwrap_or(0) > 0, "AGR_M_TUSER"),
+        (input("s_axis_tuser"), "AGR_S_TUSER"),
+        (output("m_axis_tuser"), "AGR_M_TUSER"),
         (tlast, "AGR_TLAST"),
-        (flag("aclken"), "AGR_ACLKEN"),
-        (off("m_axis_tready"), "AGR_NB"),
-        (off("s_axis_tready"), "AGR_NO_S_READY"),
+        (input("aclken"), "AGR_ACLKEN"),
+        (!input("m_axis_tready"), "AGR_NB"),
+        (!output("s_axis_tready"), "AGR_NO_S_READY"),
     ] {
         if on {
             defines.push((define.into(), "1".into()));

@@ -252,6 +252,9 @@ fn wrap_params(mut p: Params, outer: &str, inner: &str, stream: &dyn Stream, mod
     if layout.get("m_axis_tuser_bits").is_some() {
         outputs.insert("m_axis_tuser".into(), bits("m_axis_tuser_bits")?);
     }
+    // A field list with no bits is no port (a cascade without iters has no s_axis_tuser).
+    inputs.retain(|_, bits| *bits > 0);
+    outputs.retain(|_, bits| *bits > 0);
     let (passed_in, passed_out) = stream.passed_ports();
     inputs.extend(passed_in.into_iter().map(|p| (p.to_string(), 1)));
     outputs.extend(passed_out.into_iter().map(|p| (p.to_string(), 1)));
