@@ -231,30 +231,28 @@ fn cocotb_testbench_of_each_core_passes() {
 #[test]
 fn cocotb_testbench_fails_on_broken_rtl() {
     let dir = scratch("python-cocotb-broken");
-    let pkg = generate(&dir, "cordic", "py_broken", &["--preset", "paper"]);
-    let top = pkg.join("py_broken.v");
-    let v = std::fs::read_to_string(&top).unwrap();
-    assert!(v.contains("x <= f_x;"), "the output register of x is where the test breaks it");
-    std::fs::write(&top, v.replace("x <= f_x;", "x <= f_x ^ 10'd1;")).unwrap();
-    let (passed, text) = cocotb(&pkg, 20);
-    assert!(!passed, "a broken x must fail:\n{text}");
+    // The output register of x.
+    let text = broken(&dir, "py_broken", &["--preset", "paper"], ".v", "x <= f_x;", "x <= f_x ^ 10'd1;", 20);
     assert!(text.contains("RTL (") && text.contains("golden model ("), "the failure names the vector and both results:\n{text}");
     // An err output that misses the elevations below -pi/2 fails too.
-    let pkg = generate(&dir, "cordic", "py_broken_err", &["--preset", "paper"]);
-    let range = pkg.join("py_broken_err_range.v");
-    let v = std::fs::read_to_string(&range).unwrap();
-    assert!(v.contains("assign err = above | below;"));
-    std::fs::write(&range, v.replace("assign err = above | below;", "assign err = above;")).unwrap();
-    let (passed, text) = cocotb(&pkg, 200);
-    assert!(!passed, "a broken err must fail:\n{text}");
+    broken(&dir, "py_broken_err", &["--preset", "paper"], "_range.v", "assign err = above | below;", "assign err = above;", 200);
     // A wrapper whose sideband moves on clocks with aclken low fails: the user bits and TLAST
     // slip away from their vectors.
-    let pkg = generate(&dir, "cordic", "py_broken_side", &["--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--aclken", "--tlast", "--tuser-bits", "4"]);
-    let top = pkg.join("py_broken_side.v");
-    let v = std::fs::read_to_string(&top).unwrap();
-    assert!(v.contains("always @(posedge aclk) if (ce) side_d <="));
-    std::fs::write(&top, v.replace("always @(posedge aclk) if (ce) side_d <=", "always @(posedge aclk) side_d <=")).unwrap();
-    let (passed, text) = cocotb(&pkg, 200);
-    assert!(!passed, "a sideband that slips must fail:\n{text}");
+    let axis = ["--preset", "paper", "--arch", "pipelined", "--interface", "axis", "--aclken", "--tlast", "--tuser-bits", "4"];
+    let text = broken(&dir, "py_broken_side", &axis, ".v", "always @(posedge aclk) if (ce) side_d <=", "always @(posedge aclk) side_d <=", 200);
     assert!(text.contains("side ports"), "the failure names the side ports:\n{text}");
+}
+
+/// Generate the CORDIC package `name` with `args`, replace `from` (which it must hold) by `to`
+/// in its file `<name><file>`, and run its cocotb testbench on `vectors` random vectors, which
+/// must fail: what the run printed.
+fn broken(dir: &Path, name: &str, args: &[&str], file: &str, from: &str, to: &str, vectors: u32) -> String {
+    let pkg = generate(dir, "cordic", name, args);
+    let path = pkg.join(format!("{name}{file}"));
+    let v = std::fs::read_to_string(&path).unwrap();
+    assert!(v.contains(from), "{}: no `{from}`, where the test breaks it", path.display());
+    std::fs::write(&path, v.replace(from, to)).unwrap();
+    let (passed, text) = cocotb(&pkg, vectors);
+    assert!(!passed, "{name} (`{from}` made `{to}`) must fail:\n{text}");
+    text
 }

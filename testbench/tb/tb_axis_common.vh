@@ -115,7 +115,7 @@
         begin
             agr_lfsr_step;
             if (next_in < count) begin
-                if (!s_valid || (s_ready_at_edge && ken_at_edge)) begin
+                if (!s_valid || agr_axis_took(next_in)) begin
                     present(next_in);
                     s_valid = agr_axis_offer(1'b0);
                 end
